@@ -1,0 +1,24 @@
+/*
+ * channels.h - LCM channel names and reserved sender ids (msgs/gadpp.lcm).
+ */
+#ifndef GADPP_HOST_CHANNELS_H
+#define GADPP_HOST_CHANNELS_H
+
+#define GADPP_CHAN_TRUTH "GADPP_TRUTH"
+#define GADPP_CHAN_REPORT "GADPP_REPORT"
+#define GADPP_CHAN_HEARTBEAT "GADPP_HEARTBEAT"
+#define GADPP_CHAN_ALERT "GADPP_ALERT"
+#define GADPP_CHAN_ROBOT_STATE "GADPP_ROBOT_STATE"
+#define GADPP_CHAN_PATH "GADPP_PATH"
+
+/// Sender ids: sensor nodes use 1..999.
+#define GADPP_SENDER_NODE_MAX 999
+#define GADPP_SENDER_BASESTATION 1000
+#define GADPP_SENDER_ROBOT 2000
+#define GADPP_SENDER_WORLD 2001
+
+/// Default LCM URL for runs: multicast with ttl=0 (never leaves the host),
+/// with a receive buffer large enough for bursts (RECIPES 1.5).
+#define GADPP_LCM_URL_DEFAULT "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
+
+#endif /* GADPP_HOST_CHANNELS_H */

@@ -1,0 +1,109 @@
+/*
+ * field.h - the occupancy grid the planner searches ("the field", paper
+ * section 3: each cell is a gene; obstacle cells are -1).
+ *
+ * The caller owns the cell buffer (one byte per cell, row-major). Cell
+ * (ix, iy) covers the square [origin.x + ix*res, origin.x + (ix+1)*res] x
+ * [origin.y + iy*res, origin.y + (iy+1)*res]. Row iy = 0 is at origin.y; the
+ * grid makes no claim about "up": a MovingAI map with y = row down the page
+ * is the same grid.
+ *
+ * Each cell holds flag bits, so static obstacles, dynamic obstacles and the
+ * inflation margin can be set and cleared independently; every query takes
+ * a mask of the bits it treats as blocked. Everything outside the grid is
+ * blocked for every query.
+ */
+#ifndef GADPP_FIELD_H
+#define GADPP_FIELD_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "real.h"
+#include "bezier.h"
+
+enum gadpp_cell_flag {
+    GADPP_CELL_STATIC = 0x01,   ///< part of the map
+    GADPP_CELL_DYNAMIC = 0x02,  ///< an alerted, moving obstacle
+    GADPP_CELL_INFLATED = 0x04, ///< within the robot's radius of a blocked cell
+    GADPP_CELL_USER = 0x08,     ///< free for the caller
+    GADPP_CELL_OBSTACLE = GADPP_CELL_STATIC | GADPP_CELL_DYNAMIC,
+    GADPP_CELL_ANY = 0xff
+};
+
+typedef struct gadpp_field {
+    int width;              ///< cells along x, >= 1
+    int height;             ///< cells along y, >= 1
+    gadpp_real resolution;  ///< metres per cell side, > 0
+    gadpp_vec2 origin;      ///< world position of the corner of cell (0,0), metres
+    uint8_t *cells;         ///< width*height flag bytes, owned by the caller
+} gadpp_field;
+
+/// Binds a zeroed grid to `cells` (len bytes, >= width*height). Returns 0,
+/// GADPP_ERR_INVAL (non-positive size, bad resolution, NaN origin) or
+/// GADPP_ERR_NOSPC (buffer too small).
+int gadpp_field_init(gadpp_field *f, uint8_t *cells, size_t len,
+                     int width, int height, gadpp_real resolution, gadpp_vec2 origin);
+
+/// Clears `mask` bits in every cell.
+void gadpp_field_clear(gadpp_field *f, uint8_t mask);
+
+/// Flags of cell (ix, iy); GADPP_CELL_ANY outside the grid.
+uint8_t gadpp_field_get(const gadpp_field *f, int ix, int iy);
+
+/// ORs `flags` into cell (ix, iy). Returns 0 or GADPP_ERR_RANGE.
+int gadpp_field_set(gadpp_field *f, int ix, int iy, uint8_t flags);
+
+/// Cell containing world point p. Returns 0, or GADPP_ERR_RANGE when p is
+/// outside the grid (ix/iy are then still the unclamped indices).
+int gadpp_field_cell_of(const gadpp_field *f, gadpp_vec2 p, int *ix, int *iy);
+
+/// World position of the centre of cell (ix, iy).
+gadpp_vec2 gadpp_field_cell_center(const gadpp_field *f, int ix, int iy);
+
+/// ORs `flags` into every cell the closed polygon touches (its interior or
+/// its boundary: conservative, so no sliver of an obstacle is lost). Convex
+/// and concave simple polygons; n >= 3 vertices in either winding.
+/// Returns the number of cells marked, or GADPP_ERR_INVAL.
+int gadpp_field_fill_polygon(gadpp_field *f, const gadpp_vec2 *pts, int n, uint8_t flags);
+
+/// ORs `flags` into every cell the closed disc touches. Returns cells marked
+/// or GADPP_ERR_INVAL (radius < 0 or NaN).
+int gadpp_field_fill_circle(gadpp_field *f, gadpp_vec2 center, gadpp_real radius, uint8_t flags);
+
+/// Bytes of scratch gadpp_field_clearance needs for this grid.
+size_t gadpp_field_clearance_scratch_size(const gadpp_field *f);
+
+/// Clearance map: dist[i] = distance in metres from the centre of cell i to
+/// the nearest cell with any `mask` bit (0 for such cells), by an exact
+/// Euclidean distance transform between cell centres, minus half a cell, so
+/// that it never overstates the distance to the blocked square (documented
+/// in field.c). Cells beyond the grid's edge count as blocked. `dist` has
+/// width*height entries. Returns 0, GADPP_ERR_NOSPC or GADPP_ERR_INVAL.
+int gadpp_field_clearance(const gadpp_field *f, uint8_t mask, gadpp_real *dist,
+                          size_t dist_len, void *scratch, size_t scratch_len);
+
+/// Marks with `flag` every cell whose centre lies within `radius` metres of a
+/// cell with any `mask` bit, so that a point robot on free cells is a disc of
+/// that radius clear of obstacles. Uses the same scratch as the clearance map
+/// plus width*height gadpp_real (see gadpp_field_inflate_scratch_size).
+/// Returns the number of cells newly marked, or an error.
+size_t gadpp_field_inflate_scratch_size(const gadpp_field *f);
+int gadpp_field_inflate(gadpp_field *f, gadpp_real radius, uint8_t mask, uint8_t flag,
+                        void *scratch, size_t scratch_len);
+
+/// 1 when the segment a-b touches no cell with a `mask` bit, else 0. Every
+/// cell the segment passes through is visited (a supercover walk), so a
+/// one-cell wall is never skipped and a segment through the shared corner of
+/// two blocked diagonal cells counts as blocked.
+int gadpp_field_segment_free(const gadpp_field *f, gadpp_vec2 a, gadpp_vec2 b, uint8_t mask);
+
+/// 1 when every segment of the polyline is free (see segment_free), else 0.
+int gadpp_field_polyline_free(const gadpp_field *f, const gadpp_vec2 *pts, int n, uint8_t mask);
+
+/// 1 when the curve's flattening at tolerance `tol` is free, else 0; a
+/// negative error when the curve is malformed. The curve itself lies within
+/// `tol` of what was checked: pass a field inflated by at least `tol` more
+/// than the robot radius when that matters.
+int gadpp_field_curve_free(const gadpp_field *f, const gadpp_curve *c, gadpp_real tol, uint8_t mask);
+
+#endif /* GADPP_FIELD_H */

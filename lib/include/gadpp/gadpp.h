@@ -1,0 +1,19 @@
+/*
+ * gadpp.h - the whole portable core: include this one header.
+ */
+#ifndef GADPP_H
+#define GADPP_H
+
+#include "real.h"
+#include "error.h"
+#include "rng.h"
+#include "bezier.h"
+#include "field.h"
+#include "metrics.h"
+#include "planner.h"
+
+#define GADPP_VERSION_MAJOR 0
+#define GADPP_VERSION_MINOR 1
+#define GADPP_VERSION_PATCH 0
+
+#endif /* GADPP_H */
