@@ -76,6 +76,11 @@ void gadpp_map_free(gadpp_map *m);
 int gadpp_map_to_field(const gadpp_map *m, double resolution, gadpp_field *f,
                        char *err, size_t errlen);
 
+/// Multiplies every coordinate, length and the resolution by `factor` (> 0;
+/// otherwise nothing changes): a `.tri` map in centimetres becomes metres
+/// with 0.01. The grid is left as it is (its cells stay one unit each).
+void gadpp_map_scale(gadpp_map *m, double factor);
+
 /// MovingAI scenario rows (`.scen`, version 1).
 typedef struct gadpp_scen_entry {
     int bucket;
