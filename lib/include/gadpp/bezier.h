@@ -11,6 +11,15 @@
  *
  * All functions are reentrant and allocate nothing; scratch space lives on
  * the stack and is bounded by GADPP_BEZIER_MAX_POINTS.
+ *
+ * Bad input, for every function below: a piece with n outside
+ * 1..GADPP_BEZIER_MAX_POINTS or a NULL pointer is a caller error. Functions
+ * returning int return GADPP_ERR_INVAL for it (and for non-finite control
+ * points or tolerances); functions returning a length return
+ * (gadpp_real)GADPP_ERR_INVAL, which is negative and so never a length;
+ * point evaluators return (0,0) and subdivide leaves its outputs untouched.
+ * Parameters t (and u) are clamped to their range, and NaN counts as 0, so
+ * no evaluator extrapolates beyond the convex hull of the control points.
  */
 #ifndef GADPP_BEZIER_H
 #define GADPP_BEZIER_H
@@ -21,6 +30,17 @@
 /// Stack use of the evaluators is about 2 * GADPP_BEZIER_MAX_POINTS * sizeof(gadpp_vec2).
 #ifndef GADPP_BEZIER_MAX_POINTS
 #define GADPP_BEZIER_MAX_POINTS 64
+#endif
+
+/// Deepest midpoint subdivision gadpp_bezier_flatten goes to (2^depth
+/// segments per piece at most). Flattening keeps one control polygon per
+/// level on the stack: about (GADPP_BEZIER_FLATTEN_DEPTH + 1) *
+/// GADPP_BEZIER_MAX_POINTS * sizeof(gadpp_vec2) bytes (8.5 KiB for the
+/// defaults in float); lower either for a small MCU stack. A piece that is
+/// still not flat at this depth is emitted as it is: that happens only for
+/// tolerances near the rounding noise of gadpp_real at the curve's size.
+#ifndef GADPP_BEZIER_FLATTEN_DEPTH
+#define GADPP_BEZIER_FLATTEN_DEPTH 16
 #endif
 
 /// Receives the points of a flattened curve one at a time. Return 0 to go on,
@@ -39,8 +59,10 @@ gadpp_vec2 gadpp_bezier_eval_bernstein(const gadpp_vec2 *p, int n, gadpp_real t)
 /// Order 0 is the point itself; other orders return (0,0).
 gadpp_vec2 gadpp_bezier_derivative(const gadpp_vec2 *p, int n, gadpp_real t, int order);
 
-/// Signed curvature (1/m, positive when turning left) at t in [0,1].
-/// Returns 0 where the first derivative vanishes (a degenerate point).
+/// Signed curvature (1/m, positive when turning left) at t in [0,1]:
+/// cross(x', x'') / |x'|^3. Returns 0 for n <= 2 and where the first
+/// derivative vanishes, i.e. |x'| is below the rounding noise of its own
+/// computation (64 * GADPP_REAL_EPS * (n-1) * the control polygon's extent).
 gadpp_real gadpp_bezier_curvature(const gadpp_vec2 *p, int n, gadpp_real t);
 
 /// Splits the curve at t into two curves of the same degree (the paper's
@@ -52,13 +74,40 @@ void gadpp_bezier_subdivide(const gadpp_vec2 *p, int n, gadpp_real t,
 /// Walks a polyline that stays within `tol` metres of the curve (adaptive
 /// midpoint subdivision, flatness of the control polygon as the test), from
 /// p[0] to p[n-1] inclusive. `emit_first` = 0 skips p[0] (for joining pieces).
-/// Returns 0, the sink's non-zero value, or GADPP_ERR_INVAL.
+/// Returns 0, the sink's non-zero value, or GADPP_ERR_INVAL (tol <= 0 or not
+/// finite, NULL sink, bad n, non-finite point).
+///
+/// The bound: a (sub)curve with control points b_0..b_m is emitted as the
+/// chord b_0-b_m once every b_i lies within tol of that chord. The curve lies
+/// in the convex hull of the b_i and distance to a segment is convex, so the
+/// whole subcurve is within tol of its chord; and since the subcurve runs
+/// from b_0 to b_m, every chord point is within tol of the curve too (the
+/// Hausdorff distance between curve and polyline is <= tol). n = 1 emits
+/// p[0] (if emit_first) and nothing else.
 int gadpp_bezier_flatten(const gadpp_vec2 *p, int n, gadpp_real tol,
                          int emit_first, gadpp_point_sink sink, void *ctx);
 
 /// Arc length (equation 4) by adaptive Gauss-Legendre quadrature of |x'(t)|,
-/// to a relative accuracy of about `rel_tol` (0 = 1e-4).
+/// to a relative accuracy of about `rel_tol` (0 = 1e-4; values below
+/// 16 * GADPP_REAL_EPS are raised to it). Metres; (gadpp_real)GADPP_ERR_INVAL
+/// for a bad n, a non-finite point or a negative/NaN rel_tol.
 gadpp_real gadpp_bezier_length(const gadpp_vec2 *p, int n, gadpp_real rel_tol);
+
+/// Integrand of gadpp_bezier_integrate: gets x'(t) and x''(t) of the piece
+/// (x'' is (0,0) when only order 1 was asked for).
+typedef gadpp_real (*gadpp_bezier_integrand)(void *ctx, gadpp_vec2 d1, gadpp_vec2 d2);
+
+/// Integral over t in [0,1] of f(x'(t), x''(t)) by adaptive Gauss-Legendre
+/// quadrature (5 points per interval, an interval is split until its two
+/// halves agree with it to rel_tol times the whole integral). `order` is 1
+/// when f needs only x', 2 when it needs x'' too. Used for arc length and for
+/// integrated squared curvature (metrics.h). Returns the integral, or
+/// (gadpp_real)GADPP_ERR_INVAL for bad arguments as gadpp_bezier_length.
+/// The derivatives come from the hodograph in Bernstein form (O(n) per
+/// point), so high degrees cost little more than cubics.
+gadpp_real gadpp_bezier_integrate(const gadpp_vec2 *p, int n, int order,
+                                  gadpp_bezier_integrand f, void *ctx,
+                                  gadpp_real rel_tol);
 
 /* ---- composite curves ---- */
 
@@ -72,12 +121,15 @@ typedef struct gadpp_curve {
     int degree;
 } gadpp_curve;
 
-/// Number of pieces, or GADPP_ERR_INVAL when the shape is inconsistent
-/// (degree < 1, degree + 1 > GADPP_BEZIER_MAX_POINTS, (n_ctrl-1) % degree != 0,
-/// or a non-finite control point).
+/// Number of pieces (>= 1), or GADPP_ERR_INVAL when the shape is
+/// inconsistent (NULL c or ctrl, degree < 1, degree + 1 >
+/// GADPP_BEZIER_MAX_POINTS, n_ctrl < degree + 1, (n_ctrl-1) % degree != 0,
+/// or a non-finite control point). Every gadpp_curve_* function below checks
+/// this first and fails the same way (points: (0,0); lengths: negative).
 int gadpp_curve_pieces(const gadpp_curve *c);
 
-/// Point at u in [0, pieces]: piece floor(u) at local parameter u - floor(u).
+/// Point at u in [0, pieces] (clamped): piece floor(u) at local parameter
+/// u - floor(u); u = pieces is the last point.
 gadpp_vec2 gadpp_curve_eval(const gadpp_curve *c, gadpp_real u);
 
 /// Flattens every piece in order into one polyline within `tol` of the curve
