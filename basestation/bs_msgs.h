@@ -1,0 +1,106 @@
+/*
+ * bs_msgs.h - what the base station accepts from the network.
+ *
+ * Every message a base station receives is checked here before any of it
+ * reaches the world model or the planner: the header (version, known
+ * sender, a seq newer than the last one seen from that sender and boot),
+ * every number finite, every position inside the field, every count within
+ * the static capacities. A message that fails is dropped whole and counted
+ * by reason; nothing of it is used.
+ *
+ * Plain C, no heap; not reentrant per bs_msgs object (one per process).
+ */
+#ifndef BS_MSGS_H
+#define BS_MSGS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "gadpp_alert_t.h"
+#include "gadpp_heartbeat_t.h"
+#include "gadpp_robot_state_t.h"
+
+/// Senders tracked for seq ordering (cluster heads, members, the robot).
+#ifndef BS_MSGS_MAX_SENDERS
+#define BS_MSGS_MAX_SENDERS 1024
+#endif
+/// Vertices of an alerted polygon (matches the scenario format's limit).
+#ifndef BS_MAX_VERTICES
+#define BS_MAX_VERTICES 16
+#endif
+/// Track events in one alert.
+#ifndef BS_MSGS_MAX_EVENTS
+#define BS_MSGS_MAX_EVENTS 128
+#endif
+
+/// Why a message was dropped; BS_DROP_NONE means accepted.
+typedef enum bs_drop_reason {
+    BS_DROP_NONE = 0,
+    BS_DROP_MALFORMED,      ///< did not decode (truncated, wrong type hash)
+    BS_DROP_VERSION,        ///< header.version unknown
+    BS_DROP_SENDER,         ///< sender not a node of the scenario (or not the robot)
+    BS_DROP_STALE,          ///< seq not newer for that sender and boot, or an old boot
+    BS_DROP_NONFINITE,      ///< NaN or infinity in a number
+    BS_DROP_OUTSIDE,        ///< a position outside the field
+    BS_DROP_INVALID,        ///< a count, shape, kind, radius or speed out of range
+    BS_DROP_COUNT
+} bs_drop_reason;
+
+/// Static name of a reason ("malformed", "stale", ...), never NULL.
+const char *bs_drop_name(bs_drop_reason r);
+
+typedef struct bs_sender_track {
+    int32_t sender;
+    int kind;               ///< alert, heartbeat or robot state
+    int64_t boot_id;
+    int64_t last_seq;
+    int64_t last_utime;     ///< header utime of the newest accepted message
+} bs_sender_track;
+
+/// Limits a message must respect; zero fields take the default in brackets.
+typedef struct bs_msgs_config {
+    double min_x, min_y;    ///< the field, metres (required: max > min)
+    double max_x, max_y;
+    double max_radius;      ///< largest believable obstacle extent, metres [20]
+    double max_speed;       ///< largest believable obstacle speed, m/s [20]
+    int32_t robot_sender;   ///< [GADPP_SENDER_ROBOT]
+} bs_msgs_config;
+
+typedef struct bs_msgs {
+    bs_msgs_config cfg;
+    /// Node ids of the scenario; a node sender outside this set is unknown.
+    /// Indexed by id (1..999): 1 when known.
+    uint8_t known_node[1000];
+    int any_node_known;     ///< 0: the scenario lists no nodes; then any 1..999 is accepted
+    bs_sender_track senders[BS_MSGS_MAX_SENDERS];
+    int n_senders;
+    long dropped[BS_DROP_COUNT];
+    long accepted;
+    char last_error[160];   ///< what the last drop was about, for the log
+} bs_msgs;
+
+/// Initialises with the field's bounds. Returns 0, or -1 when the config is
+/// unusable (bounds empty or non-finite, negative limits).
+int bs_msgs_init(bs_msgs *m, const bs_msgs_config *cfg);
+
+/// Declares node `id` (1..999) a member of the scenario. Returns 0 or -1.
+int bs_msgs_add_node(bs_msgs *m, int id);
+
+/// Checks an alert. On acceptance the sender's seq is recorded (so the same
+/// message arriving twice is a stale duplicate). Returns BS_DROP_NONE or
+/// the reason it was dropped (also counted, and described in last_error).
+bs_drop_reason bs_msgs_check_alert(bs_msgs *m, const gadpp_alert_t *a);
+
+/// Same for a robot state (sender must be the robot id; position inside).
+bs_drop_reason bs_msgs_check_robot(bs_msgs *m, const gadpp_robot_state_t *s);
+
+/// Same for a heartbeat (sender a known node).
+bs_drop_reason bs_msgs_check_heartbeat(bs_msgs *m, const gadpp_heartbeat_t *h);
+
+/// Counts a message that did not decode at all.
+void bs_msgs_count_malformed(bs_msgs *m, const char *channel, int len);
+
+/// Total drops over every reason.
+long bs_msgs_total_dropped(const bs_msgs *m);
+
+#endif /* BS_MSGS_H */
