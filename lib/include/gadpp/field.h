@@ -30,6 +30,13 @@ enum gadpp_cell_flag {
     GADPP_CELL_ANY = 0xff
 };
 
+/// Largest width or height accepted by gadpp_field_init. It keeps every
+/// squared distance of the clearance map (at most 2 * (side+1)^2) inside an
+/// int32_t, and grid coordinates far inside the range of a float.
+#ifndef GADPP_FIELD_MAX_SIDE
+#define GADPP_FIELD_MAX_SIDE 16383
+#endif
+
 typedef struct gadpp_field {
     int width;              ///< cells along x, >= 1
     int height;             ///< cells along y, >= 1
@@ -39,8 +46,10 @@ typedef struct gadpp_field {
 } gadpp_field;
 
 /// Binds a zeroed grid to `cells` (len bytes, >= width*height). Returns 0,
-/// GADPP_ERR_INVAL (non-positive size, bad resolution, NaN origin) or
-/// GADPP_ERR_NOSPC (buffer too small).
+/// GADPP_ERR_INVAL (NULL pointer, size < 1 or > GADPP_FIELD_MAX_SIDE,
+/// resolution not finite and > 0, NaN origin) or GADPP_ERR_NOSPC (buffer too
+/// small). All functions below are reentrant; those that write take the field
+/// non-const and must not run concurrently on the same cells.
 int gadpp_field_init(gadpp_field *f, uint8_t *cells, size_t len,
                      int width, int height, gadpp_real resolution, gadpp_vec2 origin);
 
@@ -53,8 +62,10 @@ uint8_t gadpp_field_get(const gadpp_field *f, int ix, int iy);
 /// ORs `flags` into cell (ix, iy). Returns 0 or GADPP_ERR_RANGE.
 int gadpp_field_set(gadpp_field *f, int ix, int iy, uint8_t flags);
 
-/// Cell containing world point p. Returns 0, or GADPP_ERR_RANGE when p is
-/// outside the grid (ix/iy are then still the unclamped indices).
+/// Cell containing world point p (a point on a cell edge belongs to the cell
+/// above/right of it). Returns 0, or GADPP_ERR_RANGE when p is outside the
+/// grid (ix/iy are then still the unclamped indices, except that a NaN or a
+/// point more than 2^24 cells away reports -1 or width/height). ix/iy may be NULL.
 int gadpp_field_cell_of(const gadpp_field *f, gadpp_vec2 p, int *ix, int *iy);
 
 /// World position of the centre of cell (ix, iy).
@@ -63,41 +74,61 @@ gadpp_vec2 gadpp_field_cell_center(const gadpp_field *f, int ix, int iy);
 /// ORs `flags` into every cell the closed polygon touches (its interior or
 /// its boundary: conservative, so no sliver of an obstacle is lost). Convex
 /// and concave simple polygons; n >= 3 vertices in either winding.
-/// Returns the number of cells marked, or GADPP_ERR_INVAL.
+/// Cells are closed squares: a polygon whose edge lies on a grid line marks
+/// the cells on both sides. Parts outside the grid are ignored.
+/// Returns the number of cells that gained a bit of `flags` (so a second
+/// identical fill returns 0), or GADPP_ERR_INVAL (pts NULL, n < 3, a NaN or
+/// infinite vertex, or one more than 2^24 cells from the origin).
 int gadpp_field_fill_polygon(gadpp_field *f, const gadpp_vec2 *pts, int n, uint8_t flags);
 
-/// ORs `flags` into every cell the closed disc touches. Returns cells marked
-/// or GADPP_ERR_INVAL (radius < 0 or NaN).
+/// ORs `flags` into every cell the closed disc touches (radius in metres; 0
+/// marks the one to four cells containing the point). Returns the number of
+/// cells that gained a bit of `flags`, or GADPP_ERR_INVAL (radius < 0, NaN or
+/// infinite; centre not finite).
 int gadpp_field_fill_circle(gadpp_field *f, gadpp_vec2 center, gadpp_real radius, uint8_t flags);
 
 /// Bytes of scratch gadpp_field_clearance needs for this grid.
 size_t gadpp_field_clearance_scratch_size(const gadpp_field *f);
 
-/// Clearance map: dist[i] = distance in metres from the centre of cell i to
-/// the nearest cell with any `mask` bit (0 for such cells), by an exact
-/// Euclidean distance transform between cell centres, minus half a cell, so
-/// that it never overstates the distance to the blocked square (documented
-/// in field.c). Cells beyond the grid's edge count as blocked. `dist` has
-/// width*height entries. Returns 0, GADPP_ERR_NOSPC or GADPP_ERR_INVAL.
+/// Clearance map: dist[i] (row-major, metres) is a lower bound on the
+/// distance from the centre of cell i to the nearest square of a cell with
+/// any `mask` bit (0 for such cells). It is the exact Euclidean distance
+/// transform between cell centres minus half a cell diagonal (res/sqrt 2),
+/// clamped at 0: every point of a square lies within that of its centre, so
+/// it never overstates, and it understates by at most (sqrt 2 - 1)/2 cell
+/// (documented in field.c). Cells beyond the grid's edge count as blocked.
+/// `dist` has width*height entries; `scratch` (any alignment) has
+/// gadpp_field_clearance_scratch_size bytes. Returns 0, GADPP_ERR_NOSPC or
+/// GADPP_ERR_INVAL (NULL pointer).
 int gadpp_field_clearance(const gadpp_field *f, uint8_t mask, gadpp_real *dist,
                           size_t dist_len, void *scratch, size_t scratch_len);
 
-/// Marks with `flag` every cell whose centre lies within `radius` metres of a
-/// cell with any `mask` bit, so that a point robot on free cells is a disc of
-/// that radius clear of obstacles. Uses the same scratch as the clearance map
-/// plus width*height gadpp_real (see gadpp_field_inflate_scratch_size).
-/// Returns the number of cells newly marked, or an error.
+/// Marks with `flag` every cell whose clearance (see gadpp_field_clearance,
+/// for `mask`) is <= `radius` metres, so that a disc of that radius centred
+/// on the centre of an unmarked cell is clear of `mask` squares and of the
+/// grid's edge. The clearance understates, so this errs towards marking.
+/// For a robot anywhere inside an unmarked cell, not only at its centre, add
+/// half a cell diagonal to the radius. Uses the clearance scratch plus
+/// width*height gadpp_real (see gadpp_field_inflate_scratch_size).
+/// Returns the number of cells newly marked, GADPP_ERR_INVAL (radius < 0,
+/// NaN or infinite; NULL pointer) or GADPP_ERR_NOSPC.
 size_t gadpp_field_inflate_scratch_size(const gadpp_field *f);
 int gadpp_field_inflate(gadpp_field *f, gadpp_real radius, uint8_t mask, uint8_t flag,
                         void *scratch, size_t scratch_len);
 
-/// 1 when the segment a-b touches no cell with a `mask` bit, else 0. Every
-/// cell the segment passes through is visited (a supercover walk), so a
-/// one-cell wall is never skipped and a segment through the shared corner of
-/// two blocked diagonal cells counts as blocked.
+/// 1 when the closed segment a-b touches no cell with a `mask` bit and stays
+/// inside the grid, else 0 (also for NaN input). Every cell the segment
+/// meets is visited (a supercover walk), so a one-cell wall is never skipped
+/// and a segment through the shared corner of two blocked diagonal cells
+/// counts as blocked. Cells are closed squares, so a segment along a cell
+/// edge tests both sides, and one touching the grid's outer edge is blocked.
+/// Passing within about 16 float ulps of the coordinates' magnitude of a
+/// blocked square also counts as touching (rounding slack; see field.c).
+/// a == b tests the one to four cells containing the point.
 int gadpp_field_segment_free(const gadpp_field *f, gadpp_vec2 a, gadpp_vec2 b, uint8_t mask);
 
-/// 1 when every segment of the polyline is free (see segment_free), else 0.
+/// 1 when every segment of the polyline is free (see segment_free), else 0;
+/// n == 1 tests the point, and pts NULL or n < 1 gives 0.
 int gadpp_field_polyline_free(const gadpp_field *f, const gadpp_vec2 *pts, int n, uint8_t mask);
 
 /// 1 when the curve's flattening at tolerance `tol` is free, else 0; a

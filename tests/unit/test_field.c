@@ -1,0 +1,747 @@
+/* test_field.c - the occupancy grid: rasterisation, clearance, segment queries.
+ *
+ * The references here are brute force in double: a cell counts as touched
+ * when the exact distance between the shape and its closed square is 0. The
+ * field may err towards "touched" by its documented rounding slack, never
+ * the other way. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include <gadpp/field.h>
+#include <gadpp/error.h>
+#include <gadpp/rng.h>
+
+/* Largest gap the field may leave between a shape and a cell it marks, or
+ * between a segment and a square it calls touched, in cells. */
+#define SLACK 2e-3
+#define PI 3.14159265358979323846
+
+static gadpp_vec2 V(double x, double y)
+{
+    gadpp_vec2 p;
+    p.x = (gadpp_real)x;
+    p.y = (gadpp_real)y;
+    return p;
+}
+
+static double urand(gadpp_rng *r, double lo, double hi)
+{
+    return lo + (hi - lo) * (double)gadpp_rng_next(r) / 4294967296.0;
+}
+
+/* ---- brute-force geometry in double, grid units (res 1, origin 0 unless scaled) ---- */
+
+static double clampd(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
+
+static double dist_pt_square(double px, double py, double x0, double y0, double x1, double y1)
+{
+    double dx = px - clampd(px, x0, x1), dy = py - clampd(py, y0, y1);
+    return sqrt(dx * dx + dy * dy);
+}
+
+static double dist_pt_seg(double px, double py, double ax, double ay, double bx, double by)
+{
+    double dx = bx - ax, dy = by - ay, l2 = dx * dx + dy * dy, t = 0.0;
+    if (l2 > 0.0)
+        t = clampd(((px - ax) * dx + (py - ay) * dy) / l2, 0.0, 1.0);
+    dx = ax + t * dx - px;
+    dy = ay + t * dy - py;
+    return sqrt(dx * dx + dy * dy);
+}
+
+/* 1 when the closed segment meets the closed box (Liang-Barsky clipping). */
+static int seg_hits_box(double ax, double ay, double bx, double by,
+                        double x0, double y0, double x1, double y1)
+{
+    double t0 = 0.0, t1 = 1.0, d[2] = {bx - ax, by - ay}, a[2] = {ax, ay};
+    double lo[2] = {x0, y0}, hi[2] = {x1, y1};
+    int i;
+    for (i = 0; i < 2; i++) {
+        if (d[i] == 0.0) {
+            if (a[i] < lo[i] || a[i] > hi[i])
+                return 0;
+        } else {
+            double ta = (lo[i] - a[i]) / d[i], tb = (hi[i] - a[i]) / d[i];
+            if (ta > tb) {
+                double t = ta;
+                ta = tb;
+                tb = t;
+            }
+            if (ta > t0)
+                t0 = ta;
+            if (tb < t1)
+                t1 = tb;
+            if (t0 > t1)
+                return 0;
+        }
+    }
+    return 1;
+}
+
+static double dist_seg_square(double ax, double ay, double bx, double by,
+                              double x0, double y0, double x1, double y1)
+{
+    double d;
+    if (seg_hits_box(ax, ay, bx, by, x0, y0, x1, y1))
+        return 0.0;
+    d = fmin(dist_pt_square(ax, ay, x0, y0, x1, y1), dist_pt_square(bx, by, x0, y0, x1, y1));
+    d = fmin(d, dist_pt_seg(x0, y0, ax, ay, bx, by));
+    d = fmin(d, dist_pt_seg(x1, y0, ax, ay, bx, by));
+    d = fmin(d, dist_pt_seg(x0, y1, ax, ay, bx, by));
+    d = fmin(d, dist_pt_seg(x1, y1, ax, ay, bx, by));
+    return d;
+}
+
+static int pt_in_poly(double x, double y, const double *px, const double *py, int n)
+{
+    int i, j, in = 0;
+    for (i = 0, j = n - 1; i < n; j = i++)
+        if ((py[i] > y) != (py[j] > y) &&
+            x < px[j] + (y - py[j]) * (px[i] - px[j]) / (py[i] - py[j]))
+            in = !in;
+    return in;
+}
+
+/* Distance between a closed polygon (interior included) and cell (ix, iy). */
+static double dist_poly_cell(const double *px, const double *py, int n, int ix, int iy)
+{
+    double d = 1e300;
+    int i;
+    if (pt_in_poly(ix + 0.5, iy + 0.5, px, py, n))
+        return 0.0;
+    for (i = 0; i < n; i++) {
+        int j = (i + 1) % n;
+        d = fmin(d, dist_seg_square(px[i], py[i], px[j], py[j], ix, iy, ix + 1.0, iy + 1.0));
+    }
+    return d;
+}
+
+/* ---- fixtures ---- */
+
+#define MAXC (256 * 256)
+static uint8_t cells[MAXC];
+
+static gadpp_field make(int w, int h)
+{
+    gadpp_field f;
+    assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, w, h, GADPP_REAL(1.0), V(0, 0)), 0);
+    return f;
+}
+
+static void random_fill(gadpp_field *f, gadpp_rng *r, double p)
+{
+    int i;
+    for (i = 0; i < f->width * f->height; i++)
+        if (urand(r, 0, 1) < p)
+            f->cells[i] = GADPP_CELL_STATIC;
+}
+
+static int count_flag(const gadpp_field *f, uint8_t flag)
+{
+    int i, n = 0;
+    for (i = 0; i < f->width * f->height; i++)
+        n += (f->cells[i] & flag) != 0;
+    return n;
+}
+
+/* ---- init, get/set, cell_of, cell_center ---- */
+
+static void test_init_errors(void **state)
+{
+    gadpp_field f;
+    uint8_t buf[12];
+    (void)state;
+    memset(buf, 0xaa, sizeof buf);
+    assert_int_equal(gadpp_field_init(&f, buf, sizeof buf, 4, 3, GADPP_REAL(0.5), V(1, 2)), 0);
+    for (int i = 0; i < 12; i++)
+        assert_int_equal(buf[i], 0);
+    assert_int_equal(gadpp_field_init(&f, buf, 11, 4, 3, GADPP_REAL(0.5), V(0, 0)), GADPP_ERR_NOSPC);
+    assert_int_equal(gadpp_field_init(&f, buf, 12, 0, 3, GADPP_REAL(0.5), V(0, 0)), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_init(&f, buf, 12, 4, -1, GADPP_REAL(0.5), V(0, 0)), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_init(&f, buf, 12, 4, 3, GADPP_REAL(0.0), V(0, 0)), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_init(&f, buf, 12, 4, 3, GADPP_REAL(-1.0), V(0, 0)), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_init(&f, buf, 12, 4, 3, (gadpp_real)NAN, V(0, 0)), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_init(&f, buf, 12, 4, 3, (gadpp_real)INFINITY, V(0, 0)), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_init(&f, buf, 12, 4, 3, GADPP_REAL(1.0), V(NAN, 0)), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_init(&f, NULL, 12, 4, 3, GADPP_REAL(1.0), V(0, 0)), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_init(NULL, buf, 12, 4, 3, GADPP_REAL(1.0), V(0, 0)), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_init(&f, buf, (size_t)-1, GADPP_FIELD_MAX_SIDE + 1, 1,
+                                      GADPP_REAL(1.0), V(0, 0)), GADPP_ERR_INVAL);
+    /* 1x1 is a valid grid. */
+    assert_int_equal(gadpp_field_init(&f, buf, 1, 1, 1, GADPP_REAL(1.0), V(0, 0)), 0);
+}
+
+static void test_get_set_clear(void **state)
+{
+    gadpp_field f = make(5, 3);
+    (void)state;
+    assert_int_equal(gadpp_field_get(&f, 0, 0), 0);
+    assert_int_equal(gadpp_field_set(&f, 4, 2, GADPP_CELL_STATIC), 0);
+    assert_int_equal(gadpp_field_set(&f, 4, 2, GADPP_CELL_DYNAMIC), 0);
+    assert_int_equal(gadpp_field_get(&f, 4, 2), GADPP_CELL_STATIC | GADPP_CELL_DYNAMIC);
+    assert_int_equal(f.cells[2 * 5 + 4], GADPP_CELL_STATIC | GADPP_CELL_DYNAMIC);
+    assert_int_equal(gadpp_field_set(&f, 5, 0, 1), GADPP_ERR_RANGE);
+    assert_int_equal(gadpp_field_set(&f, 0, 3, 1), GADPP_ERR_RANGE);
+    assert_int_equal(gadpp_field_set(&f, -1, 0, 1), GADPP_ERR_RANGE);
+    assert_int_equal(gadpp_field_get(&f, -1, 0), GADPP_CELL_ANY);
+    assert_int_equal(gadpp_field_get(&f, 0, 3), GADPP_CELL_ANY);
+    gadpp_field_clear(&f, GADPP_CELL_DYNAMIC);
+    assert_int_equal(gadpp_field_get(&f, 4, 2), GADPP_CELL_STATIC);
+    gadpp_field_clear(&f, GADPP_CELL_ANY);
+    assert_int_equal(count_flag(&f, GADPP_CELL_ANY), 0);
+}
+
+static void test_cell_of_and_center(void **state)
+{
+    gadpp_field f;
+    int ix = 99, iy = 99;
+    gadpp_vec2 c;
+    (void)state;
+    assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, 10, 8, GADPP_REAL(0.25), V(-1, 2)), 0);
+    assert_int_equal(gadpp_field_cell_of(&f, V(-1, 2), &ix, &iy), 0);
+    assert_int_equal(ix, 0);
+    assert_int_equal(iy, 0);
+    /* A point on an edge belongs to the cell above/right. */
+    assert_int_equal(gadpp_field_cell_of(&f, V(-0.5, 2.75), &ix, &iy), 0);
+    assert_int_equal(ix, 2);
+    assert_int_equal(iy, 3);
+    assert_int_equal(gadpp_field_cell_of(&f, V(1.49, 3.99), &ix, &iy), 0);
+    assert_int_equal(ix, 9);
+    assert_int_equal(iy, 7);
+    /* Outside: unclamped indices. */
+    assert_int_equal(gadpp_field_cell_of(&f, V(1.5, 2), &ix, &iy), GADPP_ERR_RANGE);
+    assert_int_equal(ix, 10);
+    assert_int_equal(gadpp_field_cell_of(&f, V(-1.6, 1.4), &ix, &iy), GADPP_ERR_RANGE);
+    assert_int_equal(ix, -3);
+    assert_int_equal(iy, -3);
+    assert_int_equal(gadpp_field_cell_of(&f, V(NAN, 2.1), &ix, &iy), GADPP_ERR_RANGE);
+    assert_int_equal(ix, -1);
+    assert_int_equal(gadpp_field_cell_of(&f, V(1e30, -1e30), &ix, &iy), GADPP_ERR_RANGE);
+    assert_int_equal(ix, 10);
+    assert_int_equal(iy, -1);
+    assert_int_equal(gadpp_field_cell_of(&f, V(0, 3), NULL, NULL), 0);
+
+    c = gadpp_field_cell_center(&f, 0, 0);
+    assert_float_equal(c.x, -0.875, 1e-6);
+    assert_float_equal(c.y, 2.125, 1e-6);
+    c = gadpp_field_cell_center(&f, 9, 7);
+    assert_float_equal(c.x, 1.375, 1e-6);
+    assert_float_equal(c.y, 3.875, 1e-6);
+    /* Round trip for every cell. */
+    for (int y = 0; y < 8; y++)
+        for (int x = 0; x < 10; x++) {
+            assert_int_equal(gadpp_field_cell_of(&f, gadpp_field_cell_center(&f, x, y), &ix, &iy), 0);
+            assert_int_equal(ix, x);
+            assert_int_equal(iy, y);
+        }
+}
+
+/* ---- polygons ---- */
+
+/* Fills the polygon on a fresh w x h grid and compares every cell with the
+ * brute-force reference: a touched cell must be marked; a marked cell must
+ * lie within SLACK of the polygon. The count must match the marked cells. */
+static void check_polygon(int w, int h, const double *px, const double *py, int n)
+{
+    gadpp_field f = make(w, h);
+    gadpp_vec2 pts[64];
+    int i, ix, iy, got, marked = 0;
+    assert_true(n <= 64);
+    for (i = 0; i < n; i++)
+        pts[i] = V(px[i], py[i]);
+    got = gadpp_field_fill_polygon(&f, pts, n, GADPP_CELL_DYNAMIC);
+    assert_true(got >= 0);
+    for (iy = 0; iy < h; iy++)
+        for (ix = 0; ix < w; ix++) {
+            double d = dist_poly_cell(px, py, n, ix, iy);
+            int m = gadpp_field_get(&f, ix, iy) == GADPP_CELL_DYNAMIC;
+            marked += m;
+            if (d == 0.0 && !m)
+                fail_msg("cell (%d,%d) touched by polygon but not marked", ix, iy);
+            if (m && d > SLACK)
+                fail_msg("cell (%d,%d) marked but %g cells from polygon", ix, iy, d);
+        }
+    assert_int_equal(got, marked);
+    /* Same polygon again: nothing new. */
+    assert_int_equal(gadpp_field_fill_polygon(&f, pts, n, GADPP_CELL_DYNAMIC), 0);
+}
+
+static void test_polygon_square(void **state)
+{
+    double x1[] = {2.5, 5.5, 5.5, 2.5}, y1[] = {2.5, 2.5, 5.5, 5.5};
+    double x2[] = {2, 5, 5, 2}, y2[] = {2, 2, 5, 5};
+    gadpp_field f = make(10, 10);
+    gadpp_vec2 p[4];
+    (void)state;
+    for (int i = 0; i < 4; i++)
+        p[i] = V(x1[i], y1[i]);
+    assert_int_equal(gadpp_field_fill_polygon(&f, p, 4, GADPP_CELL_STATIC), 16);
+    assert_int_equal(gadpp_field_get(&f, 2, 2), GADPP_CELL_STATIC);
+    assert_int_equal(gadpp_field_get(&f, 5, 5), GADPP_CELL_STATIC);
+    assert_int_equal(gadpp_field_get(&f, 6, 5), 0);
+    /* Edges on grid lines: the closed squares beside them are touched too. */
+    f = make(10, 10);
+    for (int i = 0; i < 4; i++)
+        p[i] = V(x2[i], y2[i]);
+    assert_int_equal(gadpp_field_fill_polygon(&f, p, 4, GADPP_CELL_STATIC), 25);
+    assert_int_equal(gadpp_field_get(&f, 1, 1), GADPP_CELL_STATIC);
+    assert_int_equal(gadpp_field_get(&f, 0, 1), 0);
+    check_polygon(10, 10, x1, y1, 4);
+    check_polygon(10, 10, x2, y2, 4);
+}
+
+static void test_polygon_winding_same(void **state)
+{
+    double x[] = {1.2, 7.7, 4.1, 6.3, 0.7}, y[] = {0.4, 2.2, 3.9, 8.6, 6.1};
+    double rx[5], ry[5];
+    uint8_t a[100];
+    gadpp_field f = make(10, 10);
+    gadpp_vec2 p[5];
+    (void)state;
+    for (int i = 0; i < 5; i++) {
+        rx[i] = x[4 - i];
+        ry[i] = y[4 - i];
+        p[i] = V(x[i], y[i]);
+    }
+    assert_true(gadpp_field_fill_polygon(&f, p, 5, 1) > 0);
+    memcpy(a, cells, 100);
+    f = make(10, 10);
+    for (int i = 0; i < 5; i++)
+        p[i] = V(rx[i], ry[i]);
+    assert_true(gadpp_field_fill_polygon(&f, p, 5, 1) > 0);
+    assert_memory_equal(a, cells, 100);
+    check_polygon(10, 10, x, y, 5);
+    check_polygon(10, 10, rx, ry, 5);
+}
+
+static void test_polygon_thin(void **state)
+{
+    /* 0.01 cells wide, axis-aligned inside one column of cells, diagonal,
+     * and nearly horizontal: every cell they pass must be marked. */
+    double ax[] = {3.2, 3.21, 3.21, 3.2}, ay[] = {1.3, 1.3, 8.7, 8.7};
+    double bx[] = {1.1, 8.9, 8.9, 1.1}, by[] = {1.1, 7.3, 7.31, 1.11};
+    double cx[] = {0.3, 9.6, 9.6}, cy[] = {4.5, 4.52, 4.51};
+    gadpp_field f = make(10, 10);
+    gadpp_vec2 p[4];
+    (void)state;
+    for (int i = 0; i < 4; i++)
+        p[i] = V(ax[i], ay[i]);
+    assert_int_equal(gadpp_field_fill_polygon(&f, p, 4, 1), 8);
+    for (int y = 1; y <= 8; y++)
+        assert_int_equal(gadpp_field_get(&f, 3, y), 1);
+    check_polygon(10, 10, ax, ay, 4);
+    check_polygon(10, 10, bx, by, 4);
+    check_polygon(10, 10, cx, cy, 3);
+}
+
+static void test_polygon_concave(void **state)
+{
+    /* An L and a U with their notches off the grid lines, and the same
+     * shapes on grid lines. */
+    double lx[] = {1.5, 3.5, 3.5, 7.5, 7.5, 1.5}, ly[] = {1.5, 1.5, 6.5, 6.5, 8.5, 8.5};
+    double ux[] = {1.2, 8.8, 8.8, 6.7, 6.7, 3.3, 3.3, 1.2};
+    double uy[] = {1.2, 1.2, 8.8, 8.8, 3.4, 3.4, 8.8, 8.8};
+    double gx[] = {1, 9, 9, 7, 7, 3, 3, 1}, gy[] = {1, 1, 9, 9, 3, 3, 9, 9};
+    double mx[] = {8, 2, 2, 8, 8, 3, 3, 8}, my[] = {1, 1, 8, 8, 7, 7, 2, 2}; /* a C, clockwise */
+    gadpp_field f = make(10, 10);
+    gadpp_vec2 p[8];
+    (void)state;
+    for (int i = 0; i < 8; i++)
+        p[i] = V(ux[i], uy[i]);
+    assert_true(gadpp_field_fill_polygon(&f, p, 8, 1) > 0);
+    /* Inside the U's notch, clear of its walls: free. */
+    assert_int_equal(gadpp_field_get(&f, 4, 5), 0);
+    assert_int_equal(gadpp_field_get(&f, 5, 8), 0);
+    assert_int_equal(gadpp_field_get(&f, 2, 8), 1);
+    assert_int_equal(gadpp_field_get(&f, 7, 4), 1);
+    check_polygon(10, 10, lx, ly, 6);
+    check_polygon(10, 10, ux, uy, 8);
+    check_polygon(10, 10, gx, gy, 8);
+    check_polygon(10, 10, mx, my, 8);
+}
+
+static void test_polygon_partly_outside(void **state)
+{
+    double x[] = {-3, 4.5, 12, 5}, y[] = {-2, -5, 6.3, 13};
+    double far_x[] = {-30, -20, -25}, far_y[] = {1, 1, 5};
+    double big_x[] = {-100, 100, 100, -100}, big_y[] = {-100, -100, 100, 100};
+    gadpp_field f = make(10, 10);
+    gadpp_vec2 p[4];
+    (void)state;
+    check_polygon(10, 10, x, y, 4);
+    check_polygon(10, 10, big_x, big_y, 4);
+    for (int i = 0; i < 3; i++)
+        p[i] = V(far_x[i], far_y[i]);
+    assert_int_equal(gadpp_field_fill_polygon(&f, p, 3, 1), 0);
+    assert_int_equal(count_flag(&f, 1), 0);
+    for (int i = 0; i < 4; i++)
+        p[i] = V(big_x[i], big_y[i]);
+    assert_int_equal(gadpp_field_fill_polygon(&f, p, 4, 1), 100);
+}
+
+/* Random star-shaped (mostly concave) polygons anywhere near the grid. */
+static void test_polygon_random(void **state)
+{
+    gadpp_rng r;
+    (void)state;
+    gadpp_rng_seed(&r, 1234);
+    for (int t = 0; t < 150; t++) {
+        double px[24], py[24], cx = urand(&r, -3, 15), cy = urand(&r, -3, 11);
+        double rmax = urand(&r, 0.05, 6);
+        int n = 3 + (int)urand(&r, 0, 21);
+        for (int i = 0; i < n; i++) {
+            double a = 2 * PI * (i + urand(&r, 0, 0.9)) / n, rr = urand(&r, 0.02, 1) * rmax;
+            px[i] = cx + rr * cos(a);
+            py[i] = cy + rr * sin(a);
+            if (t % 3 == 0) { /* snap to quarter cells: ties on grid lines */
+                px[i] = floor(px[i] * 4) / 4;
+                py[i] = floor(py[i] * 4) / 4;
+            }
+        }
+        check_polygon(13, 9, px, py, n);
+    }
+}
+
+static void test_polygon_errors(void **state)
+{
+    gadpp_field f = make(10, 10);
+    gadpp_vec2 p[4] = {{1, 1}, {5, 1}, {5, 5}, {1, 5}};
+    (void)state;
+    assert_int_equal(gadpp_field_fill_polygon(&f, p, 2, 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_fill_polygon(&f, p, 0, 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_fill_polygon(&f, p, -4, 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_fill_polygon(&f, NULL, 4, 1), GADPP_ERR_INVAL);
+    p[2].y = (gadpp_real)NAN;
+    assert_int_equal(gadpp_field_fill_polygon(&f, p, 4, 1), GADPP_ERR_INVAL);
+    p[2].y = (gadpp_real)INFINITY;
+    assert_int_equal(gadpp_field_fill_polygon(&f, p, 4, 1), GADPP_ERR_INVAL);
+    p[2].y = GADPP_REAL(1e30);
+    assert_int_equal(gadpp_field_fill_polygon(&f, p, 4, 1), GADPP_ERR_INVAL);
+    /* A rejected polygon leaves the grid untouched. */
+    assert_int_equal(count_flag(&f, GADPP_CELL_ANY), 0);
+    /* flags 0: valid, marks nothing. */
+    p[2].y = 5;
+    assert_int_equal(gadpp_field_fill_polygon(&f, p, 4, 0), 0);
+}
+
+/* ---- circles ---- */
+
+static void check_circle(int w, int h, double cx, double cy, double r)
+{
+    gadpp_field f = make(w, h);
+    int got = gadpp_field_fill_circle(&f, V(cx, cy), (gadpp_real)r, 2), marked = 0;
+    assert_true(got >= 0);
+    for (int iy = 0; iy < h; iy++)
+        for (int ix = 0; ix < w; ix++) {
+            double d = dist_pt_square(cx, cy, ix, iy, ix + 1, iy + 1) - r;
+            int m = gadpp_field_get(&f, ix, iy) == 2;
+            marked += m;
+            if (d <= 0.0 && !m)
+                fail_msg("cell (%d,%d) touched by disc (%g,%g,%g) but not marked", ix, iy, cx, cy, r);
+            if (m && d > SLACK)
+                fail_msg("cell (%d,%d) marked but %g cells from disc", ix, iy, d);
+        }
+    assert_int_equal(got, marked);
+}
+
+static void test_circle(void **state)
+{
+    gadpp_field f = make(10, 10);
+    gadpp_rng r;
+    (void)state;
+    /* Smaller than a cell: one cell, or four when on a corner. */
+    assert_int_equal(gadpp_field_fill_circle(&f, V(3.5, 3.5), GADPP_REAL(0.1), 1), 1);
+    assert_int_equal(gadpp_field_fill_circle(&f, V(6, 6), GADPP_REAL(0.1), 2), 4);
+    assert_int_equal(gadpp_field_fill_circle(&f, V(8.5, 1.5), GADPP_REAL(0.0), 4), 1);
+    /* Radius exactly to the neighbours' edges: closed disc touches them. */
+    f = make(10, 10);
+    assert_int_equal(gadpp_field_fill_circle(&f, V(4.5, 4.5), GADPP_REAL(0.5), 1), 5);
+    check_circle(10, 10, 4.5, 4.5, 0.5);
+    check_circle(10, 10, 3.5, 3.5, 0.1);
+    check_circle(10, 10, 6, 6, 0.1);
+    check_circle(10, 10, -1, 4, 3.3);
+    check_circle(10, 10, 5, 5, 40);
+    gadpp_rng_seed(&r, 99);
+    for (int t = 0; t < 200; t++)
+        check_circle(11, 7, urand(&r, -3, 14), urand(&r, -3, 10), urand(&r, 0, 5));
+}
+
+static void test_circle_errors(void **state)
+{
+    gadpp_field f = make(10, 10);
+    (void)state;
+    assert_int_equal(gadpp_field_fill_circle(&f, V(1, 1), GADPP_REAL(-0.1), 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_fill_circle(&f, V(1, 1), (gadpp_real)NAN, 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_fill_circle(&f, V(1, 1), (gadpp_real)INFINITY, 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_fill_circle(&f, V(NAN, 1), 1, 1), GADPP_ERR_INVAL);
+    assert_int_equal(count_flag(&f, GADPP_CELL_ANY), 0);
+    /* Entirely outside: valid, nothing marked. */
+    assert_int_equal(gadpp_field_fill_circle(&f, V(-5, 5), 2, 1), 0);
+}
+
+/* ---- segments ---- */
+
+/* Reference: 1 free, 0 blocked; *gap = distance from the segment to the
+ * nearest blocked square or to the outside of the grid (0 when touching). */
+static int ref_segment_free(const gadpp_field *f, double ax, double ay, double bx, double by,
+                            uint8_t mask, double *gap)
+{
+    double g = 1e300;
+    int ix, iy;
+    g = fmin(g, fmin(fmin(ax, bx), fmin(ay, by)));
+    g = fmin(g, fmin(f->width - fmax(ax, bx), f->height - fmax(ay, by)));
+    if (g < 0.0)
+        g = 0.0;
+    for (iy = 0; iy < f->height; iy++)
+        for (ix = 0; ix < f->width; ix++)
+            if (f->cells[iy * f->width + ix] & mask)
+                g = fmin(g, dist_seg_square(ax, ay, bx, by, ix, iy, ix + 1, iy + 1));
+    /* Dense sampling as a second, independent check of the blocked case. */
+    for (int i = 0; i <= 400; i++) {
+        double t = i / 400.0, x = ax + t * (bx - ax), y = ay + t * (by - ay);
+        int cx = (int)floor(x), cy = (int)floor(y);
+        if (gadpp_field_get(f, cx, cy) & mask)
+            assert_true(g == 0.0);
+    }
+    *gap = g;
+    return g > 0.0;
+}
+
+static int n_seg_slack;
+
+static void check_segment(const gadpp_field *f, double ax, double ay, double bx, double by)
+{
+    double gap;
+    int ref = ref_segment_free(f, ax, ay, bx, by, GADPP_CELL_OBSTACLE, &gap);
+    int got = gadpp_field_segment_free(f, V(ax, ay), V(bx, by), GADPP_CELL_OBSTACLE);
+    int rev = gadpp_field_segment_free(f, V(bx, by), V(ax, ay), GADPP_CELL_OBSTACLE);
+    assert_int_equal(got, rev);
+    if (got && !ref)
+        fail_msg("segment (%.9g,%.9g)-(%.9g,%.9g) called free but touches a blocked square",
+                 ax, ay, bx, by);
+    if (!got && ref) {
+        if (gap > SLACK)
+            fail_msg("segment (%.9g,%.9g)-(%.9g,%.9g) called blocked but %g cells clear",
+                     ax, ay, bx, by, gap);
+        n_seg_slack++;
+    }
+}
+
+static void test_segment_corner_gap(void **state)
+{
+    gadpp_field f = make(6, 6);
+    (void)state;
+    /* Blocked (2,1) and (1,2) meet only at the corner (2,2). */
+    gadpp_field_set(&f, 2, 1, GADPP_CELL_STATIC);
+    gadpp_field_set(&f, 1, 2, GADPP_CELL_STATIC);
+    assert_int_equal(gadpp_field_segment_free(&f, V(1.5, 1.5), V(2.5, 2.5), GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, V(0.5, 0.5), V(4.5, 4.5), GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, V(2.5, 2.5), V(1.5, 1.5), GADPP_CELL_OBSTACLE), 0);
+    /* Any line through that corner touches all four cells there, the
+     * blocked pair included; a parallel diagonal through free corners is clear. */
+    assert_int_equal(gadpp_field_segment_free(&f, V(1.5, 2.5), V(2.5, 1.5), GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, V(3.5, 0.5), V(5.5, 2.5), GADPP_CELL_OBSTACLE), 1);
+    /* Through the corner at another slope: still the corner. */
+    assert_int_equal(gadpp_field_segment_free(&f, V(1.25, 1.5), V(3.5, 2.9), GADPP_CELL_OBSTACLE), 0);
+    /* The mask decides what is blocked. */
+    assert_int_equal(gadpp_field_segment_free(&f, V(1.5, 1.5), V(2.5, 2.5), GADPP_CELL_DYNAMIC), 1);
+    check_segment(&f, 1.5, 1.5, 2.5, 2.5);
+    check_segment(&f, 3.5, 0.5, 5.5, 2.5);
+    check_segment(&f, 1.5, 2.5, 2.5, 1.5);
+}
+
+static void test_segment_edges_and_points(void **state)
+{
+    gadpp_field f = make(8, 8);
+    (void)state;
+    gadpp_field_set(&f, 3, 5, GADPP_CELL_STATIC);
+    /* Zero length: the cell(s) containing the point. */
+    assert_int_equal(gadpp_field_segment_free(&f, V(1.5, 1.5), V(1.5, 1.5), GADPP_CELL_OBSTACLE), 1);
+    assert_int_equal(gadpp_field_segment_free(&f, V(3.5, 5.5), V(3.5, 5.5), GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, V(4, 6), V(4, 6), GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, V(4, 7), V(4, 7), GADPP_CELL_OBSTACLE), 1);
+    /* Along the grid line y = 5, below the blocked cell: touches it. */
+    assert_int_equal(gadpp_field_segment_free(&f, V(0.5, 5), V(7.5, 5), GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, V(0.5, 4.5), V(7.5, 4.5), GADPP_CELL_OBSTACLE), 1);
+    /* Ending exactly on the blocked cell's edge. */
+    assert_int_equal(gadpp_field_segment_free(&f, V(3.5, 1.5), V(3.5, 5), GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, V(3.5, 1.5), V(3.5, 4.999), GADPP_CELL_OBSTACLE), 1);
+    /* Outside the grid, or on its outer edge: blocked. */
+    assert_int_equal(gadpp_field_segment_free(&f, V(-0.5, 1.5), V(1.5, 1.5), GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, V(0, 1.5), V(1.5, 1.5), GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, V(0.01, 1.5), V(7.99, 1.5), GADPP_CELL_OBSTACLE), 1);
+    assert_int_equal(gadpp_field_segment_free(&f, V(1.5, 1.5), V(1.5, 8), GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, V(9, 9), V(9, 9), GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, V(-1e30, 1), V(1e30, 1), GADPP_CELL_OBSTACLE), 0);
+    /* NaN and infinity: never free. */
+    assert_int_equal(gadpp_field_segment_free(&f, V(NAN, 1.5), V(1.5, 1.5), GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, V(1.5, 1.5), V(1.5, INFINITY), GADPP_CELL_OBSTACLE), 0);
+    check_segment(&f, 0.5, 5, 7.5, 5);
+    check_segment(&f, 3.5, 1.5, 3.5, 5);
+    check_segment(&f, 4, 6, 4, 6);
+}
+
+/* A one-cell wall (column 10) must stop every segment that crosses it,
+ * whatever the angle and length. */
+static void test_segment_thin_wall(void **state)
+{
+    gadpp_field f = make(21, 21);
+    gadpp_rng r;
+    (void)state;
+    for (int y = 0; y < 21; y++)
+        gadpp_field_set(&f, 10, y, GADPP_CELL_STATIC);
+    gadpp_rng_seed(&r, 5);
+    for (int t = 0; t < 5000; t++) {
+        double ax = urand(&r, 0.001, 9.999), bx = urand(&r, 11.001, 20.999);
+        double ay = urand(&r, 0.001, 20.999), by = urand(&r, 0.001, 20.999);
+        if (t % 4 == 1)
+            bx = 11.0;  /* ending exactly on the wall's far edge */
+        if (t % 4 == 2)
+            ax = 10.0 - urand(&r, 0, 1e-4);  /* starting a hair before it */
+        assert_int_equal(gadpp_field_segment_free(&f, V(ax, ay), V(bx, by), GADPP_CELL_STATIC), 0);
+    }
+}
+
+static void random_segments(gadpp_field *f, gadpp_rng *r, int count, int ties)
+{
+    for (int t = 0; t < count; t++) {
+        double ax = urand(r, -1, f->width + 1), ay = urand(r, -1, f->height + 1);
+        double len = urand(r, 0, 1) < 0.5 ? urand(r, 0, 3) : urand(r, 0, f->width);
+        double a = urand(r, 0, 2 * PI), bx = ax + len * cos(a), by = ay + len * sin(a);
+        if (ties) {
+            /* Endpoints on quarter cells: segments through exact corners,
+             * along grid lines and ending on edges are frequent. */
+            int k = t % 3;
+            ax = floor(ax * 2) / 2;
+            ay = floor(ay * 2) / 2;
+            bx = k == 0 ? ax + (by - ay) : floor(bx * 4) / 4;
+            by = floor(by * 4) / 4;
+            if (k == 0)
+                bx = ax + (by - ay); /* 45 degrees through lattice points */
+        }
+        check_segment(f, ax, ay, bx, by);
+    }
+}
+
+static void test_segment_random(void **state)
+{
+    gadpp_rng r;
+    gadpp_field f;
+    (void)state;
+    gadpp_rng_seed(&r, 77);
+    n_seg_slack = 0;
+    f = make(30, 20);
+    random_fill(&f, &r, 0.08);
+    random_segments(&f, &r, 3000, 0);
+    random_segments(&f, &r, 3000, 1);
+    f = make(17, 23);
+    random_fill(&f, &r, 0.25);
+    random_segments(&f, &r, 2000, 0);
+    random_segments(&f, &r, 2000, 1);
+    f = make(1, 1);
+    random_segments(&f, &r, 200, 1);
+    print_message("segments called blocked only within the rounding slack: %d of 10200\n",
+                  n_seg_slack);
+}
+
+/* A world frame with an offset origin and a non-unit cell: the tie cases
+ * must survive the transform. */
+static void test_segment_scaled(void **state)
+{
+    gadpp_field f;
+    (void)state;
+    assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, 40, 40, GADPP_REAL(0.05), V(-1.0, 3.0)), 0);
+    gadpp_field_set(&f, 20, 19, GADPP_CELL_STATIC);
+    gadpp_field_set(&f, 19, 20, GADPP_CELL_STATIC);
+    /* Corner of the two at world (0, 4). */
+    assert_int_equal(gadpp_field_segment_free(&f, V(-0.5, 3.5), V(0.5, 4.5), GADPP_CELL_STATIC), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, V(-0.5, 4.5), V(0.5, 3.5), GADPP_CELL_STATIC), 0);
+    /* Passing the corner a tenth of a cell away, through free (20,20). */
+    assert_int_equal(gadpp_field_segment_free(&f, V(0.005, 4.5), V(0.005, 4.0), GADPP_CELL_STATIC), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, V(0.005, 4.5), V(0.005, 4.005), GADPP_CELL_STATIC), 1);
+    /* Along the edge y = 4 (top of (20,19)) to the right of the corner. */
+    assert_int_equal(gadpp_field_segment_free(&f, V(0.02, 4.0), V(0.6, 4.0), GADPP_CELL_STATIC), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, V(0.06, 4.0), V(0.6, 4.0), GADPP_CELL_STATIC), 1);
+}
+
+static void test_polyline(void **state)
+{
+    gadpp_field f = make(10, 10);
+    gadpp_vec2 p[4] = {{1.5, 1.5}, {8.5, 1.5}, {8.5, 8.5}, {1.5, 8.5}};
+    (void)state;
+    assert_int_equal(gadpp_field_polyline_free(&f, p, 4, GADPP_CELL_OBSTACLE), 1);
+    assert_int_equal(gadpp_field_polyline_free(&f, p, 1, GADPP_CELL_OBSTACLE), 1);
+    gadpp_field_set(&f, 5, 8, GADPP_CELL_DYNAMIC);
+    assert_int_equal(gadpp_field_polyline_free(&f, p, 4, GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_polyline_free(&f, p, 3, GADPP_CELL_OBSTACLE), 1);
+    assert_int_equal(gadpp_field_polyline_free(&f, p, 4, GADPP_CELL_STATIC), 1);
+    assert_int_equal(gadpp_field_polyline_free(&f, p, 0, GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_polyline_free(&f, NULL, 4, GADPP_CELL_OBSTACLE), 0);
+}
+
+/* Release-build figure: compile this file with -O2 against build/host's
+ * library to get the number the report quotes (see the commit message). */
+static void test_segment_throughput(void **state)
+{
+    gadpp_field f;
+    gadpp_rng r;
+    enum { NSEG = 4096 };
+    static gadpp_vec2 a[NSEG], b[NSEG];
+    struct timespec t0, t1;
+    long q = 0, nfree = 0;
+    double secs, len = 0.0;
+    (void)state;
+    assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, 200, 200, GADPP_REAL(0.05), V(0, 0)), 0);
+    gadpp_rng_seed(&r, 2024);
+    random_fill(&f, &r, 0.002);
+    for (int i = 0; i < NSEG; i++) {
+        a[i] = V(urand(&r, 0.01, 9.99), urand(&r, 0.01, 9.99));
+        b[i] = V(urand(&r, 0.01, 9.99), urand(&r, 0.01, 9.99));
+        len += hypot((double)(b[i].x - a[i].x), (double)(b[i].y - a[i].y)) / 0.05 / NSEG;
+    }
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    do {
+        for (int i = 0; i < NSEG; i++)
+            nfree += gadpp_field_segment_free(&f, a[i], b[i], GADPP_CELL_OBSTACLE);
+        q += NSEG;
+        clock_gettime(CLOCK_MONOTONIC, &t1);
+        secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    } while (secs < 0.5);
+    print_message("segment_free, 200x200 grid, random segments (mean %.0f cells long, %.0f%% free): "
+                  "%.0f queries/s\n", len, 100.0 * (double)nfree / (double)q, (double)q / secs);
+    assert_true(q > 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_init_errors),
+        cmocka_unit_test(test_get_set_clear),
+        cmocka_unit_test(test_cell_of_and_center),
+        cmocka_unit_test(test_polygon_square),
+        cmocka_unit_test(test_polygon_winding_same),
+        cmocka_unit_test(test_polygon_thin),
+        cmocka_unit_test(test_polygon_concave),
+        cmocka_unit_test(test_polygon_partly_outside),
+        cmocka_unit_test(test_polygon_random),
+        cmocka_unit_test(test_polygon_errors),
+        cmocka_unit_test(test_circle),
+        cmocka_unit_test(test_circle_errors),
+        cmocka_unit_test(test_segment_corner_gap),
+        cmocka_unit_test(test_segment_edges_and_points),
+        cmocka_unit_test(test_segment_thin_wall),
+        cmocka_unit_test(test_segment_random),
+        cmocka_unit_test(test_segment_scaled),
+        cmocka_unit_test(test_polyline),
+        cmocka_unit_test(test_segment_throughput),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
+}
