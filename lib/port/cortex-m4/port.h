@@ -1,0 +1,49 @@
+/*
+ * port.h - what a program on the Cortex-M4F (QEMU mps2-an386) gets from the
+ * port besides the startup code: an instruction counter and a stack meter,
+ * for measuring what the core costs on the target.
+ *
+ * Link port.o and startup.o (see mps2-an386.ld for the full link line). Not
+ * reentrant: one program, one main stack, one SysTick.
+ */
+#ifndef GADPP_PORT_CORTEX_M4_H
+#define GADPP_PORT_CORTEX_M4_H
+
+#include <stdint.h>
+
+/// Instructions one SysTick tick stands for when QEMU runs with
+/// `-icount shift=0` (1 ns per instruction, SysTick at 25 MHz on mps2;
+/// calibrated in RECIPES 5.5). Without -icount SysTick follows the host's
+/// wall clock and the counts below are not instruction counts.
+#define GADPP_PORT_INSNS_PER_TICK 40u
+
+/// Starts SysTick from the core clock at full 24-bit reload with its
+/// interrupt on, so gadpp_port_ticks() can count past 2^24 ticks (at 40
+/// instructions per tick the counter alone would wrap every 671 M
+/// instructions). Safe to call again: it restarts the count at 0.
+void gadpp_port_ticks_start(void);
+
+/// SysTick ticks since gadpp_port_ticks_start(), wraps included.
+uint64_t gadpp_port_ticks(void);
+
+/// Fills the unused part of the main stack, from __stack_limit up to just
+/// below the caller's stack pointer, with a known pattern. Call it right
+/// before the code to measure, from the same function that then calls it.
+void gadpp_port_stack_paint(void);
+
+/// Bytes of stack used below the point where gadpp_port_stack_paint() was
+/// called, found as the lowest word that lost the pattern (a high-water
+/// mark, exact to 4 bytes; interrupts that ran meanwhile are included).
+/// Returns the whole region size when the pattern is gone down to
+/// __stack_limit (an overflow may have happened).
+uint32_t gadpp_port_stack_peak(void);
+
+/// Deepest the main stack has been since gadpp_port_stack_paint(), in bytes
+/// from its top (_estack): the stack region a program needs for what ran
+/// since the paint, its callers' frames included. 0 before any paint.
+uint32_t gadpp_port_stack_depth(void);
+
+/// Bytes of the stack region (__stack_size in the linker script).
+uint32_t gadpp_port_stack_size(void);
+
+#endif /* GADPP_PORT_CORTEX_M4_H */

@@ -1,0 +1,76 @@
+# tests/vectors/vectors.mk - the core's test vectors, built for the host and
+# for the Cortex-M4F, run (the ELF under QEMU mps2-an386) and compared line
+# by line: make test-qemu. Included from lib/port/cortex-m4/port.mk.
+#
+#   make test-qemu   host vs target, bit for bit; fails on any difference
+#   make bench-mcu   flash/RAM of the core and of vectors.elf, and the RAM
+#                    and instruction count of the 100 x 100 m, P = 32 plan
+#   make cross       also builds vectors.elf and prints its size
+
+VEC_DIR := tests/vectors
+VEC_HOST := $(BUILD)/host/vectors
+VEC_M4 := $(BUILD)/cortex-m4/vectors.elf
+VEC_OUT := $(BUILD)/vectors
+
+# Modules of the core already in the tree: their vectors are compiled in;
+# the rest are skipped with an "info skipped" line. The stamp file changes
+# only when this list does, so vectors.o is rebuilt when a module lands.
+VEC_MODULES := $(foreach m,bezier field metrics planner astar,$(if $(wildcard lib/src/$(m).c),$(m)))
+VEC_DEFS := $(foreach m,$(VEC_MODULES),-DVEC_HAVE_$(shell echo $(m) | tr a-z A-Z)) \
+            $(if $(shell grep -lsE '^int gadpp_field_curve_free\b' lib/src/*.c),-DVEC_HAVE_CURVE_FREE)
+VEC_STAMP := $(VEC_OUT)/modules.stamp
+$(shell mkdir -p $(VEC_OUT); echo '$(VEC_DEFS)' | cmp -s - $(VEC_STAMP) 2>/dev/null || echo '$(VEC_DEFS)' > $(VEC_STAMP))
+
+# The vector program computes inputs in float too, so it gets the core's
+# warnings and floating-point flags on both machines.
+VEC_HOST_CFLAGS := $(CORE_WARN) $(OPT) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include $(VEC_DEFS)
+VEC_M4_CFLAGS := $(ARM_CFLAGS) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include -I$(PORT_M4_DIR) $(VEC_DEFS)
+
+$(BUILD)/host/tests/vectors/vectors.o: $(VEC_DIR)/vectors.c $(VEC_STAMP)
+	@mkdir -p $(@D)
+	$(CC) $(VEC_HOST_CFLAGS) $(DEPFLAGS) -c $< -o $@
+$(BUILD)/host/tests/vectors/measure_none.o: $(VEC_DIR)/measure_none.c
+	@mkdir -p $(@D)
+	$(CC) $(VEC_HOST_CFLAGS) $(DEPFLAGS) -c $< -o $@
+$(VEC_HOST): $(BUILD)/host/tests/vectors/vectors.o $(BUILD)/host/tests/vectors/measure_none.o $(LIB_HOST)
+	@mkdir -p $(@D)
+	$(CC) -o $@ $^ -lm
+
+$(BUILD)/cortex-m4/tests/vectors/%.o: $(VEC_DIR)/%.c $(VEC_STAMP)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(VEC_M4_CFLAGS) $(DEPFLAGS) -c $< -o $@
+VEC_M4_OBJS := $(BUILD)/cortex-m4/tests/vectors/vectors.o $(BUILD)/cortex-m4/tests/vectors/measure_m4.o
+$(VEC_M4): $(VEC_M4_OBJS) $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LD)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_ARCH) -o $@ $(VEC_M4_OBJS) $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LDFLAGS)
+
+.PHONY: test-qemu bench-mcu vectors-m4-size
+
+# Runs both, then compares every line but the "info" ones; the QEMU run's
+# wall time goes on the last line.
+test-qemu: $(VEC_HOST) $(VEC_M4)
+	@mkdir -p $(VEC_OUT)
+	@set -o pipefail; rc=0; ./$(VEC_HOST) > $(VEC_OUT)/host.txt || rc=$$?; \
+	  [ $$rc -eq 0 ] || { echo "test-qemu: host vectors exited $$rc"; exit 1; }
+	@t0=$$(date +%s.%N); rc=0; \
+	  $(QEMU_M4) $(VEC_M4) < /dev/null > $(VEC_OUT)/m4.txt 2> $(VEC_OUT)/m4.err || rc=$$?; \
+	  t1=$$(date +%s.%N); \
+	  echo "$$t0 $$t1" | awk '{printf "%.2f\n", $$2 - $$1}' > $(VEC_OUT)/m4.seconds; \
+	  cat $(VEC_OUT)/m4.err; \
+	  case $$rc in 0) ;; 124) echo "test-qemu: QEMU timed out after $(QEMU_M4_TIMEOUT) s"; exit 1;; \
+	    99) echo "test-qemu: the target faulted (see above)"; exit 1;; \
+	    *) echo "test-qemu: target vectors exited $$rc"; exit 1;; esac
+	@$(VEC_DIR)/compare.sh $(VEC_OUT)/host.txt $(VEC_OUT)/m4.txt
+	@echo "test-qemu: QEMU run $$(cat $(VEC_OUT)/m4.seconds) s wall"
+
+vectors-m4-size: $(VEC_M4)
+	@echo "vectors.elf for Cortex-M4F (flash = text + data, static RAM = data + bss):"
+	@$(ARM_SIZE) $(VEC_M4) | tail -n 1 | awk '{printf "  flash %d B, static RAM %d B\n", $$1+$$2, $$2+$$3}'
+
+bench-mcu: lib-m4-size vectors-m4-size test-qemu
+	@echo "plan on the Cortex-M4F (QEMU mps2-an386, -icount shift=0):"
+	@grep '^info target-only' $(VEC_OUT)/m4.txt | sed 's/^info target-only /  /' || echo "  (no target-only lines: the planner is not in the tree yet)"
+
+TEST_STEPS += test-qemu
+BENCH_STEPS += bench-mcu
+CROSS_TARGETS += vectors-m4-size
