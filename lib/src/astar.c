@@ -1,0 +1,318 @@
+/*
+ * astar.c - 8-connected grid A* with integer costs and caller memory.
+ *
+ * Per-cell word (node[i]):
+ *   bit 31      closed
+ *   bits 3..30  g, the cost from the start in units of 1/408 cell (28 bits)
+ *   bits 0..2   direction of the step that reached the cell (index into DX/DY)
+ * NODE_UNSEEN (all ones) marks a cell the search has not reached. Keeping g,
+ * the closed flag and the parent in one word is what lets a 100 x 100 grid
+ * search in 40 KB plus the open list on a Cortex-M4F.
+ *
+ * The heuristic is the octile distance in the same integer units; with
+ * integer edge costs it is consistent, so a closed cell is final and is never
+ * reopened, and a cell's parent never changes after it is closed.
+ *
+ * The open list is a binary min-heap of (f, cell) pairs. When a cell's g
+ * improves, a new pair is pushed and the old one stays behind as a stale
+ * entry, recognised on pop (the cell is closed, or its f no longer matches).
+ * Ties in f prefer the larger g (the deeper cell), read from node[], which
+ * for a stale entry may since have changed: that reorders only entries with
+ * equal f, so the heap stays a valid min-heap on f and A* stays optimal.
+ */
+#include <gadpp/astar.h>
+#include "util.h"
+
+#define NODE_UNSEEN 0xffffffffu
+#define NODE_CLOSED 0x80000000u
+#define COST_MAX 0x0ffffffeu   /* 0x0fffffff would alias NODE_UNSEEN */
+
+static const int DX[8] = { 1, 0, -1, 0, 1, -1, -1, 1 };
+static const int DY[8] = { 0, 1, 0, -1, 1, 1, -1, -1 };
+
+static uint32_t node_cost(uint32_t n) { return (n >> 3) & 0x0fffffffu; }
+static uint32_t node_make(uint32_t cost, int dir) { return (cost << 3) | (uint32_t)dir; }
+
+static uint32_t octile(int ax, int ay, int bx, int by)
+{
+    uint32_t dx = (uint32_t)(ax > bx ? ax - bx : bx - ax);
+    uint32_t dy = (uint32_t)(ay > by ? ay - by : by - ay);
+    uint32_t lo = dx < dy ? dx : dy, hi = dx < dy ? dy : dx;
+    return GADPP_ASTAR_STRAIGHT * (hi - lo) + GADPP_ASTAR_DIAGONAL * lo;
+}
+
+size_t gadpp_astar_workspace_size(int width, int height, int open_max)
+{
+    size_t cells;
+    if (width <= 0 || height <= 0 || open_max < 0)
+        return 0;
+    cells = (size_t)width * (size_t)height;
+    if (open_max == 0 || (size_t)open_max > cells)
+        open_max = (int)cells;
+    return cells * sizeof(uint32_t) + (size_t)open_max * 2 * sizeof(uint32_t)
+           + sizeof(uint32_t); /* alignment slack */
+}
+
+int gadpp_astar_init(gadpp_astar *a, const gadpp_field *field, uint8_t mask,
+                     int open_max, void *workspace, size_t workspace_len)
+{
+    size_t cells, need;
+    uintptr_t p;
+    if (!a || !field || !field->cells || !workspace || mask == 0 || open_max < 0
+        || field->width <= 0 || field->height <= 0)
+        return GADPP_ERR_INVAL;
+    cells = (size_t)field->width * (size_t)field->height;
+    if (cells > 0x7fffffffu / 2)
+        return GADPP_ERR_INVAL;
+    need = gadpp_astar_workspace_size(field->width, field->height, open_max);
+    if (workspace_len < need)
+        return GADPP_ERR_NOSPC;
+    if (open_max == 0 || (size_t)open_max > cells)
+        open_max = (int)cells;
+    p = ((uintptr_t)workspace + 3u) & ~(uintptr_t)3u;
+    a->field = field;
+    a->mask = mask;
+    a->node = (uint32_t *)p;
+    a->heap = a->node + cells;
+    a->heap_cap = open_max;
+    a->heap_len = 0;
+    a->start = -1;
+    a->goal = -1;
+    a->expanded = 0;
+    return 0;
+}
+
+/* Heap order: smaller f first, then larger g. */
+static int heap_less(const gadpp_astar *a, const uint32_t *e1, const uint32_t *e2)
+{
+    if (e1[0] != e2[0])
+        return e1[0] < e2[0];
+    return node_cost(a->node[e1[1]]) > node_cost(a->node[e2[1]]);
+}
+
+static void heap_swap(uint32_t *h, int i, int j)
+{
+    uint32_t t0 = h[2 * i], t1 = h[2 * i + 1];
+    h[2 * i] = h[2 * j];
+    h[2 * i + 1] = h[2 * j + 1];
+    h[2 * j] = t0;
+    h[2 * j + 1] = t1;
+}
+
+static void sift_up(gadpp_astar *a, int i)
+{
+    uint32_t *h = a->heap;
+    while (i > 0) {
+        int parent = (i - 1) / 2;
+        if (!heap_less(a, h + 2 * i, h + 2 * parent))
+            break;
+        heap_swap(h, i, parent);
+        i = parent;
+    }
+}
+
+static void sift_down(gadpp_astar *a, int i)
+{
+    uint32_t *h = a->heap;
+    int n = a->heap_len;
+    for (;;) {
+        int l = 2 * i + 1, r = l + 1, m = i;
+        if (l < n && heap_less(a, h + 2 * l, h + 2 * m))
+            m = l;
+        if (r < n && heap_less(a, h + 2 * r, h + 2 * m))
+            m = r;
+        if (m == i)
+            break;
+        heap_swap(h, i, m);
+        i = m;
+    }
+}
+
+/* Drops the entries of closed cells and superseded f values, then restores
+ * the heap (Floyd's bottom-up build). At most one live entry per open cell
+ * remains, and at push time at least one cell (the one just popped) is
+ * closed, so a capacity of width*height always leaves room. */
+static void heap_compact(gadpp_astar *a)
+{
+    int w = a->field->width, gx = a->goal % w, gy = a->goal / w;
+    int i, k = 0;
+    for (i = 0; i < a->heap_len; i++) {
+        uint32_t f = a->heap[2 * i], c = a->heap[2 * i + 1], n = a->node[c];
+        if (n & NODE_CLOSED)
+            continue;
+        if (node_cost(n) + octile((int)(c % (uint32_t)w), (int)(c / (uint32_t)w), gx, gy) != f)
+            continue;
+        a->heap[2 * k] = f;
+        a->heap[2 * k + 1] = c;
+        k++;
+    }
+    a->heap_len = k;
+    for (i = k / 2 - 1; i >= 0; i--)
+        sift_down(a, i);
+}
+
+static int heap_push(gadpp_astar *a, uint32_t f, uint32_t cell)
+{
+    if (a->heap_len == a->heap_cap) {
+        heap_compact(a);
+        if (a->heap_len == a->heap_cap)
+            return GADPP_ERR_NOSPC;
+    }
+    a->heap[2 * a->heap_len] = f;
+    a->heap[2 * a->heap_len + 1] = cell;
+    a->heap_len++;
+    sift_up(a, a->heap_len - 1);
+    return 0;
+}
+
+static uint32_t heap_pop(gadpp_astar *a, uint32_t *f)
+{
+    uint32_t c = a->heap[1];
+    *f = a->heap[0];
+    a->heap_len--;
+    if (a->heap_len > 0) {
+        a->heap[0] = a->heap[2 * a->heap_len];
+        a->heap[1] = a->heap[2 * a->heap_len + 1];
+        sift_down(a, 0);
+    }
+    return c;
+}
+
+static int blocked(const gadpp_astar *a, int x, int y)
+{
+    const gadpp_field *f = a->field;
+    if (x < 0 || y < 0 || x >= f->width || y >= f->height)
+        return 1;
+    return (f->cells[(size_t)y * (size_t)f->width + (size_t)x] & a->mask) != 0;
+}
+
+int gadpp_astar_search(gadpp_astar *a, int sx, int sy, int gx, int gy,
+                       gadpp_astar_stats *st)
+{
+    const gadpp_field *f;
+    size_t cells, i;
+    int w, rc;
+
+    if (!a || !a->node)
+        return GADPP_ERR_INVAL;
+    f = a->field;
+    w = f->width;
+    a->start = -1;
+    a->goal = -1;
+    a->heap_len = 0;
+    a->expanded = 0;
+    if (sx < 0 || sy < 0 || gx < 0 || gy < 0 || sx >= w || gx >= w
+        || sy >= f->height || gy >= f->height)
+        return GADPP_ERR_RANGE;
+    if (blocked(a, sx, sy) || blocked(a, gx, gy))
+        return GADPP_ERR_BLOCKED;
+
+    cells = (size_t)w * (size_t)f->height;
+    for (i = 0; i < cells; i++)
+        a->node[i] = NODE_UNSEEN;
+    a->start = sy * w + sx;
+    a->goal = gy * w + gx;
+    a->node[a->start] = node_make(0, 0);
+    rc = heap_push(a, octile(sx, sy, gx, gy), (uint32_t)a->start);
+    if (rc < 0)
+        return rc;
+
+    while (a->heap_len > 0) {
+        uint32_t fc, c = heap_pop(a, &fc), g;
+        int cx, cy, d;
+        uint32_t n = a->node[c];
+        if (n & NODE_CLOSED)
+            continue;
+        g = node_cost(n);
+        cx = (int)(c % (uint32_t)w);
+        cy = (int)(c / (uint32_t)w);
+        if (g + octile(cx, cy, gx, gy) != fc)
+            continue; /* stale: a cheaper entry for this cell came later */
+        a->node[c] = n | NODE_CLOSED;
+        a->expanded++;
+        if ((int)c == a->goal)
+            break;
+        for (d = 0; d < 8; d++) {
+            int nx = cx + DX[d], ny = cy + DY[d];
+            uint32_t ng, nc, old;
+            if (blocked(a, nx, ny))
+                continue;
+            if (d >= 4 && (blocked(a, cx + DX[d], cy) || blocked(a, cx, cy + DY[d])))
+                continue; /* no corner cutting */
+            nc = (uint32_t)(ny * w + nx);
+            old = a->node[nc];
+            if (old != NODE_UNSEEN && (old & NODE_CLOSED))
+                continue;
+            ng = g + (d >= 4 ? GADPP_ASTAR_DIAGONAL : GADPP_ASTAR_STRAIGHT);
+            if (ng > COST_MAX)
+                return GADPP_ERR_LIMIT;
+            if (old != NODE_UNSEEN && node_cost(old) <= ng)
+                continue;
+            a->node[nc] = node_make(ng, d);
+            rc = heap_push(a, ng + octile(nx, ny, gx, gy), nc);
+            if (rc < 0)
+                return rc;
+        }
+    }
+    if (a->node[a->goal] == NODE_UNSEEN || !(a->node[a->goal] & NODE_CLOSED)) {
+        a->goal = -1;
+        return GADPP_ERR_NOPATH;
+    }
+    if (st) {
+        long s = 0, dg = 0;
+        int c = a->goal, count = 1;
+        while (c != a->start) {
+            int d = (int)(a->node[c] & 7u);
+            if (d >= 4)
+                dg++;
+            else
+                s++;
+            c = gadpp_astar_parent(a, c);
+            count++;
+        }
+        st->straight = s;
+        st->diagonal = dg;
+        /* One rounding per term instead of one per step. */
+        st->length = ((gadpp_real)s + (gadpp_real)dg * GADPP_REAL(1.41421356237309505))
+                     * f->resolution;
+        st->expanded = a->expanded;
+        st->n_cells = count;
+    }
+    return 0;
+}
+
+int gadpp_astar_parent(const gadpp_astar *a, int cell)
+{
+    int w, d, px, py;
+    uint32_t n;
+    if (!a || !a->node || a->start < 0 || cell < 0
+        || (size_t)cell >= (size_t)a->field->width * (size_t)a->field->height
+        || cell == a->start)
+        return -1;
+    n = a->node[cell];
+    if (n == NODE_UNSEEN)
+        return -1;
+    w = a->field->width;
+    d = (int)(n & 7u);
+    px = cell % w - DX[d];
+    py = cell / w - DY[d];
+    return py * w + px;
+}
+
+int gadpp_astar_path(const gadpp_astar *a, int32_t *out, int cap)
+{
+    int count = 1, c, i;
+    if (!a || a->goal < 0 || a->start < 0)
+        return GADPP_ERR_NOPATH;
+    if (!out || cap < 1)
+        return GADPP_ERR_NOSPC;
+    for (c = a->goal; c != a->start; c = gadpp_astar_parent(a, c))
+        count++;
+    if (count > cap)
+        return GADPP_ERR_NOSPC;
+    for (c = a->goal, i = count - 1; i >= 0; i--) {
+        out[i] = c;
+        c = gadpp_astar_parent(a, c);
+    }
+    return count;
+}
