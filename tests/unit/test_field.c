@@ -720,6 +720,182 @@ static void test_segment_throughput(void **state)
     assert_true(q > 0);
 }
 
+
+/* ---- clearance and inflation ---- */
+
+/* Squared centre-to-centre distance (cells) from (ix, iy) to the nearest
+ * blocked cell, the outside of the grid included. */
+static long ref_d2(const gadpp_field *f, int ix, int iy, uint8_t mask)
+{
+    long best = (long)(ix + 1) * (ix + 1);
+    long e[3] = {(long)(f->width - ix) * (f->width - ix), (long)(iy + 1) * (iy + 1),
+                 (long)(f->height - iy) * (f->height - iy)};
+    for (int i = 0; i < 3; i++)
+        if (e[i] < best)
+            best = e[i];
+    for (int y = 0; y < f->height; y++)
+        for (int x = 0; x < f->width; x++)
+            if (f->cells[y * f->width + x] & mask) {
+                long d = (long)(x - ix) * (x - ix) + (long)(y - iy) * (y - iy);
+                if (d < best)
+                    best = d;
+            }
+    return best;
+}
+
+/* True distance (cells) from the centre of (ix, iy) to the nearest blocked
+ * square or to the grid's edge. */
+static double ref_true(const gadpp_field *f, int ix, int iy, uint8_t mask)
+{
+    double cx = ix + 0.5, cy = iy + 0.5;
+    double best = fmin(fmin(cx, f->width - cx), fmin(cy, f->height - cy));
+    for (int y = 0; y < f->height; y++)
+        for (int x = 0; x < f->width; x++)
+            if (f->cells[y * f->width + x] & mask)
+                best = fmin(best, dist_pt_square(cx, cy, x, y, x + 1, y + 1));
+    return best;
+}
+
+static gadpp_real dist_buf[MAXC];
+static unsigned char scratch_buf[MAXC * 16 + 64];
+
+static void check_clearance(const gadpp_field *f, uint8_t mask, int misalign)
+{
+    size_t need = gadpp_field_clearance_scratch_size(f);
+    double res = (double)f->resolution;
+    assert_true(need + (size_t)misalign <= sizeof scratch_buf);
+    assert_int_equal(gadpp_field_clearance(f, mask, dist_buf, (size_t)(f->width * f->height),
+                                           scratch_buf + misalign, need), 0);
+    for (int iy = 0; iy < f->height; iy++)
+        for (int ix = 0; ix < f->width; ix++) {
+            double got = (double)dist_buf[iy * f->width + ix] / res;
+            double tru = ref_true(f, ix, iy, mask);
+            long d2 = ref_d2(f, ix, iy, mask);
+            if (f->cells[iy * f->width + ix] & mask) {
+                assert_true(got == 0.0);
+                continue;
+            }
+            /* Never overstates; understates by at most (sqrt 2 - 1)/2. */
+            if (got > tru)
+                fail_msg("cell (%d,%d): clearance %.9g > true %.9g", ix, iy, got, tru);
+            if (got < tru - 0.5 * (sqrt(2.0) - 1.0) - 1e-5 * (1 + tru))
+                fail_msg("cell (%d,%d): clearance %.9g far below true %.9g", ix, iy, got, tru);
+            /* Exactly the EDT between centres, minus half a diagonal. */
+            assert_float_equal(got + sqrt(0.5), sqrt((double)d2), 1e-5 * (1 + sqrt((double)d2)));
+        }
+}
+
+static void test_clearance_random(void **state)
+{
+    static const int sizes[][2] = {{1, 1}, {1, 7}, {9, 1}, {2, 2}, {13, 7}, {31, 24}, {64, 5}};
+    gadpp_rng r;
+    (void)state;
+    gadpp_rng_seed(&r, 31);
+    for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
+        for (int t = 0; t < 4; t++) {
+            gadpp_field f = make(sizes[s][0], sizes[s][1]);
+            double p[4] = {0.0, 0.02, 0.2, 0.7};
+            random_fill(&f, &r, p[t]);
+            /* Some dynamic cells that the STATIC-only mask ignores. */
+            for (int i = 0; i < f.width * f.height; i += 5)
+                f.cells[i] |= GADPP_CELL_DYNAMIC;
+            check_clearance(&f, GADPP_CELL_STATIC, t);
+            check_clearance(&f, GADPP_CELL_OBSTACLE, 0);
+        }
+    }
+}
+
+static void test_clearance_known(void **state)
+{
+    gadpp_field f;
+    size_t need;
+    (void)state;
+    /* A 21x21 grid with one blocked centre cell, 0.1 m cells. The centre
+     * cell's right neighbour: D = 1 cell; the far corner: nearest is the
+     * outside (D = 1 to the edge ring). */
+    assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, 21, 21, GADPP_REAL(0.1), V(5, 5)), 0);
+    gadpp_field_set(&f, 10, 10, GADPP_CELL_STATIC);
+    need = gadpp_field_clearance_scratch_size(&f);
+    assert_int_equal(gadpp_field_clearance(&f, GADPP_CELL_STATIC, dist_buf, 441, scratch_buf, need), 0);
+    assert_float_equal(dist_buf[10 * 21 + 10], 0.0, 0.0);
+    assert_float_equal(dist_buf[10 * 21 + 11], 0.1 * (1 - sqrt(0.5)), 1e-6);
+    assert_float_equal(dist_buf[11 * 21 + 11], 0.1 * (sqrt(2.0) - sqrt(0.5)), 1e-6);
+    assert_float_equal(dist_buf[10 * 21 + 14], 0.1 * (4 - sqrt(0.5)), 1e-6);
+    assert_float_equal(dist_buf[0], 0.1 * (1 - sqrt(0.5)), 1e-6);
+    assert_float_equal(dist_buf[5 * 21 + 5], 0.1 * (6 - sqrt(0.5)), 1e-6); /* edge ring at -1 */
+    check_clearance(&f, GADPP_CELL_STATIC, 3);
+}
+
+static void test_clearance_errors(void **state)
+{
+    gadpp_field f = make(6, 4);
+    size_t need = gadpp_field_clearance_scratch_size(&f);
+    (void)state;
+    assert_true(need >= 24 * sizeof(int32_t));
+    assert_int_equal(gadpp_field_clearance(&f, 1, dist_buf, 23, scratch_buf, need), GADPP_ERR_NOSPC);
+    assert_int_equal(gadpp_field_clearance(&f, 1, dist_buf, 24, scratch_buf, need - 1), GADPP_ERR_NOSPC);
+    assert_int_equal(gadpp_field_clearance(&f, 1, NULL, 24, scratch_buf, need), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_clearance(&f, 1, dist_buf, 24, NULL, need), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_clearance(NULL, 1, dist_buf, 24, scratch_buf, need), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_clearance(&f, 1, dist_buf, 24, scratch_buf, need), 0);
+}
+
+static void test_inflate(void **state)
+{
+    gadpp_rng r;
+    (void)state;
+    gadpp_rng_seed(&r, 8);
+    for (int t = 0; t < 12; t++) {
+        gadpp_field f;
+        double res = 0.05, radius = urand(&r, 0, 0.4);
+        int w = 5 + (int)urand(&r, 0, 40), h = 5 + (int)urand(&r, 0, 30), got, blocked;
+        size_t need;
+        assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, w, h, (gadpp_real)res, V(-2, 1)), 0);
+        random_fill(&f, &r, urand(&r, 0, 0.1));
+        blocked = count_flag(&f, GADPP_CELL_STATIC);
+        need = gadpp_field_inflate_scratch_size(&f);
+        assert_true(need <= sizeof scratch_buf);
+        got = gadpp_field_inflate(&f, (gadpp_real)radius, GADPP_CELL_STATIC, GADPP_CELL_INFLATED,
+                                  scratch_buf + (t & 7), need);
+        assert_true(got >= blocked);
+        assert_int_equal(got, count_flag(&f, GADPP_CELL_INFLATED));
+        for (int iy = 0; iy < h; iy++)
+            for (int ix = 0; ix < w; ix++) {
+                uint8_t c = gadpp_field_get(&f, ix, iy);
+                double tru = ref_true(&f, ix, iy, GADPP_CELL_STATIC) * res;
+                if (c & GADPP_CELL_STATIC)
+                    assert_true(c & GADPP_CELL_INFLATED);
+                /* Unmarked: the disc is clear. Marked: it nearly touches. */
+                if (!(c & GADPP_CELL_INFLATED) && tru <= radius)
+                    fail_msg("cell (%d,%d) unmarked but %g m from an obstacle, radius %g",
+                             ix, iy, tru, radius);
+                if ((c & GADPP_CELL_INFLATED) && tru > radius + 0.21 * res)
+                    fail_msg("cell (%d,%d) marked but %g m clear, radius %g", ix, iy, tru, radius);
+            }
+        /* Again: nothing new. */
+        assert_int_equal(gadpp_field_inflate(&f, (gadpp_real)radius, GADPP_CELL_STATIC,
+                                             GADPP_CELL_INFLATED, scratch_buf, need), 0);
+    }
+}
+
+static void test_inflate_errors(void **state)
+{
+    gadpp_field f = make(8, 8);
+    size_t need = gadpp_field_inflate_scratch_size(&f);
+    (void)state;
+    assert_true(need > gadpp_field_clearance_scratch_size(&f));
+    assert_int_equal(gadpp_field_inflate(&f, -1, 1, 4, scratch_buf, need), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_inflate(&f, (gadpp_real)NAN, 1, 4, scratch_buf, need), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_inflate(&f, (gadpp_real)INFINITY, 1, 4, scratch_buf, need), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_inflate(&f, 1, 1, 4, NULL, need), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_inflate(&f, 1, 1, 4, scratch_buf, need - 1), GADPP_ERR_NOSPC);
+    assert_int_equal(count_flag(&f, GADPP_CELL_ANY), 0);
+    /* Radius 0 on an empty grid: the edge ring is 0.29 cells away, so nothing. */
+    assert_int_equal(gadpp_field_inflate(&f, 0, 1, 4, scratch_buf, need), 0);
+    /* Radius of one cell: the outer ring of cells is within it of the edge. */
+    assert_int_equal(gadpp_field_inflate(&f, 1, 1, 4, scratch_buf, need), 28);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -741,6 +917,11 @@ int main(void)
         cmocka_unit_test(test_segment_random),
         cmocka_unit_test(test_segment_scaled),
         cmocka_unit_test(test_polyline),
+        cmocka_unit_test(test_clearance_random),
+        cmocka_unit_test(test_clearance_known),
+        cmocka_unit_test(test_clearance_errors),
+        cmocka_unit_test(test_inflate),
+        cmocka_unit_test(test_inflate_errors),
         cmocka_unit_test(test_segment_throughput),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
