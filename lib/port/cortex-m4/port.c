@@ -31,10 +31,14 @@ void SysTick_Handler(void)
 void gadpp_port_ticks_start(void)
 {
     SYST_CSR = 0;
-    tick_wraps = 0;
     SYST_RVR = SYST_RELOAD;
     SYST_CVR = 0; /* any write clears it; it reloads on the next tick */
     SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
+    /* Wait for that reload, so that the count starts at RELOAD with no
+     * wrap seen: a written 0 is not a 1 -> 0 transition and raises nothing. */
+    while (SYST_CVR == 0)
+        ;
+    tick_wraps = 0;
 }
 
 uint64_t gadpp_port_ticks(void)
@@ -42,7 +46,7 @@ uint64_t gadpp_port_ticks(void)
     uint32_t wraps, cvr;
     /* With interrupts masked the wrap count cannot move under us; a wrap
      * that happened but is still pending shows as PENDSTSET, and then the
-     * counter value must be read again after the reload. */
+     * counter value must be read again, after it. */
     __asm volatile("cpsid i" ::: "memory");
     wraps = tick_wraps;
     cvr = SYST_CVR;
@@ -51,6 +55,11 @@ uint64_t gadpp_port_ticks(void)
         cvr = SYST_CVR;
     }
     __asm volatile("cpsie i" ::: "memory");
+    /* The interrupt (and so a wrap) comes on the 1 -> 0 step, tick R of
+     * each period of R + 1 ticks; the reload to R is the next tick. So 0
+     * with w wraps is tick w(R+1) - 1, and c > 0 is tick w(R+1) + R - c. */
+    if (cvr == 0)
+        return (uint64_t)wraps * (SYST_RELOAD + 1u) - 1u;
     return (uint64_t)wraps * (SYST_RELOAD + 1u) + (SYST_RELOAD - cvr);
 }
 

@@ -33,4 +33,27 @@ $(BUILD)/cortex-m4/port/%.o: $(PORT_M4_DIR)/%.c
 	@mkdir -p $(@D)
 	$(ARM_CC) $(PORT_M4_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
+
+# The port's own check (see selftest.c), and the linker script's RAM
+# overflow ASSERT: a stack as big as the whole RAM must not link.
+PORT_M4_SELFTEST := $(BUILD)/cortex-m4/port/selftest.elf
+$(PORT_M4_SELFTEST): $(BUILD)/cortex-m4/port/selftest.o $(PORT_M4_OBJS) $(PORT_M4_LD)
+	$(ARM_CC) $(ARM_ARCH) -o $@ $(BUILD)/cortex-m4/port/selftest.o $(PORT_M4_OBJS) $(PORT_M4_LDFLAGS)
+
+.PHONY: test-port-m4
+test-port-m4: $(PORT_M4_SELFTEST)
+	@rc=0; $(QEMU_M4) $(PORT_M4_SELFTEST) < /dev/null > $(PORT_M4_SELFTEST).out 2>&1 || rc=$$?; \
+	  cat $(PORT_M4_SELFTEST).out; \
+	  grep -q '^selftest: ok' $(PORT_M4_SELFTEST).out && grep -q '^FAULT: exception 3 (HardFault)' $(PORT_M4_SELFTEST).out \
+	    && [ $$rc -eq 99 ] || { echo "test-port-m4: FAILED (exit $$rc, want the checks ok and a fault with 99)"; exit 1; }
+	@if $(ARM_CC) $(ARM_ARCH) -o $(BUILD)/cortex-m4/port/overflow.elf $(BUILD)/cortex-m4/port/selftest.o \
+	     $(PORT_M4_OBJS) $(PORT_M4_LDFLAGS) -Wl,--defsym=__stack_size=0x400000 > $(BUILD)/cortex-m4/port/overflow.log 2>&1; then \
+	   echo "test-port-m4: FAILED: a 4 MiB stack linked"; exit 1; \
+	 elif grep -q 'RAM overflow' $(BUILD)/cortex-m4/port/overflow.log; then \
+	   echo "test-port-m4: a stack of the whole RAM is refused at link time (RAM overflow): ok"; \
+	 else cat $(BUILD)/cortex-m4/port/overflow.log; echo "test-port-m4: FAILED: link failed for another reason"; exit 1; fi
+	@echo "test-port-m4: ok"
+
+TEST_STEPS += test-port-m4
+
 -include tests/vectors/vectors.mk
