@@ -594,3 +594,39 @@ int gadpp_field_inflate(gadpp_field *f, gadpp_real radius, uint8_t mask, uint8_t
     }
     return count;
 }
+
+/* ---- curves ---- */
+
+typedef struct curve_check {
+    const gadpp_field *f;
+    gadpp_vec2 prev;
+    int have_prev;
+    uint8_t mask;
+} curve_check;
+
+/* Tests each flattening segment as it is produced, so a blocked curve stops
+ * the subdivision at its first blocked segment and nothing is buffered. */
+static int curve_sink(void *ctx, gadpp_vec2 p)
+{
+    curve_check *cc = (curve_check *)ctx;
+    gadpp_vec2 a = cc->have_prev ? cc->prev : p;
+    cc->prev = p;
+    cc->have_prev = 1;
+    return gadpp_field_segment_free(cc->f, a, p, cc->mask) ? 0 : 1;
+}
+
+int gadpp_field_curve_free(const gadpp_field *f, const gadpp_curve *c, gadpp_real tol, uint8_t mask)
+{
+    curve_check cc;
+    int rc;
+    if (!f || !c || !gadpp_isfinite(tol) || !(tol > GADPP_REAL(0.0)))
+        return GADPP_ERR_INVAL;
+    cc.f = f;
+    cc.prev = gadpp_v2(GADPP_REAL(0.0), GADPP_REAL(0.0));
+    cc.have_prev = 0;
+    cc.mask = mask;
+    rc = gadpp_curve_flatten(c, tol, curve_sink, &cc);
+    if (rc < 0)
+        return rc;
+    return rc == 0;
+}

@@ -896,6 +896,110 @@ static void test_inflate_errors(void **state)
     assert_int_equal(gadpp_field_inflate(&f, 1, 1, 4, scratch_buf, need), 28);
 }
 
+/* ---- curves ---- */
+
+static void test_curve_simple(void **state)
+{
+    gadpp_field f = make(20, 20);
+    /* A wall x = 10, y in [5, 14]; free around its ends. */
+    gadpp_vec2 line[2] = {{5.5, 9.5}, {15.5, 9.5}};
+    gadpp_vec2 around[4] = {{5.5, 9.5}, {8, 22}, {13, 22}, {15.5, 9.5}};
+    gadpp_vec2 bulge[4] = {{5.5, 16.5}, {8, 6}, {13, 6}, {15.5, 16.5}};
+    gadpp_curve c;
+    (void)state;
+    for (int y = 5; y <= 14; y++)
+        gadpp_field_set(&f, 10, y, GADPP_CELL_STATIC);
+    c.ctrl = line;
+    c.n_ctrl = 2;
+    c.degree = 1;
+    assert_int_equal(gadpp_field_curve_free(&f, &c, GADPP_REAL(0.01), GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_curve_free(&f, &c, GADPP_REAL(0.01), GADPP_CELL_DYNAMIC), 1);
+    /* Chord blocked, curve bends over the wall's top (peak y = 18.6). */
+    c.ctrl = around;
+    c.n_ctrl = 4;
+    c.degree = 3;
+    assert_int_equal(gadpp_field_segment_free(&f, around[0], around[3], GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_curve_free(&f, &c, GADPP_REAL(0.01), GADPP_CELL_OBSTACLE), 1);
+    /* Chord y = 16.5 free, curve dips into the wall (lowest y = 8.6). */
+    c.ctrl = bulge;
+    assert_int_equal(gadpp_field_segment_free(&f, bulge[0], bulge[3], GADPP_CELL_OBSTACLE), 1);
+    assert_int_equal(gadpp_field_curve_free(&f, &c, GADPP_REAL(0.01), GADPP_CELL_OBSTACLE), 0);
+    /* A finer flattening sees the same dip. */
+    assert_int_equal(gadpp_field_curve_free(&f, &c, GADPP_REAL(1e-4), GADPP_CELL_OBSTACLE), 0);
+}
+
+/* Random composite cubics: a curve called free has no sample deeper than
+ * tol inside a blocked square; one with a sample deeper than that (plus the
+ * slack) inside is called blocked. */
+static void test_curve_random(void **state)
+{
+    gadpp_field f = make(24, 18);
+    gadpp_rng r;
+    gadpp_vec2 ctrl[10];
+    gadpp_curve c;
+    const double tol = 0.01;
+    int nfree = 0, nblocked = 0;
+    (void)state;
+    gadpp_rng_seed(&r, 4242);
+    random_fill(&f, &r, 0.04);
+    c.ctrl = ctrl;
+    c.n_ctrl = 10;
+    c.degree = 3;
+    for (int t = 0; t < 400; t++) {
+        double deepest = -1.0;
+        int got;
+        for (int i = 0; i < 10; i++)
+            ctrl[i] = V(urand(&r, 0.5, 23.5), urand(&r, 0.5, 17.5));
+        if (t % 2) /* short curves, so that some are free */
+            for (int i = 1; i < 10; i++)
+                ctrl[i] = V((double)ctrl[0].x + urand(&r, -1.5, 1.5), (double)ctrl[0].y + urand(&r, -1.5, 1.5));
+        got = gadpp_field_curve_free(&f, &c, (gadpp_real)tol, GADPP_CELL_OBSTACLE);
+        assert_true(got == 0 || got == 1);
+        for (int i = 0; i <= 3000; i++) {
+            gadpp_vec2 p = gadpp_curve_eval(&c, (gadpp_real)(3.0 * i / 3000.0));
+            double x = (double)p.x, y = (double)p.y;
+            int ix = (int)floor(x), iy = (int)floor(y);
+            double depth;
+            if (!(gadpp_field_get(&f, ix, iy) & GADPP_CELL_OBSTACLE))
+                continue;
+            depth = fmin(fmin(x - ix, ix + 1 - x), fmin(y - iy, iy + 1 - y));
+            if (ix < 0 || iy < 0 || ix >= f.width || iy >= f.height)
+                depth = 1.0;
+            deepest = fmax(deepest, depth);
+        }
+        if (got)
+            assert_true(deepest <= tol * 1.01);
+        if (deepest > tol * 1.01 + SLACK)
+            assert_int_equal(got, 0);
+        nfree += got;
+        nblocked += !got;
+    }
+    assert_true(nfree > 20 && nblocked > 20);
+}
+
+static void test_curve_errors(void **state)
+{
+    gadpp_field f = make(10, 10);
+    gadpp_vec2 p[4] = {{1, 1}, {2, 3}, {4, 3}, {5, 1}};
+    gadpp_curve c = {p, 4, 3};
+    (void)state;
+    assert_int_equal(gadpp_field_curve_free(&f, &c, GADPP_REAL(0.01), 1), 1);
+    assert_int_equal(gadpp_field_curve_free(&f, &c, 0, 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_curve_free(&f, &c, -1, 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_curve_free(&f, &c, (gadpp_real)NAN, 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_curve_free(&f, NULL, GADPP_REAL(0.01), 1), GADPP_ERR_INVAL);
+    c.degree = 2; /* (4 - 1) % 2 != 0 */
+    assert_int_equal(gadpp_field_curve_free(&f, &c, GADPP_REAL(0.01), 1), GADPP_ERR_INVAL);
+    c.degree = 0;
+    assert_int_equal(gadpp_field_curve_free(&f, &c, GADPP_REAL(0.01), 1), GADPP_ERR_INVAL);
+    c.degree = 3;
+    p[2].x = (gadpp_real)NAN;
+    assert_int_equal(gadpp_field_curve_free(&f, &c, GADPP_REAL(0.01), 1), GADPP_ERR_INVAL);
+    /* A curve leaving the grid is blocked, not an error. */
+    p[2].x = 40;
+    assert_int_equal(gadpp_field_curve_free(&f, &c, GADPP_REAL(0.01), 1), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -922,6 +1026,9 @@ int main(void)
         cmocka_unit_test(test_clearance_errors),
         cmocka_unit_test(test_inflate),
         cmocka_unit_test(test_inflate_errors),
+        cmocka_unit_test(test_curve_simple),
+        cmocka_unit_test(test_curve_random),
+        cmocka_unit_test(test_curve_errors),
         cmocka_unit_test(test_segment_throughput),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;

@@ -131,8 +131,10 @@ int gadpp_field_segment_free(const gadpp_field *f, gadpp_vec2 a, gadpp_vec2 b, u
 /// n == 1 tests the point, and pts NULL or n < 1 gives 0.
 int gadpp_field_polyline_free(const gadpp_field *f, const gadpp_vec2 *pts, int n, uint8_t mask);
 
-/// 1 when the curve's flattening at tolerance `tol` is free, else 0; a
-/// negative error when the curve is malformed. The curve itself lies within
+/// 1 when the curve's flattening at tolerance `tol` (metres) is free, else
+/// 0; GADPP_ERR_INVAL when the curve is malformed (see gadpp_curve_pieces)
+/// or tol is not finite and > 0. Each segment is tested as the flattening
+/// produces it, so a blocked curve stops early and nothing is buffered. The curve itself lies within
 /// `tol` of what was checked: pass a field inflated by at least `tol` more
 /// than the robot radius when that matters.
 int gadpp_field_curve_free(const gadpp_field *f, const gadpp_curve *c, gadpp_real tol, uint8_t mask);
