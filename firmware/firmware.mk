@@ -46,3 +46,6 @@ test-firmware-net: $(BIN)/gadpp-node $(BIN)/gadpp-field $(BIN)/gadpp-truth-scrip
 TEST_STEPS += test-firmware-net
 
 -include firmware/m4/m4.mk
+
+# The firmware's unit tests see its headers and the in-process fake HAL.
+$(BUILD)/san/tests/unit/test_fw_%.o: INCLUDES += -Ifirmware/include -Ifirmware/tests
