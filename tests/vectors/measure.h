@@ -22,8 +22,10 @@ void vec_measure_begin(void);
 /// Ends it: *stack_call = peak stack used below the caller since begin,
 /// *stack_total = deepest the stack has been from its top (the region the
 /// whole program needs for it), *insns = instructions executed since begin.
-/// All 0 when not available.
-void vec_measure_end(unsigned long *stack_call, unsigned long *stack_total,
+/// All 0 when not available. Returns 0, or -1 when the stack region was
+/// used to its very end (the figure is then a floor, and memory below the
+/// stack may have been overwritten).
+int vec_measure_end(unsigned long *stack_call, unsigned long *stack_total,
                      unsigned long *insns);
 
 #endif

@@ -20,11 +20,12 @@ void vec_measure_begin(void)
     t0 = gadpp_port_ticks();
 }
 
-void vec_measure_end(unsigned long *stack_call, unsigned long *stack_total,
+int vec_measure_end(unsigned long *stack_call, unsigned long *stack_total,
                      unsigned long *insns)
 {
     uint64_t t1 = gadpp_port_ticks();
     *stack_call = (unsigned long)gadpp_port_stack_peak();
     *stack_total = (unsigned long)gadpp_port_stack_depth();
     *insns = (unsigned long)((t1 - t0) * GADPP_PORT_INSNS_PER_TICK);
+    return *stack_total >= gadpp_port_stack_size() ? -1 : 0;
 }

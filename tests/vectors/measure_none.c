@@ -7,10 +7,11 @@
 const char *vec_measure_target(void) { return "host"; }
 int vec_measure_available(void) { return 0; }
 void vec_measure_begin(void) {}
-void vec_measure_end(unsigned long *stack_call, unsigned long *stack_total,
+int vec_measure_end(unsigned long *stack_call, unsigned long *stack_total,
                      unsigned long *insns)
 {
     *stack_call = 0;
     *stack_total = 0;
     *insns = 0;
+    return 0;
 }

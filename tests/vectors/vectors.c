@@ -85,7 +85,7 @@ static void out_end(void)
     out_append("\n");
     fnv1a(&out_hash, line_buf, line_len);
     lines_compared++;
-    fputs(line_buf, stdout);
+    printf("%s", line_buf);
     line_len = 0;
 }
 
@@ -117,11 +117,11 @@ static void out_hex(uint32_t v) { out_append(" 0x%08lx", (unsigned long)v); }
 static void info(const char *fmt, ...)
 {
     va_list ap;
-    fputs("info ", stdout);
+    printf("info ");
     va_start(ap, fmt);
     vprintf(fmt, ap);
     va_end(ap);
-    fputs("\n", stdout);
+    printf("\n");
 }
 
 /* A call that must succeed did not: compared (both builds should agree on
@@ -976,7 +976,8 @@ static int run_plan(const char *name, const gadpp_planner_config *cfg, const gad
         vec_measure_begin();
     rc = gadpp_plan(cfg, f, start, goal, workspace, need, &plan_out);
     if (measure && vec_measure_available()) {
-        vec_measure_end(&stack_call, &stack_total, &insns);
+        if (vec_measure_end(&stack_call, &stack_total, &insns) != 0)
+            fail("stack region exhausted during the plan (raise __stack_size)", -1);
         info("target-only %s.%s.stack_call %lu", vec_measure_target(), name, stack_call);
         info("target-only %s.%s.stack_total %lu", vec_measure_target(), name, stack_total);
         info("target-only %s.%s.ram %lu (workspace %lu + stack %lu)", vec_measure_target(), name,

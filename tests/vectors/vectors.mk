@@ -40,9 +40,13 @@ $(BUILD)/cortex-m4/tests/vectors/%.o: $(VEC_DIR)/%.c $(VEC_STAMP)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(VEC_M4_CFLAGS) $(DEPFLAGS) -c $< -o $@
 VEC_M4_OBJS := $(BUILD)/cortex-m4/tests/vectors/vectors.o $(BUILD)/cortex-m4/tests/vectors/measure_m4.o
+# A stack far above what a plan should need, so that the meter measures
+# the plan's real use instead of running off the end of the region.
+VEC_M4_STACK := 262144
 $(VEC_M4): $(VEC_M4_OBJS) $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LD)
 	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_ARCH) -o $@ $(VEC_M4_OBJS) $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LDFLAGS)
+	$(ARM_CC) $(ARM_ARCH) -o $@ $(VEC_M4_OBJS) $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LDFLAGS) \
+	  -Wl,--defsym=__stack_size=$(VEC_M4_STACK)
 
 .PHONY: test-qemu bench-mcu vectors-m4-size
 
@@ -65,7 +69,8 @@ test-qemu: $(VEC_HOST) $(VEC_M4)
 
 vectors-m4-size: $(VEC_M4)
 	@echo "vectors.elf for Cortex-M4F (flash = text + data, static RAM = data + bss):"
-	@$(ARM_SIZE) $(VEC_M4) | tail -n 1 | awk '{printf "  flash %d B, static RAM %d B\n", $$1+$$2, $$2+$$3}'
+	@$(ARM_SIZE) $(VEC_M4) | tail -n 1 | awk '{printf "  flash %d B, static RAM %d B", $$1+$$2, $$2+$$3}'
+	@echo " (+ stack region $(VEC_M4_STACK) B; the test program's buffers are sized for the 100 x 100 field)"
 
 bench-mcu: lib-m4-size vectors-m4-size test-qemu
 	@echo "plan on the Cortex-M4F (QEMU mps2-an386, -icount shift=0):"
