@@ -50,10 +50,13 @@ $(VEC_M4): $(VEC_M4_OBJS) $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LD)
 
 .PHONY: test-qemu bench-mcu vectors-m4-size
 
-# Runs both, then compares every line but the "info" ones; the QEMU run's
-# wall time goes on the last line.
+# First checks that the core calls no libm function that may differ between
+# glibc and newlib, then runs both and compares every line but the "info"
+# ones; the QEMU run's wall time goes on the last line.
 test-qemu: $(VEC_HOST) $(VEC_M4)
 	@mkdir -p $(VEC_OUT)
+	@$(VEC_DIR)/check_libcalls.sh arm-none-eabi-nm $(LIB_M4)
+	@$(VEC_DIR)/check_libcalls.sh nm $(LIB_HOST)
 	@set -o pipefail; rc=0; ./$(VEC_HOST) > $(VEC_OUT)/host.txt || rc=$$?; \
 	  [ $$rc -eq 0 ] || { echo "test-qemu: host vectors exited $$rc"; exit 1; }
 	@t0=$$(date +%s.%N); rc=0; \
