@@ -16,9 +16,9 @@
  * sizeof(size_t) or pointers, and the target-only measurements of stack
  * and instructions).
  *
- * Modules of the core that are not in the tree yet are skipped with an
- * "info skipped <module>" line (VEC_HAVE_<module> comes from vectors.mk),
- * so the framework runs while the core is being written.
+ * Modules of the core that are not in the library yet are skipped with an
+ * "info skipped <module>" line (VEC_HAVE_<group> comes from the header
+ * gen_have.sh writes), so the framework runs while the core is written.
  *
  * Exit status: 0 when every call that must succeed did, else 1 (the failing
  * calls are named on "error" lines, which are compared too).
@@ -672,7 +672,7 @@ static void vec_field(void)
             out_end();
         }
 #else
-        info("skipped field.curve_free (not in field.c yet)");
+        info("skipped field.curve_free (not in the library yet)");
 #endif
     }
 
@@ -1113,27 +1113,27 @@ int main(void)
 #ifdef VEC_HAVE_BEZIER
     vec_bezier();
 #else
-    info("skipped bezier (lib/src/bezier.c not in the tree)");
+    info("skipped bezier (not in the library yet)");
 #endif
 #ifdef VEC_HAVE_FIELD
     vec_field();
 #else
-    info("skipped field (lib/src/field.c not in the tree)");
+    info("skipped field (not in the library yet)");
 #endif
 #if defined(VEC_HAVE_METRICS) && defined(VEC_HAVE_FIELD) && defined(VEC_HAVE_BEZIER)
     vec_metrics();
 #else
-    info("skipped metrics (needs metrics.c, field.c, bezier.c)");
+    info("skipped metrics (needs metrics, field, bezier)");
 #endif
 #if defined(VEC_HAVE_ASTAR) && defined(VEC_HAVE_FIELD)
     vec_astar();
 #else
-    info("skipped astar (needs astar.c, field.c)");
+    info("skipped astar (needs astar, field)");
 #endif
 #if defined(VEC_HAVE_PLANNER) && defined(VEC_HAVE_FIELD) && defined(VEC_HAVE_BEZIER)
     vec_planner();
 #else
-    info("skipped planner (needs planner.c, field.c, bezier.c)");
+    info("skipped planner (needs planner, field, bezier)");
 #endif
 
     snprintf(hex, sizeof hex, "%08lx", (unsigned long)out_hash);

@@ -12,23 +12,26 @@ VEC_HOST := $(BUILD)/host/vectors
 VEC_M4 := $(BUILD)/cortex-m4/vectors.elf
 VEC_OUT := $(BUILD)/vectors
 
-# Modules of the core already in the tree: their vectors are compiled in;
-# the rest are skipped with an "info skipped" line. The stamp file changes
-# only when this list does, so vectors.o is rebuilt when a module lands.
-VEC_MODULES := $(foreach m,bezier field metrics planner astar,$(if $(wildcard lib/src/$(m).c),$(m)))
-VEC_DEFS := $(foreach m,$(VEC_MODULES),-DVEC_HAVE_$(shell echo $(m) | tr a-z A-Z)) \
-            $(if $(shell grep -lsE '^int gadpp_field_curve_free\b' lib/src/*.c),-DVEC_HAVE_CURVE_FREE)
-VEC_STAMP := $(VEC_OUT)/modules.stamp
-$(shell mkdir -p $(VEC_OUT); echo '$(VEC_DEFS)' | cmp -s - $(VEC_STAMP) 2>/dev/null || echo '$(VEC_DEFS)' > $(VEC_STAMP))
+# Which modules of the core are finished: $(VEC_HAVE) says which groups of
+# functions the host library defines (gen_have.sh); the vectors of the rest
+# are skipped with an "info skipped" line. Both builds use the same header,
+# and both libraries come from the same sources.
+VEC_HAVE := $(VEC_OUT)/have.h
+$(VEC_HAVE): $(LIB_HOST) $(VEC_DIR)/gen_have.sh
+	@mkdir -p $(@D)
+	@$(VEC_DIR)/gen_have.sh nm $(LIB_HOST) $@
+# (It runs whenever the library is newer, but rewrites the header only when
+# the set of groups changes: only then is vectors.o rebuilt.)
+VEC_DEFS := -include $(VEC_HAVE)
 
 # The vector program computes inputs in float too, so it gets the core's
 # warnings and floating-point flags on both machines.
-VEC_HOST_CFLAGS := $(CORE_WARN) $(OPT) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include $(VEC_DEFS)
+VEC_HOST_CFLAGS := $(CORE_WARN) $(OPT) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include
 VEC_M4_CFLAGS := $(ARM_CFLAGS) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include -I$(PORT_M4_DIR) $(VEC_DEFS)
 
-$(BUILD)/host/tests/vectors/vectors.o: $(VEC_DIR)/vectors.c $(VEC_STAMP)
+$(BUILD)/host/tests/vectors/vectors.o: $(VEC_DIR)/vectors.c $(VEC_HAVE)
 	@mkdir -p $(@D)
-	$(CC) $(VEC_HOST_CFLAGS) $(DEPFLAGS) -c $< -o $@
+	$(CC) $(VEC_HOST_CFLAGS) $(VEC_DEFS) $(DEPFLAGS) -c $< -o $@
 $(BUILD)/host/tests/vectors/measure_none.o: $(VEC_DIR)/measure_none.c
 	@mkdir -p $(@D)
 	$(CC) $(VEC_HOST_CFLAGS) $(DEPFLAGS) -c $< -o $@
@@ -36,7 +39,7 @@ $(VEC_HOST): $(BUILD)/host/tests/vectors/vectors.o $(BUILD)/host/tests/vectors/m
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ -lm
 
-$(BUILD)/cortex-m4/tests/vectors/%.o: $(VEC_DIR)/%.c $(VEC_STAMP)
+$(BUILD)/cortex-m4/tests/vectors/%.o: $(VEC_DIR)/%.c $(VEC_HAVE)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(VEC_M4_CFLAGS) $(DEPFLAGS) -c $< -o $@
 VEC_M4_OBJS := $(BUILD)/cortex-m4/tests/vectors/vectors.o $(BUILD)/cortex-m4/tests/vectors/measure_m4.o
