@@ -1,0 +1,312 @@
+/*
+ * path_accept.c - the robot's path acceptance rules (see path_accept.h).
+ */
+#include "path_accept.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gadpp/bezier.h>
+#include <gadpp_host/channels.h>
+
+#include "controller.h"
+
+static const char *const verdict_names[ROBOT_PATH_N_VERDICTS] = {
+    "ok", "decode", "version", "sender", "replay", "stale", "duplicate",
+    "shape", "nonfinite", "field", "far"
+};
+
+const char *robot_path_verdict_name(robot_path_verdict v)
+{
+    if ((int)v < 0 || v >= ROBOT_PATH_N_VERDICTS)
+        return "unknown";
+    return verdict_names[v];
+}
+
+int robot_accept_init(robot_accept *a, const robot_accept_config *cfg, char *err, size_t errlen)
+{
+    robot_accept z = {0};
+    robot_accept_config k = cfg ? *cfg : z.cfg;
+    *a = z;
+    if (k.start_tol == 0.0)
+        k.start_tol = 1.5;
+    if (k.start_window == 0.0)
+        k.start_window = 4.0;
+    if (k.flatten_tol == 0.0)
+        k.flatten_tol = 0.01;
+    if (k.sender == 0)
+        k.sender = GADPP_SENDER_BASESTATION;
+    if (!isfinite(k.field_x0) || !isfinite(k.field_y0) || !isfinite(k.field_x1) ||
+        !isfinite(k.field_y1) || !(k.field_x1 > k.field_x0) || !(k.field_y1 > k.field_y0)) {
+        snprintf(err, errlen, "path acceptance: field [%g, %g] x [%g, %g] is empty or not finite",
+                 k.field_x0, k.field_x1, k.field_y0, k.field_y1);
+        return -1;
+    }
+    if (!(k.start_tol > 0.0) || !isfinite(k.start_tol) || !(k.start_window > 0.0) ||
+        !isfinite(k.start_window) || !(k.flatten_tol > 0.0) || !isfinite(k.flatten_tol)) {
+        snprintf(err, errlen, "path acceptance: start_tol %g, start_window %g, flatten_tol %g "
+                 "must be positive and finite", k.start_tol, k.start_window, k.flatten_tol);
+        return -1;
+    }
+    a->cfg = k;
+    a->x = malloc(ROBOT_PATH_MAX_POINTS * sizeof *a->x);
+    a->y = malloc(ROBOT_PATH_MAX_POINTS * sizeof *a->y);
+    a->scratch = malloc(2 * ROBOT_PATH_MAX_POINTS * sizeof(gadpp_vec2));
+    if (!a->x || !a->y || !a->scratch) {
+        robot_accept_free(a);
+        snprintf(err, errlen, "path acceptance: out of memory");
+        return -1;
+    }
+    a->plan_id = -1;
+    return 0;
+}
+
+void robot_accept_free(robot_accept *a)
+{
+    if (!a)
+        return;
+    free(a->x);
+    free(a->y);
+    free(a->scratch);
+    a->x = a->y = NULL;
+    a->scratch = NULL;
+}
+
+long robot_accept_total(const robot_accept *a)
+{
+    long t = 0;
+    int i;
+    for (i = 0; i < ROBOT_PATH_N_VERDICTS; i++)
+        t += a->counts[i];
+    return t;
+}
+
+long robot_accept_rejected(const robot_accept *a)
+{
+    return robot_accept_total(a) - a->counts[ROBOT_PATH_OK];
+}
+
+static robot_path_verdict verdict(robot_accept *a, robot_path_verdict v, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+static robot_path_verdict verdict(robot_accept *a, robot_path_verdict v, const char *fmt, ...)
+{
+    va_list ap;
+    a->counts[v]++;
+    va_start(ap, fmt);
+    vsnprintf(a->reason, sizeof a->reason, fmt, ap);
+    va_end(ap);
+    return v;
+}
+
+/* ---- wire pre-check ---- */
+
+static int64_t be_int(const unsigned char *p, int bytes)
+{
+    uint64_t v = 0;
+    int i;
+    for (i = 0; i < bytes; i++)
+        v = (v << 8) | p[i];
+    if (bytes < 8 && (v >> (8 * bytes - 1)) & 1)
+        v |= ~(uint64_t)0 << (8 * bytes);
+    return (int64_t)v;
+}
+
+/* Walks the path_t layout (msgs/gadpp.lcm, LCM's big-endian encoding: the
+ * type hash, then the fields in order, nested structs without a hash) and
+ * checks each count against what is left, so that the decoder is only ever
+ * given a buffer it can decode completely. Returns 0 or -1 with why. */
+static int precheck(const unsigned char *b, size_t len, char *why, size_t whylen)
+{
+    size_t pos = 8 + 46 + 8 + 8;    /* hash, header_t, plan_id, based_on_robot_seq */
+    int64_t n;
+    uint64_t hash = (uint64_t)__gadpp_path_t_get_hash();
+
+    if (len < 8 || (uint64_t)be_int(b, 8) != hash) {
+        snprintf(why, whylen, "%zu bytes without the path_t type hash", len);
+        return -1;
+    }
+#define NEED(k, what)                                                                   \
+    do {                                                                                \
+        if (len - pos < (size_t)(k) || pos > len) {                                     \
+            snprintf(why, whylen, "truncated at %s (byte %zu of %zu)", what, pos, len); \
+            return -1;                                                                  \
+        }                                                                               \
+    } while (0)
+    NEED(2, "n_alerts");
+    n = be_int(b + pos, 2);
+    pos += 2;
+    if (n < 0) {
+        snprintf(why, whylen, "n_alerts = %lld is negative", (long long)n);
+        return -1;
+    }
+    NEED(12 * n, "alert arrays");
+    pos += (size_t)(12 * n);
+    NEED(40 + 2 + 2, "start/goal/degree/n_ctrl");
+    pos += 42;
+    n = be_int(b + pos, 2);
+    pos += 2;
+    if (n < 0) {
+        snprintf(why, whylen, "n_ctrl = %lld is negative", (long long)n);
+        return -1;
+    }
+    NEED(16 * n, "control points");
+    pos += (size_t)(16 * n);
+    NEED(4, "n_points");
+    n = be_int(b + pos, 4);
+    pos += 4;
+    if (n < 0 || n > ROBOT_PATH_MAX_POINTS) {
+        snprintf(why, whylen, "n_points = %lld, expected 0..%d", (long long)n,
+                 ROBOT_PATH_MAX_POINTS);
+        return -1;
+    }
+    NEED(16 * n, "points");
+    pos += (size_t)(16 * n);
+    NEED(16, "length/plan_ms");
+    pos += 16;
+#undef NEED
+    if (pos != len) {
+        snprintf(why, whylen, "%zu trailing bytes after the message", len - pos);
+        return -1;
+    }
+    return 0;
+}
+
+robot_path_verdict robot_accept_bytes(robot_accept *a, const void *buf, size_t len,
+                                      double rx, double ry)
+{
+    gadpp_path_t m;
+    char why[120];
+    robot_path_verdict v;
+    a->msg_seq = a->msg_plan = -1;
+    if (!buf || len > (size_t)0x7fffffff || precheck(buf, len, why, sizeof why) < 0)
+        return verdict(a, ROBOT_PATH_DECODE, "path_t does not decode: %s",
+                       buf ? why : "no buffer");
+    memset(&m, 0, sizeof m);
+    if (gadpp_path_t_decode(buf, 0, (int)len, &m) < 0) {
+        gadpp_path_t_decode_cleanup(&m);
+        return verdict(a, ROBOT_PATH_DECODE, "path_t does not decode (LCM decoder failed)");
+    }
+    v = robot_accept_msg(a, &m, rx, ry);
+    gadpp_path_t_decode_cleanup(&m);
+    return v;
+}
+
+robot_path_verdict robot_accept_msg(robot_accept *a, const gadpp_path_t *m,
+                                    double rx, double ry)
+{
+    const robot_accept_config *k = &a->cfg;
+    int i, n;
+    double best, s;
+    const double eps = 1e-6;
+
+    a->reason[0] = '\0';
+    a->msg_seq = m->hdr.seq;
+    a->msg_plan = m->plan_id;
+    if (m->hdr.version != GADPP_HEADER_T_VERSION)
+        return verdict(a, ROBOT_PATH_VERSION, "header.version %d, this robot knows %d",
+                       m->hdr.version, GADPP_HEADER_T_VERSION);
+    if (m->hdr.sender != k->sender)
+        return verdict(a, ROBOT_PATH_SENDER, "header.sender %d, expected %d",
+                       (int)m->hdr.sender, (int)k->sender);
+    if (!a->have_boot || m->hdr.boot_id != a->boot_id) {
+        /* A new boot of the base station: its seq and plan ids start over. */
+        a->have_boot = 1;
+        a->boot_id = m->hdr.boot_id;
+        a->have_plan = 0;
+    } else if (m->hdr.seq <= a->last_seq) {
+        return verdict(a, ROBOT_PATH_REPLAY, "header.seq %lld not newer than %lld",
+                       (long long)m->hdr.seq, (long long)a->last_seq);
+    }
+    a->last_seq = m->hdr.seq;
+    if (a->have_plan && m->plan_id < a->last_plan)
+        return verdict(a, ROBOT_PATH_STALE, "plan_id %lld older than plan %lld in use",
+                       (long long)m->plan_id, (long long)a->last_plan);
+    if (a->have_plan && m->plan_id == a->last_plan)
+        return verdict(a, ROBOT_PATH_DUPLICATE, "plan_id %lld is the plan in use",
+                       (long long)m->plan_id);
+
+    if (m->n_points == 0 && m->n_ctrl >= 2) {
+        /* Control points only: flatten them the way the planner would. */
+        gadpp_vec2 *ctrl = a->scratch;
+        gadpp_curve c;
+        int r;
+        if (m->n_ctrl > ROBOT_PATH_MAX_POINTS || !m->ctrl_x || !m->ctrl_y)
+            return verdict(a, ROBOT_PATH_SHAPE, "n_ctrl = %d is too many", m->n_ctrl);
+        for (i = 0; i < m->n_ctrl; i++) {
+            if (!isfinite(m->ctrl_x[i]) || !isfinite(m->ctrl_y[i]))
+                return verdict(a, ROBOT_PATH_NONFINITE, "control point %d is not finite", i);
+            ctrl[i].x = (gadpp_real)m->ctrl_x[i];
+            ctrl[i].y = (gadpp_real)m->ctrl_y[i];
+        }
+        c.ctrl = ctrl;
+        c.n_ctrl = m->n_ctrl;
+        c.degree = m->degree;
+        if (gadpp_curve_pieces(&c) < 1)
+            return verdict(a, ROBOT_PATH_SHAPE, "n_ctrl = %d does not fit degree %d",
+                           m->n_ctrl, m->degree);
+        /* The second half of the scratch takes the flattened points. */
+        {
+            gadpp_vec2 *out = ctrl + ROBOT_PATH_MAX_POINTS;
+            r = gadpp_curve_flatten_to(&c, (gadpp_real)k->flatten_tol, out,
+                                       ROBOT_PATH_MAX_POINTS);
+            if (r < 2)
+                return verdict(a, ROBOT_PATH_SHAPE, "control points flatten to %s",
+                               r < 0 ? "too many points" : "fewer than 2 points");
+            for (i = 0; i < r; i++) {
+                a->x[i] = out[i].x;
+                a->y[i] = out[i].y;
+            }
+            n = r;
+        }
+    } else {
+        if (m->n_points < 2)
+            return verdict(a, ROBOT_PATH_SHAPE, "n_points = %d, a path needs at least 2",
+                           (int)m->n_points);
+        if (m->n_points > ROBOT_PATH_MAX_POINTS)
+            return verdict(a, ROBOT_PATH_SHAPE, "n_points = %d, more than %d",
+                           (int)m->n_points, ROBOT_PATH_MAX_POINTS);
+        n = m->n_points;
+        for (i = 0; i < n; i++) {
+            if (!isfinite(m->point_x[i]) || !isfinite(m->point_y[i]))
+                return verdict(a, ROBOT_PATH_NONFINITE, "point %d (%g, %g) is not finite",
+                               i, m->point_x[i], m->point_y[i]);
+            a->x[i] = m->point_x[i];
+            a->y[i] = m->point_y[i];
+        }
+    }
+    for (i = 0; i < n; i++)
+        if (a->x[i] < k->field_x0 - eps || a->x[i] > k->field_x1 + eps ||
+            a->y[i] < k->field_y0 - eps || a->y[i] > k->field_y1 + eps)
+            return verdict(a, ROBOT_PATH_FIELD, "point %d (%g, %g) leaves the field "
+                           "[%g, %g] x [%g, %g]", i, a->x[i], a->y[i],
+                           k->field_x0, k->field_x1, k->field_y0, k->field_y1);
+    /* Nearest approach to the robot within the first start_window metres. */
+    best = hypot(a->x[0] - rx, a->y[0] - ry);
+    s = 0.0;
+    for (i = 1; i < n && s < k->start_window; i++) {
+        double ax = a->x[i - 1], ay = a->y[i - 1];
+        double dx = a->x[i] - ax, dy = a->y[i] - ay;
+        double l2 = dx * dx + dy * dy, u = 0.0, d;
+        if (l2 > 0.0)
+            u = ((rx - ax) * dx + (ry - ay) * dy) / l2;
+        u = u < 0.0 ? 0.0 : u > 1.0 ? 1.0 : u;
+        d = hypot(ax + u * dx - rx, ay + u * dy - ry);
+        if (d < best)
+            best = d;
+        s += sqrt(l2);
+    }
+    if (best > k->start_tol)
+        return verdict(a, ROBOT_PATH_FAR, "path passes %.2f m from the robot at (%.2f, %.2f) "
+                       "in its first %.1f m, more than %.2f m", best, rx, ry,
+                       k->start_window, k->start_tol);
+    a->n = n;
+    a->plan_id = m->plan_id;
+    a->last_plan = m->plan_id;
+    a->have_plan = 1;
+    a->counts[ROBOT_PATH_OK]++;
+    return ROBOT_PATH_OK;
+}

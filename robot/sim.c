@@ -1,0 +1,319 @@
+/*
+ * sim.c - the robot process's logic without transport (see sim.h).
+ */
+#include "sim.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Below this cap the robot counts as held by the safety rule, m/s. */
+#define SIM_HOLD_SPEED 0.05
+
+const char *robot_sim_status_name(int status)
+{
+    switch (status) {
+    case GADPP_ROBOT_STATE_T_STATUS_WAITING: return "waiting";
+    case GADPP_ROBOT_STATE_T_STATUS_DRIVING: return "driving";
+    case GADPP_ROBOT_STATE_T_STATUS_HOLDING: return "holding";
+    case GADPP_ROBOT_STATE_T_STATUS_ARRIVED: return "arrived";
+    case GADPP_ROBOT_STATE_T_STATUS_STOPPED: return "stopped";
+    default: return "unknown";
+    }
+}
+
+static void traj_add(robot_sim *m, double x, double y, int force)
+{
+    if (m->traj_n > 0 && !force) {
+        double lx = m->traj[2 * (m->traj_n - 1)], ly = m->traj[2 * (m->traj_n - 1) + 1];
+        if (hypot(x - lx, y - ly) < m->traj_step)
+            return;
+    }
+    if (m->traj_n == m->traj_cap) {
+        /* Doubling: amortised, and at 0.2 m per point a 100 m run grows it
+         * about ten times in all. */
+        int cap = m->traj_cap ? 2 * m->traj_cap : 256;
+        double *t = realloc(m->traj, (size_t)cap * 2 * sizeof *t);
+        if (!t)
+            return; /* the trajectory is a report, not a control input */
+        m->traj = t;
+        m->traj_cap = cap;
+    }
+    m->traj[2 * m->traj_n] = x;
+    m->traj[2 * m->traj_n + 1] = y;
+    m->traj_n++;
+}
+
+int robot_sim_init(robot_sim *m, const gadpp_scenario *s, const robot_sim_options *o,
+                   char *err, size_t errlen)
+{
+    robot_sim z = {0};
+    robot_sim_options opt;
+    robot_pose p;
+    char sub[240];
+
+    memset(&opt, 0, sizeof opt);
+    if (o)
+        opt = *o;
+    *m = z;
+    m->scn = s;
+    if (opt.ctrl.max_speed == 0)
+        opt.ctrl.max_speed = s->robot_speed;
+    if (opt.ctrl.max_accel == 0)
+        opt.ctrl.max_accel = s->robot_accel;
+    if (opt.ctrl.max_turn == 0)
+        opt.ctrl.max_turn = s->robot_turn;
+    if (opt.world.radius == 0)
+        opt.world.radius = s->robot_radius;
+    if (opt.world.max_speed == 0)
+        opt.world.max_speed = opt.ctrl.max_speed;
+    if (opt.world.max_accel == 0)
+        opt.world.max_accel = opt.ctrl.max_accel;
+    if (opt.accept.field_x1 == 0 && opt.accept.field_y1 == 0 && opt.accept.field_x0 == 0 &&
+        opt.accept.field_y0 == 0) {
+        opt.accept.field_x0 = s->map.origin_x;
+        opt.accept.field_y0 = s->map.origin_y;
+        opt.accept.field_x1 = s->map.origin_x + s->map.width;
+        opt.accept.field_y1 = s->map.origin_y + s->map.height;
+    }
+    m->traj_step = opt.traj_step > 0 ? opt.traj_step : 0.2;
+    if (robot_ctrl_init(&m->ctrl, &opt.ctrl, err, errlen) < 0)
+        return -1;
+    if (robot_accept_init(&m->acc, &opt.accept, err, errlen) < 0) {
+        robot_ctrl_free(&m->ctrl);
+        return -1;
+    }
+    m->world = robot_world_create(&opt.world, err, errlen);
+    if (!m->world)
+        goto fail;
+    robot_world_set_time(m->world, opt.t0);
+    if (robot_world_load_scenario(m->world, s, sub, sizeof sub) < 0) {
+        snprintf(err, errlen, "%s", sub);
+        goto fail;
+    }
+    m->t0 = m->t_end = opt.t0;
+    m->status = GADPP_ROBOT_STATE_T_STATUS_WAITING;
+    p = robot_world_pose(m->world);
+    traj_add(m, p.x, p.y, 1);
+    return 0;
+fail:
+    robot_world_destroy(m->world);
+    m->world = NULL;
+    robot_accept_free(&m->acc);
+    robot_ctrl_free(&m->ctrl);
+    return -1;
+}
+
+void robot_sim_free(robot_sim *m)
+{
+    if (!m)
+        return;
+    robot_world_destroy(m->world);
+    m->world = NULL;
+    robot_accept_free(&m->acc);
+    robot_ctrl_free(&m->ctrl);
+    free(m->traj);
+    m->traj = NULL;
+    m->traj_n = m->traj_cap = 0;
+}
+
+robot_path_verdict robot_sim_offer_bytes(robot_sim *m, const void *buf, size_t len)
+{
+    robot_pose p = robot_world_pose(m->world);
+    robot_path_verdict v = robot_accept_bytes(&m->acc, buf, len, p.x, p.y);
+    if (v == ROBOT_PATH_OK &&
+        robot_ctrl_set_path(&m->ctrl, m->acc.x, m->acc.y, m->acc.n, m->acc.plan_id, p) < 0) {
+        /* Accepted by the rules but collapses to a point in the controller. */
+        m->acc.counts[ROBOT_PATH_OK]--;
+        m->acc.counts[ROBOT_PATH_SHAPE]++;
+        snprintf(m->acc.reason, sizeof m->acc.reason, "path collapses to a single point");
+        v = ROBOT_PATH_SHAPE;
+    }
+    if (v == ROBOT_PATH_OK) {
+        m->n_plans_used++;
+        if (!m->done)
+            m->status = GADPP_ROBOT_STATE_T_STATUS_DRIVING;
+    }
+    if (m->n_events < ROBOT_SIM_MAX_EVENTS) {
+        robot_path_event *e = &m->events[m->n_events++];
+        e->t = robot_world_time(m->world);
+        e->plan_id = m->acc.msg_plan;
+        e->seq = m->acc.msg_seq;
+        e->verdict = v;
+        snprintf(e->reason, sizeof e->reason, "%s", v == ROBOT_PATH_OK ? "" : m->acc.reason);
+    }
+    return v;
+}
+
+void robot_sim_step(robot_sim *m)
+{
+    robot_pose p;
+    robot_cmd c;
+    double cap, dt = robot_world_dt(m->world);
+    int tracking;
+
+    if (m->done)
+        return;
+    cap = robot_world_speed_cap(m->world, &m->hazard);
+    p = robot_world_pose(m->world);
+    c = robot_ctrl_update(&m->ctrl, p, cap, dt);
+    m->last_cmd = c;
+    tracking = c.state == ROBOT_CTRL_TRACKING;
+    if (tracking) {
+        double jump;
+        m->err_sum += c.cross_track;
+        m->err_n++;
+        if (c.cross_track > m->err_max)
+            m->err_max = c.cross_track;
+        if (m->prev_tracking) {
+            jump = fabs(robot_wrap_angle(c.heading_cmd - m->prev_heading_cmd));
+            if (jump > m->heading_jump_max)
+                m->heading_jump_max = jump;
+        }
+        m->prev_heading_cmd = c.heading_cmd;
+    }
+    m->prev_tracking = tracking;
+    robot_world_step(m->world, c.v, c.omega);
+    m->steps++;
+    m->t_end = robot_world_time(m->world);
+    p = robot_world_pose(m->world);
+    traj_add(m, p.x, p.y, 0);
+
+    if (c.state == ROBOT_CTRL_ARRIVED) {
+        double g = hypot(p.x - m->scn->goal.x, p.y - m->scn->goal.y);
+        if (g <= 2.0 * m->ctrl.cfg.goal_tol) {
+            m->status = GADPP_ROBOT_STATE_T_STATUS_ARRIVED;
+            m->done = 1;
+            snprintf(m->reason, sizeof m->reason, "arrived %.3f m from the goal", g);
+            traj_add(m, p.x, p.y, 1);
+        } else {
+            /* The end of this path is not the goal: wait for the next plan. */
+            m->status = GADPP_ROBOT_STATE_T_STATUS_HOLDING;
+            m->hold_s += dt;
+        }
+    } else if (c.state == ROBOT_CTRL_NO_PATH) {
+        m->status = GADPP_ROBOT_STATE_T_STATUS_WAITING;
+    } else if (m->hazard == ROBOT_HAZARD_MOVING ||
+               (m->hazard == ROBOT_HAZARD_STATIC && cap < SIM_HOLD_SPEED)) {
+        m->status = GADPP_ROBOT_STATE_T_STATUS_HOLDING;
+        m->hold_s += dt;
+    } else {
+        m->status = GADPP_ROBOT_STATE_T_STATUS_DRIVING;
+    }
+    if (!m->done && m->scn->duration > 0 && m->t_end - m->t0 >= m->scn->duration)
+        robot_sim_finish(m, "timeout: the scenario's duration ran out");
+}
+
+void robot_sim_finish(robot_sim *m, const char *reason)
+{
+    robot_pose p;
+    if (m->done)
+        return;
+    m->done = 1;
+    if (m->status != GADPP_ROBOT_STATE_T_STATUS_ARRIVED)
+        m->status = GADPP_ROBOT_STATE_T_STATUS_STOPPED;
+    snprintf(m->reason, sizeof m->reason, "%s", reason);
+    p = robot_world_pose(m->world);
+    traj_add(m, p.x, p.y, 1);
+}
+
+int robot_sim_success(const robot_sim *m)
+{
+    return m->status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED &&
+           robot_world_collisions(m->world) == 0;
+}
+
+void robot_sim_fill_state(const robot_sim *m, gadpp_robot_state_t *out)
+{
+    robot_pose p = robot_world_pose(m->world);
+    double v, w;
+    robot_world_velocity(m->world, &v, &w);
+    out->x = p.x;
+    out->y = p.y;
+    out->heading = p.heading;
+    out->v = v;
+    out->omega = w;
+    out->goal_x = m->scn->goal.x;
+    out->goal_y = m->scn->goal.y;
+    out->radius = m->scn->robot_radius;
+    out->plan_id = m->ctrl.plan_id;
+    out->status = (int8_t)m->status;
+    out->collisions = robot_world_collisions(m->world);
+}
+
+/* JSON strings here are scenario names and our own messages; escape what
+ * JSON requires anyway, so a quote in a reason cannot break the file. */
+static void json_str(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        unsigned char ch = (unsigned char)*s;
+        if (ch == '"' || ch == '\\')
+            fprintf(f, "\\%c", ch);
+        else if (ch < 0x20)
+            fprintf(f, "\\u%04x", ch);
+        else
+            fputc(ch, f);
+    }
+    fputc('"', f);
+}
+
+void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
+{
+    robot_pose p = robot_world_pose(m->world);
+    double gd = hypot(p.x - m->scn->goal.x, p.y - m->scn->goal.y);
+    int i, first;
+
+    fprintf(f, "{\n  \"scenario\": ");
+    json_str(f, m->scn->name);
+    fprintf(f, ",\n  \"arrived\": %s,\n", m->status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED
+                                              ? "true" : "false");
+    fprintf(f, "  \"success\": %s,\n", robot_sim_success(m) ? "true" : "false");
+    fprintf(f, "  \"status\": \"%s\",\n  \"reason\": ", robot_sim_status_name(m->status));
+    json_str(f, m->reason);
+    fprintf(f, ",\n  \"time_s\": %.3f,\n  \"t_start_s\": %.3f,\n  \"t_end_s\": %.3f,\n",
+            m->t_end - m->t0, m->t0, m->t_end);
+    fprintf(f, "  \"distance_m\": %.3f,\n  \"collisions\": %d,\n",
+            robot_world_distance(m->world), robot_world_collisions(m->world));
+    fprintf(f, "  \"paths_received\": %ld,\n  \"paths_used\": %ld,\n  \"paths_rejected\": %ld,\n",
+            robot_accept_total(&m->acc), m->n_plans_used, robot_accept_rejected(&m->acc));
+    fprintf(f, "  \"rejected_by\": {");
+    for (i = 1, first = 1; i < ROBOT_PATH_N_VERDICTS; i++) {
+        if (!m->acc.counts[i])
+            continue;
+        fprintf(f, "%s\"%s\": %ld", first ? "" : ", ", robot_path_verdict_name((robot_path_verdict)i),
+                m->acc.counts[i]);
+        first = 0;
+    }
+    fprintf(f, "},\n  \"plan_id\": %lld,\n  \"plans_used\": [", (long long)m->ctrl.plan_id);
+    for (i = 0, first = 1; i < m->n_events; i++) {
+        if (m->events[i].verdict != ROBOT_PATH_OK)
+            continue;
+        fprintf(f, "%s%lld", first ? "" : ", ", (long long)m->events[i].plan_id);
+        first = 0;
+    }
+    fprintf(f, "],\n  \"path_events\": [");
+    for (i = 0; i < m->n_events; i++) {
+        const robot_path_event *e = &m->events[i];
+        fprintf(f, "%s\n    {\"t\": %.3f, \"plan_id\": %lld, \"seq\": %lld, \"verdict\": \"%s\", "
+                "\"reason\": ", i ? "," : "", e->t, (long long)e->plan_id, (long long)e->seq,
+                robot_path_verdict_name(e->verdict));
+        json_str(f, e->reason);
+        fputc('}', f);
+    }
+    fprintf(f, "%s],\n", m->n_events ? "\n  " : "");
+    fprintf(f, "  \"tracking_error_mean_m\": %.4f,\n  \"tracking_error_max_m\": %.4f,\n",
+            m->err_n ? m->err_sum / (double)m->err_n : 0.0, m->err_max);
+    fprintf(f, "  \"heading_cmd_max_step_rad\": %.4f,\n  \"holding_s\": %.3f,\n",
+            m->heading_jump_max, m->hold_s);
+    fprintf(f, "  \"final_pose\": [%.3f, %.3f, %.4f],\n  \"goal\": [%.3f, %.3f],\n"
+            "  \"goal_distance_m\": %.3f,\n", p.x, p.y, p.heading, m->scn->goal.x,
+            m->scn->goal.y, gd);
+    fprintf(f, "  \"steps\": %ld,\n  \"wall_s\": %.3f,\n  \"steps_per_wall_s\": %.1f,\n",
+            m->steps, wall_s, wall_s > 0 ? (double)m->steps / wall_s : 0.0);
+    fprintf(f, "  \"trajectory_step_m\": %.3f,\n  \"trajectory\": [", m->traj_step);
+    for (i = 0; i < m->traj_n; i++)
+        fprintf(f, "%s[%.3f, %.3f]", i ? (i % 6 ? ", " : ",\n    ") : "\n    ",
+                m->traj[2 * i], m->traj[2 * i + 1]);
+    fprintf(f, "%s]\n}\n", m->traj_n ? "\n  " : "");
+}

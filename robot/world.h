@@ -1,0 +1,145 @@
+/*
+ * world.h - the physical world the robot drives in, on Box2D 2.4 (C++
+ * inside, this C interface outside).
+ *
+ * Top-down, no gravity, fixed step (1/60 s by default):
+ *  - static obstacles: the map's polygons (concave ones ear-clipped into
+ *    triangles, convex ones split into pieces of <= 8 vertices), circles,
+ *    MovingAI grids as merged cell boxes, and walls around the field;
+ *  - scripted obstacles as kinematic bodies that follow gadpp_scn_obstacle_at
+ *    exactly (their velocity is set each step so that they land on the
+ *    scripted position at the end of it) and are disabled while hidden;
+ *  - the robot, a dynamic disc driven by (v, omega): the world integrates
+ *    the heading and sets the disc's velocity, contacts still deflect it;
+ *  - a contact listener counting robot-obstacle contacts (collisions);
+ *  - the safety rule: a speed cap from ray casts against static shapes and
+ *    predicted approach of the kinematic ones within the stopping distance
+ *    plus a margin.
+ *
+ * Units: metres, seconds, radians. Not thread-safe; one world per process
+ * or test. The world keeps pointers to the scripted obstacles it was given
+ * (the caller keeps the scenario alive); it copies the map's geometry.
+ */
+#ifndef ROBOT_WORLD_H
+#define ROBOT_WORLD_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Inside the linkage block: these C headers carry no extern "C" of their own. */
+#include <gadpp_host/map.h>
+#include <gadpp_host/scenario.h>
+
+#include "controller.h"
+
+typedef struct robot_world robot_world;
+
+/// A zero field means the default in brackets.
+typedef struct robot_world_config {
+    double radius;          ///< robot disc radius, metres [0.3]
+    double max_speed;       ///< m/s, the speed the safety rule assumes the robot wants [1.0]
+    double max_accel;       ///< m/s^2, for stopping distances [1.0]
+    double safety_margin;   ///< metres kept free beyond the stopping distance [0.25]
+    double safety_horizon;  ///< seconds moving obstacles are predicted beyond the stop time [1.0]
+    int safety_off;         ///< 1: no safety rule (the cap is always max_speed)
+    double dt;              ///< step, seconds [1/60]
+    int no_walls;           ///< 1: no walls around the field (map loaders only)
+} robot_world_config;
+
+/// Why the safety rule capped the speed.
+typedef enum robot_hazard {
+    ROBOT_HAZARD_NONE = 0,
+    ROBOT_HAZARD_STATIC = 1,    ///< a wall or static obstacle within the stopping distance
+    ROBOT_HAZARD_MOVING = 2     ///< a kinematic obstacle predicted to come too close
+} robot_hazard;
+
+/// A scripted obstacle as the world has it now (ground truth).
+typedef struct robot_world_obstacle {
+    int id;
+    int present;            ///< 1 when enabled (not hidden)
+    int shape;              ///< 0 circle, 1 convex polygon
+    double x, y;            ///< centre, metres
+    double vx, vy;          ///< scripted velocity, m/s
+    double radius;          ///< disc radius or bounding radius, metres
+    int n_vertices;
+    const gadpp_map_point *vertices;   ///< relative to the centre, ccw; owned by the scenario
+} robot_world_obstacle;
+
+/// Creates an empty world with the robot at the origin. Returns NULL with
+/// a message in err on a bad config or out of memory.
+robot_world *robot_world_create(const robot_world_config *cfg, char *err, size_t errlen);
+
+/// Destroys the world. NULL-safe.
+void robot_world_destroy(robot_world *w);
+
+/// Static shapes. Polygons: any simple polygon of >= 3 vertices, either
+/// winding. Returns the number of Box2D fixtures made (>= 1), or -1 with a
+/// message (degenerate, self-overlapping, NaN, or too large a grid).
+int robot_world_add_box(robot_world *w, double x0, double y0, double x1, double y1,
+                        char *err, size_t errlen);
+int robot_world_add_polygon(robot_world *w, const double *x, const double *y, int n,
+                            char *err, size_t errlen);
+int robot_world_add_circle(robot_world *w, double cx, double cy, double r,
+                           char *err, size_t errlen);
+
+/// Adds everything static in `m` (polygons, circles, grid cells as merged
+/// boxes) and, unless no_walls, walls 1 m thick around its extent; sets the
+/// field bounds. Returns the number of fixtures, or -1 with a message.
+int robot_world_add_map(robot_world *w, const gadpp_map *m, char *err, size_t errlen);
+
+/// Adds a scripted obstacle (kept by pointer) as a kinematic body placed for
+/// the world's current time. Returns 0, or -1 with a message.
+int robot_world_add_obstacle(robot_world *w, const gadpp_scn_obstacle *o,
+                             char *err, size_t errlen);
+
+/// The map, every scripted obstacle and the robot at the scenario's start
+/// facing its goal. Returns 0, or -1 with a message.
+int robot_world_load_scenario(robot_world *w, const gadpp_scenario *s,
+                              char *err, size_t errlen);
+
+/// Places the robot (at rest) and sets the world clock to t seconds, moving
+/// every scripted obstacle to its state at t.
+void robot_world_set_robot(robot_world *w, robot_pose pose);
+void robot_world_set_time(robot_world *w, double t);
+
+/// Advances one fixed step with the robot commanded to (v, omega).
+void robot_world_step(robot_world *w, double v, double omega);
+
+robot_pose robot_world_pose(const robot_world *w);
+double robot_world_time(const robot_world *w);
+double robot_world_dt(const robot_world *w);
+/// Measured speed along the heading after the last step (m/s) and turn rate.
+void robot_world_velocity(const robot_world *w, double *v, double *omega);
+/// Robot-obstacle contacts begun so far; contacts touching now.
+int robot_world_collisions(const robot_world *w);
+int robot_world_touching(const robot_world *w);
+/// Path length the robot actually drove, metres.
+double robot_world_distance(const robot_world *w);
+/// Box2D bodies and fixtures (for reports).
+int robot_world_body_count(const robot_world *w);
+/// The field: lower and upper corner. 0 before a map was added.
+int robot_world_field(const robot_world *w, double *x0, double *y0, double *x1, double *y1);
+
+/// The safety rule: the largest speed (m/s, 0..max_speed) the robot may
+/// command now, *why it is capped (NULL allowed). Stateful: after a stop
+/// for a moving obstacle it resumes only once the way is clear by 1.5x the
+/// margin, so it does not creep into a crossing obstacle.
+double robot_world_speed_cap(robot_world *w, robot_hazard *why);
+
+/// Scripted obstacles: how many, and the state of the i-th (0-based).
+/// Returns 0, or -1 when i is out of range.
+int robot_world_n_obstacles(const robot_world *w);
+int robot_world_get_obstacle(const robot_world *w, int i, robot_world_obstacle *out);
+
+/// Free distance ahead of the robot along its heading to the nearest static
+/// shape, metres (capped at `range`), from the rays the safety rule casts.
+double robot_world_free_ahead(const robot_world *w, double range);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ROBOT_WORLD_H */
