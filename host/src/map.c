@@ -672,6 +672,17 @@ int gadpp_map_load(const char *path, gadpp_map *m, char *err, size_t errlen)
 
 /* ---- native writer ---------------------------------------------------- */
 
+struct rect_out {
+    FILE *fp;
+    double ox, oy;
+};
+
+static void write_rect(void *ctx, int c0, int r0, int c1, int r1)
+{
+    const struct rect_out *ro = ctx;
+    fprintf(ro->fp, "rect %.17g %.17g %.17g %.17g\n", ro->ox + c0, ro->oy + r0, ro->ox + c1 + 1, ro->oy + r1 + 1);
+}
+
 int gadpp_map_save_native(const gadpp_map *m, const char *path, char *err, size_t errlen)
 {
     FILE *fp;
@@ -711,53 +722,15 @@ int gadpp_map_save_native(const gadpp_map *m, const char *path, char *err, size_
     for (i = 0; i < m->n_circles; i++)
         fprintf(fp, "circle %.17g %.17g %.17g\n", m->circles[i].c.x, m->circles[i].c.y, m->circles[i].r);
     if (m->grid && m->grid_w > 0 && m->grid_h > 0) {
-        /* Blocked cells as horizontal runs, each run grown downwards while
-         * the rows below repeat it exactly: a few rectangles per wall rather
-         * than one per cell. */
-        int w = m->grid_w, h = m->grid_h, r, c;
-        uint8_t *done = calloc((size_t)w * (size_t)h, 1);
-        if (!done) {
+        /* A few rectangles per wall rather than one per cell. */
+        struct rect_out ro;
+        ro.fp = fp;
+        ro.ox = m->origin_x;
+        ro.oy = m->origin_y;
+        if (gadpp_host_grid_rects(m->grid, m->grid_w, m->grid_h, write_rect, &ro)) {
             fclose(fp);
             return gadpp_host_err(err, errlen, path, 0, "out of memory");
         }
-        for (r = 0; r < h; r++) {
-            for (c = 0; c < w; c++) {
-                int c1, r1;
-                size_t at = (size_t)r * (size_t)w + (size_t)c;
-                if (!m->grid[at] || done[at])
-                    continue;
-                c1 = c;
-                while (c1 + 1 < w && m->grid[at + (size_t)(c1 + 1 - c)] && !done[at + (size_t)(c1 + 1 - c)])
-                    c1++;
-                r1 = r;
-                for (;;) {
-                    int cc, ok = r1 + 1 < h;
-                    for (cc = c; ok && cc <= c1; cc++) {
-                        size_t a2 = (size_t)(r1 + 1) * (size_t)w + (size_t)cc;
-                        ok = m->grid[a2] && !done[a2];
-                    }
-                    /* The run must end exactly here too, or the next row's
-                     * longer run would be cut in odd pieces. */
-                    if (ok && c > 0 && m->grid[(size_t)(r1 + 1) * (size_t)w + (size_t)(c - 1)] &&
-                        !done[(size_t)(r1 + 1) * (size_t)w + (size_t)(c - 1)])
-                        ok = 0;
-                    if (ok && c1 + 1 < w && m->grid[(size_t)(r1 + 1) * (size_t)w + (size_t)(c1 + 1)])
-                        ok = 0;
-                    if (!ok)
-                        break;
-                    r1++;
-                }
-                {
-                    int rr, cc;
-                    for (rr = r; rr <= r1; rr++)
-                        for (cc = c; cc <= c1; cc++)
-                            done[(size_t)rr * (size_t)w + (size_t)cc] = 1;
-                }
-                fprintf(fp, "rect %.17g %.17g %.17g %.17g\n", m->origin_x + c, m->origin_y + r,
-                        m->origin_x + c1 + 1, m->origin_y + r1 + 1);
-            }
-        }
-        free(done);
     }
     bad = ferror(fp);
     if (fclose(fp) != 0 || bad)

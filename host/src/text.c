@@ -245,3 +245,48 @@ const char *gadpp_host_ext(const char *path)
     dot = strrchr(b, '.');
     return dot && dot != b ? dot + 1 : "";
 }
+
+int gadpp_host_grid_rects(const unsigned char *grid, int w, int h,
+                          void (*fn)(void *ctx, int c0, int r0, int c1, int r1), void *ctx)
+{
+    unsigned char *done;
+    int r, c;
+    if (w <= 0 || h <= 0)
+        return 0;
+    done = calloc((size_t)w * (size_t)h, 1);
+    if (!done)
+        return -1;
+#define AT(rr, cc) ((size_t)(rr) * (size_t)w + (size_t)(cc))
+    for (r = 0; r < h; r++) {
+        for (c = 0; c < w; c++) {
+            int c1, r1, rr, cc;
+            if (!grid[AT(r, c)] || done[AT(r, c)])
+                continue;
+            c1 = c;
+            while (c1 + 1 < w && grid[AT(r, c1 + 1)] && !done[AT(r, c1 + 1)])
+                c1++;
+            r1 = r;
+            for (;;) {
+                int ok = r1 + 1 < h;
+                for (cc = c; ok && cc <= c1; cc++)
+                    ok = grid[AT(r1 + 1, cc)] && !done[AT(r1 + 1, cc)];
+                /* Only rows whose run has exactly these ends: a longer run
+                 * below starts its own rectangle instead of being cut up. */
+                if (ok && c > 0 && grid[AT(r1 + 1, c - 1)] && !done[AT(r1 + 1, c - 1)])
+                    ok = 0;
+                if (ok && c1 + 1 < w && grid[AT(r1 + 1, c1 + 1)])
+                    ok = 0;
+                if (!ok)
+                    break;
+                r1++;
+            }
+            for (rr = r; rr <= r1; rr++)
+                for (cc = c; cc <= c1; cc++)
+                    done[AT(rr, cc)] = 1;
+            fn(ctx, c, r, c1, r1);
+        }
+    }
+#undef AT
+    free(done);
+    return 0;
+}

@@ -60,4 +60,11 @@ void gadpp_host_basename_noext(const char *path, char *out, size_t outlen);
 /// Lower-case extension of `path` after the last '.', or "" when none.
 const char *gadpp_host_ext(const char *path);
 
+/// Covers the blocked cells (non-zero bytes) of a w x h row-major grid with
+/// disjoint rectangles: horizontal runs, each grown down over the rows that
+/// repeat it exactly. Calls fn(ctx, c0, r0, c1, r1) for cells [c0..c1] x
+/// [r0..r1] inclusive. Returns 0, or -1 when out of memory.
+int gadpp_host_grid_rects(const unsigned char *grid, int w, int h,
+                          void (*fn)(void *ctx, int c0, int r0, int c1, int r1), void *ctx);
+
 #endif /* GADPP_HOST_TEXT_H */
