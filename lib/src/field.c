@@ -129,21 +129,22 @@ typedef struct seg {
     gadpp_real eps;
 } seg;
 
-/* Converts a world segment to grid units. The slack bounds the error of
- * (x - o) * (1/res) (about 2 ulps of (|x| + |o|) / res) and of the walk's
- * interpolation (a few ulps of the grid coordinates, which are no larger). */
+/* Converts a world segment to grid units. The inputs are what they are;
+ * what needs a slack is the rounding done here and in the walk: x - o and
+ * the product with 1/res each round to half an ulp of their result (and
+ * 1/res is itself rounded), about 2 ulps of |u| in all, and the walk's
+ * interpolation adds a few ulps of the largest grid coordinate. */
 static seg to_grid(const gadpp_field *f, gadpp_vec2 a, gadpp_vec2 b)
 {
     seg s;
-    gadpp_real inv = GADPP_REAL(1.0) / f->resolution;
-    gadpp_real mx, my;
+    gadpp_real inv = GADPP_REAL(1.0) / f->resolution, m;
     s.ax = (a.x - f->origin.x) * inv;
     s.ay = (a.y - f->origin.y) * inv;
     s.bx = (b.x - f->origin.x) * inv;
     s.by = (b.y - f->origin.y) * inv;
-    mx = gadpp_maxr(gadpp_fabs(a.x), gadpp_fabs(b.x)) + gadpp_fabs(f->origin.x);
-    my = gadpp_maxr(gadpp_fabs(a.y), gadpp_fabs(b.y)) + gadpp_fabs(f->origin.y);
-    s.eps = FIELD_EPS_ULPS * GADPP_REAL_EPS * (GADPP_REAL(1.0) + gadpp_maxr(mx, my) * inv);
+    m = gadpp_maxr(gadpp_maxr(gadpp_fabs(s.ax), gadpp_fabs(s.bx)),
+                   gadpp_maxr(gadpp_fabs(s.ay), gadpp_fabs(s.by)));
+    s.eps = FIELD_EPS_ULPS * GADPP_REAL_EPS * (GADPP_REAL(1.0) + m);
     return s;
 }
 
@@ -390,8 +391,7 @@ int gadpp_field_fill_circle(gadpp_field *f, gadpp_vec2 center, gadpp_real radius
         return GADPP_ERR_INVAL;
     if (!flags)
         return 0;
-    mag = gadpp_maxr(gadpp_fabs(center.x) + gadpp_fabs(f->origin.x),
-                     gadpp_fabs(center.y) + gadpp_fabs(f->origin.y)) * inv;
+    mag = gadpp_maxr(gadpp_fabs(cx), gadpp_fabs(cy));
     eps = FIELD_EPS_ULPS * GADPP_REAL_EPS * (GADPP_REAL(1.0) + mag + r);
     row0 = imax(0, iceil(cy - r - eps) - 1);
     row1 = imin(f->height - 1, ifloor(cy + r + eps));

@@ -517,12 +517,17 @@ static int ref_segment_free(const gadpp_field *f, double ax, double ay, double b
 
 static int n_seg_slack;
 
+/* Segment in world coordinates; the reference sees exactly the gadpp_real
+ * endpoints the field sees, moved to grid units in double. */
 static void check_segment(const gadpp_field *f, double ax, double ay, double bx, double by)
 {
-    double gap;
-    int ref = ref_segment_free(f, ax, ay, bx, by, GADPP_CELL_OBSTACLE, &gap);
-    int got = gadpp_field_segment_free(f, V(ax, ay), V(bx, by), GADPP_CELL_OBSTACLE);
-    int rev = gadpp_field_segment_free(f, V(bx, by), V(ax, ay), GADPP_CELL_OBSTACLE);
+    double gap, ox = (double)f->origin.x, oy = (double)f->origin.y, res = (double)f->resolution;
+    gadpp_vec2 a = V(ax, ay), b = V(bx, by);
+    int ref = ref_segment_free(f, ((double)a.x - ox) / res, ((double)a.y - oy) / res,
+                               ((double)b.x - ox) / res, ((double)b.y - oy) / res,
+                               GADPP_CELL_OBSTACLE, &gap);
+    int got = gadpp_field_segment_free(f, a, b, GADPP_CELL_OBSTACLE);
+    int rev = gadpp_field_segment_free(f, b, a, GADPP_CELL_OBSTACLE);
     assert_int_equal(got, rev);
     if (got && !ref)
         fail_msg("segment (%.9g,%.9g)-(%.9g,%.9g) called free but touches a blocked square",
@@ -670,6 +675,89 @@ static void test_segment_scaled(void **state)
     /* Along the edge y = 4 (top of (20,19)) to the right of the corner. */
     assert_int_equal(gadpp_field_segment_free(&f, V(0.02, 4.0), V(0.6, 4.0), GADPP_CELL_STATIC), 0);
     assert_int_equal(gadpp_field_segment_free(&f, V(0.06, 4.0), V(0.6, 4.0), GADPP_CELL_STATIC), 1);
+}
+
+/* Off-lattice frames: cell size and origin not representable in binary, so
+ * the world-to-grid transform rounds. Segments aimed exactly (in double) at
+ * the shared corner of a diagonal blocked pair, then rounded to gadpp_real,
+ * and random segments, against the double-precision reference. This is what
+ * the walk's rounding slack is for. */
+static void test_segment_rounding(void **state)
+{
+    gadpp_field f;
+    gadpp_rng r;
+    const double res = 0.07, ox = -37.3, oy = 12.9;
+    int blocked = 0;
+    (void)state;
+    gadpp_rng_seed(&r, 606);
+    assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, 50, 50, (gadpp_real)res, V(ox, oy)), 0);
+    n_seg_slack = 0;
+    for (int t = 0; t < 3000; t++) {
+        int cx = 2 + (int)urand(&r, 0, 46), cy = 2 + (int)urand(&r, 0, 46);
+        double wx = (double)(gadpp_real)ox + cx * (double)(gadpp_real)res;
+        double wy = (double)(gadpp_real)oy + cy * (double)(gadpp_real)res;
+        double a = urand(&r, 0, 2 * PI), l0 = urand(&r, 0.01, 1.5), l1 = urand(&r, 0.01, 1.5);
+        gadpp_field_clear(&f, GADPP_CELL_ANY);
+        /* Block the pair the segment would slip between at this slope. */
+        if ((cos(a) > 0) == (sin(a) > 0)) {
+            gadpp_field_set(&f, cx, cy - 1, GADPP_CELL_STATIC);
+            gadpp_field_set(&f, cx - 1, cy, GADPP_CELL_STATIC);
+        } else {
+            gadpp_field_set(&f, cx - 1, cy - 1, GADPP_CELL_STATIC);
+            gadpp_field_set(&f, cx, cy, GADPP_CELL_STATIC);
+        }
+        check_segment(&f, wx - l0 * cos(a), wy - l0 * sin(a), wx + l1 * cos(a), wy + l1 * sin(a));
+        blocked += !gadpp_field_segment_free(&f, V(wx - l0 * cos(a), wy - l0 * sin(a)),
+                                             V(wx + l1 * cos(a), wy + l1 * sin(a)), GADPP_CELL_STATIC);
+    }
+    /* Aimed at the corner, every one must be stopped. (The walk's cells
+     * form a 4-connected chain, so this holds whatever the rounding.) */
+    assert_int_equal(blocked, 3000);
+    /* Ending on a blocked cell's edge, or running along a grid line beside
+     * blocked cells, in random frames where the transform rounds the line a
+     * hair either side: whenever the rounded endpoints reach the blocked
+     * side in exact arithmetic, the field must call the segment blocked.
+     * (About 1 in 2000 of these is missed without the rounding slack.) */
+    for (int t = 0; t < 20000; t++) {
+        gadpp_field g;
+        int k = 1 + (int)urand(&r, 0, 48), vert = t & 1;
+        double gres, gline, gd, l, along, a2;
+        gadpp_vec2 p0, p1;
+        assert_int_equal(gadpp_field_init(&g, cells, sizeof cells, 50, 50,
+                                          (gadpp_real)urand(&r, 0.01, 0.21),
+                                          V(urand(&r, -50, 50), urand(&r, -50, 50))), 0);
+        gres = (double)g.resolution;
+        for (int i = 0; i < 50; i++) {
+            if (vert)
+                gadpp_field_set(&g, i, k, GADPP_CELL_STATIC);   /* row above the line y */
+            else
+                gadpp_field_set(&g, k, i, GADPP_CELL_STATIC);   /* column right of the line x */
+        }
+        gline = (double)(vert ? g.origin.y : g.origin.x) + k * gres;
+        l = urand(&r, 0.05, 2) * gres;
+        along = (double)(vert ? g.origin.x : g.origin.y) + urand(&r, 1, 48) * gres;
+        a2 = along + urand(&r, -0.5, 0.5) * gres;
+        if (t & 2) { /* perpendicular, ending on the line */
+            p0 = vert ? V(along, gline - l) : V(gline - l, along);
+            p1 = vert ? V(a2, gline) : V(gline, a2);
+        } else {     /* along the line */
+            p0 = vert ? V(along, gline) : V(gline, along);
+            p1 = vert ? V(a2, gline) : V(gline, a2);
+        }
+        gd = ((double)(vert ? p1.y : p1.x) - (double)(vert ? g.origin.y : g.origin.x)) / gres;
+        if (gd >= k)
+            assert_int_equal(gadpp_field_segment_free(&g, p0, p1, GADPP_CELL_STATIC), 0);
+        if (t < 1000)
+            check_segment(&g, (double)p0.x, (double)p0.y, (double)p1.x, (double)p1.y);
+    }
+    assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, 50, 50, (gadpp_real)res, V(ox, oy)), 0);
+    gadpp_field_clear(&f, GADPP_CELL_ANY);
+    random_fill(&f, &r, 0.1);
+    for (int t = 0; t < 3000; t++) {
+        double ax = ox + urand(&r, -0.1, 3.6), ay = oy + urand(&r, -0.1, 3.6);
+        double a = urand(&r, 0, 2 * PI), l = urand(&r, 0, 2);
+        check_segment(&f, ax, ay, ax + l * cos(a), ay + l * sin(a));
+    }
 }
 
 static void test_polyline(void **state)
@@ -1020,6 +1108,7 @@ int main(void)
         cmocka_unit_test(test_segment_thin_wall),
         cmocka_unit_test(test_segment_random),
         cmocka_unit_test(test_segment_scaled),
+        cmocka_unit_test(test_segment_rounding),
         cmocka_unit_test(test_polyline),
         cmocka_unit_test(test_clearance_random),
         cmocka_unit_test(test_clearance_known),
