@@ -9,15 +9,25 @@
  * At reset the core loads MSP from word 0 and PC from word 1 of the table
  * at address 0 (VTOR = 0), so .isr_vector must come first.
  *
- * RAM, from the bottom: .data, .bss, then the heap (newlib _sbrk grows it
- * from `end` up to __heap_limit), then the stack region at the very top,
- * [__stack_limit, _estack), of __stack_size bytes. Two symbols can be set
- * from the link line, because a PROVIDE gives way to --defsym:
- *   __stack_size  bytes reserved for the main stack        [32 KiB]
- *   __heap_min    bytes the heap must at least have        [0]
- * The link fails with "RAM overflow" when .data + .bss + __heap_min +
- * __stack_size do not fit, so an oversized static buffer is caught at build
- * time, never at run time.
+ * RAM, from the bottom: .data, .bss, the heap (newlib _sbrk grows it from
+ * `end` up to __heap_limit), the handler stack, and the thread stack at the
+ * very top:
+ *   [__handler_stack_limit, __stack_limit)  MSP: exceptions and interrupts
+ *   [__stack_limit, _estack)                PSP: main() and everything it calls
+ * Reset_Handler runs main() on the process stack (PSP), so that when the
+ * thread stack overflows, the fault can still be taken and reported on the
+ * separate handler stack. The lowest __stack_guard_size bytes of the thread
+ * stack, [__stack_limit, __stack_guard_end), are an MPU no-access region:
+ * running into them faults at once ("stack overflow" on stderr, exit 99)
+ * instead of silently overwriting the heap and .bss. (A frame larger than
+ * the guard can still jump past it; the stack meter in port.c reports a
+ * region used to its end.) Symbols that can be set from the link line,
+ * because a PROVIDE gives way to --defsym:
+ *   __stack_size          thread stack, guard included, multiple of 256  [32 KiB]
+ *   __handler_stack_size  handler stack, multiple of 8                   [4 KiB]
+ *   __heap_min            bytes the heap must at least have              [0]
+ * The link fails with "RAM overflow" when .data + .bss + __heap_min + both
+ * stacks do not fit, so an oversized static buffer is caught at build time.
  *
  * How to link a program against it (see lib/port/cortex-m4/port.mk):
  *   arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 \
@@ -42,10 +52,15 @@ MEMORY
 }
 
 PROVIDE(__stack_size = 32K);
+PROVIDE(__handler_stack_size = 4K);
 PROVIDE(__heap_min = 0);
+__stack_guard_size = 256;                  /* power of two: the MPU region's size and alignment */
 
-_estack = ORIGIN(RAM) + LENGTH(RAM);       /* initial MSP; 8-byte aligned (AAPCS) */
-__stack_limit = _estack - __stack_size;    /* lowest address the stack may use */
+_estack = ORIGIN(RAM) + LENGTH(RAM);       /* top of the thread stack (PSP) */
+__stack_limit = _estack - __stack_size;    /* its lowest address; the guard starts here */
+__stack_guard_end = __stack_limit + __stack_guard_size;
+__handler_stack_top = __stack_limit;       /* initial MSP, word 0 of the vector table */
+__handler_stack_limit = __handler_stack_top - __handler_stack_size;
 
 SECTIONS
 {
@@ -88,10 +103,13 @@ SECTIONS
 
   . = ALIGN(8);
   end = .; __end__ = .; _end = .;          /* newlib _sbrk: the heap starts here */
-  __heap_limit = __stack_limit;            /* librdimon's _sbrk stops here */
+  __heap_limit = __handler_stack_limit;    /* librdimon's _sbrk stops here */
   __stack = _estack;                       /* for newlib code that asks for it */
 
-  ASSERT(__stack_size % 8 == 0, "__stack_size must be a multiple of 8 (AAPCS stack alignment)")
-  ASSERT(end + __heap_min <= __stack_limit,
-         "RAM overflow: .data + .bss + __heap_min + __stack_size exceed the board's RAM")
+  ASSERT(__stack_size % __stack_guard_size == 0,
+         "__stack_size must be a multiple of 256 (the MPU guard region's alignment)")
+  ASSERT(__stack_size >= 2 * __stack_guard_size, "__stack_size must be at least 512")
+  ASSERT(__handler_stack_size % 8 == 0, "__handler_stack_size must be a multiple of 8 (AAPCS)")
+  ASSERT(end + __heap_min <= __handler_stack_limit,
+         "RAM overflow: .data + .bss + __heap_min + __handler_stack_size + __stack_size exceed the board's RAM")
 }

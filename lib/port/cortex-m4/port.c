@@ -16,7 +16,7 @@
 
 #define STACK_PATTERN 0xC5A5C5A5u
 
-extern uint32_t __stack_limit, _estack;
+extern uint32_t __stack_guard_end, _estack;
 
 static volatile uint32_t tick_wraps;
 static uint32_t *paint_top; /* highest painted word + 1 */
@@ -75,7 +75,7 @@ void gadpp_port_stack_paint(void)
     /* Below the stack pointer nothing is live (AAPCS has no red zone), so
      * everything from there down to the limit can be overwritten; stop a
      * few words short so this function's own pushes are not in the way. */
-    volatile uint32_t *p = &__stack_limit;
+    volatile uint32_t *p = &__stack_guard_end;
     uint32_t *top;
     paint_sp = current_sp();
     top = paint_sp - 8;
@@ -87,7 +87,7 @@ void gadpp_port_stack_paint(void)
 /* Lowest word that lost the pattern, or paint_top when none did. */
 static const volatile uint32_t *lowest_touched(void)
 {
-    const volatile uint32_t *p = &__stack_limit;
+    const volatile uint32_t *p = &__stack_guard_end;
     while (p < paint_top && *p == STACK_PATTERN)
         p++;
     return p;
@@ -111,5 +111,5 @@ uint32_t gadpp_port_stack_depth(void)
 
 uint32_t gadpp_port_stack_size(void)
 {
-    return (uint32_t)((char *)&_estack - (char *)&__stack_limit);
+    return (uint32_t)((char *)&_estack - (char *)&__stack_guard_end);
 }

@@ -26,7 +26,8 @@ void gadpp_port_ticks_start(void);
 /// SysTick ticks since gadpp_port_ticks_start(), wraps included.
 uint64_t gadpp_port_ticks(void);
 
-/// Fills the unused part of the main stack, from __stack_limit up to just
+/// Fills the unused part of the thread stack, from the top of its MPU guard
+/// (__stack_guard_end) up to just
 /// below the caller's stack pointer, with a known pattern. Call it right
 /// before the code to measure, from the same function that then calls it.
 void gadpp_port_stack_paint(void);
@@ -34,16 +35,17 @@ void gadpp_port_stack_paint(void);
 /// Bytes of stack used below the point where gadpp_port_stack_paint() was
 /// called, found as the lowest word that lost the pattern (a high-water
 /// mark, exact to 4 bytes; interrupts that ran meanwhile are included).
-/// Returns the whole region size when the pattern is gone down to
-/// __stack_limit (an overflow may have happened).
+/// Returns the whole usable region when the pattern is gone down to the
+/// guard (an overflow may have happened).
 uint32_t gadpp_port_stack_peak(void);
 
-/// Deepest the main stack has been since gadpp_port_stack_paint(), in bytes
+/// Deepest the thread stack has been since gadpp_port_stack_paint(), in bytes
 /// from its top (_estack): the stack region a program needs for what ran
 /// since the paint, its callers' frames included. 0 before any paint.
 uint32_t gadpp_port_stack_depth(void);
 
-/// Bytes of the stack region (__stack_size in the linker script).
+/// Usable bytes of the thread stack: __stack_size in the linker script less
+/// the guard. gadpp_port_stack_depth() reaching it means the stack ran out.
 uint32_t gadpp_port_stack_size(void);
 
 #endif /* GADPP_PORT_CORTEX_M4_H */

@@ -34,18 +34,27 @@ $(BUILD)/cortex-m4/port/%.o: $(PORT_M4_DIR)/%.c
 	$(ARM_CC) $(PORT_M4_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
 
-# The port's own check (see selftest.c), and the linker script's RAM
-# overflow ASSERT: a stack as big as the whole RAM must not link.
+# The port's own checks (see selftest.c): counters and meter, a fault, a
+# stack overflow caught by the MPU guard, and the linker script's RAM
+# overflow ASSERT (a stack as big as the whole RAM must not link).
 PORT_M4_SELFTEST := $(BUILD)/cortex-m4/port/selftest.elf
-$(PORT_M4_SELFTEST): $(BUILD)/cortex-m4/port/selftest.o $(PORT_M4_OBJS) $(PORT_M4_LD)
-	$(ARM_CC) $(ARM_ARCH) -o $@ $(BUILD)/cortex-m4/port/selftest.o $(PORT_M4_OBJS) $(PORT_M4_LDFLAGS)
+PORT_M4_OVERFLOW := $(BUILD)/cortex-m4/port/selftest-overflow.elf
+$(BUILD)/cortex-m4/port/selftest-overflow.o: $(PORT_M4_DIR)/selftest.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(PORT_M4_CFLAGS) -DSELFTEST_OVERFLOW $(DEPFLAGS) -c $< -o $@
+$(BUILD)/cortex-m4/port/selftest%elf: $(BUILD)/cortex-m4/port/selftest%o $(PORT_M4_OBJS) $(PORT_M4_LD)
+	$(ARM_CC) $(ARM_ARCH) -o $@ $< $(PORT_M4_OBJS) $(PORT_M4_LDFLAGS)
 
 .PHONY: test-port-m4
-test-port-m4: $(PORT_M4_SELFTEST)
+test-port-m4: $(PORT_M4_SELFTEST) $(PORT_M4_OVERFLOW)
 	@rc=0; $(QEMU_M4) $(PORT_M4_SELFTEST) < /dev/null > $(PORT_M4_SELFTEST).out 2>&1 || rc=$$?; \
 	  cat $(PORT_M4_SELFTEST).out; \
-	  grep -q '^selftest: ok' $(PORT_M4_SELFTEST).out && grep -q '^FAULT: exception 3 (HardFault)' $(PORT_M4_SELFTEST).out \
-	    && [ $$rc -eq 99 ] || { echo "test-port-m4: FAILED (exit $$rc, want the checks ok and a fault with 99)"; exit 1; }
+	  grep -q '^selftest: ok' $(PORT_M4_SELFTEST).out && grep -q '^FAULT: exception 6 (UsageFault)' $(PORT_M4_SELFTEST).out \
+	    && [ $$rc -eq 99 ] || { echo "test-port-m4: FAILED (exit $$rc, want the checks ok and a UsageFault with 99)"; exit 1; }
+	@rc=0; $(QEMU_M4) $(PORT_M4_OVERFLOW) < /dev/null > $(PORT_M4_OVERFLOW).out 2>&1 || rc=$$?; \
+	  cat $(PORT_M4_OVERFLOW).out; \
+	  grep -q '^FAULT: stack overflow' $(PORT_M4_OVERFLOW).out && [ $$rc -eq 99 ] \
+	    || { echo "test-port-m4: FAILED (exit $$rc, want the overflow reported with 99)"; exit 1; }
 	@if $(ARM_CC) $(ARM_ARCH) -o $(BUILD)/cortex-m4/port/overflow.elf $(BUILD)/cortex-m4/port/selftest.o \
 	     $(PORT_M4_OBJS) $(PORT_M4_LDFLAGS) -Wl,--defsym=__stack_size=0x400000 > $(BUILD)/cortex-m4/port/overflow.log 2>&1; then \
 	   echo "test-port-m4: FAILED: a 4 MiB stack linked"; exit 1; \

@@ -5,12 +5,35 @@
  * at GADPP_PORT_INSNS_PER_TICK across its 24-bit wrap, the stack meter
  * exact to a few words, and a fault reported with exit status 99.
  *
- * Prints "selftest: ok" and then faults on purpose (udf): the make target
- * wants both that line and the fault report, and exit status 99.
+ * Prints "selftest: ok" and then faults on purpose (udf, a UsageFault): the
+ * make target wants both that line and the fault report, and exit status
+ * 99. Built with -DSELFTEST_OVERFLOW it instead recurses until the thread
+ * stack hits its MPU guard, which must be reported as a stack overflow.
  */
 #include <stdint.h>
 #include <stdio.h>
 #include "port.h"
+
+#ifdef SELFTEST_OVERFLOW
+/* Each level keeps 64 bytes live across the call, so it cannot become a
+ * loop, and eventually writes into the guard. */
+static __attribute__((noinline)) uint32_t recurse(uint32_t n)
+{
+    volatile uint32_t pad[16];
+    pad[0] = n;
+    pad[15] = n + 1u;
+    return n == 0 ? pad[0] : recurse(n - 1u) + pad[15];
+}
+
+int main(void)
+{
+    printf("selftest: recursing into the stack guard\n");
+    fflush(stdout);
+    printf("selftest: recursion returned %lu: the guard did not stop it\n",
+           (unsigned long)recurse(0xffffffffu));
+    return 2;
+}
+#else
 
 static int failures;
 static uint32_t data_word = 0x12345678u;
@@ -73,8 +96,8 @@ int main(void)
     check(within(insns, 800000000u, 200), "SysTick across the 24-bit wrap",
           (unsigned long)insns, 800000000ul);
 
-    check(gadpp_port_stack_size() == 32768u, "stack region (default __stack_size)",
-          gadpp_port_stack_size(), 32768ul);
+    check(gadpp_port_stack_size() == 32768u - 256u, "usable stack (32 KiB less the guard)",
+          gadpp_port_stack_size(), 32768ul - 256ul);
     gadpp_port_stack_paint();
     (void)use_stack(3000u);
     peak = gadpp_port_stack_peak();
@@ -95,3 +118,4 @@ int main(void)
     printf("selftest: the fault did not stop the program\n");
     return 2;
 }
+#endif
