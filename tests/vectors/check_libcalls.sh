@@ -18,11 +18,14 @@ soft=""
 while read -r obj sym; do
     if grep -qxF "$sym" <<< "$defined"; then continue; fi
     if [[ $sym =~ $allowed ]]; then continue; fi
-    if [[ $sym == __aeabi_* ]]; then soft="$soft $obj:$sym"; continue; fi
+    if [[ $sym == __aeabi_* ]]; then
+        [[ " $soft " == *" $obj "* ]] || soft="$soft $obj"
+        continue
+    fi
     echo "check_libcalls: $obj calls $sym, outside sqrt/floor/fabs: results may differ between C libraries"
     bad=1
 done < <("$nm" -u "$lib" | awk '/:$/ { obj = $1; sub(":$", "", obj); next } NF == 2 && $1 == "U" { print obj, $2 }')
-[ -z "$soft" ] || echo "check_libcalls: note: soft-float double helpers used by$soft"
+[ -z "$soft" ] || echo "check_libcalls: note: libgcc helpers (__aeabi_*: soft double, 64-bit division) in$soft"
 if [ $bad -eq 0 ]; then
     echo "check_libcalls: $(basename "$lib") calls nothing outside itself but sqrt/floor/fabs and mem*"
 fi
