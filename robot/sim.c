@@ -241,6 +241,34 @@ void robot_sim_fill_state(const robot_sim *m, gadpp_robot_state_t *out)
     out->collisions = robot_world_collisions(m->world);
 }
 
+int robot_sim_fill_truth(const robot_sim *m, gadpp_obstacle_t *obs, double *vx, double *vy,
+                         int cap)
+{
+    int i, j, k = 0, n = robot_world_n_obstacles(m->world);
+    for (i = 0; i < n && k < cap; i++) {
+        robot_world_obstacle o;
+        gadpp_obstacle_t *g = &obs[k];
+        if (robot_world_get_obstacle(m->world, i, &o) < 0 || !o.present)
+            continue;
+        g->id = o.id;
+        g->shape = (int8_t)(o.shape ? GADPP_OBSTACLE_T_SHAPE_POLYGON : GADPP_OBSTACLE_T_SHAPE_CIRCLE);
+        g->x = o.x;
+        g->y = o.y;
+        g->vx = o.vx;
+        g->vy = o.vy;
+        g->radius = o.radius;
+        g->n_vertices = (int16_t)(o.shape ? o.n_vertices : 0);
+        g->vertex_x = vx + (size_t)k * GADPP_SCN_MAX_VERTICES;
+        g->vertex_y = vy + (size_t)k * GADPP_SCN_MAX_VERTICES;
+        for (j = 0; j < g->n_vertices; j++) {
+            g->vertex_x[j] = o.vertices[j].x;
+            g->vertex_y[j] = o.vertices[j].y;
+        }
+        k++;
+    }
+    return k;
+}
+
 /* JSON strings here are scenario names and our own messages; escape what
  * JSON requires anyway, so a quote in a reason cannot break the file. */
 static void json_str(FILE *f, const char *s)

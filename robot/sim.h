@@ -20,6 +20,7 @@
 
 #include <gadpp_host/scenario.h>
 
+#include "gadpp_obstacle_t.h"
 #include "gadpp_robot_state_t.h"
 
 #include "controller.h"
@@ -95,6 +96,12 @@ int robot_sim_success(const robot_sim *m);
 
 /// Fills the state fields of a robot_state_t (not the header).
 void robot_sim_fill_state(const robot_sim *m, gadpp_robot_state_t *out);
+
+/// Ground truth: fills obs[0..] with the scripted obstacles present now (at
+/// most `cap`), their vertices in vx/vy[i * GADPP_SCN_MAX_VERTICES ..].
+/// Returns how many were filled.
+int robot_sim_fill_truth(const robot_sim *m, gadpp_obstacle_t *obs, double *vx, double *vy,
+                         int cap);
 
 /// Writes the JSON summary to `f`, with wall-clock seconds the run took.
 void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s);

@@ -1,0 +1,300 @@
+/*
+ * main.c - gadpp-robot: the robot and its world as one process.
+ *
+ *   gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]
+ *               [--speedup K] [--epoch-us US] [--safety-off] [--quiet]
+ *
+ * Steps the world at a fixed 60 Hz of simulation time, paced to the shared
+ * clock (simclock.h: GADPP_EPOCH_US / GADPP_SPEEDUP, or the flags), takes
+ * paths from GADPP_PATH, publishes robot_state_t on GADPP_ROBOT_STATE at
+ * 20 Hz and ground_truth_t on GADPP_TRUTH at the sensing rate (at least
+ * 10 Hz). Ends on arrival, the scenario's duration, or SIGINT/SIGTERM;
+ * writes the summary; exits 0 only when it arrived without a collision.
+ */
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/select.h>
+#include <unistd.h>
+
+#include <lcm/lcm.h>
+
+#include <gadpp_host/channels.h>
+#include <gadpp_host/scenario.h>
+#include <gadpp_host/simclock.h>
+
+#include "gadpp_ground_truth_t.h"
+#include "gadpp_robot_state_t.h"
+
+#include "sim.h"
+
+#define MAX_TRUTH 256
+/* Steps run back to back at most before the process handles messages
+ * again, when it has fallen behind the clock (10 s of sim time). */
+#define MAX_CATCHUP 600
+
+static volatile sig_atomic_t g_stop;
+
+static void on_signal(int sig)
+{
+    g_stop = sig;
+}
+
+typedef struct app {
+    robot_sim sim;
+    lcm_t *lcm;
+    int64_t boot_id;
+    int64_t seq_state, seq_truth;
+    gadpp_obstacle_t obs[MAX_TRUTH];
+    double vx[MAX_TRUTH * GADPP_SCN_MAX_VERTICES], vy[MAX_TRUTH * GADPP_SCN_MAX_VERTICES];
+    int quiet;
+} app;
+
+static void on_path(const lcm_recv_buf_t *rb, const char *chan, void *user)
+{
+    app *a = user;
+    robot_path_verdict v = robot_sim_offer_bytes(&a->sim, rb->data, rb->data_size);
+    (void)chan;
+    if (!a->quiet)
+        fprintf(stderr, "gadpp-robot: t=%.2f path plan %lld: %s%s%s\n",
+                robot_world_time(a->sim.world), (long long)a->sim.acc.msg_plan,
+                robot_path_verdict_name(v), v == ROBOT_PATH_OK ? "" : ": ",
+                v == ROBOT_PATH_OK ? "" : a->sim.acc.reason);
+}
+
+static gadpp_header_t header(const app *a, int32_t sender, int64_t seq)
+{
+    gadpp_header_t h;
+    memset(&h, 0, sizeof h);
+    h.version = GADPP_HEADER_T_VERSION;
+    h.sender = sender;
+    h.seq = seq;
+    h.utime = (int64_t)llround(robot_world_time(a->sim.world) * 1e6);
+    h.boot_id = a->boot_id;
+    return h;
+}
+
+static void publish_state(app *a)
+{
+    gadpp_robot_state_t m;
+    memset(&m, 0, sizeof m);
+    m.hdr = header(a, GADPP_SENDER_ROBOT, ++a->seq_state);
+    robot_sim_fill_state(&a->sim, &m);
+    gadpp_robot_state_t_publish(a->lcm, GADPP_CHAN_ROBOT_STATE, &m);
+}
+
+static void publish_truth(app *a)
+{
+    gadpp_ground_truth_t m;
+    memset(&m, 0, sizeof m);
+    m.hdr = header(a, GADPP_SENDER_WORLD, ++a->seq_truth);
+    m.n_obstacles = (int16_t)robot_sim_fill_truth(&a->sim, a->obs, a->vx, a->vy, MAX_TRUTH);
+    m.obstacles = a->obs;
+    gadpp_ground_truth_t_publish(a->lcm, GADPP_CHAN_TRUTH, &m);
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]\n"
+               "                   [--speedup K] [--epoch-us US] [--safety-off] [--quiet]\n");
+}
+
+static int parse_double(const char *opt, const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    *out = strtod(s, &end);
+    if (end == s || *end || errno || !isfinite(*out)) {
+        fprintf(stderr, "gadpp-robot: %s \"%s\": not a number\n", opt, s);
+        return -1;
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    static app a; /* large (truth buffers): static, not on the stack */
+    const char *scn_path = NULL, *url = NULL, *summary = NULL;
+    double speedup = 0, epoch = -1;
+    int safety_off = 0, i, rc = 1;
+    char err[512];
+    gadpp_scenario scn;
+    gadpp_simclock clk;
+    robot_sim_options opt;
+    lcm_subscription_t *sub;
+    struct sigaction sa;
+    int64_t mono0;
+    long state_every, truth_every;
+    double dt, sense;
+    FILE *f;
+
+    for (i = 1; i < argc; i++) {
+        const char *o = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
+            usage(stdout);
+            return 0;
+        } else if (!strcmp(o, "--safety-off")) {
+            safety_off = 1;
+        } else if (!strcmp(o, "--quiet")) {
+            a.quiet = 1;
+        } else if (!v) {
+            fprintf(stderr, "gadpp-robot: %s needs a value\n", o);
+            usage(stderr);
+            return 2;
+        } else if (!strcmp(o, "--scenario")) {
+            scn_path = argv[++i];
+        } else if (!strcmp(o, "--lcm-url")) {
+            url = argv[++i];
+        } else if (!strcmp(o, "--summary")) {
+            summary = argv[++i];
+        } else if (!strcmp(o, "--speedup")) {
+            if (parse_double(o, argv[++i], &speedup) < 0 || speedup < 1e-3 || speedup > 1e4) {
+                fprintf(stderr, "gadpp-robot: --speedup must be in [0.001, 10000]\n");
+                return 2;
+            }
+        } else if (!strcmp(o, "--epoch-us")) {
+            if (parse_double(o, argv[++i], &epoch) < 0 || epoch < 0) {
+                fprintf(stderr, "gadpp-robot: --epoch-us must be wall-clock microseconds\n");
+                return 2;
+            }
+        } else {
+            fprintf(stderr, "gadpp-robot: unknown option %s\n", o);
+            usage(stderr);
+            return 2;
+        }
+    }
+    if (!scn_path) {
+        fprintf(stderr, "gadpp-robot: --scenario FILE is required\n");
+        usage(stderr);
+        return 2;
+    }
+    if (gadpp_simclock_from_env(&clk, err, (int)sizeof err) < 0) {
+        fprintf(stderr, "gadpp-robot: %s\n", err);
+        return 2;
+    }
+    if (speedup > 0)
+        clk.speedup = speedup;
+    if (epoch >= 0)
+        clk.epoch_us = (int64_t)epoch;
+    if (gadpp_scenario_load(scn_path, &scn, err, sizeof err) < 0) {
+        fprintf(stderr, "gadpp-robot: %s\n", err);
+        return 2;
+    }
+
+    memset(&opt, 0, sizeof opt);
+    opt.world.safety_off = safety_off;
+    /* The run starts now on the shared clock (a launcher may have set the
+     * epoch a little earlier); scripted obstacles are placed for that time. */
+    opt.t0 = fmax(0.0, (double)gadpp_simclock_now_us(&clk) / 1e6);
+    if (robot_sim_init(&a.sim, &scn, &opt, err, sizeof err) < 0) {
+        fprintf(stderr, "gadpp-robot: %s\n", err);
+        gadpp_scenario_free(&scn);
+        return 2;
+    }
+    if (!url && !getenv("LCM_DEFAULT_URL"))
+        url = GADPP_LCM_URL_DEFAULT;
+    a.lcm = lcm_create(url);
+    if (!a.lcm) {
+        fprintf(stderr, "gadpp-robot: lcm_create(%s) failed (is there a multicast route?)\n",
+                url ? url : getenv("LCM_DEFAULT_URL"));
+        goto out;
+    }
+    /* Raw subscription: the bytes go through the robot's own checks before
+     * LCM's decoder sees them (path_accept.h). */
+    sub = lcm_subscribe(a.lcm, GADPP_CHAN_PATH, on_path, &a);
+    if (!sub) {
+        fprintf(stderr, "gadpp-robot: cannot subscribe to %s\n", GADPP_CHAN_PATH);
+        goto out;
+    }
+    a.boot_id = gadpp_wall_us() ^ ((int64_t)getpid() << 40);
+
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    dt = robot_world_dt(a.sim.world);
+    sense = scn.sense_period > 0 && scn.sense_period < 0.1 ? scn.sense_period : 0.1;
+    state_every = lround(1.0 / (20.0 * dt));
+    truth_every = lround(sense / dt);
+    if (state_every < 1)
+        state_every = 1;
+    if (truth_every < 1)
+        truth_every = 1;
+    if (!a.quiet)
+        fprintf(stderr, "gadpp-robot: %s, start (%.2f, %.2f) goal (%.2f, %.2f), %d obstacles, "
+                "%d bodies, t0 %.2f s, speed-up %g\n", scn.name, scn.start.x, scn.start.y,
+                scn.goal.x, scn.goal.y, scn.n_obstacles, robot_world_body_count(a.sim.world),
+                opt.t0, clk.speedup);
+    mono0 = gadpp_mono_us();
+    publish_state(&a);
+    publish_truth(&a);
+
+    while (!a.sim.done && !g_stop) {
+        double now = (double)gadpp_simclock_now_us(&clk) / 1e6;
+        int n = 0;
+        int64_t next_wall, wait;
+        int fd;
+        fd_set rd;
+        struct timeval tv;
+
+        while (!a.sim.done && robot_world_time(a.sim.world) + dt <= now && n < MAX_CATCHUP) {
+            robot_sim_step(&a.sim);
+            n++;
+            if (a.sim.steps % state_every == 0)
+                publish_state(&a);
+            if (a.sim.steps % truth_every == 0)
+                publish_truth(&a);
+        }
+        if (a.sim.done)
+            break;
+        next_wall = clk.epoch_us + gadpp_simclock_wall_for(
+                        &clk, (int64_t)llround((robot_world_time(a.sim.world) + dt) * 1e6));
+        wait = next_wall - gadpp_wall_us();
+        if (wait < 0)
+            wait = 0;
+        fd = lcm_get_fileno(a.lcm);
+        FD_ZERO(&rd);
+        FD_SET(fd, &rd);
+        tv.tv_sec = (time_t)(wait / 1000000);
+        tv.tv_usec = (suseconds_t)(wait % 1000000);
+        if (select(fd + 1, &rd, NULL, NULL, &tv) > 0 && FD_ISSET(fd, &rd))
+            lcm_handle(a.lcm);
+    }
+    if (g_stop)
+        robot_sim_finish(&a.sim, g_stop == SIGINT ? "stopped by SIGINT" : "stopped by SIGTERM");
+    /* Last word for the base station: three copies, multicast may drop one. */
+    for (i = 0; i < 3; i++)
+        publish_state(&a);
+
+    if (summary) {
+        f = fopen(summary, "w");
+        if (!f) {
+            fprintf(stderr, "gadpp-robot: cannot write %s: %s\n", summary, strerror(errno));
+        } else {
+            robot_sim_write_summary(&a.sim, f, (double)(gadpp_mono_us() - mono0) / 1e6);
+            if (fclose(f) != 0)
+                fprintf(stderr, "gadpp-robot: writing %s: %s\n", summary, strerror(errno));
+        }
+    }
+    if (robot_sim_success(&a.sim)) {
+        rc = 0;
+        if (!a.quiet)
+            fprintf(stderr, "gadpp-robot: arrived at t=%.2f s, %.2f m driven, no collision\n",
+                    a.sim.t_end, robot_world_distance(a.sim.world));
+    } else {
+        fprintf(stderr, "gadpp-robot: failed: %s; status %s, %d collision(s)\n", a.sim.reason,
+                robot_sim_status_name(a.sim.status), robot_world_collisions(a.sim.world));
+    }
+out:
+    if (a.lcm)
+        lcm_destroy(a.lcm);
+    robot_sim_free(&a.sim);
+    gadpp_scenario_free(&scn);
+    return rc;
+}

@@ -1,0 +1,319 @@
+/*
+ * pathsend.c - gadpp-path-send: publish one path_t, as a base station would.
+ *
+ *   gadpp-path-send (--points FILE | --line "X,Y X,Y ...") --plan-id N
+ *                   [--seq S] [--boot-id B] [--sender ID] [--ctrl-only DEGREE]
+ *                   [--wait-state SECONDS] [--after-sim T] [--lcm-url URL]
+ *
+ * FILE is either text ("x y" per line, '#' comments) or JSON: the numbers
+ * of the first array after a "points" key (or of the first array in the
+ * file), read as x, y pairs: [[x, y], ...] or [x, y, x, y, ...].
+ * --ctrl-only sends the points as the control points of a composite Bezier
+ * of that degree and no polyline (the robot flattens them).
+ * --wait-state waits up to SECONDS for a robot_state_t first (multicast has
+ * no history: a path sent before the robot listens is lost); --after-sim
+ * also waits until the robot's state says sim time >= T seconds.
+ * The defaults (seq = plan id, boot id 1, sender 1000) make separate runs
+ * look like one base station boot, so the robot's seq rules apply to them.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <lcm/lcm.h>
+
+#include <gadpp_host/channels.h>
+#include <gadpp_host/simclock.h>
+
+#include "gadpp_path_t.h"
+#include "gadpp_robot_state_t.h"
+
+#define MAX_POINTS 8192
+
+static double g_x[MAX_POINTS], g_y[MAX_POINTS];
+
+static int parse_int64(const char *opt, const char *s, long long *out)
+{
+    char *end;
+    errno = 0;
+    *out = strtoll(s, &end, 10);
+    if (end == s || *end || errno) {
+        fprintf(stderr, "gadpp-path-send: %s \"%s\": not an integer\n", opt, s);
+        return -1;
+    }
+    return 0;
+}
+
+/* Numbers of one JSON array (nested arrays flattened), from *p at '['. */
+static int json_numbers(const char *p, double *v, int cap, const char *name)
+{
+    int depth = 0, n = 0;
+    for (; *p; p++) {
+        if (*p == '[') {
+            depth++;
+        } else if (*p == ']') {
+            if (--depth == 0)
+                return n;
+        } else if (depth > 0 && (*p == '-' || *p == '+' || *p == '.' || (*p >= '0' && *p <= '9'))) {
+            char *end;
+            double d = strtod(p, &end);
+            if (end == p || !isfinite(d)) {
+                fprintf(stderr, "gadpp-path-send: %s: bad number near \"%.12s\"\n", name, p);
+                return -1;
+            }
+            if (n == cap) {
+                fprintf(stderr, "gadpp-path-send: %s: more than %d numbers\n", name, cap);
+                return -1;
+            }
+            v[n++] = d;
+            p = end - 1;
+        } else if (depth > 0 && !(*p == ',' || *p == ' ' || *p == '\t' || *p == '\n' ||
+                                  *p == '\r')) {
+            fprintf(stderr, "gadpp-path-send: %s: unexpected '%c' in the points array\n",
+                    name, *p);
+            return -1;
+        }
+    }
+    fprintf(stderr, "gadpp-path-send: %s: unterminated array\n", name);
+    return -1;
+}
+
+/* Reads FILE into g_x/g_y; returns the number of points or -1. */
+static int read_points(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    static char buf[1 << 20];
+    static double v[2 * MAX_POINTS];
+    size_t len;
+    int n, i;
+    const char *p;
+    if (!f) {
+        fprintf(stderr, "gadpp-path-send: %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    len = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[len] = '\0';
+    p = buf;
+    while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r')
+        p++;
+    if (*p == '[' || *p == '{') {
+        const char *k = strstr(p, "\"points\"");
+        const char *a = strchr(k ? k : p, '[');
+        if (!a) {
+            fprintf(stderr, "gadpp-path-send: %s: no points array\n", path);
+            return -1;
+        }
+        n = json_numbers(a, v, 2 * MAX_POINTS, path);
+        if (n < 0)
+            return -1;
+    } else {
+        /* text: "x y" per line */
+        char *line, *save = NULL;
+        int ln = 0;
+        n = 0;
+        for (line = strtok_r(buf, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
+            char *h = strchr(line, '#'), *end;
+            double x, y;
+            ln++;
+            if (h)
+                *h = '\0';
+            while (*line == ' ' || *line == '\t' || *line == '\r')
+                line++;
+            if (!*line)
+                continue;
+            x = strtod(line, &end);
+            if (end == line)
+                goto bad;
+            line = end;
+            y = strtod(line, &end);
+            if (end == line)
+                goto bad;
+            while (*end == ' ' || *end == '\t' || *end == '\r')
+                end++;
+            if (*end || n + 2 > 2 * MAX_POINTS)
+                goto bad;
+            v[n++] = x;
+            v[n++] = y;
+            continue;
+        bad:
+            fprintf(stderr, "gadpp-path-send: %s:%d: expected \"x y\"\n", path, ln);
+            return -1;
+        }
+    }
+    if (n % 2) {
+        fprintf(stderr, "gadpp-path-send: %s: odd count of numbers (%d)\n", path, n);
+        return -1;
+    }
+    for (i = 0; i < n / 2; i++) {
+        g_x[i] = v[2 * i];
+        g_y[i] = v[2 * i + 1];
+    }
+    return n / 2;
+}
+
+static int parse_line(const char *s)
+{
+    int n = 0;
+    while (*s) {
+        char *end;
+        double x, y;
+        while (*s == ' ')
+            s++;
+        if (!*s)
+            break;
+        x = strtod(s, &end);
+        if (end == s || *end != ',')
+            goto bad;
+        s = end + 1;
+        y = strtod(s, &end);
+        if (end == s || (*end && *end != ' '))
+            goto bad;
+        s = end;
+        if (n == MAX_POINTS)
+            goto bad;
+        g_x[n] = x;
+        g_y[n] = y;
+        n++;
+    }
+    return n;
+bad:
+    fprintf(stderr, "gadpp-path-send: --line: expected \"X,Y X,Y ...\" near \"%.16s\"\n", s);
+    return -1;
+}
+
+typedef struct waiter {
+    int got;
+    double sim_t;
+} waiter;
+
+static void on_state(const lcm_recv_buf_t *rb, const char *ch, const gadpp_robot_state_t *m,
+                     void *user)
+{
+    waiter *w = user;
+    (void)rb;
+    (void)ch;
+    w->got = 1;
+    w->sim_t = (double)m->hdr.utime / 1e6;
+}
+
+int main(int argc, char **argv)
+{
+    const char *points = NULL, *line = NULL, *url = NULL;
+    long long plan = -1, seq = -1, boot = 1, sender = GADPP_SENDER_BASESTATION, deg = 0;
+    double wait_s = 0, after = -1;
+    int i, n;
+    lcm_t *lcm;
+    gadpp_path_t m;
+
+    for (i = 1; i < argc; i++) {
+        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!v) {
+            fprintf(stderr, "gadpp-path-send: %s needs a value\n", o);
+            return 2;
+        }
+        i++;
+        if (!strcmp(o, "--points"))
+            points = v;
+        else if (!strcmp(o, "--line"))
+            line = v;
+        else if (!strcmp(o, "--lcm-url"))
+            url = v;
+        else if (!strcmp(o, "--plan-id")) {
+            if (parse_int64(o, v, &plan) < 0)
+                return 2;
+        } else if (!strcmp(o, "--seq")) {
+            if (parse_int64(o, v, &seq) < 0)
+                return 2;
+        } else if (!strcmp(o, "--boot-id")) {
+            if (parse_int64(o, v, &boot) < 0)
+                return 2;
+        } else if (!strcmp(o, "--sender")) {
+            if (parse_int64(o, v, &sender) < 0)
+                return 2;
+        } else if (!strcmp(o, "--ctrl-only")) {
+            if (parse_int64(o, v, &deg) < 0 || deg < 1)
+                return 2;
+        } else if (!strcmp(o, "--wait-state")) {
+            wait_s = atof(v);
+        } else if (!strcmp(o, "--after-sim")) {
+            after = atof(v);
+        } else {
+            fprintf(stderr, "gadpp-path-send: unknown option %s\n", o);
+            return 2;
+        }
+    }
+    if ((!points) == (!line) || plan < 0) {
+        fprintf(stderr, "usage: gadpp-path-send (--points FILE | --line \"X,Y ...\") --plan-id N "
+                        "[--seq S] [--boot-id B] [--sender ID] [--ctrl-only DEGREE]\n"
+                        "                       [--wait-state S] [--after-sim T] [--lcm-url URL]\n");
+        return 2;
+    }
+    n = points ? read_points(points) : parse_line(line);
+    if (n < 0)
+        return 2;
+    if (seq < 0)
+        seq = plan;
+    if (!url && !getenv("LCM_DEFAULT_URL"))
+        url = GADPP_LCM_URL_DEFAULT;
+    lcm = lcm_create(url);
+    if (!lcm) {
+        fprintf(stderr, "gadpp-path-send: lcm_create failed\n");
+        return 1;
+    }
+    if (wait_s > 0) {
+        waiter w = {0, 0};
+        int64_t until = gadpp_mono_us() + (int64_t)(wait_s * 1e6);
+        gadpp_robot_state_t_subscription_t *sub =
+            gadpp_robot_state_t_subscribe(lcm, GADPP_CHAN_ROBOT_STATE, on_state, &w);
+        while (gadpp_mono_us() < until && (!w.got || w.sim_t < after))
+            lcm_handle_timeout(lcm, 50);
+        gadpp_robot_state_t_unsubscribe(lcm, sub);
+        if (!w.got || w.sim_t < after) {
+            fprintf(stderr, "gadpp-path-send: no robot state%s within %.1f s\n",
+                    after >= 0 ? " at the requested sim time" : "", wait_s);
+            lcm_destroy(lcm);
+            return 1;
+        }
+    }
+    memset(&m, 0, sizeof m);
+    m.hdr.version = GADPP_HEADER_T_VERSION;
+    m.hdr.sender = (int32_t)sender;
+    m.hdr.seq = seq;
+    m.hdr.utime = 0;
+    m.hdr.boot_id = boot;
+    m.plan_id = plan;
+    m.based_on_robot_seq = -1;
+    if (n > 0) {
+        m.start_x = g_x[0];
+        m.start_y = g_y[0];
+        m.goal_x = g_x[n - 1];
+        m.goal_y = g_y[n - 1];
+        if (n > 1)
+            m.start_heading = atan2(g_y[1] - g_y[0], g_x[1] - g_x[0]);
+    }
+    if (deg > 0) {
+        m.degree = (int16_t)deg;
+        m.n_ctrl = (int16_t)n;
+        m.ctrl_x = g_x;
+        m.ctrl_y = g_y;
+    } else {
+        m.degree = 1;
+        m.n_points = n;
+        m.point_x = g_x;
+        m.point_y = g_y;
+    }
+    for (i = 1; i < n; i++)
+        m.length += hypot(g_x[i] - g_x[i - 1], g_y[i] - g_y[i - 1]);
+    if (gadpp_path_t_publish(lcm, GADPP_CHAN_PATH, &m) < 0) {
+        fprintf(stderr, "gadpp-path-send: publish failed\n");
+        lcm_destroy(lcm);
+        return 1;
+    }
+    fprintf(stderr, "gadpp-path-send: plan %lld seq %lld, %d %s\n", plan, seq, n,
+            deg > 0 ? "control points" : "points");
+    lcm_destroy(lcm);
+    return 0;
+}
