@@ -982,6 +982,13 @@ static void test_inflate_errors(void **state)
     assert_int_equal(gadpp_field_inflate(&f, 0, 1, 4, scratch_buf, need), 0);
     /* Radius of one cell: the outer ring of cells is within it of the edge. */
     assert_int_equal(gadpp_field_inflate(&f, 1, 1, 4, scratch_buf, need), 28);
+    /* A radius equal to a cell's clearance marks that cell (<=). */
+    gadpp_field_clear(&f, GADPP_CELL_ANY);
+    assert_int_equal(gadpp_field_clearance(&f, 1, dist_buf, 64, scratch_buf,
+                                           gadpp_field_clearance_scratch_size(&f)), 0);
+    assert_int_equal(gadpp_field_inflate(&f, dist_buf[2 * 8 + 2], 1, 4, scratch_buf, need), 60);
+    assert_int_equal(gadpp_field_get(&f, 2, 2), 4);
+    assert_int_equal(gadpp_field_get(&f, 3, 3), 0);
 }
 
 /* ---- curves ---- */
