@@ -405,13 +405,19 @@ gadpp_real gadpp_bezier_integrate(const gadpp_vec2 *p, int n, int order,
     while (top > 0) {
         quad_item q = st[--top];
         gadpp_real m = GADPP_REAL(0.5) * (q.a + q.b);
-        gadpp_real l = gauss5(&h, f, ctx, q.a, m), r = gauss5(&h, f, ctx, m, q.b);
+        gadpp_real l = gauss5(&h, f, ctx, q.a, m), r = gauss5(&h, f, ctx, m, q.b), diff;
         spent++;
-        /* Per-unit-t share of the tolerance, so the accepted intervals'
-         * error estimates add up to at most abs_tol (the real error of a
-         * 5-point rule is far below the difference it is judged by). */
-        if (gadpp_fabs(l + r - q.whole) <= abs_tol * (q.b - q.a) || q.depth >= QUAD_DEPTH ||
-            spent >= QUAD_BUDGET) {
+        /* Accepted when the halves agree with the whole either to a
+         * per-unit-t share of abs_tol or to rel_tol of their own size: the
+         * error estimates then add up to at most rel_tol times (the
+         * estimate + the integral of |f|), i.e. rel_tol relative for the
+         * non-negative integrands used here. The second test matters at a
+         * curvature spike, where a t-share alone would ask for more digits
+         * than gadpp_real has. (The real error of a 5-point rule is far
+         * below the difference it is judged by.) */
+        diff = gadpp_fabs(l + r - q.whole);
+        if (diff <= abs_tol * (q.b - q.a) || diff <= rel_tol * (gadpp_fabs(l) + gadpp_fabs(r)) ||
+            q.depth >= QUAD_DEPTH || spent >= QUAD_BUDGET) {
             sum += l + r;
         } else {
             quad_item *hi = &st[top++], *lo = &st[top++];

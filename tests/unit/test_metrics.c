@@ -234,6 +234,70 @@ static void test_smoothness(void **state)
     assert_true(gadpp_metric_smoothness(&c) < 0);
 }
 
+/* Reference integral of kappa^2 ds: composite 5-point Gauss in long double
+ * on de Casteljau derivatives. */
+static double ref_smoothness(const gadpp_vec2 *p, int n, int intervals)
+{
+    static const long double gx[5] = { -0.9061798459386640L, -0.5384693101056831L, 0.0L,
+                                       0.5384693101056831L, 0.9061798459386640L };
+    static const long double gw[5] = { 0.2369268850561891L, 0.4786286704993665L, 0.5688888888888889L,
+                                       0.4786286704993665L, 0.2369268850561891L };
+    long double sum = 0, w[64][2], m = n - 1;
+    int j, g, i, k, c;
+    for (j = 0; j < intervals; j++)
+        for (g = 0; g < 5; g++) {
+            long double t = ((long double)j + 0.5L + 0.5L * gx[g]) / intervals, d1[2], d2[2], sp, kap;
+            for (i = 0; i < n; i++) {
+                w[i][0] = p[i].x;
+                w[i][1] = p[i].y;
+            }
+            for (k = n - 1; k >= 3; k--)
+                for (i = 0; i < k; i++)
+                    for (c = 0; c < 2; c++)
+                        w[i][c] = (1 - t) * w[i][c] + t * w[i + 1][c];
+            for (c = 0; c < 2; c++) {
+                d2[c] = m * (m - 1) * (w[2][c] - 2 * w[1][c] + w[0][c]);
+                d1[c] = m * (((1 - t) * w[1][c] + t * w[2][c]) - ((1 - t) * w[0][c] + t * w[1][c]));
+            }
+            sp = sqrtl(d1[0] * d1[0] + d1[1] * d1[1]);
+            kap = (d1[0] * d2[1] - d1[1] * d2[0]) / (sp * sp * sp);
+            sum += gw[g] * 0.5L / intervals * kap * kap * sp;
+        }
+    return (double)sum;
+}
+
+/* Random high-degree curves have tight turns (|kappa| up to 200/m here,
+ * over a thousandth of t): the quadrature must resolve them, not run out of
+ * budget and under-report (which a first version did, by half). */
+static void test_smoothness_high_degree(void **state)
+{
+    gadpp_rng r;
+    gadpp_vec2 p[41];
+    static const int deg[] = { 5, 10, 20, 40 };
+    int k, i;
+    (void)state;
+    gadpp_rng_seed(&r, 17);
+    for (k = 0; k < 4; k++) {
+        int n = deg[k] + 1;
+        gadpp_curve c;
+        double s, ref, kmax;
+        /* Near a cusp (x' almost 0) the integral is as large as it is
+         * ill-conditioned; draw until the tightest turn is under 200/m. */
+        do {
+            for (i = 0; i < n; i++)
+                p[i] = v2(5.0 + 90.0 * (double)gadpp_rng_uniform(&r), 5.0 + 90.0 * (double)gadpp_rng_uniform(&r));
+            c = curve(p, n, n - 1);
+            kmax = (double)gadpp_metric_max_curvature(&c);
+            /* ...and make the degree-40 one have a tight turn to resolve. */
+        } while (kmax > 200 || (n == 41 && kmax < 20));
+        s = (double)gadpp_metric_smoothness(&c);
+        ref = ref_smoothness(p, n, 10000);
+        print_message("degree %2d: smoothness %.6g, reference %.6g, max curvature %.4g\n", deg[k], s, ref,
+                      (double)gadpp_metric_max_curvature(&c));
+        assert_true(fabs(s - ref) < 1e-3 * ref);
+    }
+}
+
 static void test_max_curvature(void **state)
 {
     /* y = x^2 on [-1, 1]: kappa peaks at the vertex with 2. */
@@ -399,6 +463,7 @@ int main(void)
         cmocka_unit_test(test_grid_length_mixed),
         cmocka_unit_test(test_grid_length_bad_input),
         cmocka_unit_test(test_smoothness),
+        cmocka_unit_test(test_smoothness_high_degree),
         cmocka_unit_test(test_max_curvature),
         cmocka_unit_test(test_clearance_known),
         cmocka_unit_test(test_clearance_random),

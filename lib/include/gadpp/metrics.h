@@ -40,7 +40,9 @@ gadpp_real gadpp_metric_grid_length(const gadpp_curve *c, const gadpp_field *f);
 /// gadpp_bezier_integrate (rel_tol 1e-4) as kappa^2 |x'(t)| dt; points where
 /// x' vanishes contribute 0 as in gadpp_bezier_curvature. Kinks at joints
 /// between pieces are not counted (their curvature is a delta, not a
-/// function): the planner's composite curves are C1 at their joints.
+/// function): the planner's composite curves are C1 at their joints. Near a
+/// cusp (x' almost 0 but above that threshold) the integral is huge and
+/// ill-conditioned in float; treat values beyond ~1e4 as "has a cusp".
 gadpp_real gadpp_metric_smoothness(const gadpp_curve *c);
 
 /// Largest |curvature| along the curve (1/m), sampled densely per piece:
