@@ -912,6 +912,167 @@ static void vec_astar(void)
 #endif
 
 /* ------------------------------------------------------------------ */
+/* The GA's operators and the validation of a structure                */
+
+#ifdef VEC_HAVE_GA
+#define VEC_GENES 64
+
+static void out_chrom(const char *name, int rc, const gadpp_chrom *c)
+{
+    out_begin(name);
+    out_int(rc);
+    out_int(c->n);
+    out_hex(hash_bytes(c->genes, (size_t)c->n * sizeof c->genes[0]));
+    out_end();
+}
+
+static void vec_ga(void)
+{
+    static int32_t ga_buf[4][VEC_GENES];
+    static int32_t small_buf[4];
+    gadpp_chrom a, b, c1, c2, small;
+    gadpp_rng r;
+    gadpp_real fit[32];
+    char key[64];
+    int i, rc, counts[32];
+    uint32_t h;
+
+    a.genes = ga_buf[0];
+    b.genes = ga_buf[1];
+    c1.genes = ga_buf[2];
+    c2.genes = ga_buf[3];
+    a.cap = b.cap = c1.cap = c2.cap = VEC_GENES;
+    a.n = b.n = c1.n = c2.n = 0;
+    gadpp_rng_seed(&r, 99u);
+    /* Random flips over a 2400-cell field, some crowded into its first 40
+     * cells so that removals happen too; about 35 genes each, so that
+     * children of a crossover fit. */
+    h = 2166136261u;
+    for (i = 0; i < 80; i++) {
+        int32_t cell = (int32_t)gadpp_rng_below(&r, 2400u);
+        int32_t v;
+        rc = gadpp_chrom_flip(i % 2 ? &a : &b, cell % (i % 7 == 0 ? 40 : 2400));
+        v = rc;
+        fnv1a(&h, &v, sizeof v);
+    }
+    out_begin("ga.flip.returns");
+    out_hex(h);
+    out_end();
+    out_chrom("ga.flip.a", 0, &a);
+    out_chrom("ga.flip.b", 0, &b);
+    for (i = 0; i < 4; i++) {
+        static const int32_t cuts[] = { 0, 700, 1201, 2400 };
+        rc = gadpp_chrom_crossover(&a, &b, cuts[i], &c1, &c2);
+        snprintf(key, sizeof key, "ga.crossover.j%ld.child1", (long)cuts[i]);
+        out_chrom(key, rc, &c1);
+        snprintf(key, sizeof key, "ga.crossover.j%ld.child2", (long)cuts[i]);
+        out_chrom(key, rc, &c2);
+    }
+    out_begin("ga.has_equal");
+    out_int(a.n > 0 ? gadpp_chrom_has(&a, a.genes[a.n / 2]) : -1);
+    out_int(gadpp_chrom_has(&a, -5));
+    out_int(gadpp_chrom_copy(&c1, &a));
+    out_int(gadpp_chrom_equal(&c1, &a));
+    out_int(gadpp_chrom_equal(&c1, &b));
+    out_end();
+    /* Full children and a full chromosome. */
+    small.genes = small_buf;
+    small.cap = 4;
+    small.n = 0;
+    out_begin("ga.nospc");
+    out_int(gadpp_chrom_copy(&small, &a));
+    for (i = 0; i < 4; i++)
+        gadpp_chrom_flip(&small, 10 * i);
+    out_int(gadpp_chrom_flip(&small, 5));
+    out_int(small.n);
+    out_int(gadpp_chrom_flip(&small, -1));
+    c1.cap = 2;
+    out_int(gadpp_chrom_crossover(&a, &b, 1200, &c1, &c2));
+    out_end();
+
+    /* Roulette: draws and the histogram of 3200 spins. */
+    for (i = 0; i < 32; i++)
+        fit[i] = gadpp_rng_uniform(&r) * gadpp_rng_uniform(&r) / GADPP_REAL(37.0);
+    gadpp_rng_seed(&r, 5u);
+    out_begin("ga.roulette.draws");
+    for (i = 0; i < 24; i++)
+        out_int(gadpp_roulette(fit, 32, &r));
+    out_end();
+    for (i = 0; i < 32; i++)
+        counts[i] = 0;
+    for (i = 0; i < 3200; i++) {
+        int k = gadpp_roulette(fit, 32, &r);
+        if (k >= 0 && k < 32)
+            counts[k]++;
+    }
+    out_begin("ga.roulette.histogram");
+    for (i = 0; i < 32; i++)
+        out_int(counts[i]);
+    out_end();
+    out_begin("ga.roulette.edge");
+    for (i = 0; i < 32; i++)
+        fit[i] = GADPP_REAL(0.0);
+    out_int(gadpp_roulette(fit, 32, &r));
+    out_int(gadpp_roulette(fit, 32, &r));
+    fit[3] = GADPP_REAL(-1.0);
+    fit[7] = GADPP_REAL(2.5);
+    out_int(gadpp_roulette(fit, 32, &r));
+    out_int(gadpp_roulette(fit, 0, &r));
+    out_int(gadpp_roulette(fit, 1, &r));
+    out_end();
+}
+#endif
+
+#if defined(VEC_HAVE_VALIDATE) && defined(VEC_HAVE_FIELD) && defined(VEC_HAVE_BEZIER)
+static void vec_validate(void)
+{
+    gadpp_planner_config cfg;
+    gadpp_field f;
+    gadpp_vec2 p[12];
+    int rc, s;
+    rc = build_test_field(&f, 0);
+    if (rc != 0) {
+        fail("build_test_field", rc);
+        return;
+    }
+    for (s = 0; s < 2; s++) {
+        gadpp_curve c;
+        int k, n = 10;
+        gadpp_planner_default_config(&cfg, s ? GADPP_MODE_PAPER : GADPP_MODE_DEFAULT);
+        out_begin(s ? "validate.paper" : "validate.default");
+        for (k = 0; k < 12; k++) {
+            random_points(p, n, 4000u + (uint32_t)k);
+            {
+                int i;
+                for (i = 0; i < n; i++) {
+                    p[i].x = p[i].x * GADPP_REAL(1.7) - GADPP_REAL(1.0);
+                    p[i].y = p[i].y * GADPP_REAL(1.4) + GADPP_REAL(0.8);
+                }
+            }
+            c.ctrl = p;
+            c.n_ctrl = k < 6 ? n : 4;
+            c.degree = c.n_ctrl - 1;
+            out_int(gadpp_plan_validate(&cfg, &f, &c, p, c.n_ctrl));
+        }
+        /* A short straight piece in free space: valid; then too close. */
+        p[0] = v2(GADPP_REAL(0.0), GADPP_REAL(11.0));
+        p[1] = v2(GADPP_REAL(2.0), GADPP_REAL(11.2));
+        p[2] = v2(GADPP_REAL(4.0), GADPP_REAL(11.0));
+        c.ctrl = p;
+        c.n_ctrl = 3;
+        c.degree = 2;
+        out_int(gadpp_plan_validate(&cfg, &f, &c, p, 3));
+        p[1] = v2(GADPP_REAL(0.1), GADPP_REAL(11.0));
+        out_int(gadpp_plan_validate(&cfg, &f, &c, p, 3));
+        cfg.max_curvature = GADPP_REAL(0.01);
+        p[1] = v2(GADPP_REAL(2.0), GADPP_REAL(12.0));
+        out_int(gadpp_plan_validate(&cfg, &f, &c, p, 3));
+        out_end();
+    }
+}
+#endif
+
+/* ------------------------------------------------------------------ */
 /* planner                                                             */
 
 #if defined(VEC_HAVE_PLANNER) && defined(VEC_HAVE_FIELD) && defined(VEC_HAVE_BEZIER)
@@ -956,6 +1117,8 @@ static void out_config(const char *name, const gadpp_planner_config *c)
     out_int(c->max_evaluations);
     out_int(c->stall_generations);
     out_int(c->obstacle_mask);
+    out_int(c->open_list_max);
+    out_int(c->piece_cache);
     out_end();
 }
 
@@ -1129,6 +1292,16 @@ int main(void)
     vec_astar();
 #else
     info("skipped astar (needs astar, field)");
+#endif
+#ifdef VEC_HAVE_GA
+    vec_ga();
+#else
+    info("skipped ga (chromosome operators, roulette)");
+#endif
+#if defined(VEC_HAVE_VALIDATE) && defined(VEC_HAVE_FIELD) && defined(VEC_HAVE_BEZIER)
+    vec_validate();
+#else
+    info("skipped validate (needs gadpp_plan_validate, field, bezier)");
 #endif
 #if defined(VEC_HAVE_PLANNER) && defined(VEC_HAVE_FIELD) && defined(VEC_HAVE_BEZIER)
     vec_planner();

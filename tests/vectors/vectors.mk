@@ -60,7 +60,7 @@ test-qemu: $(VEC_HOST) $(VEC_M4)
 	@mkdir -p $(VEC_OUT)
 	@$(VEC_DIR)/check_libcalls.sh arm-none-eabi-nm $(LIB_M4)
 	@$(VEC_DIR)/check_libcalls.sh nm $(LIB_HOST)
-	@set -o pipefail; rc=0; ./$(VEC_HOST) > $(VEC_OUT)/host.txt || rc=$$?; \
+	@set -o pipefail; rc=0; $(VEC_HOST) > $(VEC_OUT)/host.txt || rc=$$?; \
 	  [ $$rc -eq 0 ] || { echo "test-qemu: host vectors exited $$rc"; exit 1; }
 	@t0=$$(date +%s.%N); rc=0; \
 	  $(QEMU_M4) $(VEC_M4) < /dev/null > $(VEC_OUT)/m4.txt 2> $(VEC_OUT)/m4.err || rc=$$?; \
