@@ -220,6 +220,8 @@ static inline int walk(const gadpp_field *f, seg s, uint8_t mask, uint8_t mark)
         if (mark) {
             r0 = imax(r0, 0);
             r1 = imin(r1, nv - 1);
+            if (r0 > r1)
+                continue;   /* slab passes above or below the grid */
             p = cells + k * su + r0 * sv;
             for (r = r0; r <= r1; r++, p += sv) {
                 if ((*p & mark) != mark) {

@@ -775,9 +775,12 @@ static void test_polyline(void **state)
     assert_int_equal(gadpp_field_polyline_free(&f, NULL, 4, GADPP_CELL_OBSTACLE), 0);
 }
 
-/* Release-build figure: compile this file with -O2 against build/host's
- * library to get the number the report quotes (see the commit message). */
-static void test_segment_throughput(void **state)
+/* Queries per second on a 200x200 grid (0.05 m cells, 0.2% blocked) for
+ * segments between random points of the whole map, and for short ones like
+ * a flattened curve's (up to 5 cells). Under the sanitizers this is a floor;
+ * for the release figure build this file with -O2 against build/host's
+ * library (see the field report). */
+static void segment_rate(const char *what, double span)
 {
     gadpp_field f;
     gadpp_rng r;
@@ -786,13 +789,14 @@ static void test_segment_throughput(void **state)
     struct timespec t0, t1;
     long q = 0, nfree = 0;
     double secs, len = 0.0;
-    (void)state;
     assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, 200, 200, GADPP_REAL(0.05), V(0, 0)), 0);
     gadpp_rng_seed(&r, 2024);
     random_fill(&f, &r, 0.002);
     for (int i = 0; i < NSEG; i++) {
         a[i] = V(urand(&r, 0.01, 9.99), urand(&r, 0.01, 9.99));
-        b[i] = V(urand(&r, 0.01, 9.99), urand(&r, 0.01, 9.99));
+        b[i] = span > 0 ? V(fmin(9.99, fmax(0.01, (double)a[i].x + urand(&r, -span, span))),
+                            fmin(9.99, fmax(0.01, (double)a[i].y + urand(&r, -span, span))))
+                        : V(urand(&r, 0.01, 9.99), urand(&r, 0.01, 9.99));
         len += hypot((double)(b[i].x - a[i].x), (double)(b[i].y - a[i].y)) / 0.05 / NSEG;
     }
     clock_gettime(CLOCK_MONOTONIC, &t0);
@@ -802,12 +806,18 @@ static void test_segment_throughput(void **state)
         q += NSEG;
         clock_gettime(CLOCK_MONOTONIC, &t1);
         secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
-    } while (secs < 0.5);
-    print_message("segment_free, 200x200 grid, random segments (mean %.0f cells long, %.0f%% free): "
-                  "%.0f queries/s\n", len, 100.0 * (double)nfree / (double)q, (double)q / secs);
+    } while (secs < 0.3);
+    print_message("segment_free, 200x200 grid, %s (mean %.1f cells, %.0f%% free): %.3g queries/s\n",
+                  what, len, 100.0 * (double)nfree / (double)q, (double)q / secs);
     assert_true(q > 0);
 }
 
+static void test_segment_throughput(void **state)
+{
+    (void)state;
+    segment_rate("random endpoints", 0.0);
+    segment_rate("short segments", 0.25);
+}
 
 /* ---- clearance and inflation ---- */
 
