@@ -79,8 +79,7 @@ vectors-m4-size: $(VEC_M4)
 	@echo " (+ stack region $(VEC_M4_STACK) B; the test program's buffers are sized for the 100 x 100 field)"
 
 bench-mcu: lib-m4-size vectors-m4-size test-qemu
-	@echo "plan on the Cortex-M4F (QEMU mps2-an386, -icount shift=0):"
-	@grep '^info target-only' $(VEC_OUT)/m4.txt | sed 's/^info target-only /  /' || echo "  (no target-only lines: the planner is not in the tree yet)"
+	@$(VEC_DIR)/bench_mcu.sh $(ARM_SIZE) $(LIB_M4) $(VEC_OUT)/m4.txt
 
 TEST_STEPS += test-qemu
 BENCH_STEPS += bench-mcu
