@@ -294,6 +294,10 @@ static void test_polygon_square(void **state)
     assert_int_equal(gadpp_field_fill_polygon(&f, p, 4, GADPP_CELL_STATIC), 25);
     assert_int_equal(gadpp_field_get(&f, 1, 1), GADPP_CELL_STATIC);
     assert_int_equal(gadpp_field_get(&f, 0, 1), 0);
+    /* Another flag over the same cells counts them again; the same one not. */
+    assert_int_equal(gadpp_field_fill_polygon(&f, p, 4, GADPP_CELL_DYNAMIC), 25);
+    assert_int_equal(gadpp_field_fill_polygon(&f, p, 4, GADPP_CELL_STATIC), 0);
+    assert_int_equal(gadpp_field_get(&f, 3, 3), GADPP_CELL_OBSTACLE);
     check_polygon(10, 10, x1, y1, 4);
     check_polygon(10, 10, x2, y2, 4);
 }
@@ -812,11 +816,44 @@ static void segment_rate(const char *what, double span)
     assert_true(q > 0);
 }
 
+/* Composite cubics of 3 pieces spanning about 2 m, flattened at 1 cm. */
+static void curve_rate(void)
+{
+    gadpp_field f;
+    gadpp_rng r;
+    enum { NCUR = 512 };
+    static gadpp_vec2 ctrl[NCUR][10];
+    struct timespec t0, t1;
+    long q = 0, nfree = 0;
+    double secs;
+    assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, 200, 200, GADPP_REAL(0.05), V(0, 0)), 0);
+    gadpp_rng_seed(&r, 77);
+    random_fill(&f, &r, 0.002);
+    for (int i = 0; i < NCUR; i++) {
+        double x = urand(&r, 1.5, 8.5), y = urand(&r, 1.5, 8.5);
+        for (int j = 0; j < 10; j++)
+            ctrl[i][j] = V(x + urand(&r, -1, 1), y + urand(&r, -1, 1));
+    }
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    do {
+        for (int i = 0; i < NCUR; i++) {
+            gadpp_curve c = {ctrl[i], 10, 3};
+            nfree += gadpp_field_curve_free(&f, &c, GADPP_REAL(0.01), GADPP_CELL_OBSTACLE);
+        }
+        q += NCUR;
+        clock_gettime(CLOCK_MONOTONIC, &t1);
+        secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    } while (secs < 0.3);
+    print_message("curve_free, 200x200 grid, 3-piece cubics ~2 m wide, tol 1 cm (%.0f%% free): "
+                  "%.3g curves/s\n", 100.0 * (double)nfree / (double)q, (double)q / secs);
+}
+
 static void test_segment_throughput(void **state)
 {
     (void)state;
     segment_rate("random endpoints", 0.0);
     segment_rate("short segments", 0.25);
+    curve_rate();
 }
 
 /* ---- clearance and inflation ---- */
