@@ -23,6 +23,7 @@
 #include "real.h"
 #include "bezier.h"
 #include "field.h"
+#include "rng.h"
 
 /// Most control points a result can hold (composite curves included).
 #ifndef GADPP_PLAN_MAX_CTRL
@@ -38,15 +39,15 @@ typedef enum gadpp_mode {
 /// (given in brackets). Checked once by gadpp_planner_check_config().
 typedef struct gadpp_planner_config {
     gadpp_mode mode;
-    int population;            ///< P, chromosomes per generation [32]
-    int generations;           ///< Z, generations at most [100]
+    int population;            ///< P, chromosomes per generation, >= 2 [32]
+    int generations;           ///< Z, generations at most, >= 0 [100]
     gadpp_real crossover;      ///< alpha, probability of one-point crossover per pair [0.8]
-    gadpp_real mutation;       ///< beta, bit-flip probability per chromosome [0.1]
+    gadpp_real mutation;       ///< beta, mutation probability per chromosome [paper 0.1, default 0.6]
     gadpp_real min_spacing;    ///< r, minimum distance between control points, metres [2 cells]
     uint32_t seed;             ///< random seed (0 is a valid seed)
     gadpp_real robot_radius;   ///< metres; obstacles are inflated by this [0]
     gadpp_real max_curvature;  ///< 1/m; 0 = unlimited [0]
-    int max_control_points;    ///< per chromosome, <= GADPP_PLAN_MAX_CTRL [mode-dependent]
+    int max_control_points;    ///< selected cells per chromosome [paper 8 (<= 61), default 84 (<= 84)]
     long max_evaluations;      ///< fitness evaluations at most; 0 = unlimited
     int stall_generations;     ///< stop after this many generations without improvement [20]
     uint8_t obstacle_mask;     ///< cell bits that block [GADPP_CELL_OBSTACLE]
@@ -54,6 +55,13 @@ typedef struct gadpp_planner_config {
     /// (a time budget lives here, since the core has no clock).
     int (*should_stop)(void *ctx);
     void *stop_ctx;
+    /// Default mode: open-list entries of the guide A* [cells/8, at least
+    /// 256]; a plan fails with GADPP_ERR_NOSPC if the open list outgrows it
+    /// (raise it, up to width*height, which can never run out).
+    int open_list_max;
+    /// Default mode: entries of the piece cache (32 bytes each) [512]; a
+    /// pure speed-up, results do not depend on it.
+    int piece_cache;
 } gadpp_planner_config;
 
 /// A planned path and how it was found. The curve is ctrl[0..n_ctrl-1] with
@@ -100,5 +108,68 @@ int gadpp_replan(const gadpp_planner_config *cfg, const gadpp_field *field,
 
 /// The result as a gadpp_curve view (does not copy).
 gadpp_curve gadpp_plan_curve(const gadpp_plan_result *r);
+
+/* ---- the GA's pieces, public so that they can be tested on their own ---- */
+
+/// A chromosome: the paper's binary string over the field's cells (one gene
+/// per cell, row-major index), stored as the sorted list of the cells whose
+/// gene is 1. A field has tens of thousands of cells and a path a few dozen
+/// control points, so the list costs O(control points) to copy, cross and
+/// decode instead of O(cells). genes[0..n-1] is strictly increasing; cap is
+/// the room in genes. The struct does not own genes.
+typedef struct gadpp_chrom {
+    int32_t *genes;
+    int n;
+    int cap;
+} gadpp_chrom;
+
+/// 1 when the gene of `cell` is 1 (binary search), else 0.
+int gadpp_chrom_has(const gadpp_chrom *c, int32_t cell);
+
+/// Bit-flip mutation of one gene: removes `cell` when selected, adds it
+/// otherwise. Returns 1 (added), 0 (removed), GADPP_ERR_NOSPC (full; c is
+/// unchanged) or GADPP_ERR_INVAL (cell < 0).
+int gadpp_chrom_flip(gadpp_chrom *c, int32_t cell);
+
+/// One-point crossover at cell index j (paper section 3.3): child1 takes the
+/// genes of cells < j from a and those >= j from b; child2 the other way
+/// round. Children must not alias the parents. Returns 0, or GADPP_ERR_NOSPC
+/// when a child would exceed its cap (the children are then unusable).
+int gadpp_chrom_crossover(const gadpp_chrom *a, const gadpp_chrom *b, int32_t j,
+                          gadpp_chrom *child1, gadpp_chrom *child2);
+
+/// Copies src into dst. Returns 0 or GADPP_ERR_NOSPC.
+int gadpp_chrom_copy(gadpp_chrom *dst, const gadpp_chrom *src);
+
+/// 1 when both hold the same genes.
+int gadpp_chrom_equal(const gadpp_chrom *a, const gadpp_chrom *b);
+
+/// Roulette-wheel selection (equation 6): returns i with probability
+/// fitness[i] / sum(fitness), so over n spins chromosome i is drawn
+/// fitness[i] / mean(fitness) times on average (equation 7, the expected
+/// count). Negative or NaN fitness counts as 0; when every fitness is 0 the
+/// draw is uniform. The sum runs in index order, so the draw is the same on
+/// every platform. Returns -1 for n < 1.
+int gadpp_roulette(const gadpp_real *fitness, int n, gadpp_rng *rng);
+
+/// Why gadpp_plan_validate rejects a structure (paper Fig. 5).
+enum gadpp_invalid {
+    GADPP_VALID = 0,
+    GADPP_INVALID_OBSTACLE = 1, ///< 'Obstacles': a control point on a blocked cell (gene -1)
+    GADPP_INVALID_SPACING = 2,  ///< 'Distance threshold': two control points closer than r
+    GADPP_INVALID_PATH = 3,     ///< 'Valid path': the curve meets a blocked cell
+    GADPP_INVALID_CURVATURE = 4 ///< |curvature| above cfg->max_curvature somewhere
+};
+
+/// The paper's three validation sub-processes (and the curvature limit) for
+/// a curve whose chosen control points are points[0..n_points-1]: each must
+/// lie on a cell without a cfg->obstacle_mask bit, every pair must be at
+/// least cfg->min_spacing apart, and the curve, flattened at a tolerance of
+/// 5% of a cell, must touch no cell with a cfg->obstacle_mask or
+/// GADPP_CELL_INFLATED bit (pass a field inflated by the robot radius plus
+/// that tolerance when the radius matters). Returns a gadpp_invalid value,
+/// or GADPP_ERR_INVAL for a bad config or a malformed curve. Reentrant.
+int gadpp_plan_validate(const gadpp_planner_config *cfg, const gadpp_field *field,
+                        const gadpp_curve *curve, const gadpp_vec2 *points, int n_points);
 
 #endif /* GADPP_PLANNER_H */

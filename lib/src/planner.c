@@ -1,0 +1,1363 @@
+/*
+ * planner.c - GADPP: the genetic algorithm of the paper (section 3.2-3.3,
+ * Algorithm 1) choosing Bezier control points, in two modes.
+ *
+ * ---- Common to both modes (the paper as written) ----
+ * Genes are the field's cells (row-major index); obstacle cells (the
+ * paper's -1) are never control points. A chromosome is the sorted list of
+ * its selected cells (planner_ga.c says why). Validation runs the paper's
+ * three sub-processes, in this order: 'Obstacles' (every control point on a
+ * free cell), 'Distance threshold' (every pair of control points, start and
+ * goal included, at least r apart) and 'Valid path' (the curve, flattened
+ * within a tolerance of 5% of a cell, touches no blocked cell of the field
+ * inflated by the robot radius plus that tolerance). Fitness is f = 1/D, D
+ * the arc length (equation 4-5). A generation begins with reproduction (the
+ * best chromosome is copied unchanged), then pairs q_a != q_b are drawn by
+ * the roulette wheel (equations 6-7), crossed at one point with probability
+ * alpha, each child mutated with probability beta, and evaluated; an invalid
+ * child is abandoned and its parent takes its place (Fig. 5: "otherwise, the
+ * chromosome is abandoned"), so the pool stays valid. The run stops after Z
+ * generations, after stall_generations without improvement, when the
+ * evaluation budget is spent, or when should_stop says so.
+ *
+ * ---- GADPP_MODE_PAPER: one Bezier curve (README may quote this block) ----
+ *   The curve's control points are the start, the selected cells' centres
+ *   ordered by x in the direction of travel (ascending x when the goal lies
+ *   at or right of the start, descending otherwise; ties by y the same way,
+ *   as in the paper's Fig. 3 where the points are ordered by x), and the
+ *   goal: a single Bezier curve of degree n+1 for n selected cells (at most
+ *   61, GADPP_BEZIER_MAX_POINTS - 3). Mutation flips one gene chosen uniformly
+ *   among the free cells of the whole field; crossover cuts at a cell index
+ *   j drawn uniformly in [0, cells). The initial pool is made by 3-point
+ *   Bezier interpolation: each chromosome takes k cells spread along a
+ *   quadratic Bezier curve from the start through a random free cell to the
+ *   goal. A single x-ordered curve cannot wind back on itself, so spirals,
+ *   U traps and mazes end in GADPP_ERR_NOPATH: that is the paper's method.
+ *
+ * ---- GADPP_MODE_DEFAULT: guided composite Bezier (this project's design) ----
+ *   1. Guide. A* (astar.c) on the inflated grid finds a cell route, which is
+ *      string-pulled while walking it back (a waypoint is kept only where
+ *      the straight segment from the last waypoint would hit a blocked
+ *      cell), giving an any-angle polyline through cell centres.
+ *   2. Genes stay cells. Selected cells are ordered by their projection
+ *      (arc length of the nearest route point) along the route, so the
+ *      guide fixes the topology (which side of each wall) and the GA places
+ *      the control points. Crossover cuts at a cell index drawn among the
+ *      two parents' genes (a cut elsewhere copies the parents). Mutation,
+ *      with probability beta, is one of: a bit flip of a selected gene
+ *      (removal, 20%), a bit flip of a cell near the route (usually an
+ *      addition, 30%), or a shift (50%): two bit flips that remove one
+ *      selected cell and add a free cell up to max(2, r) cells away, which
+ *      lets a control point slide towards a corner in one generation.
+ *   3. Path. The ordered points Q_0 = start, Q_1..Q_n, Q_n+1 = goal are
+ *      joined by cubic pieces. The tangent at Q_i is the bisector of the
+ *      unit directions to and from it (the heading at the start when
+ *      replanning from a pose); piece i has handles of length lambda*|Q_i+1 -
+ *      Q_i| along those tangents, lambda = 1/3 or, if that piece collides,
+ *      1/6, 1/12, 1/24 (shortened near obstacles, a rule that depends on the
+ *      geometry only). Both sides of a joint use the same tangent direction
+ *      with positive lengths, so the path is G1 at every joint.
+ *   4. Fitness 1/D; with max_curvature set, a piece whose sampled
+ *      |curvature| exceeds the limit makes the fitness 1/(D*(1 + 4*excess))
+ *      and the result invalid unless the GA removes the excess.
+ *   5. Warm start. The pool is seeded with the route's corners, the corners
+ *      with flanking cells on either side (so the long pieces run straight
+ *      and the turn happens in short pieces), a dense sampling of the route,
+ *      and 3-point Bezier variations of these (a quadratic Bezier bulge on a
+ *      route segment, cells jittered by one cell); a replan adds the cells of
+ *      the previous path that still lie ahead.
+ *   6. Pieces are cached by the four cells that determine them (Q_i-1..Q_i+2):
+ *      a child shares most pieces with its parents. The cache only saves
+ *      work, every entry is a pure function of its key.
+ *
+ * ---- Workspace (gadpp_planner_workspace_size), N = width*height cells,
+ *      P = population, K = max_control_points, all regions 8-aligned ----
+ *   context struct                                        sizeof(plan_ctx)
+ *   inflated copy of the field (only when robot_radius > 0)       N bytes
+ *   guide route, (2K+2) waypoints              (2K+2) * (8 + 4) bytes (float)
+ *   then one region used twice, first by the guide A* and then by the GA:
+ *     A* (default mode):  4N + 8 * open_list_max bytes   (astar.h)
+ *     GA: 2P chromosomes of K genes + best + 2 scratch     (2P+3) * 4K bytes
+ *         2P chromosome headers, fitnesses, states       2P * (12 + 4 + 4)
+ *         decode scratch for K+3 points                  (K+3) * (8+4+4)
+ *         piece cache (default mode)                   piece_cache * 32 bytes
+ *   plus 64 bytes of alignment slack. For 100 x 100 cells, P = 32, default
+ *   mode, radius 0: about 50 KB (A* dominates); see test_planner.c.
+ */
+#include <gadpp/planner.h>
+#include <gadpp/astar.h>
+#include <gadpp/error.h>
+#include "util.h"
+
+#define TOL_FRAC GADPP_REAL(0.05)       /* flattening tolerance, in cells */
+#define N_LAMBDA 4
+#define PAPER_MAX_CTRL (GADPP_BEZIER_MAX_POINTS - 3)  /* + start, goal, heading point */
+#define DEFAULT_MAX_CTRL ((GADPP_PLAN_MAX_CTRL - 1) / 3 - 1)
+#define MAX_POPULATION 4096
+#define KAPPA_SAMPLES 8
+#define ID_NONE (-1)
+#define ID_START (-2)
+#define ID_GOAL (-3)
+
+static const gadpp_real LAMBDA[N_LAMBDA] = {
+    GADPP_REAL(1.0) / GADPP_REAL(3.0), GADPP_REAL(1.0) / GADPP_REAL(6.0),
+    GADPP_REAL(1.0) / GADPP_REAL(12.0), GADPP_REAL(1.0) / GADPP_REAL(24.0)
+};
+
+typedef struct piece_entry {
+    int32_t key[4];
+    gadpp_real length;
+    gadpp_real kappa;
+    int32_t state;        /* 0 empty, 1 collides, 2 + lambda index: free */
+    int32_t pad;
+} piece_entry;
+
+typedef struct eval_result {
+    gadpp_real fitness;
+    gadpp_real length;
+    int status;           /* enum gadpp_invalid */
+} eval_result;
+
+typedef struct plan_ctx {
+    gadpp_planner_config cfg;      /* defaults resolved */
+    gadpp_field grid;              /* what collisions are checked against */
+    uint8_t mask;
+    gadpp_real res, tol, spacing, spacing2;
+    int width, height;
+    gadpp_vec2 start, goal;
+    int has_heading;
+    gadpp_vec2 head;
+    int paper_sign_x;              /* paper mode: +1 ascending x, -1 descending */
+    /* guide route (default mode) */
+    gadpp_vec2 *route;
+    gadpp_real *route_s;           /* arc length at each waypoint */
+    int n_route, route_cap;
+    gadpp_real route_len;
+    /* GA state */
+    gadpp_chrom *pop, *next;
+    eval_result *ev, *nev;
+    gadpp_chrom best, tmp1, tmp2;
+    eval_result best_ev;
+    /* decode scratch */
+    gadpp_vec2 *pts;
+    int32_t *pid;
+    gadpp_real *key;
+    gadpp_real *fit;               /* roulette weights, P entries */
+    piece_entry *cache;
+    int cache_n;
+    gadpp_rng rng;
+    long evals;
+} plan_ctx;
+
+/* ------------------------------------------------------------------ */
+/* configuration                                                       */
+
+void gadpp_planner_default_config(gadpp_planner_config *cfg, gadpp_mode mode)
+{
+    if (!cfg)
+        return;
+    gadpp_memset(cfg, 0, sizeof *cfg);
+    cfg->mode = mode;
+    cfg->population = 32;
+    cfg->generations = 100;
+    cfg->crossover = GADPP_REAL(0.8);
+    cfg->mutation = mode == GADPP_MODE_PAPER ? GADPP_REAL(0.1) : GADPP_REAL(0.6);
+    cfg->min_spacing = GADPP_REAL(0.0);   /* 2 cells, known once the field is */
+    cfg->robot_radius = GADPP_REAL(0.0);
+    cfg->max_curvature = GADPP_REAL(0.0);
+    cfg->max_control_points = mode == GADPP_MODE_PAPER ? 8 : DEFAULT_MAX_CTRL;
+    cfg->max_evaluations = 0;
+    cfg->stall_generations = 20;
+    cfg->obstacle_mask = GADPP_CELL_OBSTACLE;
+    cfg->open_list_max = 0;
+    cfg->piece_cache = 512;
+}
+
+/* Copies cfg with every zero field replaced by its default. */
+static void resolve(gadpp_planner_config *out, const gadpp_planner_config *cfg)
+{
+    gadpp_planner_config d;
+    gadpp_planner_default_config(&d, cfg->mode);
+    *out = *cfg;
+    if (out->population == 0)
+        out->population = d.population;
+    if (out->generations == 0)
+        out->generations = d.generations;
+    if (out->crossover == GADPP_REAL(0.0))
+        out->crossover = d.crossover;
+    if (out->mutation == GADPP_REAL(0.0))
+        out->mutation = d.mutation;
+    if (out->max_control_points == 0)
+        out->max_control_points = d.max_control_points;
+    if (out->stall_generations == 0)
+        out->stall_generations = d.stall_generations;
+    if (out->obstacle_mask == 0)
+        out->obstacle_mask = d.obstacle_mask;
+    if (out->piece_cache == 0)
+        out->piece_cache = d.piece_cache;
+}
+
+static int in01(gadpp_real x) { return gadpp_isfinite(x) && x >= GADPP_REAL(0.0) && x <= GADPP_REAL(1.0); }
+static int nonneg(gadpp_real x) { return gadpp_isfinite(x) && x >= GADPP_REAL(0.0); }
+
+int gadpp_planner_check_config(const gadpp_planner_config *cfg)
+{
+    gadpp_planner_config c;
+    if (!cfg)
+        return GADPP_ERR_INVAL;
+    if (cfg->mode != GADPP_MODE_DEFAULT && cfg->mode != GADPP_MODE_PAPER)
+        return GADPP_ERR_INVAL;
+    resolve(&c, cfg);
+    if (c.population < 2 || c.population > MAX_POPULATION || c.generations < 0)
+        return GADPP_ERR_INVAL;
+    if (!in01(c.crossover) || !in01(c.mutation))
+        return GADPP_ERR_INVAL;
+    if (!nonneg(c.min_spacing) || !nonneg(c.robot_radius) || !nonneg(c.max_curvature))
+        return GADPP_ERR_INVAL;
+    if (c.max_control_points < 1
+        || c.max_control_points > (c.mode == GADPP_MODE_PAPER ? PAPER_MAX_CTRL : DEFAULT_MAX_CTRL))
+        return GADPP_ERR_INVAL;
+    if (c.max_evaluations < 0 || c.stall_generations < 0 || c.open_list_max < 0 || c.piece_cache < 0)
+        return GADPP_ERR_INVAL;
+    return 0;
+}
+
+static size_t align8(size_t n) { return (n + 7u) & ~(size_t)7u; }
+
+static int open_list_size(const gadpp_planner_config *c, int width, int height)
+{
+    size_t cells = (size_t)width * (size_t)height;
+    size_t o = c->open_list_max > 0 ? (size_t)c->open_list_max : cells / 8;
+    if (c->open_list_max == 0 && o < 256)
+        o = 256;
+    if (o > cells)
+        o = cells;
+    return (int)o;
+}
+
+static size_t ga_bytes(const gadpp_planner_config *c)
+{
+    size_t P = (size_t)c->population, K = (size_t)c->max_control_points;
+    size_t b = 0;
+    b += align8((2 * P + 3) * K * sizeof(int32_t));
+    b += align8(2 * P * sizeof(gadpp_chrom));
+    b += align8(2 * P * sizeof(eval_result));
+    b += align8((K + 3) * sizeof(gadpp_vec2));
+    b += align8((K + 3) * sizeof(int32_t));
+    b += align8((K + 3) * sizeof(gadpp_real));
+    b += align8(P * sizeof(gadpp_real));
+    if (c->mode == GADPP_MODE_DEFAULT)
+        b += align8((size_t)c->piece_cache * sizeof(piece_entry));
+    return b;
+}
+
+static size_t route_cap_of(const gadpp_planner_config *c) { return 2 * (size_t)c->max_control_points + 2; }
+
+size_t gadpp_planner_workspace_size(const gadpp_planner_config *cfg, int width, int height)
+{
+    gadpp_planner_config c;
+    size_t n, total, shared, ga;
+    if (gadpp_planner_check_config(cfg) != 0 || width <= 0 || height <= 0)
+        return 0;
+    resolve(&c, cfg);
+    n = (size_t)width * (size_t)height;
+    total = align8(sizeof(plan_ctx));
+    if (c.robot_radius > GADPP_REAL(0.0))
+        total += align8(n);
+    total += align8(route_cap_of(&c) * sizeof(gadpp_vec2)) + align8(route_cap_of(&c) * sizeof(gadpp_real));
+    ga = ga_bytes(&c);
+    shared = ga;
+    if (c.mode == GADPP_MODE_DEFAULT) {
+        size_t a = gadpp_astar_workspace_size(width, height, open_list_size(&c, width, height));
+        if (a > shared)
+            shared = a;
+    }
+    return total + align8(shared) + 64;
+}
+
+/* ------------------------------------------------------------------ */
+/* small geometry                                                      */
+
+static gadpp_vec2 unit(gadpp_vec2 v)
+{
+    gadpp_real l = gadpp_v2_len(v);
+    if (!(l > GADPP_REAL(0.0)))
+        return gadpp_v2(GADPP_REAL(0.0), GADPP_REAL(0.0));
+    return gadpp_v2_scale(v, GADPP_REAL(1.0) / l);
+}
+
+/* cos and sin of a heading by Taylor series on [-pi/2, pi/2] after range
+ * reduction: libm's trigonometry differs between C libraries, and the
+ * result must be the same bits on the host and the target. */
+static gadpp_vec2 heading_dir(gadpp_real a)
+{
+    const gadpp_real two_pi = GADPP_REAL(6.28318530717958648);
+    gadpp_real x, x2, s, c, sign = GADPP_REAL(1.0);
+    x = a - two_pi * gadpp_floor(a / two_pi + GADPP_REAL(0.5));   /* [-pi, pi] */
+    if (x > GADPP_PI / GADPP_REAL(2.0)) {
+        x = GADPP_PI - x;
+        sign = GADPP_REAL(-1.0);
+    } else if (x < -GADPP_PI / GADPP_REAL(2.0)) {
+        x = -GADPP_PI - x;
+        sign = GADPP_REAL(-1.0);
+    }
+    x2 = x * x;
+    s = x * (GADPP_REAL(1.0) - x2 / GADPP_REAL(6.0) * (GADPP_REAL(1.0) - x2 / GADPP_REAL(20.0)
+          * (GADPP_REAL(1.0) - x2 / GADPP_REAL(42.0) * (GADPP_REAL(1.0) - x2 / GADPP_REAL(72.0)
+          * (GADPP_REAL(1.0) - x2 / GADPP_REAL(110.0) * (GADPP_REAL(1.0) - x2 / GADPP_REAL(156.0)))))));
+    c = GADPP_REAL(1.0) - x2 / GADPP_REAL(2.0) * (GADPP_REAL(1.0) - x2 / GADPP_REAL(12.0)
+          * (GADPP_REAL(1.0) - x2 / GADPP_REAL(30.0) * (GADPP_REAL(1.0) - x2 / GADPP_REAL(56.0)
+          * (GADPP_REAL(1.0) - x2 / GADPP_REAL(90.0) * (GADPP_REAL(1.0) - x2 / GADPP_REAL(132.0))))));
+    return unit(gadpp_v2(sign * c, s));
+}
+
+static int cell_blocked(const plan_ctx *c, int32_t cell)
+{
+    return (c->grid.cells[cell] & c->mask) != 0;
+}
+
+static gadpp_vec2 cell_centre(const plan_ctx *c, int32_t cell)
+{
+    return gadpp_field_cell_center(&c->grid, (int)(cell % c->width), (int)(cell / c->width));
+}
+
+/* Row-major cell of a point, or -1 outside the grid. */
+static int32_t cell_at(const plan_ctx *c, gadpp_vec2 p)
+{
+    int ix, iy;
+    if (gadpp_field_cell_of(&c->grid, p, &ix, &iy) != 0)
+        return -1;
+    return (int32_t)iy * c->width + ix;
+}
+
+/* ------------------------------------------------------------------ */
+/* collision of one piece: flatten, test each chord on the grid        */
+
+typedef struct seg_sink {
+    const gadpp_field *f;
+    uint8_t mask;
+    gadpp_vec2 prev;
+    int have_prev;
+} seg_sink;
+
+static int seg_check(void *ctx, gadpp_vec2 p)
+{
+    seg_sink *s = (seg_sink *)ctx;
+    if (s->have_prev && !gadpp_field_segment_free(s->f, s->prev, p, s->mask))
+        return 1;
+    s->prev = p;
+    s->have_prev = 1;
+    return 0;
+}
+
+/* 1 free, 0 collides, negative error. */
+static int piece_free(const gadpp_field *f, uint8_t mask, const gadpp_vec2 *p, int n, gadpp_real tol)
+{
+    seg_sink s;
+    int rc;
+    s.f = f;
+    s.mask = mask;
+    s.have_prev = 0;
+    s.prev = p[0];
+    if (n == 1 || (n == 2 && p[0].x == p[1].x && p[0].y == p[1].y))
+        return gadpp_field_segment_free(f, p[0], p[0], mask);
+    rc = gadpp_bezier_flatten(p, n, tol, 1, seg_check, &s);
+    if (rc < 0)
+        return rc;
+    return rc == 0;
+}
+
+static gadpp_real piece_kappa(const gadpp_vec2 *p, int n)
+{
+    gadpp_real m = GADPP_REAL(0.0);
+    int i;
+    for (i = 0; i <= KAPPA_SAMPLES; i++) {
+        gadpp_real k = gadpp_fabs(gadpp_bezier_curvature(p, n, (gadpp_real)i / (gadpp_real)KAPPA_SAMPLES));
+        if (k > m)
+            m = k;
+    }
+    return m;
+}
+
+static gadpp_real curvature_factor(gadpp_real kappa, gadpp_real limit)
+{
+    if (limit > GADPP_REAL(0.0) && kappa > limit)
+        return GADPP_REAL(1.0) + GADPP_REAL(4.0) * (kappa / limit - GADPP_REAL(1.0));
+    return GADPP_REAL(1.0);
+}
+
+/* ------------------------------------------------------------------ */
+/* validation shared by the public entry point and paper mode          */
+
+static int spacing_ok(const gadpp_vec2 *p, int n, gadpp_real spacing2)
+{
+    int i, j;
+    for (i = 0; i < n; i++)
+        for (j = i + 1; j < n; j++) {
+            gadpp_vec2 d = gadpp_v2_sub(p[i], p[j]);
+            if (d.x * d.x + d.y * d.y < spacing2)
+                return 0;
+        }
+    return 1;
+}
+
+int gadpp_plan_validate(const gadpp_planner_config *cfg, const gadpp_field *field,
+                        const gadpp_curve *curve, const gadpp_vec2 *points, int n_points)
+{
+    gadpp_planner_config c;
+    gadpp_real spacing, tol, kmax = GADPP_REAL(0.0);
+    uint8_t mask;
+    int i, pieces, rc;
+    if (gadpp_planner_check_config(cfg) != 0 || !field || !field->cells || !curve
+        || n_points < 0 || (n_points > 0 && !points))
+        return GADPP_ERR_INVAL;
+    resolve(&c, cfg);
+    pieces = gadpp_curve_pieces(curve);
+    if (pieces < 0)
+        return GADPP_ERR_INVAL;
+    mask = (uint8_t)(c.obstacle_mask | GADPP_CELL_INFLATED);
+    for (i = 0; i < n_points; i++) {
+        int ix, iy;
+        if (!gadpp_vec2_finite(points[i]))
+            return GADPP_ERR_INVAL;
+        if (gadpp_field_cell_of(field, points[i], &ix, &iy) != 0
+            || (gadpp_field_get(field, ix, iy) & c.obstacle_mask))
+            return GADPP_INVALID_OBSTACLE;
+    }
+    spacing = c.min_spacing > GADPP_REAL(0.0) ? c.min_spacing : GADPP_REAL(2.0) * field->resolution;
+    if (!spacing_ok(points, n_points, spacing * spacing))
+        return GADPP_INVALID_SPACING;
+    tol = TOL_FRAC * field->resolution;
+    for (i = 0; i < pieces; i++) {
+        const gadpp_vec2 *p = curve->ctrl + i * curve->degree;
+        rc = piece_free(field, mask, p, curve->degree + 1, tol);
+        if (rc < 0)
+            return GADPP_ERR_INVAL;
+        if (rc == 0)
+            return GADPP_INVALID_PATH;
+        if (c.max_curvature > GADPP_REAL(0.0)) {
+            gadpp_real k = piece_kappa(p, curve->degree + 1);
+            if (k > kmax)
+                kmax = k;
+        }
+    }
+    if (c.max_curvature > GADPP_REAL(0.0) && kmax > c.max_curvature)
+        return GADPP_INVALID_CURVATURE;
+    return GADPP_VALID;
+}
+
+/* ------------------------------------------------------------------ */
+/* route (default mode)                                                */
+
+static gadpp_real route_project(const plan_ctx *c, gadpp_vec2 p)
+{
+    gadpp_real best_d2 = GADPP_REAL_MAX, best_s = GADPP_REAL(0.0);
+    int i;
+    for (i = 0; i + 1 < c->n_route; i++) {
+        gadpp_vec2 a = c->route[i], ab = gadpp_v2_sub(c->route[i + 1], a), ap = gadpp_v2_sub(p, a);
+        gadpp_real l2 = gadpp_v2_dot(ab, ab), t = GADPP_REAL(0.0), d2;
+        gadpp_vec2 q;
+        if (l2 > GADPP_REAL(0.0)) {
+            t = gadpp_v2_dot(ap, ab) / l2;
+            t = t < GADPP_REAL(0.0) ? GADPP_REAL(0.0) : (t > GADPP_REAL(1.0) ? GADPP_REAL(1.0) : t);
+        }
+        q = gadpp_v2_sub(p, gadpp_v2_add(a, gadpp_v2_scale(ab, t)));
+        d2 = gadpp_v2_dot(q, q);
+        if (d2 < best_d2) {
+            best_d2 = d2;
+            best_s = c->route_s[i] + t * (c->route_s[i + 1] - c->route_s[i]);
+        }
+    }
+    return best_s;
+}
+
+static gadpp_vec2 route_point(const plan_ctx *c, gadpp_real s, gadpp_vec2 *dir)
+{
+    int i;
+    for (i = 0; i + 2 < c->n_route && c->route_s[i + 1] < s; i++)
+        ;
+    {
+        gadpp_real l = c->route_s[i + 1] - c->route_s[i];
+        gadpp_real t = l > GADPP_REAL(0.0) ? (s - c->route_s[i]) / l : GADPP_REAL(0.0);
+        t = t < GADPP_REAL(0.0) ? GADPP_REAL(0.0) : (t > GADPP_REAL(1.0) ? GADPP_REAL(1.0) : t);
+        if (dir)
+            *dir = unit(gadpp_v2_sub(c->route[i + 1], c->route[i]));
+        return gadpp_v2_lerp(c->route[i], c->route[i + 1], t);
+    }
+}
+
+/* A* on the grid, then string-pulling while walking the parents back from
+ * the goal. The A* memory is `scratch` and is dead afterwards. */
+static int build_route(plan_ctx *c, void *scratch, size_t scratch_len)
+{
+    gadpp_astar a;
+    int rc, sc = cell_at(c, c->start), gc = cell_at(c, c->goal), cur, prev, i;
+    gadpp_vec2 anchor;
+    rc = gadpp_astar_init(&a, &c->grid, c->mask, open_list_size(&c->cfg, c->width, c->height),
+                          scratch, scratch_len);
+    if (rc < 0)
+        return rc;
+    rc = gadpp_astar_search(&a, sc % c->width, sc / c->width, gc % c->width, gc / c->width, NULL);
+    if (rc < 0)
+        return rc;
+    c->n_route = 0;
+    c->route[c->n_route++] = c->goal;
+    anchor = c->goal;
+    prev = gc;
+    cur = gadpp_astar_parent(&a, gc);
+    while (cur >= 0) {
+        gadpp_vec2 p = cur == sc ? c->start : cell_centre(c, cur);
+        if (!gadpp_field_segment_free(&c->grid, anchor, p, c->mask)) {
+            if (c->n_route + 1 >= c->route_cap)
+                return GADPP_ERR_LIMIT;
+            anchor = cell_centre(c, prev);
+            c->route[c->n_route++] = anchor;
+        }
+        prev = cur;
+        cur = gadpp_astar_parent(&a, cur);
+    }
+    c->route[c->n_route++] = c->start;
+    if (c->n_route == 1)
+        c->route[c->n_route++] = c->start;
+    /* Reverse into start-to-goal order and measure. */
+    for (i = 0; i < c->n_route / 2; i++) {
+        gadpp_vec2 t = c->route[i];
+        c->route[i] = c->route[c->n_route - 1 - i];
+        c->route[c->n_route - 1 - i] = t;
+    }
+    c->route[0] = c->start;
+    c->route[c->n_route - 1] = c->goal;
+    c->route_s[0] = GADPP_REAL(0.0);
+    for (i = 1; i < c->n_route; i++)
+        c->route_s[i] = c->route_s[i - 1] + gadpp_v2_dist(c->route[i - 1], c->route[i]);
+    c->route_len = c->route_s[c->n_route - 1];
+    return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* decoding and evaluation                                             */
+
+/* Fills pts/pid with start, the ordered cells, goal; returns the count.
+ * Paper mode puts a heading point after the start when replanning. */
+static int decode(plan_ctx *c, const gadpp_chrom *q)
+{
+    int i, j, m = 0, off;
+    c->pts[m] = c->start;
+    c->pid[m] = ID_START;
+    c->key[m] = GADPP_REAL(0.0);
+    m++;
+    if (c->cfg.mode == GADPP_MODE_PAPER && c->has_heading) {
+        c->pts[m] = gadpp_v2_add(c->start, gadpp_v2_scale(c->head, c->spacing));
+        c->pid[m] = ID_NONE;
+        c->key[m] = GADPP_REAL(0.0);
+        m++;
+    }
+    off = m;
+    for (i = 0; i < q->n; i++) {
+        int32_t cell = q->genes[i];
+        gadpp_vec2 p = cell_centre(c, cell);
+        gadpp_real k;
+        if (c->cfg.mode == GADPP_MODE_PAPER)
+            /* x first, then y, both in the direction of travel; cells are
+             * whole numbers, so this key orders exactly. */
+            k = (gadpp_real)c->paper_sign_x
+                * ((gadpp_real)(cell % c->width) * (gadpp_real)(c->height + 1)
+                   + (gadpp_real)(cell / c->width));
+        else
+            k = route_project(c, p);
+        /* Insertion sort: stable (equal keys stay in cell order), so the
+         * order depends on the genes only. */
+        for (j = m; j > off && c->key[j - 1] > k; j--) {
+            c->pts[j] = c->pts[j - 1];
+            c->pid[j] = c->pid[j - 1];
+            c->key[j] = c->key[j - 1];
+        }
+        c->pts[j] = p;
+        c->pid[j] = cell;
+        c->key[j] = k;
+        m++;
+    }
+    c->pts[m] = c->goal;
+    c->pid[m] = ID_GOAL;
+    m++;
+    return m;
+}
+
+static gadpp_vec2 tangent_at(const plan_ctx *c, int i, int m)
+{
+    gadpp_vec2 u1, u2, t;
+    if (i == 0)
+        return c->has_heading ? c->head : unit(gadpp_v2_sub(c->pts[1], c->pts[0]));
+    if (i == m - 1)
+        return unit(gadpp_v2_sub(c->pts[m - 1], c->pts[m - 2]));
+    u1 = unit(gadpp_v2_sub(c->pts[i], c->pts[i - 1]));
+    u2 = unit(gadpp_v2_sub(c->pts[i + 1], c->pts[i]));
+    t = gadpp_v2_add(u1, u2);
+    if (gadpp_v2_len(t) < GADPP_REAL(1e-3))
+        t = gadpp_v2(-u1.y, u1.x);   /* a U-turn: leave sideways, to the left */
+    return unit(t);
+}
+
+/* The cubic of piece i with the given lambda index. */
+static void piece_ctrl(const plan_ctx *c, int i, int m, int li, gadpp_vec2 *b)
+{
+    gadpp_vec2 t0 = tangent_at(c, i, m), t1 = tangent_at(c, i + 1, m);
+    gadpp_real h = gadpp_v2_dist(c->pts[i], c->pts[i + 1]) * LAMBDA[li];
+    b[0] = c->pts[i];
+    b[1] = gadpp_v2_add(c->pts[i], gadpp_v2_scale(t0, h));
+    b[2] = gadpp_v2_sub(c->pts[i + 1], gadpp_v2_scale(t1, h));
+    b[3] = c->pts[i + 1];
+}
+
+static const piece_entry *piece_get(plan_ctx *c, int i, int m, piece_entry *local)
+{
+    int32_t k0 = i > 0 ? c->pid[i - 1] : ID_NONE, k1 = c->pid[i], k2 = c->pid[i + 1];
+    int32_t k3 = i + 2 < m ? c->pid[i + 2] : ID_NONE;
+    piece_entry *e = local;
+    int li;
+    if (c->cache_n > 0) {
+        uint32_t h = (uint32_t)k0 * 0x9e3779b1u;
+        h = (h ^ (uint32_t)k1) * 0x85ebca77u;
+        h = (h ^ (uint32_t)k2) * 0xc2b2ae3du;
+        h = (h ^ (uint32_t)k3) * 0x27d4eb2fu;
+        h ^= h >> 15;
+        e = &c->cache[h % (uint32_t)c->cache_n];
+        if (e->state != 0 && e->key[0] == k0 && e->key[1] == k1 && e->key[2] == k2 && e->key[3] == k3)
+            return e;
+    }
+    e->key[0] = k0;
+    e->key[1] = k1;
+    e->key[2] = k2;
+    e->key[3] = k3;
+    e->state = 1;
+    e->length = GADPP_REAL(0.0);
+    e->kappa = GADPP_REAL(0.0);
+    for (li = 0; li < N_LAMBDA; li++) {
+        gadpp_vec2 b[4];
+        piece_ctrl(c, i, m, li, b);
+        if (piece_free(&c->grid, c->mask, b, 4, c->tol) == 1) {
+            e->state = 2 + li;
+            e->length = gadpp_bezier_length(b, 4, GADPP_REAL(1e-4));
+            if (c->cfg.max_curvature > GADPP_REAL(0.0))
+                e->kappa = piece_kappa(b, 4);
+            break;
+        }
+    }
+    return e;
+}
+
+static int points_free(const plan_ctx *c, int m)
+{
+    int i;
+    for (i = 0; i < m; i++)
+        if (c->pid[i] >= 0 && cell_blocked(c, c->pid[i]))
+            return 0;
+    return 1;
+}
+
+static gadpp_real fitness_of(gadpp_real d, gadpp_real factor, gadpp_real res)
+{
+    gadpp_real floor_d = res * GADPP_REAL(1e-3);
+    return GADPP_REAL(1.0) / ((d > floor_d ? d : floor_d) * factor);
+}
+
+/* Evaluates q; when out is given, also writes the curve there. */
+static void evaluate(plan_ctx *c, const gadpp_chrom *q, eval_result *r, gadpp_plan_result *out)
+{
+    int m = decode(c, q), i;
+    gadpp_real d = GADPP_REAL(0.0), kmax = GADPP_REAL(0.0);
+    r->fitness = GADPP_REAL(0.0);
+    r->length = GADPP_REAL(0.0);
+    c->evals++;
+    if (!points_free(c, m)) {
+        r->status = GADPP_INVALID_OBSTACLE;
+        return;
+    }
+    if (!spacing_ok(c->pts, m, c->spacing2)) {
+        r->status = GADPP_INVALID_SPACING;
+        return;
+    }
+    if (c->cfg.mode == GADPP_MODE_PAPER) {
+        int rc = piece_free(&c->grid, c->mask, c->pts, m, c->tol);
+        if (rc != 1) {
+            r->status = GADPP_INVALID_PATH;
+            return;
+        }
+        d = gadpp_bezier_length(c->pts, m, GADPP_REAL(1e-4));
+        if (c->cfg.max_curvature > GADPP_REAL(0.0))
+            kmax = piece_kappa(c->pts, m);
+        if (out) {
+            for (i = 0; i < m; i++)
+                out->ctrl[i] = c->pts[i];
+            out->n_ctrl = m;
+            out->degree = m - 1;
+        }
+    } else {
+        for (i = 0; i + 1 < m; i++) {
+            piece_entry local;
+            const piece_entry *e = piece_get(c, i, m, &local);
+            if (e->state < 2) {
+                r->status = GADPP_INVALID_PATH;
+                return;
+            }
+            d += e->length;
+            if (e->kappa > kmax)
+                kmax = e->kappa;
+            if (out)
+                piece_ctrl(c, i, m, e->state - 2, out->ctrl + 3 * i);
+        }
+        if (out) {
+            out->ctrl[3 * (m - 1)] = c->pts[m - 1];
+            out->n_ctrl = 3 * (m - 1) + 1;
+            out->degree = 3;
+        }
+    }
+    r->length = d;
+    r->fitness = fitness_of(d, curvature_factor(kmax, c->cfg.max_curvature), c->res);
+    r->status = (c->cfg.max_curvature > GADPP_REAL(0.0) && kmax > c->cfg.max_curvature)
+                    ? GADPP_INVALID_CURVATURE : GADPP_VALID;
+}
+
+/* Hard-valid: kept in the pool (curvature is a penalty, not a veto). */
+static int usable(const eval_result *r)
+{
+    return r->status == GADPP_VALID || r->status == GADPP_INVALID_CURVATURE;
+}
+
+/* a better than b: valid before curvature-invalid before unusable, then fitness. */
+static int better(const eval_result *a, const eval_result *b)
+{
+    int ra = a->status == GADPP_VALID ? 2 : usable(a) ? 1 : 0;
+    int rb = b->status == GADPP_VALID ? 2 : usable(b) ? 1 : 0;
+    if (ra != rb)
+        return ra > rb;
+    return a->fitness > b->fitness;
+}
+
+/* ------------------------------------------------------------------ */
+/* operators on top of planner_ga.c                                    */
+
+static int add_cell(plan_ctx *c, gadpp_chrom *q, int32_t cell)
+{
+    if (cell < 0 || cell_blocked(c, cell) || gadpp_chrom_has(q, cell))
+        return 0;
+    return gadpp_chrom_flip(q, cell) == 1;
+}
+
+/* Adds the cell of p if it is free and at least r from every point already
+ * chosen (start and goal included), so that seeds pass the threshold. */
+static int add_spaced(plan_ctx *c, gadpp_chrom *q, gadpp_vec2 p)
+{
+    int32_t cell = cell_at(c, p);
+    gadpp_vec2 cp;
+    int i;
+    if (cell < 0 || cell_blocked(c, cell) || gadpp_chrom_has(q, cell) || q->n >= q->cap)
+        return 0;
+    cp = cell_centre(c, cell);
+    if (gadpp_v2_dot(gadpp_v2_sub(cp, c->start), gadpp_v2_sub(cp, c->start)) < c->spacing2
+        || gadpp_v2_dot(gadpp_v2_sub(cp, c->goal), gadpp_v2_sub(cp, c->goal)) < c->spacing2)
+        return 0;
+    for (i = 0; i < q->n; i++) {
+        gadpp_vec2 d = gadpp_v2_sub(cp, cell_centre(c, q->genes[i]));
+        if (gadpp_v2_dot(d, d) < c->spacing2)
+            return 0;
+    }
+    return gadpp_chrom_flip(q, cell) == 1;
+}
+
+static int32_t random_free_cell(plan_ctx *c)
+{
+    int tries;
+    uint32_t n = (uint32_t)c->width * (uint32_t)c->height;
+    for (tries = 0; tries < 64; tries++) {
+        int32_t cell = (int32_t)gadpp_rng_below(&c->rng, n);
+        if (!cell_blocked(c, cell))
+            return cell;
+    }
+    return -1;
+}
+
+static void mutate(plan_ctx *c, gadpp_chrom *q)
+{
+    if (c->cfg.mode == GADPP_MODE_PAPER) {
+        int32_t cell = random_free_cell(c);
+        if (cell >= 0)
+            (void)gadpp_chrom_flip(q, cell); /* a full chromosome refuses additions */
+        return;
+    }
+    {
+        gadpp_real u = gadpp_rng_uniform(&c->rng);
+        if (q->n > 0 && u < GADPP_REAL(0.5)) {
+            int i = (int)gadpp_rng_below(&c->rng, (uint32_t)q->n);
+            int32_t old = q->genes[i];
+            int reach = (int)(c->spacing / c->res + GADPP_REAL(0.5));
+            int dx, dy, nx, ny;
+            if (reach < 2)
+                reach = 2;
+            dx = (int)gadpp_rng_below(&c->rng, (uint32_t)(2 * reach + 1)) - reach;
+            dy = (int)gadpp_rng_below(&c->rng, (uint32_t)(2 * reach + 1)) - reach;
+            nx = (int)(old % c->width) + dx;
+            ny = (int)(old / c->width) + dy;
+            if ((dx || dy) && nx >= 0 && ny >= 0 && nx < c->width && ny < c->height) {
+                int32_t nc = (int32_t)ny * c->width + nx;
+                if (!cell_blocked(c, nc) && !gadpp_chrom_has(q, nc)) {
+                    (void)gadpp_chrom_flip(q, old);
+                    (void)gadpp_chrom_flip(q, nc);
+                }
+            }
+        } else if (q->n > 0 && u < GADPP_REAL(0.7)) {
+            (void)gadpp_chrom_flip(q, q->genes[gadpp_rng_below(&c->rng, (uint32_t)q->n)]);
+        } else {
+            gadpp_real s = gadpp_rng_uniform(&c->rng) * c->route_len;
+            gadpp_real w = GADPP_REAL(2.0) * c->spacing;
+            gadpp_vec2 p = route_point(c, s, NULL);
+            int32_t cell;
+            p.x += (GADPP_REAL(2.0) * gadpp_rng_uniform(&c->rng) - GADPP_REAL(1.0)) * w;
+            p.y += (GADPP_REAL(2.0) * gadpp_rng_uniform(&c->rng) - GADPP_REAL(1.0)) * w;
+            cell = cell_at(c, p);
+            if (cell >= 0 && !cell_blocked(c, cell))
+                (void)gadpp_chrom_flip(q, cell);
+        }
+    }
+}
+
+static int32_t crossover_point(plan_ctx *c, const gadpp_chrom *a, const gadpp_chrom *b)
+{
+    uint32_t n;
+    if (c->cfg.mode == GADPP_MODE_PAPER)
+        return (int32_t)gadpp_rng_below(&c->rng, (uint32_t)c->width * (uint32_t)c->height);
+    n = (uint32_t)(a->n + b->n);
+    if (n == 0)
+        return 0;
+    {
+        uint32_t k = gadpp_rng_below(&c->rng, n);
+        return k < (uint32_t)a->n ? a->genes[k] : b->genes[k - (uint32_t)a->n];
+    }
+}
+
+/* ------------------------------------------------------------------ */
+/* initial population                                                  */
+
+/* Cells along the quadratic Bezier p0 -> m -> p2 at t = i/(k+1). */
+static void add_quadratic(plan_ctx *c, gadpp_chrom *q, gadpp_vec2 p0, gadpp_vec2 mid, gadpp_vec2 p2,
+                          int k, int spaced)
+{
+    gadpp_vec2 b[3];
+    int i;
+    b[0] = p0;
+    b[1] = mid;
+    b[2] = p2;
+    for (i = 1; i <= k; i++) {
+        gadpp_vec2 p = gadpp_bezier_eval(b, 3, (gadpp_real)i / (gadpp_real)(k + 1));
+        if (spaced)
+            (void)add_spaced(c, q, p);
+        else
+            (void)add_cell(c, q, cell_at(c, p));
+    }
+}
+
+static void seed_paper(plan_ctx *c)
+{
+    int i, P = c->cfg.population, K = c->cfg.max_control_points;
+    for (i = 0; i < P; i++) {
+        gadpp_chrom *q = &c->pop[i];
+        int k = 1 + (int)gadpp_rng_below(&c->rng, (uint32_t)K);
+        gadpp_vec2 mid;
+        q->n = 0;
+        if (i == 0) {
+            mid = gadpp_v2_lerp(c->start, c->goal, GADPP_REAL(0.5));
+        } else {
+            int32_t cell = random_free_cell(c);
+            mid = cell >= 0 ? cell_centre(c, cell) : gadpp_v2_lerp(c->start, c->goal, GADPP_REAL(0.5));
+        }
+        add_quadratic(c, q, c->start, mid, c->goal, k, 1);
+    }
+}
+
+/* Corners only (flank 0), corners with flanking cells (flank 1). */
+static void seed_corners(plan_ctx *c, gadpp_chrom *q, int flank)
+{
+    int i;
+    q->n = 0;
+    for (i = 1; i + 1 < c->n_route; i++) {
+        gadpp_vec2 w = c->route[i];
+        if (flank) {
+            gadpp_real d = c->spacing + c->res;
+            gadpp_real lin = gadpp_v2_dist(c->route[i - 1], w), lout = gadpp_v2_dist(w, c->route[i + 1]);
+            gadpp_vec2 uin = unit(gadpp_v2_sub(w, c->route[i - 1]));
+            gadpp_vec2 uout = unit(gadpp_v2_sub(c->route[i + 1], w));
+            if (lin > GADPP_REAL(2.0) * d)
+                (void)add_spaced(c, q, gadpp_v2_sub(w, gadpp_v2_scale(uin, d)));
+            (void)add_spaced(c, q, w);
+            if (lout > GADPP_REAL(2.0) * d)
+                (void)add_spaced(c, q, gadpp_v2_add(w, gadpp_v2_scale(uout, d)));
+        } else {
+            (void)add_spaced(c, q, w);
+        }
+    }
+}
+
+/* Points every `step` metres along the route, corners included. */
+static void seed_dense(plan_ctx *c, gadpp_chrom *q)
+{
+    gadpp_real step = GADPP_REAL(2.0) * c->spacing, s;
+    int i = 1;
+    if (c->route_len / step > (gadpp_real)(q->cap - 1))
+        step = c->route_len / (gadpp_real)(q->cap - 1);
+    q->n = 0;
+    for (s = step; s < c->route_len; s += step) {
+        while (i + 1 < c->n_route && c->route_s[i] <= s) {
+            (void)add_spaced(c, q, c->route[i]);
+            i++;
+        }
+        (void)add_spaced(c, q, route_point(c, s, NULL));
+    }
+    for (; i + 1 < c->n_route; i++)
+        (void)add_spaced(c, q, c->route[i]);
+}
+
+static void seed_default(plan_ctx *c, const gadpp_plan_result *prev)
+{
+    int P = c->cfg.population, i, base = 3;
+    seed_corners(c, &c->pop[0], 0);
+    seed_corners(c, &c->pop[1], 1);
+    if (P > 2)
+        seed_dense(c, &c->pop[2]);
+    if (prev && prev->n_ctrl >= 2 && P > 3) {
+        /* The previous path's joints (or control points) that lie ahead. */
+        gadpp_chrom *q = &c->pop[3];
+        int stride = prev->degree == 3 ? 3 : 1, last = prev->n_ctrl - 1;
+        gadpp_real s0 = route_project(c, c->start);
+        q->n = 0;
+        for (i = stride; i < last && i < GADPP_PLAN_MAX_CTRL; i += stride) {
+            gadpp_vec2 p = prev->ctrl[i];
+            if (gadpp_vec2_finite(p) && route_project(c, p) > s0)
+                (void)add_spaced(c, q, p);
+        }
+        base = 4;
+    }
+    for (i = base; i < P; i++) {
+        gadpp_chrom *q = &c->pop[i];
+        const gadpp_chrom *src = &c->pop[(i - base) % (base > 3 ? 4 : 3) == 0 ? 0 : 1];
+        int k;
+        (void)gadpp_chrom_copy(q, src);
+        /* 3-point Bezier variations: a bulge on some route segments. */
+        for (k = 0; k + 1 < c->n_route; k++) {
+            gadpp_vec2 a = c->route[k], b = c->route[k + 1], n;
+            gadpp_real len = gadpp_v2_dist(a, b), off;
+            if (len < GADPP_REAL(4.0) * c->spacing || gadpp_rng_uniform(&c->rng) < GADPP_REAL(0.5))
+                continue;
+            n = unit(gadpp_v2_sub(b, a));
+            n = gadpp_v2(-n.y, n.x);
+            off = (GADPP_REAL(2.0) * gadpp_rng_uniform(&c->rng) - GADPP_REAL(1.0)) * c->spacing;
+            add_quadratic(c, q, a, gadpp_v2_add(gadpp_v2_lerp(a, b, GADPP_REAL(0.5)), gadpp_v2_scale(n, off)),
+                          b, 2, 1);
+        }
+        /* Jitter: each gene moves by one cell with probability 0.3. */
+        for (k = 0; k < q->n; k++) {
+            int32_t cell = q->genes[k];
+            int nx = (int)(cell % c->width) + (int)gadpp_rng_below(&c->rng, 3) - 1;
+            int ny = (int)(cell / c->width) + (int)gadpp_rng_below(&c->rng, 3) - 1;
+            if (gadpp_rng_uniform(&c->rng) < GADPP_REAL(0.3) && nx >= 0 && ny >= 0
+                && nx < c->width && ny < c->height) {
+                int32_t nc = (int32_t)ny * c->width + nx;
+                if (!cell_blocked(c, nc) && !gadpp_chrom_has(q, nc)) {
+                    (void)gadpp_chrom_flip(q, cell);
+                    (void)gadpp_chrom_flip(q, nc);
+                    k = -1; /* the list was re-sorted; start over is safe, few genes */
+                    if (gadpp_rng_uniform(&c->rng) < GADPP_REAL(0.5))
+                        break;
+                }
+            }
+        }
+    }
+}
+
+/* ------------------------------------------------------------------ */
+/* the GA loop (Algorithm 1, lines 5-20)                               */
+
+static int budget_left(const plan_ctx *c)
+{
+    return c->cfg.max_evaluations <= 0 || c->evals < c->cfg.max_evaluations;
+}
+
+/* Child from parent: reuse the parent's evaluation when nothing changed,
+ * abandon (copy the parent back) when the child is invalid. */
+static void settle(plan_ctx *c, gadpp_chrom *child, eval_result *ce,
+                   const gadpp_chrom *pa, const eval_result *pe,
+                   const gadpp_chrom *pb, const eval_result *pbe)
+{
+    if (gadpp_chrom_equal(child, pa)) {
+        *ce = *pe;
+        return;
+    }
+    if (gadpp_chrom_equal(child, pb)) {
+        *ce = *pbe;
+        return;
+    }
+    if (!budget_left(c)) {
+        (void)gadpp_chrom_copy(child, pa);
+        *ce = *pe;
+        return;
+    }
+    evaluate(c, child, ce, NULL);
+    if (!usable(ce) && usable(pe)) {
+        (void)gadpp_chrom_copy(child, pa);
+        *ce = *pe;
+    }
+}
+
+static int pick_other(plan_ctx *c, const gadpp_real *fit, int a)
+{
+    int P = c->cfg.population, tries, b;
+    for (tries = 0; tries < 8; tries++) {
+        b = gadpp_roulette(fit, P, &c->rng);
+        if (b != a)
+            return b;
+    }
+    return (a + 1 + (int)gadpp_rng_below(&c->rng, (uint32_t)(P - 1))) % P;
+}
+
+static void run_ga(plan_ctx *c, int *generations)
+{
+    int P = c->cfg.population, i, z, stall = 0, gens = 0, ib;
+    for (i = 0; i < P; i++)
+        evaluate(c, &c->pop[i], &c->ev[i], NULL);
+    ib = 0;
+    for (i = 1; i < P; i++)
+        if (better(&c->ev[i], &c->ev[ib]))
+            ib = i;
+    (void)gadpp_chrom_copy(&c->best, &c->pop[ib]);
+    c->best_ev = c->ev[ib];
+
+    for (z = 0; z < c->cfg.generations; z++) {
+        gadpp_chrom *tp;
+        eval_result *te;
+        int k;
+        if (c->cfg.should_stop && c->cfg.should_stop(c->cfg.stop_ctx))
+            break;
+        if (!budget_left(c))
+            break;
+        for (i = 0; i < P; i++)
+            c->fit[i] = usable(&c->ev[i]) ? c->ev[i].fitness : GADPP_REAL(0.0);
+        /* Reproduction: the best goes through unchanged. */
+        (void)gadpp_chrom_copy(&c->next[0], &c->pop[ib]);
+        c->nev[0] = c->ev[ib];
+        k = 1;
+        while (k < P) {
+            int a = gadpp_roulette(c->fit, P, &c->rng);
+            int b = pick_other(c, c->fit, a);
+            gadpp_chrom *c1 = &c->next[k], *c2 = k + 1 < P ? &c->next[k + 1] : &c->tmp2;
+            eval_result e1, e2;
+            int crossed = 0;
+            if (gadpp_rng_uniform(&c->rng) < c->cfg.crossover) {
+                int32_t j = crossover_point(c, &c->pop[a], &c->pop[b]);
+                crossed = gadpp_chrom_crossover(&c->pop[a], &c->pop[b], j, c1, c2) == 0;
+            }
+            if (!crossed) {
+                (void)gadpp_chrom_copy(c1, &c->pop[a]);
+                (void)gadpp_chrom_copy(c2, &c->pop[b]);
+            }
+            if (gadpp_rng_uniform(&c->rng) < c->cfg.mutation)
+                mutate(c, c1);
+            if (gadpp_rng_uniform(&c->rng) < c->cfg.mutation)
+                mutate(c, c2);
+            settle(c, c1, &e1, &c->pop[a], &c->ev[a], &c->pop[b], &c->ev[b]);
+            c->nev[k++] = e1;
+            if (k < P) {
+                settle(c, c2, &e2, &c->pop[b], &c->ev[b], &c->pop[a], &c->ev[a]);
+                c->nev[k++] = e2;
+            }
+        }
+        tp = c->pop;
+        c->pop = c->next;
+        c->next = tp;
+        te = c->ev;
+        c->ev = c->nev;
+        c->nev = te;
+        gens++;
+        ib = 0;
+        for (i = 1; i < P; i++)
+            if (better(&c->ev[i], &c->ev[ib]))
+                ib = i;
+        if (better(&c->ev[ib], &c->best_ev)) {
+            (void)gadpp_chrom_copy(&c->best, &c->pop[ib]);
+            c->best_ev = c->ev[ib];
+            stall = 0;
+        } else if (++stall >= c->cfg.stall_generations) {
+            break;
+        }
+    }
+    *generations = gens;
+}
+
+/* ------------------------------------------------------------------ */
+/* set-up and the public entry points                                  */
+
+/* Marks (bit 0x02) every cell whose square lies closer than rr to a blocked
+ * square (bit 0x01) or to the grid's edge, so that a point anywhere in an
+ * unmarked cell is at least rr from every obstacle. Only blocked cells with
+ * a free neighbour are stamped: the nearest blocked square to any point is
+ * always one of those. Uses no scratch memory. */
+static void inflate_copy(uint8_t *cells, int w, int h, gadpp_real rr_cells)
+{
+    int k = (int)rr_cells + 2, x, y, dx, dy;
+    gadpp_real r2 = rr_cells * rr_cells;
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            int border;
+            if (!(cells[y * w + x] & 1u))
+                continue;
+            border = 0;
+            for (dy = -1; dy <= 1 && !border; dy++)
+                for (dx = -1; dx <= 1; dx++) {
+                    int nx = x + dx, ny = y + dy;
+                    if (nx >= 0 && ny >= 0 && nx < w && ny < h && !(cells[ny * w + nx] & 1u)) {
+                        border = 1;
+                        break;
+                    }
+                }
+            if (!border)
+                continue;
+            for (dy = -k; dy <= k; dy++) {
+                int ny = y + dy, gy = (dy < 0 ? -dy : dy) - 1;
+                if (ny < 0 || ny >= h)
+                    continue;
+                if (gy < 0)
+                    gy = 0;
+                for (dx = -k; dx <= k; dx++) {
+                    int nx = x + dx, gx = (dx < 0 ? -dx : dx) - 1;
+                    if (nx < 0 || nx >= w)
+                        continue;
+                    if (gx < 0)
+                        gx = 0;
+                    if ((gadpp_real)(gx * gx + gy * gy) < r2)
+                        cells[ny * w + nx] |= 2u;
+                }
+            }
+        }
+    /* The outside of the grid is an obstacle too: gap to it is x cells. */
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            int gx = x < w - 1 - x ? x : w - 1 - x, gy = y < h - 1 - y ? y : h - 1 - y;
+            int g = gx < gy ? gx : gy;
+            if ((gadpp_real)g < rr_cells)
+                cells[y * w + x] |= 2u;
+        }
+}
+
+typedef struct carve {
+    unsigned char *p, *end;
+} carve;
+
+static void *take(carve *cv, size_t bytes)
+{
+    unsigned char *q = cv->p;
+    bytes = align8(bytes);
+    if ((size_t)(cv->end - q) < bytes)
+        return 0;
+    cv->p = q + bytes;
+    return q;
+}
+
+static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadpp_field *field,
+                 gadpp_vec2 start, gadpp_vec2 goal, void *workspace, size_t workspace_len,
+                 int has_heading, gadpp_real heading)
+{
+    carve cv;
+    plan_ctx *c;
+    size_t need, n, K, P, i;
+    unsigned char *shared;
+    int32_t *genes;
+    int rc;
+
+    if (!cfg || !field || !field->cells || !workspace || field->width <= 0 || field->height <= 0
+        || !gadpp_isfinite(field->resolution) || !(field->resolution > GADPP_REAL(0.0)))
+        return GADPP_ERR_INVAL;
+    if (gadpp_planner_check_config(cfg) != 0)
+        return GADPP_ERR_INVAL;
+    if (!gadpp_vec2_finite(start) || !gadpp_vec2_finite(goal) || (has_heading && !gadpp_isfinite(heading)))
+        return GADPP_ERR_INVAL;
+    need = gadpp_planner_workspace_size(cfg, field->width, field->height);
+    if (need == 0)
+        return GADPP_ERR_INVAL;
+    if (workspace_len < need)
+        return GADPP_ERR_NOSPC;
+
+    cv.p = (unsigned char *)(((uintptr_t)workspace + 7u) & ~(uintptr_t)7u);
+    cv.end = (unsigned char *)workspace + workspace_len;
+    c = (plan_ctx *)take(&cv, sizeof *c);
+    gadpp_memset(c, 0, sizeof *c);
+    resolve(&c->cfg, cfg);
+    c->width = field->width;
+    c->height = field->height;
+    c->res = field->resolution;
+    c->tol = TOL_FRAC * c->res;
+    c->spacing = c->cfg.min_spacing > GADPP_REAL(0.0) ? c->cfg.min_spacing : GADPP_REAL(2.0) * c->res;
+    c->spacing2 = c->spacing * c->spacing;
+    c->start = start;
+    c->goal = goal;
+    c->has_heading = has_heading;
+    if (has_heading)
+        c->head = heading_dir(heading);
+    c->paper_sign_x = goal.x >= start.x ? 1 : -1;
+    n = (size_t)c->width * (size_t)c->height;
+    K = (size_t)c->cfg.max_control_points;
+    P = (size_t)c->cfg.population;
+
+    c->grid = *field;
+    if (c->cfg.robot_radius > GADPP_REAL(0.0)) {
+        uint8_t *copy = (uint8_t *)take(&cv, n);
+        for (i = 0; i < n; i++)
+            copy[i] = (field->cells[i] & c->cfg.obstacle_mask) ? 1u : 0u;
+        inflate_copy(copy, c->width, c->height, (c->cfg.robot_radius + c->tol) / c->res);
+        c->grid.cells = copy;
+        c->mask = 3u;
+    } else {
+        c->mask = c->cfg.obstacle_mask;
+    }
+    c->route_cap = (int)route_cap_of(&c->cfg);
+    c->route = (gadpp_vec2 *)take(&cv, (size_t)c->route_cap * sizeof(gadpp_vec2));
+    c->route_s = (gadpp_real *)take(&cv, (size_t)c->route_cap * sizeof(gadpp_real));
+    shared = cv.p;
+
+    {
+        int sx, sy, gx, gy;
+        if (gadpp_field_cell_of(&c->grid, start, &sx, &sy) != 0
+            || gadpp_field_cell_of(&c->grid, goal, &gx, &gy) != 0)
+            return GADPP_ERR_RANGE;
+        if (cell_blocked(c, (int32_t)sy * c->width + sx) || cell_blocked(c, (int32_t)gy * c->width + gx))
+            return GADPP_ERR_BLOCKED;
+    }
+    if (c->cfg.mode == GADPP_MODE_DEFAULT) {
+        rc = build_route(c, shared, (size_t)(cv.end - shared));
+        if (rc < 0)
+            return rc;
+    }
+
+    /* The A* memory is dead from here on: the GA takes the same region. */
+    genes = (int32_t *)take(&cv, (2 * P + 3) * K * sizeof(int32_t));
+    c->pop = (gadpp_chrom *)take(&cv, P * sizeof(gadpp_chrom));
+    c->next = (gadpp_chrom *)take(&cv, P * sizeof(gadpp_chrom));
+    c->ev = (eval_result *)take(&cv, P * sizeof(eval_result));
+    c->nev = (eval_result *)take(&cv, P * sizeof(eval_result));
+    c->pts = (gadpp_vec2 *)take(&cv, (K + 3) * sizeof(gadpp_vec2));
+    c->pid = (int32_t *)take(&cv, (K + 3) * sizeof(int32_t));
+    c->key = (gadpp_real *)take(&cv, (K + 3) * sizeof(gadpp_real));
+    c->fit = (gadpp_real *)take(&cv, P * sizeof(gadpp_real));
+    if (c->cfg.mode == GADPP_MODE_DEFAULT && c->cfg.piece_cache > 0) {
+        c->cache_n = c->cfg.piece_cache;
+        c->cache = (piece_entry *)take(&cv, (size_t)c->cache_n * sizeof(piece_entry));
+        if (c->cache)
+            gadpp_memset(c->cache, 0, (size_t)c->cache_n * sizeof(piece_entry));
+    }
+    if (!genes || !c->pop || !c->next || !c->ev || !c->nev || !c->pts || !c->pid || !c->key
+        || !c->fit || (c->cache_n > 0 && !c->cache))
+        return GADPP_ERR_NOSPC; /* unreachable when the size formula holds */
+    for (i = 0; i < P; i++) {
+        c->pop[i].genes = genes + (2 * i) * K;
+        c->pop[i].n = 0;
+        c->pop[i].cap = (int)K;
+        c->next[i].genes = genes + (2 * i + 1) * K;
+        c->next[i].n = 0;
+        c->next[i].cap = (int)K;
+    }
+    c->best.genes = genes + (2 * P) * K;
+    c->best.cap = (int)K;
+    c->tmp1.genes = genes + (2 * P + 1) * K;
+    c->tmp1.cap = (int)K;
+    c->tmp2.genes = genes + (2 * P + 2) * K;
+    c->tmp2.cap = (int)K;
+    gadpp_rng_seed(&c->rng, c->cfg.seed);
+    *out_ctx = c;
+    return 0;
+}
+
+static void result_straight(plan_ctx *c, gadpp_plan_result *out)
+{
+    out->ctrl[0] = c->start;
+    out->ctrl[1] = c->goal;
+    out->n_ctrl = 2;
+    out->degree = 1;
+    out->length = gadpp_v2_dist(c->start, c->goal);
+    out->fitness = GADPP_REAL(0.0);
+    out->valid = 0;
+}
+
+static int finish(plan_ctx *c, gadpp_plan_result *out, int generations)
+{
+    eval_result r;
+    long evals = c->evals;
+    evaluate(c, &c->best, &r, out);   /* writes the curve; not counted */
+    c->evals = evals;
+    if (!usable(&r))
+        result_straight(c, out);
+    out->length = r.length;
+    out->fitness = r.fitness;
+    out->generations = generations;
+    out->evaluations = c->evals;
+    out->valid = r.status == GADPP_VALID;
+    return out->valid ? 0 : GADPP_ERR_NOPATH;
+}
+
+static int plan_common(const gadpp_planner_config *cfg, const gadpp_field *field,
+                       gadpp_vec2 start, gadpp_vec2 goal, int has_heading, gadpp_real heading,
+                       const gadpp_plan_result *previous, void *workspace, size_t workspace_len,
+                       gadpp_plan_result *out)
+{
+    plan_ctx *c = 0;
+    int rc, gens = 0;
+    if (!out)
+        return GADPP_ERR_INVAL;
+    out->n_ctrl = 0;
+    out->degree = 0;
+    out->length = GADPP_REAL(0.0);
+    out->fitness = GADPP_REAL(0.0);
+    out->generations = 0;
+    out->evaluations = 0;
+    out->valid = 0;
+    rc = setup(&c, cfg, field, start, goal, workspace, workspace_len, has_heading, heading);
+    if (rc == GADPP_ERR_NOPATH && c == 0) {
+        /* The guide found no route: report the straight attempt. */
+        out->ctrl[0] = start;
+        out->ctrl[1] = goal;
+        out->n_ctrl = 2;
+        out->degree = 1;
+        return rc;
+    }
+    if (rc < 0)
+        return rc;
+    if (c->cfg.mode == GADPP_MODE_PAPER)
+        seed_paper(c);
+    else
+        seed_default(c, previous);
+    run_ga(c, &gens);
+    return finish(c, out, gens);
+}
+
+int gadpp_plan(const gadpp_planner_config *cfg, const gadpp_field *field,
+               gadpp_vec2 start, gadpp_vec2 goal,
+               void *workspace, size_t workspace_len, gadpp_plan_result *out)
+{
+    return plan_common(cfg, field, start, goal, 0, GADPP_REAL(0.0), NULL, workspace,
+                       workspace_len, out);
+}
+
+int gadpp_replan(const gadpp_planner_config *cfg, const gadpp_field *field,
+                 gadpp_pose pose, gadpp_vec2 goal, const gadpp_plan_result *previous,
+                 void *workspace, size_t workspace_len, gadpp_plan_result *out)
+{
+    if (previous && (previous->n_ctrl < 0 || previous->n_ctrl > GADPP_PLAN_MAX_CTRL))
+        return GADPP_ERR_INVAL;
+    return plan_common(cfg, field, pose.p, goal, 1, pose.heading, previous, workspace,
+                       workspace_len, out);
+}
+
+gadpp_curve gadpp_plan_curve(const gadpp_plan_result *r)
+{
+    gadpp_curve c;
+    c.ctrl = r->ctrl;
+    c.n_ctrl = r->n_ctrl;
+    c.degree = r->degree;
+    return c;
+}
