@@ -27,7 +27,9 @@
 #include "real.h"
 
 /// Largest number of control points of one Bezier piece (degree + 1).
-/// Stack use of the evaluators is about 2 * GADPP_BEZIER_MAX_POINTS * sizeof(gadpp_vec2).
+/// Stack use of the evaluators and of the quadrature is about
+/// 2 * GADPP_BEZIER_MAX_POINTS * sizeof(gadpp_vec2); flattening needs more
+/// (see GADPP_BEZIER_FLATTEN_DEPTH).
 #ifndef GADPP_BEZIER_MAX_POINTS
 #define GADPP_BEZIER_MAX_POINTS 64
 #endif
@@ -52,7 +54,11 @@ typedef int (*gadpp_point_sink)(void *ctx, gadpp_vec2 p);
 /// Point at parameter t in [0,1] by de Casteljau (repeated linear interpolation).
 gadpp_vec2 gadpp_bezier_eval(const gadpp_vec2 *p, int n, gadpp_real t);
 
-/// Point at t in [0,1] in Bernstein form (equation 1), weights by ratio recurrence.
+/// Point at t in [0,1] in Bernstein form (equation 1), weights by ratio
+/// recurrence: O(n) instead of O(n^2). Agrees with gadpp_bezier_eval and
+/// with a long double reference to within 64 * GADPP_REAL_EPS times the
+/// coordinates' size up to degree 63 (test_bezier measures about 30 eps in
+/// float at degree 60, against 15 eps for de Casteljau).
 gadpp_vec2 gadpp_bezier_eval_bernstein(const gadpp_vec2 *p, int n, gadpp_real t);
 
 /// Derivative of the given order (1 or 2) with respect to t, at t in [0,1].
