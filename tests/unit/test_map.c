@@ -5,6 +5,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -406,6 +407,132 @@ static void test_to_field(void **state)
     gadpp_map_free(&m);
 }
 
+/* Octile shortest route (8-connected, no corner cutting, steps of 10 and
+ * 14 tenths of a cell) over cells free of `mask`, by Dial's bucket queue.
+ * Returns the cost in tenths of a cell from a to b, or -1 when b cannot be
+ * reached. */
+static long octile_cost(const gadpp_field *f, int ax, int ay, int bx, int by, uint8_t mask)
+{
+    enum { NB = 15 };
+    long n = (long)f->width * f->height, i, res = -1, pending = 0, cur = 0;
+    long *dist = malloc((size_t)n * sizeof *dist);
+    int *bucket[NB], len[NB] = {0}, cap[NB];
+    static const int dx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, dy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+    assert_non_null(dist);
+    for (i = 0; i < NB; i++) {
+        cap[i] = 1024;
+        bucket[i] = malloc((size_t)cap[i] * sizeof *bucket[i]);
+        assert_non_null(bucket[i]);
+    }
+    for (i = 0; i < n; i++)
+        dist[i] = -1;
+    if (!(gadpp_field_get(f, ax, ay) & mask)) {
+        dist[(long)ay * f->width + ax] = 0;
+        bucket[0][len[0]++] = ay * f->width + ax;
+        pending = 1;
+    }
+    while (pending > 0) {
+        int bk = (int)(cur % NB);
+        while (len[bk] > 0) {
+            int c = bucket[bk][--len[bk]], x = c % f->width, y = c / f->width, k;
+            pending--;
+            if (dist[c] != cur)
+                continue;   /* stale entry */
+            if (x == bx && y == by) {
+                res = cur;
+                pending = 0;
+                break;
+            }
+            for (k = 0; k < 8; k++) {
+                int nx = x + dx[k], ny = y + dy[k], nc;
+                long nd = cur + (k < 4 ? 10 : 14);
+                if (gadpp_field_get(f, nx, ny) & mask)
+                    continue;
+                if (k >= 4 && ((gadpp_field_get(f, x + dx[k], y) & mask) || (gadpp_field_get(f, x, y + dy[k]) & mask)))
+                    continue;
+                nc = ny * f->width + nx;
+                if (dist[nc] >= 0 && dist[nc] <= nd)
+                    continue;
+                dist[nc] = nd;
+                {
+                    int nb = (int)(nd % NB);
+                    if (len[nb] == cap[nb]) {
+                        cap[nb] *= 2;
+                        bucket[nb] = realloc(bucket[nb], (size_t)cap[nb] * sizeof *bucket[nb]);
+                        assert_non_null(bucket[nb]);
+                    }
+                    bucket[nb][len[nb]++] = nc;
+                    pending++;
+                }
+            }
+        }
+        cur++;
+    }
+    for (i = 0; i < NB; i++)
+        free(bucket[i]);
+    free(dist);
+    return res;
+}
+
+/* The ten redrawn maps of the paper's Table 1: the sizes of the table, and
+ * a robot of radius 0.3 m can reach the goal, by a route much longer than
+ * the straight line where the map promises a trap or a detour. */
+static void test_benchmark_maps(void **state)
+{
+    static const struct { const char *file; double w, h, min_detour; } maps[] = {
+        {"T_30", 10.0, 10.0, 1.4},          {"back_and_forth", 36.4, 28.8, 6.0},
+        {"Clasp_Center", 20.0, 20.0, 1.8},  {"Complex", 20.0, 20.0, 1.08},
+        {"Gaps", 20.0, 30.0, 2.4},          {"Geometry", 20.0, 20.0, 1.08},
+        {"Hidden_U", 35.0, 30.2, 1.25},      {"Slits_easy", 36.5, 35.0, 1.4},
+        {"square_spiral", 20.0, 20.0, 8.0}, {"Jari_huge", 28.0, 28.0, 1.3},
+    };
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof maps / sizeof maps[0]; i++) {
+        char path[512];
+        gadpp_map m;
+        gadpp_field f;
+        gadpp_vec2 s, g;
+        int sx, sy, gx, gy;
+        long steps;
+        size_t scratch_len;
+        void *scratch;
+        double straight, ratio;
+        snprintf(path, sizeof path, "%s/maps/%s.map", GADPP_SRC_ROOT, maps[i].file);
+        if (gadpp_map_load(path, &m, err, sizeof err))
+            fail_msg("%s", err);
+        assert_true(fabs(m.width - maps[i].w) < 1e-9 && fabs(m.height - maps[i].h) < 1e-9);
+        assert_true(m.has_start && m.has_goal && m.resolution == 0.1);
+        assert_int_equal(gadpp_map_to_field(&m, 0, &f, err, sizeof err), 0);
+        scratch_len = gadpp_field_inflate_scratch_size(&f);
+        scratch = malloc(scratch_len);
+        assert_non_null(scratch);
+        assert_true(gadpp_field_inflate(&f, (gadpp_real)0.3, GADPP_CELL_STATIC, GADPP_CELL_INFLATED, scratch,
+                                        scratch_len) >= 0);
+        free(scratch);
+        s.x = (gadpp_real)m.start.x;
+        s.y = (gadpp_real)m.start.y;
+        g.x = (gadpp_real)m.goal.x;
+        g.y = (gadpp_real)m.goal.y;
+        assert_int_equal(gadpp_field_cell_of(&f, s, &sx, &sy), 0);
+        assert_int_equal(gadpp_field_cell_of(&f, g, &gx, &gy), 0);
+        steps = octile_cost(&f, sx, sy, gx, gy, GADPP_CELL_STATIC | GADPP_CELL_INFLATED);
+        if (steps < 0)
+            fail_msg("%s: goal unreachable for a 0.3 m robot", maps[i].file);
+        /* Octile routes overstate a free diagonal by up to 8%: the margins
+         * below are well above that. */
+        straight = hypot(m.goal.x - m.start.x, m.goal.y - m.start.y);
+        ratio = steps * 0.1 * m.resolution / straight;
+        print_message("%-15s octile route %6.1f m, %.2f x the straight line\n", maps[i].file,
+                      steps * 0.1 * m.resolution, ratio);
+        if (ratio < maps[i].min_detour)
+            fail_msg("%s: route only %.2f x the straight line, expected >= %.2f", maps[i].file, ratio,
+                     maps[i].min_detour);
+        free(f.cells);
+        gadpp_map_free(&m);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -421,6 +548,7 @@ int main(void)
         cmocka_unit_test(test_tri),
         cmocka_unit_test(test_save_roundtrip),
         cmocka_unit_test(test_to_field),
+        cmocka_unit_test(test_benchmark_maps),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }
