@@ -426,7 +426,9 @@ static int collect_put(void *ctx, gadpp_vec2 p)
 static collect g_col;
 
 /* The documented bound, checked: every densely sampled curve point lies
- * within tol of the polyline, and every polyline vertex is on the curve. */
+ * within tol of the polyline, which starts and ends exactly at the curve's
+ * end points (its other vertices are subdivision end points, on the curve
+ * by construction). */
 static void test_flatten_within_tolerance(void **state)
 {
     static const int deg[] = { 2, 3, 5, 10, 20, 40, MAXP - 1 };
