@@ -48,8 +48,9 @@ typedef struct gadpp_field {
 /// Binds a zeroed grid to `cells` (len bytes, >= width*height). Returns 0,
 /// GADPP_ERR_INVAL (NULL pointer, size < 1 or > GADPP_FIELD_MAX_SIDE,
 /// resolution not finite and > 0, NaN origin) or GADPP_ERR_NOSPC (buffer too
-/// small). All functions below are reentrant; those that write take the field
-/// non-const and must not run concurrently on the same cells.
+/// small). All functions below take an initialised field (NULL is a
+/// programmer error, not checked); they are reentrant, and those that write
+/// take the field non-const and must not run concurrently on the same cells.
 int gadpp_field_init(gadpp_field *f, uint8_t *cells, size_t len,
                      int width, int height, gadpp_real resolution, gadpp_vec2 origin);
 
