@@ -112,6 +112,11 @@ typedef struct piece_entry {
     int32_t pad;
 } piece_entry;
 
+typedef struct proj_entry {
+    int32_t cell;         /* -1 empty */
+    gadpp_real key;
+} proj_entry;
+
 typedef struct eval_result {
     gadpp_real fitness;
     gadpp_real length;
@@ -144,6 +149,7 @@ typedef struct plan_ctx {
     gadpp_real *key;
     gadpp_real *fit;               /* roulette weights, P entries */
     piece_entry *cache;
+    proj_entry *proj;
     int cache_n;
     gadpp_rng rng;
     long evals;
@@ -170,7 +176,7 @@ void gadpp_planner_default_config(gadpp_planner_config *cfg, gadpp_mode mode)
     cfg->stall_generations = 20;
     cfg->obstacle_mask = GADPP_CELL_OBSTACLE;
     cfg->open_list_max = 0;
-    cfg->piece_cache = 512;
+    cfg->piece_cache = 0;   /* sized to the room the guide A* leaves, see cache_entries */
 }
 
 /* Copies cfg with every zero field replaced by its default. */
@@ -193,8 +199,6 @@ static void resolve(gadpp_planner_config *out, const gadpp_planner_config *cfg)
         out->stall_generations = d.stall_generations;
     if (out->obstacle_mask == 0)
         out->obstacle_mask = d.obstacle_mask;
-    if (out->piece_cache == 0)
-        out->piece_cache = d.piece_cache;
 }
 
 static int in01(gadpp_real x) { return gadpp_isfinite(x) && x >= GADPP_REAL(0.0) && x <= GADPP_REAL(1.0); }
@@ -235,7 +239,7 @@ static int open_list_size(const gadpp_planner_config *c, int width, int height)
     return (int)o;
 }
 
-static size_t ga_bytes(const gadpp_planner_config *c)
+static size_t ga_base_bytes(const gadpp_planner_config *c)
 {
     size_t P = (size_t)c->population, K = (size_t)c->max_control_points;
     size_t b = 0;
@@ -246,9 +250,39 @@ static size_t ga_bytes(const gadpp_planner_config *c)
     b += align8((K + 3) * sizeof(int32_t));
     b += align8((K + 3) * sizeof(gadpp_real));
     b += align8(P * sizeof(gadpp_real));
-    if (c->mode == GADPP_MODE_DEFAULT)
-        b += align8((size_t)c->piece_cache * sizeof(piece_entry));
     return b;
+}
+
+/* Piece-cache entries (the projection cache has as many). Unless the config
+ * names a size, the caches take what the guide A* region leaves free, since
+ * that memory is there anyway, between 512 and 4096 entries. */
+static int cache_entries(const gadpp_planner_config *c, size_t astar_bytes)
+{
+    size_t base, per = sizeof(piece_entry) + sizeof(proj_entry), n;
+    if (c->mode != GADPP_MODE_DEFAULT)
+        return 0;
+    if (c->piece_cache > 0)
+        return c->piece_cache;
+    base = ga_base_bytes(c) + 16;
+    n = astar_bytes > base ? (astar_bytes - base) / per : 0;
+    if (n < 512)
+        n = 512;
+    if (n > 4096)
+        n = 4096;
+    return (int)n;
+}
+
+static size_t ga_bytes(const gadpp_planner_config *c, size_t astar_bytes)
+{
+    size_t n = (size_t)cache_entries(c, astar_bytes);
+    return ga_base_bytes(c) + align8(n * sizeof(piece_entry)) + align8(n * sizeof(proj_entry));
+}
+
+static size_t astar_bytes_of(const gadpp_planner_config *c, int width, int height)
+{
+    if (c->mode != GADPP_MODE_DEFAULT)
+        return 0;
+    return gadpp_astar_workspace_size(width, height, open_list_size(c, width, height));
 }
 
 static size_t route_cap_of(const gadpp_planner_config *c) { return 2 * (size_t)c->max_control_points + 2; }
@@ -265,13 +299,10 @@ size_t gadpp_planner_workspace_size(const gadpp_planner_config *cfg, int width, 
     if (c.robot_radius > GADPP_REAL(0.0))
         total += align8(n);
     total += align8(route_cap_of(&c) * sizeof(gadpp_vec2)) + align8(route_cap_of(&c) * sizeof(gadpp_real));
-    ga = ga_bytes(&c);
-    shared = ga;
-    if (c.mode == GADPP_MODE_DEFAULT) {
-        size_t a = gadpp_astar_workspace_size(width, height, open_list_size(&c, width, height));
-        if (a > shared)
-            shared = a;
-    }
+    ga = ga_bytes(&c, astar_bytes_of(&c, width, height));
+    shared = astar_bytes_of(&c, width, height);
+    if (ga > shared)
+        shared = ga;
     return total + align8(shared) + 64;
 }
 
@@ -537,6 +568,21 @@ static int build_route(plan_ctx *c, void *scratch, size_t scratch_len)
 /* ------------------------------------------------------------------ */
 /* decoding and evaluation                                             */
 
+/* Route projection of a cell's centre, memoised by cell (a pure function
+ * of the cell, so the cache changes nothing but the time). */
+static gadpp_real cell_key(plan_ctx *c, int32_t cell, gadpp_vec2 p)
+{
+    proj_entry *e;
+    if (c->cache_n <= 0)
+        return route_project(c, p);
+    e = &c->proj[((uint32_t)cell * 0x9e3779b1u >> 7) % (uint32_t)c->cache_n];
+    if (e->cell != cell) {
+        e->cell = cell;
+        e->key = route_project(c, p);
+    }
+    return e->key;
+}
+
 /* Fills pts/pid with start, the ordered cells, goal; returns the count.
  * Paper mode puts a heading point after the start when replanning. */
 static int decode(plan_ctx *c, const gadpp_chrom *q)
@@ -564,7 +610,7 @@ static int decode(plan_ctx *c, const gadpp_chrom *q)
                 * ((gadpp_real)(cell % c->width) * (gadpp_real)(c->height + 1)
                    + (gadpp_real)(cell / c->width));
         else
-            k = route_project(c, p);
+            k = cell_key(c, cell, p);
         /* Insertion sort: stable (equal keys stay in cell order), so the
          * order depends on the genes only. */
         for (j = m; j > off && c->key[j - 1] > k; j--) {
@@ -1245,14 +1291,18 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
     c->pid = (int32_t *)take(&cv, (K + 3) * sizeof(int32_t));
     c->key = (gadpp_real *)take(&cv, (K + 3) * sizeof(gadpp_real));
     c->fit = (gadpp_real *)take(&cv, P * sizeof(gadpp_real));
-    if (c->cfg.mode == GADPP_MODE_DEFAULT && c->cfg.piece_cache > 0) {
-        c->cache_n = c->cfg.piece_cache;
+    c->cache_n = cache_entries(&c->cfg, astar_bytes_of(&c->cfg, c->width, c->height));
+    if (c->cache_n > 0) {
         c->cache = (piece_entry *)take(&cv, (size_t)c->cache_n * sizeof(piece_entry));
-        if (c->cache)
+        c->proj = (proj_entry *)take(&cv, (size_t)c->cache_n * sizeof(proj_entry));
+        if (c->cache && c->proj) {
             gadpp_memset(c->cache, 0, (size_t)c->cache_n * sizeof(piece_entry));
+            for (i = 0; i < (size_t)c->cache_n; i++)
+                c->proj[i].cell = -1;
+        }
     }
     if (!genes || !c->pop || !c->next || !c->ev || !c->nev || !c->pts || !c->pid || !c->key
-        || !c->fit || (c->cache_n > 0 && !c->cache))
+        || !c->fit || (c->cache_n > 0 && (!c->cache || !c->proj)))
         return GADPP_ERR_NOSPC; /* unreachable when the size formula holds */
     for (i = 0; i < P; i++) {
         c->pop[i].genes = genes + (2 * i) * K;
