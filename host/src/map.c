@@ -672,6 +672,18 @@ int gadpp_map_load(const char *path, gadpp_map *m, char *err, size_t errlen)
 
 /* ---- native writer ---------------------------------------------------- */
 
+/* Shortest of %.15g / %.17g that reads back as the same double, so that
+ * 0.1 is written as 0.1 and every value still round-trips. */
+static void put_num(FILE *fp, const char *sep, double v)
+{
+    char b[40];
+    snprintf(b, sizeof b, "%.15g", v);
+    if (strtod(b, NULL) != v)
+        snprintf(b, sizeof b, "%.17g", v);
+    fputs(sep, fp);
+    fputs(b, fp);
+}
+
 struct rect_out {
     FILE *fp;
     double ox, oy;
@@ -680,7 +692,12 @@ struct rect_out {
 static void write_rect(void *ctx, int c0, int r0, int c1, int r1)
 {
     const struct rect_out *ro = ctx;
-    fprintf(ro->fp, "rect %.17g %.17g %.17g %.17g\n", ro->ox + c0, ro->oy + r0, ro->ox + c1 + 1, ro->oy + r1 + 1);
+    fputs("rect", ro->fp);
+    put_num(ro->fp, " ", ro->ox + c0);
+    put_num(ro->fp, " ", ro->oy + r0);
+    put_num(ro->fp, " ", ro->ox + c1 + 1);
+    put_num(ro->fp, " ", ro->oy + r1 + 1);
+    fputc('\n', ro->fp);
 }
 
 int gadpp_map_save_native(const gadpp_map *m, const char *path, char *err, size_t errlen)
@@ -704,23 +721,41 @@ int gadpp_map_save_native(const gadpp_map *m, const char *path, char *err, size_
         return gadpp_host_err(err, errlen, path, 0, "cannot write: %s", strerror(errno));
     fprintf(fp, "gadpp-map 1\n");
     fprintf(fp, "name %s\n", name);
-    fprintf(fp, "size %.17g %.17g\n", m->width, m->height);
-    fprintf(fp, "origin %.17g %.17g\n", m->origin_x, m->origin_y);
-    fprintf(fp, "resolution %.17g\n", m->resolution);
+    fputs("size", fp);
+    put_num(fp, " ", m->width);
+    put_num(fp, " ", m->height);
+    fputs("\norigin", fp);
+    put_num(fp, " ", m->origin_x);
+    put_num(fp, " ", m->origin_y);
+    fputs("\nresolution", fp);
+    put_num(fp, " ", m->resolution);
+    fputc('\n', fp);
     if (m->y_down)
         fprintf(fp, "y_down 1\n");
-    if (m->has_start)
-        fprintf(fp, "start %.17g %.17g\n", m->start.x, m->start.y);
-    if (m->has_goal)
-        fprintf(fp, "goal %.17g %.17g\n", m->goal.x, m->goal.y);
-    for (i = 0; i < m->n_polygons; i++) {
-        fprintf(fp, "polygon");
-        for (j = 0; j < m->polygons[i].n; j++)
-            fprintf(fp, " %.17g %.17g", m->polygons[i].pts[j].x, m->polygons[i].pts[j].y);
+    if (m->has_start) {
+        put_num(fp, "start ", m->start.x);
+        put_num(fp, " ", m->start.y);
         fputc('\n', fp);
     }
-    for (i = 0; i < m->n_circles; i++)
-        fprintf(fp, "circle %.17g %.17g %.17g\n", m->circles[i].c.x, m->circles[i].c.y, m->circles[i].r);
+    if (m->has_goal) {
+        put_num(fp, "goal ", m->goal.x);
+        put_num(fp, " ", m->goal.y);
+        fputc('\n', fp);
+    }
+    for (i = 0; i < m->n_polygons; i++) {
+        fprintf(fp, "polygon");
+        for (j = 0; j < m->polygons[i].n; j++) {
+            put_num(fp, " ", m->polygons[i].pts[j].x);
+            put_num(fp, " ", m->polygons[i].pts[j].y);
+        }
+        fputc('\n', fp);
+    }
+    for (i = 0; i < m->n_circles; i++) {
+        put_num(fp, "circle ", m->circles[i].c.x);
+        put_num(fp, " ", m->circles[i].c.y);
+        put_num(fp, " ", m->circles[i].r);
+        fputc('\n', fp);
+    }
     if (m->grid && m->grid_w > 0 && m->grid_h > 0) {
         /* A few rectangles per wall rather than one per cell. */
         struct rect_out ro;
