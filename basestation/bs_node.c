@@ -1,0 +1,458 @@
+/*
+ * bs_node.c - the base station's message handling, decision loop and
+ * publishing (see bs_node.h).
+ */
+#include "bs_node.h"
+
+#include <lcm/lcm.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gadpp/error.h>
+#include <gadpp_host/channels.h>
+
+#include "gadpp_alert_t.h"
+#include "gadpp_heartbeat_t.h"
+#include "gadpp_robot_state_t.h"
+
+#define LOG(n, ...)                                                                    \
+    do {                                                                               \
+        if ((n)->cfg.log) {                                                            \
+            fprintf((n)->cfg.log, __VA_ARGS__);                                        \
+            fputc('\n', (n)->cfg.log);                                                 \
+            fflush((n)->cfg.log);                                                      \
+        }                                                                              \
+    } while (0)
+
+int bs_node_init(bs_node *n, const bs_node_config *cfg, bs_publish_fn publish, void *publish_ctx,
+                 char *err, size_t errlen)
+{
+    bs_msgs_config mc;
+    bs_replan_config rc;
+    bs_plan_config pc;
+    const gadpp_map *m = cfg ? cfg->map : NULL;
+
+    memset(n, 0, sizeof *n);
+    if (!m || !(cfg->robot_radius > 0) || !(cfg->robot_speed > 0) || !isfinite(cfg->goal_x) ||
+        !isfinite(cfg->goal_y)) {
+        snprintf(err, errlen, "base station: a map, a goal, a robot radius and speed are required");
+        return -1;
+    }
+    if (cfg->goal_x < m->origin_x || cfg->goal_x > m->origin_x + m->width ||
+        cfg->goal_y < m->origin_y || cfg->goal_y > m->origin_y + m->height) {
+        snprintf(err, errlen, "base station: goal (%g, %g) outside the map", cfg->goal_x, cfg->goal_y);
+        return -1;
+    }
+    n->cfg = *cfg;
+    n->publish = publish;
+    n->publish_ctx = publish_ctx;
+
+    memset(&mc, 0, sizeof mc);
+    mc.min_x = m->origin_x;
+    mc.min_y = m->origin_y;
+    mc.max_x = m->origin_x + m->width;
+    mc.max_y = m->origin_y + m->height;
+    if (bs_msgs_init(&n->msgs, &mc) != 0) {
+        snprintf(err, errlen, "base station: the map's extent is empty");
+        return -1;
+    }
+    for (int i = 0; i < cfg->n_nodes; i++)
+        if (bs_msgs_add_node(&n->msgs, cfg->node_ids[i]) != 0) {
+            snprintf(err, errlen, "base station: node id %d outside 1..999", cfg->node_ids[i]);
+            return -1;
+        }
+    bs_world_init(&n->world, NULL);
+
+    memset(&rc, 0, sizeof rc);
+    rc.robot_radius = cfg->robot_radius;
+    rc.robot_speed = cfg->robot_speed;
+    rc.horizon_s = cfg->horizon_s;
+    if (bs_replan_init(&n->replan, &rc) != 0) {
+        snprintf(err, errlen, "base station: bad replan config (horizon %g)", cfg->horizon_s);
+        return -1;
+    }
+    if (bs_exact_map_build(&n->exact, m, err, errlen) != 0)
+        return -1;
+    memset(&pc, 0, sizeof pc);
+    pc.robot_radius = cfg->robot_radius;
+    pc.robot_speed = cfg->robot_speed;
+    pc.horizon_s = cfg->horizon_s;
+    pc.resolution = cfg->resolution;
+    pc.max_evaluations = cfg->max_evaluations;
+    pc.seed = cfg->seed;
+    if (bs_planner_init(&n->planner, &pc, m, &n->exact, err, errlen) != 0) {
+        bs_exact_map_free(&n->exact);
+        return -1;
+    }
+    /* Plan ids from the wall clock in milliseconds: a restarted station
+     * starts above every id it issued before (one plan per millisecond at
+     * most), and above what the robot reports following. */
+    n->boot_id = gadpp_wall_us();
+    n->next_plan_id = n->boot_id / 1000;
+    n->cur_plan_id = -1;
+    return 0;
+}
+
+void bs_node_free(bs_node *n)
+{
+    bs_exact_map_free(&n->exact);
+}
+
+int bs_node_on_alert(bs_node *n, const void *data, int len, int64_t now_us, int64_t wall_us)
+{
+    gadpp_alert_t a;
+    bs_drop_reason why;
+    int changes;
+    if (gadpp_alert_t_decode(data, 0, len, &a) < 0) {
+        bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_ALERT, len);
+        LOG(n, "drop %s", n->msgs.last_error);
+        return 1;
+    }
+    why = bs_msgs_check_alert(&n->msgs, &a);
+    if (why != BS_DROP_NONE) {
+        LOG(n, "drop %s: %s", bs_drop_name(why), n->msgs.last_error);
+        gadpp_alert_t_decode_cleanup(&a);
+        return 1;
+    }
+    changes = bs_world_apply_alert(&n->world, &a, now_us);
+    n->stats.alerts_applied++;
+    if (changes > 0 && !n->change_pending) {
+        n->change_pending = 1;
+        n->change_alert_utime = a.hdr.utime;
+        n->change_recv_wall_us = wall_us;
+    }
+    gadpp_alert_t_decode_cleanup(&a);
+    return 0;
+}
+
+int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us)
+{
+    gadpp_robot_state_t s;
+    bs_drop_reason why;
+    (void)now_us;
+    if (gadpp_robot_state_t_decode(data, 0, len, &s) < 0) {
+        bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_ROBOT_STATE, len);
+        return 1;
+    }
+    why = bs_msgs_check_robot(&n->msgs, &s);
+    if (why != BS_DROP_NONE) {
+        LOG(n, "drop %s: %s", bs_drop_name(why), n->msgs.last_error);
+        gadpp_robot_state_t_decode_cleanup(&s);
+        return 1;
+    }
+    n->robot = s;
+    n->have_robot = 1;
+    n->stats.robot_states++;
+    /* After a restart the robot may follow a plan issued by the previous
+     * run with an id above ours: stay above it. */
+    if (s.plan_id >= n->next_plan_id)
+        n->next_plan_id = s.plan_id + 1;
+    gadpp_robot_state_t_decode_cleanup(&s);
+    return 0;
+}
+
+int bs_node_on_heartbeat(bs_node *n, const void *data, int len)
+{
+    gadpp_heartbeat_t h;
+    bs_drop_reason why;
+    if (gadpp_heartbeat_t_decode(data, 0, len, &h) < 0) {
+        bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_HEARTBEAT, len);
+        return 1;
+    }
+    why = bs_msgs_check_heartbeat(&n->msgs, &h);
+    gadpp_heartbeat_t_decode_cleanup(&h);
+    if (why != BS_DROP_NONE)
+        return 1;
+    n->stats.heartbeats++;
+    return 0;
+}
+
+static int publish_plan(bs_node *n, const bs_plan_out *o, int64_t now_us)
+{
+    gadpp_path_t msg;
+    int32_t snd[BS_WORLD_MAX_CLUSTERS];
+    int64_t aseq[BS_WORLD_MAX_CLUSTERS];
+    double cx[GADPP_PLAN_MAX_CTRL], cy[GADPP_PLAN_MAX_CTRL];
+    int rc;
+
+    memset(&msg, 0, sizeof msg);
+    msg.hdr.version = GADPP_HEADER_T_VERSION;
+    msg.hdr.sender = GADPP_SENDER_BASESTATION;
+    msg.hdr.seq = ++n->seq;
+    msg.hdr.utime = now_us;
+    msg.hdr.boot_id = n->boot_id;
+    msg.plan_id = n->next_plan_id++;
+    msg.based_on_robot_seq = n->robot.hdr.seq;
+    msg.n_alerts = (int16_t)bs_world_alert_seqs(&n->world, snd, aseq, BS_WORLD_MAX_CLUSTERS);
+    msg.alert_sender = snd;
+    msg.alert_seq = aseq;
+    msg.start_x = n->robot.x;
+    msg.start_y = n->robot.y;
+    msg.start_heading = n->robot.heading;
+    msg.goal_x = n->cfg.goal_x;
+    msg.goal_y = n->cfg.goal_y;
+    msg.degree = (int16_t)o->res.degree;
+    msg.n_ctrl = (int16_t)o->res.n_ctrl;
+    for (int i = 0; i < o->res.n_ctrl; i++) {
+        cx[i] = o->res.ctrl[i].x;
+        cy[i] = o->res.ctrl[i].y;
+    }
+    msg.ctrl_x = cx;
+    msg.ctrl_y = cy;
+    msg.n_points = o->n_points;
+    msg.point_x = (double *)o->x;
+    msg.point_y = (double *)o->y;
+    msg.length = o->length;
+    msg.plan_ms = o->plan_ms;
+    rc = n->publish ? n->publish(n->publish_ctx, &msg) : 0;
+    if (rc != 0) {
+        n->stats.publish_errors++;
+        return -1;
+    }
+    n->cur_plan_id = msg.plan_id;
+    LOG(n, "path plan_id=%lld seq=%lld points=%d length=%.2f plan_ms=%.1f attempts=%d",
+        (long long)msg.plan_id, (long long)msg.hdr.seq, o->n_points, o->length, o->plan_ms,
+        o->attempts);
+    return 0;
+}
+
+static int is_alert_reason(bs_replan_reason r)
+{
+    return r == BS_REPLAN_BLOCKED || r == BS_REPLAN_THREAT || r == BS_REPLAN_CLEARED;
+}
+
+int bs_node_step(bs_node *n, int64_t now_us)
+{
+    bs_obstacle obs[BS_WORLD_MAX_TRACKS], removed[BS_WORLD_MAX_REMOVED];
+    int n_obs, n_removed;
+    bs_path path, *pp = NULL;
+    bs_replan_reason why;
+    gadpp_pose pose;
+    gadpp_vec2 goal;
+    bs_path_status status;
+    double remaining = INFINITY;
+    int rc;
+
+    bs_world_expire(&n->world, now_us);
+    n_obs = bs_world_obstacles(&n->world, now_us, obs, BS_WORLD_MAX_TRACKS);
+    if (n_obs > BS_WORLD_MAX_TRACKS)
+        n_obs = BS_WORLD_MAX_TRACKS;
+    n_removed = bs_world_take_removed(&n->world, removed, BS_WORLD_MAX_REMOVED);
+    if (!n->have_robot || n->robot.status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED ||
+        n->robot.status == GADPP_ROBOT_STATE_T_STATUS_STOPPED) {
+        n->change_pending = 0;
+        return 0;
+    }
+    if (n->have_path) {
+        path.x = n->cur.x;
+        path.y = n->cur.y;
+        path.n = n->cur.n_points;
+        path.goal_x = n->cfg.goal_x;
+        path.goal_y = n->cfg.goal_y;
+        pp = &path;
+    }
+    why = bs_replan_decide(&n->replan, pp, n->robot.x, n->robot.y, n->cfg.goal_x, n->cfg.goal_y,
+                           obs, n_obs, removed, n_removed, now_us);
+    /* The latency clock starts at the first alert that changed the world
+     * and made the decision replan for an alert's sake. */
+    if (is_alert_reason(why) && !n->trigger_latched && n->change_pending) {
+        n->trigger_latched = 1;
+        n->trigger_alert_utime = n->change_alert_utime;
+        n->trigger_recv_wall_us = n->change_recv_wall_us;
+    }
+    n->change_pending = 0;
+    if (why == BS_REPLAN_NONE)
+        return 0;
+    status = n->have_path ? n->replan.status : BS_PATH_NONE;
+    if (n->have_path)
+        remaining = bs_replan_remaining(&n->replan, &path, n->robot.x, n->robot.y);
+
+    pose.p.x = (gadpp_real)n->robot.x;
+    pose.p.y = (gadpp_real)n->robot.y;
+    pose.heading = (gadpp_real)n->robot.heading;
+    goal.x = (gadpp_real)n->cfg.goal_x;
+    goal.y = (gadpp_real)n->cfg.goal_y;
+    rc = bs_planner_run(&n->planner, pose, goal, obs, n_obs, &n->out);
+    n->stats.planner_runs++;
+    n->stats.exact_rejected = n->planner.n_exact_fail;
+    if (n->stats.n_plan < BS_NODE_MAX_SAMPLES)
+        n->stats.plan_ms[n->stats.n_plan++] = n->out.plan_ms;
+    if (rc != 0) {
+        n->stats.plan_failed++;
+        LOG(n, "replan %s: no publishable plan (%s, %d attempts)", bs_replan_reason_name(why),
+            rc == BS_PLAN_ERR_EXACT ? "exact check" : gadpp_strerror(rc), n->out.attempts);
+        return 0;
+    }
+    if (!bs_replan_accept(&n->replan, status, remaining, n->out.length)) {
+        n->stats.rejected_hysteresis++;
+        LOG(n, "replan %s: kept the current path (%.2f m left, new %.2f m)",
+            bs_replan_reason_name(why), remaining, n->out.length);
+        /* What the latch waited for was answered: the current path stands. */
+        n->trigger_latched = 0;
+        return 0;
+    }
+    if (publish_plan(n, &n->out, now_us) != 0)
+        return 0;
+    n->stats.published++;
+    if (n->trigger_latched) {
+        if (n->stats.n_latency < BS_NODE_MAX_SAMPLES) {
+            n->stats.latency_ms[n->stats.n_latency] = (double)(now_us - n->trigger_alert_utime) / 1000.0;
+            n->stats.latency_recv_ms[n->stats.n_latency] =
+                (double)(gadpp_wall_us() - n->trigger_recv_wall_us) / 1000.0;
+            n->stats.n_latency++;
+        }
+        n->trigger_latched = 0;
+    }
+    memcpy(&n->cur, &n->out, sizeof n->cur);
+    n->have_path = 1;
+    bs_planner_adopt(&n->planner, &n->cur);
+    bs_replan_new_path(&n->replan);
+    LOG(n, "replan %s: published", bs_replan_reason_name(why));
+    return 1;
+}
+
+/* ---- summary ----------------------------------------------------------- */
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+static void write_dist(FILE *f, const char *name, const double *v, int n, int last)
+{
+    double s[BS_NODE_MAX_SAMPLES], sum = 0;
+    memcpy(s, v, sizeof s[0] * (size_t)n);
+    qsort(s, (size_t)n, sizeof s[0], cmp_double);
+    for (int i = 0; i < n; i++)
+        sum += s[i];
+    if (n == 0) {
+        fprintf(f, "  \"%s\": {\"n\": 0}%s\n", name, last ? "" : ",");
+        return;
+    }
+    /* Nearest-rank percentiles: a value that was actually measured. */
+    fprintf(f,
+            "  \"%s\": {\"n\": %d, \"median\": %.3f, \"p95\": %.3f, \"max\": %.3f, \"mean\": %.3f}%s\n",
+            name, n, s[(int)ceil(0.5 * n) - 1], s[(int)ceil(0.95 * n) - 1], s[n - 1], sum / n,
+            last ? "" : ",");
+}
+
+int bs_node_write_summary(const bs_node *n, FILE *f)
+{
+    const bs_stats *s = &n->stats;
+    fprintf(f, "{\n");
+    fprintf(f, "  \"replans\": %ld,\n  \"published\": %ld,\n", s->planner_runs, s->published);
+    fprintf(f, "  \"rejected_hysteresis\": %ld,\n  \"plan_failed\": %ld,\n", s->rejected_hysteresis,
+            s->plan_failed);
+    fprintf(f, "  \"exact_rejected_attempts\": %ld,\n  \"publish_errors\": %ld,\n", s->exact_rejected,
+            s->publish_errors);
+    fprintf(f, "  \"last_plan_id\": %lld,\n", (long long)n->cur_plan_id);
+    fprintf(f, "  \"reasons\": {");
+    for (int r = 1; r < BS_REPLAN_REASON_COUNT; r++)
+        fprintf(f, "%s\"%s\": %ld", r > 1 ? ", " : "", bs_replan_reason_name((bs_replan_reason)r),
+                n->replan.n_reason[r]);
+    fprintf(f, "},\n  \"throttled\": %ld,\n", n->replan.n_throttled);
+    fprintf(f, "  \"messages\": {\"accepted\": %ld, \"alerts\": %ld, \"robot_states\": %ld, "
+               "\"heartbeats\": %ld, \"dropped\": %ld, \"dropped_by\": {",
+            n->msgs.accepted, s->alerts_applied, s->robot_states, s->heartbeats,
+            bs_msgs_total_dropped(&n->msgs));
+    for (int r = 1; r < BS_DROP_COUNT; r++)
+        fprintf(f, "%s\"%s\": %ld", r > 1 ? ", " : "", bs_drop_name((bs_drop_reason)r),
+                n->msgs.dropped[r]);
+    fprintf(f, "}},\n");
+    fprintf(f, "  \"world\": {\"tracks\": %d, \"expired\": %ld, \"stale_term\": %ld, \"full\": %ld},\n",
+            bs_world_track_count(&n->world), n->world.n_expired, n->world.n_stale_term,
+            n->world.n_dropped_full);
+    write_dist(f, "plan_ms", s->plan_ms, s->n_plan, 0);
+    write_dist(f, "latency_ms", s->latency_ms, s->n_latency, 0);
+    write_dist(f, "latency_recv_ms", s->latency_recv_ms, s->n_latency, 1);
+    fprintf(f, "}\n");
+    return ferror(f) ? -1 : 0;
+}
+
+/* ---- LCM --------------------------------------------------------------- */
+
+typedef struct run_ctx {
+    bs_node *n;
+    const gadpp_simclock *clock;
+    lcm_t *lcm;
+} run_ctx;
+
+static void on_alert_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
+{
+    run_ctx *c = u;
+    (void)ch;
+    bs_node_on_alert(c->n, rb->data, (int)rb->data_size, gadpp_simclock_now_us(c->clock), gadpp_wall_us());
+}
+
+static void on_robot_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
+{
+    run_ctx *c = u;
+    (void)ch;
+    bs_node_on_robot(c->n, rb->data, (int)rb->data_size, gadpp_simclock_now_us(c->clock));
+}
+
+static void on_heartbeat_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
+{
+    run_ctx *c = u;
+    (void)ch;
+    bs_node_on_heartbeat(c->n, rb->data, (int)rb->data_size);
+}
+
+static int lcm_publish_path(void *ctx, const gadpp_path_t *msg)
+{
+    return gadpp_path_t_publish((lcm_t *)ctx, GADPP_CHAN_PATH, msg) == 0 ? 0 : -1;
+}
+
+int bs_node_run(bs_node *n, const char *url, const gadpp_simclock *clock, double duration_s,
+                volatile int *stop, char *err, size_t errlen)
+{
+    run_ctx c;
+    lcm_subscription_t *subs[3];
+    int64_t t_end = duration_s > 0 ? gadpp_mono_us() + (int64_t)(duration_s * 1e6) : INT64_MAX;
+    int64_t next_step = 0;
+
+    c.n = n;
+    c.clock = clock;
+    c.lcm = lcm_create(url ? url : GADPP_LCM_URL_DEFAULT);
+    if (!c.lcm) {
+        snprintf(err, errlen, "lcm_create(\"%s\") failed (no multicast route?)",
+                 url ? url : GADPP_LCM_URL_DEFAULT);
+        return -1;
+    }
+    if (!n->publish) {
+        n->publish = lcm_publish_path;
+        n->publish_ctx = c.lcm;
+    }
+    subs[0] = lcm_subscribe(c.lcm, GADPP_CHAN_ALERT, on_alert_raw, &c);
+    subs[1] = lcm_subscribe(c.lcm, GADPP_CHAN_ROBOT_STATE, on_robot_raw, &c);
+    subs[2] = lcm_subscribe(c.lcm, GADPP_CHAN_HEARTBEAT, on_heartbeat_raw, &c);
+    /* A plan takes a while; what arrives meanwhile must wait, not be lost. */
+    for (int i = 0; i < 3; i++)
+        lcm_subscription_set_queue_capacity(subs[i], 1000);
+    LOG(n, "ready");
+    while (!*stop && gadpp_mono_us() < t_end) {
+        int64_t now_mono;
+        int got = lcm_handle_timeout(c.lcm, 20);
+        if (got < 0) {
+            snprintf(err, errlen, "lcm_handle_timeout failed");
+            break;
+        }
+        /* Drain everything queued before deciding, so a decision sees the
+         * newest alerts and robot state. */
+        while (got > 0 && !*stop)
+            got = lcm_handle_timeout(c.lcm, 0);
+        now_mono = gadpp_mono_us();
+        if (now_mono >= next_step || n->change_pending) {
+            bs_node_step(n, gadpp_simclock_now_us(clock));
+            next_step = now_mono + 50000;
+        }
+    }
+    for (int i = 0; i < 3; i++)
+        lcm_unsubscribe(c.lcm, subs[i]);
+    lcm_destroy(c.lcm);
+    if (n->publish == lcm_publish_path)
+        n->publish = NULL;
+    return 0;
+}

@@ -1,0 +1,124 @@
+/*
+ * bs_node.h - the base station as a whole: incoming bytes are decoded and
+ * validated (bs_msgs), alerts update the world model (world), every step
+ * asks the replan decision (replan) whether to run GADPP (bs_plan), and an
+ * accepted plan goes out as a path_t. The LCM wiring lives in bs_node_run;
+ * everything else takes bytes and times, so it can be driven without a
+ * network.
+ *
+ * Host code. One bs_node per process (the planner's memory is static).
+ */
+#ifndef BS_NODE_H
+#define BS_NODE_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include <gadpp_host/map.h>
+#include <gadpp_host/simclock.h>
+
+#include "bs_msgs.h"
+#include "bs_plan.h"
+#include "exact_check.h"
+#include "replan.h"
+#include "world.h"
+#include "gadpp_path_t.h"
+
+/// Samples kept for the summary's medians and percentiles.
+#ifndef BS_NODE_MAX_SAMPLES
+#define BS_NODE_MAX_SAMPLES 4096
+#endif
+
+typedef struct bs_node_config {
+    const gadpp_map *map;       ///< the static map (required, not owned)
+    double goal_x, goal_y;      ///< the robot's task
+    double robot_radius;        ///< metres, > 0
+    double robot_speed;         ///< m/s, > 0
+    const int *node_ids;        ///< scenario nodes (alert senders); NULL = any 1..999
+    int n_nodes;
+    uint32_t seed;
+    long max_evaluations;       ///< per plan [bs_plan default]
+    double resolution;          ///< planner cell [the map's]
+    double horizon_s;           ///< obstacle-motion horizon [8]
+    FILE *log;                  ///< one line per event; NULL = quiet
+} bs_node_config;
+
+/// Where a path goes: LCM in the process, a capture in tests.
+typedef int (*bs_publish_fn)(void *ctx, const gadpp_path_t *msg);
+
+typedef struct bs_stats {
+    double latency_ms[BS_NODE_MAX_SAMPLES];      ///< alert header utime -> path publish (sim)
+    double latency_recv_ms[BS_NODE_MAX_SAMPLES]; ///< alert receipt -> path publish (wall)
+    int n_latency;
+    double plan_ms[BS_NODE_MAX_SAMPLES];         ///< per planner request, all attempts
+    int n_plan;
+    long planner_runs;          ///< requests to the planner ("replans")
+    long published;
+    long rejected_hysteresis;   ///< valid plans that did not beat the current one
+    long plan_failed;           ///< requests that produced nothing publishable
+    long exact_rejected;        ///< attempts the exact check refused
+    long publish_errors;
+    long alerts_applied;
+    long robot_states;
+    long heartbeats;
+} bs_stats;
+
+typedef struct bs_node {
+    bs_node_config cfg;
+    bs_msgs msgs;
+    bs_world world;
+    bs_replan replan;
+    bs_exact_map exact;
+    bs_planner planner;
+    bs_plan_out out;            ///< scratch for the plan being made
+    /* the path the robot has been sent */
+    int have_path;
+    bs_plan_out cur;
+    int64_t cur_plan_id;
+    /* the robot */
+    int have_robot;
+    gadpp_robot_state_t robot;  ///< scalars only (no arrays in robot_state_t)
+    /* identity */
+    int64_t next_plan_id;
+    int64_t seq;
+    int64_t boot_id;
+    /* the alert that started the pending replan, for the latency */
+    int change_pending;         ///< an alert changed the world since the last decision
+    int64_t change_alert_utime;
+    int64_t change_recv_wall_us;
+    int trigger_latched;
+    int64_t trigger_alert_utime;
+    int64_t trigger_recv_wall_us;
+    bs_stats stats;
+    bs_publish_fn publish;
+    void *publish_ctx;
+} bs_node;
+
+/// Builds the exact map and the planner, takes plan ids from the wall clock
+/// (so they keep increasing across restarts). Returns 0 or -1 with err.
+int bs_node_init(bs_node *n, const bs_node_config *cfg, bs_publish_fn publish, void *publish_ctx,
+                 char *err, size_t errlen);
+
+void bs_node_free(bs_node *n);
+
+/// Decodes, validates and applies one message (an LCM payload) received at
+/// simulation time now_us / wall time wall_us. Returns 0 when used, 1 when
+/// dropped (counted in n->msgs).
+int bs_node_on_alert(bs_node *n, const void *data, int len, int64_t now_us, int64_t wall_us);
+int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us);
+int bs_node_on_heartbeat(bs_node *n, const void *data, int len);
+
+/// One decision at simulation time now_us: expire, decide, plan, publish.
+/// Returns 1 when a path was published, 0 otherwise.
+int bs_node_step(bs_node *n, int64_t now_us);
+
+/// Writes the JSON summary. Returns 0 or -1.
+int bs_node_write_summary(const bs_node *n, FILE *f);
+
+/// The process: subscribes on `url` (NULL: GADPP_LCM_URL_DEFAULT) until
+/// *stop becomes non-zero or duration_s of wall time pass (0: no limit).
+/// Returns 0, or -1 when LCM cannot start (message in err).
+int bs_node_run(bs_node *n, const char *url, const gadpp_simclock *clock, double duration_s,
+                volatile int *stop, char *err, size_t errlen);
+
+#endif /* BS_NODE_H */

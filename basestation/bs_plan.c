@@ -1,0 +1,251 @@
+/*
+ * bs_plan.c - GADPP at the base station (see bs_plan.h).
+ */
+#include "bs_plan.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gadpp/error.h>
+#include <gadpp_host/simclock.h>
+
+/* The microcontroller's memory: one workspace and two fields' cells, all
+ * static; nothing is allocated per plan. */
+static union {
+    unsigned char bytes[BS_WORKSPACE_BYTES];
+    long double align;          /* C99's way to get the strictest alignment */
+} bs_ws;
+#define bs_workspace bs_ws.bytes
+static uint8_t bs_static_cells[BS_FIELD_MAX_CELLS];
+static uint8_t bs_work_cells[BS_FIELD_MAX_CELLS];
+/* Flattening scratch (float, as the core works). */
+static gadpp_vec2 bs_flat[BS_PLAN_MAX_POINTS];
+
+static int fail(char *err, size_t errlen, const char *msg)
+{
+    snprintf(err, errlen, "base-station planner: %s", msg);
+    return -1;
+}
+
+int bs_planner_init(bs_planner *p, const bs_plan_config *cfg, const gadpp_map *map,
+                    bs_exact_map *exact, char *err, size_t errlen)
+{
+    gadpp_field f;
+    size_t n;
+    int rc;
+    memset(p, 0, sizeof *p);
+    if (!cfg || !(cfg->robot_radius > 0) || !isfinite(cfg->robot_radius) ||
+        !(cfg->robot_speed > 0) || !isfinite(cfg->robot_speed) || !(cfg->horizon_s >= 0) ||
+        !(cfg->resolution >= 0) || cfg->max_evaluations < 0 || cfg->max_attempts < 0 ||
+        !(cfg->time_budget_ms >= 0) || !(cfg->flatten_frac >= 0) || cfg->flatten_frac > 0.5)
+        return fail(err, errlen, "robot radius and speed must be > 0 and finite, horizon, "
+                    "resolution, budgets >= 0, flatten fraction in [0, 0.5]");
+    p->cfg = *cfg;
+    if (p->cfg.horizon_s == 0)
+        p->cfg.horizon_s = 8;
+    if (p->cfg.max_evaluations == 0)
+        p->cfg.max_evaluations = 3000;
+    if (p->cfg.max_attempts == 0)
+        p->cfg.max_attempts = 3;
+    if (p->cfg.time_budget_ms == 0)
+        p->cfg.time_budget_ms = 2000;
+    if (p->cfg.flatten_frac == 0)
+        p->cfg.flatten_frac = 0.01;
+    p->exact = exact;
+
+    if (gadpp_map_to_field(map, p->cfg.resolution, &f, err, errlen) != 0)
+        return -1;
+    n = (size_t)f.width * (size_t)f.height;
+    if (n > BS_FIELD_MAX_CELLS) {
+        free(f.cells);
+        snprintf(err, errlen, "map %s: %d x %d cells exceed the base station's %u", map->name,
+                 f.width, f.height, (unsigned)BS_FIELD_MAX_CELLS);
+        return -1;
+    }
+    /* gadpp_field_init zeroes the cells it binds: bind first, copy after. */
+    rc = gadpp_field_init(&p->static_field, bs_static_cells, n, f.width, f.height, f.resolution, f.origin);
+    if (rc == 0)
+        rc = gadpp_field_init(&p->field, bs_work_cells, n, f.width, f.height, f.resolution, f.origin);
+    if (rc != 0) {
+        free(f.cells);
+        return fail(err, errlen, gadpp_strerror(rc));
+    }
+    memcpy(bs_static_cells, f.cells, n);
+    free(f.cells);
+
+    gadpp_planner_default_config(&p->pcfg, GADPP_MODE_DEFAULT);
+    if (p->cfg.population > 0)
+        p->pcfg.population = p->cfg.population;
+    if (p->cfg.generations > 0)
+        p->pcfg.generations = p->cfg.generations;
+    p->pcfg.max_evaluations = p->cfg.max_evaluations;
+    /* Sized for the widest inflation an attempt may use: the radius plus
+     * (max_attempts - 1) extra cells. */
+    p->pcfg.robot_radius = (gadpp_real)(p->cfg.robot_radius + p->cfg.max_attempts * f.resolution);
+    if (gadpp_planner_check_config(&p->pcfg) != 0)
+        return fail(err, errlen, "the core rejected the planner config (population, generations)");
+    p->ws_need = gadpp_planner_workspace_size(&p->pcfg, f.width, f.height);
+    if (p->ws_need == 0 || p->ws_need > sizeof bs_workspace) {
+        snprintf(err, errlen, "planner workspace: %zu bytes needed, %zu available", p->ws_need,
+                 sizeof bs_workspace);
+        return -1;
+    }
+    return 0;
+}
+
+/* Marks a convex polygon grown by m: the polygon, a quad along each edge
+ * and a disc at each vertex (the Minkowski sum with a disc of radius m). */
+static int fill_grown_polygon(gadpp_field *f, const bs_shape *s, double m, double dx, double dy)
+{
+    gadpp_vec2 v[BS_MAX_VERTICES];
+    int rc;
+    for (int i = 0; i < s->n; i++) {
+        v[i].x = (gadpp_real)(s->x + dx + s->px[i]);
+        v[i].y = (gadpp_real)(s->y + dy + s->py[i]);
+    }
+    rc = gadpp_field_fill_polygon(f, v, s->n, GADPP_CELL_DYNAMIC);
+    if (rc < 0 || m <= 0)
+        return rc < 0 ? rc : 0;
+    for (int i = 0; i < s->n; i++) {
+        gadpp_vec2 a = v[i], b = v[(i + 1) % s->n], q[4];
+        double ex = b.x - a.x, ey = b.y - a.y, len = hypot(ex, ey);
+        if (len > 0) {
+            gadpp_real nx = (gadpp_real)(-ey / len * m), ny = (gadpp_real)(ex / len * m);
+            q[0].x = a.x - nx; q[0].y = a.y - ny;
+            q[1].x = b.x - nx; q[1].y = b.y - ny;
+            q[2].x = b.x + nx; q[2].y = b.y + ny;
+            q[3].x = a.x + nx; q[3].y = a.y + ny;
+            if ((rc = gadpp_field_fill_polygon(f, q, 4, GADPP_CELL_DYNAMIC)) < 0)
+                return rc;
+        }
+        if ((rc = gadpp_field_fill_circle(f, a, (gadpp_real)m, GADPP_CELL_DYNAMIC)) < 0)
+            return rc;
+    }
+    return 0;
+}
+
+int bs_planner_draw(bs_planner *p, gadpp_pose pose, const bs_obstacle *obs, int n_obs,
+                    double motion_factor, double extra_m)
+{
+    size_t n = (size_t)p->field.width * (size_t)p->field.height;
+    double R = p->cfg.robot_radius, v_robot = p->cfg.robot_speed;
+    memcpy(p->field.cells, p->static_field.cells, n);
+    for (int k = 0; k < n_obs; k++) {
+        const bs_obstacle *o = &obs[k];
+        double v = hypot(o->vx, o->vy), ext = o->shape.radius + o->pad;
+        double dist = hypot(o->shape.x - pose.p.x, o->shape.y - pose.p.y);
+        /* Time for the robot to reach it and pass it, at top speed. */
+        double t = (fmax(dist - ext - R, 0) + 2 * (ext + R)) / v_robot;
+        double grow, room;
+        int rc;
+        if (t > p->cfg.horizon_s)
+            t = p->cfg.horizon_s;
+        grow = o->pad + extra_m + v * t * motion_factor;
+        /* Never draw an obstacle over the robot because of how far it may
+         * move: the robot would be "inside" and no plan could start. What
+         * it really touches stays blocked (the exact check decides). */
+        room = dist - ext - R - 2 * p->field.resolution;
+        if (grow > room)
+            grow = room > 0 ? room : 0;
+        if (o->shape.kind == BS_SHAPE_DISC) {
+            gadpp_vec2 c = { (gadpp_real)o->shape.x, (gadpp_real)o->shape.y };
+            rc = gadpp_field_fill_circle(&p->field, c, (gadpp_real)(o->shape.radius + grow),
+                                         GADPP_CELL_DYNAMIC);
+        } else {
+            rc = fill_grown_polygon(&p->field, &o->shape, grow, 0, 0);
+        }
+        if (rc < 0)
+            return rc;
+    }
+    return 0;
+}
+
+typedef struct stop_ctx {
+    int64_t deadline_us;
+} stop_ctx;
+
+static int stop_at_deadline(void *ctx)
+{
+    return gadpp_mono_us() >= ((stop_ctx *)ctx)->deadline_us;
+}
+
+static double polyline_length(const double *x, const double *y, int n)
+{
+    double s = 0;
+    for (int i = 0; i + 1 < n; i++)
+        s += hypot(x[i + 1] - x[i], y[i + 1] - y[i]);
+    return s;
+}
+
+int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obstacle *obs,
+                   int n_obs, bs_plan_out *out)
+{
+    bs_exact_dyn dyn[BS_WORLD_MAX_TRACKS];
+    double R = p->cfg.robot_radius;
+    int rc = GADPP_ERR_NOPATH;
+    if (n_obs > BS_WORLD_MAX_TRACKS)
+        n_obs = BS_WORLD_MAX_TRACKS;
+    memset(&out->hit, 0, sizeof out->hit);
+    out->attempts = 0;
+    out->plan_ms = 0;
+    out->n_points = 0;
+    out->evaluations = 0;
+    for (int attempt = 0; attempt < p->cfg.max_attempts; attempt++) {
+        gadpp_planner_config c = p->pcfg;
+        stop_ctx sc;
+        gadpp_curve curve;
+        int64_t t0;
+        int n;
+        /* Each retry adds a cell of margin and half again the motion. */
+        double extra = attempt * p->field.resolution;
+        if ((rc = bs_planner_draw(p, pose, obs, n_obs, 1.0 + 0.5 * attempt, extra)) < 0)
+            break;
+        c.robot_radius = (gadpp_real)(R + extra);
+        c.seed = p->cfg.seed + p->n_plans * 16u + (uint32_t)attempt;
+        sc.deadline_us = gadpp_mono_us() + (int64_t)(p->cfg.time_budget_ms * 1000);
+        c.should_stop = stop_at_deadline;
+        c.stop_ctx = &sc;
+        out->attempts++;
+        t0 = gadpp_mono_us();
+        rc = gadpp_replan(&c, &p->field, pose, goal, p->have_prev ? &p->prev : NULL, bs_workspace,
+                          p->ws_need, &out->res);
+        out->plan_ms += (double)(gadpp_mono_us() - t0) / 1000.0;
+        out->planner_rc = rc;
+        out->evaluations += out->res.evaluations;
+        if (rc != 0)
+            continue;
+        curve = gadpp_plan_curve(&out->res);
+        out->tol = R * p->cfg.flatten_frac;
+        n = gadpp_curve_flatten_to(&curve, (gadpp_real)out->tol, bs_flat, BS_PLAN_MAX_POINTS);
+        if (n < 1) {
+            rc = n < 0 ? n : GADPP_ERR_NOPATH;
+            continue;
+        }
+        for (int i = 0; i < n; i++) {
+            out->x[i] = bs_flat[i].x;
+            out->y[i] = bs_flat[i].y;
+        }
+        out->n_points = n;
+        out->length = polyline_length(out->x, out->y, n);
+        for (int k = 0; k < n_obs; k++)
+            bs_exact_sweep(&obs[k], out->x, out->y, n, 0, p->cfg.robot_speed, R, p->cfg.horizon_s, &dyn[k]);
+        /* The real curve lies within tol of its flattening: capsules of R + tol. */
+        if (bs_exact_check_polyline(p->exact, dyn, n_obs, out->x, out->y, n, 0, R + out->tol,
+                                    &out->hit) == 0) {
+            p->n_plans++;
+            return 0;
+        }
+        p->n_exact_fail++;
+        rc = BS_PLAN_ERR_EXACT;
+    }
+    p->n_plans++;
+    return rc;
+}
+
+void bs_planner_adopt(bs_planner *p, const bs_plan_out *out)
+{
+    p->prev = out->res;
+    p->have_prev = 1;
+}

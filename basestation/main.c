@@ -1,0 +1,227 @@
+/*
+ * main.c - gadpp-basestation: parse the command line, load the scenario or
+ * map, run the base station (bs_node.c), write the summary.
+ */
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gadpp_host/scenario.h>
+#include <gadpp_host/simclock.h>
+
+#include "bs_node.h"
+
+static volatile int g_stop;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: gadpp-basestation (--scenario FILE | --map FILE --goal X,Y --radius R)\n"
+            "         [--speed V] [--lcm-url URL] [--summary OUT.json] [--duration S]\n"
+            "         [--seed N] [--evals N] [--resolution M] [--horizon S] [--quiet]\n"
+            "Subscribes to GADPP_ALERT, GADPP_HEARTBEAT and GADPP_ROBOT_STATE, replans with\n"
+            "GADPP and publishes GADPP_PATH. Stops on SIGINT/SIGTERM or after --duration\n"
+            "seconds and writes the JSON summary. Time comes from GADPP_EPOCH_US/GADPP_SPEEDUP.\n");
+}
+
+static int parse_double(const char *opt, const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    *out = strtod(s, &end);
+    if (end == s || *end || errno || !isfinite(*out)) {
+        fprintf(stderr, "gadpp-basestation: %s \"%s\": expected a number\n", opt, s);
+        return -1;
+    }
+    return 0;
+}
+
+static int parse_pair(const char *opt, const char *s, double *x, double *y)
+{
+    char *end;
+    errno = 0;
+    *x = strtod(s, &end);
+    if (end == s || *end != ',' || errno || !isfinite(*x))
+        goto bad;
+    s = end + 1;
+    *y = strtod(s, &end);
+    if (end == s || *end || errno || !isfinite(*y))
+        goto bad;
+    return 0;
+bad:
+    fprintf(stderr, "gadpp-basestation: %s: expected X,Y\n", opt);
+    return -1;
+}
+
+int main(int argc, char **argv)
+{
+    const char *scn_path = NULL, *map_path = NULL, *url = NULL, *summary = NULL;
+    double goal_x = NAN, goal_y = NAN, radius = 0, speed = 0, duration = 0, resolution = 0,
+           horizon = 0, num;
+    long evals = 0;
+    unsigned long seed = 1;
+    int quiet = 0, rc = 1, have_scn = 0;
+    static gadpp_scenario scn;
+    static gadpp_map map;
+    static bs_node node;
+    static int ids[1000];
+    bs_node_config cfg;
+    gadpp_simclock clock;
+    char err[512];
+    struct sigaction sa;
+
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            return 0;
+        }
+        if (!strcmp(a, "--quiet")) {
+            quiet = 1;
+            continue;
+        }
+        if (!v) {
+            fprintf(stderr, "gadpp-basestation: %s needs a value\n", a);
+            usage(stderr);
+            return 2;
+        }
+        i++;
+        if (!strcmp(a, "--scenario"))
+            scn_path = v;
+        else if (!strcmp(a, "--map"))
+            map_path = v;
+        else if (!strcmp(a, "--lcm-url"))
+            url = v;
+        else if (!strcmp(a, "--summary"))
+            summary = v;
+        else if (!strcmp(a, "--goal")) {
+            if (parse_pair(a, v, &goal_x, &goal_y))
+                return 2;
+        } else if (!strcmp(a, "--radius") || !strcmp(a, "--speed") || !strcmp(a, "--duration") ||
+                   !strcmp(a, "--resolution") || !strcmp(a, "--horizon") || !strcmp(a, "--seed") ||
+                   !strcmp(a, "--evals")) {
+            if (parse_double(a, v, &num))
+                return 2;
+            if (num < 0) {
+                fprintf(stderr, "gadpp-basestation: %s must not be negative\n", a);
+                return 2;
+            }
+            if (!strcmp(a, "--radius"))
+                radius = num;
+            else if (!strcmp(a, "--speed"))
+                speed = num;
+            else if (!strcmp(a, "--duration"))
+                duration = num;
+            else if (!strcmp(a, "--resolution"))
+                resolution = num;
+            else if (!strcmp(a, "--horizon"))
+                horizon = num;
+            else if (!strcmp(a, "--seed"))
+                seed = (unsigned long)num;
+            else
+                evals = (long)num;
+        } else {
+            fprintf(stderr, "gadpp-basestation: unknown option %s\n", a);
+            usage(stderr);
+            return 2;
+        }
+    }
+    if (!!scn_path == !!map_path) {
+        fprintf(stderr, "gadpp-basestation: give either --scenario or --map\n");
+        usage(stderr);
+        return 2;
+    }
+    memset(&cfg, 0, sizeof cfg);
+    if (scn_path) {
+        if (gadpp_scenario_load(scn_path, &scn, err, sizeof err) != 0) {
+            fprintf(stderr, "gadpp-basestation: %s\n", err);
+            return 1;
+        }
+        have_scn = 1;
+        cfg.map = &scn.map;
+        cfg.goal_x = scn.goal.x;
+        cfg.goal_y = scn.goal.y;
+        cfg.robot_radius = scn.robot_radius;
+        cfg.robot_speed = scn.robot_speed;
+        for (int i = 0; i < scn.n_nodes && i < 1000; i++)
+            ids[i] = scn.nodes[i].id;
+        cfg.node_ids = ids;
+        cfg.n_nodes = scn.n_nodes;
+    } else {
+        if (gadpp_map_load(map_path, &map, err, sizeof err) != 0) {
+            fprintf(stderr, "gadpp-basestation: %s\n", err);
+            return 1;
+        }
+        cfg.map = &map;
+        cfg.goal_x = goal_x;
+        cfg.goal_y = goal_y;
+        if (isnan(goal_x) && map.has_goal) {
+            cfg.goal_x = map.goal.x;
+            cfg.goal_y = map.goal.y;
+        }
+        cfg.robot_radius = radius;
+        cfg.robot_speed = 1.0;
+    }
+    /* Command-line values override the scenario's. */
+    if (!isnan(goal_x)) {
+        cfg.goal_x = goal_x;
+        cfg.goal_y = goal_y;
+    }
+    if (radius > 0)
+        cfg.robot_radius = radius;
+    if (speed > 0)
+        cfg.robot_speed = speed;
+    cfg.seed = (uint32_t)seed;
+    cfg.max_evaluations = evals;
+    cfg.resolution = resolution;
+    cfg.horizon_s = horizon;
+    cfg.log = quiet ? NULL : stderr;
+    if (isnan(cfg.goal_x) || !(cfg.robot_radius > 0)) {
+        fprintf(stderr, "gadpp-basestation: --map needs --goal X,Y (or a map goal) and --radius R\n");
+        goto out;
+    }
+    if (gadpp_simclock_from_env(&clock, err, (int)sizeof err) != 0) {
+        fprintf(stderr, "gadpp-basestation: %s\n", err);
+        goto out;
+    }
+    if (bs_node_init(&node, &cfg, NULL, NULL, err, sizeof err) != 0) {
+        fprintf(stderr, "gadpp-basestation: %s\n", err);
+        goto out;
+    }
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    if (bs_node_run(&node, url, &clock, duration, &g_stop, err, sizeof err) != 0) {
+        fprintf(stderr, "gadpp-basestation: %s\n", err);
+    } else {
+        rc = 0;
+    }
+    if (summary) {
+        FILE *f = fopen(summary, "w");
+        if (!f || bs_node_write_summary(&node, f) != 0) {
+            fprintf(stderr, "gadpp-basestation: cannot write %s: %s\n", summary, strerror(errno));
+            rc = 1;
+        }
+        if (f)
+            fclose(f);
+    }
+    bs_node_free(&node);
+out:
+    if (have_scn)
+        gadpp_scenario_free(&scn);
+    else
+        gadpp_map_free(&map);
+    return rc;
+}
