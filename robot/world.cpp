@@ -106,6 +106,27 @@ bool in_triangle(Vec p, Vec a, Vec b, Vec c)
     return cross(a, b, p) >= 0 && cross(b, c, p) >= 0 && cross(c, a, p) >= 0;
 }
 
+// Proper crossing of segments ab and cd (touching at an end does not count).
+bool segments_cross(Vec a, Vec b, Vec c, Vec d)
+{
+    double d1 = cross(a, b, c), d2 = cross(a, b, d), d3 = cross(c, d, a), d4 = cross(c, d, b);
+    return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+// No two non-adjacent edges cross. O(n^2), fine for map polygons.
+bool is_simple(const std::vector<Vec> &p)
+{
+    size_t n = p.size();
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = i + 2; j < n; j++) {
+            if (i == 0 && j == n - 1)
+                continue; // adjacent through the closing edge
+            if (segments_cross(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]))
+                return false;
+        }
+    return true;
+}
+
 // Ear clipping of a simple ccw polygon into triangles. Returns false when
 // no ear can be found (the polygon crosses itself).
 bool triangulate(std::vector<Vec> p, std::vector<std::vector<Vec>> &out)
@@ -342,6 +363,10 @@ int robot_world_add_polygon(robot_world *w, const double *x, const double *y, in
             return -1;
         }
         p.push_back({x[i], y[i]});
+    }
+    if (!is_simple(p)) {
+        set_err(err, errlen, "polygon of %d vertices is not simple (its edges cross)", n);
+        return -1;
     }
     double area = signed_area(p);
     if (std::fabs(area) < kMinArea) {

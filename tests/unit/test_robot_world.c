@@ -1,0 +1,587 @@
+/* test_robot_world.c - the Box2D world, the safety rule and the robot's run
+ * logic (sim.c) on hand-built worlds: tracking, collisions, scripted
+ * obstacles on time, stopping for a crossing obstacle, path messages. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gadpp_host/channels.h>
+#include <gadpp_host/simclock.h>
+
+#include "../../robot/sim.h"
+
+#define DT (1.0 / 60.0)
+
+/* ---- hand-built scenarios ---- */
+
+/* An open W x H field, robot r 0.3 m, 2 m/s, 1 m/s^2, 2 rad/s. */
+static void scn_open(gadpp_scenario *s, double w, double h, double sx, double sy,
+                     double gx, double gy)
+{
+    memset(s, 0, sizeof *s);
+    snprintf(s->name, sizeof s->name, "unit");
+    snprintf(s->map.name, sizeof s->map.name, "open");
+    s->map.width = w;
+    s->map.height = h;
+    s->map.resolution = 0.1;
+    s->duration = 120;
+    s->start.x = sx;
+    s->start.y = sy;
+    s->goal.x = gx;
+    s->goal.y = gy;
+    s->robot_radius = 0.3;
+    s->robot_speed = 2.0;
+    s->robot_accel = 1.0;
+    s->robot_turn = 2.0;
+    s->sense_period = 0.1;
+}
+
+static void circle_obstacle(gadpp_scn_obstacle *o, int id, double r, gadpp_scn_motion mo,
+                            gadpp_scn_waypoint *wp, int nwp, gadpp_scn_interval *hid, int nh)
+{
+    memset(o, 0, sizeof *o);
+    o->id = id;
+    o->shape = 0;
+    o->radius = r;
+    o->motion = mo;
+    o->waypoints = wp;
+    o->n_waypoints = nwp;
+    o->hidden = hid;
+    o->n_hidden = nh;
+}
+
+/* Encodes a path_t with the given polyline. */
+static unsigned char *path_msg(int64_t plan, int64_t seq, const double *x, const double *y,
+                               int n, size_t *len)
+{
+    gadpp_path_t m;
+    int sz;
+    unsigned char *b;
+    memset(&m, 0, sizeof m);
+    m.hdr.version = GADPP_HEADER_T_VERSION;
+    m.hdr.sender = GADPP_SENDER_BASESTATION;
+    m.hdr.seq = seq;
+    m.hdr.boot_id = 42;
+    m.plan_id = plan;
+    m.degree = 1;
+    m.n_points = n;
+    m.point_x = (double *)x;
+    m.point_y = (double *)y;
+    sz = gadpp_path_t_encoded_size(&m);
+    b = malloc((size_t)sz);
+    assert_non_null(b);
+    assert_int_equal(gadpp_path_t_encode(b, 0, sz, &m), sz);
+    *len = (size_t)sz;
+    return b;
+}
+
+static robot_path_verdict offer(robot_sim *m, int64_t plan, int64_t seq, const double *x,
+                                const double *y, int n)
+{
+    size_t len;
+    unsigned char *b = path_msg(plan, seq, x, y, n, &len);
+    robot_path_verdict v = robot_sim_offer_bytes(m, b, len);
+    free(b);
+    return v;
+}
+
+static int run_until_done(robot_sim *m, double t_max, int *saw_holding)
+{
+    double t0 = robot_world_time(m->world);
+    while (!m->done && robot_world_time(m->world) - t0 < t_max) {
+        robot_sim_step(m);
+        if (saw_holding && m->status == GADPP_ROBOT_STATE_T_STATUS_HOLDING)
+            *saw_holding = 1;
+    }
+    return m->done;
+}
+
+/* ---- tests ---- */
+
+static void test_config_errors(void **state)
+{
+    robot_world_config k;
+    char err[200];
+    (void)state;
+    memset(&k, 0, sizeof k);
+    k.radius = -0.3;
+    assert_null(robot_world_create(&k, err, sizeof err));
+    assert_non_null(strstr(err, "radius"));
+    k.radius = 0;
+    k.dt = NAN;
+    assert_null(robot_world_create(&k, err, sizeof err));
+    assert_non_null(strstr(err, "dt"));
+}
+
+/* An S-shaped path (sine of 2 m amplitude over 16 m, tightest radius 3.2 m)
+ * through an empty field (walls only): the robot arrives, tracking error
+ * mean < 5 cm and max < 10 cm (pure pursuit with a 1.6 m lookahead at 2 m/s
+ * cuts the bends by a few centimetres), no collision. Also reports the
+ * world's steps per second. */
+static void test_follows_path_in_empty_world(void **state)
+{
+    gadpp_scenario s;
+    robot_sim m;
+    char err[300];
+    double x[161], y[161];
+    int i;
+    int64_t t0, t1;
+    (void)state;
+    scn_open(&s, 20, 20, 2, 10, 18, 10);
+    assert_int_equal(robot_sim_init(&m, &s, NULL, err, sizeof err), 0);
+    assert_int_equal(m.status, GADPP_ROBOT_STATE_T_STATUS_WAITING);
+    /* 4 bodies: ground, robot, nothing else; 4 wall fixtures */
+    assert_int_equal(robot_world_body_count(m.world), 2);
+    for (i = 0; i <= 160; i++) {
+        x[i] = 2 + 0.1 * i;
+        y[i] = 10 + 2 * sin(2 * ROBOT_PI * (x[i] - 2) / 16);
+    }
+    /* waiting: no path, the robot stays where it is */
+    for (i = 0; i < 30; i++)
+        robot_sim_step(&m);
+    assert_true(fabs(robot_world_pose(m.world).x - 2) < 1e-6);
+    assert_int_equal(m.status, GADPP_ROBOT_STATE_T_STATUS_WAITING);
+
+    assert_int_equal(offer(&m, 1, 1, x, y, 161), ROBOT_PATH_OK);
+    t0 = gadpp_mono_us();
+    assert_true(run_until_done(&m, 60, NULL));
+    t1 = gadpp_mono_us();
+    print_message("empty world: arrived %d at %.2f s, tracking error mean %.4f m, max %.4f m, "
+                  "%.0f steps/s (sanitized build)\n", m.status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED,
+                  m.t_end, m.err_sum / (double)m.err_n, m.err_max,
+                  (double)m.steps / ((double)(t1 - t0) / 1e6));
+    assert_int_equal(m.status, GADPP_ROBOT_STATE_T_STATUS_ARRIVED);
+    assert_true(robot_sim_success(&m));
+    assert_int_equal(robot_world_collisions(m.world), 0);
+    assert_true(m.err_sum / (double)m.err_n < 0.05);
+    assert_true(m.err_max < 0.10);
+    assert_true(robot_world_distance(m.world) > 16.0);
+    robot_sim_free(&m);
+}
+
+/* A box across the route. Safety off: the robot drives into it and the
+ * contact is counted. Safety on: it stops short, holding, no contact. */
+static void box_run(int safety_off, int *collisions, double *x_end, int *holding)
+{
+    gadpp_scenario s;
+    robot_sim m;
+    robot_sim_options o;
+    char err[300];
+    double px[2] = {2, 18}, py[2] = {10, 10};
+    memset(&o, 0, sizeof o);
+    o.world.safety_off = safety_off;
+    scn_open(&s, 20, 20, 2, 10, 18, 10);
+    s.duration = 15;
+    assert_int_equal(robot_sim_init(&m, &s, &o, err, sizeof err), 0);
+    assert_int_equal(robot_world_add_box(m.world, 10, 8, 11, 12, err, sizeof err), 1);
+    assert_int_equal(offer(&m, 1, 1, px, py, 2), ROBOT_PATH_OK);
+    *holding = 0;
+    run_until_done(&m, 20, holding);
+    assert_int_equal(m.status, GADPP_ROBOT_STATE_T_STATUS_STOPPED);
+    assert_non_null(strstr(m.reason, "timeout"));
+    assert_false(robot_sim_success(&m));
+    *collisions = robot_world_collisions(m.world);
+    *x_end = robot_world_pose(m.world).x;
+    robot_sim_free(&m);
+}
+
+static void test_forced_collision_is_counted(void **state)
+{
+    int c_off, c_on, h_off, h_on;
+    double x_off, x_on;
+    (void)state;
+    box_run(1, &c_off, &x_off, &h_off);
+    box_run(0, &c_on, &x_on, &h_on);
+    print_message("box: safety off %d contact(s), x %.3f; safety on %d, stopped at x %.3f\n",
+                  c_off, x_off, c_on, x_on);
+    assert_true(c_off >= 1);
+    assert_true(x_off > 9.6 && x_off < 9.75); /* pressed against the face at x = 10 */
+    assert_int_equal(c_on, 0);
+    assert_true(h_on);
+    /* stops within its margin (0.25 m) plus a little before the face */
+    assert_true(x_on < 10 - 0.3 - 0.1 && x_on > 10 - 0.3 - 0.4);
+}
+
+/* Scripted obstacles: the kinematic bodies are where the script says at
+ * every step, and appear, disappear and reappear at the scripted times. */
+static void test_scripted_obstacles_on_time(void **state)
+{
+    gadpp_scenario s;
+    robot_sim m;
+    char err[300];
+    gadpp_scn_obstacle ob[3];
+    gadpp_scn_waypoint wa[2] = {{0, 5, 5}, {4, 9, 5}};
+    gadpp_scn_interval ha[2] = {{1.0, 2.0}, {3.0, 3.5}};
+    gadpp_scn_waypoint wb[2] = {{0, 15, 2}, {2, 15, 6}};
+    gadpp_scn_waypoint wc[4] = {{1, 3, 15}, {2, 5, 15}, {3, 5, 17}, {4, 3, 15}};
+    gadpp_scn_interval hc[1] = {{0, 0.5}};
+    robot_world_obstacle q;
+    int i, k, checked = 0;
+    struct {
+        double t;
+        int present;
+        double x, y;
+    } marks[] = {{0.5, 1, 5.5, 5},  {1.5, 0, 6.5, 5}, {2.5, 1, 7.5, 5},
+                 {3.25, 0, 8.25, 5}, {3.75, 1, 8.75, 5}, {6.0, 1, 9, 5}};
+    (void)state;
+    scn_open(&s, 20, 20, 18, 18, 19, 19);
+    circle_obstacle(&ob[0], 1, 0.5, GADPP_SCN_ONCE, wa, 2, ha, 2);
+    circle_obstacle(&ob[1], 2, 0.0, GADPP_SCN_BOUNCE, wb, 2, NULL, 0);
+    ob[1].shape = 1;
+    ob[1].radius = sqrt(2.0) * 0.5;
+    ob[1].n_vertices = 4;
+    ob[1].vertices[0].x = -0.5; ob[1].vertices[0].y = -0.5;
+    ob[1].vertices[1].x = 0.5;  ob[1].vertices[1].y = -0.5;
+    ob[1].vertices[2].x = 0.5;  ob[1].vertices[2].y = 0.5;
+    ob[1].vertices[3].x = -0.5; ob[1].vertices[3].y = 0.5;
+    circle_obstacle(&ob[2], 3, 0.4, GADPP_SCN_LOOP, wc, 4, hc, 1);
+    s.obstacles = ob;
+    s.n_obstacles = 3;
+    assert_int_equal(robot_sim_init(&m, &s, NULL, err, sizeof err), 0);
+    assert_int_equal(robot_world_n_obstacles(m.world), 3);
+    assert_int_equal(robot_world_get_obstacle(m.world, 3, &q), -1);
+    /* obstacle 3 appears at 0.5 s: absent at the start */
+    assert_int_equal(robot_world_get_obstacle(m.world, 2, &q), 0);
+    assert_int_equal(q.present, 0);
+    k = 0;
+    for (i = 1; i <= 7 * 60; i++) {
+        double t, sx, sy;
+        int j;
+        robot_sim_step(&m); /* no path: the robot waits in its corner */
+        t = robot_world_time(m.world);
+        for (j = 0; j < 3; j++) {
+            int pres = gadpp_scn_obstacle_at(&ob[j], t, &sx, &sy, NULL, NULL);
+            assert_int_equal(robot_world_get_obstacle(m.world, j, &q), 0);
+            assert_int_equal(q.present, pres);
+            if (pres) {
+                assert_true(fabs(q.x - sx) < 1e-3 && fabs(q.y - sy) < 1e-3);
+                checked++;
+            }
+        }
+        if (k < (int)(sizeof marks / sizeof marks[0]) && fabs(t - marks[k].t) < 0.5 * DT) {
+            assert_int_equal(robot_world_get_obstacle(m.world, 0, &q), 0);
+            assert_int_equal(q.present, marks[k].present);
+            assert_true(fabs(q.x - marks[k].x) < 0.02 && fabs(q.y - marks[k].y) < 1e-3);
+            k++;
+        }
+    }
+    assert_int_equal(k, (int)(sizeof marks / sizeof marks[0]));
+    assert_true(checked > 1000);
+    /* bounce: at t = 3 s the block is on its way back, at (15, 4) */
+    assert_int_equal(robot_world_get_obstacle(m.world, 1, &q), 0);
+    assert_true(q.present && fabs(q.x - 15) < 1e-3);
+    assert_int_equal(robot_world_collisions(m.world), 0);
+    robot_sim_free(&m);
+}
+
+/* Hidden means absent: an obstacle hidden where the robot stands makes no
+ * contact until it reappears there, which counts. */
+static void test_hidden_obstacle_has_no_contact(void **state)
+{
+    gadpp_scenario s;
+    robot_sim m;
+    char err[300];
+    gadpp_scn_obstacle ob;
+    gadpp_scn_waypoint w[1] = {{0, 5, 5}};
+    gadpp_scn_interval h[1] = {{0, 1.0}};
+    int i;
+    (void)state;
+    scn_open(&s, 10, 10, 5, 5, 8, 8);
+    circle_obstacle(&ob, 1, 0.5, GADPP_SCN_ONCE, w, 1, h, 1);
+    s.obstacles = &ob;
+    s.n_obstacles = 1;
+    assert_int_equal(robot_sim_init(&m, &s, NULL, err, sizeof err), 0);
+    for (i = 0; i < 55; i++)
+        robot_sim_step(&m);
+    assert_int_equal(robot_world_collisions(m.world), 0);
+    assert_int_equal(robot_world_touching(m.world), 0);
+    for (i = 0; i < 10; i++)
+        robot_sim_step(&m);
+    assert_int_equal(robot_world_collisions(m.world), 1);
+    robot_sim_free(&m);
+}
+
+/* An obstacle crossing the route at the robot's speed, timed to hit it.
+ * Safety off: a collision. Safety on: the robot holds, lets it pass,
+ * resumes and arrives without contact. */
+static void crossing_run(int safety_off, int *collisions, int *holding, int *arrived,
+                         double *hold_s)
+{
+    gadpp_scenario s;
+    robot_sim m;
+    robot_sim_options o;
+    char err[300];
+    gadpp_scn_obstacle ob;
+    gadpp_scn_waypoint w[2] = {{0, 8, 2}, {8, 8, 18}};
+    double px[2] = {2, 18}, py[2] = {10, 10};
+    memset(&o, 0, sizeof o);
+    o.world.safety_off = safety_off;
+    scn_open(&s, 20, 20, 2, 10, 18, 10);
+    s.duration = 40;
+    circle_obstacle(&ob, 1, 0.5, GADPP_SCN_ONCE, w, 2, NULL, 0);
+    s.obstacles = &ob;
+    s.n_obstacles = 1;
+    assert_int_equal(robot_sim_init(&m, &s, &o, err, sizeof err), 0);
+    assert_int_equal(offer(&m, 1, 1, px, py, 2), ROBOT_PATH_OK);
+    *holding = 0;
+    run_until_done(&m, 60, holding);
+    *collisions = robot_world_collisions(m.world);
+    *arrived = m.status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED;
+    *hold_s = m.hold_s;
+    robot_sim_free(&m);
+}
+
+static void test_safety_stops_for_crossing_obstacle(void **state)
+{
+    int c_off, h_off, a_off, c_on, h_on, a_on;
+    double t_off, t_on;
+    (void)state;
+    crossing_run(1, &c_off, &h_off, &a_off, &t_off);
+    crossing_run(0, &c_on, &h_on, &a_on, &t_on);
+    print_message("crossing: safety off %d collision(s); on: %d, arrived %d, held %.2f s\n",
+                  c_off, c_on, a_on, t_on);
+    assert_true(c_off >= 1);
+    assert_false(h_off);
+    assert_int_equal(c_on, 0);
+    assert_true(h_on);
+    assert_true(a_on);
+    assert_true(t_on > 0.5);
+    assert_true(t_off == 0.0);
+}
+
+/* Static shapes: concave polygons triangulated, large convex ones split,
+ * degenerate and self-crossing ones refused; ray distances through them. */
+static void test_polygons_and_rays(void **state)
+{
+    robot_world *w;
+    char err[300];
+    double ux[8] = {0, 6, 6, 4, 4, 2, 2, 0}, uy[8] = {0, 0, 6, 6, 2, 2, 6, 6};
+    double gx[12], gy[12];
+    double bx[4] = {0, 3, 3, 0}, by[4] = {0, 3, 0, 2}; /* a bow tie */
+    double lx[3] = {0, 1, 2}, ly[3] = {0, 1, 2};
+    double nx[3] = {0, NAN, 1}, ny[3] = {0, 0, 1};
+    robot_pose p;
+    int i, r;
+    (void)state;
+    w = robot_world_create(NULL, err, sizeof err);
+    assert_non_null(w);
+    r = robot_world_add_polygon(w, ux, uy, 8, err, sizeof err);
+    assert_int_equal(r, 6); /* a U of 8 vertices: 6 triangles */
+    p.x = 3; p.y = 8; p.heading = -ROBOT_PI / 2;
+    robot_world_set_robot(w, p);
+    /* down the notch to its floor at y = 2, minus the radius */
+    assert_true(fabs(robot_world_free_ahead(w, 20) - 5.7) < 0.02);
+    p.x = 1;
+    robot_world_set_robot(w, p);
+    assert_true(fabs(robot_world_free_ahead(w, 20) - 1.7) < 0.02);
+    assert_true(fabs(robot_world_free_ahead(w, 1.0) - 1.0) < 1e-9); /* capped */
+    for (i = 0; i < 12; i++) {
+        gx[i] = 10 + 2 * cos(-ROBOT_PI / 2 + i * ROBOT_PI / 6);
+        gy[i] = 10 + 2 * sin(-ROBOT_PI / 2 + i * ROBOT_PI / 6);
+    }
+    r = robot_world_add_polygon(w, gx, gy, 12, err, sizeof err);
+    assert_int_equal(r, 2); /* 12 vertices: two fans of <= 8 */
+    p.x = 10; p.y = 4; p.heading = ROBOT_PI / 2;
+    robot_world_set_robot(w, p);
+    assert_true(fabs(robot_world_free_ahead(w, 20) - 3.7) < 0.02);
+    assert_int_equal(robot_world_add_polygon(w, bx, by, 4, err, sizeof err), -1);
+    assert_non_null(strstr(err, "not simple"));
+    assert_int_equal(robot_world_add_polygon(w, lx, ly, 3, err, sizeof err), -1);
+    assert_non_null(strstr(err, "zero area"));
+    assert_int_equal(robot_world_add_polygon(w, nx, ny, 3, err, sizeof err), -1);
+    assert_non_null(strstr(err, "not finite"));
+    assert_int_equal(robot_world_add_polygon(w, lx, ly, 2, err, sizeof err), -1);
+    assert_int_equal(robot_world_add_box(w, 1, 1, 1, 2, err, sizeof err), -1);
+    assert_int_equal(robot_world_add_circle(w, 1, 1, 0, err, sizeof err), -1);
+    assert_int_equal(robot_world_add_circle(w, 16, 4, 1, err, sizeof err), 1);
+    p.x = 16; p.y = 0; p.heading = ROBOT_PI / 2;
+    robot_world_set_robot(w, p);
+    assert_true(fabs(robot_world_free_ahead(w, 20) - 2.7) < 0.02);
+    robot_world_destroy(w);
+}
+
+/* A MovingAI grid becomes merged boxes: a 2 x 3 block, a run of 3 and a
+ * single cell are 3 boxes, plus the 4 walls around the field. */
+static void test_grid_cells_merged(void **state)
+{
+    robot_world *w;
+    gadpp_map m;
+    char err[300];
+    uint8_t g[6 * 4] = {
+        0, 1, 1, 1, 1, 1, /* row 0: block cols 1-2 and a run cols 3-5 */
+        0, 1, 1, 0, 0, 0,
+        0, 1, 1, 0, 0, 0,
+        0, 0, 0, 0, 1, 0, /* row 3: one cell */
+    };
+    robot_pose p = {0.5, 3.5, 0};
+    double x0, y0, x1, y1;
+    (void)state;
+    memset(&m, 0, sizeof m);
+    snprintf(m.name, sizeof m.name, "grid");
+    m.format = GADPP_MAP_MOVINGAI;
+    m.width = 6;
+    m.height = 4;
+    m.resolution = 1;
+    m.grid_w = 6;
+    m.grid_h = 4;
+    m.grid = g;
+    w = robot_world_create(NULL, err, sizeof err);
+    assert_non_null(w);
+    assert_int_equal(robot_world_field(w, NULL, NULL, NULL, NULL), 0);
+    assert_int_equal(robot_world_add_map(w, &m, err, sizeof err), 3 + 4);
+    assert_int_equal(robot_world_field(w, &x0, &y0, &x1, &y1), 1);
+    assert_true(x0 == 0 && y0 == 0 && x1 == 6 && y1 == 4);
+    robot_world_set_robot(w, p);
+    assert_true(fabs(robot_world_free_ahead(w, 20) - 3.2) < 0.02); /* cell (4, 3) */
+    p.x = 0.5; p.y = 2.5;
+    robot_world_set_robot(w, p);
+    assert_true(fabs(robot_world_free_ahead(w, 20) - 0.2) < 0.02); /* the block */
+    m.width = 0;
+    assert_int_equal(robot_world_add_map(w, &m, err, sizeof err), -1);
+    assert_non_null(strstr(err, "extent"));
+    robot_world_destroy(w);
+}
+
+/* Path messages through the run logic: a newer path mid-drive is taken
+ * smoothly, a stale plan, a replayed seq and malformed messages are counted
+ * and ignored, and the summary says all of it. */
+static void test_path_messages_and_summary(void **state)
+{
+    gadpp_scenario s;
+    robot_sim m;
+    char err[300], *text;
+    double ax[3] = {2, 10, 18}, ay[3] = {10, 10, 10};
+    double bx[4], by[4], fx[2] = {2, 18}, fy[2] = {15, 15}, nx[2] = {2, NAN};
+    double one[1] = {5};
+    gadpp_robot_state_t st;
+    unsigned char junk[7] = {1, 2, 3, 4, 5, 6, 7};
+    robot_pose p;
+    FILE *f;
+    long size;
+    int i;
+    (void)state;
+    scn_open(&s, 20, 20, 2, 10, 18, 10);
+    assert_int_equal(robot_sim_init(&m, &s, NULL, err, sizeof err), 0);
+    assert_int_equal(offer(&m, 1, 1, ax, ay, 3), ROBOT_PATH_OK);
+    for (i = 0; i < 150; i++)
+        robot_sim_step(&m);
+    p = robot_world_pose(m.world);
+    assert_true(p.x > 3.5);
+    /* plan 2: from a little behind the robot, bending up over (12, 13) */
+    bx[0] = p.x - 0.5; by[0] = 10;
+    bx[1] = 8; by[1] = 11;
+    bx[2] = 12; by[2] = 13;
+    bx[3] = 18; by[3] = 10;
+    assert_int_equal(offer(&m, 2, 2, bx, by, 4), ROBOT_PATH_OK);
+    assert_int_equal(offer(&m, 1, 3, ax, ay, 3), ROBOT_PATH_STALE);
+    assert_int_equal(offer(&m, 3, 2, ax, ay, 3), ROBOT_PATH_REPLAY);
+    assert_int_equal(robot_sim_offer_bytes(&m, junk, sizeof junk), ROBOT_PATH_DECODE);
+    assert_int_equal(offer(&m, 4, 4, one, one, 1), ROBOT_PATH_SHAPE);
+    assert_int_equal(offer(&m, 5, 5, nx, ay, 2), ROBOT_PATH_NONFINITE);
+    assert_int_equal(offer(&m, 6, 6, fx, fy, 2), ROBOT_PATH_FAR);
+    assert_int_equal(m.ctrl.plan_id, 2);
+    assert_true(run_until_done(&m, 60, NULL));
+    assert_int_equal(m.status, GADPP_ROBOT_STATE_T_STATUS_ARRIVED);
+    assert_true(robot_sim_success(&m));
+    print_message("messages: arrived at %.2f s, heading-command max step %.4f rad, "
+                  "tracking max %.3f m\n", m.t_end, m.heading_jump_max, m.err_max);
+    assert_true(m.heading_jump_max < 0.05);
+    assert_int_equal(robot_accept_total(&m.acc), 8);
+    assert_int_equal(robot_accept_rejected(&m.acc), 6);
+
+    memset(&st, 0, sizeof st);
+    robot_sim_fill_state(&m, &st);
+    assert_int_equal(st.plan_id, 2);
+    assert_int_equal(st.status, GADPP_ROBOT_STATE_T_STATUS_ARRIVED);
+    assert_int_equal(st.collisions, 0);
+    assert_true(st.radius == 0.3 && st.goal_x == 18);
+
+    f = tmpfile();
+    assert_non_null(f);
+    robot_sim_write_summary(&m, f, 1.0);
+    size = ftell(f);
+    rewind(f);
+    text = calloc(1, (size_t)size + 1);
+    assert_int_equal(fread(text, 1, (size_t)size, f), (size_t)size);
+    fclose(f);
+    assert_non_null(strstr(text, "\"arrived\": true"));
+    assert_non_null(strstr(text, "\"plans_used\": [1, 2]"));
+    assert_non_null(strstr(text, "\"paths_received\": 8"));
+    assert_non_null(strstr(text, "\"paths_used\": 2"));
+    assert_non_null(strstr(text, "\"paths_rejected\": 6"));
+    assert_non_null(strstr(text, "\"stale\": 1"));
+    assert_non_null(strstr(text, "\"replay\": 1"));
+    assert_non_null(strstr(text, "\"decode\": 1"));
+    assert_non_null(strstr(text, "\"far\": 1"));
+    assert_non_null(strstr(text, "\"collisions\": 0"));
+    assert_non_null(strstr(text, "\"trajectory\": ["));
+    /* the trajectory is decimated: ~0.2 m between points over ~17 m */
+    {
+        int pts = 0;
+        const char *q = strstr(text, "\"trajectory\"");
+        for (; *q; q++)
+            pts += *q == '[';
+        assert_true(pts > 60 && pts < 110);
+    }
+    free(text);
+    robot_sim_free(&m);
+}
+
+/* Ground truth holds only the present obstacles, with their shapes. */
+static void test_ground_truth(void **state)
+{
+    gadpp_scenario s;
+    robot_sim m;
+    char err[300];
+    gadpp_scn_obstacle ob[2];
+    gadpp_scn_waypoint w1[1] = {{0, 5, 5}}, w2[2] = {{0, 12, 12}, {10, 12, 2}};
+    gadpp_scn_interval h1[1] = {{0, 100}};
+    gadpp_obstacle_t out[4];
+    double vx[4 * GADPP_SCN_MAX_VERTICES], vy[4 * GADPP_SCN_MAX_VERTICES];
+    (void)state;
+    scn_open(&s, 20, 20, 1, 1, 2, 2);
+    circle_obstacle(&ob[0], 7, 0.5, GADPP_SCN_ONCE, w1, 1, h1, 1);
+    circle_obstacle(&ob[1], 9, 0, GADPP_SCN_ONCE, w2, 2, NULL, 0);
+    ob[1].shape = 1;
+    ob[1].radius = 1;
+    ob[1].n_vertices = 3;
+    ob[1].vertices[0].x = 1;  ob[1].vertices[0].y = 0;
+    ob[1].vertices[1].x = -0.5; ob[1].vertices[1].y = 0.8;
+    ob[1].vertices[2].x = -0.5; ob[1].vertices[2].y = -0.8;
+    s.obstacles = ob;
+    s.n_obstacles = 2;
+    assert_int_equal(robot_sim_init(&m, &s, NULL, err, sizeof err), 0);
+    robot_sim_step(&m);
+    assert_int_equal(robot_sim_fill_truth(&m, out, vx, vy, 4), 1);
+    assert_int_equal(out[0].id, 9);
+    assert_int_equal(out[0].shape, GADPP_OBSTACLE_T_SHAPE_POLYGON);
+    assert_int_equal(out[0].n_vertices, 3);
+    assert_true(out[0].vertex_x[0] == 1 && out[0].vertex_y[1] == 0.8);
+    assert_true(fabs(out[0].vy + 1.0) < 1e-9); /* 10 m down in 10 s */
+    assert_int_equal(robot_sim_fill_truth(&m, out, vx, vy, 0), 0);
+    robot_sim_free(&m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_config_errors),
+        cmocka_unit_test(test_follows_path_in_empty_world),
+        cmocka_unit_test(test_forced_collision_is_counted),
+        cmocka_unit_test(test_scripted_obstacles_on_time),
+        cmocka_unit_test(test_hidden_obstacle_has_no_contact),
+        cmocka_unit_test(test_safety_stops_for_crossing_obstacle),
+        cmocka_unit_test(test_polygons_and_rays),
+        cmocka_unit_test(test_grid_cells_merged),
+        cmocka_unit_test(test_path_messages_and_summary),
+        cmocka_unit_test(test_ground_truth),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
+}
