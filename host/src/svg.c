@@ -86,8 +86,10 @@ int gadpp_svg_begin(gadpp_svg *s, const char *path, double x0, double y0, double
     fprintf(s->fp, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
                    "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
                    "viewBox=\"0 0 %.0f %.0f\">\n"
-                   "<rect x=\"0\" y=\"0\" width=\"%.0f\" height=\"%.0f\" fill=\"#ffffff\"/>\n",
-            W, H, W, H, W, H);
+                   "<rect x=\"0\" y=\"0\" width=\"%.0f\" height=\"%.0f\" fill=\"#ffffff\"/>\n"
+                   "<defs><clipPath id=\"window\"><rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\"/>"
+                   "</clipPath></defs>\n",
+            W, H, W, H, W, H, s->margin, s->margin, w * s->scale, h * s->scale);
     return 0;
 }
 
@@ -258,20 +260,27 @@ void gadpp_svg_scenario(gadpp_svg *s, const gadpp_scenario *sc, double t)
     static const char *const palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd",
                                           "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
     int i, j;
-    char buf[32];
+    char buf[96];
     if (!ok(s) || !sc)
         return;
     gadpp_svg_map(s, &sc->map);
+    /* Sensing ranges reach past the field's edge: clip them to the window. */
+    fputs("<g clip-path=\"url(#window)\">\n", s->fp);
     for (i = 0; i < sc->n_nodes; i++) {
         const gadpp_scn_node *n = &sc->nodes[i];
         const char *c = palette[n->cluster % (int)(sizeof palette / sizeof palette[0])];
         gadpp_svg_style range = {NULL, NULL, 0.8, 0.12, 0};
-        gadpp_map_point p;
         range.stroke = c;
         range.fill = c;
+        gadpp_svg_circle(s, n->x, n->y, sc->sense_range, &range);
+    }
+    fputs("</g>\n", s->fp);
+    for (i = 0; i < sc->n_nodes; i++) {
+        const gadpp_scn_node *n = &sc->nodes[i];
+        const char *c = palette[n->cluster % (int)(sizeof palette / sizeof palette[0])];
+        gadpp_map_point p;
         p.x = n->x;
         p.y = n->y;
-        gadpp_svg_circle(s, n->x, n->y, sc->sense_range, &range);
         gadpp_svg_points(s, &p, 1, 3.5, c);
         snprintf(buf, sizeof buf, " %d", n->id);
         gadpp_svg_label(s, n->x, n->y, buf, c, 9);
@@ -318,7 +327,8 @@ void gadpp_svg_scenario(gadpp_svg *s, const gadpp_scenario *sc, double t)
         gadpp_svg_points(s, &sc->goal, 1, 5, "#d73027");
         gadpp_svg_label(s, sc->goal.x, sc->goal.y, "  G", "#d73027", 13);
     }
-    snprintf(buf, sizeof buf, "t = %.1f s", t);
+    /* Scenario names are one word of [^ #], but may hold '<' or '&'. */
+    snprintf(buf, sizeof buf, "%s, t = %.1f s", strpbrk(sc->name, "<>&\"") ? "scenario" : sc->name, t);
     fprintf(s->fp, "<text x=\"%.2f\" y=\"%.2f\" font-family=\"sans-serif\" font-size=\"13\" "
                    "text-anchor=\"end\">%s</text>\n",
             s->w * s->scale + s->margin, s->h * s->scale + 2 * s->margin + 6, buf);
