@@ -268,8 +268,9 @@ static void test_errors(void **state)
  * clear of the robot's start and goal at all times. */
 static void test_shipped(void **state)
 {
-    static const char *const names[] = {"paper-50", "paper-50-static", "paper-100", "paper-100-static"};
-    static const int nodes[] = {16, 16, 36, 36}, obstacles[] = {5, 5, 10, 10};
+    static const char *const names[] = {"paper-50", "paper-50-static", "paper-100", "paper-100-static",
+                                        "jari-corridor", "spiral-blocker", "hidden-u-dynamic"};
+    static const int nodes[] = {16, 16, 36, 36, 16, 16, 16}, obstacles[] = {5, 5, 10, 10, 3, 2, 2};
     size_t i;
     (void)state;
     for (i = 0; i < sizeof names / sizeof names[0]; i++) {
