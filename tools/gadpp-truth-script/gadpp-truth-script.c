@@ -268,7 +268,9 @@ int main(int argc, char **argv)
     boot = gadpp_wall_us();
     t = gadpp_simclock_now_us(&clk);
     end = (int64_t)(duration * 1e6);
-    next_truth = t;
+    /* the script starts at sim time 0: before it, "hidden from 0" would not
+     * hold yet, and the field would see obstacles that are not there */
+    next_truth = t > 0 ? t : 0;
     next_garbage = ghz > 0 ? (int64_t)(gfrom * 1e6) : INT64_MAX;
     while (!stop_flag && t < end) {
         int64_t next = next_truth < next_garbage ? next_truth : next_garbage;

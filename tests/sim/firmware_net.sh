@@ -1,0 +1,76 @@
+#!/bin/bash
+# firmware_net.sh - the sensor field as 16 processes, inside a private
+# network namespace (only lo, multicast routed on lo, ttl=0):
+#   gadpp-field   starts one gadpp-node per node of firmware/tests/field16.scn
+#   gadpp-truth-script  plays the scenario's obstacles on GADPP_TRUTH and
+#                 injects 50 bad frames/s (garbage, truncated, version, replay)
+#   gadpp-fw-check  checks every alert against the truth, kills cluster 0's
+#                 head at t = 10 s and checks the failover
+# then compares each node's drop counters with what was injected.
+# Prints latency, failover and drop figures; exit 0 when all checks pass.
+# Takes about 20 s. Every process it starts is stopped on exit.
+set -u
+cd "$(dirname "$0")/../.."
+if [ -z "${GADPP_NETNS:-}" ]; then
+    if [ "$(id -u)" -eq 0 ]; then exec env GADPP_NETNS=1 unshare -n "$0" "$@"; fi
+    exec env GADPP_NETNS=1 unshare -rn "$0" "$@"
+fi
+ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "firmware_net: no namespace network"; exit 1; }
+
+BIN=build/bin
+SCN=firmware/tests/field16.scn
+OUT=build/sim/firmware_net
+URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
+DUR=16
+rm -rf "$OUT"; mkdir -p "$OUT/stats"
+
+PIDS=()
+cleanup() {
+    for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null; done
+    sleep 0.3
+    for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done
+    wait 2>/dev/null
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+# t = 0 half a second from now, so every process is up before it
+export GADPP_EPOCH_US=$(( $(date +%s%6N) + 500000 ))
+export GADPP_SPEEDUP=1
+
+timeout 40 $BIN/gadpp-fw-check --scenario $SCN --duration $DUR --lcm-url "$URL" \
+    --pidfile "$OUT/pids" --kill-cluster 0 --kill-at 10 --report "$OUT/check.txt" \
+    2> "$OUT/check.log" & CHECK=$!; PIDS+=($CHECK)
+timeout 40 $BIN/gadpp-field --scenario $SCN --lcm-url "$URL" --pidfile "$OUT/pids" \
+    --stats-dir "$OUT/stats" 2> "$OUT/field.log" & FIELD=$!; PIDS+=($FIELD)
+timeout 40 $BIN/gadpp-truth-script --scenario $SCN --duration $DUR --lcm-url "$URL" \
+    --garbage-hz 50 --garbage-from 1 --stats "$OUT/inject.txt" 2> "$OUT/truth.log" & TRUTH=$!; PIDS+=($TRUTH)
+
+wait $CHECK; rc_check=$?
+wait $TRUTH
+kill -TERM $FIELD; wait $FIELD
+cat "$OUT/check.log" | grep -v '^gadpp-fw-check: listening'
+
+# Drops: every node that lived to the end saw every injected frame.
+fail=0
+get() { sed -n "s/^$1=//p" "$2"; }
+inj_mal=$(get malformed "$OUT/inject.txt"); inj_ver=$(get version "$OUT/inject.txt")
+inj_rep=$(get replay "$OUT/inject.txt")
+echo "firmware_net: injected $(get random "$OUT/inject.txt") random, $(get short "$OUT/inject.txt") short," \
+     "$(get truncated "$OUT/inject.txt") truncated, $inj_ver bad-version, $inj_rep replayed frames"
+nodes=0; mal=0; ver=0; rep=0; inv=0
+for f in "$OUT"/stats/node-*.stats; do
+    nodes=$((nodes+1))
+    m=$(get rx_malformed "$f"); v=$(get rx_bad_version "$f"); r=$(get rx_replayed "$f")
+    mal=$((mal+m)); ver=$((ver+v)); rep=$((rep+r)); inv=$((inv+$(get rx_invalid "$f")))
+    if [ "$m" != "$inj_mal" ] || [ "$v" != "$inj_ver" ]; then
+        echo "firmware_net: FAIL: $(basename "$f"): malformed $m (injected $inj_mal), bad version $v (injected $inj_ver)"
+        fail=1
+    fi
+done
+echo "firmware_net: $nodes nodes reported; dropped and counted: malformed $mal, bad version $ver," \
+     "replayed $rep, invalid $inv (each node: malformed $inj_mal, version $inj_ver)"
+[ "$nodes" -eq 15 ] || { echo "firmware_net: FAIL: expected 15 surviving nodes' stats, got $nodes"; fail=1; }
+[ "$rep" -gt 0 ] || { echo "firmware_net: FAIL: no replay was detected"; fail=1; }
+if [ $rc_check -ne 0 ] || [ $fail -ne 0 ]; then echo "firmware_net: FAILED (logs in $OUT)"; exit 1; fi
+echo "firmware_net: passed"
