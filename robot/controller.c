@@ -19,6 +19,9 @@
  * a fraction of max_speed: pure pursuit's omega = 2 v sin(alpha) / D is 0 at
  * v = 0, and a differential drive should turn in place instead. */
 #define CTRL_ROT_SPEED_FRAC 0.3
+/* Progress may always advance this much per step (metres), so a robot
+ * standing still on the path still passes its own projection. */
+#define CTRL_MIN_ADVANCE 0.005
 /* Braking uses this share of max_accel so that the accel-limited follower
  * of the braking curve never needs more than it has. */
 #define CTRL_BRAKE_SHARE 0.8
@@ -32,7 +35,7 @@ robot_ctrl_config robot_ctrl_default_config(void)
     c.lookahead_min = 0.6;
     c.lookahead_gain = 0.8;
     c.goal_tol = 0.15;
-    c.blend_time = 1.0;
+    c.blend_time = 0.5;
     c.turn_in_place = 1.2;
     c.join_window = 4.0;
     return c;
@@ -311,9 +314,17 @@ robot_cmd robot_ctrl_update(robot_ctrl *c, robot_pose pose, double speed_cap, do
     m = c->n - 1;
     len = c->ps[m];
     ld = lookahead(c);
-    /* Search ahead by more than the robot can travel in one step. */
-    dist = robot_ctrl_project(c, pose.x, pose.y, c->s - CTRL_BACK_SLACK,
-                              c->s + 2.0 * ld + k->max_speed * dt + 1.0, &c->s);
+    /* Search ahead by more than the robot can travel in one step. The
+     * closest point jumps along the path where the robot cuts the inside
+     * of a corner (it is equally near both legs); letting progress advance
+     * at most twice the robot's own travel keeps the pursuit point, and so
+     * the heading command, continuous through the corner. */
+    {
+        double s_old = c->s, s_new;
+        dist = robot_ctrl_project(c, pose.x, pose.y, s_old - CTRL_BACK_SLACK,
+                                  s_old + 2.0 * ld + k->max_speed * dt + 1.0, &s_new);
+        c->s = fmin(s_new, s_old + fmax(2.0 * c->v * dt, CTRL_MIN_ADVANCE));
+    }
     rem = len - c->s;
     out.cross_track = dist;
     out.remaining = rem;

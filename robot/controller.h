@@ -37,7 +37,7 @@ typedef struct robot_ctrl_config {
     double lookahead_min;   ///< metres [0.6]
     double lookahead_gain;  ///< seconds: lookahead = max(min, gain * v) [0.8]
     double goal_tol;        ///< metres: arrival radius around the path's end [0.15]
-    double blend_time;      ///< seconds the target takes to glide onto a new path [1.0]
+    double blend_time;      ///< seconds the target takes to glide onto a new path [0.5]
     double turn_in_place;   ///< radians of heading error at which forward speed is 0 [1.2]
     double join_window;     ///< metres of a new path searched for the robot [4.0]
 } robot_ctrl_config;

@@ -220,7 +220,7 @@ static double switch_jump(double blend_time, double *err_after)
 static void test_switch_mid_drive_is_smooth(void **state)
 {
     double e1, e2;
-    double smooth = switch_jump(1.0, &e1);
+    double smooth = switch_jump(0.0, &e1); /* the default blend, 0.5 s */
     double abrupt = switch_jump(1e-3, &e2);
     (void)state;
     print_message("path switch: heading-command step %.4f rad blended, %.4f rad abrupt\n",
@@ -229,6 +229,30 @@ static void test_switch_mid_drive_is_smooth(void **state)
     assert_true(abrupt > 0.2);
     /* after the switch settles the robot is on the new path */
     assert_true(e1 < 0.05);
+}
+
+/* A polyline with a right-angle corner: the robot cuts the inside of the
+ * corner, where the nearest path point jumps from one leg to the other;
+ * progress is rate-limited so the heading command still moves by less than
+ * 0.06 rad per step (0.2 rad without the limit), and the cut stays under
+ * 0.35 m. */
+static void test_corner_keeps_heading_command_continuous(void **state)
+{
+    robot_ctrl c;
+    robot_ctrl_config k = cfg2();
+    robot_pose p = {0, 0, 0};
+    double x[3] = {0, 8, 8}, y[3] = {0, 0, 8};
+    run r;
+    (void)state;
+    assert_int_equal(robot_ctrl_init(&c, &k, NULL, 0), 0);
+    assert_int_equal(robot_ctrl_set_path(&c, x, y, 3, 1, p), 0);
+    r = drive(&c, &p, 30, 0.1);
+    print_message("corner: heading-command step max %.4f rad, cut %.3f m\n", r.dhead_max,
+                  r.err_max);
+    assert_true(r.arrived);
+    assert_true(r.dhead_max < 0.06);
+    assert_true(r.err_max < 0.35);
+    robot_ctrl_free(&c);
 }
 
 /* Unusable polylines are refused and the path in use is kept. */
@@ -318,6 +342,7 @@ int main(void)
         cmocka_unit_test(test_curved_path_bounded_error),
         cmocka_unit_test(test_turns_in_place_when_facing_away),
         cmocka_unit_test(test_switch_mid_drive_is_smooth),
+        cmocka_unit_test(test_corner_keeps_heading_command_continuous),
         cmocka_unit_test(test_bad_paths_keep_the_old_one),
         cmocka_unit_test(test_speed_cap_brakes_and_resumes),
         cmocka_unit_test(test_project_and_wrap),

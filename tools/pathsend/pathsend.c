@@ -3,7 +3,8 @@
  *
  *   gadpp-path-send (--points FILE | --line "X,Y X,Y ...") --plan-id N
  *                   [--seq S] [--boot-id B] [--sender ID] [--ctrl-only DEGREE]
- *                   [--wait-state SECONDS] [--after-sim T] [--lcm-url URL]
+ *                   [--wait-state SECONDS [--after-sim T] [--from-robot]]
+ *                   [--lcm-url URL]
  *
  * FILE is either text ("x y" per line, '#' comments) or JSON: the numbers
  * of the first array after a "points" key (or of the first array in the
@@ -12,7 +13,10 @@
  * of that degree and no polyline (the robot flattens them).
  * --wait-state waits up to SECONDS for a robot_state_t first (multicast has
  * no history: a path sent before the robot listens is lost); --after-sim
- * also waits until the robot's state says sim time >= T seconds.
+ * also waits until the robot's state says sim time >= T seconds;
+ * --from-robot (with --wait-state) puts the robot's position from that
+ * state in front of the points, as a base station plans from the pose the
+ * robot reported.
  * The defaults (seq = plan id, boot id 1, sender 1000) make separate runs
  * look like one base station boot, so the robot's seq rules apply to them.
  */
@@ -187,6 +191,7 @@ bad:
 typedef struct waiter {
     int got;
     double sim_t;
+    double x, y;
 } waiter;
 
 static void on_state(const lcm_recv_buf_t *rb, const char *ch, const gadpp_robot_state_t *m,
@@ -197,6 +202,8 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, const gadpp_robot
     (void)ch;
     w->got = 1;
     w->sim_t = (double)m->hdr.utime / 1e6;
+    w->x = m->x;
+    w->y = m->y;
 }
 
 int main(int argc, char **argv)
@@ -204,12 +211,16 @@ int main(int argc, char **argv)
     const char *points = NULL, *line = NULL, *url = NULL;
     long long plan = -1, seq = -1, boot = 1, sender = GADPP_SENDER_BASESTATION, deg = 0;
     double wait_s = 0, after = -1;
-    int i, n;
+    int i, n, from_robot = 0;
     lcm_t *lcm;
     gadpp_path_t m;
 
     for (i = 1; i < argc; i++) {
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(o, "--from-robot")) {
+            from_robot = 1;
+            continue;
+        }
         if (!v) {
             fprintf(stderr, "gadpp-path-send: %s needs a value\n", o);
             return 2;
@@ -248,7 +259,8 @@ int main(int argc, char **argv)
     if ((!points) == (!line) || plan < 0) {
         fprintf(stderr, "usage: gadpp-path-send (--points FILE | --line \"X,Y ...\") --plan-id N "
                         "[--seq S] [--boot-id B] [--sender ID] [--ctrl-only DEGREE]\n"
-                        "                       [--wait-state S] [--after-sim T] [--lcm-url URL]\n");
+                        "                       [--wait-state S [--after-sim T] [--from-robot]] "
+                        "[--lcm-url URL]\n");
         return 2;
     }
     n = points ? read_points(points) : parse_line(line);
@@ -264,7 +276,7 @@ int main(int argc, char **argv)
         return 1;
     }
     if (wait_s > 0) {
-        waiter w = {0, 0};
+        waiter w = {0, 0, 0, 0};
         int64_t until = gadpp_mono_us() + (int64_t)(wait_s * 1e6);
         gadpp_robot_state_t_subscription_t *sub =
             gadpp_robot_state_t_subscribe(lcm, GADPP_CHAN_ROBOT_STATE, on_state, &w);
@@ -277,6 +289,22 @@ int main(int argc, char **argv)
             lcm_destroy(lcm);
             return 1;
         }
+        if (from_robot) {
+            if (n == MAX_POINTS) {
+                fprintf(stderr, "gadpp-path-send: no room for the robot's position\n");
+                lcm_destroy(lcm);
+                return 2;
+            }
+            memmove(g_x + 1, g_x, (size_t)n * sizeof *g_x);
+            memmove(g_y + 1, g_y, (size_t)n * sizeof *g_y);
+            g_x[0] = w.x;
+            g_y[0] = w.y;
+            n++;
+        }
+    } else if (from_robot) {
+        fprintf(stderr, "gadpp-path-send: --from-robot needs --wait-state\n");
+        lcm_destroy(lcm);
+        return 2;
     }
     memset(&m, 0, sizeof m);
     m.hdr.version = GADPP_HEADER_T_VERSION;
