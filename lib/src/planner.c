@@ -49,12 +49,15 @@
  *      addition, 30%), or a shift (50%): two bit flips that remove one
  *      selected cell and add a free cell up to max(2, r) cells away, which
  *      lets a control point slide towards a corner in one generation.
+ *      The distance threshold r holds between the selected cells; start and
+ *      goal are exempt here, because a robot replanning from its pose may
+ *      need a control point right next to itself to get round a corner.
  *   3. Path. The ordered points Q_0 = start, Q_1..Q_n, Q_n+1 = goal are
  *      joined by cubic pieces. The tangent at Q_i is the bisector of the
  *      unit directions to and from it (the heading at the start when
  *      replanning from a pose); piece i has handles of length lambda*|Q_i+1 -
  *      Q_i| along those tangents, lambda = 1/3 or, if that piece collides,
- *      1/6, 1/12, 1/24 (shortened near obstacles, a rule that depends on the
+ *      1/6, 1/12, ..., 1/96 (shortened near obstacles, a rule that depends on the
  *      geometry only). Both sides of a joint use the same tangent direction
  *      with positive lengths, so the path is G1 at every joint.
  *   4. Fitness 1/D; with max_curvature set, a piece whose sampled
@@ -90,18 +93,21 @@
 #include "util.h"
 
 #define TOL_FRAC GADPP_REAL(0.05)       /* flattening tolerance, in cells */
-#define N_LAMBDA 4
+#define N_LAMBDA 6
 #define PAPER_MAX_CTRL (GADPP_BEZIER_MAX_POINTS - 3)  /* + start, goal, heading point */
 #define DEFAULT_MAX_CTRL ((GADPP_PLAN_MAX_CTRL - 1) / 3 - 1)
 #define MAX_POPULATION 4096
 #define KAPPA_SAMPLES 8
+#define STALL_GAIN GADPP_REAL(1e-3)
+#define GA_LENGTH_TOL GADPP_REAL(5e-4)   /* arc length inside the GA; the result is re-measured */
 #define ID_NONE (-1)
 #define ID_START (-2)
 #define ID_GOAL (-3)
 
 static const gadpp_real LAMBDA[N_LAMBDA] = {
     GADPP_REAL(1.0) / GADPP_REAL(3.0), GADPP_REAL(1.0) / GADPP_REAL(6.0),
-    GADPP_REAL(1.0) / GADPP_REAL(12.0), GADPP_REAL(1.0) / GADPP_REAL(24.0)
+    GADPP_REAL(1.0) / GADPP_REAL(12.0), GADPP_REAL(1.0) / GADPP_REAL(24.0),
+    GADPP_REAL(1.0) / GADPP_REAL(48.0), GADPP_REAL(1.0) / GADPP_REAL(96.0)
 };
 
 typedef struct piece_entry {
@@ -683,7 +689,7 @@ static const piece_entry *piece_get(plan_ctx *c, int i, int m, piece_entry *loca
         piece_ctrl(c, i, m, li, b);
         if (piece_free(&c->grid, c->mask, b, 4, c->tol) == 1) {
             e->state = 2 + li;
-            e->length = gadpp_bezier_length(b, 4, GADPP_REAL(1e-4));
+            e->length = gadpp_bezier_length(b, 4, GA_LENGTH_TOL);
             if (c->cfg.max_curvature > GADPP_REAL(0.0))
                 e->kappa = piece_kappa(b, 4);
             break;
@@ -719,7 +725,8 @@ static void evaluate(plan_ctx *c, const gadpp_chrom *q, eval_result *r, gadpp_pl
         r->status = GADPP_INVALID_OBSTACLE;
         return;
     }
-    if (!spacing_ok(c->pts, m, c->spacing2)) {
+    if (c->cfg.mode == GADPP_MODE_PAPER ? !spacing_ok(c->pts, m, c->spacing2)
+                                         : !spacing_ok(c->pts + 1, m - 2, c->spacing2)) {
         r->status = GADPP_INVALID_SPACING;
         return;
     }
@@ -729,7 +736,7 @@ static void evaluate(plan_ctx *c, const gadpp_chrom *q, eval_result *r, gadpp_pl
             r->status = GADPP_INVALID_PATH;
             return;
         }
-        d = gadpp_bezier_length(c->pts, m, GADPP_REAL(1e-4));
+        d = gadpp_bezier_length(c->pts, m, GA_LENGTH_TOL);
         if (c->cfg.max_curvature > GADPP_REAL(0.0))
             kmax = piece_kappa(c->pts, m);
         if (out) {
@@ -800,8 +807,9 @@ static int add_spaced(plan_ctx *c, gadpp_chrom *q, gadpp_vec2 p)
     if (cell < 0 || cell_blocked(c, cell) || gadpp_chrom_has(q, cell) || q->n >= q->cap)
         return 0;
     cp = cell_centre(c, cell);
-    if (gadpp_v2_dot(gadpp_v2_sub(cp, c->start), gadpp_v2_sub(cp, c->start)) < c->spacing2
-        || gadpp_v2_dot(gadpp_v2_sub(cp, c->goal), gadpp_v2_sub(cp, c->goal)) < c->spacing2)
+    if (c->cfg.mode == GADPP_MODE_PAPER
+        && (gadpp_v2_dot(gadpp_v2_sub(cp, c->start), gadpp_v2_sub(cp, c->start)) < c->spacing2
+            || gadpp_v2_dot(gadpp_v2_sub(cp, c->goal), gadpp_v2_sub(cp, c->goal)) < c->spacing2))
         return 0;
     for (i = 0; i < q->n; i++) {
         gadpp_vec2 d = gadpp_v2_sub(cp, cell_centre(c, q->genes[i]));
@@ -969,6 +977,14 @@ static void seed_default(plan_ctx *c, const gadpp_plan_result *prev)
     seed_corners(c, &c->pop[1], 1);
     if (P > 2)
         seed_dense(c, &c->pop[2]);
+    if (c->has_heading) {
+        /* A lead-in point along the heading lets the first piece leave
+         * along it and turn in a short piece rather than a long bulge. */
+        gadpp_vec2 lead = gadpp_v2_add(c->start, gadpp_v2_scale(c->head, GADPP_REAL(1.5) * c->spacing));
+        if (gadpp_field_segment_free(&c->grid, c->start, lead, c->mask))
+            for (i = 1; i < P && i < 3; i++)
+                (void)add_spaced(c, &c->pop[i], lead);
+    }
     if (prev && prev->n_ctrl >= 2 && P > 3) {
         /* The previous path's joints (or control points) that lie ahead. */
         gadpp_chrom *q = &c->pop[3];
@@ -1127,9 +1143,17 @@ static void run_ga(plan_ctx *c, int *generations)
             if (better(&c->ev[i], &c->ev[ib]))
                 ib = i;
         if (better(&c->ev[ib], &c->best_ev)) {
+            /* Convergence: only a gain of more than STALL_GAIN (relative)
+             * resets the stall count, so a run does not go on for the
+             * last millimetres. */
+            int gain = c->ev[ib].status != c->best_ev.status
+                       || c->ev[ib].fitness > c->best_ev.fitness * (GADPP_REAL(1.0) + STALL_GAIN);
             (void)gadpp_chrom_copy(&c->best, &c->pop[ib]);
             c->best_ev = c->ev[ib];
-            stall = 0;
+            if (gain)
+                stall = 0;
+            else if (++stall >= c->cfg.stall_generations)
+                break;
         } else if (++stall >= c->cfg.stall_generations) {
             break;
         }
@@ -1381,6 +1405,10 @@ static int plan_common(const gadpp_planner_config *cfg, const gadpp_field *field
         seed_paper(c);
     else
         seed_default(c, previous);
+    if (has_heading && previous && c->cfg.stall_generations > 10)
+        /* A warm-started replan begins next to its optimum: half the stall
+         * patience (at least 10) is enough to confirm it. */
+        c->cfg.stall_generations = c->cfg.stall_generations / 2 > 10 ? c->cfg.stall_generations / 2 : 10;
     run_ga(c, &gens);
     return finish(c, out, gens);
 }
