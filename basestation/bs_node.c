@@ -292,6 +292,10 @@ int bs_node_step(bs_node *n, int64_t now_us)
         n->trigger_latched = 0;
         return 0;
     }
+    /* Stamped when it leaves, after the planning: that is what the robot
+     * and the latency see. */
+    if (n->clock)
+        now_us = gadpp_simclock_now_us(n->clock);
     if (publish_plan(n, &n->out, now_us) != 0)
         return 0;
     n->stats.published++;
@@ -415,6 +419,7 @@ int bs_node_run(bs_node *n, const char *url, const gadpp_simclock *clock, double
 
     c.n = n;
     c.clock = clock;
+    n->clock = clock;
     c.lcm = lcm_create(url ? url : GADPP_LCM_URL_DEFAULT);
     if (!c.lcm) {
         snprintf(err, errlen, "lcm_create(\"%s\") failed (no multicast route?)",

@@ -92,6 +92,7 @@ typedef struct bs_node {
     bs_stats stats;
     bs_publish_fn publish;
     void *publish_ctx;
+    const gadpp_simclock *clock;    ///< time of publishing; NULL: the step's time
 } bs_node;
 
 /// Builds the exact map and the planner, takes plan ids from the wall clock

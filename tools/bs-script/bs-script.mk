@@ -1,0 +1,18 @@
+# tools/bs-script - the base station's test drivers (tests/sim/basestation_*.sh):
+# gadpp-alert-script plays a timed script of cluster-head alerts, malformed
+# bytes and a robot that follows the paths it gets; gadpp-path-check checks
+# every published path against the same script and the map.
+
+BSSCRIPT_OBJ := $(BUILD)/host/tools/bs-script/script.o
+$(BUILD)/host/tools/bs-script/%.o: | $(MSGS_STAMP)
+
+$(BIN)/gadpp-alert-script: $(BUILD)/host/tools/bs-script/alert_script.o $(BSSCRIPT_OBJ) \
+                           $(HOSTLIB) $(LIB_HOST) $(MSGS_LIB)
+	@mkdir -p $(@D)
+	$(CC) -o $@ $^ $(LCM_LIBS) -lm
+$(BIN)/gadpp-path-check: $(BUILD)/host/tools/bs-script/path_check.o $(BSSCRIPT_OBJ) \
+                         $(HOSTLIB) $(LIB_HOST) $(MSGS_LIB)
+	@mkdir -p $(@D)
+	$(CC) -o $@ $^ $(LCM_LIBS) -lm
+
+ALL_TARGETS += $(BIN)/gadpp-alert-script $(BIN)/gadpp-path-check
