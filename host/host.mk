@@ -12,3 +12,36 @@ $(HOSTLIB_SAN): $(patsubst %.c,$(BUILD)/san/%.o,$(HOST_SRCS))
 	@mkdir -p $(@D); rm -f $@; ar rcs $@ $^
 
 ALL_TARGETS += $(HOSTLIB)
+
+# Fuzzing (make fuzz): libFuzzer harnesses for every loader, built with clang
+# against the host and core sources, run FUZZ_SECONDS each from a corpus of
+# the shipped maps, scenarios and test files. Crashes land in build/fuzz/.
+FUZZ_SECONDS ?= 60
+HOST_FUZZERS := map scenario json
+HOST_FUZZ_BINS := $(patsubst %,$(BUILD)/fuzz/fuzz_%,$(HOST_FUZZERS))
+HOST_FUZZ_FLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g -fsanitize=fuzzer,address,undefined \
+                   -fno-sanitize-recover=undefined $(REAL_DEF) -Ilib/include -Ihost/include \
+                   -DGADPP_FUZZ_MAPDIR='"$(CURDIR)/tests/data/maps"'
+
+$(BUILD)/fuzz/fuzz_%: host/fuzz/fuzz_%.c $(HOST_SRCS) $(LIB_SRCS)
+	@mkdir -p $(@D)
+	clang $(HOST_FUZZ_FLAGS) -o $@ $< $(HOST_SRCS) $(LIB_SRCS) -lm
+
+# Seeds: map files get the format byte the harness expects in front.
+.PHONY: fuzz-host
+fuzz-host: $(HOST_FUZZ_BINS)
+	@set -e; c=$(BUILD)/fuzz/corpus; rm -rf $$c; mkdir -p $$c/map $$c/scenario $$c/json; \
+	for f in maps/*.map maps/scenarios/*.map tests/data/maps/*.map; do \
+	  { printf '\0'; cat $$f; } > $$c/map/n_$$(basename $$f); done; \
+	{ printf '\1'; cat maps/movingai/arena.map; } > $$c/map/m_arena; \
+	{ printf '\1'; cat tests/data/maps/small-grid.map; } > $$c/map/m_small; \
+	{ printf '\2'; cat tests/data/maps/two.tri; } > $$c/map/t_two; \
+	cp maps/scenarios/*.scn $$c/scenario/; \
+	printf '{"path": [[0,0],[1,2.5e0]], "control_points": [{"x": 1, "y": -2}], "t": [true, false, null, "\\u00e9"]}' > $$c/json/run.json; \
+	for z in $(HOST_FUZZERS); do \
+	  echo "fuzz-host: $$z for $(FUZZ_SECONDS) s"; \
+	  (cd $(BUILD)/fuzz && ./fuzz_$$z -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -timeout=10 \
+	      -artifact_prefix=crash_$$z- corpus/$$z 2>&1 | tail -n 3); \
+	done
+
+FUZZ_STEPS += fuzz-host
