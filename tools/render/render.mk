@@ -27,3 +27,10 @@ $(BUILD)/maps/%.svg: maps/scenarios/%.scn $(RENDER)
 .PHONY: maps-svg
 maps-svg: $(MAPS_SVGS)
 	@echo "maps-svg: $(words $(MAPS_SVGS)) drawings in $(BUILD)/maps/"
+
+# End-to-end checks of gadpp-render and gadpp-mapconv (run by `make test`).
+.PHONY: test-host-tools
+test-host-tools: $(RENDER) $(BIN)/gadpp-mapconv
+	@./tools/render/test_tools.sh $(BIN)
+
+TEST_STEPS += test-host-tools
