@@ -181,11 +181,12 @@ def geometry():
     m = Map("Geometry", 20.0, 20.0, """
         Geometry: regular shapes (disc, triangles, squares, a rotated square,
         hexagons, an octagon) crowd the centre line from the left to the right
-        edge; the big central disc and the shapes around it leave 1.4-2 m
-        channels.""")
+        edge: a wedge points at the start, a big disc blocks the middle, a
+        second wedge points at the goal; the shapes around them leave
+        1.4-2 m channels.""")
     m.circle(10.0, 10.0, 3.0)
-    m.regular(5.0, 10.0, 1.8, 3, 0.0)           # triangle pointing at the start
-    m.regular(15.0, 10.0, 1.8, 3, math.pi)      # and one pointing back
+    m.regular(4.6, 10.0, 1.8, 3, math.pi)       # wedge pointing at the start, 1.5 m from the disc
+    m.regular(15.4, 10.0, 1.8, 3, 0.0)          # and one pointing at the goal
     m.regular(10.0, 15.8, 1.6, 4, math.pi / 4)  # square
     m.regular(10.0, 4.2, 1.6, 4, 0.0)           # diamond
     m.regular(5.0, 4.5, 1.5, 6, 0.0)
