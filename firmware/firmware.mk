@@ -37,7 +37,12 @@ $(BIN)/gadpp-field: $(BUILD)/host/firmware/host/field_main.o $(HOSTLIB) $(LIB_HO
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ -lm
 
-ALL_TARGETS += $(FW_LIB) $(BIN)/gadpp-node $(BIN)/gadpp-field
+# Decodes what the Cortex-M4F build sent on its UART (test-fw-qemu).
+$(BIN)/gadpp-fw-uartdump: $(BUILD)/host/firmware/host/uartdump_main.o $(FW_LIB) $(LIB_HOST) $(MSGS_LIB)
+	@mkdir -p $(@D)
+	$(CC) -o $@ $^ $(LCM_LIBS) -lm
+
+ALL_TARGETS += $(FW_LIB) $(BIN)/gadpp-node $(BIN)/gadpp-field $(BIN)/gadpp-fw-uartdump
 TEST_LIBS += $(FW_LIB_SAN)
 
 .PHONY: test-firmware-net

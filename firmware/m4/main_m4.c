@@ -1,0 +1,46 @@
+/*
+ * main_m4.c - the sensor node on the Cortex-M4F: the same fw_node as
+ * gadpp-node, over the board's HAL (hal_m4.c). The node lives in .bss.
+ *
+ * Under QEMU (FW_M4_RUN_US > 0) it runs for that much board time, then
+ * prints its counters through semihosting and exits with 0 when it elected
+ * itself head of its (otherwise empty) cluster and sent without error; on a
+ * board (FW_M4_RUN_US = 0) the loop never returns.
+ */
+#include <stdio.h>
+#include <fw/node.h>
+#include "hal_m4.h"
+
+#ifndef FW_M4_RUN_US
+#define FW_M4_RUN_US 0
+#endif
+
+static fw_node node;
+
+int main(void)
+{
+    fw_hal hal;
+    uint32_t crc, over, junk;
+    int rc;
+
+    fw_m4_hal_init(&hal, FW_M4_RUN_US);
+    if ((rc = fw_node_init(&node, &hal)) < 0) {
+        printf("fw-m4: init failed: %d\n", rc);
+        return 2;
+    }
+    rc = fw_node_run(&node);
+    fw_m4_frame_stats(&crc, &over, &junk);
+    printf("fw-m4: node %d cluster %d boot %lu state %d term %ld rc %d\n", (int)node.me.id,
+           (int)node.me.cluster, (unsigned long)node.cfg.boot_count, (int)node.state,
+           (long)node.head_term, rc);
+    printf("fw-m4: tx_ok %lu tx_errors %lu reports %lu detections %lu alerts %lu snapshots %lu\n",
+           (unsigned long)node.stats.tx_ok, (unsigned long)node.stats.tx_errors,
+           (unsigned long)node.stats.reports, (unsigned long)node.stats.detections,
+           (unsigned long)node.stats.alerts, (unsigned long)node.stats.snapshots);
+    printf("fw-m4: rx_ok %lu rx_replayed %lu rx_malformed %lu uart crc_errors %lu oversize %lu "
+           "junk %lu\n", (unsigned long)node.stats.rx_ok, (unsigned long)node.stats.rx_replayed,
+           (unsigned long)node.stats.rx_malformed, (unsigned long)crc, (unsigned long)over,
+           (unsigned long)junk);
+    return rc == 0 && node.state == FW_STATE_HEAD && node.stats.tx_errors == 0 &&
+                   node.stats.tx_ok > 0 ? 0 : 1;
+}
