@@ -29,6 +29,9 @@ const double kMinArea = 1e-5;
 const double kTeleportSpeed = 100.0;
 // Sampling step of the moving-obstacle prediction, seconds.
 const double kPredictStep = 0.05;
+// Reaction time the safety rule allows itself before braking, seconds: it
+// runs every step, so this is slack for the prediction, not a latency.
+const double kReact = 0.25;
 
 Tag tag_of(b2Fixture *f) // non-const: GetUserData() has no const overload in 2.4.1
 {
@@ -737,22 +740,45 @@ double robot_world_free_ahead(const robot_world *w, double range)
     return best;
 }
 
-// Smallest gap (centre distance minus `clear`) between the robot moving
-// straight ahead at speed v for at most `reach` metres and a mover
-// extrapolated at its velocity, over [0, horizon] seconds.
-static double min_gap(const robot_world *w, const Mover &m, double v, double reach,
-                      double horizon, double clear)
+// A speed profile along the current heading: speed v0 for t_coast seconds,
+// then accelerating at acc (negative: braking) until v_end, then steady.
+struct Profile {
+    double v0, t_coast, acc, v_end;
+};
+
+double profile_dist(const Profile &p, double t)
+{
+    if (t <= p.t_coast)
+        return p.v0 * t;
+    double d = p.v0 * p.t_coast, tau = t - p.t_coast;
+    double t_ramp = p.acc != 0 ? (p.v_end - p.v0) / p.acc : 0;
+    if (t_ramp < 0)
+        t_ramp = 0;
+    if (tau < t_ramp)
+        return d + p.v0 * tau + 0.5 * p.acc * tau * tau;
+    return d + p.v0 * t_ramp + 0.5 * p.acc * t_ramp * t_ramp + p.v_end * (tau - t_ramp);
+}
+
+// Smallest gap (centre distance minus the clearance) between the robot
+// moving along `pr` and every present mover extrapolated at its scripted
+// velocity, over [0, horizon] seconds.
+double profile_gap(const robot_world *w, const Profile &pr, double horizon, double mult)
 {
     double c = std::cos(w->heading), s = std::sin(w->heading);
-    b2Vec2 p = w->robot->GetPosition(), o = m.body->GetPosition();
+    b2Vec2 p = w->robot->GetPosition();
     double best = INFINITY;
-    for (double t = 0; t <= horizon + 1e-9; t += kPredictStep) {
-        double d = std::fmin(v * t, reach);
-        double rx = p.x + c * d, ry = p.y + s * d;
-        double ox = o.x + m.vx * t, oy = o.y + m.vy * t;
-        double g = std::hypot(ox - rx, oy - ry) - clear;
-        if (g < best)
-            best = g;
+    for (const auto &m : w->movers) {
+        if (!m.body->IsEnabled())
+            continue;
+        b2Vec2 o = m.body->GetPosition();
+        double clear = w->cfg.radius + m.o->radius + mult * w->cfg.safety_margin;
+        for (double t = 0; t <= horizon + 1e-9; t += kPredictStep) {
+            double d = profile_dist(pr, t);
+            double g = std::hypot(o.x + m.vx * t - (p.x + c * d), o.y + m.vy * t - (p.y + s * d)) -
+                       clear;
+            if (g < best)
+                best = g;
+        }
     }
     return best;
 }
@@ -776,29 +802,46 @@ double robot_world_speed_cap(robot_world *w, robot_hazard *why)
         cap = cap_s;
         h = ROBOT_HAZARD_STATIC;
     }
-    // Moving: the robot commits to the ground it covers before it can stop
-    // (plus the margin); an obstacle predicted to enter it within the stop
-    // time plus the horizon makes it brake. Resuming asks for the same at
-    // full speed with 1.5x the margin, so a stop is not undone at once.
-    double v = std::fmax(w->v_cmd, 0.0);
-    double vp = w->hold_moving ? k.max_speed : std::fmax(v, 0.1 * k.max_speed);
-    double mult = w->hold_moving ? 1.5 : 1.0;
-    double reach = vp * vp / (2 * k.max_accel) + mult * k.safety_margin;
-    double horizon = vp / k.max_accel + k.safety_horizon;
-    bool threat = false;
-    for (const auto &m : w->movers) {
-        if (!m.body->IsEnabled())
-            continue;
-        double clear = k.radius + m.o->radius + mult * k.safety_margin;
-        if (min_gap(w, m, vp, reach, horizon, clear) < 0) {
-            threat = true;
-            break;
+    // Moving: the robot may go on if it could still stop safely after one
+    // more reaction time (kReact) at its speed: every mover predicted at its
+    // velocity stays clear of it over the stop time plus the horizon. If
+    // not, it brakes, unless braking cannot avoid the mover either and
+    // driving on (speeding up) keeps a larger gap: then it gets out of the
+    // way. Resuming after a stop asks for 1.5x the margin at every speed it
+    // will pass through on the way back to full speed (a faster robot can
+    // be past a crossing that a slower one meets), so a stop is not undone
+    // at the next step.
+    const double a = k.max_accel, vmax = k.max_speed;
+    const double v = std::fmax(w->v_cmd, 0.0);
+    static const double kResumeFracs[4] = {0.1, 0.25, 0.5, 1.0};
+    bool go = true;
+    if (w->hold_moving) {
+        for (double f : kResumeFracs) {
+            Profile ctb{f * vmax, kReact, -a, 0.0};
+            if (profile_gap(w, ctb, kReact + f * vmax / a + k.safety_horizon, 1.5) < 0) {
+                go = false;
+                break;
+            }
         }
+    } else {
+        double v0 = std::fmax(v, 0.1 * vmax);
+        Profile ctb{v0, kReact, -a, 0.0};
+        go = profile_gap(w, ctb, kReact + v0 / a + k.safety_horizon, 1.0) >= 0;
     }
-    w->hold_moving = threat;
-    if (threat) {
-        cap = 0;
-        h = ROBOT_HAZARD_MOVING;
+    if (go) {
+        w->hold_moving = 0;
+    } else {
+        double horizon = vmax / a + k.safety_horizon;
+        Profile brake{v, 0.0, -a, 0.0}, escape{v, 0.0, a, vmax};
+        double gb = profile_gap(w, brake, horizon, 1.0);
+        if (gb < 0 && profile_gap(w, escape, horizon, 1.0) > gb) {
+            w->hold_moving = 0; // braking cannot avoid it: drive out of its way
+            h = ROBOT_HAZARD_ESCAPE;
+        } else {
+            w->hold_moving = 1;
+            cap = 0;
+            h = ROBOT_HAZARD_MOVING;
+        }
     }
     if (why)
         *why = h;

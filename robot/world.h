@@ -53,7 +53,8 @@ typedef struct robot_world_config {
 typedef enum robot_hazard {
     ROBOT_HAZARD_NONE = 0,
     ROBOT_HAZARD_STATIC = 1,    ///< a wall or static obstacle within the stopping distance
-    ROBOT_HAZARD_MOVING = 2     ///< a kinematic obstacle predicted to come too close
+    ROBOT_HAZARD_MOVING = 2,    ///< a kinematic obstacle predicted to come too close: stop
+    ROBOT_HAZARD_ESCAPE = 3     ///< one that would reach the robot even stopped: drive on, out of its way
 } robot_hazard;
 
 /// A scripted obstacle as the world has it now (ground truth).

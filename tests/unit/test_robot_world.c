@@ -356,6 +356,69 @@ static void test_safety_stops_for_crossing_obstacle(void **state)
     assert_true(t_off == 0.0);
 }
 
+/* A wide, fast disc coming down across the route when the robot, at full
+ * speed, is already too close to stop clear of its track. Braking (what a
+ * stop-only rule does) gets the robot hit; the rule sees that stopping
+ * cannot avoid it and drives on out of its way (hazard ESCAPE), no contact. */
+static int escape_run(int brake_only, int *saw_escape)
+{
+    robot_world *w;
+    robot_ctrl c;
+    robot_world_config k;
+    char err[300];
+    gadpp_scn_obstacle ob;
+    /* 2 m/s down x = 6: the robot, at 2 m/s from x = 4, cannot stop short
+     * of its track (2 m to stop, 1.8 m of clearance), but passes it first */
+    gadpp_scn_waypoint wp[2] = {{0, 6, 16}, {8, 6, 0}};
+    double px[2] = {4, 30}, py[2] = {10, 10};
+    robot_pose p = {4, 10, 0};
+    robot_ctrl_config kc;
+    int i, n;
+    memset(&k, 0, sizeof k);
+    k.max_speed = 2;
+    memset(&kc, 0, sizeof kc);
+    kc.max_speed = 2;
+    kc.max_turn = 2;
+    w = robot_world_create(&k, err, sizeof err);
+    assert_non_null(w);
+    circle_obstacle(&ob, 1, 1.5, GADPP_SCN_ONCE, wp, 2, NULL, 0);
+    assert_int_equal(robot_world_add_obstacle(w, &ob, err, sizeof err), 0);
+    robot_world_set_robot(w, p);
+    assert_int_equal(robot_ctrl_init(&c, &kc, NULL, 0), 0);
+    assert_int_equal(robot_ctrl_set_path(&c, px, py, 2, 1, p), 0);
+    c.v = 2.0; /* already at full speed */
+    robot_world_step(w, 2.0, 0.0);
+    *saw_escape = 0;
+    for (i = 0; i < 8 * 60; i++) {
+        robot_hazard h;
+        double cap = robot_world_speed_cap(w, &h);
+        robot_cmd cmd;
+        if (h == ROBOT_HAZARD_ESCAPE)
+            *saw_escape = 1;
+        if (brake_only && h != ROBOT_HAZARD_NONE)
+            cap = 0;
+        cmd = robot_ctrl_update(&c, robot_world_pose(w), cap, DT);
+        robot_world_step(w, cmd.v, cmd.omega);
+    }
+    n = robot_world_collisions(w);
+    robot_ctrl_free(&c);
+    robot_world_destroy(w);
+    return n;
+}
+
+static void test_safety_drives_out_of_the_way(void **state)
+{
+    int esc_rule, esc_brake;
+    int c_rule = escape_run(0, &esc_rule);
+    int c_brake = escape_run(1, &esc_brake);
+    (void)state;
+    print_message("out of the way: %d collision(s) with the rule (escape %d), %d braking only\n",
+                  c_rule, esc_rule, c_brake);
+    assert_true(esc_rule);
+    assert_int_equal(c_rule, 0);
+    assert_true(c_brake >= 1);
+}
+
 /* Static shapes: concave polygons triangulated, large convex ones split,
  * degenerate and self-crossing ones refused; ray distances through them. */
 static void test_polygons_and_rays(void **state)
@@ -578,6 +641,7 @@ int main(void)
         cmocka_unit_test(test_scripted_obstacles_on_time),
         cmocka_unit_test(test_hidden_obstacle_has_no_contact),
         cmocka_unit_test(test_safety_stops_for_crossing_obstacle),
+        cmocka_unit_test(test_safety_drives_out_of_the_way),
         cmocka_unit_test(test_polygons_and_rays),
         cmocka_unit_test(test_grid_cells_merged),
         cmocka_unit_test(test_path_messages_and_summary),
