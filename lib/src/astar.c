@@ -1,37 +1,61 @@
 /*
  * astar.c - 8-connected grid A* with integer costs and caller memory.
  *
- * Per-cell word (node[i]):
- *   bit 31      closed
- *   bits 3..30  g, the cost from the start in units of 1/408 cell (28 bits)
- *   bits 0..2   direction of the step that reached the cell (index into DX/DY)
- * NODE_UNSEEN (all ones) marks a cell the search has not reached. Keeping g,
- * the closed flag and the parent in one word is what lets a 100 x 100 grid
- * search in 40 KB plus the open list on a Cortex-M4F.
+ * Per-cell node, W = 3 or 4 bytes little-endian (node_bytes):
+ *   top bit     closed
+ *   the rest    g, the cost from the start in units of 1/408 cell
+ * All ones marks a cell the search has not reached. The parent is not
+ * stored: it is the first neighbour, in DX/DY order, that is closed, can be
+ * stepped from legally and has g(parent) + step = g(cell). Costs are exact
+ * integers, so such a neighbour always exists on the closed set, each step
+ * back lowers g, and the walk ends at the start. W = 3 when the longest
+ * possible path (every cell once, all diagonal) fits in 23 bits, i.e. up to
+ * ~14500 cells: a 100 x 100 grid then searches in 30 KB plus the open list
+ * on a Cortex-M4F.
  *
  * The heuristic is the octile distance in the same integer units; with
  * integer edge costs it is consistent, so a closed cell is final and is never
- * reopened, and a cell's parent never changes after it is closed.
+ * reopened.
  *
  * The open list is a binary min-heap of (f, cell) pairs. When a cell's g
  * improves, a new pair is pushed and the old one stays behind as a stale
  * entry, recognised on pop (the cell is closed, or its f no longer matches).
- * Ties in f prefer the larger g (the deeper cell), read from node[], which
+ * Ties in f prefer the larger g (the deeper cell), read from the node, which
  * for a stale entry may since have changed: that reorders only entries with
  * equal f, so the heap stays a valid min-heap on f and A* stays optimal.
  */
 #include <gadpp/astar.h>
 #include "util.h"
 
-#define NODE_UNSEEN 0xffffffffu
-#define NODE_CLOSED 0x80000000u
-#define COST_MAX 0x0ffffffeu   /* 0x0fffffff would alias NODE_UNSEEN */
-
 static const int DX[8] = { 1, 0, -1, 0, 1, -1, -1, 1 };
 static const int DY[8] = { 0, 1, 0, -1, 1, 1, -1, -1 };
 
-static uint32_t node_cost(uint32_t n) { return (n >> 3) & 0x0fffffffu; }
-static uint32_t node_make(uint32_t cost, int dir) { return (cost << 3) | (uint32_t)dir; }
+static int node_bytes(size_t cells)
+{
+    return cells * GADPP_ASTAR_DIAGONAL < 0x7fffffu ? 3 : 4;
+}
+
+static uint32_t node_get(const gadpp_astar *a, uint32_t i)
+{
+    const uint8_t *p = a->node + (size_t)i * (size_t)a->node_bytes;
+    uint32_t v = (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16);
+    return a->node_bytes == 4 ? v | ((uint32_t)p[3] << 24) : v;
+}
+
+static void node_set(gadpp_astar *a, uint32_t i, uint32_t v)
+{
+    uint8_t *p = a->node + (size_t)i * (size_t)a->node_bytes;
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+    p[2] = (uint8_t)(v >> 16);
+    if (a->node_bytes == 4)
+        p[3] = (uint8_t)(v >> 24);
+}
+
+static uint32_t unseen(const gadpp_astar *a) { return a->node_bytes == 4 ? 0xffffffffu : 0xffffffu; }
+static uint32_t closed_bit(const gadpp_astar *a) { return a->node_bytes == 4 ? 0x80000000u : 0x800000u; }
+static uint32_t cost_max(const gadpp_astar *a) { return closed_bit(a) - 2u; }
+static uint32_t node_cost(const gadpp_astar *a, uint32_t n) { return n & (closed_bit(a) - 1u); }
 
 static uint32_t octile(int ax, int ay, int bx, int by)
 {
@@ -49,8 +73,8 @@ size_t gadpp_astar_workspace_size(int width, int height, int open_max)
     cells = (size_t)width * (size_t)height;
     if (open_max == 0 || (size_t)open_max > cells)
         open_max = (int)cells;
-    return cells * sizeof(uint32_t) + (size_t)open_max * 2 * sizeof(uint32_t)
-           + sizeof(uint32_t); /* alignment slack */
+    return ((cells * (size_t)node_bytes(cells) + 3u) & ~(size_t)3u)
+           + (size_t)open_max * 2 * sizeof(uint32_t) + sizeof(uint32_t); /* alignment slack */
 }
 
 int gadpp_astar_init(gadpp_astar *a, const gadpp_field *field, uint8_t mask,
@@ -72,8 +96,9 @@ int gadpp_astar_init(gadpp_astar *a, const gadpp_field *field, uint8_t mask,
     p = ((uintptr_t)workspace + 3u) & ~(uintptr_t)3u;
     a->field = field;
     a->mask = mask;
-    a->node = (uint32_t *)p;
-    a->heap = a->node + cells;
+    a->node_bytes = node_bytes(cells);
+    a->node = (uint8_t *)p;
+    a->heap = (uint32_t *)(p + ((cells * (size_t)a->node_bytes + 3u) & ~(size_t)3u));
     a->heap_cap = open_max;
     a->heap_len = 0;
     a->start = -1;
@@ -87,7 +112,7 @@ static int heap_less(const gadpp_astar *a, const uint32_t *e1, const uint32_t *e
 {
     if (e1[0] != e2[0])
         return e1[0] < e2[0];
-    return node_cost(a->node[e1[1]]) > node_cost(a->node[e2[1]]);
+    return node_cost(a, node_get(a, e1[1])) > node_cost(a, node_get(a, e2[1]));
 }
 
 static void heap_swap(uint32_t *h, int i, int j)
@@ -137,10 +162,10 @@ static void heap_compact(gadpp_astar *a)
     int w = a->field->width, gx = a->goal % w, gy = a->goal / w;
     int i, k = 0;
     for (i = 0; i < a->heap_len; i++) {
-        uint32_t f = a->heap[2 * i], c = a->heap[2 * i + 1], n = a->node[c];
-        if (n & NODE_CLOSED)
+        uint32_t f = a->heap[2 * i], c = a->heap[2 * i + 1], n = node_get(a, c);
+        if (n & closed_bit(a))
             continue;
-        if (node_cost(n) + octile((int)(c % (uint32_t)w), (int)(c / (uint32_t)w), gx, gy) != f)
+        if (node_cost(a, n) + octile((int)(c % (uint32_t)w), (int)(c / (uint32_t)w), gx, gy) != f)
             continue;
         a->heap[2 * k] = f;
         a->heap[2 * k + 1] = c;
@@ -209,10 +234,10 @@ int gadpp_astar_search(gadpp_astar *a, int sx, int sy, int gx, int gy,
 
     cells = (size_t)w * (size_t)f->height;
     for (i = 0; i < cells; i++)
-        a->node[i] = NODE_UNSEEN;
+        node_set(a, (uint32_t)i, unseen(a));
     a->start = sy * w + sx;
     a->goal = gy * w + gx;
-    a->node[a->start] = node_make(0, 0);
+    node_set(a, (uint32_t)a->start, 0);
     rc = heap_push(a, octile(sx, sy, gx, gy), (uint32_t)a->start);
     if (rc < 0)
         return rc;
@@ -220,15 +245,15 @@ int gadpp_astar_search(gadpp_astar *a, int sx, int sy, int gx, int gy,
     while (a->heap_len > 0) {
         uint32_t fc, c = heap_pop(a, &fc), g;
         int cx, cy, d;
-        uint32_t n = a->node[c];
-        if (n & NODE_CLOSED)
+        uint32_t n = node_get(a, c);
+        if (n & closed_bit(a))
             continue;
-        g = node_cost(n);
+        g = node_cost(a, n);
         cx = (int)(c % (uint32_t)w);
         cy = (int)(c / (uint32_t)w);
         if (g + octile(cx, cy, gx, gy) != fc)
             continue; /* stale: a cheaper entry for this cell came later */
-        a->node[c] = n | NODE_CLOSED;
+        node_set(a, c, n | closed_bit(a));
         a->expanded++;
         if ((int)c == a->goal)
             break;
@@ -240,34 +265,37 @@ int gadpp_astar_search(gadpp_astar *a, int sx, int sy, int gx, int gy,
             if (d >= 4 && (blocked(a, cx + DX[d], cy) || blocked(a, cx, cy + DY[d])))
                 continue; /* no corner cutting */
             nc = (uint32_t)(ny * w + nx);
-            old = a->node[nc];
-            if (old != NODE_UNSEEN && (old & NODE_CLOSED))
+            old = node_get(a, nc);
+            if (old != unseen(a) && (old & closed_bit(a)))
                 continue;
             ng = g + (d >= 4 ? GADPP_ASTAR_DIAGONAL : GADPP_ASTAR_STRAIGHT);
-            if (ng > COST_MAX)
+            if (ng > cost_max(a))
                 return GADPP_ERR_LIMIT;
-            if (old != NODE_UNSEEN && node_cost(old) <= ng)
+            if (old != unseen(a) && node_cost(a, old) <= ng)
                 continue;
-            a->node[nc] = node_make(ng, d);
+            node_set(a, nc, ng);
             rc = heap_push(a, ng + octile(nx, ny, gx, gy), nc);
             if (rc < 0)
                 return rc;
         }
     }
-    if (a->node[a->goal] == NODE_UNSEEN || !(a->node[a->goal] & NODE_CLOSED)) {
-        a->goal = -1;
-        return GADPP_ERR_NOPATH;
+    {
+        uint32_t n = node_get(a, (uint32_t)a->goal);
+        if (n == unseen(a) || !(n & closed_bit(a))) {
+            a->goal = -1;
+            return GADPP_ERR_NOPATH;
+        }
     }
     if (st) {
         long s = 0, dg = 0;
         int c = a->goal, count = 1;
         while (c != a->start) {
-            int d = (int)(a->node[c] & 7u);
-            if (d >= 4)
+            int p = gadpp_astar_parent(a, c), ddx = c % w - p % w, ddy = c / w - p / w;
+            if (ddx != 0 && ddy != 0)
                 dg++;
             else
                 s++;
-            c = gadpp_astar_parent(a, c);
+            c = p;
             count++;
         }
         st->straight = s;
@@ -283,20 +311,34 @@ int gadpp_astar_search(gadpp_astar *a, int sx, int sy, int gx, int gy,
 
 int gadpp_astar_parent(const gadpp_astar *a, int cell)
 {
-    int w, d, px, py;
-    uint32_t n;
+    int w, d, cx, cy;
+    uint32_t n, g;
     if (!a || !a->node || a->start < 0 || cell < 0
         || (size_t)cell >= (size_t)a->field->width * (size_t)a->field->height
         || cell == a->start)
         return -1;
-    n = a->node[cell];
-    if (n == NODE_UNSEEN)
+    n = node_get(a, (uint32_t)cell);
+    if (n == unseen(a))
         return -1;
+    g = node_cost(a, n);
     w = a->field->width;
-    d = (int)(n & 7u);
-    px = cell % w - DX[d];
-    py = cell / w - DY[d];
-    return py * w + px;
+    cx = cell % w;
+    cy = cell / w;
+    /* The neighbour the cell was reached from: stepping back along DX/DY. */
+    for (d = 0; d < 8; d++) {
+        int px = cx - DX[d], py = cy - DY[d];
+        uint32_t pn, step = d >= 4 ? GADPP_ASTAR_DIAGONAL : GADPP_ASTAR_STRAIGHT;
+        if (blocked(a, px, py))
+            continue;
+        if (d >= 4 && (blocked(a, px + DX[d], py) || blocked(a, px, py + DY[d])))
+            continue;
+        pn = node_get(a, (uint32_t)(py * w + px));
+        if (pn == unseen(a) || !(pn & closed_bit(a)))
+            continue;
+        if (node_cost(a, pn) + step == g)
+            return py * w + px;
+    }
+    return -1; /* not reached through a closed cell (an open frontier cell) */
 }
 
 int gadpp_astar_path(const gadpp_astar *a, int32_t *out, int cap)

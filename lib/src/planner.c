@@ -79,13 +79,15 @@
  *   inflated copy of the field (only when robot_radius > 0)       N bytes
  *   guide route, (2K+2) waypoints              (2K+2) * (8 + 4) bytes (float)
  *   then one region used twice, first by the guide A* and then by the GA:
- *     A* (default mode):  4N + 8 * open_list_max bytes   (astar.h)
+ *     A* (default mode):  3N (4N above ~14500 cells) + 8 * open_list_max
  *     GA: 2P chromosomes of K genes + best + 2 scratch     (2P+3) * 4K bytes
  *         2P chromosome headers, fitnesses, states       2P * (12 + 4 + 4)
  *         decode scratch for K+3 points                  (K+3) * (8+4+4)
- *         piece cache (default mode)                   piece_cache * 32 bytes
+ *         piece and projection caches (default mode)   40 bytes per entry,
+ *           piece_cache entries, or [0]: what the A* region leaves, 256..4096
  *   plus 64 bytes of alignment slack. For 100 x 100 cells, P = 32, default
- *   mode, radius 0: about 50 KB (A* dominates); see test_planner.c.
+ *   mode: 37.6 KB for radius 0, 47.6 KB with a radius (test_planner.c prints
+ *   them).
  */
 #include <gadpp/planner.h>
 #include <gadpp/astar.h>
@@ -237,7 +239,7 @@ static size_t align8(size_t n) { return (n + 7u) & ~(size_t)7u; }
 static int open_list_size(const gadpp_planner_config *c, int width, int height)
 {
     size_t cells = (size_t)width * (size_t)height;
-    size_t o = c->open_list_max > 0 ? (size_t)c->open_list_max : cells / 8;
+    size_t o = c->open_list_max > 0 ? (size_t)c->open_list_max : cells / 16;
     if (c->open_list_max == 0 && o < 256)
         o = 256;
     if (o > cells)
@@ -261,7 +263,7 @@ static size_t ga_base_bytes(const gadpp_planner_config *c)
 
 /* Piece-cache entries (the projection cache has as many). Unless the config
  * names a size, the caches take what the guide A* region leaves free, since
- * that memory is there anyway, between 512 and 4096 entries. */
+ * that memory is there anyway, between 256 and 4096 entries. */
 static int cache_entries(const gadpp_planner_config *c, size_t astar_bytes)
 {
     size_t base, per = sizeof(piece_entry) + sizeof(proj_entry), n;
@@ -271,8 +273,8 @@ static int cache_entries(const gadpp_planner_config *c, size_t astar_bytes)
         return c->piece_cache;
     base = ga_base_bytes(c) + 16;
     n = astar_bytes > base ? (astar_bytes - base) / per : 0;
-    if (n < 512)
-        n = 512;
+    if (n < 256)
+        n = 256;
     if (n > 4096)
         n = 4096;
     return (int)n;

@@ -11,8 +11,9 @@
  * accumulated step by step.
  *
  * No heap: the caller provides one buffer (gadpp_astar_workspace_size); per
- * cell it holds one 32-bit word (cost, closed bit, parent direction), and the
- * open list is a binary heap of (f, cell) pairs whose capacity the caller
+ * cell it holds the cost and a closed bit in 3 bytes (grids up to ~14500
+ * cells) or 4 bytes, the parent being recomputed from the costs, and the open
+ * list is a binary heap of (f, cell) pairs whose capacity the caller
  * chooses. Stale heap entries are dropped lazily and compacted away when the
  * heap fills, so a capacity of width*height can never run out; smaller
  * capacities save RAM on a microcontroller and fail cleanly with
@@ -35,7 +36,8 @@
 typedef struct gadpp_astar {
     const gadpp_field *field;  ///< not owned, not modified
     uint8_t mask;              ///< cell bits that block
-    uint32_t *node;            ///< width*height words in the workspace
+    uint8_t *node;             ///< width*height nodes of node_bytes each, in the workspace
+    int node_bytes;            ///< 3 or 4
     uint32_t *heap;            ///< 2 words per open-list entry
     int heap_cap;
     int heap_len;
@@ -68,14 +70,15 @@ int gadpp_astar_init(gadpp_astar *a, const gadpp_field *field, uint8_t mask,
 /// filled (st may be NULL), GADPP_ERR_RANGE (a cell outside the grid),
 /// GADPP_ERR_BLOCKED (start or goal blocked), GADPP_ERR_NOPATH (goal not
 /// reachable), GADPP_ERR_NOSPC (open list full after compaction) or
-/// GADPP_ERR_LIMIT (a cost beyond 2^28: paths longer than ~465000 steps).
+/// GADPP_ERR_LIMIT (a cost beyond 2^31: paths longer than ~3.7 million steps).
 /// Can be called again on the same struct; each call starts afresh.
 int gadpp_astar_search(gadpp_astar *a, int sx, int sy, int gx, int gy,
                        gadpp_astar_stats *st);
 
 /// Parent of `cell` on the last search's tree (row-major index), or -1 for
-/// the start cell and for cells the search never reached. Walking parents
-/// from the goal yields the path backwards in O(1) memory.
+/// the start cell and for cells the search never closed. Walking parents
+/// from the goal yields the path backwards in O(1) memory; each call looks
+/// at the 8 neighbours.
 int gadpp_astar_parent(const gadpp_astar *a, int cell);
 
 /// Copies the path of the last successful search, start first, as row-major

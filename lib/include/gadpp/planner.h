@@ -55,7 +55,7 @@ typedef struct gadpp_planner_config {
     /// (a time budget lives here, since the core has no clock).
     int (*should_stop)(void *ctx);
     void *stop_ctx;
-    /// Default mode: open-list entries of the guide A* [cells/8, at least
+    /// Default mode: open-list entries of the guide A* [cells/16, at least
     /// 256]; a plan fails with GADPP_ERR_NOSPC if the open list outgrows it
     /// (raise it, up to width*height, which can never run out).
     int open_list_max;
