@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 /* Extents beyond a kilometre, or grids beyond 2^15 cells a side, are typos
  * in a planning benchmark; a bound keeps the rasteriser's products in range. */
@@ -654,7 +655,7 @@ int gadpp_map_load(const char *path, gadpp_map *m, char *err, size_t errlen)
     if (gadpp_host_read_file(path, &buf, &len, err, errlen))
         return -1;
     ext = gadpp_host_ext(path);
-    if (!strcmp(ext, "tri")) {
+    if (!strcasecmp(ext, "tri")) {
         fmt = GADPP_MAP_TRI;
     } else if (sniff_format(buf, len, &fmt)) {
         if (len == 0)

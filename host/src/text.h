@@ -57,7 +57,7 @@ int gadpp_host_parse_int(const char *s, long lo, long hi, long *out);
 /// Copies the file name of `path` without its directory and its last
 /// extension into out[outlen] (truncating).
 void gadpp_host_basename_noext(const char *path, char *out, size_t outlen);
-/// Lower-case extension of `path` after the last '.', or "" when none.
+/// Extension of `path` after the last '.' of its file name, as written, or "".
 const char *gadpp_host_ext(const char *path);
 
 /// Covers the blocked cells (non-zero bytes) of a w x h row-major grid with
