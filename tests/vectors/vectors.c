@@ -526,9 +526,10 @@ static int build_test_field(gadpp_field *f, int print)
     return rc < 0 ? rc : 0;
 }
 
-/* The 100 m x 100 m field: rooms and walls a planner has to go around, a
- * few round obstacles, as a base station would hold after alerts. */
-static int build_bs_field(gadpp_field *f)
+/* The 100 m x 100 m field: walls a planner has to go around and a few
+ * round obstacles, as a base station would hold after alerts; with
+ * walls = 0 only the round ones (an open field). */
+static int build_bs_field_walls(gadpp_field *f, int walls)
 {
     static const gadpp_real rects[][4] = {
         /* x0, y0, x1, y1 */
@@ -547,7 +548,7 @@ static int build_bs_field(gadpp_field *f)
                               v2(GADPP_REAL(0.0), GADPP_REAL(0.0)));
     if (rc != 0)
         return rc;
-    for (i = 0; i < sizeof rects / sizeof rects[0]; i++) {
+    for (i = 0; walls && i < sizeof rects / sizeof rects[0]; i++) {
         gadpp_vec2 pts[4];
         pts[0] = v2(rects[i][0], rects[i][1]);
         pts[1] = v2(rects[i][2], rects[i][1]);
@@ -564,6 +565,11 @@ static int build_bs_field(gadpp_field *f)
             return rc;
     }
     return 0;
+}
+
+static int build_bs_field(gadpp_field *f)
+{
+    return build_bs_field_walls(f, 1);
 }
 
 static void vec_field(void)
@@ -1122,9 +1128,11 @@ static void out_config(const char *name, const gadpp_planner_config *c)
     out_end();
 }
 
-/* Runs one plan, measured when the machine can measure. */
-static int run_plan(const char *name, const gadpp_planner_config *cfg, const gadpp_field *f,
-                    gadpp_vec2 start, gadpp_vec2 goal, int measure)
+/* Runs one plan (pose == NULL) or replan (from *pose, warm-started from
+ * prev), measured when the machine can measure, and prints the result. */
+static int run_plan_from(const char *name, const gadpp_planner_config *cfg, const gadpp_field *f,
+                         gadpp_vec2 start, const gadpp_pose *pose, gadpp_vec2 goal,
+                         const gadpp_plan_result *prev, int measure)
 {
     size_t need = gadpp_planner_workspace_size(cfg, f->width, f->height);
     unsigned long stack_call = 0, stack_total = 0, insns = 0;
@@ -1137,7 +1145,10 @@ static int run_plan(const char *name, const gadpp_planner_config *cfg, const gad
     memset(&plan_out, 0, sizeof plan_out);
     if (measure && vec_measure_available())
         vec_measure_begin();
-    rc = gadpp_plan(cfg, f, start, goal, workspace, need, &plan_out);
+    if (pose)
+        rc = gadpp_replan(cfg, f, *pose, goal, prev, workspace, need, &plan_out);
+    else
+        rc = gadpp_plan(cfg, f, start, goal, workspace, need, &plan_out);
     if (measure && vec_measure_available()) {
         if (vec_measure_end(&stack_call, &stack_total, &insns) != 0)
             fail("stack region exhausted during the plan (raise __stack_size)", -1);
@@ -1149,6 +1160,32 @@ static int run_plan(const char *name, const gadpp_planner_config *cfg, const gad
     }
     out_plan(name, rc, &plan_out);
     return rc;
+}
+
+static int run_plan(const char *name, const gadpp_planner_config *cfg, const gadpp_field *f,
+                    gadpp_vec2 start, gadpp_vec2 goal, int measure)
+{
+    return run_plan_from(name, cfg, f, start, NULL, goal, NULL, measure);
+}
+
+/* The compass heading (a multiple of pi/4) nearest to direction d: the
+ * exact angle would need atan2, whose last bits differ between C
+ * libraries, and the vectors must be the same input on both machines. */
+static gadpp_real compass_heading(gadpp_vec2 d)
+{
+    /* tan(pi/8) = 0.41421356: beyond it the other axis counts. */
+    const gadpp_real t = GADPP_REAL(0.41421356);
+    gadpp_real ax = d.x < 0 ? -d.x : d.x, ay = d.y < 0 ? -d.y : d.y;
+    int k;
+    if (ay <= t * ax)
+        k = d.x >= 0 ? 0 : 4;
+    else if (ax <= t * ay)
+        k = d.y >= 0 ? 2 : 6;
+    else if (d.x >= 0)
+        k = d.y >= 0 ? 1 : 7;
+    else
+        k = d.y >= 0 ? 3 : 5;
+    return (gadpp_real)k * (GADPP_PI / GADPP_REAL(4.0));
 }
 
 static void vec_planner(void)
@@ -1234,19 +1271,37 @@ static void vec_planner(void)
     if (rc != 0 && rc != GADPP_ERR_NOPATH)
         fail("plan.bs100.default.p32", rc);
     plan_prev = plan_out;
-    {
+    if (rc == 0) {
+        /* The robot is 40% along the path, pointing where the path points
+         * (to the nearest compass heading), when an alert reports a new
+         * obstacle on the path ahead, at 70%. */
+        gadpp_curve c = gadpp_plan_curve(&plan_prev);
+        gadpp_real pieces = (gadpp_real)gadpp_curve_pieces(&c);
+        gadpp_vec2 here = gadpp_curve_eval(&c, pieces * GADPP_REAL(0.4));
+        gadpp_vec2 ahead = gadpp_curve_eval(&c, pieces * GADPP_REAL(0.4) + GADPP_REAL(0.05));
+        gadpp_vec2 blocked = gadpp_curve_eval(&c, pieces * GADPP_REAL(0.7));
         gadpp_pose pose;
-        size_t need = gadpp_planner_workspace_size(&cfg, f.width, f.height);
-        pose.p = v2(GADPP_REAL(30.5), GADPP_REAL(75.5));
-        pose.heading = GADPP_REAL(0.5);
-        /* A new obstacle the alert reported. */
-        gadpp_field_fill_circle(&f, v2(GADPP_REAL(50.0), GADPP_REAL(85.0)), GADPP_REAL(3.0),
-                                GADPP_CELL_DYNAMIC);
-        memset(&plan_out, 0, sizeof plan_out);
-        rc = gadpp_replan(&cfg, &f, pose, v2(GADPP_REAL(94.5), GADPP_REAL(94.5)),
-                          rc == 0 ? &plan_prev : NULL, workspace, need, &plan_out);
-        out_plan("replan.bs100.default.p32", rc, &plan_out);
+        pose.p = here;
+        pose.heading = compass_heading(v2(ahead.x - here.x, ahead.y - here.y));
+        out_begin("replan.bs100.pose");
+        out_vec(pose.p);
+        out_real(pose.heading);
+        out_vec(blocked);
+        out_end();
+        rc = gadpp_field_fill_circle(&f, blocked, GADPP_REAL(2.5), GADPP_CELL_DYNAMIC);
+        if (rc < 0)
+            fail("fill_circle for the replan", rc);
+        rc = run_plan_from("replan.bs100.default.p32", &cfg, &f, pose.p, &pose,
+                           v2(GADPP_REAL(94.5), GADPP_REAL(94.5)), &plan_prev, 1);
+        if (rc != 0 && rc != GADPP_ERR_NOPATH)
+            fail("replan.bs100.default.p32", rc);
+        /* The same without the warm start. */
+        run_plan_from("replan.bs100.default.p32.cold", &cfg, &f, pose.p, &pose,
+                      v2(GADPP_REAL(94.5), GADPP_REAL(94.5)), NULL, 0);
     }
+
+    /* The paper's mode on the same field, and on the open field (round
+     * obstacles only) where one Bezier curve can pass. */
     gadpp_planner_default_config(&cfg, GADPP_MODE_PAPER);
     cfg.population = 32;
     cfg.seed = 7u;
@@ -1254,6 +1309,16 @@ static void vec_planner(void)
     if (rc == 0)
         run_plan("plan.bs100.paper.p32", &cfg, &f, v2(GADPP_REAL(5.5), GADPP_REAL(5.5)),
                  v2(GADPP_REAL(94.5), GADPP_REAL(94.5)), 1);
+    rc = build_bs_field_walls(&f, 0);
+    if (rc == 0) {
+        run_plan("plan.open100.paper.p32", &cfg, &f, v2(GADPP_REAL(5.5), GADPP_REAL(5.5)),
+                 v2(GADPP_REAL(94.5), GADPP_REAL(94.5)), 1);
+        gadpp_planner_default_config(&cfg, GADPP_MODE_DEFAULT);
+        cfg.population = 32;
+        cfg.seed = 7u;
+        run_plan("plan.open100.default.p32", &cfg, &f, v2(GADPP_REAL(5.5), GADPP_REAL(5.5)),
+                 v2(GADPP_REAL(94.5), GADPP_REAL(94.5)), 1);
+    }
 }
 #endif
 
