@@ -17,15 +17,18 @@ if ! grep -q '^info target-only .*\.ram ' "$out"; then
 fi
 echo "plans on the Cortex-M4F (QEMU mps2-an386, -icount shift=0: instructions exact to 40):"
 status=0
-for plan in $(sed -n 's/^info target-only [^ ]*\.\(plan[^ ]*\)\.ram .*/\1/p' "$out"); do
-    get() { sed -n "s/^info target-only [^ ]*\.$plan\.$1 \([0-9]*\).*/\1/p" "$out"; }
-    ws=$(sed -n "s/^info $plan\.workspace \([0-9]*\)/\1/p" "$out")
+# Lines are "info target-only <target>.<plan>.<what> <n>"; the target name has no dot.
+for plan in $(sed -n 's/^info target-only [^.]*\.\(.*\)\.ram .*/\1/p' "$out"); do
+    get() { grep -F "info target-only " "$out" | grep -F ".$plan.$1 " | sed 's/.* \([0-9]*\)$/\1/'; }
+    ws=$(grep -F "info $plan.workspace " "$out" | sed 's/.* //')
+    inputs=$(grep -F "info $plan.inputs " "$out" | sed 's/.* //')
     stack=$(get stack_total) call=$(get stack_call) insns=$(get insns)
     ram=$((ws + stack))
     verdict="fits 64 KiB"
     if [ "$ram" -gt "$budget" ]; then verdict="OVER 64 KiB by $((ram - budget)) B"; fi
     printf "  %-26s RAM %6d B = workspace %6d + stack %5d (%5d in the call)  %s\n" \
            "$plan" "$ram" "$ws" "$stack" "$call" "$verdict"
-    awk -v n="$insns" -v p="$plan" 'BEGIN { printf "  %-26s %d instructions (%.1f M; at one per cycle %.0f ms at 168 MHz)\n", p, n, n / 1e6, n / 168e3 }'
+    printf "  %-26s with the field's cells and the result struct: %d B\n" "" "$((ram + inputs))"
+    awk -v n="$insns" -v p="" 'BEGIN { printf "  %-26s %d instructions (%.1f M; at one per cycle %.0f ms at 168 MHz)\n", p, n, n / 1e6, n / 168e3 }'
 done
 exit $status

@@ -1138,6 +1138,9 @@ static int run_plan_from(const char *name, const gadpp_planner_config *cfg, cons
     unsigned long stack_call = 0, stack_total = 0, insns = 0;
     int rc;
     info("%s.workspace %lu", name, (unsigned long)need);
+    /* What the caller holds besides: the field's cells and the result. */
+    info("%s.inputs %lu", name,
+         (unsigned long)f->width * (unsigned long)f->height + (unsigned long)sizeof plan_out);
     if (need == 0 || need > sizeof workspace) {
         fail("workspace size is 0 or larger than the vector buffer", -1);
         return -1;
