@@ -428,12 +428,16 @@ static gadpp_real curvature_factor(gadpp_real kappa, gadpp_real limit)
 /* ------------------------------------------------------------------ */
 /* validation shared by the public entry point and paper mode          */
 
-static int spacing_ok(const gadpp_vec2 *p, int n, gadpp_real spacing2)
+/* Every pair at least sqrt(spacing2) apart, except the pair (first, last)
+ * when `ends_given`: start and goal are the caller's, not the GA's choice. */
+static int spacing_ok(const gadpp_vec2 *p, int n, gadpp_real spacing2, int ends_given)
 {
     int i, j;
     for (i = 0; i < n; i++)
         for (j = i + 1; j < n; j++) {
             gadpp_vec2 d = gadpp_v2_sub(p[i], p[j]);
+            if (ends_given && i == 0 && j == n - 1)
+                continue;
             if (d.x * d.x + d.y * d.y < spacing2)
                 return 0;
         }
@@ -464,7 +468,7 @@ int gadpp_plan_validate(const gadpp_planner_config *cfg, const gadpp_field *fiel
             return GADPP_INVALID_OBSTACLE;
     }
     spacing = c.min_spacing > GADPP_REAL(0.0) ? c.min_spacing : GADPP_REAL(2.0) * field->resolution;
-    if (!spacing_ok(points, n_points, spacing * spacing))
+    if (!spacing_ok(points, n_points, spacing * spacing, 0))
         return GADPP_INVALID_SPACING;
     tol = TOL_FRAC * field->resolution;
     for (i = 0; i < pieces; i++) {
@@ -723,12 +727,30 @@ static void evaluate(plan_ctx *c, const gadpp_chrom *q, eval_result *r, gadpp_pl
     r->fitness = GADPP_REAL(0.0);
     r->length = GADPP_REAL(0.0);
     c->evals++;
+    if (out) {
+        /* The curve, valid or not: a failed plan still shows its best try. */
+        if (c->cfg.mode == GADPP_MODE_PAPER) {
+            for (i = 0; i < m; i++)
+                out->ctrl[i] = c->pts[i];
+            out->n_ctrl = m;
+            out->degree = m - 1;
+        } else {
+            for (i = 0; i + 1 < m; i++) {
+                piece_entry local;
+                const piece_entry *e = piece_get(c, i, m, &local);
+                piece_ctrl(c, i, m, e->state >= 2 ? e->state - 2 : 0, out->ctrl + 3 * i);
+            }
+            out->ctrl[3 * (m - 1)] = c->pts[m - 1];
+            out->n_ctrl = 3 * (m - 1) + 1;
+            out->degree = 3;
+        }
+    }
     if (!points_free(c, m)) {
         r->status = GADPP_INVALID_OBSTACLE;
         return;
     }
-    if (c->cfg.mode == GADPP_MODE_PAPER ? !spacing_ok(c->pts, m, c->spacing2)
-                                         : !spacing_ok(c->pts + 1, m - 2, c->spacing2)) {
+    if (c->cfg.mode == GADPP_MODE_PAPER ? !spacing_ok(c->pts, m, c->spacing2, 1)
+                                         : !spacing_ok(c->pts + 1, m - 2, c->spacing2, 0)) {
         r->status = GADPP_INVALID_SPACING;
         return;
     }
@@ -741,12 +763,6 @@ static void evaluate(plan_ctx *c, const gadpp_chrom *q, eval_result *r, gadpp_pl
         d = gadpp_bezier_length(c->pts, m, GA_LENGTH_TOL);
         if (c->cfg.max_curvature > GADPP_REAL(0.0))
             kmax = piece_kappa(c->pts, m);
-        if (out) {
-            for (i = 0; i < m; i++)
-                out->ctrl[i] = c->pts[i];
-            out->n_ctrl = m;
-            out->degree = m - 1;
-        }
     } else {
         for (i = 0; i + 1 < m; i++) {
             piece_entry local;
@@ -758,13 +774,6 @@ static void evaluate(plan_ctx *c, const gadpp_chrom *q, eval_result *r, gadpp_pl
             d += e->length;
             if (e->kappa > kmax)
                 kmax = e->kappa;
-            if (out)
-                piece_ctrl(c, i, m, e->state - 2, out->ctrl + 3 * i);
-        }
-        if (out) {
-            out->ctrl[3 * (m - 1)] = c->pts[m - 1];
-            out->n_ctrl = 3 * (m - 1) + 1;
-            out->degree = 3;
         }
     }
     r->length = d;
@@ -912,10 +921,19 @@ static void add_quadratic(plan_ctx *c, gadpp_chrom *q, gadpp_vec2 p0, gadpp_vec2
     }
 }
 
-static void seed_paper(plan_ctx *c)
+static void seed_paper(plan_ctx *c, const gadpp_plan_result *prev)
 {
-    int i, P = c->cfg.population, K = c->cfg.max_control_points;
-    for (i = 0; i < P; i++) {
+    int i, P = c->cfg.population, K = c->cfg.max_control_points, first = 0;
+    if (prev && prev->n_ctrl > 2 && prev->n_ctrl <= GADPP_PLAN_MAX_CTRL) {
+        /* Warm start: the previous curve's inner control points. */
+        gadpp_chrom *q = &c->pop[0];
+        q->n = 0;
+        for (i = 1; i + 1 < prev->n_ctrl; i++)
+            if (gadpp_vec2_finite(prev->ctrl[i]))
+                (void)add_spaced(c, q, prev->ctrl[i]);
+        first = 1;
+    }
+    for (i = first; i < P; i++) {
         gadpp_chrom *q = &c->pop[i];
         int k = 1 + (int)gadpp_rng_below(&c->rng, (uint32_t)K);
         gadpp_vec2 mid;
@@ -1085,8 +1103,16 @@ static int pick_other(plan_ctx *c, const gadpp_real *fit, int a)
 static void run_ga(plan_ctx *c, int *generations)
 {
     int P = c->cfg.population, i, z, stall = 0, gens = 0, ib;
-    for (i = 0; i < P; i++)
-        evaluate(c, &c->pop[i], &c->ev[i], NULL);
+    for (i = 0; i < P; i++) {
+        if (budget_left(c) || i == 0) {
+            evaluate(c, &c->pop[i], &c->ev[i], NULL);
+        } else {
+            /* Past the budget: not evaluated, so never chosen. */
+            c->ev[i].fitness = GADPP_REAL(0.0);
+            c->ev[i].length = GADPP_REAL(0.0);
+            c->ev[i].status = GADPP_INVALID_PATH;
+        }
+    }
     ib = 0;
     for (i = 1; i < P; i++)
         if (better(&c->ev[i], &c->ev[ib]))
@@ -1349,26 +1375,18 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
     return 0;
 }
 
-static void result_straight(plan_ctx *c, gadpp_plan_result *out)
-{
-    out->ctrl[0] = c->start;
-    out->ctrl[1] = c->goal;
-    out->n_ctrl = 2;
-    out->degree = 1;
-    out->length = gadpp_v2_dist(c->start, c->goal);
-    out->fitness = GADPP_REAL(0.0);
-    out->valid = 0;
-}
-
 static int finish(plan_ctx *c, gadpp_plan_result *out, int generations)
 {
     eval_result r;
     long evals = c->evals;
     evaluate(c, &c->best, &r, out);   /* writes the curve; not counted */
     c->evals = evals;
-    if (!usable(&r))
-        result_straight(c, out);
     out->length = r.length;
+    if (!usable(&r)) {
+        gadpp_curve cv = gadpp_plan_curve(out);
+        gadpp_real l = gadpp_curve_length(&cv, GA_LENGTH_TOL);
+        out->length = l > GADPP_REAL(0.0) ? l : GADPP_REAL(0.0);
+    }
     out->fitness = r.fitness;
     out->generations = generations;
     out->evaluations = c->evals;
@@ -1404,7 +1422,7 @@ static int plan_common(const gadpp_planner_config *cfg, const gadpp_field *field
     if (rc < 0)
         return rc;
     if (c->cfg.mode == GADPP_MODE_PAPER)
-        seed_paper(c);
+        seed_paper(c, previous);
     else
         seed_default(c, previous);
     if (has_heading && previous && c->cfg.stall_generations > 10)

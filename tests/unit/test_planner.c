@@ -612,11 +612,39 @@ static void test_budgets(void **state)
     c.max_evaluations = 50;
     assert_int_equal(plan(&c, &f, s, g, &result), 0);
     assert_true(result.evaluations <= 50);
+    c.max_evaluations = 10; /* fewer than the population */
+    assert_int_equal(plan(&c, &f, s, g, &result), 0);
+    assert_true(result.evaluations <= 10);
     c.max_evaluations = 0;
     c.generations = 3;
     c.stall_generations = 1000;
     assert_int_equal(plan(&c, &f, s, g, &result), 0);
     assert_true(result.generations <= 3);
+}
+
+/* Start and goal in one spot, and start and goal in neighbouring cells. */
+static void test_degenerate(void **state)
+{
+    gadpp_planner_config c;
+    gadpp_field f;
+    gadpp_vec2 s, g;
+    int mode;
+    (void)state;
+    build(&f, MAP_OPEN, &s, &g);
+    for (mode = 0; mode < 2; mode++) {
+        gadpp_planner_default_config(&c, (gadpp_mode)mode);
+        assert_int_equal(plan(&c, &f, v2(5, 5), v2(5, 5), &result), 0);
+        assert_true(result.length < 1e-3f);
+        assert_int_equal(plan(&c, &f, v2(5, 5), v2(5.12f, 5), &result), 0);
+        assert_true(fabsf(result.length - 0.12f) < 1e-3f);
+    }
+    /* A failed plan still reports its best attempt as a curve. */
+    build(&f, MAP_SPIRAL, &s, &g);
+    gadpp_planner_default_config(&c, GADPP_MODE_PAPER);
+    assert_int_equal(plan(&c, &f, s, g, &result), GADPP_ERR_NOPATH);
+    assert_true(result.n_ctrl >= 2);
+    assert_true(result.ctrl[0].x == s.x && result.ctrl[result.n_ctrl - 1].y == g.y);
+    assert_true(result.length > 0.0f);
 }
 
 /* The microcontroller case: 100 x 100 cells, P = 32. */
@@ -654,6 +682,7 @@ int main(void)
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_replan_from_pose),
         cmocka_unit_test(test_budgets),
+        cmocka_unit_test(test_degenerate),
         cmocka_unit_test(test_workspace_size),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
