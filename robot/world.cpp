@@ -38,16 +38,23 @@ Tag tag_of(b2Fixture *f) // non-const: GetUserData() has no const overload in 2.
     return static_cast<Tag>(f->GetUserData().pointer);
 }
 
+// Counts collisions as contact episodes: a graze that touches, parts and
+// touches again within kRegraze seconds is one collision, not three.
+const double kRegraze = 0.5;
+
 class Contacts : public b2ContactListener {
 public:
     int begun = 0;
     int touching = 0;
+    double now = 0;            // world time of the step being solved
+    double last_end = -1e300;  // when the robot last stopped touching anything
     void BeginContact(b2Contact *c) override
     {
         Tag a = tag_of(c->GetFixtureA()), b = tag_of(c->GetFixtureB());
         if ((a == TAG_ROBOT) == (b == TAG_ROBOT))
             return;
-        begun++;
+        if (touching == 0 && now - last_end > kRegraze)
+            begun++;
         touching++;
     }
     void EndContact(b2Contact *c) override
@@ -55,7 +62,8 @@ public:
         Tag a = tag_of(c->GetFixtureA()), b = tag_of(c->GetFixtureB());
         if ((a == TAG_ROBOT) == (b == TAG_ROBOT))
             return;
-        touching--;
+        if (--touching == 0)
+            last_end = now;
     }
 };
 
@@ -220,6 +228,7 @@ struct robot_world {
     int have_field = 0;
     double fx0 = 0, fy0 = 0, fx1 = 0, fy1 = 0;
     int hold_moving = 0;
+    int escaping = 0;
 };
 
 namespace {
@@ -597,6 +606,7 @@ void robot_world_set_robot(robot_world *w, robot_pose pose)
 void robot_world_set_time(robot_world *w, double t)
 {
     w->t = t;
+    w->contacts.now = t;
     for (auto &m : w->movers)
         place_mover(w, m, t);
 }
@@ -605,6 +615,7 @@ void robot_world_step(robot_world *w, double v, double omega)
 {
     const double dt = w->cfg.dt;
     const double t1 = w->t + dt;
+    w->contacts.now = w->t; // hiding a mover below may end a contact too
     if (!std::isfinite(v))
         v = 0;
     if (!std::isfinite(omega))
@@ -767,11 +778,20 @@ double profile_gap(const robot_world *w, const Profile &pr, double horizon, doub
     double c = std::cos(w->heading), s = std::sin(w->heading);
     b2Vec2 p = w->robot->GetPosition();
     double best = INFINITY;
+    double reach = profile_dist(pr, horizon); // profiles never reverse
     for (const auto &m : w->movers) {
         if (!m.body->IsEnabled())
             continue;
         b2Vec2 o = m.body->GetPosition();
         double clear = w->cfg.radius + m.o->radius + mult * w->cfg.safety_margin;
+        // Too far for either to close the distance within the horizon: the
+        // gap only matters where it is small, so a lower bound will do.
+        double lb = std::hypot(o.x - p.x, o.y - p.y) - clear - reach -
+                    std::hypot(m.vx, m.vy) * horizon;
+        if (lb > 0) {
+            best = std::fmin(best, lb);
+            continue;
+        }
         for (double t = 0; t <= horizon + 1e-9; t += kPredictStep) {
             double d = profile_dist(pr, t);
             double g = std::hypot(o.x + m.vx * t - (p.x + c * d), o.y + m.vy * t - (p.y + s * d)) -
@@ -790,6 +810,7 @@ double robot_world_speed_cap(robot_world *w, robot_hazard *why)
     double cap = k.max_speed;
     if (k.safety_off) {
         w->hold_moving = 0;
+        w->escaping = 0;
         if (why)
             *why = h;
         return cap;
@@ -830,15 +851,21 @@ double robot_world_speed_cap(robot_world *w, robot_hazard *why)
     }
     if (go) {
         w->hold_moving = 0;
+        w->escaping = 0;
     } else {
+        // Once driving out of the way it stays committed until braking
+        // alone would be safe again: flipping between the two halfway is
+        // worse than either.
         double horizon = vmax / a + k.safety_horizon;
         Profile brake{v, 0.0, -a, 0.0}, escape{v, 0.0, a, vmax};
         double gb = profile_gap(w, brake, horizon, 1.0);
-        if (gb < 0 && profile_gap(w, escape, horizon, 1.0) > gb) {
-            w->hold_moving = 0; // braking cannot avoid it: drive out of its way
+        if (gb < 0 && (w->escaping || profile_gap(w, escape, horizon, 1.0) > gb)) {
+            w->hold_moving = 0;
+            w->escaping = 1;
             h = ROBOT_HAZARD_ESCAPE;
         } else {
             w->hold_moving = 1;
+            w->escaping = 0;
             cap = 0;
             h = ROBOT_HAZARD_MOVING;
         }

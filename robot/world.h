@@ -114,7 +114,8 @@ double robot_world_time(const robot_world *w);
 double robot_world_dt(const robot_world *w);
 /// Measured speed along the heading after the last step (m/s) and turn rate.
 void robot_world_velocity(const robot_world *w, double *v, double *omega);
-/// Robot-obstacle contacts begun so far; contacts touching now.
+/// Collisions so far: robot-obstacle contact episodes (touching again
+/// within 0.5 s of parting is the same episode); contacts touching now.
 int robot_world_collisions(const robot_world *w);
 int robot_world_touching(const robot_world *w);
 /// Path length the robot actually drove, metres.
