@@ -36,6 +36,7 @@ fuzz-host: $(HOST_FUZZ_BINS)
 	{ printf '\1'; cat maps/movingai/arena.map; } > $$c/map/m_arena; \
 	{ printf '\1'; cat tests/data/maps/small-grid.map; } > $$c/map/m_small; \
 	{ printf '\2'; cat tests/data/maps/two.tri; } > $$c/map/t_two; \
+	{ printf '\3'; head -n 40 maps/movingai/arena.map.scen; } > $$c/map/s_arena; \
 	cp maps/scenarios/*.scn $$c/scenario/; \
 	printf '{"path": [[0,0],[1,2.5e0]], "control_points": [{"x": 1, "y": -2}], "t": [true, false, null, "\\u00e9"]}' > $$c/json/run.json; \
 	for z in $(HOST_FUZZERS); do \

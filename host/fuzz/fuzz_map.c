@@ -1,5 +1,5 @@
 /* fuzz_map.c - libFuzzer entry for the map loaders: the first byte picks
- * the format, the rest is the file. Loading must either succeed with a map
+ * the format (0 native, 1 MovingAI, 2 .tri, 3 .scen), the rest is the file. Loading must either succeed with a map
  * that rasterises, or fail with a "name:line: reason" message. */
 #include <gadpp_host/map.h>
 
@@ -15,7 +15,15 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     gadpp_map_format fmt;
     if (size < 1)
         return 0;
-    fmt = (gadpp_map_format)(data[0] % 3);
+    if (data[0] % 4 == 3) {
+        gadpp_scen sc;
+        if (gadpp_scen_parse("fuzz", (const char *)data + 1, size - 1, &sc, err, sizeof err) == 0)
+            gadpp_scen_free(&sc);
+        else if (strncmp(err, "fuzz", 4) != 0)
+            abort();
+        return 0;
+    }
+    fmt = (gadpp_map_format)(data[0] % 4);
     if (gadpp_map_parse("fuzz", (const char *)data + 1, size - 1, fmt, &m, err, sizeof err) == 0) {
         gadpp_field f;
         /* Coarse cells keep each run fast whatever size the input claims. */

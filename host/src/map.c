@@ -916,9 +916,7 @@ int gadpp_scen_load(const char *path, gadpp_scen *s, char *err, size_t errlen)
 {
     char *buf;
     size_t len;
-    gadpp_host_lines L;
-    int rc, header = 0, cap = 0;
-    gadpp_scen tmp;
+    int rc;
 
     if (s)
         memset(s, 0, sizeof *s);
@@ -926,6 +924,22 @@ int gadpp_scen_load(const char *path, gadpp_scen *s, char *err, size_t errlen)
         return gadpp_host_err(err, errlen, path ? path : "(null)", 0, "no scenario list to fill");
     if (gadpp_host_read_file(path, &buf, &len, err, errlen))
         return -1;
+    rc = gadpp_scen_parse(path, buf, len, s, err, errlen);
+    free(buf);
+    return rc;
+}
+
+int gadpp_scen_parse(const char *path, const char *buf, size_t len, gadpp_scen *s, char *err, size_t errlen)
+{
+    gadpp_host_lines L;
+    int rc, header = 0, cap = 0;
+    gadpp_scen tmp;
+
+    if (!s)
+        return gadpp_host_err(err, errlen, path, 0, "no scenario list to fill");
+    memset(s, 0, sizeof *s);
+    if (!buf)
+        return gadpp_host_err(err, errlen, path, 0, "no data");
     memset(&tmp, 0, sizeof tmp);
     gadpp_host_lines_init(&L, buf, len, 0);
     while ((rc = gadpp_host_lines_next(&L)) == 1) {
@@ -1007,12 +1021,10 @@ int gadpp_scen_load(const char *path, gadpp_scen *s, char *err, size_t errlen)
         goto fail;
     }
     gadpp_host_lines_free(&L);
-    free(buf);
     *s = tmp;
     return 0;
 fail:
     gadpp_host_lines_free(&L);
-    free(buf);
     free(tmp.entries);
     return -1;
 }

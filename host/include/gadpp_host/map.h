@@ -96,6 +96,9 @@ typedef struct gadpp_scen {
 
 /// Loads a `.scen` file. Returns 0, or -1 with "path:line: reason".
 int gadpp_scen_load(const char *path, gadpp_scen *s, char *err, size_t errlen);
+/// Parses a `.scen` file held in memory; `name` is used in errors.
+int gadpp_scen_parse(const char *name, const char *buf, size_t len, gadpp_scen *s,
+                     char *err, size_t errlen);
 void gadpp_scen_free(gadpp_scen *s);
 
 #endif /* GADPP_HOST_MAP_H */
