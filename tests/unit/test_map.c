@@ -132,6 +132,9 @@ static void test_load_file_errors(void **state)
         assert_int_equal(gadpp_map_load(DATA "empty.map", &m, small, sizeof small), -1);
         assert_int_equal(small[7], '\0');
     }
+    /* A path through a regular file cannot be opened even by root. */
+    assert_int_equal(gadpp_map_load(DATA "valid.map/inner.map", &m, err, sizeof err), -1);
+    assert_non_null(strstr(err, "valid.map/inner.map: cannot open: Not a directory"));
     if (geteuid() != 0) {
         /* Unreadable file: root would read it anyway, so only as a user. */
         char path[] = "/tmp/gadpp_test_map_XXXXXX";
@@ -303,6 +306,22 @@ static void test_tri(void **state)
     assert_true(m.polygons[1].pts[2].y == 3.5);
     gadpp_map_free(&m);
 
+    {
+        /* The extension decides the format whatever its case. */
+        char dir[] = "/tmp/gadpp_test_tri_XXXXXX", path[64];
+        FILE *fp;
+        assert_non_null(mkdtemp(dir));
+        snprintf(path, sizeof path, "%s/UPPER.TRI", dir);
+        fp = fopen(path, "w");
+        assert_non_null(fp);
+        fputs("0 0 10 0 0 10\n", fp);
+        fclose(fp);
+        assert_int_equal(gadpp_map_load(path, &m, err, sizeof err), 0);
+        unlink(path);
+        rmdir(dir);
+        assert_int_equal(m.format, GADPP_MAP_TRI);
+        gadpp_map_free(&m);
+    }
     assert_int_equal(gadpp_map_load(DATA "degenerate.tri", &m, err, sizeof err), -1);
     assert_non_null(strstr(err, "degenerate.tri:1: degenerate triangle"));
     assert_int_equal(gadpp_map_parse("x.tri", "1 2 3 4 5\n", 10, GADPP_MAP_TRI, &m, err, sizeof err), -1);
