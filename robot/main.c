@@ -3,6 +3,7 @@
  *
  *   gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]
  *               [--speedup K] [--epoch-us US] [--safety-off] [--quiet]
+ *               [--straight] [--free-run]
  *
  * Steps the world at a fixed 60 Hz of simulation time, paced to the shared
  * clock (simclock.h: GADPP_EPOCH_US / GADPP_SPEEDUP, or the flags), takes
@@ -10,6 +11,11 @@
  * 20 Hz and ground_truth_t on GADPP_TRUTH at the sensing rate (at least
  * 10 Hz). Ends on arrival, the scenario's duration, or SIGINT/SIGTERM;
  * writes the summary; exits 0 only when it arrived without a collision.
+ *
+ * --straight gives the robot a straight path from start to goal (plan 0)
+ * before any base station speaks; --free-run steps as fast as it can
+ * instead of following the clock (with --lcm-url memq:// and --straight,
+ * a benchmark of the world that needs no network).
  */
 #include <errno.h>
 #include <math.h>
@@ -27,6 +33,7 @@
 #include <gadpp_host/simclock.h>
 
 #include "gadpp_ground_truth_t.h"
+#include "gadpp_path_t.h"
 #include "gadpp_robot_state_t.h"
 
 #include "sim.h"
@@ -96,10 +103,41 @@ static void publish_truth(app *a)
     gadpp_ground_truth_t_publish(a->lcm, GADPP_CHAN_TRUTH, &m);
 }
 
+/* Plan 0 from start to goal, through the same rules as any other path. */
+static robot_path_verdict offer_straight(app *a, const gadpp_scenario *s)
+{
+    gadpp_path_t m;
+    double x[2], y[2];
+    unsigned char *buf;
+    int n;
+    robot_path_verdict v;
+    memset(&m, 0, sizeof m);
+    m.hdr.version = GADPP_HEADER_T_VERSION;
+    m.hdr.sender = GADPP_SENDER_BASESTATION;
+    x[0] = s->start.x;
+    y[0] = s->start.y;
+    x[1] = s->goal.x;
+    y[1] = s->goal.y;
+    m.degree = 1;
+    m.n_points = 2;
+    m.point_x = x;
+    m.point_y = y;
+    n = gadpp_path_t_encoded_size(&m);
+    buf = malloc((size_t)n);
+    if (!buf || gadpp_path_t_encode(buf, 0, n, &m) != n) {
+        free(buf);
+        return ROBOT_PATH_DECODE;
+    }
+    v = robot_sim_offer_bytes(&a->sim, buf, (size_t)n);
+    free(buf);
+    return v;
+}
+
 static void usage(FILE *f)
 {
     fprintf(f, "usage: gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]\n"
-               "                   [--speedup K] [--epoch-us US] [--safety-off] [--quiet]\n");
+               "                   [--speedup K] [--epoch-us US] [--safety-off] [--quiet]\n"
+               "                   [--straight] [--free-run]\n");
 }
 
 static int parse_double(const char *opt, const char *s, double *out)
@@ -119,7 +157,7 @@ int main(int argc, char **argv)
     static app a; /* large (truth buffers): static, not on the stack */
     const char *scn_path = NULL, *url = NULL, *summary = NULL;
     double speedup = 0, epoch = -1;
-    int safety_off = 0, i, rc = 1;
+    int safety_off = 0, straight = 0, free_run = 0, i, rc = 1;
     char err[512];
     gadpp_scenario scn;
     gadpp_simclock clk;
@@ -141,6 +179,10 @@ int main(int argc, char **argv)
             safety_off = 1;
         } else if (!strcmp(o, "--quiet")) {
             a.quiet = 1;
+        } else if (!strcmp(o, "--straight")) {
+            straight = 1;
+        } else if (!strcmp(o, "--free-run")) {
+            free_run = 1;
         } else if (!v) {
             fprintf(stderr, "gadpp-robot: %s needs a value\n", o);
             usage(stderr);
@@ -231,12 +273,17 @@ int main(int argc, char **argv)
                 "%d bodies, t0 %.2f s, speed-up %g\n", scn.name, scn.start.x, scn.start.y,
                 scn.goal.x, scn.goal.y, scn.n_obstacles, robot_world_body_count(a.sim.world),
                 opt.t0, clk.speedup);
+    if (straight && offer_straight(&a, &scn) != ROBOT_PATH_OK) {
+        fprintf(stderr, "gadpp-robot: the straight path was refused: %s\n", a.sim.acc.reason);
+        goto out;
+    }
     mono0 = gadpp_mono_us();
     publish_state(&a);
     publish_truth(&a);
 
     while (!a.sim.done && !g_stop) {
-        double now = (double)gadpp_simclock_now_us(&clk) / 1e6;
+        double now = free_run ? robot_world_time(a.sim.world) + MAX_CATCHUP * dt
+                              : (double)gadpp_simclock_now_us(&clk) / 1e6;
         int n = 0;
         int64_t next_wall, wait;
         int fd;
@@ -255,7 +302,7 @@ int main(int argc, char **argv)
             break;
         next_wall = clk.epoch_us + gadpp_simclock_wall_for(
                         &clk, (int64_t)llround((robot_world_time(a.sim.world) + dt) * 1e6));
-        wait = next_wall - gadpp_wall_us();
+        wait = free_run ? 0 : next_wall - gadpp_wall_us();
         if (wait < 0)
             wait = 0;
         fd = lcm_get_fileno(a.lcm);

@@ -34,3 +34,19 @@ test-robot-lcm: $(ROBOT_BIN) $(BIN)/gadpp-path-send
 	@timeout 90 tests/sim/robot_lcm.sh
 
 TEST_STEPS += test-robot-lcm
+
+# The world's speed: each paper scenario driven on a straight path (no base
+# station, so the robot holds where an obstacle blocks the line), stepped as
+# fast as it goes, in-process LCM (memq://: no network needed).
+.PHONY: bench-robot
+bench-robot: $(ROBOT_BIN)
+	@mkdir -p $(BUILD)/bench
+	@for s in paper-50 paper-100 paper-100-static; do \
+	  timeout 60 $(ROBOT_BIN) --scenario maps/scenarios/$$s.scn --straight --free-run \
+	    --lcm-url memq:// --quiet --summary $(BUILD)/bench/robot-$$s.json 2>/dev/null; \
+	  printf 'robot world %-18s' $$s; \
+	  grep -E '"(steps|steps_per_wall_s|collisions|status)"' $(BUILD)/bench/robot-$$s.json | \
+	    sed 's/[",]//g' | awk '{printf "  %s %s", $$1, $$2} END {print ""}'; \
+	done
+
+BENCH_STEPS += bench-robot

@@ -11,6 +11,8 @@
 #   plan 2 seq 2   the same message again                         -> replay, ignored
 # The robot must arrive with no collision, the summary must say all of the
 # above, and lcm-logger must have seen robot_state_t and ground_truth_t.
+# Then a robot that never gets a path is stopped with SIGTERM: it must
+# still write its summary (status stopped) and exit non-zero.
 #
 # Run as root (unshare -n) or as a user (unshare -rn). Under 60 s; kills
 # everything it starts.
@@ -86,10 +88,22 @@ sleep 0.3
 cleanup
 pids=()
 
+# SIGTERM while waiting for a path.
+"$BIN/gadpp-robot" --scenario "$OUT/run.scn" --summary "$OUT/sigterm.json" \
+    --speedup 4 --lcm-url "$URL" > "$OUT/robot-sigterm.out" 2>&1 &
+robot=$!
+pids+=($robot)
+sleep 1
+kill -TERM "$robot"
+rc_term=0
+wait "$robot" || rc_term=$?
+pids=()
+
 fail=0
 check() {
-    if grep -q -- "$1" "$OUT/summary.json"; then echo "ok   $2"
-    else echo "FAIL $2 (summary lacks $1)"; fail=1; fi
+    local file=${3:-$OUT/summary.json}
+    if grep -q -- "$1" "$file"; then echo "ok   $2"
+    else echo "FAIL $2 ($(basename "$file") lacks $1)"; fail=1; fi
 }
 echo "robot exit status $rc"
 [ "$rc" -eq 0 ] || { echo "FAIL robot exit status"; fail=1; cat "$OUT/robot.out"; }
@@ -100,6 +114,11 @@ check '"plan_id": 2' "finished on plan 2"
 check '"paths_received": 4' "received all four messages"
 check '"stale": 1' "ignored the stale plan"
 check '"replay": 1' "ignored the replayed seq"
+echo "robot exit status on SIGTERM $rc_term"
+[ "$rc_term" -ne 0 ] || { echo "FAIL SIGTERM exit status 0"; fail=1; }
+check '"status": "stopped"' "SIGTERM: stopped" "$OUT/sigterm.json"
+check 'SIGTERM' "SIGTERM: reason given" "$OUT/sigterm.json"
+check '"paths_received": 0' "SIGTERM: no path was received" "$OUT/sigterm.json"
 states=$(grep -a -o GADPP_ROBOT_STATE "$OUT/run.lcmlog" | wc -l)
 truths=$(grep -a -o GADPP_TRUTH "$OUT/run.lcmlog" | wc -l)
 echo "logged $states robot_state_t, $truths ground_truth_t"
