@@ -10,6 +10,7 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -279,6 +280,102 @@ static void test_open_list_too_small(void **state)
     grid_free(&g);
 }
 
+/* ---- MovingAI benchmarks (maps/movingai): the published optimal lengths ---- */
+
+static uint8_t mai_cells[512 * 512];
+
+/* Reads a MovingAI .map: '.', 'G' and 'S' are passable, everything else
+ * blocks. Row y of the file is grid row iy = y, as the field allows. */
+static int load_movingai(const char *path, gadpp_field *f)
+{
+    FILE *fp = fopen(path, "r");
+    char line[1024];
+    int w = 0, h = 0, y = 0, x;
+    gadpp_vec2 o = { 0, 0 };
+    if (!fp)
+        return -1;
+    while (fgets(line, sizeof line, fp)) {
+        if (sscanf(line, "height %d", &h) == 1 || sscanf(line, "width %d", &w) == 1)
+            continue;
+        if (strncmp(line, "map", 3) == 0)
+            break;
+    }
+    if (w <= 0 || h <= 0 || w * h > 512 * 512
+        || gadpp_field_init(f, mai_cells, sizeof mai_cells, w, h, 1.0f, o) != 0) {
+        fclose(fp);
+        return -1;
+    }
+    while (y < h && fgets(line, sizeof line, fp)) {
+        for (x = 0; x < w; x++)
+            if (line[x] != '.' && line[x] != 'G' && line[x] != 'S')
+                gadpp_field_set(f, x, y, GADPP_CELL_STATIC);
+        y++;
+    }
+    fclose(fp);
+    return y == h ? 0 : -1;
+}
+
+/* Checks `count` problems of the scenario file, the longest `count` / 2 and
+ * every `stride`-th of the rest, against the optimal lengths it lists. */
+static void check_scen(const char *map, int count, int stride)
+{
+    char path[512], line[512];
+    gadpp_field f;
+    void *ws;
+    size_t ws_len;
+    gadpp_astar a;
+    FILE *fp;
+    int n = 0, rows = 0, longest = 0, k;
+    static int sx[16384], sy[16384], gx[16384], gy[16384];
+    static double opt[16384];
+    snprintf(path, sizeof path, "%s/maps/movingai/%s", GADPP_SRC_ROOT, map);
+    assert_int_equal(load_movingai(path, &f), 0);
+    ws_len = gadpp_astar_workspace_size(f.width, f.height, 0);
+    ws = malloc(ws_len);
+    assert_non_null(ws);
+    assert_int_equal(gadpp_astar_init(&a, &f, GADPP_CELL_OBSTACLE, 0, ws, ws_len), 0);
+    snprintf(path, sizeof path, "%s/maps/movingai/%s.scen", GADPP_SRC_ROOT, map);
+    fp = fopen(path, "r");
+    assert_non_null(fp);
+    while (fgets(line, sizeof line, fp) && rows < 16384) {
+        int b, mw, mh;
+        char name[256];
+        if (sscanf(line, "%d %255s %d %d %d %d %d %d %lf", &b, name, &mw, &mh, &sx[rows], &sy[rows],
+                   &gx[rows], &gy[rows], &opt[rows]) == 9)
+            rows++;
+    }
+    fclose(fp);
+    assert_true(rows > 10);
+    for (k = 0; k < rows; k++)
+        if (opt[k] > opt[longest])
+            longest = k;
+    for (k = rows - 1; k >= 0 && n < count; k -= (n < count / 2 ? 1 : stride)) {
+        gadpp_astar_stats st;
+        double rel;
+        assert_int_equal(gadpp_astar_search(&a, sx[k], sy[k], gx[k], gy[k], &st), 0);
+        rel = fabs((double)st.length - opt[k]) / opt[k];
+        assert_true(rel <= 1e-4);
+        n++;
+    }
+    {
+        gadpp_astar_stats st;
+        assert_int_equal(gadpp_astar_search(&a, sx[longest], sy[longest], gx[longest], gy[longest], &st), 0);
+        printf("    %s: longest %.3f (MovingAI %.5f), %ld expansions\n", map, (double)st.length,
+               opt[longest], st.expanded);
+        assert_true(fabs((double)st.length - opt[longest]) <= 1e-4 * opt[longest]);
+    }
+    free(ws);
+}
+
+static void test_movingai_lengths(void **state)
+{
+    (void)state;
+    check_scen("arena.map", 40, 3);
+    check_scen("den011d.map", 16, 17);
+    check_scen("random512-10-0.map", 8, 97);
+    check_scen("maze512-4-0.map", 6, 311);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -288,6 +385,7 @@ int main(void)
         cmocka_unit_test(test_no_corner_cutting),
         cmocka_unit_test(test_unreachable_and_errors),
         cmocka_unit_test(test_open_list_too_small),
+        cmocka_unit_test(test_movingai_lengths),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }
