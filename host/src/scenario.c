@@ -459,6 +459,25 @@ static int inside(const gadpp_map *m, double x, double y)
     return x >= m->origin_x && x <= m->origin_x + m->width && y >= m->origin_y && y <= m->origin_y + m->height;
 }
 
+/* Distance from p to the obstacle's shape placed at (x, y); 0 inside. */
+static double obstacle_distance(const gadpp_scn_obstacle *o, double x, double y, gadpp_map_point p)
+{
+    double best = 1e300;
+    int i, inside_all = 1;
+    if (o->shape == 0)
+        return fmax(0.0, hypot(p.x - x, p.y - y) - o->radius);
+    for (i = 0; i < o->n_vertices; i++) {
+        const gadpp_map_point *a = &o->vertices[i], *c = &o->vertices[(i + 1) % o->n_vertices];
+        double ax = x + a->x, ay = y + a->y, ex = c->x - a->x, ey = c->y - a->y;
+        double u = ((p.x - ax) * ex + (p.y - ay) * ey) / (ex * ex + ey * ey);
+        u = u < 0 ? 0 : u > 1 ? 1 : u;
+        best = fmin(best, hypot(p.x - ax - u * ex, p.y - ay - u * ey));
+        if (ex * (p.y - ay) - ey * (p.x - ax) < 0)   /* ccw: inside is on the left of every edge */
+            inside_all = 0;
+    }
+    return inside_all ? 0 : best;
+}
+
 static int finish(scn_build *b, const char *name, const char *dir, int last, char *err, size_t errlen)
 {
     gadpp_scenario *s = &b->s;
@@ -536,6 +555,16 @@ static int finish(scn_build *b, const char *name, const char *dir, int last, cha
         gadpp_scn_obstacle *o = &s->obstacles[i];
         if (o->n_waypoints == 0)
             return gadpp_host_err(err, errlen, name, b->decl_line[i], "obstacle %d has no waypoint", o->id);
+        {
+            double x, y;
+            /* A robot cannot start inside an obstacle; one that only later
+             * crosses the start is a fair test. */
+            if (gadpp_scn_obstacle_at(o, 0, &x, &y, NULL, NULL) &&
+                obstacle_distance(o, x, y, s->start) < s->robot_radius)
+                return gadpp_host_err(err, errlen, name, b->decl_line[i],
+                                      "obstacle %d covers the robot's start (%g,%g) at t = 0", o->id, s->start.x,
+                                      s->start.y);
+        }
         if (o->motion == GADPP_SCN_LOOP && o->n_waypoints > 1 &&
             (o->waypoints[0].x != o->waypoints[o->n_waypoints - 1].x ||
              o->waypoints[0].y != o->waypoints[o->n_waypoints - 1].y))

@@ -129,6 +129,13 @@ static void test_explicit_nodes_and_obstacles(void **state)
     assert_int_equal(s.obstacles[1].n_hidden, 2);
     assert_int_equal(s.obstacles[1].motion, GADPP_SCN_BOUNCE);
     gadpp_scenario_free(&s);
+    /* Clear of the start by more than the robot's radius, or hidden at
+     * t = 0, or arriving later: all fine. */
+    assert_int_equal(parse_base_plus("obstacle 4 circle 0.5 once\nwaypoint 4 0 1.9 1.1\n"
+                                     "obstacle 5 circle 2 once\nwaypoint 5 0 1 1\nhidden 5 0 3\n"
+                                     "obstacle 6 circle 1 once\nwaypoint 6 0 5 5\nwaypoint 6 4 1 1\n", &s), 0);
+    assert_int_equal(s.n_obstacles, 3);
+    gadpp_scenario_free(&s);
 }
 
 static void test_motion(void **state)
@@ -202,7 +209,7 @@ static void test_errors(void **state)
     expect_error("node 1 1 1 -1\n", "node cluster -1 is out of range");
     expect_error("node 1 11 1 0\n", "outside the map");
     expect_error("obstacle 1 circle 1 once\n", "t.scn:10: obstacle 1 has no waypoint");
-    expect_error("obstacle 1 circle 0 once\nwaypoint 1 0 1 1\n", "radius 0 must be positive");
+    expect_error("obstacle 1 circle 0 once\nwaypoint 1 0 5 5\n", "radius 0 must be positive");
     expect_error("obstacle 1 circle 1 spin\n", "motion \"spin\"");
     expect_error("obstacle 1 square 1 once\n", "shape \"square\"");
     expect_error("obstacle 1 polygon once 0 0 1 1\n", "2 vertices");
@@ -211,14 +218,17 @@ static void test_errors(void **state)
     expect_error("obstacle 1 polygon once 0 2 1.2 -1.6 -1.9 0.6 1.9 0.6 -1.2 -1.6\n", "winds more than once");
     expect_error("obstacle 1 circle 1 once\nobstacle 1 circle 1 once\n", "obstacle id 1 used twice");
     expect_error("waypoint 3 0 1 1\n", "obstacle 3, which is not declared");
-    expect_error("obstacle 1 circle 1 once\nwaypoint 1 2 1 1\nwaypoint 1 2 3 3\n", "t.scn:12:");
-    expect_error("obstacle 1 circle 1 once\nwaypoint 1 2 1 1\nwaypoint 1 1 3 3\n", "not after the previous");
+    expect_error("obstacle 1 circle 1 once\nwaypoint 1 2 5 5\nwaypoint 1 2 3 3\n", "t.scn:12:");
+    expect_error("obstacle 1 circle 1 once\nwaypoint 1 2 5 5\nwaypoint 1 1 3 3\n", "not after the previous");
     expect_error("obstacle 1 circle 1 once\nwaypoint 1 -1 1 1\n", "waypoint time -1");
     expect_error("obstacle 1 circle 1 once\nwaypoint 1 0 nan 1\n", "\"nan\" is not finite");
-    expect_error("obstacle 1 circle 1 loop\nwaypoint 1 0 1 1\nwaypoint 1 2 3 3\n", "must repeat the first");
-    expect_error("obstacle 1 circle 1 once\nwaypoint 1 0 1 1\nhidden 1 3 2\n", "FROM < TO");
-    expect_error("obstacle 1 circle 1 once\nwaypoint 1 0 1 1\nhidden 1 1 3\nhidden 1 2 4\n", "before the previous one ends");
+    expect_error("obstacle 1 circle 1 loop\nwaypoint 1 0 5 5\nwaypoint 1 2 3 3\n", "must repeat the first");
+    expect_error("obstacle 1 circle 1 once\nwaypoint 1 0 5 5\nhidden 1 3 2\n", "FROM < TO");
+    expect_error("obstacle 1 circle 1 once\nwaypoint 1 0 5 5\nhidden 1 1 3\nhidden 1 2 4\n", "before the previous one ends");
     expect_error("robot radius 1 speed 1 accel 1 turn 1\n", "duplicate `robot` line");
+    expect_error("obstacle 4 circle 0.5 once\nwaypoint 4 0 1.6 1.4\n", "t.scn:10: obstacle 4 covers the robot's start");
+    expect_error("obstacle 4 polygon once -1 -1 1 -1 1 1 -1 1\nwaypoint 4 0 2 2\n", "covers the robot's start");
+    expect_error("obstacle 4 polygon once -1 -1 1 -1 1 1 -1 1\nwaypoint 4 0 2.2 1\n", "covers the robot's start");
     expect_error("teleport 1 2\n", "t.scn:10: unknown keyword \"teleport\"");
 
     /* Lines of the base that are broken or missing. */

@@ -5,7 +5,7 @@
  * The reader builds a tree the caller frees with gadpp_json_free. It rejects
  * trailing commas, comments, NaN, leading zeros, bad escapes, unpaired
  * surrogates, nesting deeper than GADPP_JSON_MAX_DEPTH and trailing data,
- * with "name:line:col: reason". Not reentrant-hostile: no globals.
+ * with "name:line:col: reason". Reentrant: no globals, no static state.
  */
 #ifndef GADPP_HOST_JSON_H
 #define GADPP_HOST_JSON_H
