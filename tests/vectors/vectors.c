@@ -135,9 +135,12 @@ static void fail(const char *what, int code)
     out_end();
 }
 
+/* Keys of the split lines: the caller's name (< 96 chars) plus "[index]". */
+#define VEC_KEY_MAX 128
+
 static void out_reals(const char *name, const gadpp_real *v, int n)
 {
-    char key[96];
+    char key[VEC_KEY_MAX];
     int i;
     for (i = 0; i < n; i += VEC_PER_LINE) {
         int j;
@@ -151,7 +154,7 @@ static void out_reals(const char *name, const gadpp_real *v, int n)
 
 static void out_vecs(const char *name, const gadpp_vec2 *v, int n)
 {
-    char key[96];
+    char key[VEC_KEY_MAX];
     int i;
     for (i = 0; i < n; i += VEC_PER_LINE / 2) {
         int j;

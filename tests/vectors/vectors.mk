@@ -25,8 +25,10 @@ $(VEC_HAVE): $(LIB_HOST) $(VEC_DIR)/gen_have.sh
 VEC_DEFS := -include $(VEC_HAVE)
 
 # The vector program computes inputs in float too, so it gets the core's
-# warnings and floating-point flags on both machines.
-VEC_HOST_CFLAGS := $(CORE_WARN) $(OPT) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include
+# warnings and floating-point flags on both machines; and no
+# auto-vectorization on the host, because GCC's vectorizer can fuse
+# multiply-adds in spite of -ffp-contract=off (see check_nofma.sh).
+VEC_HOST_CFLAGS := $(CORE_WARN) $(OPT) $(LIB_FPFLAGS) -fno-tree-vectorize $(REAL_DEF) -Ilib/include
 VEC_M4_CFLAGS := $(ARM_CFLAGS) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include -I$(PORT_M4_DIR) $(VEC_DEFS)
 
 $(BUILD)/host/tests/vectors/vectors.o: $(VEC_DIR)/vectors.c $(VEC_HAVE)
@@ -54,12 +56,15 @@ $(VEC_M4): $(VEC_M4_OBJS) $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LD)
 .PHONY: test-qemu bench-mcu vectors-m4-size
 
 # First checks that the core calls no libm function that may differ between
-# glibc and newlib, then runs both and compares every line but the "info"
+# glibc and newlib and that no object holds a fused multiply-add, then runs
+# both and compares every line but the "info"
 # ones; the QEMU run's wall time goes on the last line.
 test-qemu: $(VEC_HOST) $(VEC_M4)
 	@mkdir -p $(VEC_OUT)
 	@$(VEC_DIR)/check_libcalls.sh arm-none-eabi-nm $(LIB_M4)
 	@$(VEC_DIR)/check_libcalls.sh nm $(LIB_HOST)
+	@$(VEC_DIR)/check_nofma.sh arm-none-eabi-objdump $(LIB_M4) $(VEC_M4_OBJS)
+	@$(VEC_DIR)/check_nofma.sh objdump $(LIB_HOST) $(BUILD)/host/tests/vectors/vectors.o
 	@set -o pipefail; rc=0; $(VEC_HOST) > $(VEC_OUT)/host.txt || rc=$$?; \
 	  [ $$rc -eq 0 ] || { echo "test-qemu: host vectors exited $$rc"; exit 1; }
 	@t0=$$(date +%s.%N); rc=0; \
