@@ -29,7 +29,7 @@ test-basestation-lcm: $(BS_BIN) $(BIN)/gadpp-alert-script $(BIN)/gadpp-path-chec
 	@timeout 90 tests/sim/basestation_lcm.sh
 
 bench-basestation: $(BS_BIN) $(BIN)/gadpp-alert-script $(BIN)/gadpp-path-check
-	@timeout 120 tests/sim/basestation_bench.sh
+	@timeout 100 tests/sim/basestation_bench.sh
 
 TEST_STEPS += test-basestation-lcm
 BENCH_STEPS += bench-basestation

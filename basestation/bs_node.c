@@ -68,6 +68,7 @@ int bs_node_init(bs_node *n, const bs_node_config *cfg, bs_publish_fn publish, v
     rc.robot_radius = cfg->robot_radius;
     rc.robot_speed = cfg->robot_speed;
     rc.horizon_s = cfg->horizon_s;
+    rc.max_motion_m = cfg->max_motion_m;
     if (bs_replan_init(&n->replan, &rc) != 0) {
         snprintf(err, errlen, "base station: bad replan config (horizon %g)", cfg->horizon_s);
         return -1;
@@ -78,6 +79,7 @@ int bs_node_init(bs_node *n, const bs_node_config *cfg, bs_publish_fn publish, v
     pc.robot_radius = cfg->robot_radius;
     pc.robot_speed = cfg->robot_speed;
     pc.horizon_s = cfg->horizon_s;
+    pc.max_motion_m = cfg->max_motion_m;
     pc.resolution = cfg->resolution;
     pc.max_evaluations = cfg->max_evaluations;
     pc.seed = cfg->seed;

@@ -40,6 +40,7 @@ typedef struct bs_node_config {
     long max_evaluations;       ///< per plan [bs_plan default]
     double resolution;          ///< planner cell [the map's]
     double horizon_s;           ///< obstacle-motion horizon [8]
+    double max_motion_m;        ///< obstacle-motion distance cap [5]
     FILE *log;                  ///< one line per event; NULL = quiet
 } bs_node_config;
 

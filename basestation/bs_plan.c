@@ -38,6 +38,7 @@ int bs_planner_init(bs_planner *p, const bs_plan_config *cfg, const gadpp_map *m
     memset(p, 0, sizeof *p);
     if (!cfg || !(cfg->robot_radius > 0) || !isfinite(cfg->robot_radius) ||
         !(cfg->robot_speed > 0) || !isfinite(cfg->robot_speed) || !(cfg->horizon_s >= 0) ||
+        !(cfg->max_motion_m >= 0) ||
         !(cfg->resolution >= 0) || cfg->max_evaluations < 0 || cfg->max_attempts < 0 ||
         !(cfg->time_budget_ms >= 0) || !(cfg->flatten_frac >= 0) || cfg->flatten_frac > 0.5)
         return fail(err, errlen, "robot radius and speed must be > 0 and finite, horizon, "
@@ -45,6 +46,8 @@ int bs_planner_init(bs_planner *p, const bs_plan_config *cfg, const gadpp_map *m
     p->cfg = *cfg;
     if (p->cfg.horizon_s == 0)
         p->cfg.horizon_s = 8;
+    if (p->cfg.max_motion_m == 0)
+        p->cfg.max_motion_m = 5;
     if (p->cfg.max_evaluations == 0)
         p->cfg.max_evaluations = 3000;
     if (p->cfg.max_attempts == 0)
@@ -126,8 +129,8 @@ static int fill_grown_polygon(gadpp_field *f, const bs_shape *s, double m, doubl
     return 0;
 }
 
-int bs_planner_draw(bs_planner *p, gadpp_pose pose, const bs_obstacle *obs, int n_obs,
-                    double motion_factor, double extra_m)
+int bs_planner_draw(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obstacle *obs,
+                    int n_obs, double motion_factor, double extra_m)
 {
     size_t n = (size_t)p->field.width * (size_t)p->field.height;
     double R = p->cfg.robot_radius, v_robot = p->cfg.robot_speed;
@@ -138,15 +141,22 @@ int bs_planner_draw(bs_planner *p, gadpp_pose pose, const bs_obstacle *obs, int 
         double dist = hypot(o->shape.x - pose.p.x, o->shape.y - pose.p.y);
         /* Time for the robot to reach it and pass it, at top speed. */
         double t = (fmax(dist - ext - R, 0) + 2 * (ext + R)) / v_robot;
-        double grow, room;
+        double grow, room, motion, room_goal;
         int rc;
         if (t > p->cfg.horizon_s)
             t = p->cfg.horizon_s;
-        grow = o->pad + extra_m + v * t * motion_factor;
-        /* Never draw an obstacle over the robot because of how far it may
-         * move: the robot would be "inside" and no plan could start. What
-         * it really touches stays blocked (the exact check decides). */
+        motion = v * t;
+        if (motion > p->cfg.max_motion_m)
+            motion = p->cfg.max_motion_m;
+        grow = o->pad + extra_m + motion * motion_factor;
+        /* Never draw an obstacle over the robot or the goal because of how
+         * far it may move: the robot would be "inside" and no plan could
+         * start or end. What it really touches stays blocked (the exact
+         * check decides). */
         room = dist - ext - R - 2 * p->field.resolution;
+        room_goal = hypot(o->shape.x - goal.x, o->shape.y - goal.y) - ext - R - 2 * p->field.resolution;
+        if (room_goal < room)
+            room = room_goal;
         if (grow > room)
             grow = room > 0 ? room : 0;
         if (o->shape.kind == BS_SHAPE_DISC) {
@@ -200,7 +210,7 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
         int n;
         /* Each retry adds a cell of margin and half again the motion. */
         double extra = attempt * p->field.resolution;
-        if ((rc = bs_planner_draw(p, pose, obs, n_obs, 1.0 + 0.5 * attempt, extra)) < 0)
+        if ((rc = bs_planner_draw(p, pose, goal, obs, n_obs, 1.0 + 0.5 * attempt, extra)) < 0)
             break;
         c.robot_radius = (gadpp_real)(R + extra);
         c.seed = p->cfg.seed + p->n_plans * 16u + (uint32_t)attempt;
@@ -230,7 +240,8 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
         out->n_points = n;
         out->length = polyline_length(out->x, out->y, n);
         for (int k = 0; k < n_obs; k++)
-            bs_exact_sweep(&obs[k], out->x, out->y, n, 0, p->cfg.robot_speed, R, p->cfg.horizon_s, &dyn[k]);
+            bs_exact_sweep(&obs[k], out->x, out->y, n, 0, p->cfg.robot_speed, R, p->cfg.horizon_s,
+                           p->cfg.max_motion_m, &dyn[k]);
         /* The real curve lies within tol of its flattening: capsules of R + tol. */
         if (bs_exact_check_polyline(p->exact, dyn, n_obs, out->x, out->y, n, 0, R + out->tol,
                                     &out->hit) == 0) {

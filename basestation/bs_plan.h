@@ -9,7 +9,8 @@
  * Dynamic obstacles enter the planner's field inflated by the robot's
  * radius (the planner's own inflation), by any merge pad, and by how far
  * they may move before the robot passes them: speed x (time for the robot
- * to reach them and pass), with the time capped at horizon_s.
+ * to reach them and pass), with the time capped at horizon_s and the
+ * distance at max_motion_m (the same caps as the exact check's sweeps).
  *
  * Host code; the workspace and the field cells are static, so there is one
  * bs_planner per process (not reentrant).
@@ -47,6 +48,7 @@ typedef struct bs_plan_config {
     double robot_radius;        ///< metres, > 0 (required)
     double robot_speed;         ///< m/s, > 0 (required)
     double horizon_s;           ///< cap on the time obstacle motion is inflated for [8]
+    double max_motion_m;        ///< cap on the distance, metres [5]
     double resolution;          ///< planner grid cell, metres [the map's]
     long max_evaluations;       ///< fitness evaluations per plan [3000]
     int population;             ///< [planner default]
@@ -101,7 +103,7 @@ void bs_planner_adopt(bs_planner *p, const bs_plan_out *out);
 
 /// Draws the obstacles into p->field for a robot at pose (exposed for the
 /// tests and the checker). extra_m grows every obstacle. Returns 0 or an error.
-int bs_planner_draw(bs_planner *p, gadpp_pose pose, const bs_obstacle *obs, int n_obs,
-                    double motion_factor, double extra_m);
+int bs_planner_draw(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obstacle *obs,
+                    int n_obs, double motion_factor, double extra_m);
 
 #endif /* BS_PLAN_H */

@@ -513,13 +513,16 @@ static double point_seg_dist(double px, double py, double ax, double ay, double 
 }
 
 double bs_exact_sweep(const bs_obstacle *o, const double *x, const double *y, int n, int first,
-                      double speed, double robot_radius, double horizon_s, bs_exact_dyn *out)
+                      double speed, double robot_radius, double horizon_s, double max_sweep_m,
+                      bs_exact_dyn *out)
 {
-    double v = hypot(o->vx, o->vy), s = 0, s_exit = -1, window;
-    double reach = o->shape.radius + o->pad + robot_radius + v * horizon_s;
+    double v = hypot(o->vx, o->vy), s = 0, s_exit = -1, window, reach;
     bs_exact_still(o, out);
     if (v <= 0 || horizon_s <= 0 || n < 1 || !(speed > 0))
         return 0;
+    if (max_sweep_m > 0 && v * horizon_s > max_sweep_m)
+        horizon_s = max_sweep_m / v;
+    reach = o->shape.radius + o->pad + robot_radius + v * horizon_s;
     if (first < 0)
         first = 0;
     if (first >= n)

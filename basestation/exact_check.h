@@ -89,12 +89,15 @@ int bs_exact_check_polyline(bs_exact_map *m, const bs_exact_dyn *dyn, int n_dyn,
 
 /// The window an obstacle must be swept over for a robot driving the
 /// polyline from point `first` at `speed` m/s: from now until the robot has
-/// passed the last point the obstacle could reach within `horizon_s`
-/// (at most horizon_s). An obstacle that cannot come within reach of the
-/// path stays unswept. `robot_radius` and the obstacle's pad define "reach".
+/// passed the last point the obstacle could reach within the horizon. The
+/// horizon is horizon_s, shortened so that the obstacle moves at most
+/// max_sweep_m (0: no such cap) - straight-line prediction is not trusted
+/// further. An obstacle that cannot come within reach of the path stays
+/// unswept. `robot_radius` and the obstacle's pad define "reach".
 /// Returns the window in seconds and fills *out.
 double bs_exact_sweep(const bs_obstacle *o, const double *x, const double *y, int n, int first,
-                      double speed, double robot_radius, double horizon_s, bs_exact_dyn *out);
+                      double speed, double robot_radius, double horizon_s, double max_sweep_m,
+                      bs_exact_dyn *out);
 
 /// The same obstacle with no sweep (its shape now): what "blocked" means.
 void bs_exact_still(const bs_obstacle *o, bs_exact_dyn *out);

@@ -27,7 +27,7 @@ int bs_replan_init(bs_replan *r, const bs_replan_config *cfg)
     bs_replan_config c;
     memset(r, 0, sizeof *r);
     if (!cfg || !(cfg->robot_radius > 0) || !(cfg->robot_speed > 0) || bad(cfg->robot_radius) ||
-        bad(cfg->robot_speed) || bad(cfg->horizon_s) || bad(cfg->min_interval_s) ||
+        bad(cfg->robot_speed) || bad(cfg->horizon_s) || bad(cfg->max_motion_m) || bad(cfg->min_interval_s) ||
         bad(cfg->retry_interval_s) || bad(cfg->periodic_s) || bad(cfg->accept_ratio) ||
         cfg->accept_ratio >= 1 || bad(cfg->accept_abs) || bad(cfg->detour_dist) ||
         bad(cfg->off_path_dist) || bad(cfg->goal_tol))
@@ -35,6 +35,8 @@ int bs_replan_init(bs_replan *r, const bs_replan_config *cfg)
     c = *cfg;
     if (c.horizon_s == 0)
         c.horizon_s = 8;
+    if (c.max_motion_m == 0)
+        c.max_motion_m = 5;
     if (c.min_interval_s == 0)
         c.min_interval_s = 1;
     if (c.retry_interval_s == 0)
@@ -142,7 +144,7 @@ bs_path_status bs_replan_status(bs_replan *r, const bs_path *p, const bs_obstacl
     for (int k = 0; k < n_obs && st == BS_PATH_CLEAR; k++) {
         bs_exact_dyn d;
         if (bs_exact_sweep(&obs[k], p->x, p->y, p->n, r->progress, r->cfg.robot_speed,
-                           r->cfg.robot_radius, r->cfg.horizon_s, &d) <= 0)
+                           r->cfg.robot_radius, r->cfg.horizon_s, r->cfg.max_motion_m, &d) <= 0)
             continue;
         if (bs_exact_check_polyline(NULL, &d, 1, p->x, p->y, p->n, r->progress, r->cfg.robot_radius,
                                     NULL) == 1) {

@@ -54,6 +54,7 @@ typedef struct bs_replan_config {
     double robot_radius;    ///< metres, > 0
     double robot_speed;     ///< nominal top speed, m/s, > 0
     double horizon_s;       ///< how far ahead obstacle motion is trusted [8]
+    double max_motion_m;    ///< ... and how far an obstacle's motion is extrapolated [5]
     double min_interval_s;  ///< throttle of the non-urgent reasons [1]
     double retry_interval_s;///< throttle while blocked or without a plan [0.25]
     double periodic_s;      ///< replan at least this often [5]

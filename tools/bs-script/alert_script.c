@@ -15,6 +15,7 @@
 #include <time.h>
 
 #include <gadpp_host/channels.h>
+#include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
 
 #include "gadpp_alert_t.h"
@@ -41,6 +42,169 @@ typedef struct robot {
     int64_t boot_id;
     long paths_seen, paths_ignored;
 } robot;
+
+/* ---- heads driven by a scenario's scripted obstacles (--scenario) ----
+ * Each cluster's head (its lowest node id) reports, every sensing period,
+ * the obstacles within sensing range of any node of its cluster, with
+ * their true position and velocity: APPEARED, MOVED or DISAPPEARED against
+ * the previous period, and a snapshot of everything every heartbeat. The
+ * sensor network's own imperfections are the firmware's business; this
+ * source measures the base station. */
+#define SCN_MAX_CLUSTERS 64
+#define SCN_MAX_OBS 64
+
+typedef struct scn_heads {
+    gadpp_scenario scn;
+    int n_clusters;
+    int cluster_id[SCN_MAX_CLUSTERS];
+    int head[SCN_MAX_CLUSTERS];
+    int64_t seq[SCN_MAX_CLUSTERS];
+    uint8_t seen[SCN_MAX_CLUSTERS][SCN_MAX_OBS];
+    double last_x[SCN_MAX_OBS], last_y[SCN_MAX_OBS];
+    int64_t next_sense, next_snapshot;
+    long alerts;
+    double min_clearance;       /* robot surface to obstacle surface, metres */
+    long contact_ticks;         /* robot ticks spent touching an obstacle */
+} scn_heads;
+
+static int scn_heads_init(scn_heads *h, const char *path, char *err, size_t errlen)
+{
+    memset(h, 0, sizeof *h);
+    h->min_clearance = INFINITY;
+    if (gadpp_scenario_load(path, &h->scn, err, errlen))
+        return -1;
+    if (h->scn.n_obstacles > SCN_MAX_OBS) {
+        snprintf(err, errlen, "%s: more than %d obstacles", path, SCN_MAX_OBS);
+        return -1;
+    }
+    for (int i = 0; i < h->scn.n_nodes; i++) {
+        const gadpp_scn_node *nd = &h->scn.nodes[i];
+        int k;
+        for (k = 0; k < h->n_clusters && h->cluster_id[k] != nd->cluster; k++)
+            ;
+        if (k == h->n_clusters) {
+            if (k == SCN_MAX_CLUSTERS) {
+                snprintf(err, errlen, "%s: more than %d clusters", path, SCN_MAX_CLUSTERS);
+                return -1;
+            }
+            h->cluster_id[k] = nd->cluster;
+            h->head[k] = nd->id;
+            h->n_clusters++;
+        } else if (nd->id < h->head[k]) {
+            h->head[k] = nd->id;
+        }
+    }
+    return 0;
+}
+
+static int scn_in_cluster_range(const scn_heads *h, int cluster, double x, double y, double r)
+{
+    for (int i = 0; i < h->scn.n_nodes; i++) {
+        const gadpp_scn_node *nd = &h->scn.nodes[i];
+        if (nd->cluster == cluster && hypot(nd->x - x, nd->y - y) <= h->scn.sense_range + r)
+            return 1;
+    }
+    return 0;
+}
+
+/* Distance from the robot's centre to obstacle o's surface at time t
+ * (negative inside); +inf when it is hidden. */
+static double scn_clearance(const gadpp_scn_obstacle *o, double t, double px, double py)
+{
+    double x, y, vx, vy, best = INFINITY;
+    int inside = 1;
+    if (!gadpp_scn_obstacle_at(o, t, &x, &y, &vx, &vy))
+        return INFINITY;
+    if (o->shape != 1)
+        return hypot(px - x, py - y) - o->radius;
+    for (int i = 0; i < o->n_vertices; i++) {
+        const gadpp_map_point *a = &o->vertices[i], *b = &o->vertices[(i + 1) % o->n_vertices];
+        double ax = x + a->x, ay = y + a->y, ux = b->x - a->x, uy = b->y - a->y;
+        double l2 = ux * ux + uy * uy, u = l2 > 0 ? ((px - ax) * ux + (py - ay) * uy) / l2 : 0;
+        u = u < 0 ? 0 : u > 1 ? 1 : u;
+        best = fmin(best, hypot(px - ax - u * ux, py - ay - u * uy));
+        if (ux * (py - ay) - uy * (px - ax) < 0)
+            inside = 0;
+    }
+    return inside ? -best : best;
+}
+
+static void scn_heads_tick(scn_heads *h, lcm_t *lcm, int64_t now)
+{
+    static gadpp_track_event_t ev[SCN_MAX_OBS];
+    static double vx[SCN_MAX_OBS][GADPP_SCN_MAX_VERTICES], vy[SCN_MAX_OBS][GADPP_SCN_MAX_VERTICES];
+    double t = (double)now * 1e-6;
+    int snapshot;
+    if (now < h->next_sense)
+        return;
+    h->next_sense = now + (int64_t)(h->scn.sense_period * 1e6);
+    snapshot = now >= h->next_snapshot;
+    if (snapshot)
+        h->next_snapshot = now + (int64_t)(h->scn.heartbeat_period * 1e6);
+    for (int k = 0; k < h->n_clusters; k++) {
+        gadpp_alert_t a;
+        int n = 0;
+        for (int j = 0; j < h->scn.n_obstacles; j++) {
+            const gadpp_scn_obstacle *o = &h->scn.obstacles[j];
+            double x, y, ox, oy;
+            int here = gadpp_scn_obstacle_at(o, t, &x, &y, &ox, &oy) &&
+                       scn_in_cluster_range(h, h->cluster_id[k], x, y, o->radius);
+            gadpp_track_event_t *e = &ev[n];
+            if (!here && !h->seen[k][j])
+                continue;
+            memset(e, 0, sizeof *e);
+            e->track.id = o->id;
+            if (here) {
+                h->last_x[j] = x;
+                h->last_y[j] = y;
+            }
+            e->track.x = h->last_x[j];
+            e->track.y = h->last_y[j];
+            e->track.vx = here ? ox : 0;
+            e->track.vy = here ? oy : 0;
+            e->track.radius = o->radius;
+            e->track.shape = (int8_t)(o->shape == 1 ? GADPP_OBSTACLE_T_SHAPE_POLYGON
+                                                     : GADPP_OBSTACLE_T_SHAPE_CIRCLE);
+            e->track.n_vertices = (int16_t)(o->shape == 1 ? o->n_vertices : 0);
+            for (int v = 0; v < e->track.n_vertices; v++) {
+                vx[n][v] = o->vertices[v].x;
+                vy[n][v] = o->vertices[v].y;
+            }
+            e->track.vertex_x = vx[n];
+            e->track.vertex_y = vy[n];
+            e->last_seen_utime = now;
+            if (!here) {
+                /* Gone, reported where it was last seen; a snapshot simply
+                 * leaves it out. */
+                h->seen[k][j] = 0;
+                if (snapshot)
+                    continue;
+                e->kind = GADPP_TRACK_EVENT_T_DISAPPEARED;
+            } else {
+                e->kind = snapshot ? GADPP_TRACK_EVENT_T_PRESENT
+                        : h->seen[k][j] ? GADPP_TRACK_EVENT_T_MOVED : GADPP_TRACK_EVENT_T_APPEARED;
+                h->seen[k][j] = 1;
+            }
+            n++;
+        }
+        if (n == 0 && !snapshot)
+            continue;
+        memset(&a, 0, sizeof a);
+        a.hdr.version = GADPP_HEADER_T_VERSION;
+        a.hdr.sender = h->head[k];
+        a.hdr.seq = ++h->seq[k];
+        a.hdr.utime = now;
+        a.hdr.boot_id = 1;
+        a.cluster_id = h->cluster_id[k];
+        a.head_id = h->head[k];
+        a.head_term = 1;
+        a.snapshot = (int8_t)snapshot;
+        a.n_events = (int16_t)n;
+        a.events = ev;
+        gadpp_alert_t_publish(lcm, GADPP_CHAN_ALERT, &a);
+        h->alerts++;
+    }
+}
 
 static void on_path(const lcm_recv_buf_t *rb, const char *ch, const gadpp_path_t *msg, void *u)
 {
@@ -131,7 +295,8 @@ static int parse_num(const char *opt, const char *v, double *out)
 
 int main(int argc, char **argv)
 {
-    const char *script_path = NULL, *url = GADPP_LCM_URL_DEFAULT;
+    const char *script_path = NULL, *url = GADPP_LCM_URL_DEFAULT, *scn_path = NULL;
+    static scn_heads heads;
     double tail = 2.0, goal_x = NAN, goal_y = NAN, radius = 0.3;
     bs_script sc;
     robot r;
@@ -152,6 +317,8 @@ int main(int argc, char **argv)
         i++;
         if (!strcmp(a, "--script"))
             script_path = v;
+        else if (!strcmp(a, "--scenario"))
+            scn_path = v;
         else if (!strcmp(a, "--lcm-url"))
             url = v;
         else if (!strcmp(a, "--tail")) {
@@ -167,7 +334,7 @@ int main(int argc, char **argv)
             }
         } else {
             fprintf(stderr, "usage: gadpp-alert-script --script FILE --goal X,Y [--radius R] "
-                            "[--lcm-url URL] [--tail S]\n");
+                            "[--scenario FILE] [--lcm-url URL] [--tail S]\n");
             return 2;
         }
     }
@@ -178,6 +345,11 @@ int main(int argc, char **argv)
     }
     if (bs_script_load(script_path, &sc, err, sizeof err)) {
         fprintf(stderr, "gadpp-alert-script: %s\n", err);
+        return 1;
+    }
+    if (scn_path && scn_heads_init(&heads, scn_path, err, sizeof err)) {
+        fprintf(stderr, "gadpp-alert-script: %s\n", err);
+        bs_script_free(&sc);
         return 1;
     }
     if (gadpp_simclock_from_env(&clock, err, (int)sizeof err)) {
@@ -238,8 +410,22 @@ int main(int argc, char **argv)
         }
         if (next >= sc.n && t > (sc.n ? sc.cmds[sc.n - 1].t : 0) + tail)
             break;
+        if (scn_path)
+            scn_heads_tick(&heads, lcm, now);
+        /* With a robot that drives, the run ends when it has arrived. */
+        if (r.arrived && scn_path)
+            break;
         if (r.placed && now >= next_tick) {
             drive(&r, 0.1);
+            if (scn_path) {
+                double cl = INFINITY;
+                for (int j = 0; j < heads.scn.n_obstacles; j++)
+                    cl = fmin(cl, scn_clearance(&heads.scn.obstacles[j], t, r.x, r.y) - r.radius);
+                if (cl < heads.min_clearance)
+                    heads.min_clearance = cl;
+                if (cl < 0)
+                    heads.contact_ticks++;
+            }
             publish_robot(lcm, &r, now, r.x, r.y);
             next_tick = now + 100000;
         }
@@ -253,6 +439,12 @@ int main(int argc, char **argv)
     if (r.path)
         gadpp_path_t_destroy(r.path);
     lcm_destroy(lcm);
+    if (scn_path) {
+        printf("heads: %ld alerts from %d clusters\n", heads.alerts, heads.n_clusters);
+        printf("obstacles: min clearance %.3f m, %ld ticks in contact\n", heads.min_clearance,
+               heads.contact_ticks);
+        gadpp_scenario_free(&heads.scn);
+    }
     bs_script_free(&sc);
     return 0;
 }
