@@ -6,9 +6,12 @@
 # To build a program for the board (the firmware does the same):
 #   my.elf: my.o $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LD)
 #   	$(ARM_CC) $(ARM_ARCH) -o $@ my.o $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LDFLAGS)
-# and to run it (exit status = main's; 99 = fault; 124 = hang):
+# and to run it (exit status = main's; 99 = fault or stack overflow;
+# 124 = hang):
 #   $(QEMU_M4) my.elf
-# A different stack: add -Wl,--defsym=__stack_size=<bytes> to the link.
+# main() runs on the process stack (PSP) with an MPU guard under it; the
+# handlers on their own stack (see mps2-an386.ld). A different stack: add
+# -Wl,--defsym=__stack_size=<bytes, multiple of 256> to the link.
 # A program that wants SysTick for itself links only $(PORT_M4_STARTUP).
 
 PORT_M4_DIR := lib/port/cortex-m4
@@ -32,7 +35,6 @@ QEMU_M4 = timeout $(QEMU_M4_TIMEOUT) qemu-system-arm -M mps2-an386 -nographic -m
 $(BUILD)/cortex-m4/port/%.o: $(PORT_M4_DIR)/%.c
 	@mkdir -p $(@D)
 	$(ARM_CC) $(PORT_M4_CFLAGS) $(DEPFLAGS) -c $< -o $@
-
 
 # The port's own checks (see selftest.c): counters and meter, a fault, a
 # stack overflow caught by the MPU guard, and the linker script's RAM
