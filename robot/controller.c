@@ -204,6 +204,12 @@ static void raw_target(const robot_ctrl *c, robot_pose pose, double *tx, double 
 int robot_ctrl_set_path(robot_ctrl *c, const double *x, const double *y, int n,
                         int64_t plan_id, robot_pose pose)
 {
+    return robot_ctrl_set_path_window(c, x, y, n, plan_id, pose, 0.0);
+}
+
+int robot_ctrl_set_path_window(robot_ctrl *c, const double *x, const double *y, int n,
+                               int64_t plan_id, robot_pose pose, double window)
+{
     int i, m = 0;
     double *nx, *ny, *ns;
     if (n < 2 || n > ROBOT_PATH_MAX_POINTS || !x || !y)
@@ -257,7 +263,9 @@ int robot_ctrl_set_path(robot_ctrl *c, const double *x, const double *y, int n,
         c->n = m + 1;
         c->plan_id = plan_id;
         c->s = 0.0;
-        robot_ctrl_project(c, pose.x, pose.y, 0.0, c->cfg.join_window, &c->s);
+        robot_ctrl_project(c, pose.x, pose.y, 0.0,
+                           window > 0.0 && isfinite(window) ? window : c->cfg.join_window,
+                           &c->s);
         c->state = ROBOT_CTRL_TRACKING;
         if (blend) {
             raw_target(c, pose, &tx, &ty);

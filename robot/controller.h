@@ -96,6 +96,12 @@ void robot_ctrl_free(robot_ctrl *c);
 int robot_ctrl_set_path(robot_ctrl *c, const double *x, const double *y, int n,
                         int64_t plan_id, robot_pose pose);
 
+/// The same, searching the first `window` metres (<= 0: join_window) for
+/// the robot: a path planned from where the robot was a while ago starts
+/// that much behind it.
+int robot_ctrl_set_path_window(robot_ctrl *c, const double *x, const double *y, int n,
+                               int64_t plan_id, robot_pose pose, double window);
+
 /// Drops the path: the robot brakes to a stop (state NO_PATH).
 void robot_ctrl_clear_path(robot_ctrl *c);
 

@@ -89,6 +89,7 @@ static void publish_state(app *a)
     gadpp_robot_state_t m;
     memset(&m, 0, sizeof m);
     m.hdr = header(a, GADPP_SENDER_ROBOT, ++a->seq_state);
+    robot_sim_note_state(&a->sim, m.hdr.seq);
     robot_sim_fill_state(&a->sim, &m);
     gadpp_robot_state_t_publish(a->lcm, GADPP_CHAN_ROBOT_STATE, &m);
 }

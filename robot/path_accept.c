@@ -200,7 +200,7 @@ robot_path_verdict robot_accept_msg(robot_accept *a, const gadpp_path_t *m,
 {
     const robot_accept_config *k = &a->cfg;
     int i, n;
-    double best, s;
+    double best, s, window;
     const double eps = 1e-6;
 
     a->reason[0] = '\0';
@@ -284,16 +284,26 @@ robot_path_verdict robot_accept_msg(robot_accept *a, const gadpp_path_t *m,
             return verdict(a, ROBOT_PATH_FIELD, "point %d (%g, %g) leaves the field "
                            "[%g, %g] x [%g, %g]", i, a->x[i], a->y[i],
                            k->field_x0, k->field_x1, k->field_y0, k->field_y1);
-    /* Nearest approach to the robot within the first start_window metres. */
+    /* Nearest approach to the robot within the first start_window metres,
+     * widened by the robot's travel since the state the plan started from. */
+    window = k->start_window;
+    if (a->travel && m->based_on_robot_seq >= 0) {
+        double d = a->travel(a->travel_ctx, m->based_on_robot_seq);
+        if (d > 0)
+            window += d;
+    }
     best = hypot(a->x[0] - rx, a->y[0] - ry);
     s = 0.0;
-    for (i = 1; i < n && s < k->start_window; i++) {
+    for (i = 1; i < n && s < window; i++) {
         double ax = a->x[i - 1], ay = a->y[i - 1];
         double dx = a->x[i] - ax, dy = a->y[i] - ay;
-        double l2 = dx * dx + dy * dy, u = 0.0, d;
-        if (l2 > 0.0)
+        double l2 = dx * dx + dy * dy, u = 0.0, d, umax = 1.0;
+        /* only the part of this segment inside the window counts */
+        if (l2 > 0.0) {
             u = ((rx - ax) * dx + (ry - ay) * dy) / l2;
-        u = u < 0.0 ? 0.0 : u > 1.0 ? 1.0 : u;
+            umax = fmin(1.0, (window - s) / sqrt(l2));
+        }
+        u = u < 0.0 ? 0.0 : u > umax ? umax : u;
         d = hypot(ax + u * dx - rx, ay + u * dy - ry);
         if (d < best)
             best = d;
@@ -302,7 +312,8 @@ robot_path_verdict robot_accept_msg(robot_accept *a, const gadpp_path_t *m,
     if (best > k->start_tol)
         return verdict(a, ROBOT_PATH_FAR, "path passes %.2f m from the robot at (%.2f, %.2f) "
                        "in its first %.1f m, more than %.2f m", best, rx, ry,
-                       k->start_window, k->start_tol);
+                       window, k->start_tol);
+    a->window = window;
     a->n = n;
     a->plan_id = m->plan_id;
     a->last_plan = m->plan_id;

@@ -13,7 +13,9 @@
  *     none, the control points are flattened with the core's
  *     gadpp_curve_flatten_to instead), all inside the field;
  *  6. it passes within start_tol of the robot in its first start_window
- *     metres (a path planned from somewhere else is not this robot's).
+ *     metres, plus however far the robot has driven since the state the
+ *     path was planned from (based_on_robot_seq, when the travel hook
+ *     knows it): a path planned from somewhere else is not this robot's.
  * A message that fails 3 or later still consumes its seq, so a replay of
  * it is caught as a replay.
  *
@@ -53,8 +55,15 @@ typedef struct robot_accept_config {
     int32_t sender;             ///< accepted sender id [GADPP_SENDER_BASESTATION]
 } robot_accept_config;
 
+/// How far the robot has driven since it published robot_state seq `seq`,
+/// metres, or a negative value when it does not know that seq.
+typedef double (*robot_travel_fn)(void *ctx, int64_t seq);
+
 typedef struct robot_accept {
     robot_accept_config cfg;
+    robot_travel_fn travel;     ///< optional (NULL: the window is start_window)
+    void *travel_ctx;
+    double window;              ///< the window the last accepted path was judged with, metres
     int have_boot;
     int64_t boot_id, last_seq, last_plan;
     int have_plan;

@@ -44,6 +44,26 @@ static void traj_add(robot_sim *m, double x, double y, int force)
     m->traj_n++;
 }
 
+static double travel_since(void *ctx, int64_t seq)
+{
+    const robot_sim *m = ctx;
+    int i, n = m->ring_n < ROBOT_SIM_STATE_RING ? m->ring_n : ROBOT_SIM_STATE_RING;
+    for (i = 0; i < n; i++) {
+        int k = (m->ring_n - 1 - i) % ROBOT_SIM_STATE_RING;
+        if (m->ring_seq[k] == seq)
+            return robot_world_distance(m->world) - m->ring_dist[k];
+    }
+    return -1.0;
+}
+
+void robot_sim_note_state(robot_sim *m, int64_t seq)
+{
+    int k = m->ring_n % ROBOT_SIM_STATE_RING;
+    m->ring_seq[k] = seq;
+    m->ring_dist[k] = robot_world_distance(m->world);
+    m->ring_n++;
+}
+
 int robot_sim_init(robot_sim *m, const gadpp_scenario *s, const robot_sim_options *o,
                    char *err, size_t errlen)
 {
@@ -83,6 +103,8 @@ int robot_sim_init(robot_sim *m, const gadpp_scenario *s, const robot_sim_option
         robot_ctrl_free(&m->ctrl);
         return -1;
     }
+    m->acc.travel = travel_since;
+    m->acc.travel_ctx = m;
     m->world = robot_world_create(&opt.world, err, errlen);
     if (!m->world)
         goto fail;
@@ -122,7 +144,8 @@ robot_path_verdict robot_sim_offer_bytes(robot_sim *m, const void *buf, size_t l
     robot_pose p = robot_world_pose(m->world);
     robot_path_verdict v = robot_accept_bytes(&m->acc, buf, len, p.x, p.y);
     if (v == ROBOT_PATH_OK &&
-        robot_ctrl_set_path(&m->ctrl, m->acc.x, m->acc.y, m->acc.n, m->acc.plan_id, p) < 0) {
+        robot_ctrl_set_path_window(&m->ctrl, m->acc.x, m->acc.y, m->acc.n, m->acc.plan_id, p,
+                                   m->acc.window) < 0) {
         /* Accepted by the rules but collapses to a point in the controller. */
         m->acc.counts[ROBOT_PATH_OK]--;
         m->acc.counts[ROBOT_PATH_SHAPE]++;

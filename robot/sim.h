@@ -28,6 +28,8 @@
 #include "world.h"
 
 #define ROBOT_SIM_MAX_EVENTS 256
+/// Published states remembered for based_on_robot_seq (12.8 s at 20 Hz).
+#define ROBOT_SIM_STATE_RING 256
 
 /// One path message and what became of it.
 typedef struct robot_path_event {
@@ -69,6 +71,9 @@ typedef struct robot_sim {
     int n_events;
     robot_path_event events[ROBOT_SIM_MAX_EVENTS];
     long n_plans_used;
+    int64_t ring_seq[ROBOT_SIM_STATE_RING];
+    double ring_dist[ROBOT_SIM_STATE_RING];
+    int ring_n;
     double traj_step;
     int traj_n, traj_cap;
     double *traj;               ///< x,y pairs
@@ -93,6 +98,10 @@ void robot_sim_finish(robot_sim *m, const char *reason);
 
 /// 1 when arrived at the goal with no collision.
 int robot_sim_success(const robot_sim *m);
+
+/// Remembers that robot_state seq `seq` is being published now, so that a
+/// path planned from it is judged knowing how far the robot has driven since.
+void robot_sim_note_state(robot_sim *m, int64_t seq);
 
 /// Fills the state fields of a robot_state_t (not the header).
 void robot_sim_fill_state(const robot_sim *m, gadpp_robot_state_t *out);

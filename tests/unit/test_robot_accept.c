@@ -208,7 +208,16 @@ static void test_malformed(void **state)
     /* beyond the first start_window (4 m) the path does not count */
     m = make(3, seq++, 9);
     assert_int_equal(offer(a, &m, 8, 1.2), ROBOT_PATH_FAR);
-    assert_int_equal(a->plan_id, 2);
+    /* the window cuts through a segment: one 8 m leg counts only 4 m of it */
+    m = make(3, seq++, 9);
+    g_x[1] = 9;
+    m.n_points = 2;
+    assert_int_equal(offer(a, &m, 8, 1.2), ROBOT_PATH_FAR);
+    assert_int_equal(offer(a, &m, 4.5, 1.2), ROBOT_PATH_REPLAY);
+    m.hdr.seq = seq++;
+    assert_int_equal(offer(a, &m, 4.5, 1.2), ROBOT_PATH_OK);
+    assert_true(fabs(a->window - 4.0) < 1e-12);
+    assert_int_equal(a->plan_id, 3);
     robot_accept_free(a);
 }
 

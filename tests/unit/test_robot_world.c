@@ -57,9 +57,10 @@ static void circle_obstacle(gadpp_scn_obstacle *o, int id, double r, gadpp_scn_m
     o->n_hidden = nh;
 }
 
-/* Encodes a path_t with the given polyline. */
-static unsigned char *path_msg(int64_t plan, int64_t seq, const double *x, const double *y,
-                               int n, size_t *len)
+/* Encodes a path_t with the given polyline, planned from robot state
+ * `based_on` (-1: unknown). */
+static unsigned char *path_msg_from(int64_t plan, int64_t seq, int64_t based_on, const double *x,
+                                    const double *y, int n, size_t *len)
 {
     gadpp_path_t m;
     int sz;
@@ -70,6 +71,7 @@ static unsigned char *path_msg(int64_t plan, int64_t seq, const double *x, const
     m.hdr.seq = seq;
     m.hdr.boot_id = 42;
     m.plan_id = plan;
+    m.based_on_robot_seq = based_on;
     m.degree = 1;
     m.n_points = n;
     m.point_x = (double *)x;
@@ -80,6 +82,12 @@ static unsigned char *path_msg(int64_t plan, int64_t seq, const double *x, const
     assert_int_equal(gadpp_path_t_encode(b, 0, sz, &m), sz);
     *len = (size_t)sz;
     return b;
+}
+
+static unsigned char *path_msg(int64_t plan, int64_t seq, const double *x, const double *y,
+                               int n, size_t *len)
+{
+    return path_msg_from(plan, seq, -1, x, y, n, len);
 }
 
 static robot_path_verdict offer(robot_sim *m, int64_t plan, int64_t seq, const double *x,
@@ -597,6 +605,44 @@ static void test_path_messages_and_summary(void **state)
     robot_sim_free(&m);
 }
 
+/* A path planned from a robot state the robot published a while ago starts
+ * where the robot was then: it is accepted because the robot knows how far
+ * it has driven since that state, and the robot joins it where it is now,
+ * not at its start. The same path from an unknown state is too far. */
+static void test_path_from_an_old_state(void **state)
+{
+    gadpp_scenario s;
+    robot_sim m;
+    char err[300];
+    double ax[2] = {2, 18}, ay[2] = {10, 10};
+    double bx[3] = {2, 12, 18}, by[3] = {10, 10.5, 10};
+    unsigned char *b;
+    size_t len;
+    int i;
+    (void)state;
+    scn_open(&s, 20, 20, 2, 10, 18, 10);
+    assert_int_equal(robot_sim_init(&m, &s, NULL, err, sizeof err), 0);
+    robot_sim_note_state(&m, 5);
+    assert_int_equal(offer(&m, 1, 1, ax, ay, 2), ROBOT_PATH_OK);
+    for (i = 0; i < 4 * 60; i++) {
+        robot_sim_step(&m);
+        if (i % 3 == 0)
+            robot_sim_note_state(&m, 6 + i);
+    }
+    assert_true(robot_world_pose(m.world).x > 7.5); /* > 5.5 m from the start */
+    b = path_msg_from(2, 2, 999, bx, by, 3, &len);
+    assert_int_equal(robot_sim_offer_bytes(&m, b, len), ROBOT_PATH_FAR);
+    free(b);
+    b = path_msg_from(3, 3, 5, bx, by, 3, &len);
+    assert_int_equal(robot_sim_offer_bytes(&m, b, len), ROBOT_PATH_OK);
+    free(b);
+    assert_int_equal(m.ctrl.plan_id, 3);
+    assert_true(m.ctrl.s > 5.0);
+    assert_true(run_until_done(&m, 30, NULL));
+    assert_int_equal(m.status, GADPP_ROBOT_STATE_T_STATUS_ARRIVED);
+    robot_sim_free(&m);
+}
+
 /* Ground truth holds only the present obstacles, with their shapes. */
 static void test_ground_truth(void **state)
 {
@@ -645,6 +691,7 @@ int main(void)
         cmocka_unit_test(test_polygons_and_rays),
         cmocka_unit_test(test_grid_cells_merged),
         cmocka_unit_test(test_path_messages_and_summary),
+        cmocka_unit_test(test_path_from_an_old_state),
         cmocka_unit_test(test_ground_truth),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
