@@ -83,8 +83,19 @@ vectors-m4-size: $(VEC_M4)
 	@$(ARM_SIZE) $(VEC_M4) | tail -n 1 | awk '{printf "  flash %d B, static RAM %d B", $$1+$$2, $$2+$$3}'
 	@echo " (+ stack region $(VEC_M4_STACK) B; the test program's buffers are sized for the 100 x 100 field)"
 
-bench-mcu: lib-m4-size vectors-m4-size test-qemu
+# Static stack use per function of the core on the target (GCC's
+# -fstack-usage, same flags as $(LIB_M4)): where the measured stack goes.
+VEC_SU := $(patsubst lib/src/%.c,$(VEC_OUT)/su/%.su,$(LIB_SRCS))
+$(VEC_OUT)/su/%.su: lib/src/%.c
+	@mkdir -p $(@D)
+	@$(ARM_CC) $(ARM_CFLAGS) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include -fstack-usage \
+	  -c $< -o $(VEC_OUT)/su/$*.o
+
+bench-mcu: lib-m4-size vectors-m4-size test-qemu $(VEC_SU)
 	@$(VEC_DIR)/bench_mcu.sh $(ARM_SIZE) $(LIB_M4) $(VEC_OUT)/m4.txt
+	@echo "largest stack frames of the core on Cortex-M4F (bytes, -fstack-usage):"
+	@cat $(VEC_SU) | sort -t$$'\t' -k2 -n -r | head -n 6 | \
+	  awk -F'\t' '{ n = split($$1, a, ":"); printf "  %6d  %s (%s)\n", $$2, a[n], a[1] }'
 
 TEST_STEPS += test-qemu
 BENCH_STEPS += bench-mcu
