@@ -86,9 +86,28 @@ static int group_window(fw_tracker *t)
     return ng;
 }
 
+/* Where a track should be now: live tracks coast at their velocity, so a
+ * fast obstacle stays inside the gate (at 2 m/s it moves 0.4 m per 200 ms
+ * period, and twice that after one missed window); lost ones stay put. */
+static void predict(const fw_track *k, int64_t now_us, const fw_tracker_config *c,
+                    gadpp_real *x, gadpp_real *y)
+{
+    int64_t dt = now_us - k->last_seen_us;
+    gadpp_real s;
+    *x = k->x;
+    *y = k->y;
+    if (k->state != FW_TRACK_LIVE || dt <= 0)
+        return;
+    if (dt > c->lost_timeout_us)
+        dt = c->lost_timeout_us;
+    s = (gadpp_real)dt / GADPP_REAL(1e6);
+    *x += k->vx * s;
+    *y += k->vy * s;
+}
+
 /* Pairs groups with tracks in `state`, closest pair first, within the gate.
  * Quadratic in the counts, which are small (FW_TRACK_MAX tracks). */
-static void associate(fw_tracker *t, int ng, int8_t state, uint8_t *taken)
+static void associate(fw_tracker *t, int ng, int8_t state, uint8_t *taken, int64_t now_us)
 {
     gadpp_real g2 = t->cfg.gate * t->cfg.gate;
     for (;;) {
@@ -96,13 +115,15 @@ static void associate(fw_tracker *t, int ng, int8_t state, uint8_t *taken)
         gadpp_real bestd = g2;
         for (k = 0; k < FW_TRACK_MAX; k++) {
             const fw_track *tk = &t->tracks[k];
+            gadpp_real px, py;
             if (tk->state != state || taken[k])
                 continue;
+            predict(tk, now_us, &t->cfg, &px, &py);
             for (g = 0; g < ng; g++) {
                 gadpp_real dd;
                 if (t->group_track[g] >= 0)
                     continue;
-                dd = fw_dist2(t->groups[g].x, t->groups[g].y, tk->x, tk->y);
+                dd = fw_dist2(t->groups[g].x, t->groups[g].y, px, py);
                 if (dd < bestd) {
                     bestd = dd;
                     bg = g;
@@ -164,7 +185,7 @@ int fw_tracker_flush(fw_tracker *t, int64_t now_us, fw_event *out, int max)
     int ng = group_window(t), g, k, n = 0;
 
     fw_memset(taken, 0, sizeof taken);
-    associate(t, ng, FW_TRACK_LIVE, taken);
+    associate(t, ng, FW_TRACK_LIVE, taken, now_us);
     for (g = 0; g < ng; g++) {
         fw_track *tk;
         if (t->group_track[g] < 0)
@@ -177,7 +198,7 @@ int fw_tracker_flush(fw_tracker *t, int64_t now_us, fw_event *out, int max)
             emit(out, max, &n, tk, FW_EV_MOVED);
         }
     }
-    associate(t, ng, FW_TRACK_LOST, taken);
+    associate(t, ng, FW_TRACK_LOST, taken, now_us);
     for (g = 0; g < ng; g++) {
         fw_track *tk;
         int8_t kind = FW_EV_REAPPEARED;

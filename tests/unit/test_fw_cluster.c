@@ -127,6 +127,36 @@ static void test_moved_beyond_threshold(void **state)
     assert_int_equal(moved, 1);
 }
 
+/* A fast obstacle (4 m/s: 0.8 m per window, 1.6 m across a missed window)
+ * keeps its track because association uses the coasted position. */
+static void test_fast_obstacle_keeps_its_track(void **state)
+{
+    fw_tracker_config c = tcfg();
+    fw_event ev[FW_TRACK_MAX];
+    int64_t t = SEC;
+    int i, k, e;
+    int32_t id;
+    (void)state;
+    assert_int_equal(fw_tracker_init(&T, &c, 0), 0);
+    fw_tracker_add(&T, 0, 0, 0.5f);
+    assert_int_equal(fw_tracker_flush(&T, t, ev, FW_TRACK_MAX), 1);
+    id = ev[0].track_id;
+    for (i = 1; i <= 10; i++) {
+        t += 200 * MS;
+        if (i != 6) /* one window where nobody saw it */
+            fw_tracker_add(&T, 0.8f * (gadpp_real)i, 0, 0.5f);
+        k = fw_tracker_flush(&T, t, ev, FW_TRACK_MAX);
+        for (e = 0; e < k; e++) {
+            assert_int_equal(ev[e].track_id, id);
+            assert_int_equal(ev[e].kind, FW_EV_MOVED);
+        }
+        if (i >= 3)
+            assert_true(i == 6 || k == 1);
+    }
+    assert_int_equal(fw_tracker_live(&T), 1);
+    assert_float_equal(T.tracks[0].vx, 4.0, 0.5);
+}
+
 static void test_disappear_after_timeout_then_reappear(void **state)
 {
     fw_tracker_config c = tcfg();
@@ -353,6 +383,7 @@ int main(void)
         cmocka_unit_test(test_dedup_one_obstacle_three_nodes),
         cmocka_unit_test(test_two_obstacles_two_tracks),
         cmocka_unit_test(test_moved_beyond_threshold),
+        cmocka_unit_test(test_fast_obstacle_keeps_its_track),
         cmocka_unit_test(test_disappear_after_timeout_then_reappear),
         cmocka_unit_test(test_window_full_is_counted),
         cmocka_unit_test(test_tracks_full_and_recycling),

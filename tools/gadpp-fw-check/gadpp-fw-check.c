@@ -349,7 +349,10 @@ int main(int argc, char **argv)
             lc_event exp[256], obs[256];
             int ne = 0, no = 0, prev = covered(j, cl[c], warmup), k, ups = prev;
             double t, lx = 0, ly = 0;
-            for (t = warmup + 0.001; t < duration - 1.5 && ne < 256; t += 0.001) {
+            /* changes in the last 1.5 s may or may not be alerted before
+             * the end: they are optional, the earlier ones required */
+            int nreq = 0;
+            for (t = warmup + 0.001; t < duration && ne < 256; t += 0.001) {
                 int cov = covered(j, cl[c], t);
                 if (cov != prev) {
                     double x, y;
@@ -364,6 +367,8 @@ int main(int argc, char **argv)
                         ly = y;
                     }
                     ne++;
+                    if (t < duration - 1.5)
+                        nreq = ne;
                     prev = cov;
                 }
                 if (cov)
@@ -372,7 +377,7 @@ int main(int argc, char **argv)
             /* observed: lifecycle events of tracks mapped to obstacle j */
             for (a = 0; a < n_alerts; a++) {
                 const rec_alert *r = &alerts[a];
-                if (r->cluster != cl[c] || r->snapshot || r->t < warmup || r->t > duration - 1.5 + lat_bound + lost_to)
+                if (r->cluster != cl[c] || r->snapshot || r->t < warmup)
                     continue;
                 for (e = 0; e < r->n; e++) {
                     track_map *m;
@@ -434,8 +439,16 @@ int main(int argc, char **argv)
             }
             if (!ne && !no)
                 continue;
-            check(ne == no, "cluster %d, obstacle %d: %d lifecycle changes in the truth, %d alerted",
-                  cl[c], scen.obstacles[j].id, ne, no);
+            check(no >= nreq && no <= ne, "cluster %d, obstacle %d: %d lifecycle changes in the "
+                  "truth (%d of them before the last 1.5 s), %d alerted", cl[c],
+                  scen.obstacles[j].id, ne, nreq, no);
+            if (no < nreq || no > ne) {
+                for (k = 0; k < ne; k++)
+                    fprintf(stderr, "    truth   kind %d at t=%.3f\n", exp[k].kind, exp[k].t);
+                for (k = 0; k < no; k++)
+                    fprintf(stderr, "    alerted kind %d at t=%.3f (head %d)\n", obs[k].kind, obs[k].t,
+                            obs[k].head);
+            }
             for (k = 0; k < ne && k < no; k++) {
                 double bound = lat_bound + (exp[k].kind == 2 ? lost_to : 0), d = obs[k].t - exp[k].t;
                 static const char *const names[] = {"APPEARED", "MOVED", "DISAPPEARED", "REAPPEARED"};

@@ -8,7 +8,9 @@
  *  1. de-duplicates: detections closer than `gate` to a group's centroid join
  *     it (greedy, in arrival order); a group's position is the mean of its
  *     members, so k nodes seeing one obstacle cut the noise by sqrt(k);
- *  2. associates groups with tracks, closest pair first, within `gate`:
+ *  2. associates groups with tracks, closest pair first, within `gate` of
+ *     where each track should be by now (live tracks coast at their
+ *     estimated velocity, for at most lost_timeout):
  *     a live track that is matched is refreshed, and gives MOVED when its
  *     estimate is more than `move_threshold` from the position last alerted;
  *     an unmatched group that falls on a lost track gives REAPPEARED, any
