@@ -20,6 +20,27 @@
  * "info skipped <module>" line (VEC_HAVE_<group> comes from the header
  * gen_have.sh writes), so the framework runs while the core is written.
  *
+ * Why the two machines can agree to the bit, and what would break it:
+ *  - IEEE 754 makes +, -, *, / and sqrt correctly rounded on both (x86-64
+ *    SSE and the FPv4-SP FPU; no x87 excess precision on x86-64, and
+ *    FLT_EVAL_METHOD is 0 on both), so the same operations in the same
+ *    order give the same bits.
+ *  - Fused multiply-add changes the rounding: the M4F has VFMA, x86-64 has
+ *    FMA3 under -march=haswell. LIB_FPFLAGS (lib/lib.mk) turns contraction
+ *    off for the core and this program, and check_nofma.sh fails on any
+ *    fused instruction that slips through (GCC's vectorizer can emit them
+ *    regardless); with contraction on, 258 of 480 lines differ.
+ *  - libm beyond sqrt/floor/fabs differs between glibc and newlib in the
+ *    last bits: check_libcalls.sh fails when the core calls any. This
+ *    program itself uses no libm at all (headings are compass multiples of
+ *    pi/4 for that reason).
+ *  - -ffast-math reorders sums: LIB_FPFLAGS says -fno-fast-math.
+ *  - Integer widths: long is 64-bit on the host, 32-bit on the target, so
+ *    nothing here prints a uint32_t through %ld, and sizes (size_t,
+ *    pointer-bearing structs) go on info lines.
+ *  - Reals are printed as bit patterns, never through %f or %g, so the two
+ *    C libraries' printf never enter the comparison.
+ *
  * Exit status: 0 when every call that must succeed did, else 1 (the failing
  * calls are named on "error" lines, which are compared too).
  */
@@ -1336,6 +1357,7 @@ int main(void)
     info("vectors on %s, sizeof(gadpp_real)=%u sizeof(void*)=%u sizeof(long)=%u",
          vec_measure_target(), (unsigned)sizeof(gadpp_real), (unsigned)sizeof(void *),
          (unsigned)sizeof(long));
+    /* Used only by sections that may be skipped while the core is written. */
     (void)collect_sink;
     (void)scratch_buf;
     (void)dist_buf;
