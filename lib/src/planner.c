@@ -57,7 +57,7 @@
  *      unit directions to and from it (the heading at the start when
  *      replanning from a pose); piece i has handles of length lambda*|Q_i+1 -
  *      Q_i| along those tangents, lambda = 1/3 or, if that piece collides,
- *      1/6, 1/12, ..., 1/96 (shortened near obstacles, a rule that depends on the
+ *      1/6, 1/12, ..., 1/96, 1/384, 1/1536 (shortened near obstacles, a rule that depends on the
  *      geometry only). Both sides of a joint use the same tangent direction
  *      with positive lengths, so the path is G1 at every joint.
  *   4. Fitness 1/D; with max_curvature set, a piece whose sampled
@@ -95,7 +95,7 @@
 #include "util.h"
 
 #define TOL_FRAC GADPP_REAL(0.05)       /* flattening tolerance, in cells */
-#define N_LAMBDA 6
+#define N_LAMBDA 8
 #define PAPER_MAX_CTRL (GADPP_BEZIER_MAX_POINTS - 3)  /* + start, goal, heading point */
 #define DEFAULT_MAX_CTRL ((GADPP_PLAN_MAX_CTRL - 1) / 3 - 1)
 #define MAX_POPULATION 4096
@@ -109,7 +109,8 @@
 static const gadpp_real LAMBDA[N_LAMBDA] = {
     GADPP_REAL(1.0) / GADPP_REAL(3.0), GADPP_REAL(1.0) / GADPP_REAL(6.0),
     GADPP_REAL(1.0) / GADPP_REAL(12.0), GADPP_REAL(1.0) / GADPP_REAL(24.0),
-    GADPP_REAL(1.0) / GADPP_REAL(48.0), GADPP_REAL(1.0) / GADPP_REAL(96.0)
+    GADPP_REAL(1.0) / GADPP_REAL(48.0), GADPP_REAL(1.0) / GADPP_REAL(96.0),
+    GADPP_REAL(1.0) / GADPP_REAL(384.0), GADPP_REAL(1.0) / GADPP_REAL(1536.0)
 };
 
 typedef struct piece_entry {
@@ -136,6 +137,7 @@ typedef struct plan_ctx {
     gadpp_field grid;              /* what collisions are checked against */
     uint8_t mask;
     gadpp_real res, tol, spacing, spacing2;
+    gadpp_real step;               /* design length of seeds and mutation: max(r, 2 cells) */
     int width, height;
     gadpp_vec2 start, goal;
     int has_heading;
@@ -430,6 +432,14 @@ static gadpp_real curvature_factor(gadpp_real kappa, gadpp_real limit)
 
 /* Every pair at least sqrt(spacing2) apart, except the pair (first, last)
  * when `ends_given`: start and goal are the caller's, not the GA's choice. */
+/* r when the config leaves it 0: 2 cells in paper mode; 1 cell in default
+ * mode, where two distinct cells always pass, because corners of a route
+ * through clutter can sit in neighbouring cells and every one is needed. */
+static gadpp_real default_spacing(gadpp_mode mode, gadpp_real res)
+{
+    return mode == GADPP_MODE_PAPER ? GADPP_REAL(2.0) * res : res;
+}
+
 static int spacing_ok(const gadpp_vec2 *p, int n, gadpp_real spacing2, int ends_given)
 {
     int i, j;
@@ -467,7 +477,7 @@ int gadpp_plan_validate(const gadpp_planner_config *cfg, const gadpp_field *fiel
             || (gadpp_field_get(field, ix, iy) & c.obstacle_mask))
             return GADPP_INVALID_OBSTACLE;
     }
-    spacing = c.min_spacing > GADPP_REAL(0.0) ? c.min_spacing : GADPP_REAL(2.0) * field->resolution;
+    spacing = c.min_spacing > GADPP_REAL(0.0) ? c.min_spacing : default_spacing(c.mode, field->resolution);
     if (!spacing_ok(points, n_points, spacing * spacing, 0))
         return GADPP_INVALID_SPACING;
     tol = TOL_FRAC * field->resolution;
@@ -855,7 +865,7 @@ static void mutate(plan_ctx *c, gadpp_chrom *q)
         if (q->n > 0 && u < GADPP_REAL(0.5)) {
             int i = (int)gadpp_rng_below(&c->rng, (uint32_t)q->n);
             int32_t old = q->genes[i];
-            int reach = (int)(c->spacing / c->res + GADPP_REAL(0.5));
+            int reach = (int)(c->step / c->res + GADPP_REAL(0.5));
             int dx, dy, nx, ny;
             if (reach < 2)
                 reach = 2;
@@ -874,7 +884,7 @@ static void mutate(plan_ctx *c, gadpp_chrom *q)
             (void)gadpp_chrom_flip(q, q->genes[gadpp_rng_below(&c->rng, (uint32_t)q->n)]);
         } else {
             gadpp_real s = gadpp_rng_uniform(&c->rng) * c->route_len;
-            gadpp_real w = GADPP_REAL(2.0) * c->spacing;
+            gadpp_real w = GADPP_REAL(2.0) * c->step;
             gadpp_vec2 p = route_point(c, s, NULL);
             int32_t cell;
             p.x += (GADPP_REAL(2.0) * gadpp_rng_uniform(&c->rng) - GADPP_REAL(1.0)) * w;
@@ -956,7 +966,7 @@ static void seed_corners(plan_ctx *c, gadpp_chrom *q, int flank)
     for (i = 1; i + 1 < c->n_route; i++) {
         gadpp_vec2 w = c->route[i];
         if (flank) {
-            gadpp_real d = c->spacing + c->res;
+            gadpp_real d = c->step + c->res;
             gadpp_real lin = gadpp_v2_dist(c->route[i - 1], w), lout = gadpp_v2_dist(w, c->route[i + 1]);
             gadpp_vec2 uin = unit(gadpp_v2_sub(w, c->route[i - 1]));
             gadpp_vec2 uout = unit(gadpp_v2_sub(c->route[i + 1], w));
@@ -974,7 +984,7 @@ static void seed_corners(plan_ctx *c, gadpp_chrom *q, int flank)
 /* Points every `step` metres along the route, corners included. */
 static void seed_dense(plan_ctx *c, gadpp_chrom *q)
 {
-    gadpp_real step = GADPP_REAL(2.0) * c->spacing, s;
+    gadpp_real step = GADPP_REAL(2.0) * c->step, s;
     int i = 1;
     if (c->route_len / step > (gadpp_real)(q->cap - 1))
         step = c->route_len / (gadpp_real)(q->cap - 1);
@@ -1000,7 +1010,7 @@ static void seed_default(plan_ctx *c, const gadpp_plan_result *prev)
     if (c->has_heading) {
         /* A lead-in point along the heading lets the first piece leave
          * along it and turn in a short piece rather than a long bulge. */
-        gadpp_vec2 lead = gadpp_v2_add(c->start, gadpp_v2_scale(c->head, GADPP_REAL(1.5) * c->spacing));
+        gadpp_vec2 lead = gadpp_v2_add(c->start, gadpp_v2_scale(c->head, GADPP_REAL(1.5) * c->step));
         if (gadpp_field_segment_free(&c->grid, c->start, lead, c->mask))
             for (i = 1; i < P && i < 3; i++)
                 (void)add_spaced(c, &c->pop[i], lead);
@@ -1027,11 +1037,11 @@ static void seed_default(plan_ctx *c, const gadpp_plan_result *prev)
         for (k = 0; k + 1 < c->n_route; k++) {
             gadpp_vec2 a = c->route[k], b = c->route[k + 1], n;
             gadpp_real len = gadpp_v2_dist(a, b), off;
-            if (len < GADPP_REAL(4.0) * c->spacing || gadpp_rng_uniform(&c->rng) < GADPP_REAL(0.5))
+            if (len < GADPP_REAL(4.0) * c->step || gadpp_rng_uniform(&c->rng) < GADPP_REAL(0.5))
                 continue;
             n = unit(gadpp_v2_sub(b, a));
             n = gadpp_v2(-n.y, n.x);
-            off = (GADPP_REAL(2.0) * gadpp_rng_uniform(&c->rng) - GADPP_REAL(1.0)) * c->spacing;
+            off = (GADPP_REAL(2.0) * gadpp_rng_uniform(&c->rng) - GADPP_REAL(1.0)) * c->step;
             add_quadratic(c, q, a, gadpp_v2_add(gadpp_v2_lerp(a, b, GADPP_REAL(0.5)), gadpp_v2_scale(n, off)),
                           b, 2, 1);
         }
@@ -1291,8 +1301,10 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
     c->height = field->height;
     c->res = field->resolution;
     c->tol = TOL_FRAC * c->res;
-    c->spacing = c->cfg.min_spacing > GADPP_REAL(0.0) ? c->cfg.min_spacing : GADPP_REAL(2.0) * c->res;
+    c->spacing = c->cfg.min_spacing > GADPP_REAL(0.0) ? c->cfg.min_spacing
+                 : default_spacing(c->cfg.mode, c->res);
     c->spacing2 = c->spacing * c->spacing;
+    c->step = gadpp_maxr(c->spacing, GADPP_REAL(2.0) * c->res);
     c->start = start;
     c->goal = goal;
     c->has_heading = has_heading;

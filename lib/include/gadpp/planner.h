@@ -43,7 +43,7 @@ typedef struct gadpp_planner_config {
     int generations;           ///< Z, generations at most, >= 0 [100]
     gadpp_real crossover;      ///< alpha, probability of one-point crossover per pair [0.8]
     gadpp_real mutation;       ///< beta, mutation probability per chromosome [paper 0.1, default 0.6]
-    gadpp_real min_spacing;    ///< r, minimum distance between control points, metres [2 cells]
+    gadpp_real min_spacing;    ///< r, minimum distance between control points, metres [paper 2 cells, default 1 cell]
     uint32_t seed;             ///< random seed (0 is a valid seed)
     gadpp_real robot_radius;   ///< metres; obstacles are inflated by this [0]
     gadpp_real max_curvature;  ///< 1/m; 0 = unlimited [0]
