@@ -44,6 +44,7 @@
  * Exit status: 0 when every call that must succeed did, else 1 (the failing
  * calls are named on "error" lines, which are compared too).
  */
+#include <float.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -1364,6 +1365,13 @@ int main(void)
     (void)tf_cells;
     (void)bs_cells;
     (void)random_points;
+
+    /* Compared like any result: a machine that evaluates float in wider
+     * registers would round differently (see the top of this file). */
+    out_begin("c.flt_eval_method");
+    out_int(FLT_EVAL_METHOD);
+    out_int(FLT_MANT_DIG);
+    out_end();
 
     vec_rng();
 #ifdef VEC_HAVE_BEZIER
