@@ -106,7 +106,7 @@ int bs_node_on_alert(bs_node *n, const void *data, int len, int64_t now_us, int6
     gadpp_alert_t a;
     bs_drop_reason why;
     int changes;
-    if (gadpp_alert_t_decode(data, 0, len, &a) < 0) {
+    if (!bs_msgs_alert_wire_ok(data, len) || gadpp_alert_t_decode(data, 0, len, &a) < 0) {
         bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_ALERT, len);
         LOG(n, "drop %s", n->msgs.last_error);
         return 1;

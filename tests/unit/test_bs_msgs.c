@@ -244,6 +244,37 @@ static void test_malformed_and_names(void **state)
     assert_string_equal(bs_drop_name((bs_drop_reason)99), "unknown");
 }
 
+static void test_alert_wire_walk(void **state)
+{
+    static uint8_t b[8192];
+    fx_alert f;
+    int n;
+    (void)state;
+    fx_alert_init(&f, 5, 0, 1, 1000);
+    assert_int_equal(n = gadpp_alert_t_encode(b, 0, sizeof b, &f.a), gadpp_alert_t_encoded_size(&f.a));
+    assert_int_equal(bs_msgs_alert_wire_ok(b, n), 1);
+    fx_disc(&f, 0, 1, 50, 50, 1, 0, 0, 0);
+    fx_square(&f, 0, 2, 20, 20, 1, 0);
+    n = gadpp_alert_t_encode(b, 0, sizeof b, &f.a);
+    assert_int_equal(bs_msgs_alert_wire_ok(b, n), 1);
+    /* Every truncation and one byte too many are refused. */
+    for (int cut = 0; cut < n; cut++)
+        assert_int_equal(bs_msgs_alert_wire_ok(b, cut), 0);
+    assert_int_equal(bs_msgs_alert_wire_ok(b, n + 1), 0);
+    assert_int_equal(bs_msgs_alert_wire_ok(NULL, n), 0);
+    /* A negative event or vertex count. */
+    f.a.n_events = 0;
+    n = gadpp_alert_t_encode(b, 0, sizeof b, &f.a);
+    b[n - 2] = 0xff;
+    b[n - 1] = 0xfe;
+    assert_int_equal(bs_msgs_alert_wire_ok(b, n), 0);
+    f.a.n_events = 1;
+    f.ev[0].track.n_vertices = 0;
+    n = gadpp_alert_t_encode(b, 0, sizeof b, &f.a);
+    b[n - 8 - 2] = 0x80;
+    assert_int_equal(bs_msgs_alert_wire_ok(b, n), 0);
+}
+
 static void test_any_node_when_scenario_lists_none(void **state)
 {
     bs_msgs_config c;
@@ -270,6 +301,7 @@ int main(void)
         cmocka_unit_test(test_heartbeat),
         cmocka_unit_test(test_malformed_and_names),
         cmocka_unit_test(test_any_node_when_scenario_lists_none),
+        cmocka_unit_test(test_alert_wire_walk),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }

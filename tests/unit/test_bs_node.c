@@ -1,0 +1,327 @@
+/*
+ * test_bs_node.c - the base station end to end without a network: encoded
+ * messages in, paths out through the publish hook. The real planner runs
+ * on a small map; every published path is checked against the obstacles,
+ * its sequencing, and what it says it is based on.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../../basestation/bs_node.h"
+#include "test_bs_fixtures.h"
+
+#define S 1000000LL
+
+static bs_node N;
+static gadpp_map M;
+static gadpp_map_polygon POLY;
+static gadpp_map_point WALL[4] = { { 9, 0 }, { 11, 0 }, { 11, 12 }, { 9, 12 } };
+static char err[256];
+static uint8_t buf[1 << 16];
+
+/* The published paths, through the wire format (gadpp_path_t_copy hands
+ * memcpy a NULL destination for empty arrays, which UBSan rejects). */
+static gadpp_path_t PS[16], *P[16];
+static int NP;
+static uint8_t wire[1 << 18];
+
+static int capture(void *ctx, const gadpp_path_t *msg)
+{
+    int n = gadpp_path_t_encode(wire, 0, sizeof wire, msg);
+    (void)ctx;
+    assert_true(n > 0);
+    if (NP < 16) {
+        assert_int_equal(gadpp_path_t_decode(wire, 0, n, &PS[NP]), n);
+        P[NP] = &PS[NP];
+        NP++;
+    }
+    return 0;
+}
+
+static void drop_paths(void)
+{
+    for (int i = 0; i < NP; i++)
+        gadpp_path_t_decode_cleanup(&PS[i]);
+    NP = 0;
+}
+
+/* A 20 x 20 m field, 0.1 m cells, a wall from the bottom edge to y = 12. */
+static void make_map(void)
+{
+    memset(&M, 0, sizeof M);
+    snprintf(M.name, sizeof M.name, "node-test");
+    M.width = M.height = 20;
+    M.resolution = 0.1;
+    POLY.n = 4;
+    POLY.pts = WALL;
+    M.n_polygons = 1;
+    M.polygons = &POLY;
+}
+
+static int nodes[2] = { 5, 6 };
+
+static void init_node(void)
+{
+    bs_node_config c;
+    make_map();
+    memset(&c, 0, sizeof c);
+    c.map = &M;
+    c.goal_x = 18;
+    c.goal_y = 2;
+    c.robot_radius = 0.4;
+    c.robot_speed = 1.5;
+    c.node_ids = nodes;
+    c.n_nodes = 2;
+    c.seed = 7;
+    assert_int_equal(bs_node_init(&N, &c, capture, NULL, err, sizeof err), 0);
+}
+
+static int encode_alert(const gadpp_alert_t *a)
+{
+    int n = gadpp_alert_t_encode(buf, 0, sizeof buf, a);
+    assert_true(n > 0);
+    return n;
+}
+
+static int encode_robot(const gadpp_robot_state_t *r)
+{
+    int n = gadpp_robot_state_t_encode(buf, 0, sizeof buf, r);
+    assert_true(n > 0);
+    return n;
+}
+
+/* Every point of the path at least the robot radius from the wall and the
+ * given discs (exact check with capsules of the radius less a millimetre). */
+static void assert_path_clear(const gadpp_path_t *p, const bs_obstacle *obs, int n_obs)
+{
+    bs_exact_dyn d[4];
+    for (int k = 0; k < n_obs; k++)
+        bs_exact_still(&obs[k], &d[k]);
+    assert_int_equal(bs_exact_check_polyline(&N.exact, d, n_obs, p->point_x, p->point_y, p->n_points,
+                                             0, 0.4 - 1e-3, NULL), 0);
+}
+
+static void test_init_errors(void **state)
+{
+    bs_node_config c;
+    (void)state;
+    make_map();
+    memset(&c, 0, sizeof c);
+    assert_int_equal(bs_node_init(&N, &c, capture, NULL, err, sizeof err), -1);
+    c.map = &M;
+    c.robot_radius = 0.4;
+    c.robot_speed = 1;
+    c.goal_x = 30;
+    c.goal_y = 2;
+    assert_int_equal(bs_node_init(&N, &c, capture, NULL, err, sizeof err), -1);
+    assert_non_null(strstr(err, "outside"));
+    c.goal_x = 18;
+    nodes[1] = 1000;
+    c.node_ids = nodes;
+    c.n_nodes = 2;
+    assert_int_equal(bs_node_init(&N, &c, capture, NULL, err, sizeof err), -1);
+    assert_non_null(strstr(err, "1000"));
+    nodes[1] = 6;
+}
+
+static void test_plan_block_replan(void **state)
+{
+    gadpp_robot_state_t r;
+    fx_alert f;
+    bs_obstacle disc;
+    int len;
+    (void)state;
+    init_node();
+    NP = 0;
+    /* Nothing happens before the robot has reported. */
+    assert_int_equal(bs_node_step(&N, 1 * S), 0);
+
+    fx_robot(&r, 1, 2, 2, 0);
+    r.goal_x = 18;
+    r.goal_y = 2;
+    r.radius = 0.4;
+    len = encode_robot(&r);
+    assert_int_equal(bs_node_on_robot(&N, buf, len, 1 * S), 0);
+    assert_int_equal(bs_node_step(&N, 1 * S), 1);
+    assert_int_equal(NP, 1);
+    assert_int_equal(P[0]->hdr.sender, 1000);
+    assert_int_equal(P[0]->hdr.seq, 1);
+    assert_true(P[0]->plan_id > 0);
+    assert_int_equal(P[0]->based_on_robot_seq, 1);
+    assert_true(fabs(P[0]->point_x[0] - 2) < 1e-3 && fabs(P[0]->point_y[0] - 2) < 1e-3);
+    assert_true(fabs(P[0]->point_x[P[0]->n_points - 1] - 18) < 1e-3);
+    assert_true((P[0]->n_ctrl - 1) % P[0]->degree == 0);
+    assert_true(P[0]->length > 2 * hypot(8, 10.4) - 0.1);   /* over the wall's top, not through */
+    assert_path_clear(P[0], NULL, 0);
+
+    /* A head reports a disc on the way over the wall. */
+    fx_alert_init(&f, 5, 0, 1, 2 * S);
+    fx_disc(&f, GADPP_TRACK_EVENT_T_APPEARED, 1, 10, 13.5, 1.0, 0, 0, 2 * S);
+    len = encode_alert(&f.a);
+    assert_int_equal(bs_node_on_alert(&N, buf, len, 2 * S, 0), 0);
+    assert_int_equal(bs_node_step(&N, 2 * S), 1);
+    assert_int_equal(NP, 2);
+    assert_true(P[1]->plan_id > P[0]->plan_id);
+    assert_int_equal(P[1]->hdr.seq, 2);
+    assert_int_equal(P[1]->n_alerts, 1);
+    assert_int_equal(P[1]->alert_sender[0], 5);
+    assert_int_equal(P[1]->alert_seq[0], 1);
+    memset(&disc, 0, sizeof disc);
+    disc.shape.kind = BS_SHAPE_DISC;
+    disc.shape.x = 10;
+    disc.shape.y = 13.5;
+    disc.shape.radius = 1.0;
+    assert_path_clear(P[1], &disc, 1);
+    assert_int_equal(N.stats.n_latency, 1);
+    assert_int_equal(N.replan.n_reason[BS_REPLAN_BLOCKED], 1);
+
+    /* The same alert again is a duplicate: dropped, nothing replanned. */
+    assert_int_equal(bs_node_on_alert(&N, buf, len, 2 * S + 1, 0), 1);
+    assert_int_equal(N.msgs.dropped[BS_DROP_STALE], 1);
+    assert_int_equal(bs_node_step(&N, 2 * S + 100000), 0);
+    assert_int_equal(NP, 2);
+    drop_paths();
+    bs_node_free(&N);
+}
+
+static void test_bad_bytes_never_plan(void **state)
+{
+    gadpp_robot_state_t r;
+    fx_alert f;
+    int len;
+    (void)state;
+    init_node();
+    NP = 0;
+    /* Truncated, garbage, unknown sender, outside the field. */
+    fx_alert_init(&f, 5, 0, 1, 1 * S);
+    fx_disc(&f, 0, 1, 5, 5, 1, 0, 0, 1 * S);
+    len = encode_alert(&f.a);
+    assert_int_equal(bs_node_on_alert(&N, buf, len - 3, 1 * S, 0), 1);
+    memset(buf, 0xa5, 64);
+    assert_int_equal(bs_node_on_alert(&N, buf, 64, 1 * S, 0), 1);
+    assert_int_equal(bs_node_on_alert(&N, buf, 0, 1 * S, 0), 1);
+    fx_alert_init(&f, 9, 0, 1, 1 * S);
+    fx_disc(&f, 0, 1, 5, 5, 1, 0, 0, 1 * S);
+    len = encode_alert(&f.a);
+    assert_int_equal(bs_node_on_alert(&N, buf, len, 1 * S, 0), 1);
+    fx_alert_init(&f, 5, 0, 1, 1 * S);
+    fx_disc(&f, 0, 1, 25, 5, 1, 0, 0, 1 * S);
+    len = encode_alert(&f.a);
+    assert_int_equal(bs_node_on_alert(&N, buf, len, 1 * S, 0), 1);
+    assert_int_equal(N.msgs.dropped[BS_DROP_MALFORMED], 3);
+    assert_int_equal(N.msgs.dropped[BS_DROP_SENDER], 1);
+    assert_int_equal(N.msgs.dropped[BS_DROP_OUTSIDE], 1);
+    assert_int_equal(bs_world_track_count(&N.world), 0);
+    /* A heartbeat that does not decode, a robot outside the field. */
+    assert_int_equal(bs_node_on_heartbeat(&N, buf, 5), 1);
+    fx_robot(&r, 1, 40, 2, 0);
+    len = encode_robot(&r);
+    assert_int_equal(bs_node_on_robot(&N, buf, len, 1 * S), 1);
+    assert_int_equal(bs_node_step(&N, 1 * S), 0);
+    assert_int_equal(NP, 0);
+    drop_paths();
+    bs_node_free(&N);
+}
+
+static void test_restart_keeps_plan_ids_increasing(void **state)
+{
+    gadpp_robot_state_t r;
+    int len;
+    int64_t first;
+    (void)state;
+    init_node();
+    NP = 0;
+    fx_robot(&r, 1, 2, 2, 0);
+    r.goal_x = 18;
+    r.goal_y = 2;
+    len = encode_robot(&r);
+    bs_node_on_robot(&N, buf, len, 1 * S);
+    assert_int_equal(bs_node_step(&N, 1 * S), 1);
+    first = P[0]->plan_id;
+    bs_node_free(&N);
+
+    /* A new station (as after a crash): the robot follows an id far above
+     * the wall-clock one, from a run whose clock was ahead. */
+    init_node();
+    fx_robot(&r, 2, 3, 2, 0);
+    r.goal_x = 18;
+    r.goal_y = 2;
+    r.plan_id = first + 1000000;
+    r.status = GADPP_ROBOT_STATE_T_STATUS_DRIVING;
+    len = encode_robot(&r);
+    assert_int_equal(bs_node_on_robot(&N, buf, len, 1 * S), 0);
+    assert_int_equal(bs_node_step(&N, 1 * S), 1);
+    assert_int_equal(NP, 2);
+    assert_true(P[1]->plan_id > r.plan_id);
+    assert_int_equal(P[1]->hdr.seq, 1);                  /* a new boot counts from 1 */
+    assert_true(P[1]->hdr.boot_id != P[0]->hdr.boot_id || P[1]->hdr.boot_id > 0);
+
+    /* The robot at its goal: no more planning. */
+    fx_robot(&r, 3, 18, 2, 0);
+    r.goal_x = 18;
+    r.goal_y = 2;
+    r.status = GADPP_ROBOT_STATE_T_STATUS_ARRIVED;
+    len = encode_robot(&r);
+    bs_node_on_robot(&N, buf, len, 20 * S);
+    assert_int_equal(bs_node_step(&N, 20 * S), 0);
+    drop_paths();
+    bs_node_free(&N);
+}
+
+static void test_periodic_keeps_equal_path_and_summary(void **state)
+{
+    gadpp_robot_state_t r;
+    int len;
+    FILE *f;
+    char text[4096];
+    size_t got;
+    (void)state;
+    init_node();
+    NP = 0;
+    fx_robot(&r, 1, 2, 2, 0);
+    r.goal_x = 18;
+    r.goal_y = 2;
+    len = encode_robot(&r);
+    bs_node_on_robot(&N, buf, len, 1 * S);
+    assert_int_equal(bs_node_step(&N, 1 * S), 1);
+    /* Periodic replans from the same pose find about the same path: the
+     * robot keeps the one it has. */
+    for (int k = 1; k <= 3; k++)
+        bs_node_step(&N, (1 + 6 * k) * S);
+    assert_int_equal(N.replan.n_reason[BS_REPLAN_PERIODIC], 3);
+    assert_true(N.stats.rejected_hysteresis + N.stats.published == 4);
+    assert_true(N.stats.rejected_hysteresis >= 2);
+
+    f = tmpfile();
+    assert_non_null(f);
+    assert_int_equal(bs_node_write_summary(&N, f), 0);
+    rewind(f);
+    got = fread(text, 1, sizeof text - 1, f);
+    text[got] = '\0';
+    fclose(f);
+    assert_non_null(strstr(text, "\"replans\": 4"));
+    assert_non_null(strstr(text, "\"plan_ms\": {\"n\": 4"));
+    assert_non_null(strstr(text, "\"latency_ms\": {\"n\": 0}"));
+    drop_paths();
+    bs_node_free(&N);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_init_errors),
+        cmocka_unit_test(test_plan_block_replan),
+        cmocka_unit_test(test_bad_bytes_never_plan),
+        cmocka_unit_test(test_restart_keeps_plan_ids_increasing),
+        cmocka_unit_test(test_periodic_keeps_equal_path_and_summary),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
+}
