@@ -57,15 +57,15 @@ $(VEC_M4): $(VEC_M4_OBJS) $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LD)
 
 # First checks that the core calls no libm function that may differ between
 # glibc and newlib and that no object holds a fused multiply-add, then runs
-# both and compares every line but the "info"
-# ones; the QEMU run's wall time goes on the last line.
+# both and compares every line but the "info" ones; the QEMU run's wall
+# time goes on the last line.
 test-qemu: $(VEC_HOST) $(VEC_M4)
 	@mkdir -p $(VEC_OUT)
 	@$(VEC_DIR)/check_libcalls.sh arm-none-eabi-nm $(LIB_M4)
 	@$(VEC_DIR)/check_libcalls.sh nm $(LIB_HOST)
 	@$(VEC_DIR)/check_nofma.sh arm-none-eabi-objdump $(LIB_M4) $(VEC_M4_OBJS)
 	@$(VEC_DIR)/check_nofma.sh objdump $(LIB_HOST) $(BUILD)/host/tests/vectors/vectors.o
-	@set -o pipefail; rc=0; $(VEC_HOST) > $(VEC_OUT)/host.txt || rc=$$?; \
+	@rc=0; $(VEC_HOST) > $(VEC_OUT)/host.txt || rc=$$?; \
 	  [ $$rc -eq 0 ] || { echo "test-qemu: host vectors exited $$rc"; exit 1; }
 	@t0=$$(date +%s.%N); rc=0; \
 	  $(QEMU_M4) $(VEC_M4) < /dev/null > $(VEC_OUT)/m4.txt 2> $(VEC_OUT)/m4.err || rc=$$?; \
