@@ -4,13 +4,14 @@
  * clock, and stops every one of them when it is told to stop.
  *
  *   gadpp-field --scenario FILE [--lcm-url URL] [--speedup K] [--epoch-us US]
- *               [--duration S] [--pidfile FILE] [--stats-dir DIR] [--node PATH]
- *               [--seed S]
+ *               [--duration S] [--pidfile FILE] [--stats-dir DIR] [--state-dir DIR]
+ *               [--node PATH] [--seed S]
  *
  * The nodes inherit GADPP_EPOCH_US / GADPP_SPEEDUP from it (one epoch for
  * the whole field). --pidfile gets one "id pid cluster" line per node, so a
  * test can kill a chosen one. A node that dies is reported and not
- * restarted. On SIGINT/SIGTERM, or after --duration, every node gets
+ * restarted. --state-dir gives each node a persistent config file
+ * (node-ID.cfg: its "flash", so boot_count survives restarts). On SIGINT/SIGTERM, or after --duration, every node gets
  * SIGTERM, then SIGKILL after 2 s if it has not gone.
  */
 #include <errno.h>
@@ -87,7 +88,7 @@ static void stop_all(child *c, int n)
 int main(int argc, char **argv)
 {
     const char *scn = NULL, *url = NULL, *pidfile = NULL, *statsdir = NULL, *node = NULL;
-    const char *seed = NULL;
+    const char *seed = NULL, *statedir = NULL;
     double speedup = 0, duration = 0;
     long long epoch = -1;
     char err[512], nodebuf[PATH_MAX], buf[64];
@@ -110,6 +111,7 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--pidfile")) pidfile = v;
         else if (!strcmp(a, "--stats-dir")) statsdir = v;
         else if (!strcmp(a, "--node")) node = v;
+        else if (!strcmp(a, "--state-dir")) statedir = v;
         else if (!strcmp(a, "--seed")) seed = v;
         else if (!strcmp(a, "--speedup")) {
             speedup = strtod(v, &end);
@@ -132,7 +134,7 @@ int main(int argc, char **argv)
         } else {
             fprintf(stderr, "usage: gadpp-field --scenario FILE [--lcm-url URL] [--speedup K] "
                             "[--epoch-us US] [--duration S] [--pidfile FILE] [--stats-dir DIR] "
-                            "[--node PATH] [--seed S]\n");
+                            "[--state-dir DIR] [--node PATH] [--seed S]\n");
             return 2;
         }
     }
@@ -185,7 +187,7 @@ int main(int argc, char **argv)
     }
     for (i = 0; i < n && !stop_flag; i++) {
         const gadpp_scn_node *nd = &s.nodes[i];
-        char sid[16], sx[32], sy[32], sc[16], stats[PATH_MAX];
+        char sid[16], sx[32], sy[32], sc[16], stats[PATH_MAX], state[PATH_MAX];
         const char *av[24];
         int k = 0;
         pid_t p;
@@ -204,6 +206,10 @@ int main(int argc, char **argv)
         if (statsdir) {
             snprintf(stats, sizeof stats, "%s/node-%d.stats", statsdir, nd->id);
             av[k++] = "--stats"; av[k++] = stats;
+        }
+        if (statedir) {
+            snprintf(state, sizeof state, "%s/node-%d.cfg", statedir, nd->id);
+            av[k++] = "--state"; av[k++] = state;
         }
         av[k] = NULL;
         kids[i].id = nd->id;

@@ -29,8 +29,8 @@
  * boot's traffic cannot be replayed either). Everything refused is counted
  * in fw_stats, never fatal.
  *
- * Memory: fw_node holds every buffer (about 40 KB with the defaults); declare
- * it static. Single-threaded; distinct instances are independent.
+ * Memory: fw_node holds every buffer (26.5 KB on the Cortex-M4F with the
+ * default capacities); declare it static. Single-threaded; distinct instances are independent.
  */
 #ifndef FW_NODE_H
 #define FW_NODE_H
