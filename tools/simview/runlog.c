@@ -1,0 +1,576 @@
+/*
+ * runlog.c - decoding a run's LCM event log and measuring the run.
+ */
+#include "runlog.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <lcm/eventlog.h>
+
+#include <gadpp/bezier.h>
+#include <gadpp/field.h>
+#include <gadpp/metrics.h>
+#include <gadpp_host/channels.h>
+
+#include "gadpp_alert_t.h"
+#include "gadpp_ground_truth_t.h"
+#include "gadpp_heartbeat_t.h"
+#include "gadpp_path_t.h"
+#include "gadpp_robot_state_t.h"
+
+void sv_run_init(sv_run *r)
+{
+    memset(r, 0, sizeof *r);
+}
+
+/* Grows *arr (elements of `size` bytes) to hold one more; 0 or -1. */
+static int grow(void **arr, int *cap, int n, size_t size)
+{
+    void *p;
+    int c;
+    if (n < *cap)
+        return 0;
+    c = *cap ? *cap * 2 : 64;
+    p = realloc(*arr, (size_t)c * size);
+    if (!p)
+        return -1;
+    memset((char *)p + (size_t)*cap * size, 0, (size_t)(c - *cap) * size);
+    *arr = p;
+    *cap = c;
+    return 0;
+}
+
+static double *dup_doubles(const double *v, int n)
+{
+    double *d = malloc(sizeof *d * (size_t)(n > 0 ? n : 1));
+    if (d && n > 0)
+        memcpy(d, v, sizeof *d * (size_t)n);
+    return d;
+}
+
+static int add_state(sv_run *r, const void *data, int len)
+{
+    gadpp_robot_state_t m;
+    sv_pose *p;
+    if (gadpp_robot_state_t_decode(data, 0, len, &m) < 0)
+        return 1;
+    if (grow((void **)&r->poses, &r->cap_poses, r->n_poses, sizeof *r->poses) < 0) {
+        gadpp_robot_state_t_decode_cleanup(&m);
+        return -1;
+    }
+    p = &r->poses[r->n_poses++];
+    p->t = (double)m.hdr.utime / 1e6;
+    p->x = m.x;
+    p->y = m.y;
+    p->heading = m.heading;
+    p->v = m.v;
+    p->status = m.status;
+    p->collisions = m.collisions;
+    p->plan_id = m.plan_id;
+    gadpp_robot_state_t_decode_cleanup(&m);
+    return 0;
+}
+
+static int add_path(sv_run *r, const void *data, int len, int64_t log_us)
+{
+    gadpp_path_t m;
+    sv_path *p;
+    if (gadpp_path_t_decode(data, 0, len, &m) < 0)
+        return 1;
+    if (grow((void **)&r->paths, &r->cap_paths, r->n_paths, sizeof *r->paths) < 0)
+        goto oom;
+    p = &r->paths[r->n_paths];
+    p->log_us = log_us;
+    p->t = (double)m.hdr.utime / 1e6;
+    p->plan_id = m.plan_id;
+    p->plan_ms = m.plan_ms;
+    p->length = m.length;
+    p->start_x = m.start_x;
+    p->start_y = m.start_y;
+    p->degree = m.degree;
+    p->n_ctrl = m.n_ctrl;
+    p->n_pts = m.n_points;
+    p->cx = dup_doubles(m.ctrl_x, m.n_ctrl);
+    p->cy = dup_doubles(m.ctrl_y, m.n_ctrl);
+    p->px = dup_doubles(m.point_x, m.n_points);
+    p->py = dup_doubles(m.point_y, m.n_points);
+    if (!p->cx || !p->cy || !p->px || !p->py) {
+        free(p->cx); free(p->cy); free(p->px); free(p->py);
+        memset(p, 0, sizeof *p);
+        goto oom;
+    }
+    r->n_paths++;
+    gadpp_path_t_decode_cleanup(&m);
+    return 0;
+oom:
+    gadpp_path_t_decode_cleanup(&m);
+    return -1;
+}
+
+static int add_alert(sv_run *r, const void *data, int len, int64_t log_us)
+{
+    gadpp_alert_t m;
+    sv_alert *a;
+    if (gadpp_alert_t_decode(data, 0, len, &m) < 0)
+        return 1;
+    if (grow((void **)&r->alerts, &r->cap_alerts, r->n_alerts, sizeof *r->alerts) < 0) {
+        gadpp_alert_t_decode_cleanup(&m);
+        return -1;
+    }
+    a = &r->alerts[r->n_alerts++];
+    a->log_us = log_us;
+    a->t = (double)m.hdr.utime / 1e6;
+    a->sender = m.hdr.sender;
+    a->cluster = m.cluster_id;
+    a->n_events = m.n_events;
+    a->n_changes = 0;
+    for (int i = 0; i < m.n_events; i++)
+        a->n_changes += m.events[i].kind != GADPP_TRACK_EVENT_T_PRESENT;
+    gadpp_alert_t_decode_cleanup(&m);
+    return 0;
+}
+
+static sv_track *track_for(sv_run *r, const gadpp_obstacle_t *o)
+{
+    sv_track *k;
+    for (int i = 0; i < r->n_tracks; i++)
+        if (r->tracks[i].id == o->id)
+            return &r->tracks[i];
+    if (grow((void **)&r->tracks, &r->cap_tracks, r->n_tracks, sizeof *r->tracks) < 0)
+        return NULL;
+    k = &r->tracks[r->n_tracks++];
+    k->id = o->id;
+    k->shape = o->shape;
+    k->radius = o->radius;
+    k->n_vertices = o->n_vertices < 0 ? 0 : o->n_vertices > 16 ? 16 : o->n_vertices;
+    for (int v = 0; v < k->n_vertices; v++) {
+        k->vx[v] = o->vertex_x[v];
+        k->vy[v] = o->vertex_y[v];
+    }
+    return k;
+}
+
+static int add_truth(sv_run *r, const void *data, int len)
+{
+    gadpp_ground_truth_t m;
+    int rc = 0;
+    if (gadpp_ground_truth_t_decode(data, 0, len, &m) < 0)
+        return 1;
+    r->n_truths++;
+    for (int i = 0; i < m.n_obstacles && rc == 0; i++) {
+        const gadpp_obstacle_t *o = &m.obstacles[i];
+        sv_track *k = track_for(r, o);
+        if (!k) {
+            rc = -1;
+            break;
+        }
+        if (k->n == k->cap) {
+            int c = k->cap ? k->cap * 2 : 128;
+            double *t = realloc(k->t, sizeof *t * (size_t)c);
+            double *x = t ? realloc(k->x, sizeof *x * (size_t)c) : NULL;
+            double *y = x ? realloc(k->y, sizeof *y * (size_t)c) : NULL;
+            if (t) k->t = t;
+            if (x) k->x = x;
+            if (y) k->y = y;
+            if (!t || !x || !y) {
+                rc = -1;
+                break;
+            }
+            k->cap = c;
+        }
+        k->t[k->n] = (double)m.hdr.utime / 1e6;
+        k->x[k->n] = o->x;
+        k->y[k->n] = o->y;
+        k->n++;
+    }
+    gadpp_ground_truth_t_decode_cleanup(&m);
+    return rc;
+}
+
+static int add_heartbeat(sv_run *r, const void *data, int len)
+{
+    gadpp_heartbeat_t m;
+    sv_node *nd = NULL;
+    if (gadpp_heartbeat_t_decode(data, 0, len, &m) < 0)
+        return 1;
+    r->n_heartbeats++;
+    for (int i = 0; i < r->n_nodes; i++)
+        if (r->nodes[i].id == m.node_id)
+            nd = &r->nodes[i];
+    if (!nd) {
+        if (grow((void **)&r->nodes, &r->cap_nodes, r->n_nodes, sizeof *r->nodes) < 0) {
+            gadpp_heartbeat_t_decode_cleanup(&m);
+            return -1;
+        }
+        nd = &r->nodes[r->n_nodes++];
+    }
+    /* The latest heartbeat wins: the picture shows who ended up head. */
+    nd->id = m.node_id;
+    nd->cluster = m.cluster_id;
+    nd->head_id = m.head_id;
+    nd->role = m.role;
+    nd->x = m.x;
+    nd->y = m.y;
+    gadpp_heartbeat_t_decode_cleanup(&m);
+    return 0;
+}
+
+int sv_run_add(sv_run *r, const char *channel, const void *data, int len, int64_t log_us,
+               char *err, size_t errlen)
+{
+    int rc;
+    if (len < 0 || (len > 0 && !data) || !channel) {
+        snprintf(err, errlen, "event on %s: bad length %d", channel ? channel : "(null)", len);
+        return -1;
+    }
+    if (r->n_events == 0 || log_us < r->first_us)
+        r->first_us = log_us;
+    if (log_us > r->last_us)
+        r->last_us = log_us;
+    r->n_events++;
+    if (!strcmp(channel, GADPP_CHAN_ROBOT_STATE))
+        rc = add_state(r, data, len);
+    else if (!strcmp(channel, GADPP_CHAN_PATH))
+        rc = add_path(r, data, len, log_us);
+    else if (!strcmp(channel, GADPP_CHAN_ALERT))
+        rc = add_alert(r, data, len, log_us);
+    else if (!strcmp(channel, GADPP_CHAN_TRUTH))
+        rc = add_truth(r, data, len);
+    else if (!strcmp(channel, GADPP_CHAN_HEARTBEAT))
+        rc = add_heartbeat(r, data, len);
+    else if (!strcmp(channel, GADPP_CHAN_REPORT)) {
+        r->n_reports++;
+        rc = 0;
+    } else {
+        r->n_other++;
+        rc = 0;
+    }
+    if (rc > 0) {
+        r->n_undecodable++;
+        rc = 0;
+    }
+    if (rc < 0)
+        snprintf(err, errlen, "out of memory at event %ld (%s)", r->n_events, channel);
+    return rc;
+}
+
+int sv_run_load(sv_run *r, const char *path, char *err, size_t errlen)
+{
+    lcm_eventlog_t *log;
+    lcm_eventlog_event_t *ev;
+    struct stat st;
+    int rc = 0;
+
+    if (stat(path, &st) != 0) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    log = lcm_eventlog_create(path, "r");
+    if (!log) {
+        snprintf(err, errlen, "%s: cannot open as an LCM event log", path);
+        return -1;
+    }
+    while (rc == 0 && (ev = lcm_eventlog_read_next_event(log)) != NULL) {
+        rc = sv_run_add(r, ev->channel, ev->data, (int)ev->datalen, ev->timestamp, err, errlen);
+        lcm_eventlog_free_event(ev);
+    }
+    lcm_eventlog_destroy(log);
+    /* The reader stops silently at a bad record: a non-empty file that
+     * yields nothing is not an event log at all. (A run cut short may end in
+     * a partial record; what came before it is still good.) */
+    if (rc == 0 && r->n_events == 0 && st.st_size > 0) {
+        snprintf(err, errlen, "%s: not an LCM event log (no event could be read)", path);
+        return -1;
+    }
+    return rc;
+}
+
+void sv_run_free(sv_run *r)
+{
+    for (int i = 0; i < r->n_paths; i++) {
+        free(r->paths[i].cx);
+        free(r->paths[i].cy);
+        free(r->paths[i].px);
+        free(r->paths[i].py);
+    }
+    for (int i = 0; i < r->n_tracks; i++) {
+        free(r->tracks[i].t);
+        free(r->tracks[i].x);
+        free(r->tracks[i].y);
+    }
+    free(r->poses);
+    free(r->paths);
+    free(r->alerts);
+    free(r->tracks);
+    free(r->nodes);
+    sv_run_init(r);
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+sv_dist sv_dist_of(double *v, int n)
+{
+    sv_dist d;
+    memset(&d, 0, sizeof d);
+    if (n <= 0)
+        return d;
+    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    d.n = n;
+    for (int i = 0; i < n; i++)
+        d.sum += v[i];
+    d.mean = d.sum / n;
+    /* Nearest rank: always a value that was measured. */
+    d.median = v[(int)ceil(0.5 * n) - 1];
+    d.p95 = v[(int)ceil(0.95 * n) - 1];
+    d.max = v[n - 1];
+    return d;
+}
+
+/* ---- the executed path ---- */
+
+static int path_pieces(const sv_path *p)
+{
+    if (p->degree < 1 || p->degree + 1 > GADPP_BEZIER_MAX_POINTS || p->n_ctrl < p->degree + 1 ||
+        (p->n_ctrl - 1) % p->degree != 0)
+        return -1;
+    return (p->n_ctrl - 1) / p->degree;
+}
+
+static gadpp_vec2 piece_point(const sv_path *p, double u)
+{
+    gadpp_vec2 c[GADPP_BEZIER_MAX_POINTS];
+    int pieces = path_pieces(p), k = (int)floor(u);
+    if (k >= pieces)
+        k = pieces - 1;
+    if (k < 0)
+        k = 0;
+    for (int i = 0; i <= p->degree; i++) {
+        c[i].x = (gadpp_real)p->cx[k * p->degree + i];
+        c[i].y = (gadpp_real)p->cy[k * p->degree + i];
+    }
+    return gadpp_bezier_eval(c, p->degree + 1, (gadpp_real)(u - k));
+}
+
+static double dist2_at(const sv_path *p, double u, double x, double y)
+{
+    gadpp_vec2 q = piece_point(p, u);
+    double dx = (double)q.x - x, dy = (double)q.y - y;
+    return dx * dx + dy * dy;
+}
+
+double sv_path_nearest(const sv_path *p, double x, double y, double u_min)
+{
+    const int per_piece = 64;
+    int pieces = path_pieces(p), best_i = 0, n;
+    double best = INFINITY, h, lo, hi;
+    if (pieces < 1)
+        return -1;
+    if (!(u_min > 0))
+        u_min = 0;
+    if (u_min > pieces)
+        u_min = pieces;
+    n = (int)ceil((pieces - u_min) * per_piece);
+    h = n > 0 ? (pieces - u_min) / n : 0;
+    for (int i = 0; i <= n; i++) {
+        double d = dist2_at(p, u_min + i * h, x, y);
+        if (d < best) {
+            best = d;
+            best_i = i;
+        }
+    }
+    /* Refine between the neighbouring samples (golden section): the
+     * distance is unimodal there once the samples are this dense. */
+    lo = fmax(u_min, u_min + (best_i - 1) * h);
+    hi = fmin((double)pieces, u_min + (best_i + 1) * h);
+    for (int it = 0; it < 40 && hi - lo > 1e-7; it++) {
+        double m1 = hi - (hi - lo) * 0.6180339887498949, m2 = lo + (hi - lo) * 0.6180339887498949;
+        if (dist2_at(p, m1, x, y) < dist2_at(p, m2, x, y))
+            hi = m2;
+        else
+            lo = m1;
+    }
+    return 0.5 * (lo + hi);
+}
+
+typedef struct part_sum {
+    double length, grid, smooth;
+} part_sum;
+
+static int measure_curve(const gadpp_vec2 *c, int n, int degree, const gadpp_field *grid,
+                         part_sum *sum)
+{
+    gadpp_curve cv;
+    gadpp_real l, g, s;
+    cv.ctrl = c;
+    cv.n_ctrl = n;
+    cv.degree = degree;
+    l = gadpp_curve_length(&cv, GADPP_REAL(1e-5));
+    g = gadpp_metric_grid_length(&cv, grid);
+    s = gadpp_metric_smoothness(&cv);
+    if (l < 0 || g < 0 || s < 0)
+        return -1;
+    sum->length += (double)l;
+    sum->grid += (double)g;
+    sum->smooth += (double)s;
+    return 0;
+}
+
+/* Adds the measures of p's curve over [0, u_end]. */
+static int measure_part(const sv_path *p, double u_end, const gadpp_field *grid, part_sum *sum)
+{
+    int pieces = path_pieces(p), d = p->degree, full, rc = 0;
+    gadpp_vec2 *c, left[GADPP_BEZIER_MAX_POINTS], right[GADPP_BEZIER_MAX_POINTS];
+    double frac;
+    if (pieces < 1)
+        return -1;
+    if (u_end > pieces)
+        u_end = pieces;
+    if (!(u_end > 0))
+        return 0;
+    c = malloc(sizeof *c * (size_t)p->n_ctrl);
+    if (!c)
+        return -1;
+    for (int i = 0; i < p->n_ctrl; i++) {
+        c[i].x = (gadpp_real)p->cx[i];
+        c[i].y = (gadpp_real)p->cy[i];
+    }
+    full = (int)floor(u_end);
+    frac = u_end - full;
+    if (full > 0)
+        rc = measure_curve(c, full * d + 1, d, grid, sum);
+    if (rc == 0 && full < pieces && frac > 1e-9) {
+        gadpp_bezier_subdivide(c + full * d, d + 1, (gadpp_real)frac, left, right);
+        rc = measure_curve(left, d + 1, d, grid, sum);
+    }
+    free(c);
+    return rc;
+}
+
+static const sv_path *find_plan(const sv_run *r, int64_t plan_id)
+{
+    const sv_path *p = NULL;
+    for (int i = 0; i < r->n_paths; i++)
+        if (r->paths[i].plan_id == plan_id)
+            p = &r->paths[i]; /* the last copy, should a plan be sent twice */
+    return p;
+}
+
+int sv_run_stats(const sv_run *r, double grid_cell_m, sv_stats *s, char *err, size_t errlen)
+{
+    int64_t *followed = NULL;
+    const sv_path **found = NULL;
+    double *v = NULL;
+    int n_followed = 0, rc = 0;
+    uint8_t cell = 0;
+    gadpp_field grid;
+    part_sum sum = {0, 0, 0};
+
+    memset(s, 0, sizeof *s);
+    s->final_status = -1;
+    if (!(grid_cell_m > 0) || !isfinite(grid_cell_m)) {
+        snprintf(err, errlen, "grid cell size %g: must be a positive number of metres", grid_cell_m);
+        return -1;
+    }
+    /* Only origin and resolution matter to the grid length (metrics.h). */
+    memset(&grid, 0, sizeof grid);
+    grid.width = grid.height = 1;
+    grid.resolution = (gadpp_real)grid_cell_m;
+    grid.cells = &cell;
+
+    for (int i = 0; i < r->n_poses; i++) {
+        const sv_pose *p = &r->poses[i];
+        if (p->collisions > s->collisions)
+            s->collisions = p->collisions;
+        if (i > 0)
+            s->driven_m += hypot(p->x - r->poses[i - 1].x, p->y - r->poses[i - 1].y);
+    }
+    if (r->n_poses > 0) {
+        const sv_pose *last = &r->poses[r->n_poses - 1];
+        s->final_status = last->status;
+        s->arrived = last->status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED;
+        s->t_first = r->poses[0].t;
+        s->t_last = last->t;
+        s->final_x = last->x;
+        s->final_y = last->y;
+    }
+    s->alerts = r->n_alerts;
+    for (int i = 0; i < r->n_alerts; i++)
+        s->alert_changes += r->alerts[i].n_changes;
+
+    v = malloc(sizeof *v * (size_t)(r->n_paths + 1));
+    followed = malloc(sizeof *followed * (size_t)(r->n_poses + 1));
+    found = malloc(sizeof *found * (size_t)(r->n_poses + 1));
+    if (!v || !followed || !found) {
+        snprintf(err, errlen, "out of memory");
+        rc = -1;
+        goto out;
+    }
+    for (int i = 0; i < r->n_paths; i++) {
+        int seen = 0;
+        for (int j = 0; j < i; j++)
+            seen |= r->paths[j].plan_id == r->paths[i].plan_id;
+        if (!seen)
+            v[s->plans++] = r->paths[i].plan_ms;
+    }
+    if (r->n_paths > 0)
+        s->plan_ms_first = r->paths[0].plan_ms;
+    s->plan_ms = sv_dist_of(v, s->plans);
+
+    for (int i = 0; i < r->n_poses; i++) {
+        int64_t id = r->poses[i].plan_id;
+        int seen = 0;
+        if (id < 0)
+            continue;
+        for (int j = 0; j < n_followed; j++)
+            seen |= followed[j] == id;
+        if (!seen)
+            followed[n_followed++] = id;
+    }
+    s->plans_followed = n_followed;
+    /* A followed plan the logger never saw (a lost datagram) cannot be
+     * measured: it is counted, and the others still are. */
+    for (int k = 0, j = 0; k < n_followed; k++) {
+        const sv_path *p = find_plan(r, followed[k]);
+        if (p)
+            found[j++] = p;
+        else
+            s->plans_missing++;
+    }
+    n_followed -= s->plans_missing;
+    for (int k = 0; k < n_followed && rc == 0; k++) {
+        const sv_path *p = found[k], *next = k + 1 < n_followed ? found[k + 1] : NULL;
+        double u_end;
+        if (path_pieces(p) < 1) {
+            snprintf(err, errlen, "plan %lld: malformed curve (degree %d, %d control points)",
+                     (long long)p->plan_id, p->degree, p->n_ctrl);
+            rc = -1;
+            break;
+        }
+        if (next)
+            u_end = sv_path_nearest(p, next->start_x, next->start_y, 0);
+        else if (s->arrived)
+            u_end = path_pieces(p);
+        else
+            u_end = sv_path_nearest(p, s->final_x, s->final_y, 0);
+        if (measure_part(p, u_end, &grid, &sum) != 0) {
+            snprintf(err, errlen, "plan %lld: cannot measure its curve", (long long)p->plan_id);
+            rc = -1;
+        }
+    }
+    s->path_length_m = sum.length;
+    s->path_grid_length = sum.grid;
+    s->smoothness = sum.smooth;
+out:
+    free(v);
+    free(followed);
+    free(found);
+    return rc;
+}

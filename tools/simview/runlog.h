@@ -1,0 +1,143 @@
+/*
+ * runlog.h - one simulation run as the LCM traffic recorded it (lcm-logger's
+ * event log), and the figures gadpp-sim reports about it.
+ *
+ * The log is the neutral witness of a run: every process publishes on its
+ * channels and lcm-logger records what crossed the network, stamped with the
+ * logger's own wall clock. sv_run_load decodes every GADPP_* message into the
+ * arrays below; sv_run_stats derives the outcome (arrival, collisions, alerts,
+ * plans, the path the robot actually followed and its measures).
+ *
+ * Ownership: an sv_run owns all its arrays (heap); free with sv_run_free.
+ * Nothing here prints or keeps globals; every function is reentrant on
+ * distinct runs.
+ */
+#ifndef GADPP_SIMVIEW_RUNLOG_H
+#define GADPP_SIMVIEW_RUNLOG_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+/// One robot_state_t.
+typedef struct sv_pose {
+    double t;               ///< simulation seconds (header utime)
+    double x, y, heading;   ///< metres, radians
+    double v;               ///< m/s
+    int status;             ///< GADPP_ROBOT_STATE_T_STATUS_*
+    int collisions;
+    int64_t plan_id;        ///< -1 for none
+} sv_pose;
+
+/// One path_t, with its curve and polyline (owned arrays).
+typedef struct sv_path {
+    int64_t log_us;         ///< logger wall clock, microseconds
+    double t;               ///< simulation seconds (header utime)
+    int64_t plan_id;
+    double plan_ms;         ///< time inside the planner, as the base station measured it
+    double length;          ///< metres, as published
+    double start_x, start_y;
+    int degree, n_ctrl;     ///< composite Bezier: n_ctrl = pieces * degree + 1
+    double *cx, *cy;
+    int n_pts;
+    double *px, *py;
+} sv_path;
+
+/// One alert_t (the events themselves are not kept, only what they say).
+typedef struct sv_alert {
+    int64_t log_us;
+    double t;
+    int32_t sender;
+    int cluster;
+    int n_events;
+    int n_changes;          ///< events other than PRESENT (appeared, moved, ...)
+} sv_alert;
+
+/// Where the ground truth put one obstacle over the run.
+typedef struct sv_track {
+    int id;
+    int shape;              ///< 0 circle, 1 polygon
+    double radius;
+    int n_vertices;
+    double vx[16], vy[16];  ///< polygon vertices relative to the centre
+    int n, cap;
+    double *t, *x, *y;      ///< simulation seconds, metres
+} sv_track;
+
+/// A sensor node as its heartbeats describe it.
+typedef struct sv_node {
+    int id, cluster, head_id, role;
+    double x, y;
+} sv_node;
+
+typedef struct sv_run {
+    sv_pose *poses;  int n_poses, cap_poses;
+    sv_path *paths;  int n_paths, cap_paths;
+    sv_alert *alerts; int n_alerts, cap_alerts;
+    sv_track *tracks; int n_tracks, cap_tracks;
+    sv_node *nodes;  int n_nodes, cap_nodes;
+    long n_events;          ///< events in the log, every channel
+    long n_reports, n_heartbeats, n_truths;
+    long n_undecodable;     ///< GADPP_* events that did not decode
+    long n_other;           ///< events on channels that are not GADPP's
+    int64_t first_us, last_us;  ///< logger clock of the first and last event
+} sv_run;
+
+/// Empties r (all zero). Call once before sv_run_add or sv_run_load.
+void sv_run_init(sv_run *r);
+
+/// Adds one event as lcm-logger recorded it. Messages that do not decode
+/// are counted in n_undecodable, not an error. Returns 0, or -1 when out of
+/// memory or when len is negative (err says which).
+int sv_run_add(sv_run *r, const char *channel, const void *data, int len, int64_t log_us,
+               char *err, size_t errlen);
+
+/// Reads a whole event log. Returns 0, or -1 with err naming the file
+/// (cannot open, not an LCM log, out of memory). r must be initialised.
+int sv_run_load(sv_run *r, const char *path, char *err, size_t errlen);
+
+void sv_run_free(sv_run *r);
+
+/// A sample's middle and tail: nearest-rank median and 95th percentile.
+typedef struct sv_dist {
+    int n;
+    double median, p95, max, mean, sum;
+} sv_dist;
+
+/// Nearest-rank statistics of v[0..n-1] (v is reordered). n = 0 gives all 0.
+sv_dist sv_dist_of(double *v, int n);
+
+/// The outcome of a run as the log shows it.
+typedef struct sv_stats {
+    int arrived;            ///< last robot state says ARRIVED
+    int final_status;       ///< last robot state's status, -1 without states
+    int collisions;         ///< largest collision count reported
+    double t_first, t_last; ///< simulation seconds of the first and last robot state
+    double final_x, final_y;
+    long alerts;            ///< alert messages
+    long alert_changes;     ///< alert events other than PRESENT
+    int plans;              ///< distinct plan ids published
+    int plans_followed;     ///< distinct plan ids the robot reported following
+    int plans_missing;      ///< of those, plans whose path_t the log lacks (not measured)
+    sv_dist plan_ms;        ///< over published plans (path_t.plan_ms)
+    double plan_ms_first;   ///< the first published plan's
+    /* The executed path: each followed plan's curve from its start to where
+     * the next followed plan begins (the last one to its end, or to the
+     * robot's final position when it did not arrive). */
+    double path_length_m;   ///< arc length, metres
+    double path_grid_length;///< the paper's grid length (1 per 4-step, 1.5 per diagonal) in grid_cell_m cells
+    double smoothness;      ///< integral of curvature squared, 1/m (0 for a straight line)
+    double driven_m;        ///< length of the robot's reported trajectory, metres
+} sv_stats;
+
+/// Computes the stats; `grid_cell_m` (> 0) is the cell side for the grid
+/// length. Returns 0, or -1 with err when a published curve is malformed or
+/// too large to measure.
+int sv_run_stats(const sv_run *r, double grid_cell_m, sv_stats *s, char *err, size_t errlen);
+
+/// Parameter u in [0, pieces] of the point of path p's curve nearest (x, y),
+/// searched from u_min on (so a path that loops back is not cut early).
+/// Returns -1 when p has no valid curve.
+double sv_path_nearest(const sv_path *p, double x, double y, double u_min);
+
+#endif /* GADPP_SIMVIEW_RUNLOG_H */

@@ -1,0 +1,24 @@
+/*
+ * runsvg.h - the picture of one run, drawn from its LCM log (runlog.h).
+ */
+#ifndef GADPP_SIMVIEW_RUNSVG_H
+#define GADPP_SIMVIEW_RUNSVG_H
+
+#include <stddef.h>
+
+#include <gadpp_host/scenario.h>
+
+#include "runlog.h"
+
+/// Draws the run to `path` (SVG, px_wide pixels wide): the scenario's map,
+/// the sensor nodes coloured by cluster (heads ringed, as their last
+/// heartbeats said; the scenario's node lines when the log has none), each
+/// obstacle's trajectory from the ground truth with its shape at a few
+/// moments, every published path (older ones fainter, the last one's
+/// control points as dots), the trajectory the robot drove, and a legend
+/// with the figures in `st`. Returns 0, or -1 with err set (unwritable
+/// file). Allocates only inside the call; reentrant.
+int sv_draw_run(const char *path, const gadpp_scenario *scn, const sv_run *r, const sv_stats *st,
+                double px_wide, char *err, size_t errlen);
+
+#endif /* GADPP_SIMVIEW_RUNSVG_H */

@@ -1,0 +1,141 @@
+/*
+ * simmon.c - gadpp-simmon: the live view of a run. Listens on the robot's,
+ * the base station's and the cluster heads' channels and prints one line
+ * every few simulated seconds (sim time, robot position and status, alerts,
+ * plans, collisions) plus one line per new path.
+ *
+ *   gadpp-simmon [--lcm-url URL] [--every S] [--prefix TEXT]
+ *
+ * Runs until SIGINT/SIGTERM. Decodes through runlog.c, the same code that
+ * reads the log afterwards, so the live figures and the summary agree.
+ */
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <lcm/lcm.h>
+
+#include <gadpp_host/channels.h>
+#include <gadpp_host/simclock.h>
+
+#include "gadpp_robot_state_t.h"
+#include "runlog.h"
+
+static volatile sig_atomic_t g_stop;
+static void on_signal(int sig) { (void)sig; g_stop = 1; }
+
+typedef struct mon {
+    sv_run run;
+    double every, next_print;
+    int paths_seen;
+    const char *prefix;
+    int failed;
+} mon;
+
+static const char *status_word(int s)
+{
+    static const char *const w[] = {"waiting", "driving", "holding", "arrived", "stopped"};
+    return s >= 0 && s <= 4 ? w[s] : "?";
+}
+
+static void on_any(const lcm_recv_buf_t *rb, const char *chan, void *user)
+{
+    mon *m = user;
+    char err[128];
+    if (sv_run_add(&m->run, chan, rb->data, (int)rb->data_size, rb->recv_utime, err, sizeof err)) {
+        fprintf(stderr, "gadpp-simmon: %s\n", err);
+        m->failed = 1;
+        g_stop = 1;
+        return;
+    }
+    while (m->paths_seen < m->run.n_paths) {
+        const sv_path *p = &m->run.paths[m->paths_seen++];
+        printf("%s  t=%6.1f s  new path plan %lld: %.1f m, planned in %.0f ms\n", m->prefix, p->t,
+               (long long)p->plan_id, p->length, p->plan_ms);
+    }
+    if (m->run.n_poses > 0) {
+        const sv_pose *p = &m->run.poses[m->run.n_poses - 1];
+        if (p->t >= m->next_print || p->status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED) {
+            if (m->next_print < INFINITY)
+                printf("%s  t=%6.1f s  robot (%6.2f, %6.2f) %-7s  alerts %4d  paths %3d  "
+                       "collisions %d\n", m->prefix, p->t, p->x, p->y, status_word(p->status),
+                       m->run.n_alerts, m->run.n_paths, p->collisions);
+            m->next_print = p->status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED
+                                ? INFINITY : (floor(p->t / m->every) + 1) * m->every;
+        }
+    }
+    fflush(stdout);
+}
+
+int main(int argc, char **argv)
+{
+    static mon m;
+    const char *url = NULL;
+    struct sigaction sa;
+    lcm_t *lcm;
+    int rc = 0;
+
+    m.every = 5;
+    m.prefix = "sim";
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i], *a = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
+            printf("usage: gadpp-simmon [--lcm-url URL] [--every S] [--prefix TEXT]\n");
+            return 0;
+        }
+        if (!a) {
+            fprintf(stderr, "gadpp-simmon: %s needs a value\n", o);
+            return 2;
+        }
+        i++;
+        if (!strcmp(o, "--lcm-url")) {
+            url = a;
+        } else if (!strcmp(o, "--prefix")) {
+            m.prefix = a;
+        } else if (!strcmp(o, "--every")) {
+            char *end;
+            errno = 0;
+            m.every = strtod(a, &end);
+            if (end == a || *end || errno || !(m.every >= 0.1 && m.every <= 3600)) {
+                fprintf(stderr, "gadpp-simmon: --every \"%s\": expected seconds in [0.1, 3600]\n", a);
+                return 2;
+            }
+        } else {
+            fprintf(stderr, "gadpp-simmon: unknown option %s\n", o);
+            return 2;
+        }
+    }
+    sv_run_init(&m.run);
+    if (!url && !getenv("LCM_DEFAULT_URL"))
+        url = GADPP_LCM_URL_DEFAULT;
+    lcm = lcm_create(url);
+    if (!lcm) {
+        fprintf(stderr, "gadpp-simmon: lcm_create failed (is there a multicast route?)\n");
+        return 1;
+    }
+    /* Not the reports and the truth: they are the bulk of the traffic and
+     * the live line does not need them. */
+    lcm_subscribe(lcm, GADPP_CHAN_ROBOT_STATE, on_any, &m);
+    lcm_subscribe(lcm, GADPP_CHAN_PATH, on_any, &m);
+    lcm_subscribe(lcm, GADPP_CHAN_ALERT, on_any, &m);
+
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    while (!g_stop)
+        if (lcm_handle_timeout(lcm, 200) < 0) {
+            if (!g_stop) {
+                fprintf(stderr, "gadpp-simmon: lcm_handle failed\n");
+                rc = 1;
+            }
+            break;
+        }
+    lcm_destroy(lcm);
+    sv_run_free(&m.run);
+    return rc || m.failed;
+}

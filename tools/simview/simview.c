@@ -1,0 +1,182 @@
+/*
+ * simview.c - gadpp-simview: reads a run's LCM event log, draws it, writes
+ * its summary and says whether it passed.
+ *
+ *   gadpp-simview --log FILE --scenario FILE [--svg OUT.svg] [--summary OUT.json]
+ *                 [--bs-summary F] [--robot-summary F] [--seed N] [--speedup K]
+ *                 [--hosts N] [--grid-cell M] [--max-latency-ms MS]
+ *                 [--min-replans N] [--min-alerts N] [--quiet]
+ *
+ * --min-replans defaults to 1 when the scenario's obstacles move or hide,
+ * else to none.
+ *
+ * Exit status: 0 the run passed every check, 1 it failed one (each reason is
+ * printed), 2 bad arguments or an unreadable log, scenario or output.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gadpp_host/scenario.h>
+
+#include "runlog.h"
+#include "runsvg.h"
+#include "summary.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: gadpp-simview --log FILE --scenario FILE [--svg OUT.svg] [--summary OUT.json]\n"
+               "         [--bs-summary F] [--robot-summary F] [--seed N] [--speedup K] [--hosts N]\n"
+               "         [--grid-cell M] [--max-latency-ms MS] [--min-replans N] [--min-alerts N]\n"
+               "         [--quiet]\n");
+}
+
+static int parse_num(const char *opt, const char *s, double lo, double hi, double *out)
+{
+    char *end;
+    errno = 0;
+    *out = strtod(s, &end);
+    if (end == s || *end || errno || !isfinite(*out) || *out < lo || *out > hi) {
+        fprintf(stderr, "gadpp-simview: %s \"%s\": expected a number in [%g, %g]\n", opt, s, lo, hi);
+        return -1;
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    const char *log_path = NULL, *scn_path = NULL, *svg = NULL, *out = NULL, *bs = NULL,
+               *robot = NULL;
+    double seed = 0, speedup = 1, hosts = 1, cell = 1, v;
+    int quiet = 0, rc = 2, n_why = 0, have_scn = 0, replans_given = 0;
+    sv_limits lim;
+    sv_run run;
+    sv_stats st;
+    sv_external ext;
+    sv_meta meta;
+    gadpp_scenario scn;
+    char err[512], warn[600];
+    char why[SV_MAX_FAILURES][SV_FAILURE_LEN];
+
+    memset(&lim, 0, sizeof lim);
+    sv_run_init(&run);
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i], *a = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
+            usage(stdout);
+            return 0;
+        }
+        if (!strcmp(o, "--quiet")) {
+            quiet = 1;
+            continue;
+        }
+        if (!a) {
+            fprintf(stderr, "gadpp-simview: %s needs a value\n", o);
+            usage(stderr);
+            return 2;
+        }
+        i++;
+        if (!strcmp(o, "--log")) log_path = a;
+        else if (!strcmp(o, "--scenario")) scn_path = a;
+        else if (!strcmp(o, "--svg")) svg = a;
+        else if (!strcmp(o, "--summary")) out = a;
+        else if (!strcmp(o, "--bs-summary")) bs = a;
+        else if (!strcmp(o, "--robot-summary")) robot = a;
+        else if (!strcmp(o, "--seed")) { if (parse_num(o, a, 0, 4294967295.0, &seed)) return 2; }
+        else if (!strcmp(o, "--speedup")) { if (parse_num(o, a, 1e-3, 1e4, &speedup)) return 2; }
+        else if (!strcmp(o, "--hosts")) { if (parse_num(o, a, 1, 64, &hosts)) return 2; }
+        else if (!strcmp(o, "--grid-cell")) { if (parse_num(o, a, 1e-3, 1e3, &cell)) return 2; }
+        else if (!strcmp(o, "--max-latency-ms")) {
+            if (parse_num(o, a, 1e-3, 1e9, &v)) return 2;
+            lim.max_latency_ms = v;
+        } else if (!strcmp(o, "--min-replans")) {
+            if (parse_num(o, a, -1, 1e6, &v)) return 2;
+            lim.min_replans = (int)v;
+            replans_given = 1;
+        } else if (!strcmp(o, "--min-alerts")) {
+            if (parse_num(o, a, -1, 1e9, &v)) return 2;
+            lim.min_alerts = (int)v;
+        } else {
+            fprintf(stderr, "gadpp-simview: unknown option %s\n", o);
+            usage(stderr);
+            return 2;
+        }
+    }
+    if (!log_path || !scn_path) {
+        fprintf(stderr, "gadpp-simview: --log and --scenario are required\n");
+        usage(stderr);
+        return 2;
+    }
+    if (gadpp_scenario_load(scn_path, &scn, err, sizeof err) != 0) {
+        fprintf(stderr, "gadpp-simview: %s\n", err);
+        return 2;
+    }
+    have_scn = 1;
+    if (!replans_given) {
+        /* Obstacles that move, hide or reappear must make the base station
+         * replan at least once; a static field may be right the first time. */
+        int dynamic = 0;
+        for (int i = 0; i < scn.n_obstacles; i++)
+            dynamic |= scn.obstacles[i].n_waypoints > 1 || scn.obstacles[i].n_hidden > 0;
+        lim.min_replans = dynamic ? 1 : -1;
+    }
+    if (sv_run_load(&run, log_path, err, sizeof err) != 0) {
+        fprintf(stderr, "gadpp-simview: %s\n", err);
+        goto done;
+    }
+    if (sv_run_stats(&run, cell, &st, err, sizeof err) != 0) {
+        fprintf(stderr, "gadpp-simview: %s: %s\n", log_path, err);
+        goto done;
+    }
+    sv_external_load(&ext, bs, robot, warn, sizeof warn);
+    if (warn[0])
+        fprintf(stderr, "gadpp-simview: %s\n", warn);
+    n_why = sv_check(&st, &ext, &lim, speedup, why);
+
+    if (svg && sv_draw_run(svg, &scn, &run, &st, 900, err, sizeof err) != 0) {
+        fprintf(stderr, "gadpp-simview: %s\n", err);
+        goto done;
+    }
+    memset(&meta, 0, sizeof meta);
+    meta.scenario = scn.name;
+    meta.scenario_file = scn_path;
+    meta.seed = (long)seed;
+    meta.speedup = speedup;
+    meta.hosts = (int)hosts;
+    meta.log_path = log_path;
+    meta.svg_path = svg;
+    meta.grid_cell_m = cell;
+    if (out) {
+        FILE *f = fopen(out, "w");
+        int bad = !f || sv_summary_write(f, &meta, &run, &st, &ext, why, n_why) != 0;
+        if (f && fclose(f) != 0)
+            bad = 1;
+        if (bad) {
+            fprintf(stderr, "gadpp-simview: cannot write %s: %s\n", out, strerror(errno));
+            goto done;
+        }
+    }
+    if (!quiet) {
+        printf("run: %s, %s, %d collision(s), %.1f s simulated; %ld alerts, %d plans "
+               "(%d followed)\n", scn.name, st.arrived ? "arrived" : "did NOT arrive", st.collisions,
+               st.t_last - st.t_first, st.alerts, st.plans, st.plans_followed);
+        printf("run: path %.2f m (%.1f grid cells of %g m), smoothness %.4g /m, driven %.2f m; "
+               "plan %.1f ms median, first %.1f ms\n", st.path_length_m, st.path_grid_length, cell,
+               st.smoothness, st.driven_m, st.plan_ms.median, st.plan_ms_first);
+        if (ext.have_bs)
+            printf("run: alert -> path %.0f ms median, %.0f ms p95 (wall; %d samples); "
+                   "%ld planner runs, %ld failed\n", ext.latency_sim_ms.median / speedup,
+                   ext.latency_sim_ms.p95 / speedup, ext.latency_sim_ms.n, ext.planner_runs,
+                   ext.plan_failed);
+    }
+    for (int i = 0; i < n_why; i++)
+        printf("FAIL: %s\n", why[i]);
+    rc = n_why ? 1 : 0;
+done:
+    sv_run_free(&run);
+    if (have_scn)
+        gadpp_scenario_free(&scn);
+    return rc;
+}

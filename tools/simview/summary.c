@@ -1,0 +1,211 @@
+/*
+ * summary.c - a run's verdict and summary.json (see summary.h).
+ */
+#include "summary.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <string.h>
+
+#include <gadpp_host/json.h>
+
+#include "gadpp_robot_state_t.h"
+
+static double num(const gadpp_json *o, const char *key, double dflt)
+{
+    const gadpp_json *v = o ? gadpp_json_get(o, key) : NULL;
+    return v && v->type == GADPP_JSON_NUMBER ? v->number : dflt;
+}
+
+static sv_dist dist(const gadpp_json *o, const char *key)
+{
+    const gadpp_json *d = o ? gadpp_json_get(o, key) : NULL;
+    sv_dist r;
+    memset(&r, 0, sizeof r);
+    if (!d || d->type != GADPP_JSON_OBJECT)
+        return r;
+    r.n = (int)num(d, "n", 0);
+    r.median = num(d, "median", 0);
+    r.p95 = num(d, "p95", 0);
+    r.max = num(d, "max", 0);
+    r.mean = num(d, "mean", 0);
+    r.sum = r.mean * r.n;
+    return r;
+}
+
+static void copy_str(char *dst, size_t cap, const gadpp_json *o, const char *key)
+{
+    const gadpp_json *v = gadpp_json_get(o, key);
+    snprintf(dst, cap, "%s", v && v->type == GADPP_JSON_STRING ? v->string : "");
+}
+
+void sv_external_load(sv_external *x, const char *bs_json, const char *robot_json, char *warn,
+                      size_t warnlen)
+{
+    gadpp_json *j = NULL;
+    char err[256];
+    size_t used = 0;
+
+    memset(x, 0, sizeof *x);
+    if (warnlen)
+        warn[0] = '\0';
+    if (bs_json) {
+        if (gadpp_json_load(bs_json, &j, err, sizeof err) == 0 && j->type == GADPP_JSON_OBJECT) {
+            const gadpp_json *msgs = gadpp_json_get(j, "messages");
+            x->have_bs = 1;
+            x->planner_runs = (long)num(j, "replans", 0);
+            x->plan_failed = (long)num(j, "plan_failed", 0);
+            x->published = (long)num(j, "published", 0);
+            x->alerts_applied = (long)num(msgs, "alerts", 0);
+            x->latency_sim_ms = dist(j, "latency_ms");
+            x->bs_plan_ms = dist(j, "plan_ms");
+        } else {
+            used += (size_t)snprintf(warn + used, warnlen - used, "base station summary: %s; ",
+                                     j ? "not a JSON object" : err);
+        }
+        gadpp_json_free(j);
+        j = NULL;
+    }
+    if (robot_json && used < warnlen) {
+        if (gadpp_json_load(robot_json, &j, err, sizeof err) == 0 && j->type == GADPP_JSON_OBJECT) {
+            const gadpp_json *a = gadpp_json_get(j, "arrived");
+            x->have_robot = 1;
+            x->arrived = a && a->type == GADPP_JSON_BOOL && a->boolean;
+            x->collisions = (int)num(j, "collisions", 0);
+            x->time_s = num(j, "time_s", 0);
+            x->distance_m = num(j, "distance_m", 0);
+            copy_str(x->status, sizeof x->status, j, "status");
+            copy_str(x->reason, sizeof x->reason, j, "reason");
+        } else {
+            snprintf(warn + used, warnlen - used, "robot summary: %s",
+                     j ? "not a JSON object" : err);
+        }
+        gadpp_json_free(j);
+    }
+}
+
+static int fail(char why[SV_MAX_FAILURES][SV_FAILURE_LEN], int n, const char *fmt, ...)
+{
+    va_list ap;
+    if (n >= SV_MAX_FAILURES)
+        return n;
+    va_start(ap, fmt);
+    vsnprintf(why[n], SV_FAILURE_LEN, fmt, ap);
+    va_end(ap);
+    return n + 1;
+}
+
+static const char *status_name(int st)
+{
+    switch (st) {
+    case GADPP_ROBOT_STATE_T_STATUS_WAITING: return "waiting";
+    case GADPP_ROBOT_STATE_T_STATUS_DRIVING: return "driving";
+    case GADPP_ROBOT_STATE_T_STATUS_HOLDING: return "holding";
+    case GADPP_ROBOT_STATE_T_STATUS_ARRIVED: return "arrived";
+    case GADPP_ROBOT_STATE_T_STATUS_STOPPED: return "stopped";
+    default: return "unknown (no robot state logged)";
+    }
+}
+
+int sv_check(const sv_stats *s, const sv_external *x, const sv_limits *lim, double speedup,
+             char why[SV_MAX_FAILURES][SV_FAILURE_LEN])
+{
+    int n = 0;
+    double max_lat = lim->max_latency_ms > 0 ? lim->max_latency_ms : 2000;
+    int min_alerts = lim->min_alerts == 0 ? 1 : lim->min_alerts;
+    int replans = s->plans > 0 ? s->plans - 1 : 0;
+
+    if (!x->have_robot)
+        n = fail(why, n, "the robot wrote no summary (did it crash or never start?)");
+    if (!x->have_bs)
+        n = fail(why, n, "the base station wrote no summary (did it crash or never start?)");
+    if (!s->arrived)
+        n = fail(why, n, "the robot did not reach the goal: last state %s at (%.2f, %.2f), t = %.1f s%s%s",
+                 status_name(s->final_status), s->final_x, s->final_y, s->t_last,
+                 x->have_robot && x->reason[0] ? ": " : "", x->have_robot ? x->reason : "");
+    else if (x->have_robot && !x->arrived)
+        n = fail(why, n, "the log says arrived but the robot's summary does not (%s)", x->reason);
+    if (s->collisions > 0 || (x->have_robot && x->collisions > 0))
+        n = fail(why, n, "%d collision(s)", s->collisions > x->collisions ? s->collisions : x->collisions);
+    if (min_alerts > 0 && s->alerts < min_alerts)
+        n = fail(why, n, "%ld alert(s) on the network, expected at least %d (is the sensor field up?)",
+                 s->alerts, min_alerts);
+    if (s->plans < 1)
+        n = fail(why, n, "no path was published");
+    if (lim->min_replans > 0 && replans < lim->min_replans)
+        n = fail(why, n, "%d replan(s) published, expected at least %d", replans, lim->min_replans);
+    if (x->have_bs && min_alerts > 0 && x->alerts_applied < 1)
+        n = fail(why, n, "the base station applied no alert");
+    if (x->have_bs && x->latency_sim_ms.n > 0 && speedup > 0 &&
+        x->latency_sim_ms.p95 / speedup > max_lat)
+        n = fail(why, n, "alert -> path latency p95 %.0f ms (wall) over the bound %.0f ms",
+                 x->latency_sim_ms.p95 / speedup, max_lat);
+    if (s->plans_missing > 0)
+        n = fail(why, n, "%d followed plan(s) missing from the log (lost datagrams?)", s->plans_missing);
+    return n;
+}
+
+static void jstr(FILE *f, const char *s)
+{
+    gadpp_json_write_string(f, s ? s : "");
+}
+
+static void jdist(FILE *f, const char *key, const sv_dist *d, double scale, const char *extra)
+{
+    fprintf(f, "  \"%s\": {\"n\": %d, \"median\": %.3f, \"p95\": %.3f, \"max\": %.3f, \"mean\": %.3f%s},\n",
+            key, d->n, d->median * scale, d->p95 * scale, d->max * scale, d->mean * scale,
+            extra ? extra : "");
+}
+
+int sv_summary_write(FILE *f, const sv_meta *m, const sv_run *r, const sv_stats *s,
+                     const sv_external *x, char why[][SV_FAILURE_LEN], int n_why)
+{
+    char extra[128];
+    double k = m->speedup > 0 ? m->speedup : 1;
+    int replans = s->plans > 0 ? s->plans - 1 : 0;
+    fprintf(f, "{\n  \"scenario\": ");
+    jstr(f, m->scenario);
+    fprintf(f, ",\n  \"scenario_file\": ");
+    jstr(f, m->scenario_file);
+    fprintf(f, ",\n  \"seed\": %ld,\n  \"speedup\": %g,\n  \"hosts\": %d,\n", m->seed, m->speedup,
+            m->hosts);
+    fprintf(f, "  \"passed\": %s,\n  \"failures\": [", n_why ? "false" : "true");
+    for (int i = 0; i < n_why; i++) {
+        fputs(i ? ", " : "", f);
+        jstr(f, why[i]);
+    }
+    fprintf(f, "],\n  \"arrived\": %s,\n  \"collisions\": %d,\n", s->arrived ? "true" : "false",
+            s->collisions > x->collisions ? s->collisions : x->collisions);
+    fprintf(f, "  \"robot_status\": ");
+    jstr(f, x->have_robot ? x->status : status_name(s->final_status));
+    fprintf(f, ",\n  \"robot_reason\": ");
+    jstr(f, x->reason);
+    fprintf(f, ",\n  \"time_s\": %.3f,\n", x->have_robot ? x->time_s : s->t_last - s->t_first);
+    fprintf(f, "  \"alerts\": %ld,\n  \"alert_changes\": %ld,\n  \"alerts_applied\": %ld,\n", s->alerts,
+            s->alert_changes, x->alerts_applied);
+    fprintf(f, "  \"replans\": %d,\n  \"plans\": %d,\n  \"plans_followed\": %d,\n", replans, s->plans,
+            s->plans_followed);
+    fprintf(f, "  \"planner_runs\": %ld,\n  \"plan_failed\": %ld,\n", x->planner_runs, x->plan_failed);
+    /* Latency as the base station measured it, alert stamp to path stamp on
+     * the shared clock; wall = simulation / speed-up. */
+    jdist(f, "alert_to_path_ms", &x->latency_sim_ms, 1.0 / k, ", \"clock\": \"wall\"");
+    jdist(f, "alert_to_path_sim_ms", &x->latency_sim_ms, 1.0, NULL);
+    snprintf(extra, sizeof extra, ", \"first\": %.3f, \"total\": %.3f", s->plan_ms_first,
+             s->plan_ms.sum);
+    jdist(f, "plan_ms", &s->plan_ms, 1.0, extra);
+    snprintf(extra, sizeof extra, ", \"total\": %.3f", x->bs_plan_ms.sum);
+    jdist(f, "planner_run_ms", &x->bs_plan_ms, 1.0, extra);
+    fprintf(f, "  \"path_length\": %.3f,\n  \"path_length_grid\": %.2f,\n  \"grid_cell_m\": %g,\n",
+            s->path_length_m, s->path_grid_length, m->grid_cell_m);
+    fprintf(f, "  \"smoothness\": %.6g,\n  \"driven_m\": %.3f,\n", s->smoothness, s->driven_m);
+    fprintf(f, "  \"log\": {\"file\": ");
+    jstr(f, m->log_path);
+    fprintf(f, ", \"events\": %ld, \"robot_states\": %d, \"paths\": %d, \"truths\": %ld, "
+               "\"reports\": %ld, \"heartbeats\": %ld, \"undecodable\": %ld, \"other\": %ld},\n",
+            r->n_events, r->n_poses, r->n_paths, r->n_truths, r->n_reports, r->n_heartbeats,
+            r->n_undecodable, r->n_other);
+    fprintf(f, "  \"picture\": ");
+    jstr(f, m->svg_path);
+    fprintf(f, "\n}\n");
+    return ferror(f) ? -1 : 0;
+}

@@ -1,0 +1,72 @@
+/*
+ * summary.h - a run's verdict and its summary.json: what the log shows
+ * (runlog.h) joined with what the base station and the robot said about
+ * themselves in their own JSON summaries.
+ *
+ * Units: times in milliseconds as named (sim = simulation time, wall = the
+ * machine's clock; they differ by the run's speed-up), lengths in metres.
+ * No globals; reentrant.
+ */
+#ifndef GADPP_SIMVIEW_SUMMARY_H
+#define GADPP_SIMVIEW_SUMMARY_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "runlog.h"
+
+/// What the processes reported at exit. have_* is 0 when a summary was not
+/// given or could not be read (the process died, or never started).
+typedef struct sv_external {
+    int have_bs, have_robot;
+    /* base station */
+    long planner_runs, plan_failed, published, alerts_applied;
+    sv_dist latency_sim_ms;     ///< head's alert stamp -> path stamp, simulation ms
+    sv_dist bs_plan_ms;         ///< every planner run, wall ms
+    /* robot */
+    int arrived, collisions;
+    double time_s, distance_m;
+    char status[32];
+    char reason[160];
+} sv_external;
+
+/// Reads the two summaries (either path may be NULL). A path that is given
+/// but unreadable or malformed leaves its have_* at 0 and puts the reason
+/// in warn (the run's verdict then says the process gave no summary).
+void sv_external_load(sv_external *x, const char *bs_json, const char *robot_json, char *warn,
+                      size_t warnlen);
+
+/// What a run must show to pass. Zero fields take the defaults noted.
+typedef struct sv_limits {
+    double max_latency_ms;  ///< p95 of alert -> path, wall ms (0: 2000)
+    int min_replans;        ///< new paths after the first (0: none required; < 0: none)
+    int min_alerts;         ///< alert messages (0: 1; < 0: none required)
+} sv_limits;
+
+#define SV_MAX_FAILURES 16
+#define SV_FAILURE_LEN 200
+
+/// Checks the outcome: arrival, zero collisions, alerts received, replans
+/// made, latency within the bound, the processes' own reports present and
+/// agreeing with the log. Writes one sentence per failure into why and
+/// returns how many (0: the run passed).
+int sv_check(const sv_stats *s, const sv_external *x, const sv_limits *lim, double speedup,
+             char why[SV_MAX_FAILURES][SV_FAILURE_LEN]);
+
+/// Identity of the run, copied into the summary as given.
+typedef struct sv_meta {
+    const char *scenario;       ///< scenario name
+    const char *scenario_file;
+    long seed;
+    double speedup;
+    int hosts;                  ///< network namespaces the processes ran in
+    const char *log_path, *svg_path;
+    double grid_cell_m;
+} sv_meta;
+
+/// Writes summary.json (one key per line at the top level, so shell
+/// scripts can read a value with grep). Returns 0 or -1 on a write error.
+int sv_summary_write(FILE *f, const sv_meta *m, const sv_run *r, const sv_stats *s,
+                     const sv_external *x, char why[][SV_FAILURE_LEN], int n_why);
+
+#endif /* GADPP_SIMVIEW_SUMMARY_H */
