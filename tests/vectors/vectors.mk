@@ -41,6 +41,15 @@ $(VEC_HOST): $(BUILD)/host/tests/vectors/vectors.o $(BUILD)/host/tests/vectors/m
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ -lm
 
+# The same program under ASan and UBSan at -O1: undefined behaviour in the
+# core or here would make results compiler-dependent, so it runs too, and
+# must print the same lines.
+VEC_SAN := $(BUILD)/san/vectors
+$(VEC_SAN): $(VEC_DIR)/vectors.c $(VEC_DIR)/measure_none.c $(VEC_HAVE) $(LIB_SAN)
+	@mkdir -p $(@D)
+	$(CC) $(CORE_WARN) -O1 -g $(SAN) $(LIB_FPFLAGS) -fno-tree-vectorize $(REAL_DEF) -Ilib/include \
+	  $(VEC_DEFS) -o $@ $(VEC_DIR)/vectors.c $(VEC_DIR)/measure_none.c $(LIB_SAN) -lm
+
 $(BUILD)/cortex-m4/tests/vectors/%.o: $(VEC_DIR)/%.c $(VEC_HAVE)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(VEC_M4_CFLAGS) $(DEPFLAGS) -c $< -o $@
@@ -59,7 +68,7 @@ $(VEC_M4): $(VEC_M4_OBJS) $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LD)
 # glibc and newlib and that no object holds a fused multiply-add, then runs
 # both and compares every line but the "info" ones; the QEMU run's wall
 # time goes on the last line.
-test-qemu: $(VEC_HOST) $(VEC_M4)
+test-qemu: $(VEC_HOST) $(VEC_SAN) $(VEC_M4)
 	@mkdir -p $(VEC_OUT)
 	@$(VEC_DIR)/check_libcalls.sh arm-none-eabi-nm $(LIB_M4)
 	@$(VEC_DIR)/check_libcalls.sh nm $(LIB_HOST)
@@ -76,6 +85,12 @@ test-qemu: $(VEC_HOST) $(VEC_M4)
 	    99) echo "test-qemu: the target faulted (see above)"; exit 1;; \
 	    *) echo "test-qemu: target vectors exited $$rc"; exit 1;; esac
 	@$(VEC_DIR)/compare.sh $(VEC_OUT)/host.txt $(VEC_OUT)/m4.txt
+	@rc=0; $(VEC_SAN) > $(VEC_OUT)/san.txt || rc=$$?; \
+	  [ $$rc -eq 0 ] || { echo "test-qemu: the sanitized host vectors exited $$rc"; exit 1; }
+	@cmp -s $(VEC_OUT)/host.txt $(VEC_OUT)/san.txt || \
+	  { echo "test-qemu: the ASan+UBSan -O1 host build prints other lines than the -O2 one:"; \
+	    diff $(VEC_OUT)/host.txt $(VEC_OUT)/san.txt | head -n 20; exit 1; }
+	@echo "test-qemu: the ASan+UBSan -O1 host build ran clean and printed the same lines"
 	@echo "test-qemu: QEMU run $$(cat $(VEC_OUT)/m4.seconds) s wall"
 
 vectors-m4-size: $(VEC_M4)
