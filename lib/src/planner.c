@@ -181,7 +181,8 @@ void gadpp_planner_default_config(gadpp_planner_config *cfg, gadpp_mode mode)
     cfg->min_spacing = GADPP_REAL(0.0);   /* 2 cells, known once the field is */
     cfg->robot_radius = GADPP_REAL(0.0);
     cfg->max_curvature = GADPP_REAL(0.0);
-    cfg->max_control_points = mode == GADPP_MODE_PAPER ? 8 : DEFAULT_MAX_CTRL;
+    /* Default mode: 0 = by field size, see resolve_size. */
+    cfg->max_control_points = mode == GADPP_MODE_PAPER ? 8 : 0;
     cfg->max_evaluations = 0;
     cfg->stall_generations = 20;
     cfg->obstacle_mask = GADPP_CELL_OBSTACLE;
@@ -203,7 +204,7 @@ static void resolve(gadpp_planner_config *out, const gadpp_planner_config *cfg)
         out->crossover = d.crossover;
     if (out->mutation == GADPP_REAL(0.0))
         out->mutation = d.mutation;
-    if (out->max_control_points == 0)
+    if (out->max_control_points == 0 && out->mode == GADPP_MODE_PAPER)
         out->max_control_points = d.max_control_points;
     if (out->stall_generations == 0)
         out->stall_generations = d.stall_generations;
@@ -228,12 +229,24 @@ int gadpp_planner_check_config(const gadpp_planner_config *cfg)
         return GADPP_ERR_INVAL;
     if (!nonneg(c.min_spacing) || !nonneg(c.robot_radius) || !nonneg(c.max_curvature))
         return GADPP_ERR_INVAL;
-    if (c.max_control_points < 1
+    if (c.max_control_points < 0
         || c.max_control_points > (c.mode == GADPP_MODE_PAPER ? PAPER_MAX_CTRL : DEFAULT_MAX_CTRL))
         return GADPP_ERR_INVAL;
     if (c.max_evaluations < 0 || c.stall_generations < 0 || c.open_list_max < 0 || c.piece_cache < 0)
         return GADPP_ERR_INVAL;
     return 0;
+}
+
+/* Default mode, max_control_points 0: 84 on fields up to 65536 cells (a
+ * 100 x 100 field then plans in under 40 KB), else as many as a result can
+ * hold, since a 512 x 512 maze has routes with ~500 turns. */
+static void resolve_size(gadpp_planner_config *c, int width, int height)
+{
+    if (c->max_control_points == 0) {
+        size_t cells = (size_t)width * (size_t)height;
+        int small = DEFAULT_MAX_CTRL < 84 ? DEFAULT_MAX_CTRL : 84;
+        c->max_control_points = cells <= 65536u ? small : DEFAULT_MAX_CTRL;
+    }
 }
 
 static size_t align8(size_t n) { return (n + 7u) & ~(size_t)7u; }
@@ -304,6 +317,7 @@ size_t gadpp_planner_workspace_size(const gadpp_planner_config *cfg, int width, 
     if (gadpp_planner_check_config(cfg) != 0 || width <= 0 || height <= 0)
         return 0;
     resolve(&c, cfg);
+    resolve_size(&c, width, height);
     n = (size_t)width * (size_t)height;
     total = align8(sizeof(plan_ctx));
     if (c.robot_radius > GADPP_REAL(0.0))
@@ -1297,6 +1311,7 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
     c = (plan_ctx *)take(&cv, sizeof *c);
     gadpp_memset(c, 0, sizeof *c);
     resolve(&c->cfg, cfg);
+    resolve_size(&c->cfg, field->width, field->height);
     c->width = field->width;
     c->height = field->height;
     c->res = field->resolution;

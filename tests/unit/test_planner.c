@@ -647,6 +647,56 @@ static void test_degenerate(void **state)
     assert_true(result.length > 0.0f);
 }
 
+/* A MovingAI maze, 512 x 512 cells with corridors 4 cells wide: a route with
+ * over a hundred turns, planned with the default config. */
+static uint8_t maze_cells[512 * 512];
+
+static void test_movingai_maze(void **state)
+{
+    char path[512], line[1024];
+    FILE *fp;
+    gadpp_field f;
+    gadpp_planner_config c;
+    int w = 0, h = 0, y = 0, x, rc;
+    gadpp_vec2 s, g;
+    (void)state;
+    snprintf(path, sizeof path, "%s/maps/movingai/maze512-4-0.map", GADPP_SRC_ROOT);
+    fp = fopen(path, "r");
+    assert_non_null(fp);
+    while (fgets(line, sizeof line, fp)) {
+        if (sscanf(line, "height %d", &h) == 1 || sscanf(line, "width %d", &w) == 1)
+            continue;
+        if (strncmp(line, "map", 3) == 0)
+            break;
+    }
+    assert_int_equal(w, 512);
+    assert_int_equal(h, 512);
+    assert_int_equal(gadpp_field_init(&f, maze_cells, sizeof maze_cells, w, h, 1.0f, v2(0, 0)), 0);
+    while (y < h && fgets(line, sizeof line, fp)) {
+        for (x = 0; x < w; x++)
+            if (line[x] != '.')
+                gadpp_field_set(&f, x, y, GADPP_CELL_STATIC);
+        y++;
+    }
+    fclose(fp);
+    /* maze512-4-0.map.scen, bucket 178: (104,252) -> (314,382), octile
+     * optimum 715.772 cells; any-angle paths are shorter. */
+    s = v2(104.5f, 252.5f);
+    g = v2(314.5f, 382.5f);
+    gadpp_planner_default_config(&c, GADPP_MODE_DEFAULT);
+    rc = plan(&c, &f, s, g, &result);
+    if (GADPP_PLAN_MAX_CTRL < 1024) {
+        /* A 256-point result cannot hold this route's turns: honest failure. */
+        assert_int_equal(rc, GADPP_ERR_NOPATH);
+        return;
+    }
+    assert_int_equal(rc, 0);
+    check_path(&result, &f, 0.0f);
+    printf("    maze512-4-0: length %.1f (octile optimum 715.8), %d control points\n",
+           (double)result.length, result.n_ctrl);
+    assert_true(result.length < 715.8f);
+}
+
 /* The microcontroller case: 100 x 100 cells, P = 32. */
 static void test_workspace_size(void **state)
 {
@@ -683,6 +733,7 @@ int main(void)
         cmocka_unit_test(test_replan_from_pose),
         cmocka_unit_test(test_budgets),
         cmocka_unit_test(test_degenerate),
+        cmocka_unit_test(test_movingai_maze),
         cmocka_unit_test(test_workspace_size),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;

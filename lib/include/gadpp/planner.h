@@ -25,9 +25,17 @@
 #include "field.h"
 #include "rng.h"
 
-/// Most control points a result can hold (composite curves included).
+/// Most control points a result can hold (composite curves included); a
+/// default-mode result uses 3 per selected cell, plus 4. A result is 8 bytes
+/// per point (float), so the default is 256 on ARM targets and 2048
+/// elsewhere, which holds a route with ~680 turns (a 512 x 512 maze). Define
+/// it the same for the library and its users.
 #ifndef GADPP_PLAN_MAX_CTRL
+#if defined(__arm__) || defined(__thumb__) || defined(__ARM_ARCH)
 #define GADPP_PLAN_MAX_CTRL 256
+#else
+#define GADPP_PLAN_MAX_CTRL 2048
+#endif
 #endif
 
 typedef enum gadpp_mode {
@@ -47,7 +55,10 @@ typedef struct gadpp_planner_config {
     uint32_t seed;             ///< random seed (0 is a valid seed)
     gadpp_real robot_radius;   ///< metres; obstacles are inflated by this [0]
     gadpp_real max_curvature;  ///< 1/m; 0 = unlimited [0]
-    int max_control_points;    ///< selected cells per chromosome [paper 8 (<= 61), default 84 (<= 84)]
+    /// Selected cells per chromosome: paper mode [8], at most 61; default
+    /// mode at most (GADPP_PLAN_MAX_CTRL-1)/3 - 1 (84 or 681), [0 = 84 on
+    /// fields up to 65536 cells, the most allowed on larger ones].
+    int max_control_points;
     long max_evaluations;      ///< fitness evaluations at most; 0 = unlimited
     int stall_generations;     ///< stop after this many generations without improvement [20]
     uint8_t obstacle_mask;     ///< cell bits that block [GADPP_CELL_OBSTACLE]
