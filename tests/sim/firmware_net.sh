@@ -62,6 +62,17 @@ nodes=0; mal=0; ver=0; rep=0; inv=0
 for f in "$OUT"/stats/node-*.stats; do
     nodes=$((nodes+1))
     m=$(get rx_malformed "$f"); v=$(get rx_bad_version "$f"); r=$(get rx_replayed "$f")
+    # a replay is caught by the original sender's cluster-mates (the sender
+    # itself ignores its own id); everyone else skips it as foreign
+    id=$(get id "$f"); cl=$(get cluster "$f"); want=0
+    while read -r sid spid scl; do
+        [ "$scl" = "$cl" ] && [ "$sid" != "$id" ] || continue
+        n=$(get "replay_from_$sid" "$OUT/inject.txt"); want=$((want + ${n:-0}))
+    done < "$OUT/pids"
+    if [ "$r" != "$want" ]; then
+        echo "firmware_net: FAIL: $(basename "$f"): $r replays caught, $want injected from its cluster"
+        fail=1
+    fi
     mal=$((mal+m)); ver=$((ver+v)); rep=$((rep+r)); inv=$((inv+$(get rx_invalid "$f")))
     if [ "$m" != "$inj_mal" ] || [ "$v" != "$inj_ver" ]; then
         echo "firmware_net: FAIL: $(basename "$f"): malformed $m (injected $inj_mal), bad version $v (injected $inj_ver)"
@@ -72,5 +83,7 @@ echo "firmware_net: $nodes nodes reported; dropped and counted: malformed $mal, 
      "replayed $rep, invalid $inv (each node: malformed $inj_mal, version $inj_ver)"
 [ "$nodes" -eq 15 ] || { echo "firmware_net: FAIL: expected 15 surviving nodes' stats, got $nodes"; fail=1; }
 [ "$rep" -gt 0 ] || { echo "firmware_net: FAIL: no replay was detected"; fail=1; }
+[ $fail -eq 0 ] && echo "firmware_net: every surviving node counted exactly the malformed, bad-version and" \
+     "replayed frames injected (replays: those of its own cluster)"
 if [ $rc_check -ne 0 ] || [ $fail -ne 0 ]; then echo "firmware_net: FAILED (logs in $OUT)"; exit 1; fi
 echo "firmware_net: passed"

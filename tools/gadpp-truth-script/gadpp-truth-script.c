@@ -15,8 +15,9 @@
  * 1), cycling through five kinds: random bytes, a valid type hash with too
  * few bytes after it, a captured real message truncated, a captured
  * message with header.version bumped, and an exact replay of a captured
- * message. The counts of each kind go to stderr and to --stats as
- * key=value lines, so a test can compare them with the nodes' counters.
+ * message. The counts of each kind (and of replays per original sender) go
+ * to stderr and to --stats as key=value lines, so a test can compare them
+ * with the nodes' counters.
  */
 #include <errno.h>
 #include <signal.h>
@@ -50,6 +51,7 @@ typedef struct injector {
     int n;                  /* total captured */
     unsigned long long rng;
     long random_bytes, short_hash, truncated, bad_version, replayed;
+    long replay_from[1000];     /* replays by original sender id */
 } injector;
 
 static unsigned rnd(injector *in)
@@ -62,19 +64,22 @@ static unsigned rnd(injector *in)
 }
 
 /* Our own injections loop back to us: only well-formed current-version
- * frames are kept, so that what we replay is always a real message. */
+ * frames are kept, so that what we replay is always a real message.
+ * Returns its sender id, or 0 for anything else. */
 static int genuine(const void *data, int len)
 {
     gadpp_report_t r;
     gadpp_heartbeat_t h;
-    int ok = 0;
+    int sender = 0;
     if (gadpp_report_t_decode(data, 0, len, &r) == len) {
-        ok = r.hdr.version == GADPP_HEADER_T_VERSION;
+        if (r.hdr.version == GADPP_HEADER_T_VERSION)
+            sender = r.hdr.sender;
         gadpp_report_t_decode_cleanup(&r);
     } else if (gadpp_heartbeat_t_decode(data, 0, len, &h) == len) {
-        ok = h.hdr.version == GADPP_HEADER_T_VERSION;
+        if (h.hdr.version == GADPP_HEADER_T_VERSION)
+            sender = h.hdr.sender;
     }
-    return ok;
+    return sender >= 1 && sender < 1000 ? sender : 0;
 }
 
 static void on_capture(const lcm_recv_buf_t *rb, const char *channel, void *user)
@@ -131,6 +136,7 @@ static void inject(lcm_t *lcm, injector *in, long k)
     } else {
         lcm_publish(lcm, c->chan, buf, (unsigned)c->len);
         in->replayed++;
+        in->replay_from[genuine(buf, c->len)]++;
     }
 }
 
@@ -298,6 +304,9 @@ int main(int argc, char **argv)
                        "malformed=%ld\n", (long long)seq, in.random_bytes, in.short_hash,
                     in.truncated, in.bad_version, in.replayed,
                     in.random_bytes + in.short_hash + in.truncated);
+            for (i = 1; i < 1000; i++)
+                if (in.replay_from[i])
+                    fprintf(f, "replay_from_%d=%ld\n", i, in.replay_from[i]);
             fclose(f);
         }
     }
