@@ -28,6 +28,15 @@ int main(void)
         printf("fw-m4: init failed: %d\n", rc);
         return 2;
     }
+    {   /* the boot just saved the config page: it must read back */
+        fw_config back;
+        int ok = hal.config_load(hal.ctx, &back) == 0 && back.magic == FW_CONFIG_MAGIC &&
+                 back.boot_count == node.cfg.boot_count;
+        printf("fw-m4: config page %s (boot_count %lu)\n", ok ? "ok" : "BAD",
+               (unsigned long)back.boot_count);
+        if (!ok)
+            return 3;
+    }
     rc = fw_node_run(&node);
     fw_m4_frame_stats(&crc, &over, &junk);
     printf("fw-m4: node %d cluster %d boot %lu state %d term %ld rc %d\n", (int)node.me.id,

@@ -25,6 +25,7 @@ cat "$OUT/qemu.log"
 fail=0
 [ $rc -eq 0 ] || { echo "firmware_qemu: FAIL: the firmware exited with $rc"; fail=1; }
 grep -q "rx_ok 1 rx_replayed 1 " "$OUT/qemu.log" || { echo "firmware_qemu: FAIL: heartbeat/replay not counted"; fail=1; }
+grep -q "config page ok" "$OUT/qemu.log" || { echo "firmware_qemu: FAIL: flash config page"; fail=1; }
 grep -q "uart crc_errors 1 " "$OUT/qemu.log" || { echo "firmware_qemu: FAIL: bad CRC not counted"; fail=1; }
 build/bin/gadpp-fw-uartdump "$OUT/uart.bin" --expect-head --expect-appeared 2 || fail=1
 [ $fail -eq 0 ] && echo "firmware_qemu: passed" || { echo "firmware_qemu: FAILED (logs in $OUT)"; exit 1; }
