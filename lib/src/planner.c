@@ -80,14 +80,14 @@
  *   guide route, (2K+2) waypoints              (2K+2) * (8 + 4) bytes (float)
  *   then one region used twice, first by the guide A* and then by the GA:
  *     A* (default mode):  3N (4N above ~14500 cells) + 8 * open_list_max
- *     GA: 2P chromosomes of K genes + best + 2 scratch     (2P+3) * 4K bytes
+ *     GA: 2P chromosomes of K genes, best, a spare            (2P+2) * 4K bytes
  *         2P chromosome headers, fitnesses, states       2P * (12 + 4 + 4)
  *         decode scratch for K+3 points                  (K+3) * (8+4+4)
  *         piece and projection caches (default mode)   40 bytes per entry,
  *           piece_cache entries, or [0]: what the A* region leaves, 256..4096
  *   plus 64 bytes of alignment slack. For 100 x 100 cells, P = 32, default
- *   mode: 37.6 KB for radius 0, 47.6 KB with a radius (test_planner.c prints
- *   them).
+ *   mode: 38208 bytes for radius 0, 48208 with a radius (test_planner.c
+ *   prints them); on the Cortex-M4F the plan's stack adds about 10.4 KB.
  */
 #include <gadpp/planner.h>
 #include <gadpp/astar.h>
@@ -151,7 +151,7 @@ typedef struct plan_ctx {
     /* GA state */
     gadpp_chrom *pop, *next;
     eval_result *ev, *nev;
-    gadpp_chrom best, tmp1, tmp2;
+    gadpp_chrom best, spare;        /* spare: second child of the last pair when P is odd */
     eval_result best_ev;
     /* decode scratch */
     gadpp_vec2 *pts;
@@ -266,7 +266,7 @@ static size_t ga_base_bytes(const gadpp_planner_config *c)
 {
     size_t P = (size_t)c->population, K = (size_t)c->max_control_points;
     size_t b = 0;
-    b += align8((2 * P + 3) * K * sizeof(int32_t));
+    b += align8((2 * P + 2) * K * sizeof(int32_t));
     b += align8(2 * P * sizeof(gadpp_chrom));
     b += align8(2 * P * sizeof(eval_result));
     b += align8((K + 3) * sizeof(gadpp_vec2));
@@ -1059,20 +1059,21 @@ static void seed_default(plan_ctx *c, const gadpp_plan_result *prev)
             add_quadratic(c, q, a, gadpp_v2_add(gadpp_v2_lerp(a, b, GADPP_REAL(0.5)), gadpp_v2_scale(n, off)),
                           b, 2, 1);
         }
-        /* Jitter: each gene moves by one cell with probability 0.3. */
-        for (k = 0; k < q->n; k++) {
-            int32_t cell = q->genes[k];
-            int nx = (int)(cell % c->width) + (int)gadpp_rng_below(&c->rng, 3) - 1;
-            int ny = (int)(cell / c->width) + (int)gadpp_rng_below(&c->rng, 3) - 1;
-            if (gadpp_rng_uniform(&c->rng) < GADPP_REAL(0.3) && nx >= 0 && ny >= 0
-                && nx < c->width && ny < c->height) {
-                int32_t nc = (int32_t)ny * c->width + nx;
-                if (!cell_blocked(c, nc) && !gadpp_chrom_has(q, nc)) {
-                    (void)gadpp_chrom_flip(q, cell);
-                    (void)gadpp_chrom_flip(q, nc);
-                    k = -1; /* the list was re-sorted; start over is safe, few genes */
-                    if (gadpp_rng_uniform(&c->rng) < GADPP_REAL(0.5))
-                        break;
+        /* Jitter: n draws, each moving a random gene by one cell with
+         * probability 0.3 (the list re-sorts, so genes are drawn, not walked). */
+        {
+            int t, n = q->n;
+            for (t = 0; t < n; t++) {
+                int32_t cell = q->genes[gadpp_rng_below(&c->rng, (uint32_t)q->n)];
+                int nx = (int)(cell % c->width) + (int)gadpp_rng_below(&c->rng, 3) - 1;
+                int ny = (int)(cell / c->width) + (int)gadpp_rng_below(&c->rng, 3) - 1;
+                if (gadpp_rng_uniform(&c->rng) < GADPP_REAL(0.3) && nx >= 0 && ny >= 0
+                    && nx < c->width && ny < c->height) {
+                    int32_t nc = (int32_t)ny * c->width + nx;
+                    if (!cell_blocked(c, nc) && !gadpp_chrom_has(q, nc)) {
+                        (void)gadpp_chrom_flip(q, cell);
+                        (void)gadpp_chrom_flip(q, nc);
+                    }
                 }
             }
         }
@@ -1161,7 +1162,7 @@ static void run_ga(plan_ctx *c, int *generations)
         while (k < P) {
             int a = gadpp_roulette(c->fit, P, &c->rng);
             int b = pick_other(c, c->fit, a);
-            gadpp_chrom *c1 = &c->next[k], *c2 = k + 1 < P ? &c->next[k + 1] : &c->tmp2;
+            gadpp_chrom *c1 = &c->next[k], *c2 = k + 1 < P ? &c->next[k + 1] : &c->spare;
             eval_result e1, e2;
             int crossed = 0;
             if (gadpp_rng_uniform(&c->rng) < c->cfg.crossover) {
@@ -1361,7 +1362,7 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
     }
 
     /* The A* memory is dead from here on: the GA takes the same region. */
-    genes = (int32_t *)take(&cv, (2 * P + 3) * K * sizeof(int32_t));
+    genes = (int32_t *)take(&cv, (2 * P + 2) * K * sizeof(int32_t));
     c->pop = (gadpp_chrom *)take(&cv, P * sizeof(gadpp_chrom));
     c->next = (gadpp_chrom *)take(&cv, P * sizeof(gadpp_chrom));
     c->ev = (eval_result *)take(&cv, P * sizeof(eval_result));
@@ -1393,10 +1394,8 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
     }
     c->best.genes = genes + (2 * P) * K;
     c->best.cap = (int)K;
-    c->tmp1.genes = genes + (2 * P + 1) * K;
-    c->tmp1.cap = (int)K;
-    c->tmp2.genes = genes + (2 * P + 2) * K;
-    c->tmp2.cap = (int)K;
+    c->spare.genes = genes + (2 * P + 1) * K;
+    c->spare.cap = (int)K;
     gadpp_rng_seed(&c->rng, c->cfg.seed);
     *out_ctx = c;
     return 0;
