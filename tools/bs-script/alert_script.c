@@ -38,6 +38,8 @@ typedef struct robot {
     gadpp_path_t *path;         /* the plan being followed, owned */
     int seg;
     int arrived;
+    int holding;                /* the safety rule stopped it this tick */
+    long hold_ticks;
     int64_t seq;
     int64_t boot_id;
     long paths_seen, paths_ignored;
@@ -65,6 +67,7 @@ typedef struct scn_heads {
     long alerts;
     double min_clearance;       /* robot surface to obstacle surface, metres */
     long contact_ticks;         /* robot ticks spent touching an obstacle */
+    int in_contact;
 } scn_heads;
 
 static int scn_heads_init(scn_heads *h, const char *path, char *err, size_t errlen)
@@ -277,6 +280,7 @@ static void publish_robot(lcm_t *lcm, robot *r, int64_t now, double x, double y)
     s.radius = r->radius;
     s.plan_id = r->path ? r->path->plan_id : -1;
     s.status = r->arrived ? GADPP_ROBOT_STATE_T_STATUS_ARRIVED
+             : r->holding ? GADPP_ROBOT_STATE_T_STATUS_HOLDING
              : r->path   ? GADPP_ROBOT_STATE_T_STATUS_DRIVING
                          : GADPP_ROBOT_STATE_T_STATUS_WAITING;
     gadpp_robot_state_t_publish(lcm, GADPP_CHAN_ROBOT_STATE, &s);
@@ -416,15 +420,41 @@ int main(int argc, char **argv)
         if (r.arrived && scn_path)
             break;
         if (r.placed && now >= next_tick) {
+            double bx = r.x, by = r.y, bh = r.h;
+            int bseg = r.seg;
             drive(&r, 0.1);
+            /* With the scenario's obstacles known, the robot keeps the
+             * safety rule a real one has on board: it does not drive
+             * closer to an obstacle it is about to touch (it holds). */
+            r.holding = 0;
+            if (scn_path) {
+                double before = INFINITY, after = INFINITY;
+                for (int j = 0; j < heads.scn.n_obstacles; j++) {
+                    before = fmin(before, scn_clearance(&heads.scn.obstacles[j], t, bx, by) - r.radius);
+                    after = fmin(after, scn_clearance(&heads.scn.obstacles[j], t, r.x, r.y) - r.radius);
+                }
+                if (after < 0.15 && after < before) {
+                    r.x = bx;
+                    r.y = by;
+                    r.h = bh;
+                    r.seg = bseg;
+                    r.holding = 1;
+                    r.hold_ticks++;
+                }
+            }
             if (scn_path) {
                 double cl = INFINITY;
                 for (int j = 0; j < heads.scn.n_obstacles; j++)
                     cl = fmin(cl, scn_clearance(&heads.scn.obstacles[j], t, r.x, r.y) - r.radius);
                 if (cl < heads.min_clearance)
                     heads.min_clearance = cl;
-                if (cl < 0)
+                if (cl < 0) {
+                    if (!heads.in_contact)
+                        printf("t=%.2f contact at (%.2f, %.2f)%s, plan %lld\n", t, r.x, r.y,
+                               r.holding ? " while holding" : "", r.path ? (long long)r.path->plan_id : -1LL);
                     heads.contact_ticks++;
+                }
+                heads.in_contact = cl < 0;
             }
             publish_robot(lcm, &r, now, r.x, r.y);
             next_tick = now + 100000;
@@ -441,8 +471,8 @@ int main(int argc, char **argv)
     lcm_destroy(lcm);
     if (scn_path) {
         printf("heads: %ld alerts from %d clusters\n", heads.alerts, heads.n_clusters);
-        printf("obstacles: min clearance %.3f m, %ld ticks in contact\n", heads.min_clearance,
-               heads.contact_ticks);
+        printf("obstacles: min clearance %.3f m, %ld ticks in contact, %ld ticks holding\n",
+               heads.min_clearance, heads.contact_ticks, r.hold_ticks);
         gadpp_scenario_free(&heads.scn);
     }
     bs_script_free(&sc);
