@@ -1,0 +1,639 @@
+/* test_simview.c - reading a run from its LCM traffic (runlog), the verdict
+ * and summary.json (summary), the picture (runsvg). Messages are encoded
+ * with the generated LCM code, exactly as the processes send them. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <lcm/eventlog.h>
+
+#include <gadpp_host/channels.h>
+#include <gadpp_host/json.h>
+#include <gadpp_host/scenario.h>
+
+#include "gadpp_alert_t.h"
+#include "gadpp_ground_truth_t.h"
+#include "gadpp_heartbeat_t.h"
+#include "gadpp_path_t.h"
+#include "gadpp_robot_state_t.h"
+
+#include "runlog.h"
+#include "runsvg.h"
+#include "summary.h"
+
+static char err[512];
+static char tmpdir[64];
+
+static int setup_dir(void **state)
+{
+    (void)state;
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/test_simview.XXXXXX");
+    return mkdtemp(tmpdir) ? 0 : -1;
+}
+
+static int remove_dir(void **state)
+{
+    char cmd[128];
+    (void)state;
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+static void tmp_path(char *out, size_t cap, const char *name)
+{
+    snprintf(out, cap, "%s/%s", tmpdir, name);
+}
+
+/* ---- message builders ---- */
+
+static uint8_t buf[1 << 16];
+
+static int enc_state(double t, double x, double y, int status, int collisions, int64_t plan)
+{
+    gadpp_robot_state_t m;
+    memset(&m, 0, sizeof m);
+    m.hdr.version = GADPP_HEADER_T_VERSION;
+    m.hdr.sender = GADPP_SENDER_ROBOT;
+    m.hdr.utime = (int64_t)llround(t * 1e6);
+    m.x = x;
+    m.y = y;
+    m.status = (int8_t)status;
+    m.collisions = collisions;
+    m.plan_id = plan;
+    return gadpp_robot_state_t_encode(buf, 0, sizeof buf, &m);
+}
+
+/* A straight path from a to b as `pieces` cubic pieces. */
+static int enc_line(int64_t plan, double ax, double ay, double bx, double by, int pieces,
+                    double plan_ms)
+{
+    static double cx[256], cy[256], px[2], py[2];
+    gadpp_path_t m;
+    int n = pieces * 3 + 1;
+    memset(&m, 0, sizeof m);
+    m.hdr.version = GADPP_HEADER_T_VERSION;
+    m.hdr.sender = GADPP_SENDER_BASESTATION;
+    m.plan_id = plan;
+    m.start_x = ax;
+    m.start_y = ay;
+    m.degree = 3;
+    m.n_ctrl = (int16_t)n;
+    for (int i = 0; i < n; i++) {
+        cx[i] = ax + (bx - ax) * i / (n - 1);
+        cy[i] = ay + (by - ay) * i / (n - 1);
+    }
+    m.ctrl_x = cx;
+    m.ctrl_y = cy;
+    px[0] = ax; py[0] = ay; px[1] = bx; py[1] = by;
+    m.n_points = 2;
+    m.point_x = px;
+    m.point_y = py;
+    m.length = hypot(bx - ax, by - ay);
+    m.plan_ms = plan_ms;
+    return gadpp_path_t_encode(buf, 0, sizeof buf, &m);
+}
+
+static int enc_alert(int32_t head, int kind)
+{
+    static gadpp_track_event_t ev[1];
+    gadpp_alert_t m;
+    memset(&m, 0, sizeof m);
+    memset(ev, 0, sizeof ev);
+    m.hdr.version = GADPP_HEADER_T_VERSION;
+    m.hdr.sender = head;
+    m.head_id = head;
+    m.n_events = 1;
+    ev[0].kind = (int8_t)kind;
+    ev[0].track.radius = 1;
+    m.events = ev;
+    return gadpp_alert_t_encode(buf, 0, sizeof buf, &m);
+}
+
+static void add(sv_run *r, const char *chan, int len, int64_t us)
+{
+    assert_true(len > 0);
+    assert_int_equal(sv_run_add(r, chan, buf, len, us, err, sizeof err), 0);
+}
+
+/* A run: plan 1 along y = 0 to (10, 0), then at x = 5 plan 2 up to (5, 10). */
+static void two_plan_run(sv_run *r, int arrive)
+{
+    sv_run_init(r);
+    add(r, GADPP_CHAN_PATH, enc_line(1, 0, 0, 10, 0, 4, 12.0), 1000);
+    add(r, GADPP_CHAN_ROBOT_STATE, enc_state(0.0, 0, 0, 1, 0, 1), 1100);
+    add(r, GADPP_CHAN_ALERT, enc_alert(7, GADPP_TRACK_EVENT_T_APPEARED), 1200);
+    add(r, GADPP_CHAN_ALERT, enc_alert(7, GADPP_TRACK_EVENT_T_PRESENT), 1300);
+    add(r, GADPP_CHAN_ROBOT_STATE, enc_state(2.5, 5, 0, 1, 0, 1), 1400);
+    add(r, GADPP_CHAN_PATH, enc_line(2, 5, 0, 5, 10, 2, 30.0), 1500);
+    add(r, GADPP_CHAN_ROBOT_STATE, enc_state(3.0, 5, 1, 1, 0, 2), 1600);
+    add(r, GADPP_CHAN_ROBOT_STATE, enc_state(7.5, 5, arrive ? 10 : 6, arrive ? 3 : 2, 0, 2), 1700);
+}
+
+/* ---- tests ---- */
+
+static void test_dist(void **state)
+{
+    double one[1] = {4}, odd[5] = {5, 1, 4, 2, 3}, even[4] = {4, 3, 2, 1}, many[20];
+    sv_dist d;
+    (void)state;
+    d = sv_dist_of(NULL, 0);
+    assert_int_equal(d.n, 0);
+    assert_true(d.median == 0 && d.p95 == 0);
+    d = sv_dist_of(one, 1);
+    assert_true(d.n == 1 && d.median == 4 && d.p95 == 4 && d.max == 4);
+    d = sv_dist_of(odd, 5);
+    assert_true(d.median == 3 && d.p95 == 5 && d.mean == 3 && d.sum == 15);
+    /* Nearest rank: the median of an even count is a measured value. */
+    d = sv_dist_of(even, 4);
+    assert_true(d.median == 2 && d.p95 == 4);
+    for (int i = 0; i < 20; i++)
+        many[i] = 20 - i;
+    d = sv_dist_of(many, 20);
+    assert_true(d.median == 10 && d.p95 == 19 && d.max == 20);
+}
+
+static void test_stats_two_plans(void **state)
+{
+    sv_run r;
+    sv_stats s;
+    (void)state;
+    two_plan_run(&r, 1);
+    assert_int_equal(r.n_poses, 4);
+    assert_int_equal(r.n_paths, 2);
+    assert_int_equal(r.n_alerts, 2);
+    assert_int_equal(sv_run_stats(&r, 1.0, &s, err, sizeof err), 0);
+    assert_true(s.arrived);
+    assert_int_equal(s.collisions, 0);
+    assert_int_equal(s.plans, 2);
+    assert_int_equal(s.plans_followed, 2);
+    assert_int_equal(s.plans_missing, 0);
+    assert_int_equal(s.alerts, 2);
+    assert_int_equal(s.alert_changes, 1);
+    assert_true(s.plan_ms_first == 12.0);
+    assert_int_equal(s.plan_ms.n, 2);
+    assert_true(s.plan_ms.sum == 42.0);
+    /* Executed: (0,0)-(5,0) of plan 1, then all of plan 2: 15 m, straight. */
+    assert_true(fabs(s.path_length_m - 15.0) < 1e-3);
+    assert_true(fabs(s.smoothness) < 1e-6);
+    assert_true(s.path_grid_length >= 14 && s.path_grid_length <= 16);
+    assert_true(fabs(s.driven_m - (5 + 1 + 9)) < 1e-9);
+    assert_true(s.t_first == 0 && s.t_last == 7.5);
+    sv_run_free(&r);
+}
+
+static void test_stats_not_arrived(void **state)
+{
+    sv_run r;
+    sv_stats s;
+    (void)state;
+    two_plan_run(&r, 0);
+    /* A collision reported midway counts even if a later state says less. */
+    add(&r, GADPP_CHAN_ROBOT_STATE, enc_state(7.0, 5, 5.5, 2, 2, 2), 1650);
+    add(&r, GADPP_CHAN_ROBOT_STATE, enc_state(7.6, 5, 6, 2, 1, 2), 1800);
+    assert_int_equal(sv_run_stats(&r, 1.0, &s, err, sizeof err), 0);
+    assert_false(s.arrived);
+    assert_int_equal(s.final_status, 2);
+    assert_int_equal(s.collisions, 2);
+    /* The last plan is measured up to where the robot stopped: 5 + 6. */
+    assert_true(fabs(s.path_length_m - 11.0) < 1e-3);
+    sv_run_free(&r);
+}
+
+static void test_stats_grid_cell(void **state)
+{
+    sv_run r;
+    sv_stats s1, s2;
+    (void)state;
+    two_plan_run(&r, 1);
+    assert_int_equal(sv_run_stats(&r, 1.0, &s1, err, sizeof err), 0);
+    assert_int_equal(sv_run_stats(&r, 0.5, &s2, err, sizeof err), 0);
+    assert_true(s2.path_grid_length > 1.8 * s1.path_grid_length);
+    assert_int_equal(sv_run_stats(&r, 0, &s1, err, sizeof err), -1);
+    assert_non_null(strstr(err, "grid cell"));
+    assert_int_equal(sv_run_stats(&r, NAN, &s1, err, sizeof err), -1);
+    sv_run_free(&r);
+}
+
+static void test_missing_and_malformed(void **state)
+{
+    sv_run r;
+    sv_stats s;
+    gadpp_path_t m;
+    double c[2] = {0, 1};
+    int len;
+    (void)state;
+    two_plan_run(&r, 1);
+    /* Followed plan 3 never reached the logger. */
+    add(&r, GADPP_CHAN_ROBOT_STATE, enc_state(8.0, 5, 10, 3, 0, 3), 1900);
+    assert_int_equal(sv_run_stats(&r, 1.0, &s, err, sizeof err), 0);
+    assert_int_equal(s.plans_followed, 3);
+    assert_int_equal(s.plans_missing, 1);
+    sv_run_free(&r);
+
+    /* A followed plan whose curve is not a composite Bezier. */
+    sv_run_init(&r);
+    memset(&m, 0, sizeof m);
+    m.plan_id = 9;
+    m.degree = 3;
+    m.n_ctrl = 2;
+    m.ctrl_x = c;
+    m.ctrl_y = c;
+    len = gadpp_path_t_encode(buf, 0, sizeof buf, &m);
+    add(&r, GADPP_CHAN_PATH, len, 10);
+    add(&r, GADPP_CHAN_ROBOT_STATE, enc_state(0, 0, 0, 1, 0, 9), 20);
+    assert_int_equal(sv_run_stats(&r, 1.0, &s, err, sizeof err), -1);
+    assert_non_null(strstr(err, "plan 9"));
+    assert_true(sv_path_nearest(&r.paths[0], 0, 0, 0) < 0);
+    sv_run_free(&r);
+}
+
+static void test_undecodable_and_other(void **state)
+{
+    sv_run r;
+    uint8_t junk[7] = {1, 2, 3, 4, 5, 6, 7};
+    (void)state;
+    sv_run_init(&r);
+    assert_int_equal(sv_run_add(&r, GADPP_CHAN_PATH, junk, 7, 5, err, sizeof err), 0);
+    assert_int_equal(sv_run_add(&r, GADPP_CHAN_ROBOT_STATE, junk, 0, 6, err, sizeof err), 0);
+    assert_int_equal(sv_run_add(&r, "LCM_SELF_TEST", junk, 7, 7, err, sizeof err), 0);
+    assert_int_equal(sv_run_add(&r, GADPP_CHAN_REPORT, junk, 7, 8, err, sizeof err), 0);
+    assert_int_equal(r.n_events, 4);
+    assert_int_equal(r.n_undecodable, 2);
+    assert_int_equal(r.n_other, 1);
+    assert_int_equal(r.n_reports, 1);
+    assert_int_equal(r.n_paths, 0);
+    assert_true(r.first_us == 5 && r.last_us == 8);
+    assert_int_equal(sv_run_add(&r, GADPP_CHAN_PATH, junk, -1, 9, err, sizeof err), -1);
+    assert_non_null(strstr(err, "bad length"));
+    sv_run_free(&r);
+}
+
+static void test_truth_and_heartbeats(void **state)
+{
+    sv_run r;
+    gadpp_ground_truth_t g;
+    gadpp_obstacle_t o[2];
+    gadpp_heartbeat_t h;
+    double vx[3] = {1, 0, -1}, vy[3] = {0, 1, 0};
+    (void)state;
+    sv_run_init(&r);
+    memset(&g, 0, sizeof g);
+    memset(o, 0, sizeof o);
+    o[0].id = 4; o[0].shape = 0; o[0].radius = 2;
+    o[1].id = 5; o[1].shape = 1; o[1].radius = 1; o[1].n_vertices = 3;
+    o[1].vertex_x = vx; o[1].vertex_y = vy;
+    g.n_obstacles = 2;
+    g.obstacles = o;
+    for (int k = 0; k < 3; k++) {
+        o[0].x = k;
+        o[1].y = 2 * k;
+        g.hdr.utime = k * 100000;
+        add(&r, GADPP_CHAN_TRUTH, gadpp_ground_truth_t_encode(buf, 0, sizeof buf, &g), k);
+    }
+    assert_int_equal(r.n_truths, 3);
+    assert_int_equal(r.n_tracks, 2);
+    assert_int_equal(r.tracks[0].n, 3);
+    assert_true(r.tracks[0].x[2] == 2 && r.tracks[1].y[2] == 4);
+    assert_int_equal(r.tracks[1].n_vertices, 3);
+    assert_true(r.tracks[1].vy[1] == 1);
+
+    memset(&h, 0, sizeof h);
+    h.node_id = 3; h.cluster_id = 1; h.role = 0; h.x = 10; h.y = 20;
+    add(&r, GADPP_CHAN_HEARTBEAT, gadpp_heartbeat_t_encode(buf, 0, sizeof buf, &h), 10);
+    h.role = 1; /* a later heartbeat: the node became head */
+    add(&r, GADPP_CHAN_HEARTBEAT, gadpp_heartbeat_t_encode(buf, 0, sizeof buf, &h), 11);
+    assert_int_equal(r.n_nodes, 1);
+    assert_int_equal(r.n_heartbeats, 2);
+    assert_int_equal(r.nodes[0].role, 1);
+    sv_run_free(&r);
+}
+
+static void test_nearest(void **state)
+{
+    sv_run r;
+    double u;
+    (void)state;
+    sv_run_init(&r);
+    add(&r, GADPP_CHAN_PATH, enc_line(1, 0, 0, 8, 0, 4, 1), 1);
+    u = sv_path_nearest(&r.paths[0], 3, 2, 0);    /* 3/8 of 4 pieces */
+    assert_true(fabs(u - 1.5) < 1e-4);
+    u = sv_path_nearest(&r.paths[0], -5, 0, 0);   /* before the start */
+    assert_true(u < 1e-4);
+    u = sv_path_nearest(&r.paths[0], 20, 1, 0);   /* beyond the end */
+    assert_true(fabs(u - 4) < 1e-4);
+    u = sv_path_nearest(&r.paths[0], 1, 0, 2.0);  /* searched from u = 2 on */
+    assert_true(fabs(u - 2) < 1e-4);
+    sv_run_free(&r);
+}
+
+static void test_load(void **state)
+{
+    char path[128];
+    sv_run r;
+    lcm_eventlog_t *log;
+    lcm_eventlog_event_t ev;
+    FILE *f;
+    (void)state;
+
+    sv_run_init(&r);
+    tmp_path(path, sizeof path, "absent.lcmlog");
+    assert_int_equal(sv_run_load(&r, path, err, sizeof err), -1);
+    assert_non_null(strstr(err, "absent.lcmlog"));
+
+    tmp_path(path, sizeof path, "junk.lcmlog");
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("this is not an event log\n", f);
+    fclose(f);
+    assert_int_equal(sv_run_load(&r, path, err, sizeof err), -1);
+    assert_non_null(strstr(err, "not an LCM event log"));
+
+    tmp_path(path, sizeof path, "empty.lcmlog");
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fclose(f);
+    assert_int_equal(sv_run_load(&r, path, err, sizeof err), 0);
+    assert_int_equal(r.n_events, 0);
+
+    /* A log written through LCM's own API, as lcm-logger writes it. */
+    tmp_path(path, sizeof path, "run.lcmlog");
+    log = lcm_eventlog_create(path, "w");
+    assert_non_null(log);
+    memset(&ev, 0, sizeof ev);
+    ev.channel = (char *)GADPP_CHAN_ROBOT_STATE;
+    ev.channellen = (int32_t)strlen(ev.channel);
+    for (int i = 0; i < 3; i++) {
+        ev.datalen = enc_state(i, i, 0, i == 2 ? 3 : 1, 0, -1);
+        ev.data = buf;
+        ev.timestamp = 1000 + i;
+        assert_int_equal(lcm_eventlog_write_event(log, &ev), 0);
+    }
+    lcm_eventlog_destroy(log);
+    assert_int_equal(sv_run_load(&r, path, err, sizeof err), 0);
+    assert_int_equal(r.n_events, 3);
+    assert_int_equal(r.n_poses, 3);
+    assert_true(r.poses[2].x == 2 && r.poses[2].status == 3);
+    assert_true(r.first_us == 1000 && r.last_us == 1002);
+    sv_run_free(&r);
+}
+
+static sv_external good_external(void)
+{
+    sv_external x;
+    memset(&x, 0, sizeof x);
+    x.have_bs = x.have_robot = 1;
+    x.arrived = 1;
+    x.alerts_applied = 2;
+    x.latency_sim_ms.n = 3;
+    x.latency_sim_ms.median = 400;
+    x.latency_sim_ms.p95 = 1200;
+    snprintf(x.status, sizeof x.status, "arrived");
+    return x;
+}
+
+static int has(char why[SV_MAX_FAILURES][SV_FAILURE_LEN], int n, const char *what)
+{
+    for (int i = 0; i < n; i++)
+        if (strstr(why[i], what))
+            return 1;
+    return 0;
+}
+
+static void test_check(void **state)
+{
+    char why[SV_MAX_FAILURES][SV_FAILURE_LEN];
+    sv_run r;
+    sv_stats s, bad;
+    sv_external x = good_external(), y;
+    sv_limits lim;
+    int n;
+    (void)state;
+    memset(&lim, 0, sizeof lim);
+    two_plan_run(&r, 1);
+    assert_int_equal(sv_run_stats(&r, 1.0, &s, err, sizeof err), 0);
+    assert_int_equal(sv_check(&s, &x, &lim, 1.0, why), 0);
+    lim.min_replans = 1;
+    assert_int_equal(sv_check(&s, &x, &lim, 1.0, why), 0);
+    lim.min_replans = 2;
+    n = sv_check(&s, &x, &lim, 1.0, why);
+    assert_int_equal(n, 1);
+    assert_true(has(why, n, "1 replan(s) published, expected at least 2"));
+    lim.min_replans = 0;
+
+    /* Latency: 1200 ms simulated is 600 ms wall at speed-up 2. */
+    lim.max_latency_ms = 1000;
+    assert_int_equal(sv_check(&s, &x, &lim, 1.0, why), 1);
+    assert_true(has(why, 1, "latency p95 1200 ms"));
+    assert_int_equal(sv_check(&s, &x, &lim, 2.0, why), 0);
+    lim.max_latency_ms = 0;
+
+    bad = s;
+    bad.arrived = 0;
+    bad.final_status = 4;
+    bad.collisions = 3;
+    bad.alerts = 0;
+    bad.plans = 0;
+    y = x;
+    y.have_bs = 0;
+    snprintf(y.reason, sizeof y.reason, "gave up");
+    n = sv_check(&bad, &y, &lim, 1.0, why);
+    assert_true(has(why, n, "did not reach the goal: last state stopped"));
+    assert_true(has(why, n, "gave up"));
+    assert_true(has(why, n, "3 collision(s)"));
+    assert_true(has(why, n, "0 alert(s)"));
+    assert_true(has(why, n, "no path was published"));
+    assert_true(has(why, n, "base station wrote no summary"));
+    assert_int_equal(n, 5);
+
+    /* The robot's own count of collisions is believed too. */
+    y = x;
+    y.collisions = 1;
+    n = sv_check(&s, &y, &lim, 1.0, why);
+    assert_int_equal(n, 1);
+    assert_true(has(why, n, "1 collision(s)"));
+    /* The log and the robot disagree on arrival. */
+    y = x;
+    y.arrived = 0;
+    assert_true(has(why, sv_check(&s, &y, &lim, 1.0, why), "robot's summary does not"));
+    /* min_alerts < 0: a field without sensors needs none. */
+    bad = s;
+    bad.alerts = 0;
+    y = x;
+    y.alerts_applied = 0;
+    lim.min_alerts = -1;
+    assert_int_equal(sv_check(&bad, &y, &lim, 1.0, why), 0);
+    sv_run_free(&r);
+}
+
+static void write_file(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+static void test_external(void **state)
+{
+    char bs[128], robot[128], warn[512];
+    sv_external x;
+    (void)state;
+    tmp_path(bs, sizeof bs, "bs.json");
+    tmp_path(robot, sizeof robot, "robot.json");
+    write_file(bs, "{\"replans\": 9, \"published\": 4, \"plan_failed\": 2,"
+                   " \"messages\": {\"alerts\": 31},"
+                   " \"plan_ms\": {\"n\": 9, \"median\": 5, \"p95\": 20, \"max\": 21, \"mean\": 6},"
+                   " \"latency_ms\": {\"n\": 3, \"median\": 100, \"p95\": 900, \"max\": 900, \"mean\": 300}}");
+    write_file(robot, "{\"arrived\": true, \"collisions\": 0, \"time_s\": 41.5, \"distance_m\": 80.25,"
+                      " \"status\": \"arrived\", \"reason\": \"arrived 0.1 m from the goal\"}");
+    sv_external_load(&x, bs, robot, warn, sizeof warn);
+    assert_string_equal(warn, "");
+    assert_true(x.have_bs && x.have_robot);
+    assert_int_equal(x.planner_runs, 9);
+    assert_int_equal(x.published, 4);
+    assert_int_equal(x.plan_failed, 2);
+    assert_int_equal(x.alerts_applied, 31);
+    assert_int_equal(x.latency_sim_ms.n, 3);
+    assert_true(x.latency_sim_ms.p95 == 900);
+    assert_true(x.bs_plan_ms.sum == 54);
+    assert_true(x.arrived && x.time_s == 41.5);
+    assert_string_equal(x.status, "arrived");
+    assert_string_equal(x.reason, "arrived 0.1 m from the goal");
+
+    /* Broken and absent summaries: reported, not fatal. */
+    write_file(bs, "{\"replans\": 9,");
+    tmp_path(robot, sizeof robot, "no-such.json");
+    sv_external_load(&x, bs, robot, warn, sizeof warn);
+    assert_false(x.have_bs);
+    assert_false(x.have_robot);
+    assert_non_null(strstr(warn, "base station summary"));
+    assert_non_null(strstr(warn, "robot summary"));
+    write_file(bs, "[1, 2]");
+    sv_external_load(&x, bs, NULL, warn, sizeof warn);
+    assert_false(x.have_bs);
+    assert_non_null(strstr(warn, "not a JSON object"));
+    sv_external_load(&x, NULL, NULL, warn, sizeof warn);
+    assert_false(x.have_bs || x.have_robot);
+    assert_string_equal(warn, "");
+}
+
+static void test_summary_json(void **state)
+{
+    char path[128], why[SV_MAX_FAILURES][SV_FAILURE_LEN];
+    sv_run r;
+    sv_stats s;
+    sv_external x = good_external();
+    sv_meta m;
+    gadpp_json *j;
+    const gadpp_json *v;
+    FILE *f;
+    (void)state;
+    two_plan_run(&r, 1);
+    assert_int_equal(sv_run_stats(&r, 1.0, &s, err, sizeof err), 0);
+    memset(&m, 0, sizeof m);
+    m.scenario = "two \"plans\"";
+    m.scenario_file = "x.scn";
+    m.seed = 7;
+    m.speedup = 4;
+    m.hosts = 3;
+    m.grid_cell_m = 1;
+    snprintf(why[0], SV_FAILURE_LEN, "a reason");
+    tmp_path(path, sizeof path, "summary.json");
+    f = fopen(path, "w");
+    assert_non_null(f);
+    assert_int_equal(sv_summary_write(f, &m, &r, &s, &x, why, 1), 0);
+    fclose(f);
+    assert_int_equal(gadpp_json_load(path, &j, err, sizeof err), 0);
+    assert_string_equal(gadpp_json_get(j, "scenario")->string, "two \"plans\"");
+    assert_true(gadpp_json_get(j, "seed")->number == 7);
+    assert_true(gadpp_json_get(j, "hosts")->number == 3);
+    assert_false(gadpp_json_get(j, "passed")->boolean);
+    assert_int_equal(gadpp_json_get(j, "failures")->n, 1);
+    assert_true(gadpp_json_get(j, "arrived")->boolean);
+    assert_true(gadpp_json_get(j, "collisions")->number == 0);
+    assert_true(gadpp_json_get(j, "alerts")->number == 2);
+    assert_true(gadpp_json_get(j, "replans")->number == 1);
+    v = gadpp_json_get(j, "alert_to_path_ms");
+    assert_true(gadpp_json_get(v, "p95")->number == 300);  /* 1200 sim ms at 4x */
+    v = gadpp_json_get(j, "alert_to_path_sim_ms");
+    assert_true(gadpp_json_get(v, "median")->number == 400);
+    v = gadpp_json_get(j, "plan_ms");
+    assert_true(gadpp_json_get(v, "median")->number == 12 && gadpp_json_get(v, "p95")->number == 30);
+    assert_true(gadpp_json_get(v, "total")->number == 42);
+    assert_true(fabs(gadpp_json_get(j, "path_length")->number - 15) < 1e-2);
+    assert_non_null(gadpp_json_get(j, "smoothness"));
+    assert_non_null(gadpp_json_get(j, "time_s"));
+    assert_non_null(gadpp_json_get(j, "path_length_grid"));
+    gadpp_json_free(j);
+    sv_run_free(&r);
+}
+
+static void test_picture(void **state)
+{
+    static const char scn_text[] =
+        "gadpp-scenario 1\nname pic\nmap m.map\nduration 10\nstart 0 0\ngoal 10 10\n"
+        "robot radius 0.3 speed 1 accel 1 turn 1\nsensing range 3 period 0.5 noise 0 pdetect 1\n"
+        "heartbeat 1\nnode 1 2 2 0\nnode 2 8 8 1\n";
+    char mpath[128], spath[128], svg[128], text[1 << 14];
+    gadpp_scenario scn;
+    sv_run r;
+    sv_stats s;
+    FILE *f;
+    size_t n;
+    (void)state;
+    tmp_path(mpath, sizeof mpath, "m.map");
+    write_file(mpath, "gadpp-map 1\nname m\nsize 12 12\norigin -1 -1\nrect 4 6 5 7\n");
+    tmp_path(spath, sizeof spath, "pic.scn");
+    write_file(spath, scn_text);
+    assert_int_equal(gadpp_scenario_load(spath, &scn, err, sizeof err), 0);
+    two_plan_run(&r, 1);
+    assert_int_equal(sv_run_stats(&r, 1.0, &s, err, sizeof err), 0);
+    tmp_path(svg, sizeof svg, "run.svg");
+    assert_int_equal(sv_draw_run(svg, &scn, &r, &s, 600, err, sizeof err), 0);
+    f = fopen(svg, "r");
+    assert_non_null(f);
+    n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = '\0';
+    assert_non_null(strstr(text, "<svg"));
+    assert_non_null(strstr(text, "</svg>"));
+    assert_non_null(strstr(text, "pic: arrived, 0 collision(s)"));
+    assert_non_null(strstr(text, "2 plans (2 followed)"));
+    assert_non_null(strstr(text, "#762a83"));   /* the driven trajectory */
+    assert_non_null(strstr(text, "#2166ac"));   /* the paths */
+    /* No heartbeats in the log: the scenario's nodes are drawn. */
+    assert_non_null(strstr(text, " 2</text>"));
+    tmp_path(svg, sizeof svg, "no-such-dir/run.svg");
+    assert_int_equal(sv_draw_run(svg, &scn, &r, &s, 600, err, sizeof err), -1);
+    assert_true(err[0] != '\0');
+    sv_run_free(&r);
+    gadpp_scenario_free(&scn);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_dist),
+        cmocka_unit_test(test_stats_two_plans),
+        cmocka_unit_test(test_stats_not_arrived),
+        cmocka_unit_test(test_stats_grid_cell),
+        cmocka_unit_test(test_missing_and_malformed),
+        cmocka_unit_test(test_undecodable_and_other),
+        cmocka_unit_test(test_truth_and_heartbeats),
+        cmocka_unit_test(test_nearest),
+        cmocka_unit_test(test_load),
+        cmocka_unit_test(test_check),
+        cmocka_unit_test(test_external),
+        cmocka_unit_test(test_summary_json),
+        cmocka_unit_test(test_picture),
+    };
+    return cmocka_run_group_tests(tests, setup_dir, remove_dir) ? 1 : 0;
+}
