@@ -11,7 +11,8 @@
  * the whole field). --pidfile gets one "id pid cluster" line per node, so a
  * test can kill a chosen one. A node that dies is reported and not
  * restarted. --state-dir gives each node a persistent config file
- * (node-ID.cfg: its "flash", so boot_count survives restarts). On SIGINT/SIGTERM, or after --duration, every node gets
+ * (node-ID.cfg: its "flash", so boot_count survives restarts). On Linux a
+ * node also gets SIGTERM if the launcher itself dies. On SIGINT/SIGTERM, or after --duration, every node gets
  * SIGTERM, then SIGKILL after 2 s if it has not gone.
  */
 #include <errno.h>
@@ -24,6 +25,9 @@
 #include <unistd.h>
 #include <sys/types.h>
 #include <sys/wait.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
 
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
@@ -221,6 +225,12 @@ int main(int argc, char **argv)
             break;
         }
         if (p == 0) {
+#ifdef __linux__
+            /* even a SIGKILLed launcher takes its nodes with it */
+            prctl(PR_SET_PDEATHSIG, SIGTERM);
+            if (getppid() == 1)
+                _exit(1);
+#endif
             execv(node, (char *const *)av);
             fprintf(stderr, "gadpp-field: cannot run %s: %s\n", node, strerror(errno));
             _exit(127);

@@ -55,6 +55,8 @@ fw-m4-size: $(FW_M4_ELF)
 	  awk '{printf "  whole image: flash %d B, static RAM %d B (+ 8192 B stack)\n", $$1+$$2, $$2+$$3}'
 	@$(ARM_SIZE) -t $(FW_M4_LOGIC) | tail -n 1 | \
 	  awk '{printf "  firmware logic (node, tracker, wire, frame): code %d B, static RAM %d B\n", $$1+$$2, $$2+$$3}'
+	@printf "  the fw_node instance (static in main_m4.c): %d B\n" \
+	  0x$$(arm-none-eabi-nm -S $(FW_M4_ELF) | awk '$$4 == "node" {print $$2}')
 CROSS_TARGETS += fw-m4-size
 
 # The board's HAL end to end under QEMU: tests/sim/firmware_qemu.sh feeds

@@ -22,6 +22,8 @@ cleanup() {
     for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null; done
     sleep 0.3
     for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done
+    # the nodes the launcher started, should it not have stopped them
+    [ -f "$OUT/pids" ] && while read -r _ pid _; do kill -KILL "$pid" 2>/dev/null; done < "$OUT/pids"
     wait 2>/dev/null
 }
 trap cleanup EXIT
