@@ -23,8 +23,9 @@
  * ---- GADPP_MODE_PAPER: one Bezier curve (README may quote this block) ----
  *   The curve's control points are the start, the selected cells' centres
  *   ordered by x in the direction of travel (ascending x when the goal lies
- *   at or right of the start, descending otherwise; ties by y the same way,
- *   as in the paper's Fig. 3 where the points are ordered by x), and the
+ *   at or right of the start, descending otherwise; ties by y, ascending when
+ *   the goal lies at or above the start; the paper's Fig. 3 orders its
+ *   points by x), and the
  *   goal: a single Bezier curve of degree n+1 for n selected cells (at most
  *   61, GADPP_BEZIER_MAX_POINTS - 3). Mutation flips one gene chosen uniformly
  *   among the free cells of the whole field; crossover cuts at a cell index
@@ -143,6 +144,7 @@ typedef struct plan_ctx {
     int has_heading;
     gadpp_vec2 head;
     int paper_sign_x;              /* paper mode: +1 ascending x, -1 descending */
+    int paper_sign_y;              /* the same for ties in x */
     /* guide route (default mode) */
     gadpp_vec2 *route;
     gadpp_real *route_s;           /* arc length at each waypoint */
@@ -576,7 +578,7 @@ static int build_route(plan_ctx *c, void *scratch, size_t scratch_len)
         gadpp_vec2 p = cur == sc ? c->start : cell_centre(c, cur);
         if (!gadpp_field_segment_free(&c->grid, anchor, p, c->mask)) {
             if (c->n_route + 1 >= c->route_cap)
-                return GADPP_ERR_LIMIT;
+                return GADPP_ERR_NOPATH; /* more turns than a chromosome can hold */
             anchor = cell_centre(c, prev);
             c->route[c->n_route++] = anchor;
         }
@@ -619,6 +621,21 @@ static gadpp_real cell_key(plan_ctx *c, int32_t cell, gadpp_vec2 p)
     return e->key;
 }
 
+/* 1 when the cell already placed (ca, key ka) must come after cell cb (key
+ * kb). Paper mode: x first, then y, both in the direction of travel, on the
+ * integer cell coordinates, so the order is exact on any grid. Default mode:
+ * the route projection. */
+static int goes_after(const plan_ctx *c, int32_t ca, gadpp_real ka, int32_t cb, gadpp_real kb)
+{
+    if (c->cfg.mode == GADPP_MODE_PAPER) {
+        int ax = c->paper_sign_x * (int)(ca % c->width), bx = c->paper_sign_x * (int)(cb % c->width);
+        if (ax != bx)
+            return ax > bx;
+        return c->paper_sign_y * (int)(ca / c->width) > c->paper_sign_y * (int)(cb / c->width);
+    }
+    return ka > kb;
+}
+
 /* Fills pts/pid with start, the ordered cells, goal; returns the count.
  * Paper mode puts a heading point after the start when replanning. */
 static int decode(plan_ctx *c, const gadpp_chrom *q)
@@ -638,18 +655,10 @@ static int decode(plan_ctx *c, const gadpp_chrom *q)
     for (i = 0; i < q->n; i++) {
         int32_t cell = q->genes[i];
         gadpp_vec2 p = cell_centre(c, cell);
-        gadpp_real k;
-        if (c->cfg.mode == GADPP_MODE_PAPER)
-            /* x first, then y, both in the direction of travel; cells are
-             * whole numbers, so this key orders exactly. */
-            k = (gadpp_real)c->paper_sign_x
-                * ((gadpp_real)(cell % c->width) * (gadpp_real)(c->height + 1)
-                   + (gadpp_real)(cell / c->width));
-        else
-            k = cell_key(c, cell, p);
+        gadpp_real k = c->cfg.mode == GADPP_MODE_PAPER ? GADPP_REAL(0.0) : cell_key(c, cell, p);
         /* Insertion sort: stable (equal keys stay in cell order), so the
          * order depends on the genes only. */
-        for (j = m; j > off && c->key[j - 1] > k; j--) {
+        for (j = m; j > off && goes_after(c, c->pid[j - 1], c->key[j - 1], cell, k); j--) {
             c->pts[j] = c->pts[j - 1];
             c->pid[j] = c->pid[j - 1];
             c->key[j] = c->key[j - 1];
@@ -1327,6 +1336,7 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
     if (has_heading)
         c->head = heading_dir(heading);
     c->paper_sign_x = goal.x >= start.x ? 1 : -1;
+    c->paper_sign_y = goal.y >= start.y ? 1 : -1;
     n = (size_t)c->width * (size_t)c->height;
     K = (size_t)c->cfg.max_control_points;
     P = (size_t)c->cfg.population;

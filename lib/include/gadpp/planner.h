@@ -102,8 +102,12 @@ size_t gadpp_planner_workspace_size(const gadpp_planner_config *cfg, int width, 
 /// Plans from start to goal (metres, in the field's frame) on `field`, which
 /// is not modified (the inflated copy lives in the workspace). Returns 0 with
 /// *out filled, GADPP_ERR_BLOCKED (start or goal in an inflated obstacle),
-/// GADPP_ERR_RANGE, GADPP_ERR_NOSPC (workspace too small), GADPP_ERR_INVAL,
-/// or GADPP_ERR_NOPATH (*out then holds the best invalid attempt, valid = 0).
+/// GADPP_ERR_RANGE, GADPP_ERR_NOSPC (workspace too small, or in default
+/// mode the guide's open list outgrew open_list_max), GADPP_ERR_INVAL, or
+/// GADPP_ERR_NOPATH (*out then holds the best invalid attempt, valid = 0;
+/// in default mode also when the guide A* finds no route, or a route with
+/// more turns than max_control_points can hold: *out is then the segment
+/// start-goal).
 /// Reentrant: all state is in the workspace.
 int gadpp_plan(const gadpp_planner_config *cfg, const gadpp_field *field,
                gadpp_vec2 start, gadpp_vec2 goal,
