@@ -244,9 +244,9 @@ int robot_ctrl_set_path_window(robot_ctrl *c, const double *x, const double *y, 
         return -1;
     m = 0;
     {
-        /* Remember the old target before the arrays are overwritten. */
+        /* Remember the old heading command before the arrays change. */
         int blend = c->have_target && c->state == ROBOT_CTRL_TRACKING && c->n >= 2;
-        double ox = c->last_tx, oy = c->last_ty;
+        double oh = c->last_heading;
         double tx, ty;
         c->px[0] = x[0];
         c->py[0] = y[0];
@@ -267,13 +267,14 @@ int robot_ctrl_set_path_window(robot_ctrl *c, const double *x, const double *y, 
                            window > 0.0 && isfinite(window) ? window : c->cfg.join_window,
                            &c->s);
         c->state = ROBOT_CTRL_TRACKING;
-        if (blend) {
-            raw_target(c, pose, &tx, &ty);
-            c->off_x = ox - tx;
-            c->off_y = oy - ty;
-            c->blend_left = c->cfg.blend_time;
+        raw_target(c, pose, &tx, &ty);
+        if (blend && hypot(tx - pose.x, ty - pose.y) > 1e-9) {
+            c->off_h = robot_wrap_angle(oh - atan2(ty - pose.y, tx - pose.x));
+            /* smoothstep's steepest slope is 1.5 / T */
+            c->blend_total = fmax(c->cfg.blend_time, 1.5 * fabs(c->off_h) / c->cfg.max_turn);
+            c->blend_left = c->blend_total;
         } else {
-            c->off_x = c->off_y = 0.0;
+            c->off_h = 0.0;
             c->blend_left = 0.0;
         }
     }
@@ -349,31 +350,28 @@ robot_cmd robot_ctrl_update(robot_ctrl *c, robot_pose pose, double speed_cap, do
     }
 
     raw_target(c, pose, &tx, &ty);
-    if (c->blend_left > 0.0) {
-        /* smoothstep of the remaining share: the offset starts and ends its
-         * decay with zero rate, so the heading command has no kink. */
-        double u = c->blend_left / k->blend_time;
-        double f = u * u * (3.0 - 2.0 * u);
-        tx += f * c->off_x;
-        ty += f * c->off_y;
-        c->blend_left -= dt;
-    }
-    c->last_tx = tx;
-    c->last_ty = ty;
-    c->have_target = 1;
-    out.target_x = tx;
-    out.target_y = ty;
-
     dx = tx - pose.x;
     dy = ty - pose.y;
     d = hypot(dx, dy);
     if (d > 1e-9) {
         out.heading_cmd = atan2(dy, dx);
-        alpha = robot_wrap_angle(out.heading_cmd - pose.heading);
     } else {
-        alpha = 0.0;
+        out.heading_cmd = c->have_target ? c->last_heading : pose.heading;
         d = ld;
     }
+    if (c->blend_left > 0.0) {
+        /* smoothstep of the remaining share: the offset starts and ends its
+         * decay with zero rate, so the heading command has no kink. */
+        double u = c->blend_left / c->blend_total;
+        double f = u * u * (3.0 - 2.0 * u);
+        out.heading_cmd = robot_wrap_angle(out.heading_cmd + f * c->off_h);
+        c->blend_left -= dt;
+    }
+    alpha = robot_wrap_angle(out.heading_cmd - pose.heading);
+    c->last_heading = out.heading_cmd;
+    c->have_target = 1;
+    out.target_x = pose.x + d * cos(out.heading_cmd);
+    out.target_y = pose.y + d * sin(out.heading_cmd);
 
     /* Speed: the limit, what the turn rate allows on this arc, the braking
      * curve to the end of the path, the safety cap; then slowed by the

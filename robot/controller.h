@@ -3,9 +3,11 @@
  *
  * Pure pursuit with a speed-dependent lookahead, under the robot's limits
  * (maximum speed, acceleration, turn rate), with smooth switching between
- * paths: when a newer path arrives mid-drive the target point does not jump
- * to the new path, it glides there from where it was (an offset that decays
- * over blend_time), so the heading command stays continuous.
+ * paths: when a newer path arrives mid-drive the heading command does not
+ * jump to the new path's pursuit point, it turns there from where it was
+ * (a bearing offset that decays over blend_time). Blending bearings rather
+ * than points matters: a point gliding from the old path to the new one can
+ * pass right by the robot, where its bearing swings by radians per step.
  *
  * Plain C, no physics and no I/O: the world (world.h) or a test integrates
  * the commands. Host code: double precision, heap for path storage (only in
@@ -37,7 +39,9 @@ typedef struct robot_ctrl_config {
     double lookahead_min;   ///< metres [0.6]
     double lookahead_gain;  ///< seconds: lookahead = max(min, gain * v) [0.8]
     double goal_tol;        ///< metres: arrival radius around the path's end [0.15]
-    double blend_time;      ///< seconds the target takes to glide onto a new path [0.5]
+    double blend_time;      ///< seconds the heading command takes to turn onto a new
+                            ///< path [0.5]; longer for a large turn, so that the command
+                            ///< never turns faster than max_turn
     double turn_in_place;   ///< radians of heading error at which forward speed is 0 [1.2]
     double join_window;     ///< metres of a new path searched for the robot [4.0]
 } robot_ctrl_config;
@@ -53,7 +57,8 @@ typedef struct robot_cmd {
     double v;               ///< linear speed command, m/s, >= 0
     double omega;           ///< turn rate command, rad/s
     double heading_cmd;     ///< direction from the robot to the target point, radians
-    double target_x, target_y; ///< the (blended) pursuit point, metres
+    double target_x, target_y; ///< the pursuit point, metres (while blending: at the
+                               ///< pursuit distance along the blended heading)
     double cross_track;     ///< distance from the robot to the path, metres
     double remaining;       ///< path length left, metres
     robot_ctrl_state state;
@@ -66,11 +71,12 @@ typedef struct robot_ctrl {
     double *px, *py, *ps;   ///< points and cumulative arc length
     int64_t plan_id;        ///< -1 when none
     double s;               ///< progress along the path, metres
-    /* blending from the previous target */
-    double off_x, off_y;    ///< target offset at the switch, metres
+    /* blending from the previous heading command */
+    double off_h;           ///< bearing offset at the switch, radians
     double blend_left;      ///< seconds of blend remaining
+    double blend_total;     ///< seconds this blend lasts
     int have_target;
-    double last_tx, last_ty;
+    double last_heading;    ///< the last heading command, radians
     /* command memory for the limits */
     double v, omega;
     robot_ctrl_state state;

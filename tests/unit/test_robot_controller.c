@@ -181,9 +181,10 @@ static void test_turns_in_place_when_facing_away(void **state)
 
 /* A newer path arriving mid-drive, 0.8 m to the side, planned from where
  * the robot was 1 s ago: with blending the heading command never steps by
- * more than 0.03 rad per 1/60 s; switching without a blend steps by more
- * than 0.2 rad at once (so the bound is a real test of the blend). */
-static double switch_jump(double blend_time, double *err_after)
+ * more than 0.03 rad per 1/60 s; taking the new path cold (the old one
+ * dropped first, so there is nothing to blend from) steps by more than
+ * 0.2 rad at once, so the bound is a real test of the blend. */
+static double switch_jump(int abrupt, double *err_after)
 {
     robot_ctrl c;
     robot_ctrl_config k = cfg2();
@@ -192,7 +193,6 @@ static double switch_jump(double blend_time, double *err_after)
     double bx[2] = {2, 20}, by[2] = {0.8, 0.8};
     double t, prev = 0, jump = 0;
     run r;
-    k.blend_time = blend_time;
     assert_int_equal(robot_ctrl_init(&c, &k, NULL, 0), 0);
     assert_int_equal(robot_ctrl_set_path(&c, ax, ay, 2, 1, p), 0);
     for (t = 0; t < 3.0; t += DT) {
@@ -201,6 +201,8 @@ static double switch_jump(double blend_time, double *err_after)
         integrate(&p, cmd.v, cmd.omega);
     }
     assert_true(p.x > 3.0);
+    if (abrupt)
+        robot_ctrl_clear_path(&c);
     assert_int_equal(robot_ctrl_set_path(&c, bx, by, 2, 2, p), 0);
     assert_int_equal(c.plan_id, 2);
     for (t = 0; t < 3.0; t += DT) {
@@ -220,8 +222,8 @@ static double switch_jump(double blend_time, double *err_after)
 static void test_switch_mid_drive_is_smooth(void **state)
 {
     double e1, e2;
-    double smooth = switch_jump(0.0, &e1); /* the default blend, 0.5 s */
-    double abrupt = switch_jump(1e-3, &e2);
+    double smooth = switch_jump(0, &e1); /* the default blend, 0.5 s */
+    double abrupt = switch_jump(1, &e2);
     (void)state;
     print_message("path switch: heading-command step %.4f rad blended, %.4f rad abrupt\n",
                   smooth, abrupt);
@@ -252,6 +254,39 @@ static void test_corner_keeps_heading_command_continuous(void **state)
     assert_true(r.arrived);
     assert_true(r.dhead_max < 0.06);
     assert_true(r.err_max < 0.35);
+    robot_ctrl_free(&c);
+}
+
+/* A new path pointing back the way the robot came: the bearing offset is
+ * nearly pi, and the blend stretches so the heading command turns no faster
+ * than max_turn (2 rad/s = 0.033 rad per step), where a 0.5 s smoothstep
+ * over pi would step by 0.16 rad. */
+static void test_reversal_switch_is_rate_limited(void **state)
+{
+    robot_ctrl c;
+    robot_ctrl_config k = cfg2();
+    robot_pose p = {0, 0, 0};
+    double ax[2] = {0, 20}, ay[2] = {0, 0}, bx[2] = {0, 0}, by[2] = {0.2, 0.2};
+    double t, prev = 0, jump = 0;
+    (void)state;
+    assert_int_equal(robot_ctrl_init(&c, &k, NULL, 0), 0);
+    assert_int_equal(robot_ctrl_set_path(&c, ax, ay, 2, 1, p), 0);
+    for (t = 0; t < 3.0; t += DT) {
+        robot_cmd cmd = robot_ctrl_update(&c, p, 1e9, DT);
+        prev = cmd.heading_cmd;
+        integrate(&p, cmd.v, cmd.omega);
+    }
+    bx[0] = p.x;
+    assert_int_equal(robot_ctrl_set_path(&c, bx, by, 2, 2, p), 0);
+    assert_true(fabs(c.off_h) > 2.8);
+    for (t = 0; t < 4.0; t += DT) {
+        robot_cmd cmd = robot_ctrl_update(&c, p, 1e9, DT);
+        jump = fmax(jump, fabs(robot_wrap_angle(cmd.heading_cmd - prev)));
+        prev = cmd.heading_cmd;
+        integrate(&p, cmd.v, cmd.omega);
+    }
+    print_message("reversal: heading-command step max %.4f rad\n", jump);
+    assert_true(jump <= 2.0 * DT + 0.005);
     robot_ctrl_free(&c);
 }
 
@@ -343,6 +378,7 @@ int main(void)
         cmocka_unit_test(test_turns_in_place_when_facing_away),
         cmocka_unit_test(test_switch_mid_drive_is_smooth),
         cmocka_unit_test(test_corner_keeps_heading_command_continuous),
+        cmocka_unit_test(test_reversal_switch_is_rate_limited),
         cmocka_unit_test(test_bad_paths_keep_the_old_one),
         cmocka_unit_test(test_speed_cap_brakes_and_resumes),
         cmocka_unit_test(test_project_and_wrap),
