@@ -47,7 +47,7 @@ TEST_LIBS += $(FW_LIB_SAN)
 
 .PHONY: test-firmware-net
 test-firmware-net: $(BIN)/gadpp-node $(BIN)/gadpp-field $(BIN)/gadpp-truth-script $(BIN)/gadpp-fw-check
-	timeout 90 tests/sim/firmware_net.sh
+	timeout 60 tests/sim/firmware_net.sh
 TEST_STEPS += test-firmware-net
 
 -include firmware/m4/m4.mk
