@@ -12,6 +12,10 @@
 #include <string.h>
 
 #include <gadpp/auth.h>
+#include <gadpp_host/keyfile.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "gadpp_alert_t.h"
 #include "gadpp_path_t.h"
@@ -298,6 +302,84 @@ static void test_sign_verify_message(void **state)
     assert_int_equal(gadpp_auth_verify(&k, buf, GADPP_AUTH_MIN_MSG), 0);
 }
 
+static void write_file(const char *path, const void *data, size_t n, mode_t mode)
+{
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(data, 1, n, f), n);
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(chmod(path, mode), 0);
+}
+
+static void test_keyfile(void **state)
+{
+    char dir[] = "/tmp/gadpp-test-auth-XXXXXX", path[128], bad[128], err[256];
+    uint8_t bytes[40], msg[64];
+    gadpp_auth_key k, k2;
+    struct stat st;
+    (void)state;
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/deploy.key", dir);
+    assert_int_equal(gadpp_keyfile_create(path, err, sizeof err), 0);
+    assert_int_equal(stat(path, &st), 0);
+    assert_int_equal(st.st_mode & 0777, 0600);
+    assert_int_equal(st.st_size, GADPP_AUTH_KEY_LEN);
+    /* Never overwritten. */
+    assert_int_equal(gadpp_keyfile_create(path, err, sizeof err), -1);
+    assert_non_null(strstr(err, "exists"));
+    assert_int_equal(gadpp_keyfile_load(path, &k, err, sizeof err), 0);
+    assert_int_equal(k.ready, 1);
+    /* Two keys from urandom differ: a message signed under one fails the other. */
+    snprintf(bad, sizeof bad, "%s/other.key", dir);
+    assert_int_equal(gadpp_keyfile_create(bad, err, sizeof err), 0);
+    assert_int_equal(gadpp_keyfile_load(bad, &k2, err, sizeof err), 0);
+    memset(msg, 7, sizeof msg);
+    assert_int_equal(gadpp_auth_sign(&k, msg, sizeof msg), 0);
+    assert_int_equal(gadpp_auth_verify(&k, msg, sizeof msg), 0);
+    assert_int_equal(gadpp_auth_verify(&k2, msg, sizeof msg), GADPP_ERR_AUTH);
+    unlink(bad);
+
+    /* Refusals, each naming the file and the problem. */
+    memset(bytes, 1, sizeof bytes);
+    write_file(bad, bytes, 32, 0644);
+    assert_int_equal(gadpp_keyfile_load(bad, &k2, err, sizeof err), -1);
+    assert_non_null(strstr(err, bad));
+    assert_non_null(strstr(err, "644"));
+    write_file(bad, bytes, 31, 0600);
+    assert_int_equal(gadpp_keyfile_load(bad, &k2, err, sizeof err), -1);
+    assert_non_null(strstr(err, "31 bytes"));
+    write_file(bad, bytes, 33, 0600);
+    assert_int_equal(gadpp_keyfile_load(bad, &k2, err, sizeof err), -1);
+    assert_non_null(strstr(err, "more than"));
+    write_file(bad, bytes, 0, 0600);
+    assert_int_equal(gadpp_keyfile_load(bad, &k2, err, sizeof err), -1);
+    assert_non_null(strstr(err, "0 bytes"));
+    write_file(bad, bytes, 32, 0400);
+    assert_int_equal(gadpp_keyfile_load(bad, &k2, err, sizeof err), 0);
+    unlink(bad);
+    assert_int_equal(gadpp_keyfile_load(bad, &k2, err, sizeof err), -1);
+    assert_non_null(strstr(err, "cannot open"));
+    assert_int_equal(chmod(dir, 0700), 0);
+    assert_int_equal(gadpp_keyfile_load(dir, &k2, err, sizeof err), -1);
+    assert_non_null(strstr(err, "not a regular file"));
+    assert_int_equal(gadpp_keyfile_load(NULL, &k2, err, sizeof err), -1);
+    snprintf(bad, sizeof bad, "%s/no/such/dir.key", dir);
+    assert_int_equal(gadpp_keyfile_create(bad, err, sizeof err), -1);
+    assert_non_null(strstr(err, bad));
+
+    /* --key wins over the environment; an empty variable means none. */
+    assert_int_equal(setenv(GADPP_KEY_FILE_ENV, path, 1), 0);
+    assert_string_equal(gadpp_keyfile_path(NULL), path);
+    assert_string_equal(gadpp_keyfile_path("x.key"), "x.key");
+    assert_int_equal(setenv(GADPP_KEY_FILE_ENV, "", 1), 0);
+    assert_null(gadpp_keyfile_path(NULL));
+    assert_int_equal(unsetenv(GADPP_KEY_FILE_ENV), 0);
+    assert_null(gadpp_keyfile_path(NULL));
+
+    unlink(path);
+    assert_int_equal(rmdir(dir), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -309,6 +391,7 @@ int main(void)
         cmocka_unit_test(test_equal),
         cmocka_unit_test(test_mac_offset_matches_encoder),
         cmocka_unit_test(test_sign_verify_message),
+        cmocka_unit_test(test_keyfile),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }
