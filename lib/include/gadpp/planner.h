@@ -60,7 +60,9 @@ typedef struct gadpp_planner_config {
     /// fields up to 65536 cells, the most allowed on larger ones].
     int max_control_points;
     long max_evaluations;      ///< fitness evaluations at most; 0 = unlimited
-    int stall_generations;     ///< stop after this many generations without improvement [20]
+    /// Stop after this many generations without a gain of more than 0.1%
+    /// in fitness [20; a warm-started replan uses half, at least 10].
+    int stall_generations;
     uint8_t obstacle_mask;     ///< cell bits that block [GADPP_CELL_OBSTACLE]
     /// Optional: polled once per generation; return non-zero to stop early
     /// (a time budget lives here, since the core has no clock).
@@ -70,8 +72,9 @@ typedef struct gadpp_planner_config {
     /// 256]; a plan fails with GADPP_ERR_NOSPC if the open list outgrows it
     /// (raise it, up to width*height, which can never run out).
     int open_list_max;
-    /// Default mode: entries of the piece cache (32 bytes each) [512]; a
-    /// pure speed-up, results do not depend on it.
+    /// Default mode: entries of the piece and projection caches (40 bytes
+    /// each) [0 = what the guide A*'s memory leaves free, 256..4096]; a pure
+    /// speed-up, results do not depend on it.
     int piece_cache;
 } gadpp_planner_config;
 
