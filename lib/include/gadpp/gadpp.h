@@ -10,6 +10,7 @@
 #include "bezier.h"
 #include "field.h"
 #include "metrics.h"
+#include "astar.h"
 #include "planner.h"
 
 #define GADPP_VERSION_MAJOR 0
