@@ -172,6 +172,18 @@ static void legend(gadpp_svg *s, const gadpp_scenario *scn, const sv_stats *st)
         y = m->origin_y + 0.04 * m->height;
         dy = -dy;
     }
+    {
+        /* A backing card: the legend sits in the field's corner, where it
+         * would otherwise cross node labels and old paths. */
+        gadpp_svg_style card = {"#999999", "#ffffff", 0.8, 0.85, 0};
+        gadpp_map_point c[4];
+        double top = y + 0.6 * dy, bottom = y - 3.4 * dy;
+        c[0].x = x - 0.01 * m->width; c[0].y = top;
+        c[1].x = x + 0.62 * m->width; c[1].y = top;
+        c[2].x = c[1].x; c[2].y = bottom;
+        c[3].x = c[0].x; c[3].y = bottom;
+        gadpp_svg_polygon(s, c, 4, &card);
+    }
     snprintf(buf, sizeof buf, "%s: %s, %d collision(s), %.1f s", scn->name,
              st->arrived ? "arrived" : "did not arrive", st->collisions, st->t_last - st->t_first);
     gadpp_svg_label(s, x, y, buf, "#000000", 13);

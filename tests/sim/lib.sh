@@ -1,0 +1,41 @@
+# lib.sh - shared by the multi-process tests in tests/sim/: the process and
+# namespace handling of tools/sim/simlib.sh, plus what the system tests
+# check around a gadpp-sim run.
+#
+#   . "$(dirname "$0")/lib.sh"
+#   system_run NAME [gadpp-sim options...]   run, check, print the wall time
+
+SIM_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+# shellcheck source=tools/sim/simlib.sh
+. "$SIM_ROOT/tools/sim/simlib.sh"
+
+# system_run NAME OPTIONS...: gadpp-sim with OPTIONS into build/sim/NAME,
+# then checks beyond its own verdict: the summary says passed, the picture
+# is an SVG, and the log holds traffic of every channel (so every kind of
+# process took part). Exit status 0 when all hold.
+system_run() {
+    local name=$1 out t0 t1 rc=0 ch n fail=0; shift
+    out=$SIM_ROOT/build/sim/$name
+    t0=$(date +%s.%N)
+    "$SIM_ROOT/tools/sim/gadpp-sim" --out "$out" "$@" || rc=$?
+    t1=$(date +%s.%N)
+    echo "$name: gadpp-sim exit status $rc, $(awk "BEGIN{printf \"%.1f\", $t1 - $t0}") s wall"
+    [ "$rc" -eq 0 ] || fail=1
+    if [ -f "$out/summary.json" ]; then
+        grep -q '^  "passed": true,$' "$out/summary.json" ||
+            { echo "$name: FAIL: summary.json does not say passed"; fail=1; }
+    else
+        echo "$name: FAIL: no summary.json"; fail=1
+    fi
+    head -c 200 "$out/run.svg" 2>/dev/null | grep -q '<svg' ||
+        { echo "$name: FAIL: run.svg is missing or not an SVG"; fail=1; }
+    for ch in GADPP_TRUTH GADPP_REPORT GADPP_HEARTBEAT GADPP_ALERT GADPP_ROBOT_STATE GADPP_PATH; do
+        n=$(grep -a -o "$ch" "$out/run.lcmlog" 2>/dev/null | wc -l)
+        [ "$n" -gt 0 ] || { echo "$name: FAIL: no $ch traffic in the log"; fail=1; }
+    done
+    if [ $fail -ne 0 ]; then
+        echo "$name: FAILED (outputs in $out)"
+        return 1
+    fi
+    echo "$name: passed"
+}

@@ -1,0 +1,38 @@
+# tools/sim - the whole system, end to end: tools/sim/gadpp-sim runs the
+# sensor-node processes, the base station and the robot over LCM in private
+# network namespaces and judges the run; `make sim` is the README's main
+# command, `make tables` the paper's Tables 5-7; the system tests run one
+# full multi-process run per paper field and one across three namespaces.
+#
+#   make sim [SCENARIO=maps/scenarios/paper-100.scn] [SEED=3] [SPEEDUP=4]
+#   make tables [TABLES_SPEEDUP=6] [TABLES_SEEDS=10]
+
+SCENARIO ?= maps/scenarios/paper-50.scn
+SEED ?= 1
+SPEEDUP ?= 1
+TABLES_SPEEDUP ?= 6
+TABLES_SEEDS ?= 10
+SIM_DEPS := $(BIN)/gadpp-node $(BIN)/gadpp-field $(BIN)/gadpp-basestation $(BIN)/gadpp-robot \
+            $(BIN)/gadpp-simview $(BIN)/gadpp-simmon
+
+.PHONY: sim sim-run tables tables-run test-system-paper50 test-system-paper100 \
+        test-system-three-hosts
+
+sim: deps
+	@$(MAKE) --no-print-directory sim-run
+sim-run: $(SIM_DEPS)
+	@tools/sim/gadpp-sim --scenario $(SCENARIO) --seed $(SEED) --speedup $(SPEEDUP)
+
+tables: deps
+	@$(MAKE) --no-print-directory tables-run
+tables-run: $(SIM_DEPS)
+	@tools/sim/paper-tables --speedup $(TABLES_SPEEDUP) --seeds $(TABLES_SEEDS) --out $(BUILD)/tables
+
+test-system-paper50: $(SIM_DEPS)
+	@timeout 110 tests/sim/system_paper50.sh
+test-system-paper100: $(SIM_DEPS)
+	@timeout 110 tests/sim/system_paper100.sh
+test-system-three-hosts: $(SIM_DEPS)
+	@timeout 110 tests/sim/system_three_hosts.sh
+
+TEST_STEPS += test-system-paper50 test-system-paper100 test-system-three-hosts
