@@ -172,15 +172,29 @@ void robot_sim_step(robot_sim *m)
 {
     robot_pose p;
     robot_cmd c;
-    double cap, dt = robot_world_dt(m->world);
+    double cap, dt = robot_world_dt(m->world), v_out, w_out;
     int tracking;
 
     if (m->done)
         return;
     cap = robot_world_speed_cap(m->world, &m->hazard);
     p = robot_world_pose(m->world);
-    c = robot_ctrl_update(&m->ctrl, p, cap, dt);
+    /* While backing off (or coming back from it) the controller holds at 0. */
+    c = robot_ctrl_update(&m->ctrl, p, cap < 0 || m->v_rev < 0 ? 0.0 : cap, dt);
     m->last_cmd = c;
+    v_out = c.v;
+    w_out = c.omega;
+    if ((cap < 0 || m->v_rev < 0) && c.v <= 0.0) {
+        /* Reverse out of a mover's way within the acceleration limit, then
+         * ramp back to rest before the controller drives on. */
+        double target = cap < 0 ? cap : 0.0, dv = m->ctrl.cfg.max_accel * dt;
+        double step = target - m->v_rev;
+        m->v_rev += step < -dv ? -dv : step > dv ? dv : step;
+        if (m->v_rev > 0)
+            m->v_rev = 0;
+        v_out = m->v_rev;
+        w_out = 0.0;
+    }
     tracking = c.state == ROBOT_CTRL_TRACKING;
     if (tracking) {
         double jump;
@@ -196,7 +210,9 @@ void robot_sim_step(robot_sim *m)
         m->prev_heading_cmd = c.heading_cmd;
     }
     m->prev_tracking = tracking;
-    robot_world_step(m->world, c.v, c.omega);
+    m->n_escape += m->hazard == ROBOT_HAZARD_ESCAPE;
+    m->n_backoff += m->hazard == ROBOT_HAZARD_BACKOFF;
+    robot_world_step(m->world, v_out, w_out);
     m->steps++;
     m->t_end = robot_world_time(m->world);
     p = robot_world_pose(m->world);
@@ -216,7 +232,7 @@ void robot_sim_step(robot_sim *m)
         }
     } else if (c.state == ROBOT_CTRL_NO_PATH) {
         m->status = GADPP_ROBOT_STATE_T_STATUS_WAITING;
-    } else if (m->hazard == ROBOT_HAZARD_MOVING ||
+    } else if (m->hazard == ROBOT_HAZARD_MOVING || m->hazard == ROBOT_HAZARD_BACKOFF ||
                (m->hazard == ROBOT_HAZARD_STATIC && cap < SIM_HOLD_SPEED)) {
         m->status = GADPP_ROBOT_STATE_T_STATUS_HOLDING;
         m->hold_s += dt;
@@ -357,6 +373,9 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
             m->err_n ? m->err_sum / (double)m->err_n : 0.0, m->err_max);
     fprintf(f, "  \"heading_cmd_max_step_rad\": %.4f,\n  \"holding_s\": %.3f,\n",
             m->heading_jump_max, m->hold_s);
+    fprintf(f, "  \"escape_s\": %.3f,\n  \"backoff_s\": %.3f,\n",
+            (double)m->n_escape * robot_world_dt(m->world),
+            (double)m->n_backoff * robot_world_dt(m->world));
     fprintf(f, "  \"final_pose\": [%.3f, %.3f, %.4f],\n  \"goal\": [%.3f, %.3f],\n"
             "  \"goal_distance_m\": %.3f,\n", p.x, p.y, p.heading, m->scn->goal.x,
             m->scn->goal.y, gd);

@@ -60,6 +60,8 @@ typedef struct robot_sim {
     char reason[200];           ///< why the run ended
     robot_cmd last_cmd;
     robot_hazard hazard;
+    double v_rev;               ///< reversing speed while backing off, m/s (<= 0)
+    long n_escape, n_backoff;   ///< steps spent driving out of a mover's way, backing off
     /* measurements */
     long steps;
     double err_sum, err_max;

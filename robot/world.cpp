@@ -29,6 +29,8 @@ const double kMinArea = 1e-5;
 const double kTeleportSpeed = 100.0;
 // Sampling step of the moving-obstacle prediction, seconds.
 const double kPredictStep = 0.05;
+// What the safety rule is doing about moving obstacles.
+enum { MODE_FREE = 0, MODE_HOLD = 1, MODE_ESCAPE = 2, MODE_BACKOFF = 3 };
 // Reaction time the safety rule allows itself before braking, seconds: it
 // runs every step, so this is slack for the prediction, not a latency.
 const double kReact = 0.25;
@@ -227,8 +229,8 @@ struct robot_world {
     double distance = 0;
     int have_field = 0;
     double fx0 = 0, fy0 = 0, fx1 = 0, fy1 = 0;
-    int hold_moving = 0;
-    int escaping = 0;
+    int mode = 0;        // MODE_*: what the safety rule is doing about movers
+    double v_back = 0;   // backing-off speed chosen, m/s
 };
 
 namespace {
@@ -724,14 +726,15 @@ int robot_world_field(const robot_world *w, double *x0, double *y0, double *x1, 
     return w->have_field;
 }
 
-double robot_world_free_ahead(const robot_world *w, double range)
+// Free distance from the robot's disc along direction `dir` (radians) to
+// the nearest static shape, capped at `range`. Five rays spanning the
+// disc's width, each from the disc's centre line; a ray at lateral offset o
+// meets the disc's rim at sqrt(r^2 - o^2), so that much is subtracted.
+static double free_along(const robot_world *w, double dir, double range)
 {
-    // Five rays spanning the disc's width, each from the disc's centre line
-    // forward; a ray at lateral offset o meets the disc's front at
-    // sqrt(r^2 - o^2), so that much is subtracted from its hit distance.
     const double r = w->cfg.radius;
     const double offs[5] = {-1.0, -0.5, 0.0, 0.5, 1.0};
-    double c = std::cos(w->heading), s = std::sin(w->heading);
+    double c = std::cos(dir), s = std::sin(dir);
     b2Vec2 p = w->robot->GetPosition();
     double best = range;
     for (double f : offs) {
@@ -749,6 +752,11 @@ double robot_world_free_ahead(const robot_world *w, double range)
         }
     }
     return best;
+}
+
+double robot_world_free_ahead(const robot_world *w, double range)
+{
+    return free_along(w, w->heading, range);
 }
 
 // A speed profile along the current heading: speed v0 for t_coast seconds,
@@ -778,7 +786,10 @@ double profile_gap(const robot_world *w, const Profile &pr, double horizon, doub
     double c = std::cos(w->heading), s = std::sin(w->heading);
     b2Vec2 p = w->robot->GetPosition();
     double best = INFINITY;
-    double reach = profile_dist(pr, horizon); // profiles never reverse
+    // Farthest the profile gets from the start either way (a back-off goes
+    // forward while it brakes, then backwards).
+    double reach = std::fmax(std::fabs(profile_dist(pr, horizon)),
+                             pr.v0 * pr.t_coast + pr.v0 * pr.v0 / (2 * w->cfg.max_accel));
     for (const auto &m : w->movers) {
         if (!m.body->IsEnabled())
             continue;
@@ -809,8 +820,7 @@ double robot_world_speed_cap(robot_world *w, robot_hazard *why)
     robot_hazard h = ROBOT_HAZARD_NONE;
     double cap = k.max_speed;
     if (k.safety_off) {
-        w->hold_moving = 0;
-        w->escaping = 0;
+        w->mode = MODE_FREE;
         if (why)
             *why = h;
         return cap;
@@ -826,17 +836,19 @@ double robot_world_speed_cap(robot_world *w, robot_hazard *why)
     // Moving: the robot may go on if it could still stop safely after one
     // more reaction time (kReact) at its speed: every mover predicted at its
     // velocity stays clear of it over the stop time plus the horizon. If
-    // not, it brakes, unless braking cannot avoid the mover either and
-    // driving on (speeding up) keeps a larger gap: then it gets out of the
-    // way. Resuming after a stop asks for 1.5x the margin at every speed it
-    // will pass through on the way back to full speed (a faster robot can
-    // be past a crossing that a slower one meets), so a stop is not undone
-    // at the next step.
+    // not, it brakes and holds. Only when braking cannot avoid the mover
+    // either (it is coming at the robot) does it take whichever of driving
+    // on at full speed or backing off keeps the larger gap, and it stays
+    // committed to that until braking alone would be safe again: flipping
+    // between manoeuvres halfway is worse than either. Resuming after a stop
+    // asks for 1.5x the margin at every speed the robot will pass through on
+    // the way back to full speed (a faster robot can be past a crossing that
+    // a slower one meets), so a stop is not undone at the next step.
     const double a = k.max_accel, vmax = k.max_speed;
     const double v = std::fmax(w->v_cmd, 0.0);
     static const double kResumeFracs[4] = {0.1, 0.25, 0.5, 1.0};
     bool go = true;
-    if (w->hold_moving) {
+    if (w->mode != MODE_FREE) {
         for (double f : kResumeFracs) {
             Profile ctb{f * vmax, kReact, -a, 0.0};
             if (profile_gap(w, ctb, kReact + f * vmax / a + k.safety_horizon, 1.5) < 0) {
@@ -850,22 +862,31 @@ double robot_world_speed_cap(robot_world *w, robot_hazard *why)
         go = profile_gap(w, ctb, kReact + v0 / a + k.safety_horizon, 1.0) >= 0;
     }
     if (go) {
-        w->hold_moving = 0;
-        w->escaping = 0;
+        w->mode = MODE_FREE;
     } else {
-        // Once driving out of the way it stays committed until braking
-        // alone would be safe again: flipping between the two halfway is
-        // worse than either.
         double horizon = vmax / a + k.safety_horizon;
-        Profile brake{v, 0.0, -a, 0.0}, escape{v, 0.0, a, vmax};
+        Profile brake{v, 0.0, -a, 0.0};
         double gb = profile_gap(w, brake, horizon, 1.0);
-        if (gb < 0 && (w->escaping || profile_gap(w, escape, horizon, 1.0) > gb)) {
-            w->hold_moving = 0;
-            w->escaping = 1;
+        if (gb >= 0) {
+            w->mode = MODE_HOLD;
+        } else if (w->mode != MODE_ESCAPE && w->mode != MODE_BACKOFF) {
+            // Backing off: up to half speed, no further than the free space
+            // behind allows (less the margin).
+            double behind = free_along(w, w->heading + ROBOT_PI, 2.0 + k.safety_margin);
+            double vrev = std::fmin(0.5 * vmax,
+                                    std::sqrt(2 * a * std::fmax(0.0, behind - k.safety_margin)));
+            Profile escape{v, 0.0, a, vmax}, back{v, 0.0, -a, -vrev};
+            double ge = profile_gap(w, escape, horizon, 1.0);
+            double gr = vrev > 0.05 ? profile_gap(w, back, horizon, 1.0) : -INFINITY;
+            w->mode = ge >= gr && ge > gb ? MODE_ESCAPE : gr > gb ? MODE_BACKOFF : MODE_HOLD;
+            w->v_back = vrev;
+        }
+        if (w->mode == MODE_ESCAPE) {
             h = ROBOT_HAZARD_ESCAPE;
+        } else if (w->mode == MODE_BACKOFF) {
+            cap = -w->v_back;
+            h = ROBOT_HAZARD_BACKOFF;
         } else {
-            w->hold_moving = 1;
-            w->escaping = 0;
             cap = 0;
             h = ROBOT_HAZARD_MOVING;
         }

@@ -54,7 +54,8 @@ typedef enum robot_hazard {
     ROBOT_HAZARD_NONE = 0,
     ROBOT_HAZARD_STATIC = 1,    ///< a wall or static obstacle within the stopping distance
     ROBOT_HAZARD_MOVING = 2,    ///< a kinematic obstacle predicted to come too close: stop
-    ROBOT_HAZARD_ESCAPE = 3     ///< one that would reach the robot even stopped: drive on, out of its way
+    ROBOT_HAZARD_ESCAPE = 3,    ///< one that would reach the robot even stopped: drive on, out of its way
+    ROBOT_HAZARD_BACKOFF = 4    ///< the same, but backing away keeps more room: reverse
 } robot_hazard;
 
 /// A scripted obstacle as the world has it now (ground truth).
@@ -126,9 +127,12 @@ int robot_world_body_count(const robot_world *w);
 int robot_world_field(const robot_world *w, double *x0, double *y0, double *x1, double *y1);
 
 /// The safety rule: the largest speed (m/s, 0..max_speed) the robot may
-/// command now, *why it is capped (NULL allowed). Stateful: after a stop
-/// for a moving obstacle it resumes only once the way is clear by 1.5x the
-/// margin, so it does not creep into a crossing obstacle.
+/// command now, *why it is capped (NULL allowed). A negative value (with
+/// ROBOT_HAZARD_BACKOFF) means: stop, then reverse at up to that speed, to
+/// get out of a mover's way. Stateful: after a stop for a moving obstacle it
+/// resumes only once the way is clear by 1.5x the margin, so it does not
+/// creep into a crossing obstacle; an escape, once chosen, is kept until
+/// braking alone would be safe.
 double robot_world_speed_cap(robot_world *w, robot_hazard *why);
 
 /// Scripted obstacles: how many, and the state of the i-th (0-based).
