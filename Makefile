@@ -71,10 +71,11 @@ $(BUILD)/san/%.o: %.cpp
 include msgs/msgs.mk
 include lib/lib.mk
 include host/host.mk
--include tools/tools.mk
 -include firmware/firmware.mk
 -include basestation/basestation.mk
 -include robot/robot.mk
+# Tools last: the system runs in tools/sim come after each part's own tests.
+-include tools/tools.mk
 -include tests/tests.mk
 
 .PHONY: all build-all deps test test-run test-unit cross bench fuzz clean help
@@ -91,10 +92,20 @@ deps:
 test: deps
 	@$(MAKE) --no-print-directory test-run
 
+# Every step runs even after one fails, so one run shows every failure;
+# the closing line counts the steps.
 test-run: build-all
-	@$(MAKE) --no-print-directory test-unit
-	@set -e; for s in $(TEST_STEPS); do $(MAKE) --no-print-directory $$s; done
-	@echo "make test: all steps passed"
+	@pass=0; fail=0; failed=""; t0=$$(date +%s); \
+	for s in test-unit $(TEST_STEPS); do \
+	  echo "==== $$s"; s0=$$(date +%s); \
+	  if $(MAKE) --no-print-directory $$s; then pass=$$((pass+1)); r=ok; \
+	  else fail=$$((fail+1)); failed="$$failed $$s"; r=FAILED; fi; \
+	  echo "==== $$s: $$r in $$(( $$(date +%s) - s0 )) s"; \
+	done; \
+	echo "make test: $$(( $$(date +%s) - t0 )) s"; \
+	[ $$fail -eq 0 ] || echo "failed steps:$$failed"; \
+	echo "steps: $$pass passed, $$fail failed"; \
+	[ $$fail -eq 0 ]
 
 # Runs every cmocka binary, all of them even after a failure, and closes
 # with the plain "N passed, N failed" line over the test binaries.
