@@ -427,6 +427,60 @@ static void test_safety_drives_out_of_the_way(void **state)
     assert_true(c_brake >= 1);
 }
 
+/* A disc coming head-on at a robot that has stopped for it: staying put or
+ * driving on into it both end in contact; the rule backs off (reverse at up
+ * to half speed) until the disc has stopped and braking is safe again. A
+ * robot that only ever brakes is hit. */
+static int backoff_run(int brake_only, int *saw_backoff, double *x_end)
+{
+    gadpp_scenario s;
+    robot_sim m;
+    char err[300];
+    gadpp_scn_obstacle ob;
+    gadpp_scn_waypoint w[2] = {{0, 17, 10}, {8, 11, 10}}; /* 0.75 m/s west, stops */
+    double px[2] = {8, 19}, py[2] = {10, 10};
+    int i, n;
+    scn_open(&s, 20, 20, 8, 10, 19, 10);
+    circle_obstacle(&ob, 1, 0.5, GADPP_SCN_ONCE, w, 2, NULL, 0);
+    s.obstacles = &ob;
+    s.n_obstacles = 1;
+    assert_int_equal(robot_sim_init(&m, &s, NULL, err, sizeof err), 0);
+    assert_int_equal(offer(&m, 1, 1, px, py, 2), ROBOT_PATH_OK);
+    *saw_backoff = 0;
+    for (i = 0; i < 12 * 60; i++) {
+        if (brake_only) {
+            /* the same robot with a rule that can only stop */
+            robot_hazard h;
+            double cap = robot_world_speed_cap(m.world, &h);
+            robot_cmd c = robot_ctrl_update(&m.ctrl, robot_world_pose(m.world),
+                                            h != ROBOT_HAZARD_NONE ? 0.0 : fmax(cap, 0.0), DT);
+            robot_world_step(m.world, c.v, c.omega);
+        } else {
+            robot_sim_step(&m);
+            *saw_backoff |= m.hazard == ROBOT_HAZARD_BACKOFF;
+        }
+    }
+    n = robot_world_collisions(m.world);
+    *x_end = robot_world_pose(m.world).x;
+    robot_sim_free(&m);
+    return n;
+}
+
+static void test_safety_backs_off_from_head_on(void **state)
+{
+    int b_rule, b_brake;
+    double x_rule, x_brake;
+    int c_rule = backoff_run(0, &b_rule, &x_rule);
+    int c_brake = backoff_run(1, &b_brake, &x_brake);
+    (void)state;
+    print_message("head-on: %d collision(s) backing off (to x %.2f), %d braking only\n",
+                  c_rule, x_rule, c_brake);
+    assert_true(b_rule);
+    assert_int_equal(c_rule, 0);
+    assert_true(x_rule < 8.0); /* it went backwards */
+    assert_true(c_brake >= 1);
+}
+
 /* Static shapes: concave polygons triangulated, large convex ones split,
  * degenerate and self-crossing ones refused; ray distances through them. */
 static void test_polygons_and_rays(void **state)
@@ -688,6 +742,7 @@ int main(void)
         cmocka_unit_test(test_hidden_obstacle_has_no_contact),
         cmocka_unit_test(test_safety_stops_for_crossing_obstacle),
         cmocka_unit_test(test_safety_drives_out_of_the_way),
+        cmocka_unit_test(test_safety_backs_off_from_head_on),
         cmocka_unit_test(test_polygons_and_rays),
         cmocka_unit_test(test_grid_cells_merged),
         cmocka_unit_test(test_path_messages_and_summary),
