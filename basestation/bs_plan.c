@@ -141,7 +141,7 @@ int bs_planner_draw(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_ob
         double dist = hypot(o->shape.x - pose.p.x, o->shape.y - pose.p.y);
         /* Time for the robot to reach it and pass it, at top speed. */
         double t = (fmax(dist - ext - R, 0) + 2 * (ext + R)) / v_robot;
-        double grow, room, motion, room_goal;
+        double grow, room, motion, room_goal, start_room, scale;
         int rc;
         if (t > p->cfg.horizon_s)
             t = p->cfg.horizon_s;
@@ -151,20 +151,40 @@ int bs_planner_draw(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_ob
         grow = o->pad + extra_m + motion * motion_factor;
         /* Never draw an obstacle over the robot or the goal because of how
          * far it may move: the robot would be "inside" and no plan could
-         * start or end. What it really touches stays blocked (the exact
-         * check decides). */
-        room = dist - ext - R - 2 * p->field.resolution;
-        room_goal = hypot(o->shape.x - goal.x, o->shape.y - goal.y) - ext - R - 2 * p->field.resolution;
+         * start or end. */
+        room = dist - ext - R - extra_m - 2 * p->field.resolution;
+        room_goal = hypot(o->shape.x - goal.x, o->shape.y - goal.y) - ext - R - extra_m -
+                    2 * p->field.resolution;
         if (room_goal < room)
             room = room_goal;
         if (grow > room)
             grow = room > 0 ? room : 0;
+        /* An obstacle the robot is already close to (it held while the
+         * obstacle came near) would put the start inside the planner's
+         * inflation: the grid then shows it shrunk about its centre, just
+         * enough for the start cell to be free, so that the GA can find a
+         * way out. The exact check still holds every path to the true
+         * shape, so a way out that grazes it is refused. */
+        scale = 1;
+        start_room = dist - R - extra_m - 2 * p->field.resolution;
+        if (o->shape.radius + grow > start_room) {
+            grow = 0;
+            scale = start_room > 0 ? start_room / o->shape.radius : 0;
+            p->n_shrunk++;
+        }
+        if (scale <= 0)
+            continue;
         if (o->shape.kind == BS_SHAPE_DISC) {
             gadpp_vec2 c = { (gadpp_real)o->shape.x, (gadpp_real)o->shape.y };
-            rc = gadpp_field_fill_circle(&p->field, c, (gadpp_real)(o->shape.radius + grow),
+            rc = gadpp_field_fill_circle(&p->field, c, (gadpp_real)(o->shape.radius * scale + grow),
                                          GADPP_CELL_DYNAMIC);
         } else {
-            rc = fill_grown_polygon(&p->field, &o->shape, grow, 0, 0);
+            bs_shape sh = o->shape;
+            for (int i = 0; i < sh.n; i++) {
+                sh.px[i] *= scale;
+                sh.py[i] *= scale;
+            }
+            rc = fill_grown_polygon(&p->field, &sh, grow, 0, 0);
         }
         if (rc < 0)
             return rc;
@@ -219,8 +239,14 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
         c.stop_ctx = &sc;
         out->attempts++;
         t0 = gadpp_mono_us();
-        rc = gadpp_replan(&c, &p->field, pose, goal, p->have_prev ? &p->prev : NULL, bs_workspace,
-                          p->ws_need, &out->res);
+        /* The last attempt lets go of the heading: when the robot faces an
+         * obstacle it is close to, a path that must leave along the heading
+         * does not exist, and turning on the spot is the way out. */
+        if (attempt > 0 && attempt == p->cfg.max_attempts - 1 && rc == GADPP_ERR_NOPATH)
+            rc = gadpp_plan(&c, &p->field, pose.p, goal, bs_workspace, p->ws_need, &out->res);
+        else
+            rc = gadpp_replan(&c, &p->field, pose, goal, p->have_prev ? &p->prev : NULL,
+                              bs_workspace, p->ws_need, &out->res);
         out->plan_ms += (double)(gadpp_mono_us() - t0) / 1000.0;
         out->planner_rc = rc;
         out->evaluations += out->res.evaluations;
