@@ -342,6 +342,15 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
             m->t_end - m->t0, m->t0, m->t_end);
     fprintf(f, "  \"distance_m\": %.3f,\n  \"collisions\": %d,\n",
             robot_world_distance(m->world), robot_world_collisions(m->world));
+    fprintf(f, "  \"collision_events\": [");
+    for (i = 0; i < robot_world_collisions(m->world); i++) {
+        robot_world_collision e;
+        if (robot_world_collision_at(m->world, i, &e) < 0)
+            break;
+        fprintf(f, "%s{\"t\": %.3f, \"obstacle\": %d, \"x\": %.3f, \"y\": %.3f}", i ? ", " : "",
+                e.t, e.obstacle_id, e.x, e.y);
+    }
+    fprintf(f, "],\n");
     fprintf(f, "  \"paths_received\": %ld,\n  \"paths_used\": %ld,\n  \"paths_rejected\": %ld,\n",
             robot_accept_total(&m->acc), m->n_plans_used, robot_accept_rejected(&m->acc));
     fprintf(f, "  \"rejected_by\": {");

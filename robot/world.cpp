@@ -37,12 +37,18 @@ const double kReact = 0.25;
 
 Tag tag_of(b2Fixture *f) // non-const: GetUserData() has no const overload in 2.4.1
 {
-    return static_cast<Tag>(f->GetUserData().pointer);
+    return static_cast<Tag>(f->GetUserData().pointer & 15);
 }
 
 // Counts collisions as contact episodes: a graze that touches, parts and
 // touches again within kRegraze seconds is one collision, not three.
 const double kRegraze = 0.5;
+
+// Fixture user data: the tag in the low 4 bits, a mover's scenario id above.
+uintptr_t mover_data(int id)
+{
+    return TAG_MOVER | ((uintptr_t)(unsigned)id << 4);
+}
 
 class Contacts : public b2ContactListener {
 public:
@@ -50,13 +56,25 @@ public:
     int touching = 0;
     double now = 0;            // world time of the step being solved
     double last_end = -1e300;  // when the robot last stopped touching anything
+    std::vector<robot_world_collision> log;
+    b2Body *robot = nullptr;
     void BeginContact(b2Contact *c) override
     {
         Tag a = tag_of(c->GetFixtureA()), b = tag_of(c->GetFixtureB());
         if ((a == TAG_ROBOT) == (b == TAG_ROBOT))
             return;
-        if (touching == 0 && now - last_end > kRegraze)
+        if (touching == 0 && now - last_end > kRegraze) {
+            b2Fixture *other = a == TAG_ROBOT ? c->GetFixtureB() : c->GetFixtureA();
+            uintptr_t u = other->GetUserData().pointer;
+            robot_world_collision e;
+            e.t = now;
+            e.obstacle_id = tag_of(other) == TAG_MOVER ? (int)(u >> 4) : 0;
+            e.x = robot ? robot->GetPosition().x : 0;
+            e.y = robot ? robot->GetPosition().y : 0;
+            if (log.size() < 1000)
+                log.push_back(e);
             begun++;
+        }
         touching++;
     }
     void EndContact(b2Contact *c) override
@@ -344,6 +362,7 @@ robot_world *robot_world_create(const robot_world_config *cfg, char *err, size_t
     fd.friction = 0.3f;
     fd.userData.pointer = TAG_ROBOT;
     w->robot->CreateFixture(&fd);
+    w->contacts.robot = w->robot;
     return w;
 }
 
@@ -541,7 +560,7 @@ int robot_world_add_obstacle(robot_world *w, const gadpp_scn_obstacle *o, char *
         c.m_radius = (float)o->radius;
         b2FixtureDef fd;
         fd.shape = &c;
-        fd.userData.pointer = TAG_MOVER;
+        fd.userData.pointer = mover_data(o->id);
         body->CreateFixture(&fd);
     } else {
         std::vector<Vec> p;
@@ -565,7 +584,7 @@ int robot_world_add_obstacle(robot_world *w, const gadpp_scn_obstacle *o, char *
             s.Set(v, (int32)pc.size());
             b2FixtureDef fd;
             fd.shape = &s;
-            fd.userData.pointer = TAG_MOVER;
+            fd.userData.pointer = mover_data(o->id);
             body->CreateFixture(&fd);
         }
     }
@@ -696,6 +715,14 @@ void robot_world_velocity(const robot_world *w, double *v, double *omega)
 int robot_world_collisions(const robot_world *w)
 {
     return w->contacts.begun;
+}
+
+int robot_world_collision_at(const robot_world *w, int i, robot_world_collision *out)
+{
+    if (i < 0 || (size_t)i >= w->contacts.log.size())
+        return -1;
+    *out = w->contacts.log[(size_t)i];
+    return 0;
 }
 
 int robot_world_touching(const robot_world *w)

@@ -58,6 +58,13 @@ typedef enum robot_hazard {
     ROBOT_HAZARD_BACKOFF = 4    ///< the same, but backing away keeps more room: reverse
 } robot_hazard;
 
+/// One collision (contact episode).
+typedef struct robot_world_collision {
+    double t;               ///< world time it began, seconds
+    int obstacle_id;        ///< the scripted obstacle's id, 0 for a static shape or wall
+    double x, y;            ///< robot position, metres
+} robot_world_collision;
+
 /// A scripted obstacle as the world has it now (ground truth).
 typedef struct robot_world_obstacle {
     int id;
@@ -119,6 +126,8 @@ void robot_world_velocity(const robot_world *w, double *v, double *omega);
 /// within 0.5 s of parting is the same episode); contacts touching now.
 int robot_world_collisions(const robot_world *w);
 int robot_world_touching(const robot_world *w);
+/// The i-th collision (the first 1000 are kept). Returns 0, or -1 when out of range.
+int robot_world_collision_at(const robot_world *w, int i, robot_world_collision *out);
 /// Path length the robot actually drove, metres.
 double robot_world_distance(const robot_world *w);
 /// Box2D bodies and fixtures (for reports).

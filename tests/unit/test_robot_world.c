@@ -313,6 +313,13 @@ static void test_hidden_obstacle_has_no_contact(void **state)
     for (i = 0; i < 10; i++)
         robot_sim_step(&m);
     assert_int_equal(robot_world_collisions(m.world), 1);
+    {
+        robot_world_collision e;
+        assert_int_equal(robot_world_collision_at(m.world, 0, &e), 0);
+        assert_int_equal(e.obstacle_id, 1);
+        assert_true(fabs(e.t - 1.0) < 0.05 && fabs(e.x - 5) < 0.01);
+        assert_int_equal(robot_world_collision_at(m.world, 1, &e), -1);
+    }
     robot_sim_free(&m);
 }
 
