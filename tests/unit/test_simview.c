@@ -611,6 +611,22 @@ static void test_picture(void **state)
     assert_non_null(strstr(text, "#2166ac"));   /* the paths */
     /* No heartbeats in the log: the scenario's nodes are drawn. */
     assert_non_null(strstr(text, " 2</text>"));
+    assert_null(strstr(text, "collision t="));
+    sv_run_free(&r);
+
+    /* A collision shows where it happened. */
+    two_plan_run(&r, 1);
+    add(&r, GADPP_CHAN_ROBOT_STATE, enc_state(8.0, 5, 10, 3, 1, 2), 1800);
+    assert_int_equal(sv_run_stats(&r, 1.0, &s, err, sizeof err), 0);
+    tmp_path(svg, sizeof svg, "hit.svg");
+    assert_int_equal(sv_draw_run(svg, &scn, &r, &s, 600, err, sizeof err), 0);
+    f = fopen(svg, "r");
+    assert_non_null(f);
+    n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = '\0';
+    assert_non_null(strstr(text, "collision t=8.0 s"));
+    assert_non_null(strstr(text, "1 collision(s)"));
     tmp_path(svg, sizeof svg, "no-such-dir/run.svg");
     assert_int_equal(sv_draw_run(svg, &scn, &r, &s, 600, err, sizeof err), -1);
     assert_true(err[0] != '\0');

@@ -159,6 +159,16 @@ static void draw_robot(gadpp_svg *s, const sv_run *r)
         gadpp_svg_polyline(s, pts, r->n_poses, &st);
     if (r->n_poses > 0)
         gadpp_svg_points(s, &pts[r->n_poses - 1], 1, 4, "#762a83");
+    /* Where the robot's collision count went up: the first thing a reader
+     * of a failed run looks for. */
+    for (int i = 1; i < r->n_poses; i++)
+        if (r->poses[i].collisions > r->poses[i - 1].collisions) {
+            gadpp_svg_style ring = {"#d73027", NULL, 2.5, 1, 0};
+            char buf[48];
+            gadpp_svg_circle(s, pts[i].x, pts[i].y, 1.2, &ring);
+            snprintf(buf, sizeof buf, "  collision t=%.1f s", r->poses[i].t);
+            gadpp_svg_label(s, pts[i].x, pts[i].y, buf, "#d73027", 12);
+        }
     free(pts);
 }
 

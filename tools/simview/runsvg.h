@@ -15,7 +15,8 @@
 /// heartbeats said; the scenario's node lines when the log has none), each
 /// obstacle's trajectory from the ground truth with its shape at a few
 /// moments, every published path (older ones fainter, the last one's
-/// control points as dots), the trajectory the robot drove, and a legend
+/// control points as dots), the trajectory the robot drove (red rings
+/// where its collision count rose), and a legend
 /// with the figures in `st`. Returns 0, or -1 with err set (unwritable
 /// file). Allocates only inside the call; reentrant.
 int sv_draw_run(const char *path, const gadpp_scenario *scn, const sv_run *r, const sv_stats *st,
