@@ -179,9 +179,10 @@ static uint8_t *inflated_copy(const gadpp_field *f, double radius, gadpp_field *
     size_t n = (size_t)f->width * f->height, sz = gadpp_field_inflate_scratch_size(f);
     uint8_t *cells = xmalloc(n);
     void *scratch = xmalloc(sz);
-    memcpy(cells, f->cells, n);
+    /* gadpp_field_init zeroes the cells: copy them after. */
     if (gadpp_field_init(out, cells, n, f->width, f->height, f->resolution, f->origin) < 0)
         die("field copy failed");
+    memcpy(cells, f->cells, n);
     if (gadpp_field_inflate(out, (gadpp_real)radius, GADPP_CELL_OBSTACLE, GADPP_CELL_INFLATED,
                             scratch, sz) < 0)
         die("inflation failed");
@@ -327,7 +328,7 @@ static void to_pts(const gadpp_vec2 *p, int n, gadpp_map_point *o)
 }
 
 static void draw_path_svg(const char *path, const pj_map *pm, const pj_result *r,
-                          const base_run *opt, const char *caption)
+                          const base_run *opt)
 {
     gadpp_svg svg;
     char err[512];
@@ -358,8 +359,6 @@ static void draw_path_svg(const char *path, const pj_map *pm, const pj_result *r
         to_pts(r->path, r->n_path, pts);
         gadpp_svg_polyline(&svg, pts, r->n_path, &gst);
     }
-    gadpp_svg_label(&svg, pm->map.origin_x, pm->map.origin_y + (pm->map.y_down ? pm->map.height : 0),
-                    caption, "#333333", 12);
     if (gadpp_svg_end(&svg, err, sizeof err) < 0)
         fprintf(stderr, PROG ": %s\n", err);
     free(pts);
@@ -371,7 +370,7 @@ static void bar_chart(const char *path, const char *title, int n, const char *co
                       const double *val /* [n][nser] */)
 {
     FILE *fp = fopen(path, "w");
-    double lo = 1.0, hi = 1.0, W = 60.0 * n + 120, H = 360, x0 = 70, y0 = 40, ph = 260;
+    double lo = 1.0, hi = 1.0, W = 60.0 * n + 200, H = 360, x0 = 70, y0 = 40, ph = 260;
     int i, k;
     if (!fp) {
         fprintf(stderr, PROG ": %s: %s\n", path, strerror(errno));
@@ -521,12 +520,10 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
             }
         }
         {
-            char svg[1100], cap[320];
+            char svg[1100];
             snprintf(svg, sizeof svg, "%.900s/path_%.63s.svg", out, s->name);
-            snprintf(cap, sizeof cap, "%.63s: default mode, seed 1, radius %g (blue); control points "
-                     "(black); point-robot optimum (red, dashed)", s->name, radius);
             if (have_first) {
-                draw_path_svg(svg, &pm, &first, &s->v0, cap);
+                draw_path_svg(svg, &pm, &first, &s->v0);
                 pj_result_free(&first);
             }
         }
@@ -675,9 +672,13 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
     ROW("Theta* / optimum", num(blen(&s->t0) / blen(&s->v0), 4));
     ROW("optimum search, ms", num(s->v0.ms, 1));
 #undef ROW
-    fprintf(md, "\n\nDrawings: `path_<map>.svg` (default-mode path at radius %g over the map, "
-                "with the point-robot optimum), `maps_ratio.svg` (length / optimum per map).\n\n",
-            radius);
+    fprintf(md, "\n\nPaper mode is the method as published: one Bezier curve through control "
+                "points ordered by x (lib/src/planner.c), which cannot wind back on itself, so "
+                "maps whose route doubles back end without a path; that is the method, not a "
+                "failure of the run.\n\n"
+                "Drawings: `path_<map>.svg`: the default-mode path of seed 1 at radius %g (blue), "
+                "its control points (black) and the point-robot optimum (red, dashed) over the "
+                "map; `maps_ratio.svg`: length / optimum per map (radius 0).\n\n", radius);
     close_out(md, "maps.md");
 
     {
