@@ -241,8 +241,8 @@ static void csv_plan_row(FILE *fp, const char *part, const char *map, int row, c
                 r->max_curvature, r->min_clearance, clear_of(r, radius, res));
     else
         fprintf(fp, ",,,,,,");
-    fprintf(fp, "%.4f,%d,%ld,%zu,", r->time_ms, r->plan.generations, r->plan.evaluations,
-            r->workspace_bytes);
+    fprintf(fp, "%.4f,%.4f,%d,%ld,%zu,", r->time_ms, r->cpu_ms, r->plan.generations,
+            r->plan.evaluations, r->workspace_bytes);
     if (ok && isfinite(optimum) && optimum > 0)
         fprintf(fp, "%.6f", r->length / optimum);
     fprintf(fp, ",%s\n", ok ? "" : gadpp_strerror(r->rc));
@@ -256,7 +256,7 @@ static void csv_base_row(FILE *fp, const char *part, const char *map, int row, c
         fprintf(fp, "%.6f,,,,,,", b->p.length);
     else
         fprintf(fp, ",,,,,,");
-    fprintf(fp, "%.4f,0,%ld,0,", b->ms, b->p.expanded);
+    fprintf(fp, "%.4f,,0,%ld,0,", b->ms, b->p.expanded);
     if (b->rc == 0 && isfinite(optimum) && optimum > 0)
         fprintf(fp, "%.6f", b->p.length / optimum);
     fprintf(fp, ",%s\n", b->rc == 0 ? "" : gadpp_strerror(b->rc));
@@ -264,7 +264,7 @@ static void csv_base_row(FILE *fp, const char *part, const char *map, int row, c
 
 static const char CSV_HEADER[] =
     "part,map,row,planner,radius,seed,ok,valid,length,grid_length_m,smoothness,max_curvature,"
-    "min_clearance,collision_free,time_ms,generations,evaluations_or_expanded,workspace_bytes,"
+    "min_clearance,collision_free,time_ms,cpu_ms,generations,evaluations_or_expanded,workspace_bytes,"
     "length_over_optimum,error\n";
 
 static void plan_cfg(gadpp_planner_config *c, gadpp_mode mode, unsigned seed, double radius)
@@ -423,7 +423,7 @@ typedef struct map_stats {
     double res;
     base_run a0, t0, v0, ar, tr;  /* baselines at radius 0 and at the design radius */
     /* [mode][radius index]: 0 default, 1 paper; 0 design radius, 1 radius 0 */
-    sample len[2][2], glen[2][2], smooth[2][2], ms[2][2], ratio[2][2], evals[2][2];
+    sample len[2][2], glen[2][2], smooth[2][2], ms[2][2], cpu[2][2], ratio[2][2], evals[2][2];
     int ok[2][2], clear[2][2], runs[2][2];
 } map_stats;
 
@@ -434,10 +434,11 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
     int m, mode, ri, seed, total = 2 * 2 * seeds * nmaps, done = 0, i, order[MAX_MAPS], no = 0;
     const char *mode_name[2] = {"default", "paper"};
     double radii[2] = {radius, 0};
-    sample all_ms_r, all_ratio, all_worst;
+    sample all_ms_r, all_cpu_r, all_ratio, all_worst;
     int def_ok = 0, def_runs = 0, def_clear = 0, def_ok_r = 0;
 
     memset(&all_ms_r, 0, sizeof all_ms_r);
+    memset(&all_cpu_r, 0, sizeof all_cpu_r);
     memset(&all_ratio, 0, sizeof all_ratio);
     memset(&all_worst, 0, sizeof all_worst);
     if (nmaps > MAX_MAPS)
@@ -495,6 +496,7 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
                     done++;
                     s->runs[mode][ri]++;
                     s_add(&s->ms[mode][ri], r.time_ms);
+                    s_add(&s->cpu[mode][ri], r.cpu_ms);
                     if (ok) {
                         s->ok[mode][ri]++;
                         s_add(&s->len[mode][ri], r.length);
@@ -632,7 +634,7 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
         }
     }
     fprintf(md, "\n\n**Table 4 (run time).** Ours: wall time of one gadpp_plan call on this "
-                "machine (2 shared cores), milliseconds; the paper's in seconds on its own "
+                "machine (2 cores shared with other work), milliseconds, and the CPU time of the planning thread (what the plan costs whatever else runs); the paper's in seconds on its own "
                 "hardware.\n\n| |");
     for (i = 0; i < no; i++)
         fprintf(md, " %d |", st[order[i]].id + 1);
@@ -640,6 +642,7 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
     for (i = 0; i < no; i++)
         fprintf(md, "---|");
     ROW("default mode, median ms", num(s_median(&s->ms[0][0]), 1));
+    ROW("default mode, median CPU ms", num(s_median(&s->cpu[0][0]), 1));
     ROW("default mode, max ms", num(s_max(&s->ms[0][0]), 1));
     ROW("default mode, mean evaluations", num(s_mean(&s->evals[0][0]), 0));
     ROW("paper mode, median ms", num(s_median(&s->ms[1][0]), 1));
@@ -707,8 +710,10 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
         def_ok_r += s->ok[0][0];
         def_runs += s->runs[0][0] + s->runs[0][1];
         def_clear += s->clear[0][0];
-        for (i = 0; i < s->ms[0][0].n; i++)
+        for (i = 0; i < s->ms[0][0].n; i++) {
             s_add(&all_ms_r, s->ms[0][0].v[i]);
+            s_add(&all_cpu_r, s->cpu[0][0].v[i]);
+        }
         for (i = 0; i < s->ratio[0][1].n; i++)
             s_add(&all_ratio, s->ratio[0][1].v[i]);
     }
@@ -722,8 +727,9 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
            num(s_mean(&all_ratio), 4));
     target(tg, s_max(&all_ratio) <= 1.08, "ten maps, default mode, radius 0: worst length / optimum %s (target <= 1.08)",
            num(s_max(&all_ratio), 4));
-    target(tg, s_median(&all_ms_r) <= 20, "ten maps, default mode, radius %g: median plan %s ms (target <= 20 ms; max %s ms)",
-           radius, num(s_median(&all_ms_r), 1), num(s_max(&all_ms_r), 1));
+    target(tg, s_median(&all_ms_r) <= 20, "ten maps, default mode, radius %g: median plan %s ms wall "
+           "(target <= 20 ms; max %s ms); CPU time median %s ms", radius, num(s_median(&all_ms_r), 1),
+           num(s_max(&all_ms_r), 1), num(s_median(&all_cpu_r), 1));
     close_out(tg, "maps.targets.md");
     for (m = 0; m < nmaps; m++) {
         int a, b;
@@ -733,6 +739,7 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
                 s_free(&st[m].glen[a][b]);
                 s_free(&st[m].smooth[a][b]);
                 s_free(&st[m].ms[a][b]);
+                s_free(&st[m].cpu[a][b]);
                 s_free(&st[m].ratio[a][b]);
                 s_free(&st[m].evals[a][b]);
             }
@@ -743,6 +750,7 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
         gadpp_baseline_path_free(&st[m].tr.p);
     }
     s_free(&all_ms_r);
+    s_free(&all_cpu_r);
     s_free(&all_ratio);
     s_free(&all_worst);
     return 0;
@@ -754,10 +762,11 @@ static int part_movingai(const char *out, int every, unsigned seed, int nmaps, c
 {
     FILE *csv = open_out(out, "movingai.csv"), *md = open_out(out, "movingai.md"), *tg;
     int m, fails_total = 0, rows_total = 0, big_fail = 0;
-    sample big_ms, all_ratio;
+    sample big_ms, big_cpu, all_ratio;
     char *notes = NULL;
     size_t notes_len = 0;
     memset(&big_ms, 0, sizeof big_ms);
+    memset(&big_cpu, 0, sizeof big_cpu);
     memset(&all_ratio, 0, sizeof all_ratio);
     fputs(CSV_HEADER, csv);
     fprintf(md, "## MovingAI scenarios\n\n");
@@ -767,16 +776,17 @@ static int part_movingai(const char *out, int every, unsigned seed, int nmaps, c
                 "benchmarks are for a point agent); GA seed %u; one run per row. Raw runs: "
                 "`movingai.csv` (column `row`).\n\n", every, every, 2 * every, seed);
     fprintf(md, "| map | cells | rows | A* = .scen optimum | default: found | default: length / optimum, mean (worst) | "
-                "default: median / p95 / max ms | paper: found | Theta* / optimum | A* / optimum | optimum search, median ms |\n"
-                "|---|---|---|---|---|---|---|---|---|---|---|\n");
+                "default: median / p95 / max ms | default: median CPU ms | paper: found | Theta* / optimum | A* / optimum | optimum search, median ms |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (m = 0; m < nmaps; m++) {
         pj_map pm;
         gadpp_scen sc;
         char err[1024], spath[1024], rows[4096];
         const char *name = basename_of(maps[m]);
         int i, n = 0, found = 0, pfound = 0, astar_ok = 0, big, rl = 0;
-        sample ratio, ms, tr, ar, vms;
+        sample ratio, ms, cpu, tr, ar, vms;
         memset(&ratio, 0, sizeof ratio);
+        memset(&cpu, 0, sizeof cpu);
         memset(&ms, 0, sizeof ms);
         memset(&tr, 0, sizeof tr);
         memset(&ar, 0, sizeof ar);
@@ -812,8 +822,11 @@ static int part_movingai(const char *out, int every, unsigned seed, int nmaps, c
             n++;
             rows_total++;
             s_add(&ms, r.time_ms);
-            if (big)
+            s_add(&cpu, r.cpu_ms);
+            if (big) {
                 s_add(&big_ms, r.time_ms);
+                s_add(&big_cpu, r.cpu_ms);
+            }
             if (ok) {
                 found++;
                 if (v.rc == 0) {
@@ -846,10 +859,10 @@ static int part_movingai(const char *out, int every, unsigned seed, int nmaps, c
             gadpp_baseline_path_free(&t.p);
             gadpp_baseline_path_free(&v.p);
         }
-        fprintf(md, "| %s | %d x %d | %d | %d / %d | %d / %d | %s (%s) | %s / %s / %s | %d / %d | %s | %s | %s |\n",
+        fprintf(md, "| %s | %d x %d | %d | %d / %d | %d / %d | %s (%s) | %s / %s / %s | %s | %d / %d | %s | %s | %s |\n",
                 name, pm.field.width, pm.field.height, n, astar_ok, n, found, n,
                 num(s_mean(&ratio), 4), num(s_max(&ratio), 4), num(s_median(&ms), 1),
-                num(s_quant(&ms, 0.95), 1), num(s_max(&ms), 1), pfound, n,
+                num(s_quant(&ms, 0.95), 1), num(s_max(&ms), 1), num(s_median(&cpu), 1), pfound, n,
                 num(s_mean(&tr), 4), num(s_mean(&ar), 4), num(s_median(&vms), 1));
         if (rows[0])
             fprintf(stderr, "[movingai] %s: default mode failed on rows %s\n", name, rows);
@@ -864,6 +877,7 @@ static int part_movingai(const char *out, int every, unsigned seed, int nmaps, c
         }
         s_free(&ratio);
         s_free(&ms);
+        s_free(&cpu);
         s_free(&tr);
         s_free(&ar);
         s_free(&vms);
@@ -887,10 +901,12 @@ static int part_movingai(const char *out, int every, unsigned seed, int nmaps, c
     target(tg, s_max(&all_ratio) <= 1.08, "MovingAI sample, default mode: worst length / optimum %s (target <= 1.08)",
            num(s_max(&all_ratio), 4));
     target(tg, s_median(&big_ms) <= 100 && big_fail == 0,
-           "MovingAI 512 x 512 maps, default mode: median plan %s ms over %d rows, %d without a path (target <= 100 ms, all found)",
-           num(s_median(&big_ms), 1), big_ms.n, big_fail);
+           "MovingAI 512 x 512 maps, default mode: median plan %s ms wall over %d rows, %d without a path "
+           "(target <= 100 ms, all found); CPU time median %s ms", num(s_median(&big_ms), 1), big_ms.n,
+           big_fail, num(s_median(&big_cpu), 1));
     close_out(tg, "movingai.targets.md");
     s_free(&big_ms);
+    s_free(&big_cpu);
     s_free(&all_ratio);
     return 0;
 }
@@ -939,14 +955,15 @@ static int part_scaling(const char *out, int seeds)
                 "within 3 m of start or goal; a field whose start and goal A* cannot connect is "
                 "drawn again, the \"redrawn\" column counts such fields), default mode, radius 0, seeds 1..%d (the field's "
                 "discs and the GA use the same seed). Workspace: gadpp_planner_workspace_size.\n\n"
-                "| field | discs | redrawn | found | median ms | max ms | mean evaluations | mean generations | workspace bytes | length / straight line |\n"
-                "|---|---|---|---|---|---|---|---|---|---|\n", seeds);
+                "| field | discs | redrawn | found | median ms | median CPU ms | max ms | mean evaluations | mean generations | workspace bytes | length / straight line |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|\n", seeds);
     for (si = 0; si < 3; si++) {
         for (di = 0; di < 3; di++) {
-            sample ms, ev, gen, ratio;
+            sample ms, cpu, ev, gen, ratio;
             int found = 0, redraws = 0;
             size_t ws = 0;
             memset(&ms, 0, sizeof ms);
+            memset(&cpu, 0, sizeof cpu);
             memset(&ev, 0, sizeof ev);
             memset(&gen, 0, sizeof gen);
             memset(&ratio, 0, sizeof ratio);
@@ -973,6 +990,7 @@ static int part_scaling(const char *out, int seeds)
                 ok = pj_plan(&pm, &cfg, s, g, &r, err, sizeof err) == 0;
                 ws = r.workspace_bytes;
                 s_add(&ms, r.time_ms);
+                s_add(&cpu, r.cpu_ms);
                 if (ok) {
                     found++;
                     s_add(&ev, (double)r.plan.evaluations);
@@ -987,11 +1005,13 @@ static int part_scaling(const char *out, int seeds)
                 pj_result_free(&r);
                 free(pm.field.cells);
             }
-            fprintf(md, "| %.0f m (%.0f x %.0f) | %d | %d | %d / %d | %s | %s | %s | %s | %zu | %s |\n",
+            fprintf(md, "| %.0f m (%.0f x %.0f) | %d | %d | %d / %d | %s | %s | %s | %s | %s | %zu | %s |\n",
                     SIDES[si], SIDES[si], SIDES[si], DISCS[di], redraws, found, seeds, num(s_median(&ms), 1),
+                    num(s_median(&cpu), 1),
                     num(s_max(&ms), 1), num(s_mean(&ev), 0), num(s_mean(&gen), 1), ws,
                     num(s_mean(&ratio), 4));
             s_free(&ms);
+            s_free(&cpu);
             s_free(&ev);
             s_free(&gen);
             s_free(&ratio);
@@ -1038,7 +1058,7 @@ static int part_replan(const char *out, const char *map_path, int trials)
     gadpp_planner_config cfg;
     pj_result base;
     gadpp_rng rng;
-    sample warm, cold, wev;
+    sample warm, cold, wev, wcpu, ccpu;
     int k, wok = 0, cok = 0, clear_w = 0;
     size_t wsz;
     void *ws;
@@ -1047,6 +1067,8 @@ static int part_replan(const char *out, const char *map_path, int trials)
     memset(&warm, 0, sizeof warm);
     memset(&cold, 0, sizeof cold);
     memset(&wev, 0, sizeof wev);
+    memset(&wcpu, 0, sizeof wcpu);
+    memset(&ccpu, 0, sizeof ccpu);
     if (pj_map_load(&pm, map_path, 0, err, sizeof err) < 0)
         die("%s", err);
     if (!pm.map.has_start || !pm.map.has_goal)
@@ -1084,7 +1106,7 @@ static int part_replan(const char *out, const char *map_path, int trials)
         gadpp_pose pose;
         gadpp_vec2 c;
         gadpp_plan_result wr, cr;
-        double t0, tw, tc;
+        double t0, c0, tw, tc, cw, cc;
         int rw, rc2;
         pose.p = along(base.path, base.n_path, u, &hd);
         pose.heading = (gadpp_real)hd;
@@ -1096,12 +1118,18 @@ static int part_replan(const char *out, const char *map_path, int trials)
         }
         gadpp_field_fill_circle(&pm.field, c, (gadpp_real)rr, GADPP_CELL_DYNAMIC);
         cfg.seed = (uint32_t)(k + 1);
+        c0 = pj_cpu_ms();
         t0 = pj_now_ms();
         rw = gadpp_replan(&cfg, &pm.field, pose, g, &base.plan, ws, wsz, &wr);
         tw = pj_now_ms() - t0;
+        cw = pj_cpu_ms() - c0;
+        s_add(&wcpu, cw);
+        c0 = pj_cpu_ms();
         t0 = pj_now_ms();
         rc2 = gadpp_plan(&cfg, &pm.field, pose.p, g, ws, wsz, &cr);
         tc = pj_now_ms() - t0;
+        cc = pj_cpu_ms() - c0;
+        s_add(&ccpu, cc);
         s_add(&warm, tw);
         s_add(&cold, tc);
         if (rw == 0) {
@@ -1112,11 +1140,11 @@ static int part_replan(const char *out, const char *map_path, int trials)
             clear_w += cl >= radius - pm.field.resolution / 64;
         }
         cok += rc2 == 0;
-        fprintf(csv, "replan,%s,%d,warm,%g,%d,%d,%d,,,,,,,%.4f,%d,%ld,%zu,,%s\n", pm.map.name, k,
-                radius, k + 1, rw == 0, rw == 0 && wr.valid, tw, wr.generations, wr.evaluations, wsz,
+        fprintf(csv, "replan,%s,%d,warm,%g,%d,%d,%d,,,,,,,%.4f,%.4f,%d,%ld,%zu,,%s\n", pm.map.name, k,
+                radius, k + 1, rw == 0, rw == 0 && wr.valid, tw, cw, wr.generations, wr.evaluations, wsz,
                 rw == 0 ? "" : gadpp_strerror(rw));
-        fprintf(csv, "replan,%s,%d,cold,%g,%d,%d,%d,,,,,,,%.4f,%d,%ld,%zu,,%s\n", pm.map.name, k,
-                radius, k + 1, rc2 == 0, rc2 == 0 && cr.valid, tc, cr.generations, cr.evaluations, wsz,
+        fprintf(csv, "replan,%s,%d,cold,%g,%d,%d,%d,,,,,,,%.4f,%.4f,%d,%ld,%zu,,%s\n", pm.map.name, k,
+                radius, k + 1, rc2 == 0, rc2 == 0 && cr.valid, tc, cc, cr.generations, cr.evaluations, wsz,
                 rc2 == 0 ? "" : gadpp_strerror(rc2));
         if (k % 10 == 0 || k == trials - 1)
             fprintf(stderr, "[replan %2d/%d] disc r=%.1f m at (%.1f, %.1f): warm %s %.1f ms, cold %s %.1f ms\n",
@@ -1132,17 +1160,20 @@ static int part_replan(const char *out, const char *map_path, int trials)
                 "from the first plan, against a cold gadpp_plan from the same point. Raw: `replan.csv`.\n\n",
             map_path, pm.map.width, pm.map.height, (double)pm.field.resolution, pm.field.width,
             pm.field.height, radius, trials);
-    fprintf(md, "| | found | collision-free | median ms | p95 ms | max ms | mean evaluations |\n|---|---|---|---|---|---|---|\n");
-    fprintf(md, "| warm gadpp_replan | %d / %d | %d | %s | %s | %s | %s |\n", wok, trials, clear_w,
+    fprintf(md, "| | found | collision-free | median ms | p95 ms | max ms | median CPU ms | p95 CPU ms | mean evaluations |\n|---|---|---|---|---|---|---|---|---|\n");
+    fprintf(md, "| warm gadpp_replan | %d / %d | %d | %s | %s | %s | %s | %s | %s |\n", wok, trials, clear_w,
             num(s_median(&warm), 2), num(s_quant(&warm, 0.95), 2), num(s_max(&warm), 2),
-            num(s_mean(&wev), 0));
-    fprintf(md, "| cold gadpp_plan | %d / %d | | %s | %s | %s | |\n\n", cok, trials,
-            num(s_median(&cold), 2), num(s_quant(&cold, 0.95), 2), num(s_max(&cold), 2));
+            num(s_median(&wcpu), 2), num(s_quant(&wcpu, 0.95), 2), num(s_mean(&wev), 0));
+    fprintf(md, "| cold gadpp_plan | %d / %d | | %s | %s | %s | %s | %s | |\n\n", cok, trials,
+            num(s_median(&cold), 2), num(s_quant(&cold, 0.95), 2), num(s_max(&cold), 2),
+            num(s_median(&ccpu), 2), num(s_quant(&ccpu, 0.95), 2));
     close_out(md, "replan.md");
     close_out(csv, "replan.csv");
     tg = open_out(out, "replan.targets.md");
-    target(tg, s_median(&warm) <= 5, "warm replan on the 100 m field: median %s ms, p95 %s ms (target median <= 5 ms); %d / %d found",
-           num(s_median(&warm), 2), num(s_quant(&warm, 0.95), 2), wok, trials);
+    target(tg, s_median(&warm) <= 5, "warm replan on the 100 m field: median %s ms wall, p95 %s ms "
+           "(target median <= 5 ms); %d / %d found; CPU time median %s ms, p95 %s ms",
+           num(s_median(&warm), 2), num(s_quant(&warm, 0.95), 2), wok, trials,
+           num(s_median(&wcpu), 2), num(s_quant(&wcpu, 0.95), 2));
     close_out(tg, "replan.targets.md");
     free(ws);
     pj_result_free(&base);
@@ -1150,6 +1181,8 @@ static int part_replan(const char *out, const char *map_path, int trials)
     s_free(&warm);
     s_free(&cold);
     s_free(&wev);
+    s_free(&wcpu);
+    s_free(&ccpu);
     return 0;
 }
 

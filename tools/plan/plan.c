@@ -165,8 +165,9 @@ static void print_json(const char *map_path, const char *mode, unsigned long see
     printf(",\"mode\":\"%s\",\"seed\":%lu,\"radius\":%.9g", mode, seed, radius);
     printf(",\"length\":%.9g,\"grid_length\":%.9g,\"smoothness\":%.9g,\"max_curvature\":%.9g",
            r->length, r->grid_length, r->smoothness, r->max_curvature);
-    printf(",\"min_clearance\":%.9g,\"time_ms\":%.6g,\"generations\":%d,\"evaluations\":%ld",
-           r->min_clearance, r->time_ms, r->plan.generations, r->plan.evaluations);
+    printf(",\"min_clearance\":%.9g,\"time_ms\":%.6g,\"cpu_ms\":%.6g,\"generations\":%d,"
+           "\"evaluations\":%ld", r->min_clearance, r->time_ms, r->cpu_ms, r->plan.generations,
+           r->plan.evaluations);
     printf(",\"degree\":%d,\"control_points\":", r->plan.degree);
     if (pts) {
         to_map_points(r->plan.ctrl, r->plan.n_ctrl, pts);

@@ -32,6 +32,13 @@ double pj_now_ms(void)
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
+double pj_cpu_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
 int pj_map_load(pj_map *pm, const char *path, double resolution, char *err, size_t errlen)
 {
     memset(pm, 0, sizeof *pm);
@@ -105,7 +112,7 @@ int pj_plan(const pj_map *pm, const gadpp_planner_config *cfg, gadpp_vec2 start,
     gadpp_curve curve;
     void *ws = NULL;
     sink_buf sb = {NULL, 0, 0};
-    double t0, horizon;
+    double t0, c0, horizon;
     int rc;
 
     memset(out, 0, sizeof *out);
@@ -126,9 +133,11 @@ int pj_plan(const pj_map *pm, const gadpp_planner_config *cfg, gadpp_vec2 start,
         return fail(err, errlen, "out of memory for a %zu-byte planner workspace",
                     out->workspace_bytes);
     }
+    c0 = pj_cpu_ms();
     t0 = pj_now_ms();
     rc = gadpp_plan(&c, f, start, goal, ws, out->workspace_bytes, &out->plan);
     out->time_ms = pj_now_ms() - t0;
+    out->cpu_ms = pj_cpu_ms() - c0;
     free(ws);
     out->rc = rc;
     if (rc == GADPP_ERR_BLOCKED)

@@ -36,6 +36,7 @@ typedef struct pj_result {
     int rc;                     ///< gadpp_plan's return code (0: found)
     gadpp_plan_result plan;     ///< the planner's result (best attempt when rc != 0)
     double time_ms;             ///< wall time of gadpp_plan alone
+    double cpu_ms;              ///< CPU time of the calling thread in gadpp_plan (immune to other load)
     size_t workspace_bytes;     ///< gadpp_planner_workspace_size for this field
     double length;              ///< gadpp_metric_length
     double grid_length;         ///< gadpp_metric_grid_length, cells
@@ -59,5 +60,9 @@ void pj_result_free(pj_result *r);
 
 /// Monotonic wall clock in milliseconds (for timing in the tools).
 double pj_now_ms(void);
+
+/// CPU time of the calling thread in milliseconds: on a shared machine this
+/// is what a computation costs, whatever else runs.
+double pj_cpu_ms(void);
 
 #endif /* PJ_PLAN_JOB_H */
