@@ -1,0 +1,162 @@
+/*
+ * gadpp-faultcheck - one injected fault as a run's LCM log saw it.
+ *
+ *   gadpp-faultcheck --log FILE --fault-at T [--recover-at T2] [--cluster C]
+ *
+ * T and T2 are simulation seconds (when the fault began and when it was
+ * undone, e.g. the base station restarted). Prints one "key value" line per
+ * figure of soak_fault_result (faultlog.h), -1 for an event that never
+ * happened, for the fault scripts to check against their bounds.
+ * Exit status 0, or 2 on bad arguments or an unreadable log.
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <lcm/eventlog.h>
+
+#include <gadpp_host/channels.h>
+
+#include "faultlog.h"
+#include "gadpp_alert_t.h"
+#include "gadpp_heartbeat_t.h"
+#include "runlog.h"
+
+typedef struct side {
+    soak_hb *hb;
+    int n_hb, cap_hb;
+    soak_alert_src *al;
+    int n_al, cap_al;
+} side;
+
+static int grow(void **p, int *cap, int n, size_t size)
+{
+    void *q;
+    if (n < *cap)
+        return 0;
+    q = realloc(*p, (size_t)(*cap ? *cap * 2 : 256) * size);
+    if (!q)
+        return -1;
+    *p = q;
+    *cap = *cap ? *cap * 2 : 256;
+    return 0;
+}
+
+/* Heartbeats and alert senders, which sv_run summarises away. */
+static int read_side(const char *path, side *s)
+{
+    lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
+    lcm_eventlog_event_t *ev;
+    if (!log)
+        return -1;
+    while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
+        if (!strcmp(ev->channel, GADPP_CHAN_HEARTBEAT)) {
+            gadpp_heartbeat_t hb;
+            if (gadpp_heartbeat_t_decode(ev->data, 0, ev->datalen, &hb) >= 0) {
+                if (grow((void **)&s->hb, &s->cap_hb, s->n_hb, sizeof *s->hb) == 0) {
+                    soak_hb *h = &s->hb[s->n_hb++];
+                    h->t = (double)hb.hdr.utime / 1e6;
+                    h->node_id = hb.node_id;
+                    h->cluster = hb.cluster_id;
+                    h->role = hb.role;
+                }
+                gadpp_heartbeat_t_decode_cleanup(&hb);
+            }
+        } else if (!strcmp(ev->channel, GADPP_CHAN_ALERT)) {
+            gadpp_alert_t a;
+            if (gadpp_alert_t_decode(ev->data, 0, ev->datalen, &a) >= 0) {
+                if (grow((void **)&s->al, &s->cap_al, s->n_al, sizeof *s->al) == 0) {
+                    soak_alert_src *x = &s->al[s->n_al++];
+                    x->t = (double)a.hdr.utime / 1e6;
+                    x->head_id = a.head_id;
+                    x->cluster = a.cluster_id;
+                }
+                gadpp_alert_t_decode_cleanup(&a);
+            }
+        }
+        lcm_eventlog_free_event(ev);
+    }
+    lcm_eventlog_destroy(log);
+    return 0;
+}
+
+static int num(const char *opt, const char *v, double *out)
+{
+    char *end;
+    if (!v) {
+        fprintf(stderr, "gadpp-faultcheck: %s needs a value\n", opt);
+        return -1;
+    }
+    errno = 0;
+    *out = strtod(v, &end);
+    if (errno || end == v || *end) {
+        fprintf(stderr, "gadpp-faultcheck: %s '%s': expected a number\n", opt, v);
+        return -1;
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    const char *log = NULL;
+    soak_fault_query q = {-1, -1, -1};
+    soak_fault_result f;
+    double cl = -1;
+    sv_run run;
+    side s = {0};
+    char err[300];
+    int i, rc = 2;
+
+    for (i = 1; i < argc; i += 2) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int r = 0;
+        if (!strcmp(a, "--log") && v) log = v;
+        else if (!strcmp(a, "--fault-at")) r = num(a, v, &q.fault_at);
+        else if (!strcmp(a, "--recover-at")) r = num(a, v, &q.recover_at);
+        else if (!strcmp(a, "--cluster")) r = num(a, v, &cl);
+        else {
+            fprintf(stderr, "usage: gadpp-faultcheck --log FILE --fault-at T [--recover-at T2]"
+                            " [--cluster C]\n");
+            return 2;
+        }
+        if (r)
+            return 2;
+    }
+    q.cluster = (int)cl;
+    if (!log || q.fault_at < 0) {
+        fprintf(stderr, "gadpp-faultcheck: --log FILE and --fault-at T (>= 0) are required\n");
+        return 2;
+    }
+    sv_run_init(&run);
+    if (sv_run_load(&run, log, err, sizeof err)) {
+        fprintf(stderr, "gadpp-faultcheck: %s\n", err);
+        goto cleanup;
+    }
+    if (read_side(log, &s)) {
+        fprintf(stderr, "gadpp-faultcheck: %s: cannot read the log\n", log);
+        goto cleanup;
+    }
+    if (soak_fault_analyze(&run, s.hb, s.n_hb, s.al, s.n_al, &q, &f)) {
+        fprintf(stderr, "gadpp-faultcheck: --recover-at %g is before --fault-at %g\n",
+                q.recover_at, q.fault_at);
+        goto cleanup;
+    }
+    printf("states %d\ncollisions %d\nfinal_status %d\n", f.n_states, f.collisions,
+           f.final_status);
+    printf("outage_states %d\noutage_driving %d\noutage_holding %d\noutage_waiting %d\n",
+           f.outage_states, f.outage_driving, f.outage_holding, f.outage_waiting);
+    printf("outage_max_v %.3f\noutage_driven_m %.3f\nmax_state_gap_s %.3f\n", f.outage_max_v,
+           f.outage_driven_m, f.max_state_gap_s);
+    printf("last_path_before %.3f\nnew_path_s %.3f\nfollow_s %.3f\n", f.last_path_before,
+           f.new_path_s, f.follow_s);
+    printf("head_before %d\nhead_after %d\nfailover_s %.3f\nalert_resume_s %.3f\n"
+           "max_alert_gap_s %.3f\n", f.head_before, f.head_after, f.failover_s,
+           f.alert_resume_s, f.max_alert_gap_s);
+    rc = 0;
+cleanup:
+    sv_run_free(&run);
+    free(s.hb);
+    free(s.al);
+    return rc;
+}

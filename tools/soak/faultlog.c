@@ -1,0 +1,101 @@
+/* faultlog.c - see faultlog.h. */
+#include "faultlog.h"
+
+#include <math.h>
+
+#include "gadpp_heartbeat_t.h"
+#include "gadpp_robot_state_t.h"
+
+int soak_fault_analyze(const sv_run *r, const soak_hb *hb, int n_hb, const soak_alert_src *al,
+                       int n_al, const soak_fault_query *q, soak_fault_result *out)
+{
+    double from = q->fault_at, until, rec;
+    double head_t = -1e300, prev_alert = -1;
+    int i, j;
+    if (!isfinite(q->fault_at) || !isfinite(q->recover_at) ||
+        (q->recover_at >= 0 && q->recover_at < q->fault_at))
+        return -1;
+    rec = q->recover_at >= 0 ? q->recover_at : q->fault_at;
+    until = q->recover_at >= 0 ? q->recover_at : 1e300;
+
+    out->n_states = r->n_poses;
+    out->collisions = 0;
+    out->final_status = r->n_poses ? r->poses[r->n_poses - 1].status : -1;
+    out->outage_states = out->outage_driving = out->outage_holding = out->outage_waiting = 0;
+    out->outage_max_v = out->outage_driven_m = out->max_state_gap_s = 0;
+    out->last_path_before = -1;
+    out->new_path_s = out->follow_s = -1;
+    out->head_before = out->head_after = -1;
+    out->failover_s = out->alert_resume_s = -1;
+    out->max_alert_gap_s = 0;
+
+    for (i = 0; i < r->n_poses; i++) {
+        const sv_pose *p = &r->poses[i];
+        if (p->collisions > out->collisions)
+            out->collisions = p->collisions;
+        if (i > 0 && p->t - r->poses[i - 1].t > out->max_state_gap_s)
+            out->max_state_gap_s = p->t - r->poses[i - 1].t;
+        if (p->t < from || p->t > until)
+            continue;
+        out->outage_states++;
+        out->outage_driving += p->status == GADPP_ROBOT_STATE_T_STATUS_DRIVING;
+        out->outage_holding += p->status == GADPP_ROBOT_STATE_T_STATUS_HOLDING;
+        out->outage_waiting += p->status == GADPP_ROBOT_STATE_T_STATUS_WAITING;
+        if (fabs(p->v) > out->outage_max_v)
+            out->outage_max_v = fabs(p->v);
+        if (i > 0 && r->poses[i - 1].t >= from)
+            out->outage_driven_m += hypot(p->x - r->poses[i - 1].x, p->y - r->poses[i - 1].y);
+    }
+
+    for (i = 0; i < r->n_paths; i++) {
+        const sv_path *pa = &r->paths[i];
+        if (pa->t < from && pa->t > out->last_path_before)
+            out->last_path_before = pa->t;
+        if (pa->t < rec)
+            continue;
+        if (out->new_path_s < 0 || pa->t - rec < out->new_path_s)
+            out->new_path_s = pa->t - rec;
+        /* The robot's first state that names this (post-recovery) plan. */
+        for (j = 0; j < r->n_poses; j++) {
+            const sv_pose *p = &r->poses[j];
+            if (p->t >= pa->t && p->plan_id == pa->plan_id) {
+                if (out->follow_s < 0 || p->t - rec < out->follow_s)
+                    out->follow_s = p->t - rec;
+                break;
+            }
+        }
+    }
+
+    if (q->cluster < 0)
+        return 0;
+    for (i = 0; i < n_hb; i++) {
+        const soak_hb *h = &hb[i];
+        if (h->cluster != q->cluster || h->role != GADPP_HEARTBEAT_T_ROLE_HEAD)
+            continue;
+        if (h->t < from && h->t > head_t) {
+            head_t = h->t;
+            out->head_before = h->node_id;
+        }
+    }
+    for (i = 0; i < n_hb; i++) {
+        const soak_hb *h = &hb[i];
+        if (h->cluster != q->cluster || h->role != GADPP_HEARTBEAT_T_ROLE_HEAD || h->t < from ||
+            h->node_id == out->head_before)
+            continue;
+        if (out->failover_s < 0 || h->t - from < out->failover_s) {
+            out->failover_s = h->t - from;
+            out->head_after = h->node_id;
+        }
+    }
+    for (i = 0; i < n_al; i++) {
+        if (al[i].cluster != q->cluster)
+            continue;
+        if (prev_alert >= 0 && al[i].t - prev_alert > out->max_alert_gap_s)
+            out->max_alert_gap_s = al[i].t - prev_alert;
+        prev_alert = al[i].t;
+        if (al[i].t >= from && al[i].head_id != out->head_before &&
+            (out->alert_resume_s < 0 || al[i].t - from < out->alert_resume_s))
+            out->alert_resume_s = al[i].t - from;
+    }
+    return 0;
+}
