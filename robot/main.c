@@ -3,7 +3,7 @@
  *
  *   gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]
  *               [--speedup K] [--epoch-us US] [--safety-off] [--quiet]
- *               [--straight] [--free-run]
+ *               [--straight] [--free-run] [--safety-margin M] [--safety-spread V]
  *
  * Steps the world at a fixed 60 Hz of simulation time, paced to the shared
  * clock (simclock.h: GADPP_EPOCH_US / GADPP_SPEEDUP, or the flags), takes
@@ -138,7 +138,7 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]\n"
                "                   [--speedup K] [--epoch-us US] [--safety-off] [--quiet]\n"
-               "                   [--straight] [--free-run]\n");
+               "                   [--straight] [--free-run] [--safety-margin M] [--safety-spread V]\n");
 }
 
 static int parse_double(const char *opt, const char *s, double *out)
@@ -157,7 +157,7 @@ int main(int argc, char **argv)
 {
     static app a; /* large (truth buffers): static, not on the stack */
     const char *scn_path = NULL, *url = NULL, *summary = NULL;
-    double speedup = 0, epoch = -1;
+    double speedup = 0, epoch = -1, margin = 0, spread = 0;
     int safety_off = 0, straight = 0, free_run = 0, i, rc = 1;
     char err[512];
     gadpp_scenario scn;
@@ -199,6 +199,18 @@ int main(int argc, char **argv)
                 fprintf(stderr, "gadpp-robot: --speedup must be in [0.001, 10000]\n");
                 return 2;
             }
+        } else if (!strcmp(o, "--safety-margin")) {
+            if (parse_double(o, argv[++i], &margin) < 0 || margin <= 0) {
+                fprintf(stderr, "gadpp-robot: --safety-margin must be positive metres\n");
+                return 2;
+            }
+        } else if (!strcmp(o, "--safety-spread")) {
+            if (parse_double(o, argv[++i], &spread) < 0 || spread < 0) {
+                fprintf(stderr, "gadpp-robot: --safety-spread must be >= 0 m/s\n");
+                return 2;
+            }
+            if (spread == 0)
+                spread = -1; /* the world's "none" */
         } else if (!strcmp(o, "--epoch-us")) {
             if (parse_double(o, argv[++i], &epoch) < 0 || epoch < 0) {
                 fprintf(stderr, "gadpp-robot: --epoch-us must be wall-clock microseconds\n");
@@ -230,6 +242,8 @@ int main(int argc, char **argv)
 
     memset(&opt, 0, sizeof opt);
     opt.world.safety_off = safety_off;
+    opt.world.safety_margin = margin;
+    opt.world.safety_spread = spread;
     /* The run starts now on the shared clock (a launcher may have set the
      * epoch a little earlier); scripted obstacles are placed for that time. */
     opt.t0 = fmax(0.0, (double)gadpp_simclock_now_us(&clk) / 1e6);

@@ -31,6 +31,8 @@ const double kTeleportSpeed = 100.0;
 const double kPredictStep = 0.05;
 // What the safety rule is doing about moving obstacles.
 enum { MODE_FREE = 0, MODE_HOLD = 1, MODE_ESCAPE = 2, MODE_BACKOFF = 3 };
+// Metres of gap a different manoeuvre must win by before the rule switches.
+const double kSwitchGain = 0.2;
 // Reaction time the safety rule allows itself before braking, seconds: it
 // runs every step, so this is slack for the prediction, not a latency.
 const double kReact = 0.25;
@@ -324,6 +326,15 @@ robot_world *robot_world_create(const robot_world_config *cfg, char *err, size_t
         k.safety_margin = 0.25;
     if (k.safety_horizon == 0)
         k.safety_horizon = 1.0;
+    if (k.safety_spread == 0)
+        k.safety_spread = 0.5;
+    else if (k.safety_spread < 0)
+        k.safety_spread = 0; // explicitly none
+    if (!std::isfinite(k.safety_spread) || k.safety_spread > 100) {
+        set_err(err, errlen, "world config: safety_spread = %g, expected a finite value up to 100",
+                k.safety_spread);
+        return nullptr;
+    }
     if (k.dt == 0)
         k.dt = 1.0 / 60.0;
     const struct {
@@ -825,15 +836,18 @@ double profile_gap(const robot_world *w, const Profile &pr, double horizon, doub
         // Too far for either to close the distance within the horizon: the
         // gap only matters where it is small, so a lower bound will do.
         double lb = std::hypot(o.x - p.x, o.y - p.y) - clear - reach -
-                    std::hypot(m.vx, m.vy) * horizon;
+                    (std::hypot(m.vx, m.vy) + w->cfg.safety_spread) * horizon;
         if (lb > 0) {
             best = std::fmin(best, lb);
             continue;
         }
         for (double t = 0; t <= horizon + 1e-9; t += kPredictStep) {
             double d = profile_dist(pr, t);
+            // The clearance grows with the prediction's age: a mover may
+            // turn or reverse (a scripted bounce does) where the straight
+            // extrapolation cannot see it.
             double g = std::hypot(o.x + m.vx * t - (p.x + c * d), o.y + m.vy * t - (p.y + s * d)) -
-                       clear;
+                       clear - w->cfg.safety_spread * t;
             if (g < best)
                 best = g;
         }
@@ -864,10 +878,9 @@ double robot_world_speed_cap(robot_world *w, robot_hazard *why)
     // more reaction time (kReact) at its speed: every mover predicted at its
     // velocity stays clear of it over the stop time plus the horizon. If
     // not, it brakes and holds. Only when braking cannot avoid the mover
-    // either (it is coming at the robot) does it take whichever of driving
-    // on at full speed or backing off keeps the larger gap, and it stays
-    // committed to that until braking alone would be safe again: flipping
-    // between manoeuvres halfway is worse than either. Resuming after a stop
+    // either (it is coming at the robot) does it take whichever of holding,
+    // driving on at full speed or backing off keeps the largest gap, with
+    // hysteresis (kSwitchGain) between them. Resuming after a stop
     // asks for 1.5x the margin at every speed the robot will pass through on
     // the way back to full speed (a faster robot can be past a crossing that
     // a slower one meets), so a stop is not undone at the next step.
@@ -896,16 +909,27 @@ double robot_world_speed_cap(robot_world *w, robot_hazard *why)
         double gb = profile_gap(w, brake, horizon, 1.0);
         if (gb >= 0) {
             w->mode = MODE_HOLD;
-        } else if (w->mode != MODE_ESCAPE && w->mode != MODE_BACKOFF) {
+        } else {
             // Backing off: up to half speed, no further than the free space
             // behind allows (less the margin).
             double behind = free_along(w, w->heading + ROBOT_PI, 2.0 + k.safety_margin);
             double vrev = std::fmin(0.5 * vmax,
                                     std::sqrt(2 * a * std::fmax(0.0, behind - k.safety_margin)));
             Profile escape{v, 0.0, a, vmax}, back{v, 0.0, -a, -vrev};
-            double ge = profile_gap(w, escape, horizon, 1.0);
-            double gr = vrev > 0.05 ? profile_gap(w, back, horizon, 1.0) : -INFINITY;
-            w->mode = ge >= gr && ge > gb ? MODE_ESCAPE : gr > gb ? MODE_BACKOFF : MODE_HOLD;
+            double g[4];
+            g[MODE_FREE] = -INFINITY;
+            g[MODE_HOLD] = gb;
+            g[MODE_ESCAPE] = profile_gap(w, escape, horizon, 1.0);
+            g[MODE_BACKOFF] = vrev > 0.05 ? profile_gap(w, back, horizon, 1.0) : -INFINITY;
+            int best = MODE_HOLD;
+            if (g[MODE_ESCAPE] > g[best])
+                best = MODE_ESCAPE;
+            if (g[MODE_BACKOFF] > g[best])
+                best = MODE_BACKOFF;
+            // A manoeuvre under way is kept unless another is clearly better:
+            // flipping between them halfway is worse than either.
+            if (w->mode == MODE_FREE || g[best] > g[w->mode] + kSwitchGain)
+                w->mode = best;
             w->v_back = vrev;
         }
         if (w->mode == MODE_ESCAPE) {
