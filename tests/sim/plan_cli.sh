@@ -119,7 +119,7 @@ if run t30b 0 --map "$T30" --seed 7 --radius 0.2 --json; then
     python3 -c '
 import json,sys
 a,b=(json.load(open(f)) for f in sys.argv[1:3])
-a.pop("time_ms"); b.pop("time_ms")
+[d.pop(k) for d in (a, b) for k in ("time_ms", "cpu_ms")]
 sys.exit(0 if a==b else 1)' t30.out t30b.out && ok || ko "t30b: same seed gave a different result"
 fi
 
