@@ -282,8 +282,15 @@ int bs_node_step(bs_node *n, int64_t now_us)
         n->stats.plan_ms[n->stats.n_plan++] = n->out.plan_ms;
     if (rc != 0) {
         n->stats.plan_failed++;
-        LOG(n, "replan %s: no publishable plan (%s, %d attempts)", bs_replan_reason_name(why),
-            rc == BS_PLAN_ERR_EXACT ? "exact check" : gadpp_strerror(rc), n->out.attempts);
+        if (rc == BS_PLAN_ERR_EXACT) {
+            static const char *const what[] = { "nothing", "the map", "an alerted obstacle", "the field's edge" };
+            LOG(n, "replan %s: no publishable plan (exact check: %s %d touched at segment %d of %d, "
+                   "%d attempts)", bs_replan_reason_name(why), what[n->out.hit.what], n->out.hit.index,
+                n->out.hit.segment, n->out.n_points - 1, n->out.attempts);
+        } else {
+            LOG(n, "replan %s: no publishable plan (%s, %d attempts)", bs_replan_reason_name(why),
+                gadpp_strerror(rc), n->out.attempts);
+        }
         return 0;
     }
     if (!bs_replan_accept(&n->replan, status, remaining, n->out.length)) {

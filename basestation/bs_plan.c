@@ -212,12 +212,16 @@ static double polyline_length(const double *x, const double *y, int n)
 int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obstacle *obs,
                    int n_obs, bs_plan_out *out)
 {
-    bs_exact_dyn dyn[BS_WORLD_MAX_TRACKS];
+    bs_exact_timing tm;
     double R = p->cfg.robot_radius;
     int rc = GADPP_ERR_NOPATH;
     if (n_obs > BS_WORLD_MAX_TRACKS)
         n_obs = BS_WORLD_MAX_TRACKS;
     memset(&out->hit, 0, sizeof out->hit);
+    memset(&tm, 0, sizeof tm);
+    tm.speed = p->cfg.robot_speed;
+    tm.horizon_s = p->cfg.horizon_s;
+    tm.max_sweep_m = p->cfg.max_motion_m;
     out->attempts = 0;
     out->plan_ms = 0;
     out->n_points = 0;
@@ -233,6 +237,9 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
         if ((rc = bs_planner_draw(p, pose, goal, obs, n_obs, 1.0 + 0.5 * attempt, extra)) < 0)
             break;
         c.robot_radius = (gadpp_real)(R + extra);
+        /* A retry gets a larger budget too: the field it searches is the
+         * more cluttered one. */
+        c.max_evaluations = p->pcfg.max_evaluations * (1 + attempt);
         c.seed = p->cfg.seed + p->n_plans * 16u + (uint32_t)attempt;
         sc.deadline_us = gadpp_mono_us() + (int64_t)(p->cfg.time_budget_ms * 1000);
         c.should_stop = stop_at_deadline;
@@ -265,12 +272,9 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
         }
         out->n_points = n;
         out->length = polyline_length(out->x, out->y, n);
-        for (int k = 0; k < n_obs; k++)
-            bs_exact_sweep(&obs[k], out->x, out->y, n, 0, p->cfg.robot_speed, R, p->cfg.horizon_s,
-                           p->cfg.max_motion_m, &dyn[k]);
         /* The real curve lies within tol of its flattening: capsules of R + tol. */
-        if (bs_exact_check_polyline(p->exact, dyn, n_obs, out->x, out->y, n, 0, R + out->tol,
-                                    &out->hit) == 0) {
+        if (bs_exact_check_timed(p->exact, obs, n_obs, out->x, out->y, n, 0, R + out->tol, &tm,
+                                 &out->hit) == 0) {
             p->n_plans++;
             return 0;
         }

@@ -99,6 +99,28 @@ double bs_exact_sweep(const bs_obstacle *o, const double *x, const double *y, in
                       double speed, double robot_radius, double horizon_s, double max_sweep_m,
                       bs_exact_dyn *out);
 
+/// How the robot is expected to drive a path, for the time-aware check.
+/// Zero fields take the defaults in brackets.
+typedef struct bs_exact_timing {
+    double speed;           ///< nominal top speed, m/s (required, > 0)
+    double slow_factor;     ///< the robot may take this much longer than at top speed [2]
+    double slack_s;         ///< seconds added on both sides of every window [1]
+    double horizon_s;       ///< obstacle motion is extrapolated this far at most [8]
+    double max_sweep_m;     ///< ... and this many metres at most (0: no cap) [0]
+} bs_exact_timing;
+
+/// Time-aware check against moving obstacles: segment i of the polyline
+/// (from point `first`, where the robot is now) is driven during [s_i /
+/// speed - slack, s_i+1 / speed * slow_factor + slack], s the arc length, and
+/// is checked against each obstacle swept over that window only; windows
+/// that start beyond an obstacle's horizon fall back to the whole horizon
+/// (where the obstacle will be that late is not known). The static map (m,
+/// may be NULL) is checked too. Returns and fills *hit as
+/// bs_exact_check_polyline.
+int bs_exact_check_timed(bs_exact_map *m, const bs_obstacle *obs, int n_obs, const double *x,
+                         const double *y, int n, int first, double radius,
+                         const bs_exact_timing *tm, bs_exact_hit *hit);
+
 /// The same obstacle with no sweep (its shape now): what "blocked" means.
 void bs_exact_still(const bs_obstacle *o, bs_exact_dyn *out);
 

@@ -141,14 +141,17 @@ bs_path_status bs_replan_status(bs_replan *r, const bs_path *p, const bs_obstacl
             return BS_PATH_BLOCKED;
         }
     }
-    for (int k = 0; k < n_obs && st == BS_PATH_CLEAR; k++) {
-        bs_exact_dyn d;
-        if (bs_exact_sweep(&obs[k], p->x, p->y, p->n, r->progress, r->cfg.robot_speed,
-                           r->cfg.robot_radius, r->cfg.horizon_s, r->cfg.max_motion_m, &d) <= 0)
-            continue;
-        if (bs_exact_check_polyline(NULL, &d, 1, p->x, p->y, p->n, r->progress, r->cfg.robot_radius,
-                                    NULL) == 1) {
-            r->culprit_uid = obs[k].uid;
+    {
+        /* The same time-aware test the planner's output had to pass. */
+        bs_exact_timing tm;
+        bs_exact_hit hit;
+        memset(&tm, 0, sizeof tm);
+        tm.speed = r->cfg.robot_speed;
+        tm.horizon_s = r->cfg.horizon_s;
+        tm.max_sweep_m = r->cfg.max_motion_m;
+        if (bs_exact_check_timed(NULL, obs, n_obs, p->x, p->y, p->n, r->progress, r->cfg.robot_radius,
+                                 &tm, &hit) == 1) {
+            r->culprit_uid = obs[hit.index].uid;
             st = BS_PATH_THREATENED;
         }
     }

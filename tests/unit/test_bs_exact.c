@@ -251,6 +251,50 @@ static void test_swept_obstacles(void **state)
     assert_int_equal(bs_exact_check_polyline(NULL, &d, 1, x, y, 2, 0, 0.5, NULL), 1);
 }
 
+static void test_timed_windows(void **state)
+{
+    double x[41], y[41];
+    bs_obstacle o;
+    bs_exact_dyn d;
+    bs_exact_timing tm;
+    bs_exact_hit h;
+    (void)state;
+    for (int i = 0; i <= 40; i++) {
+        x[i] = i;
+        y[i] = 10;                                         /* along y = 10, robot at x = 0 */
+    }
+    memset(&tm, 0, sizeof tm);
+    tm.speed = 2;
+    tm.horizon_s = 20;
+    memset(&o, 0, sizeof o);
+    o.shape.kind = BS_SHAPE_DISC;
+    o.shape.radius = 1;
+    /* On the path at x = 20 now, but moving off it at 2 m/s: gone long
+     * before the robot (at 2 m/s, at most half as fast) gets there. */
+    o.shape.x = 20;
+    o.shape.y = 10;
+    o.vy = 2;
+    bs_exact_still(&o, &d);
+    assert_int_equal(bs_exact_check_polyline(NULL, &d, 1, x, y, 41, 0, 0.5, NULL), 1);
+    assert_int_equal(bs_exact_check_timed(NULL, &o, 1, x, y, 41, 0, 0.5, &tm, NULL), 0);
+    /* Coming up from y = 0 at 1 m/s it reaches the path while the robot
+     * may be there (9 s to 21.5 s after now). */
+    o.shape.y = 0;
+    o.vy = 1;
+    assert_int_equal(bs_exact_check_timed(NULL, &o, 1, x, y, 41, 0, 0.5, &tm, &h), 1);
+    assert_int_equal(h.what, BS_EXACT_DYNAMIC);
+    assert_true(h.segment >= 17 && h.segment <= 21);
+    /* Beyond its horizon (a 5 m cap at 1 m/s: 5 s) nobody knows where it
+     * is: the whole horizon is swept, which stops at y = 5 + 1. */
+    tm.max_sweep_m = 5;
+    assert_int_equal(bs_exact_check_timed(NULL, &o, 1, x, y, 41, 0, 0.5, &tm, NULL), 0);
+    o.shape.y = 4;
+    assert_int_equal(bs_exact_check_timed(NULL, &o, 1, x, y, 41, 0, 0.5, &tm, NULL), 1);
+    /* A speed is required. */
+    tm.speed = 0;
+    assert_int_equal(bs_exact_check_timed(NULL, &o, 1, x, y, 41, 0, 0.5, &tm, NULL), -1);
+}
+
 static void test_bad_input(void **state)
 {
     double x[2] = { 0, 1 }, y[2] = { 0, NAN };
@@ -343,6 +387,7 @@ int main(void)
         cmocka_unit_test(test_bad_polygon_rejected),
         cmocka_unit_test(test_circles_grid_and_outside),
         cmocka_unit_test(test_swept_obstacles),
+        cmocka_unit_test(test_timed_windows),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_random_against_2d),
     };
