@@ -8,10 +8,11 @@
  *    simple polygon, either winding, concave included), discs, and the
  *    blocked cells of a grid map merged into row runs; the field's outside
  *    is blocked as well;
- *  - each alerted obstacle: its convex shape swept over the time window the
- *    robot needs to pass it (a convex shape translated by d sweeps the
- *    convex hull of its start and end copies; its support function is the
- *    shape's plus d wherever d points along the query direction).
+ *  - each alerted obstacle: its convex shape swept over the time window in
+ *    which the robot may be on each stretch of the path (a convex shape
+ *    translated by d sweeps the convex hull of its start and end copies;
+ *    its support function is the shape's plus d wherever d points along
+ *    the query direction).
  *
  * The grid the GA searches is conservative but coarse; this check is exact.
  * Host code (libc, heap for the static parts); reentrant for distinct maps.
@@ -86,18 +87,6 @@ void bs_exact_map_free(bs_exact_map *m);
 int bs_exact_check_polyline(bs_exact_map *m, const bs_exact_dyn *dyn, int n_dyn,
                             const double *x, const double *y, int n, int first,
                             double radius, bs_exact_hit *hit);
-
-/// The window an obstacle must be swept over for a robot driving the
-/// polyline from point `first` at `speed` m/s: from now until the robot has
-/// passed the last point the obstacle could reach within the horizon. The
-/// horizon is horizon_s, shortened so that the obstacle moves at most
-/// max_sweep_m (0: no such cap) - straight-line prediction is not trusted
-/// further. An obstacle that cannot come within reach of the path stays
-/// unswept. `robot_radius` and the obstacle's pad define "reach".
-/// Returns the window in seconds and fills *out.
-double bs_exact_sweep(const bs_obstacle *o, const double *x, const double *y, int n, int first,
-                      double speed, double robot_radius, double horizon_s, double max_sweep_m,
-                      bs_exact_dyn *out);
 
 /// How the robot is expected to drive a path, for the time-aware check.
 /// Zero fields take the defaults in brackets.

@@ -183,48 +183,25 @@ static void test_swept_obstacles(void **state)
     bs_exact_dyn d;
     bs_exact_hit h;
     double x[2] = { 0, 20 }, y[2] = { 10, 10 };            /* a straight path along y = 10 */
-    double w;
     (void)state;
+    /* A disc below the path: clear as it is, hit once swept up to it. */
     memset(&o, 0, sizeof o);
     o.shape.kind = BS_SHAPE_DISC;
     o.shape.x = 10;
     o.shape.y = 4;
     o.shape.radius = 1;
-    o.vy = 1;                                              /* heading for the path at 1 m/s */
     bs_exact_still(&o, &d);
     assert_int_equal(bs_exact_check_polyline(NULL, &d, 1, x, y, 2, 0, 0.5, NULL), 0);
-    /* Robot at 2 m/s: it passes within 11 s; over that window the disc
-     * crosses the path. */
-    w = bs_exact_sweep(&o, x, y, 2, 0, 2.0, 0.5, 20, 0, &d);
-    assert_true(w > 5 && w <= 20);
+    d.dy = 4.6;                                            /* top at 9.6: within 0.5 */
     assert_int_equal(bs_exact_check_polyline(NULL, &d, 1, x, y, 2, 0, 0.5, &h), 1);
     assert_int_equal(h.what, BS_EXACT_DYNAMIC);
     assert_int_equal(h.index, 0);
-    /* Within a horizon of 3 s it cannot come within reach: no sweep. */
-    w = bs_exact_sweep(&o, x, y, 2, 0, 2.0, 0.5, 3, 0, &d);
-    assert_true(w == 0);
+    d.dy = 4.4;
     assert_int_equal(bs_exact_check_polyline(NULL, &d, 1, x, y, 2, 0, 0.5, NULL), 0);
-    /* 6 m away, radius 1, robot 0.5: a horizon of 4.6 s reaches the path
-     * and the window is capped at the horizon. */
-    w = bs_exact_sweep(&o, x, y, 2, 0, 2.0, 0.5, 4.6, 0, &d);
-    assert_true(w == 4.6);
-    assert_float_equal(d.dy, 4.6, 1e-12);
+    d.shape.y = 20;                                        /* swept across from above */
+    d.dx = 0;
+    d.dy = -20;
     assert_int_equal(bs_exact_check_polyline(NULL, &d, 1, x, y, 2, 0, 0.5, NULL), 1);
-    w = bs_exact_sweep(&o, x, y, 2, 0, 2.0, 0.5, 4.4, 0, &d);
-    assert_true(w == 0);
-    /* The same through a distance cap: at 1 m/s, 4.4 m is 4.4 s. */
-    w = bs_exact_sweep(&o, x, y, 2, 0, 2.0, 0.5, 20, 4.4, &d);
-    assert_true(w == 0);
-    w = bs_exact_sweep(&o, x, y, 2, 0, 2.0, 0.5, 20, 4.6, &d);
-    assert_float_equal(w, 4.6, 1e-12);
-    /* Moving away, far: it cannot reach the path, no sweep at all. */
-    o.shape.y = -30;
-    o.vy = -1;
-    w = bs_exact_sweep(&o, x, y, 2, 0, 2.0, 0.5, 10, 0, &d);
-    assert_true(w == 0 && d.dx == 0 && d.dy == 0);
-    /* A parked obstacle is never swept. */
-    o.vy = 0;
-    assert_true(bs_exact_sweep(&o, x, y, 2, 0, 2.0, 0.5, 10, 0, &d) == 0);
 
     /* A square sliding sideways into the path: its corner reaches it only
      * through the sweep's hull. */
