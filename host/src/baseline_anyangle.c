@@ -508,6 +508,27 @@ static int wraps(const vis_ctx *v, int p, int u, int w)
     return out_side > -e_out && turn >= -e_turn;
 }
 
+/* Distance from p to the interval [lo, hi]. */
+static double gap(double p, double lo, double hi)
+{
+    return p < lo ? lo - p : p > hi ? p - hi : 0;
+}
+
+/* A lower bound on |u w| + |w goal| over the corners w of bucket (bx, by):
+ * its vertices span VIS_BUCKET cells each way, its offset points one offset
+ * more. */
+static double box_reach(const gadpp_field *f, const vis_ctx *v, int bx, int by, gadpp_vec2 u,
+                        gadpp_vec2 goal)
+{
+    double res = f->resolution, off = VIS_OFFSET * res;
+    double x0 = f->origin.x + (double)bx * VIS_BUCKET * res - off;
+    double x1 = f->origin.x + ((double)bx * VIS_BUCKET + VIS_BUCKET - 1) * res + off;
+    double y0 = f->origin.y + (double)by * VIS_BUCKET * res - off;
+    double y1 = f->origin.y + ((double)by * VIS_BUCKET + VIS_BUCKET - 1) * res + off;
+    (void)v;
+    return hypot(gap(u.x, x0, x1), gap(u.y, y0, y1)) + hypot(gap(goal.x, x0, x1), gap(goal.y, y0, y1));
+}
+
 /* Buckets [*b0, *b1] covering the world interval [lo, hi] along one axis. */
 static void bucket_span(double lo, double hi, double origin, double res, int nb, int *b0, int *b1)
 {
@@ -516,8 +537,10 @@ static void bucket_span(double lo, double hi, double origin, double res, int nb,
     *b1 = c1 <= 0 ? 0 : c1 >= nb - 1 ? nb - 1 : (int)c1;
 }
 
+/* A* over the corners (those with keep[node] set, or all when keep is
+ * NULL) with every candidate pruned against `bound`. */
 static int vis_search(const gadpp_field *f, uint8_t mask, const vis_ctx *v, double bound,
-                      gadpp_baseline_path *out)
+                      const uint8_t *keep, gadpp_baseline_path *out)
 {
     bl_heap heap = {NULL, 0, 0};
     double *g = malloc((size_t)v->n * sizeof *g);
@@ -582,11 +605,14 @@ static int vis_search(const gadpp_field *f, uint8_t mask, const vis_ctx *v, doub
         for (byi = by0; byi <= by1 && rc == 0; byi++) {
             for (bxi = bx0; bxi <= bx1 && rc == 0; bxi++) {
                 int b = byi * v->bw + bxi, k;
+                if (v->bstart[b] == v->bstart[b + 1] ||
+                    box_reach(f, v, bxi, byi, pu, goal) > bound - g[u])
+                    continue;
                 for (k = v->bstart[b]; k < v->bstart[b + 1] && rc == 0; k++) {
                     int wn = v->bnode[k];
                     gadpp_vec2 pw = v->at[wn];
                     double dx, dy, duw, gn;
-                    if (closed[wn] || wn == u)
+                    if (closed[wn] || wn == u || (keep && !keep[wn]))
                         continue;
                     duw = dist(pu, pw);
                     gn = g[u] + duw;
@@ -625,12 +651,46 @@ done:
     return rc;
 }
 
+/* Searches the full graph under `bound` (a free path's length, or
+ * infinite), dropping the bound if it proves too small. */
+static int vis_full(const gadpp_field *f, uint8_t mask, const vis_ctx *v, double bound,
+                    gadpp_baseline_path *out)
+{
+    int rc = vis_search(f, mask, v, bound, NULL, out);
+    if (rc == GADPP_ERR_NOPATH && isfinite(bound)) {
+        long e = out->expanded, l = out->los_checks;
+        memset(out, 0, sizeof *out);
+        rc = vis_search(f, mask, v, HUGE_VAL, NULL, out);
+        out->expanded += e;
+        out->los_checks += l;
+    }
+    return rc;
+}
+
+/* The bound a free path of this length gives the offset-corner search: the
+ * offsets make searched paths up to a few offsets longer than exact ones. */
+static double bound_of(const gadpp_field *f, double length)
+{
+    if (!(length > 0) || !isfinite(length))
+        return HUGE_VAL;
+    return length * (1 + 1e-6) + 8 * VIS_OFFSET * f->resolution;
+}
+
+static void keep_failed(gadpp_baseline_path *out, int rc)
+{
+    if (rc < 0) {
+        long e = out->expanded, l = out->los_checks;
+        gadpp_baseline_path_free(out);
+        out->expanded = e;
+        out->los_checks = l;
+    }
+}
+
 int gadpp_baseline_visibility(const gadpp_field *f, uint8_t mask, gadpp_vec2 start,
                               gadpp_vec2 goal, double upper_bound, gadpp_baseline_path *out)
 {
     vis_ctx v;
     int si, gi, rc;
-    double bound = HUGE_VAL;
 
     if (!out)
         return GADPP_ERR_INVAL;
@@ -639,26 +699,9 @@ int gadpp_baseline_visibility(const gadpp_field *f, uint8_t mask, gadpp_vec2 sta
     if (rc < 0)
         return rc;
     rc = vis_build(f, mask, start, goal, &v);
-    if (rc == 0) {
-        /* The bound is a free path's length; the offset corners make the
-         * searched paths up to a few offsets longer than exact ones. */
-        if (upper_bound > 0 && isfinite(upper_bound))
-            bound = upper_bound * (1 + 1e-6) + 8 * VIS_OFFSET * f->resolution;
-        rc = vis_search(f, mask, &v, bound, out);
-        if (rc == GADPP_ERR_NOPATH && isfinite(bound)) {
-            long e = out->expanded, l = out->los_checks;
-            memset(out, 0, sizeof *out);
-            rc = vis_search(f, mask, &v, HUGE_VAL, out);
-            out->expanded += e;
-            out->los_checks += l;
-        }
-    }
+    if (rc == 0)
+        rc = vis_full(f, mask, &v, bound_of(f, upper_bound), out);
     vis_free(&v);
-    if (rc < 0) {
-        long e = out->expanded, l = out->los_checks;
-        gadpp_baseline_path_free(out);
-        out->expanded = e;
-        out->los_checks = l;
-    }
+    keep_failed(out, rc);
     return rc;
 }
