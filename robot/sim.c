@@ -229,6 +229,7 @@ void robot_sim_step(robot_sim *m)
             /* The end of this path is not the goal: wait for the next plan. */
             m->status = GADPP_ROBOT_STATE_T_STATUS_HOLDING;
             m->hold_s += dt;
+            m->hold_end_s += dt;
         }
     } else if (c.state == ROBOT_CTRL_NO_PATH) {
         m->status = GADPP_ROBOT_STATE_T_STATUS_WAITING;
@@ -236,6 +237,10 @@ void robot_sim_step(robot_sim *m)
                (m->hazard == ROBOT_HAZARD_STATIC && cap < SIM_HOLD_SPEED)) {
         m->status = GADPP_ROBOT_STATE_T_STATUS_HOLDING;
         m->hold_s += dt;
+        if (m->hazard == ROBOT_HAZARD_STATIC)
+            m->hold_static_s += dt;
+        else
+            m->hold_moving_s += dt;
     } else {
         m->status = GADPP_ROBOT_STATE_T_STATUS_DRIVING;
     }
@@ -382,6 +387,8 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
             m->err_n ? m->err_sum / (double)m->err_n : 0.0, m->err_max);
     fprintf(f, "  \"heading_cmd_max_step_rad\": %.4f,\n  \"holding_s\": %.3f,\n",
             m->heading_jump_max, m->hold_s);
+    fprintf(f, "  \"holding_moving_s\": %.3f,\n  \"holding_static_s\": %.3f,\n"
+            "  \"holding_path_end_s\": %.3f,\n", m->hold_moving_s, m->hold_static_s, m->hold_end_s);
     fprintf(f, "  \"escape_s\": %.3f,\n  \"backoff_s\": %.3f,\n",
             (double)m->n_escape * robot_world_dt(m->world),
             (double)m->n_backoff * robot_world_dt(m->world));

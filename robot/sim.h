@@ -67,6 +67,7 @@ typedef struct robot_sim {
     double err_sum, err_max;
     long err_n;
     double hold_s;
+    double hold_moving_s, hold_static_s, hold_end_s; ///< holding_s by cause
     double heading_jump_max;    ///< largest step change of the heading command, radians
     int prev_tracking;
     double prev_heading_cmd;
