@@ -32,7 +32,7 @@ int robot_accept_init(robot_accept *a, const robot_accept_config *cfg, char *err
     robot_accept_config k = cfg ? *cfg : z.cfg;
     *a = z;
     if (k.start_tol == 0.0)
-        k.start_tol = 1.5;
+        k.start_tol = 2.5;
     if (k.start_window == 0.0)
         k.start_window = 4.0;
     if (k.flatten_tol == 0.0)

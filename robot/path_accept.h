@@ -49,7 +49,7 @@ typedef enum robot_path_verdict {
 typedef struct robot_accept_config {
     double field_x0, field_y0;  ///< lower corner of the field, metres
     double field_x1, field_y1;  ///< upper corner; x1 > x0 and y1 > y0 required
-    double start_tol;           ///< metres [1.5]
+    double start_tol;           ///< metres [2.5]: a robot manoeuvring around a mover drifts off the line it was planned on
     double start_window;        ///< metres [4.0]
     double flatten_tol;         ///< metres, for control-point-only paths [0.01]
     int32_t sender;             ///< accepted sender id [GADPP_SENDER_BASESTATION]

@@ -685,12 +685,12 @@ static void test_path_from_an_old_state(void **state)
     assert_int_equal(robot_sim_init(&m, &s, NULL, err, sizeof err), 0);
     robot_sim_note_state(&m, 5);
     assert_int_equal(offer(&m, 1, 1, ax, ay, 2), ROBOT_PATH_OK);
-    for (i = 0; i < 4 * 60; i++) {
+    for (i = 0; i < 5 * 60; i++) {
         robot_sim_step(&m);
         if (i % 3 == 0)
             robot_sim_note_state(&m, 6 + i);
     }
-    assert_true(robot_world_pose(m.world).x > 7.5); /* > 5.5 m from the start */
+    assert_true(robot_world_pose(m.world).x > 9.5); /* > 7.5 m from the start */
     b = path_msg_from(2, 2, 999, bx, by, 3, &len);
     assert_int_equal(robot_sim_offer_bytes(&m, b, len), ROBOT_PATH_FAR);
     free(b);
@@ -698,7 +698,7 @@ static void test_path_from_an_old_state(void **state)
     assert_int_equal(robot_sim_offer_bytes(&m, b, len), ROBOT_PATH_OK);
     free(b);
     assert_int_equal(m.ctrl.plan_id, 3);
-    assert_true(m.ctrl.s > 5.0);
+    assert_true(m.ctrl.s > 7.0);
     assert_true(run_until_done(&m, 30, NULL));
     assert_int_equal(m.status, GADPP_ROBOT_STATE_T_STATUS_ARRIVED);
     robot_sim_free(&m);
