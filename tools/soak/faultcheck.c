@@ -144,6 +144,8 @@ int main(int argc, char **argv)
     }
     printf("states %d\ncollisions %d\nfinal_status %d\n", f.n_states, f.collisions,
            f.final_status);
+    printf("first_collision_t %.3f\nfirst_collision_at %.2f,%.2f\n", f.first_collision_t,
+           f.first_collision_x, f.first_collision_y);
     printf("outage_states %d\noutage_driving %d\noutage_holding %d\noutage_waiting %d\n",
            f.outage_states, f.outage_driving, f.outage_holding, f.outage_waiting);
     printf("outage_max_v %.3f\noutage_driven_m %.3f\nmax_state_gap_s %.3f\n", f.outage_max_v,

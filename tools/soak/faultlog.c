@@ -24,6 +24,7 @@ int soak_fault_analyze(const sv_run *r, const soak_hb *hb, int n_hb, const soak_
     out->outage_states = out->outage_driving = out->outage_holding = out->outage_waiting = 0;
     out->outage_max_v = out->outage_driven_m = out->max_state_gap_s = 0;
     out->last_path_before = -1;
+    out->first_collision_t = out->first_collision_x = out->first_collision_y = -1;
     out->new_path_s = out->follow_s = -1;
     out->head_before = out->head_after = -1;
     out->failover_s = out->alert_resume_s = -1;
@@ -33,6 +34,11 @@ int soak_fault_analyze(const sv_run *r, const soak_hb *hb, int n_hb, const soak_
         const sv_pose *p = &r->poses[i];
         if (p->collisions > out->collisions)
             out->collisions = p->collisions;
+        if (p->collisions > 0 && out->first_collision_t < 0) {
+            out->first_collision_t = p->t;
+            out->first_collision_x = p->x;
+            out->first_collision_y = p->y;
+        }
         if (i > 0 && p->t - r->poses[i - 1].t > out->max_state_gap_s)
             out->max_state_gap_s = p->t - r->poses[i - 1].t;
         if (p->t < from || p->t > until)

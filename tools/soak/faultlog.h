@@ -38,6 +38,8 @@ typedef struct soak_fault_result {
     int n_states;
     int collisions;         ///< largest count the robot reported
     int final_status;       ///< last robot state's status, -1 without states
+    double first_collision_t;   ///< sim time of the first state counting a collision, -1 none
+    double first_collision_x, first_collision_y;  ///< where the robot was then, metres
     /* the robot while the fault lasted: [fault_at, recover_at or end] */
     int outage_states;
     int outage_driving, outage_holding, outage_waiting;  ///< state counts by status

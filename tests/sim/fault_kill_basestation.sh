@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# fault_kill_basestation.sh - kill -9 of the base station 10 s into the
+# paper's 50 m run, restarted by this script 6 s later with the same
+# arguments and clock (a new boot_id). While it is gone nobody replans: the
+# robot keeps to its last accepted path under its on-board safety rule
+# (holding when a mover threatens, stopping at the path's end if that is
+# not the goal); it must not collide. After the restart the new base
+# station hears the robot's periodic state and the heads' snapshots (every
+# 2 s) and must publish a path the robot follows within the bound
+# RECOVERY_BOUND_S (simulation seconds, default 3: one snapshot period
+# plus a second for planning and delivery).
+set -u
+. "$(dirname "$0")/fault_lib.sh"
+BOUND=${RECOVERY_BOUND_S:-3}
+fault_start fault_kill_basestation --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
+    --speedup "${FAULT_SPEEDUP_ARG:-3}" --max-latency-ms 60000 --timeout 120
+fault_wait_sim 10
+fault_kill_basestation
+fault_wait_sim 16
+fault_restart_basestation
+fault_finish
+fault_check_arrival
+fault_log_figures --fault-at "$FAULT_AT" --recover-at "$RECOVER_AT"
+fault_say "outage ${FAULT_AT}..${RECOVER_AT} s: $FC_outage_states robot states" \
+          "($FC_outage_driving driving, $FC_outage_holding holding), top speed" \
+          "$FC_outage_max_v m/s, $FC_outage_driven_m m driven; last path before at ${FC_last_path_before} s"
+fault_say "recovery: first new path ${FC_new_path_s} s after the restart, followed after ${FC_follow_s} s"
+fault_check "the restarted base station planned (see $FAULT_OUT.bs-restart.log)" \
+    -n "$(grep -m1 'path plan_id' "$FAULT_OUT.bs-restart.log")"
+fault_check "a new path followed within ${BOUND} s of the restart (${FC_follow_s} s)" \
+    awk: "$FC_follow_s >= 0 && $FC_follow_s <= $BOUND"
+fault_done

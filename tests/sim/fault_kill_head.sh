@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# fault_kill_head.sh - kill -9 of a cluster head on the paper's 50 m field:
+# node 1, the lowest id and so the first head of cluster 0 (the robot's
+# start corner, where obstacle 1 sweeps), 4 s into the run. The firmware's
+# failover bound (firmware/include/fw/node.h) is hb_period + hb_timeout +
+# 10 ms = 4 x heartbeat + 10 ms = 8.01 s here (heartbeat 2 s, timeout 3
+# periods): by then another node must head the cluster, and its alerts
+# (a snapshot first) must follow within one sensing period (0.5 s) more.
+set -u
+. "$(dirname "$0")/fault_lib.sh"
+fault_start fault_kill_head --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
+    --speedup "${FAULT_SPEEDUP_ARG:-3}" --max-latency-ms 60000
+fault_wait_sim 4
+fault_kill_node 1
+fault_finish
+fault_check_arrival
+fault_log_figures --fault-at "$FAULT_AT" --cluster 0
+fault_say "cluster 0: head $FC_head_before -> $FC_head_after after ${FC_failover_s} s," \
+          "its alerts after ${FC_alert_resume_s} s (largest alert gap ${FC_max_alert_gap_s} s)"
+fault_check "node 1 was cluster 0's head when killed" "$FC_head_before" = 1
+fault_check "a new head within the 8.01 s bound (${FC_failover_s} s)" \
+    awk: "$FC_failover_s >= 0 && $FC_failover_s <= 8.01"
+fault_check "the new head's alerts within 8.51 s (${FC_alert_resume_s} s)" \
+    awk: "$FC_alert_resume_s >= 0 && $FC_alert_resume_s <= 8.51"
+fault_done

@@ -1,0 +1,225 @@
+# fault_lib.sh - fault injection around one gadpp-sim run, sourced by the
+# tests/sim/fault_*.sh scripts.
+#
+# gadpp-sim runs unchanged in the background; the faults reach into its
+# private network namespace from outside (nsenter -t PID -n, PID being the
+# launcher's own, which re-executed itself inside the namespace), and its
+# processes are found as the launcher's children, by PID, never by name
+# pattern. Every process started here is stopped on exit.
+#
+#   . "$(dirname "$0")/fault_lib.sh"
+#   fault_start NAME [gadpp-sim options...]   launch, wait for t = 0
+#   fault_netem [gadpp-netem options...]      impair lo from now on
+#   fault_wait_sim T                          sleep until simulation second T
+#   fault_kill_node ID                        kill -9 one sensor node
+#   fault_kill_basestation / fault_restart_basestation
+#   fault_finish                              wait for the end, read the verdict
+#   fault_check NAME EXPR                     one named check, counted
+#
+# Times are simulation seconds of the run's shared clock (GADPP_EPOCH_US,
+# GADPP_SPEEDUP, read from the processes' environment).
+
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+FBIN=$SIM_ROOT/build/bin
+FAULT_SIM= FAULT_BS2= FAULT_NETEM= FAULT_FAILS=0 FAULT_CHECKS=0
+FAULT_EPOCH= FAULT_SPEEDUP=
+
+fault_cleanup() {
+    local p
+    for p in $FAULT_NETEM $FAULT_BS2 $FAULT_SIM; do
+        kill -TERM "$p" 2>/dev/null
+    done
+    for p in $FAULT_NETEM $FAULT_BS2 $FAULT_SIM; do
+        for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+        kill -KILL "$p" 2>/dev/null
+        wait "$p" 2>/dev/null
+    done
+}
+trap fault_cleanup EXIT
+trap 'echo "fault: interrupted" >&2; exit 130' INT TERM
+
+fault_say() { echo "$FAULT_NAME: $*"; }
+
+# fault_child EXE: PID of the launcher's child running build/bin/EXE (the
+# robot runs under timeout, so one level deeper is searched too).
+fault_child() {
+    local want=$FBIN/$1 p q
+    for p in $(ps -o pid= --ppid "$FAULT_SIM" 2>/dev/null); do
+        [ "$(readlink "/proc/$p/exe" 2>/dev/null)" = "$want" ] && { echo "$p"; return 0; }
+        for q in $(ps -o pid= --ppid "$p" 2>/dev/null); do
+            [ "$(readlink "/proc/$q/exe" 2>/dev/null)" = "$want" ] && { echo "$q"; return 0; }
+        done
+    done
+    return 1
+}
+
+fault_in_ns() { nsenter -t "$FAULT_SIM" -n -- "$@"; }
+
+fault_sim_now() {
+    awk -v now="$(date +%s%6N)" -v e="$FAULT_EPOCH" -v k="$FAULT_SPEEDUP" \
+        'BEGIN{printf "%.3f", (now - e) * k / 1e6}'
+}
+
+# fault_wait_sim T: returns once the shared clock has passed T.
+fault_wait_sim() {
+    local now_us target_us
+    now_us=$(date +%s%6N)
+    target_us=$(awk -v e="$FAULT_EPOCH" -v k="$FAULT_SPEEDUP" -v t="$1" \
+        'BEGIN{printf "%.0f", e + t * 1e6 / k}')
+    [ "$target_us" -gt "$now_us" ] &&
+        sleep "$(awk -v a="$target_us" -v b="$now_us" 'BEGIN{print (a - b) / 1e6}')"
+    return 0
+}
+
+# fault_start NAME OPTIONS...: gadpp-sim into build/sim/NAME, its output in
+# build/sim/NAME.out; returns when the namespace is up (lo and the
+# multicast route), and sets FAULT_EPOCH and FAULT_SPEEDUP from the base
+# station's environment.
+fault_start() {
+    local i bs
+    FAULT_NAME=$1; shift
+    FAULT_OUT=$SIM_ROOT/build/sim/$FAULT_NAME
+    mkdir -p "$SIM_ROOT/build/sim"
+    "$SIM_ROOT/tools/sim/gadpp-sim" --out "$FAULT_OUT" --quiet "$@" > "$FAULT_OUT.out" 2>&1 &
+    FAULT_SIM=$!
+    for ((i = 0; i < 100; i++)); do
+        [ "$(readlink "/proc/$FAULT_SIM/ns/net" 2>/dev/null)" != "$(readlink /proc/$$/ns/net)" ] &&
+            fault_in_ns ip route show 224.0.0.0/4 2>/dev/null | grep -q lo && break
+        sleep 0.02
+    done
+    [ $i -lt 100 ] || { cat "$FAULT_OUT.out"; sim_die "gadpp-sim's namespace did not come up"; }
+    for ((i = 0; i < 100; i++)); do
+        bs=$(fault_child gadpp-basestation) && break
+        sleep 0.05
+    done
+    [ -n "$bs" ] || { cat "$FAULT_OUT.out"; sim_die "the base station did not start"; }
+    FAULT_EPOCH=$(tr '\0' '\n' < "/proc/$bs/environ" | sed -n 's/^GADPP_EPOCH_US=//p')
+    FAULT_SPEEDUP=$(tr '\0' '\n' < "/proc/$bs/environ" | sed -n 's/^GADPP_SPEEDUP=//p')
+    [ -n "$FAULT_EPOCH" ] && [ -n "$FAULT_SPEEDUP" ] || sim_die "no shared clock in the environment"
+    fault_say "gadpp-sim pid $FAULT_SIM, speed-up $FAULT_SPEEDUP, outputs in $FAULT_OUT"
+}
+
+# fault_netem OPTIONS...: every LCM datagram in the run's namespace goes
+# through gadpp-netem (the netem qdisc is not in this kernel).
+fault_netem() {
+    local i
+    fault_in_ns iptables -A OUTPUT -p udp --dport 7667 -m mark ! --mark 0x4744 \
+        -j NFQUEUE --queue-num 0 --queue-bypass || sim_die "cannot add the NFQUEUE rule"
+    # nsenter itself, not fault_in_ns: a backgrounded function would be a
+    # subshell, and its PID not the one to signal.
+    nsenter -t "$FAULT_SIM" -n -- "$FBIN/gadpp-netem" "$@" > "$FAULT_OUT.netem" 2>&1 &
+    FAULT_NETEM=$!
+    for ((i = 0; i < 100; i++)); do
+        grep -q ready "$FAULT_OUT.netem" 2>/dev/null && break
+        kill -0 "$FAULT_NETEM" 2>/dev/null || break
+        sleep 0.02
+    done
+    grep -q ready "$FAULT_OUT.netem" || { cat "$FAULT_OUT.netem"; sim_die "gadpp-netem did not start"; }
+    fault_say "$(head -n 1 "$FAULT_OUT.netem")"
+}
+
+fault_netem_stop() {
+    [ -n "$FAULT_NETEM" ] || return 0
+    kill -TERM "$FAULT_NETEM" 2>/dev/null
+    wait "$FAULT_NETEM" 2>/dev/null
+    FAULT_NETEM=
+    fault_in_ns iptables -F OUTPUT 2>/dev/null
+    fault_say "$(tail -n 1 "$FAULT_OUT.netem")"
+}
+
+# fault_node_pid ID: from gadpp-field's pidfile ("id pid cluster" lines).
+fault_node_pid() { awk -v id="$1" '$1 == id {print $2}' "$FAULT_OUT/nodes/pids" 2>/dev/null; }
+
+fault_kill_node() {
+    local pid
+    pid=$(fault_node_pid "$1")
+    [ -n "$pid" ] || sim_die "node $1 is not in $FAULT_OUT/nodes/pids"
+    kill -KILL "$pid" || sim_die "node $1 (pid $pid) could not be killed"
+    FAULT_AT=$(fault_sim_now)
+    fault_say "kill -9 node $1 (pid $pid) at t = $FAULT_AT s"
+}
+
+# The base station's command line and clock, kept for its restart.
+fault_kill_basestation() {
+    local pid
+    pid=$(fault_child gadpp-basestation) || sim_die "no base station to kill"
+    mapfile -d '' FAULT_BS_CMD < "/proc/$pid/cmdline"
+    kill -KILL "$pid" || sim_die "the base station (pid $pid) could not be killed"
+    FAULT_AT=$(fault_sim_now)
+    fault_say "kill -9 base station (pid $pid) at t = $FAULT_AT s"
+}
+
+# A fresh base station in the run's namespace with the same arguments and
+# clock (a new boot_id: the robot resets its sequence tracking for it).
+fault_restart_basestation() {
+    nsenter -t "$FAULT_SIM" -n -- env GADPP_EPOCH_US="$FAULT_EPOCH" GADPP_SPEEDUP="$FAULT_SPEEDUP" \
+        "${FAULT_BS_CMD[@]}" > "$FAULT_OUT.bs-restart.log" 2>&1 &
+    FAULT_BS2=$!
+    RECOVER_AT=$(fault_sim_now)
+    fault_say "base station restarted (pid $FAULT_BS2) at t = $RECOVER_AT s"
+}
+
+# fault_finish: waits for the robot, stops what this script started (the
+# restarted base station writes its summary on TERM, before gadpp-sim
+# reads it), then waits for gadpp-sim and loads its verdict.
+fault_finish() {
+    local robot i
+    robot=$(fault_child gadpp-robot)
+    while [ -n "$robot" ] && kill -0 "$robot" 2>/dev/null; do sleep 0.1; done
+    if [ -n "$FAULT_BS2" ]; then
+        kill -TERM "$FAULT_BS2" 2>/dev/null
+        wait "$FAULT_BS2" 2>/dev/null
+        FAULT_BS2=
+    fi
+    fault_netem_stop
+    wait "$FAULT_SIM"; FAULT_SIM_RC=$?
+    FAULT_SIM=
+    sed 's/^/    /' "$FAULT_OUT.out" | grep -E 'PASSED|FAILED|failure|FAIL|arrived|exited|timeout' | head -n 12
+    S=$FAULT_OUT/summary.json
+    [ -f "$S" ] || { echo "$FAULT_NAME: FAIL: no summary.json"; FAULT_FAILS=$((FAULT_FAILS + 1)); return 1; }
+    ARRIVED=$(sed -n 's/^  "arrived": \(true\|false\),$/\1/p' "$S")
+    COLLISIONS=$(sim_json_num "$S" collisions)
+    STATUS=$(sed -n 's/^  "robot_status": "\([a-z]*\)",$/\1/p' "$S")
+    TIME_S=$(sim_json_num "$S" time_s)
+    REPLANS=$(sim_json_num "$S" replans)
+    fault_say "robot $STATUS, arrived $ARRIVED, collisions $COLLISIONS, time ${TIME_S} s," \
+              "replans $REPLANS (gadpp-sim exit status $FAULT_SIM_RC)"
+}
+
+# fault_check NAME CONDITION...: evaluates CONDITION (a test(1) expression or
+# an awk one with 'awk:'), prints ok/FAIL with NAME.
+fault_check() {
+    local what=$1; shift
+    FAULT_CHECKS=$((FAULT_CHECKS + 1))
+    if [ "$1" = awk: ]; then
+        awk "BEGIN{exit !($2)}"
+    else
+        [ "$@" ]
+    fi && { fault_say "ok: $what"; return 0; }
+    fault_say "FAIL: $what"
+    FAULT_FAILS=$((FAULT_FAILS + 1))
+}
+
+# fault_log_figures ARGS: gadpp-faultcheck on the run's log; each "key
+# value" line becomes FC_key.
+fault_log_figures() {
+    local k v
+    while read -r k v; do
+        printf -v "FC_$k" '%s' "$v"
+    done < <("$FBIN/gadpp-faultcheck" --log "$FAULT_OUT/run.lcmlog" "$@")
+}
+
+# The common end: arrival without collision, then the script's own checks.
+fault_check_arrival() {
+    fault_check "the robot reached the goal" "${ARRIVED:-none}" = true
+    fault_check "no collision" "${COLLISIONS:-x}" = 0
+}
+
+fault_done() {
+    if [ "$FAULT_FAILS" -eq 0 ]; then
+        fault_say "passed ($FAULT_CHECKS checks)"
+        exit 0
+    fi
+    fault_say "FAILED ($FAULT_FAILS of $FAULT_CHECKS checks; outputs in $FAULT_OUT)"
+    exit 1
+}

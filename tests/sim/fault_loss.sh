@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# fault_loss.sh - the paper's dynamic 50 m field with every LCM datagram
+# impaired as netem would (loss 20 %, delay 20 ms +/- 10 ms, duplicate 5 %),
+# inside the run's private namespace only. The protocol must survive it:
+# sequence numbers drop the duplicates, periodic robot states, heartbeats
+# and alert snapshots make up for the losses. The robot must still arrive
+# without a collision; the impairment's own counts are checked too, so a
+# rule that never matched cannot pass.
+set -u
+. "$(dirname "$0")/fault_lib.sh"
+SPEEDUP=${FAULT_SPEEDUP_ARG:-3}
+fault_start fault_loss --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
+    --speedup "$SPEEDUP" --max-latency-ms 60000
+fault_netem --loss 0.2 --delay 20 --jitter 10 --duplicate 0.05 --seed 7
+fault_finish
+fault_check_arrival
+read -r pk dr dp < <(sed -n 's/.*packets \([0-9]*\), dropped \([0-9]*\) .*duplicated \([0-9]*\),.*/\1 \2 \3/p' \
+    "$FAULT_OUT.netem")
+fault_check "impairment saw traffic ($pk packets)" "${pk:-0}" -gt 1000
+pk=${pk:-0} dr=${dr:-0} dp=${dp:-0}
+fault_check "loss near 20 % ($dr of $pk)" awk: "$pk > 0 && $dr / $pk > 0.17 && $dr / $pk < 0.23"
+fault_check "duplicates near 5 % of the kept ($dp)" awk: "$pk > $dr && $dp / ($pk - $dr) > 0.03 && $dp / ($pk - $dr) < 0.07"
+# What the receivers did with the duplicates and the gaps.
+fault_say "base station messages: $(grep -o '"dropped_by": {[^}]*}' "$FAULT_OUT/basestation.json")"
+fault_say "robot paths: $(grep -o '"paths_received": [0-9]*' "$FAULT_OUT/robot.json"), $(grep -o '"rejected_by": {[^}]*}' "$FAULT_OUT/robot.json")"
+fault_done
