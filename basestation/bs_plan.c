@@ -40,7 +40,8 @@ int bs_planner_init(bs_planner *p, const bs_plan_config *cfg, const gadpp_map *m
         !(cfg->robot_speed > 0) || !isfinite(cfg->robot_speed) || !(cfg->horizon_s >= 0) ||
         !(cfg->max_motion_m >= 0) ||
         !(cfg->resolution >= 0) || cfg->max_evaluations < 0 || cfg->max_attempts < 0 ||
-        !(cfg->time_budget_ms >= 0) || !(cfg->flatten_frac >= 0) || cfg->flatten_frac > 0.5)
+        !(cfg->time_budget_ms >= 0) || !(cfg->flatten_frac >= 0) || cfg->flatten_frac > 0.5 ||
+        !(cfg->clear_margin >= 0))
         return fail(err, errlen, "robot radius and speed must be > 0 and finite, horizon, "
                     "resolution, budgets >= 0, flatten fraction in [0, 0.5]");
     p->cfg = *cfg;
@@ -56,6 +57,8 @@ int bs_planner_init(bs_planner *p, const bs_plan_config *cfg, const gadpp_map *m
         p->cfg.time_budget_ms = 2000;
     if (p->cfg.flatten_frac == 0)
         p->cfg.flatten_frac = 0.01;
+    if (p->cfg.clear_margin == 0)
+        p->cfg.clear_margin = 0.15;
     p->exact = exact;
 
     if (gadpp_map_to_field(map, p->cfg.resolution, &f, err, errlen) != 0)
@@ -86,7 +89,8 @@ int bs_planner_init(bs_planner *p, const bs_plan_config *cfg, const gadpp_map *m
     p->pcfg.max_evaluations = p->cfg.max_evaluations;
     /* Sized for the widest inflation an attempt may use: the radius plus
      * (max_attempts - 1) extra cells. */
-    p->pcfg.robot_radius = (gadpp_real)(p->cfg.robot_radius + p->cfg.max_attempts * f.resolution);
+    p->pcfg.robot_radius = (gadpp_real)(p->cfg.robot_radius + p->cfg.clear_margin +
+                                        p->cfg.max_attempts * f.resolution);
     if (gadpp_planner_check_config(&p->pcfg) != 0)
         return fail(err, errlen, "the core rejected the planner config (population, generations)");
     p->ws_need = gadpp_planner_workspace_size(&p->pcfg, f.width, f.height);
@@ -231,9 +235,14 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
         stop_ctx sc;
         gadpp_curve curve;
         int64_t t0;
-        int n;
-        /* Each retry adds a cell of margin and half again the motion. */
-        double extra = attempt * p->field.resolution;
+        int n, far, ok;
+        double s;
+        /* Each retry adds a cell of margin and half again the motion; but
+         * when the robot stands closer than the margin to something, the
+         * margin itself is what blocks the start, and it is dropped. */
+        double extra = p->cfg.clear_margin + attempt * p->field.resolution;
+        if (rc == GADPP_ERR_BLOCKED)
+            extra = 0;
         if ((rc = bs_planner_draw(p, pose, goal, obs, n_obs, 1.0 + 0.5 * attempt, extra)) < 0)
             break;
         c.robot_radius = (gadpp_real)(R + extra);
@@ -272,9 +281,21 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
         }
         out->n_points = n;
         out->length = polyline_length(out->x, out->y, n);
-        /* The real curve lies within tol of its flattening: capsules of R + tol. */
-        if (bs_exact_check_timed(p->exact, obs, n_obs, out->x, out->y, n, 0, R + out->tol, &tm,
-                                 &out->hit) == 0) {
+        /* The real curve lies within tol of its flattening: capsules of
+         * R + tol everywhere, and R + tol + clear_margin once the path is a
+         * metre away from where the robot stands (it may stand closer than
+         * the margin to something, and must be able to leave). */
+        for (far = 0, s = 0; far + 1 < n && s < 1.0; far++)
+            s += hypot(out->x[far + 1] - out->x[far], out->y[far + 1] - out->y[far]);
+        tm.offset_m = 0;
+        ok = bs_exact_check_timed(p->exact, obs, n_obs, out->x, out->y, n, 0, R + out->tol, &tm,
+                                  &out->hit) == 0;
+        if (ok) {
+            tm.offset_m = s;
+            ok = bs_exact_check_timed(p->exact, obs, n_obs, out->x, out->y, n, far,
+                                      R + out->tol + p->cfg.clear_margin, &tm, &out->hit) == 0;
+        }
+        if (ok) {
             p->n_plans++;
             return 0;
         }

@@ -57,6 +57,11 @@ typedef struct bs_plan_config {
     int max_attempts;           ///< plans tried per request [3]
     double time_budget_ms;      ///< wall-clock stop for one planner call [2000]
     double flatten_frac;        ///< chord error as a fraction of the radius [0.01]
+    /// Extra clearance a new plan must keep beyond the robot radius, metres
+    /// [0.15]: the replan decision calls a path blocked only when an
+    /// obstacle comes within the radius itself, so a sensor's jitter on a
+    /// fresh plan does not make it blocked at once.
+    double clear_margin;
 } bs_plan_config;
 
 /// One plan, ready to publish.

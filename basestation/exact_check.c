@@ -500,7 +500,8 @@ int bs_exact_check_timed(bs_exact_map *m, const bs_obstacle *obs, int n_obs, con
 {
     double slow = tm->slow_factor > 0 ? tm->slow_factor : 2;
     double slack = tm->slack_s > 0 ? tm->slack_s : 1;
-    double horizon = tm->horizon_s > 0 ? tm->horizon_s : 8, s = 0;
+    double horizon = tm->horizon_s > 0 ? tm->horizon_s : 8;
+    double s = tm->offset_m > 0 ? tm->offset_m : 0;
     int rc;
     if (!(tm->speed > 0) || n_obs < 0)
         return -1;
@@ -512,27 +513,19 @@ int bs_exact_check_timed(bs_exact_map *m, const bs_obstacle *obs, int n_obs, con
     for (int i = first; i < (n > 1 ? n - 1 : n); i++) {
         int j = n > 1 ? i + 1 : i;
         double len = hypot(x[j] - x[i], y[j] - y[i]);
-        double t_lo = s / tm->speed - slack, t_hi = (s + len) / tm->speed * slow + slack;
+        double t_hi = (s + len) / tm->speed * slow + slack;
         s += len;
-        if (t_lo < 0)
-            t_lo = 0;
         for (int k = 0; k < n_obs; k++) {
             const bs_obstacle *o = &obs[k];
-            double v = hypot(o->vx, o->vy), h = horizon, a = t_lo, b = t_hi;
+            double v = hypot(o->vx, o->vy), h = horizon, b = t_hi;
             bs_exact_dyn d;
             if (tm->max_sweep_m > 0 && v * h > tm->max_sweep_m)
                 h = tm->max_sweep_m / v;
-            if (a >= h) {
-                a = 0;
+            if (b > h)
                 b = h;
-            } else if (b > h) {
-                b = h;
-            }
             bs_exact_still(o, &d);
-            d.shape.x += o->vx * a;
-            d.shape.y += o->vy * a;
-            d.dx = o->vx * (b - a);
-            d.dy = o->vy * (b - a);
+            d.dx = o->vx * b;
+            d.dy = o->vy * b;
             if (bs_exact_check_polyline(NULL, &d, 1, x + i, y + i, j - i + 1, 0, radius, NULL) == 1) {
                 if (hit) {
                     hit->what = BS_EXACT_DYNAMIC;

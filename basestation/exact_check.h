@@ -96,14 +96,17 @@ typedef struct bs_exact_timing {
     double slack_s;         ///< seconds added on both sides of every window [1]
     double horizon_s;       ///< obstacle motion is extrapolated this far at most [8]
     double max_sweep_m;     ///< ... and this many metres at most (0: no cap) [0]
+    double offset_m;        ///< the robot is this far along the path before `first` [0]
 } bs_exact_timing;
 
-/// Time-aware check against moving obstacles: segment i of the polyline
-/// (from point `first`, where the robot is now) is driven during [s_i /
-/// speed - slack, s_i+1 / speed * slow_factor + slack], s the arc length, and
-/// is checked against each obstacle swept over that window only; windows
-/// that start beyond an obstacle's horizon fall back to the whole horizon
-/// (where the obstacle will be that late is not known). The static map (m,
+/// Time-aware check against moving obstacles: the robot has passed segment
+/// i of the polyline (from point `first`, where it is now) by s_i+1 / speed
+/// * slow_factor + slack, s the arc length; the segment is checked against
+/// each obstacle swept from where it is now to where it will be then (at
+/// most its horizon). So the stretch just ahead sees a short sweep, far
+/// stretches a long one, and no stretch may cross where an obstacle is now
+/// (which is also what "blocked" means to the replan decision, so a fresh
+/// plan is never blocked by the test that judges it). The static map (m,
 /// may be NULL) is checked too. Returns and fills *hit as
 /// bs_exact_check_polyline.
 int bs_exact_check_timed(bs_exact_map *m, const bs_obstacle *obs, int n_obs, const double *x,

@@ -246,16 +246,30 @@ static void test_timed_windows(void **state)
     memset(&o, 0, sizeof o);
     o.shape.kind = BS_SHAPE_DISC;
     o.shape.radius = 1;
-    /* On the path at x = 20 now, but moving off it at 2 m/s: gone long
-     * before the robot (at 2 m/s, at most half as fast) gets there. */
+    /* On the path at x = 20 now, moving off it: still refused (where an
+     * obstacle is now is never crossed). */
     o.shape.x = 20;
     o.shape.y = 10;
     o.vy = 2;
     bs_exact_still(&o, &d);
     assert_int_equal(bs_exact_check_polyline(NULL, &d, 1, x, y, 41, 0, 0.5, NULL), 1);
+    assert_int_equal(bs_exact_check_timed(NULL, &o, 1, x, y, 41, 0, 0.5, &tm, NULL), 1);
+    /* Following the robot from behind at 1 m/s: the robot passes segment k
+     * (x in [k, k+1]) by (k + 1) / 2 * 2 + 1 s, by which time the disc's
+     * front, 3 m behind the start, is at x = k - 1: 0.5 m short of the
+     * capsule. From 2.8 m behind it reaches the first segment in time. */
+    o.shape.x = -4.0;
+    o.shape.y = 10;
+    o.vx = 1;
+    o.vy = 0;
     assert_int_equal(bs_exact_check_timed(NULL, &o, 1, x, y, 41, 0, 0.5, &tm, NULL), 0);
+    o.shape.x = -3.2;
+    assert_int_equal(bs_exact_check_timed(NULL, &o, 1, x, y, 41, 0, 0.5, &tm, &h), 1);
+    assert_int_equal(h.segment, 0);
+    o.vx = 0;
     /* Coming up from y = 0 at 1 m/s it reaches the path while the robot
-     * may be there (9 s to 21.5 s after now). */
+     * may be there (it has passed x = 20 within 22 s). */
+    o.shape.x = 20;
     o.shape.y = 0;
     o.vy = 1;
     assert_int_equal(bs_exact_check_timed(NULL, &o, 1, x, y, 41, 0, 0.5, &tm, &h), 1);
