@@ -7,6 +7,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -581,6 +582,83 @@ static void test_grid_cells_merged(void **state)
     robot_world_destroy(w);
 }
 
+/* Every benchmark map of the tree becomes a world (no polygon refused as
+ * degenerate or self-crossing), with at least one fixture per obstacle. */
+static void test_every_benchmark_map_builds(void **state)
+{
+    const char *dirs[2] = {GADPP_SRC_ROOT "/maps", GADPP_SRC_ROOT "/maps/movingai"};
+    int d, n_maps = 0;
+    (void)state;
+    for (d = 0; d < 2; d++) {
+        DIR *dir = opendir(dirs[d]);
+        struct dirent *e;
+        assert_non_null(dir);
+        while ((e = readdir(dir)) != NULL) {
+            char path[1024], err[300];
+            size_t len = strlen(e->d_name);
+            gadpp_map m;
+            robot_world *w;
+            int r;
+            if (len < 5 || strcmp(e->d_name + len - 4, ".map") != 0)
+                continue;
+            snprintf(path, sizeof path, "%s/%s", dirs[d], e->d_name);
+            assert_int_equal(gadpp_map_load(path, &m, err, sizeof err), 0);
+            w = robot_world_create(NULL, err, sizeof err);
+            assert_non_null(w);
+            r = robot_world_add_map(w, &m, err, sizeof err);
+            if (r < 0)
+                print_error("%s: %s\n", path, err);
+            assert_true(r >= m.n_polygons + m.n_circles + 4);
+            if (m.grid)
+                assert_true(r > 4);
+            robot_world_destroy(w);
+            gadpp_map_free(&m);
+            n_maps++;
+        }
+        closedir(dir);
+    }
+    print_message("benchmark maps built: %d\n", n_maps);
+    assert_true(n_maps >= 10);
+}
+
+/* Every scenario of the tree loads into a run: map, scripted obstacles,
+ * robot at its start, and a second of stepping with nothing touching. */
+static void test_every_scenario_runs(void **state)
+{
+    const char *dirname = GADPP_SRC_ROOT "/maps/scenarios";
+    DIR *dir = opendir(dirname);
+    struct dirent *e;
+    int n = 0;
+    (void)state;
+    assert_non_null(dir);
+    while ((e = readdir(dir)) != NULL) {
+        char path[1024], err[300];
+        size_t len = strlen(e->d_name);
+        gadpp_scenario s;
+        robot_sim m;
+        int i;
+        if (len < 5 || strcmp(e->d_name + len - 4, ".scn") != 0)
+            continue;
+        snprintf(path, sizeof path, "%s/%s", dirname, e->d_name);
+        assert_int_equal(gadpp_scenario_load(path, &s, err, sizeof err), 0);
+        i = robot_sim_init(&m, &s, NULL, err, sizeof err);
+        if (i < 0)
+            print_error("%s: %s\n", path, err);
+        assert_int_equal(i, 0);
+        assert_int_equal(robot_world_n_obstacles(m.world), s.n_obstacles);
+        for (i = 0; i < 60; i++)
+            robot_sim_step(&m);
+        assert_int_equal(robot_world_collisions(m.world), 0);
+        assert_int_equal(m.status, GADPP_ROBOT_STATE_T_STATUS_WAITING);
+        robot_sim_free(&m);
+        gadpp_scenario_free(&s);
+        n++;
+    }
+    closedir(dir);
+    print_message("scenarios run: %d\n", n);
+    assert_true(n >= 4);
+}
+
 /* Path messages through the run logic: a newer path mid-drive is taken
  * smoothly, a stale plan, a replayed seq and malformed messages are counted
  * and ignored, and the summary says all of it. */
@@ -752,6 +830,8 @@ int main(void)
         cmocka_unit_test(test_safety_backs_off_from_head_on),
         cmocka_unit_test(test_polygons_and_rays),
         cmocka_unit_test(test_grid_cells_merged),
+        cmocka_unit_test(test_every_benchmark_map_builds),
+        cmocka_unit_test(test_every_scenario_runs),
         cmocka_unit_test(test_path_messages_and_summary),
         cmocka_unit_test(test_path_from_an_old_state),
         cmocka_unit_test(test_ground_truth),
