@@ -255,6 +255,44 @@ static void test_missing_and_malformed(void **state)
     sv_run_free(&r);
 }
 
+static void test_merge_paths(void **state)
+{
+    sv_run a, b;
+    sv_stats s;
+    (void)state;
+    /* The first log lost plan 2; the second heard only the paths. */
+    sv_run_init(&a);
+    add(&a, GADPP_CHAN_PATH, enc_line(1, 0, 0, 10, 0, 4, 12.0), 1000);
+    add(&a, GADPP_CHAN_ROBOT_STATE, enc_state(0.0, 0, 0, 1, 0, 1), 1100);
+    add(&a, GADPP_CHAN_ROBOT_STATE, enc_state(3.0, 5, 1, 1, 0, 2), 1600);
+    add(&a, GADPP_CHAN_PATH, enc_line(3, 5, 10, 5, 12, 1, 5.0), 1800);
+    add(&a, GADPP_CHAN_ROBOT_STATE, enc_state(7.5, 5, 10, 3, 0, 2), 1700);
+    assert_int_equal(sv_run_stats(&a, 1.0, &s, err, sizeof err), 0);
+    assert_int_equal(s.plans_missing, 1);
+    sv_run_init(&b);
+    add(&b, GADPP_CHAN_PATH, enc_line(1, 0, 0, 10, 0, 4, 12.0), 1001);
+    add(&b, GADPP_CHAN_PATH, enc_line(2, 5, 0, 5, 10, 2, 30.0), 1501);
+    assert_int_equal(sv_run_merge_paths(&a, &b, err, sizeof err), 1);
+    assert_int_equal(a.n_paths, 3);
+    assert_int_equal(a.n_paths_merged, 1);
+    /* Kept in the order the loggers heard them. */
+    assert_true(a.paths[0].plan_id == 1 && a.paths[1].plan_id == 2 && a.paths[2].plan_id == 3);
+    assert_int_equal(a.paths[1].n_ctrl, 7);
+    assert_true(a.paths[1].cy[6] == 10);
+    assert_int_equal(sv_run_stats(&a, 1.0, &s, err, sizeof err), 0);
+    assert_int_equal(s.plans_missing, 0);
+    assert_true(fabs(s.path_length_m - 15.0) < 1e-3);
+    /* Merging again adds nothing. */
+    assert_int_equal(sv_run_merge_paths(&a, &b, err, sizeof err), 0);
+    sv_run_free(&b);
+    /* Nor does an empty second log. */
+    sv_run_init(&b);
+    assert_int_equal(sv_run_merge_paths(&a, &b, err, sizeof err), 0);
+    assert_int_equal(a.n_paths, 3);
+    sv_run_free(&a);
+    sv_run_free(&b);
+}
+
 static void test_undecodable_and_other(void **state)
 {
     sv_run r;
@@ -642,6 +680,7 @@ int main(void)
         cmocka_unit_test(test_stats_not_arrived),
         cmocka_unit_test(test_stats_grid_cell),
         cmocka_unit_test(test_missing_and_malformed),
+        cmocka_unit_test(test_merge_paths),
         cmocka_unit_test(test_undecodable_and_other),
         cmocka_unit_test(test_truth_and_heartbeats),
         cmocka_unit_test(test_nearest),

@@ -310,6 +310,40 @@ void sv_run_free(sv_run *r)
     sv_run_init(r);
 }
 
+int sv_run_merge_paths(sv_run *dst, const sv_run *src, char *err, size_t errlen)
+{
+    int added = 0;
+    for (int i = 0; i < src->n_paths; i++) {
+        const sv_path *q = &src->paths[i];
+        sv_path *p;
+        int have = 0, at;
+        for (int j = 0; j < dst->n_paths && !have; j++)
+            have = dst->paths[j].plan_id == q->plan_id;
+        if (have)
+            continue;
+        if (grow((void **)&dst->paths, &dst->cap_paths, dst->n_paths, sizeof *dst->paths) < 0)
+            goto oom;
+        for (at = dst->n_paths; at > 0 && dst->paths[at - 1].log_us > q->log_us; at--)
+            ;
+        memmove(&dst->paths[at + 1], &dst->paths[at], sizeof *p * (size_t)(dst->n_paths - at));
+        p = &dst->paths[at];
+        *p = *q;
+        p->cx = dup_doubles(q->cx, q->n_ctrl);
+        p->cy = dup_doubles(q->cy, q->n_ctrl);
+        p->px = dup_doubles(q->px, q->n_pts);
+        p->py = dup_doubles(q->py, q->n_pts);
+        dst->n_paths++;
+        if (!p->cx || !p->cy || !p->px || !p->py)
+            goto oom;
+        added++;
+        dst->n_paths_merged++;
+    }
+    return added;
+oom:
+    snprintf(err, errlen, "out of memory merging paths");
+    return -1;
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;

@@ -80,6 +80,7 @@ typedef struct sv_run {
     long n_reports, n_heartbeats, n_truths;
     long n_undecodable;     ///< GADPP_* events that did not decode
     long n_other;           ///< events on channels that are not GADPP's
+    int n_paths_merged;     ///< paths taken from a second log (sv_run_merge_paths)
     int64_t first_us, last_us;  ///< logger clock of the first and last event
 } sv_run;
 
@@ -97,6 +98,13 @@ int sv_run_add(sv_run *r, const char *channel, const void *data, int len, int64_
 int sv_run_load(sv_run *r, const char *path, char *err, size_t errlen);
 
 void sv_run_free(sv_run *r);
+
+/// Copies into dst every path of src whose plan id dst lacks, in order of
+/// the logger clock: a second recorder's log fills the gaps of the first
+/// (a listener whose queue overflowed under load drops datagrams, and a
+/// lost plan would leave a hole in the executed path). Returns the number
+/// of paths added, or -1 when out of memory (err says so).
+int sv_run_merge_paths(sv_run *dst, const sv_run *src, char *err, size_t errlen);
 
 /// A sample's middle and tail: nearest-rank median and 95th percentile.
 typedef struct sv_dist {

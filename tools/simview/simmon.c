@@ -4,10 +4,17 @@
  * every few simulated seconds (sim time, robot position and status, alerts,
  * plans, collisions) plus one line per new path.
  *
- *   gadpp-simmon [--lcm-url URL] [--every S] [--prefix TEXT]
+ *   gadpp-simmon [--lcm-url URL] [--every S] [--prefix TEXT] [--record FILE] [--silent]
  *
  * Runs until SIGINT/SIGTERM. Decodes through runlog.c, the same code that
  * reads the log afterwards, so the live figures and the summary agree.
+ *
+ * --record FILE also writes what it hears (robot states, paths, alerts) to
+ * an LCM event log: a second witness beside lcm-logger. lcm-logger keeps
+ * LCM's default subscription queue of 30 messages and drops datagrams when
+ * it is not scheduled for a while on a loaded machine; this listener's
+ * queues are unbounded, so its record of the paths is complete
+ * (gadpp-simview --backup-log fills the logger's gaps from it).
  */
 #include <errno.h>
 #include <math.h>
@@ -16,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <lcm/eventlog.h>
 #include <lcm/lcm.h>
 
 #include <gadpp_host/channels.h>
@@ -32,6 +40,8 @@ typedef struct mon {
     double every, next_print;
     int paths_seen;
     const char *prefix;
+    int silent;
+    lcm_eventlog_t *rec;
     int failed;
 } mon;
 
@@ -51,6 +61,22 @@ static void on_any(const lcm_recv_buf_t *rb, const char *chan, void *user)
         g_stop = 1;
         return;
     }
+    if (m->rec) {
+        lcm_eventlog_event_t ev;
+        memset(&ev, 0, sizeof ev);
+        ev.timestamp = rb->recv_utime;
+        ev.channellen = (int32_t)strlen(chan);
+        ev.channel = (char *)chan;
+        ev.datalen = (int32_t)rb->data_size;
+        ev.data = rb->data;
+        if (lcm_eventlog_write_event(m->rec, &ev) != 0) {
+            fprintf(stderr, "gadpp-simmon: writing the record failed\n");
+            m->failed = 1;
+            g_stop = 1;
+        }
+    }
+    if (m->silent)
+        return;
     while (m->paths_seen < m->run.n_paths) {
         const sv_path *p = &m->run.paths[m->paths_seen++];
         printf("%s  t=%6.1f s  new path plan %lld: %.1f m, planned in %.0f ms\n", m->prefix, p->t,
@@ -73,7 +99,8 @@ static void on_any(const lcm_recv_buf_t *rb, const char *chan, void *user)
 int main(int argc, char **argv)
 {
     static mon m;
-    const char *url = NULL;
+    const char *url = NULL, *record = NULL;
+    lcm_subscription_t *subs[3];
     struct sigaction sa;
     lcm_t *lcm;
     int rc = 0;
@@ -83,8 +110,13 @@ int main(int argc, char **argv)
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i], *a = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            printf("usage: gadpp-simmon [--lcm-url URL] [--every S] [--prefix TEXT]\n");
+            printf("usage: gadpp-simmon [--lcm-url URL] [--every S] [--prefix TEXT] "
+                   "[--record FILE] [--silent]\n");
             return 0;
+        }
+        if (!strcmp(o, "--silent")) {
+            m.silent = 1;
+            continue;
         }
         if (!a) {
             fprintf(stderr, "gadpp-simmon: %s needs a value\n", o);
@@ -93,6 +125,8 @@ int main(int argc, char **argv)
         i++;
         if (!strcmp(o, "--lcm-url")) {
             url = a;
+        } else if (!strcmp(o, "--record")) {
+            record = a;
         } else if (!strcmp(o, "--prefix")) {
             m.prefix = a;
         } else if (!strcmp(o, "--every")) {
@@ -118,9 +152,25 @@ int main(int argc, char **argv)
     }
     /* Not the reports and the truth: they are the bulk of the traffic and
      * the live line does not need them. */
-    lcm_subscribe(lcm, GADPP_CHAN_ROBOT_STATE, on_any, &m);
-    lcm_subscribe(lcm, GADPP_CHAN_PATH, on_any, &m);
-    lcm_subscribe(lcm, GADPP_CHAN_ALERT, on_any, &m);
+    subs[0] = lcm_subscribe(lcm, GADPP_CHAN_ROBOT_STATE, on_any, &m);
+    subs[1] = lcm_subscribe(lcm, GADPP_CHAN_PATH, on_any, &m);
+    subs[2] = lcm_subscribe(lcm, GADPP_CHAN_ALERT, on_any, &m);
+    for (int i = 0; i < 3; i++) {
+        if (!subs[i]) {
+            fprintf(stderr, "gadpp-simmon: cannot subscribe\n");
+            lcm_destroy(lcm);
+            return 1;
+        }
+        lcm_subscription_set_queue_capacity(subs[i], 0);
+    }
+    if (record) {
+        m.rec = lcm_eventlog_create(record, "w");
+        if (!m.rec) {
+            fprintf(stderr, "gadpp-simmon: cannot write %s\n", record);
+            lcm_destroy(lcm);
+            return 1;
+        }
+    }
 
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
@@ -136,6 +186,8 @@ int main(int argc, char **argv)
             break;
         }
     lcm_destroy(lcm);
+    if (m.rec)
+        lcm_eventlog_destroy(m.rec);
     sv_run_free(&m.run);
     return rc || m.failed;
 }

@@ -2,11 +2,14 @@
  * simview.c - gadpp-simview: reads a run's LCM event log, draws it, writes
  * its summary and says whether it passed.
  *
- *   gadpp-simview --log FILE --scenario FILE [--svg OUT.svg] [--summary OUT.json]
+ *   gadpp-simview --log FILE --scenario FILE [--backup-log FILE] [--svg OUT.svg]
+ *                 [--summary OUT.json]
  *                 [--bs-summary F] [--robot-summary F] [--seed N] [--speedup K]
  *                 [--hosts N] [--grid-cell M] [--max-latency-ms MS]
  *                 [--min-replans N] [--min-alerts N] [--quiet]
  *
+ * --backup-log is a second record of the run (gadpp-simmon --record): paths
+ * the first log lacks are taken from it.
  * --min-replans defaults to 1 when the scenario's obstacles move or hide,
  * else to none.
  *
@@ -27,7 +30,8 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: gadpp-simview --log FILE --scenario FILE [--svg OUT.svg] [--summary OUT.json]\n"
+    fprintf(f, "usage: gadpp-simview --log FILE --scenario FILE [--backup-log FILE] [--svg OUT.svg]\n"
+               "         [--summary OUT.json]\n"
                "         [--bs-summary F] [--robot-summary F] [--seed N] [--speedup K] [--hosts N]\n"
                "         [--grid-cell M] [--max-latency-ms MS] [--min-replans N] [--min-alerts N]\n"
                "         [--quiet]\n");
@@ -48,7 +52,7 @@ static int parse_num(const char *opt, const char *s, double lo, double hi, doubl
 int main(int argc, char **argv)
 {
     const char *log_path = NULL, *scn_path = NULL, *svg = NULL, *out = NULL, *bs = NULL,
-               *robot = NULL;
+               *robot = NULL, *backup = NULL;
     double seed = 0, speedup = 1, hosts = 1, cell = 1, v;
     int quiet = 0, rc = 2, n_why = 0, have_scn = 0, replans_given = 0;
     sv_limits lim;
@@ -80,6 +84,7 @@ int main(int argc, char **argv)
         i++;
         if (!strcmp(o, "--log")) log_path = a;
         else if (!strcmp(o, "--scenario")) scn_path = a;
+        else if (!strcmp(o, "--backup-log")) backup = a;
         else if (!strcmp(o, "--svg")) svg = a;
         else if (!strcmp(o, "--summary")) out = a;
         else if (!strcmp(o, "--bs-summary")) bs = a;
@@ -125,6 +130,19 @@ int main(int argc, char **argv)
     if (sv_run_load(&run, log_path, err, sizeof err) != 0) {
         fprintf(stderr, "gadpp-simview: %s\n", err);
         goto done;
+    }
+    if (backup) {
+        sv_run second;
+        sv_run_init(&second);
+        /* A missing second record is not fatal: the first is the log. */
+        if (sv_run_load(&second, backup, err, sizeof err) != 0)
+            fprintf(stderr, "gadpp-simview: backup log: %s\n", err);
+        else if (sv_run_merge_paths(&run, &second, err, sizeof err) < 0) {
+            fprintf(stderr, "gadpp-simview: %s\n", err);
+            sv_run_free(&second);
+            goto done;
+        }
+        sv_run_free(&second);
     }
     if (sv_run_stats(&run, cell, &st, err, sizeof err) != 0) {
         fprintf(stderr, "gadpp-simview: %s: %s\n", log_path, err);
