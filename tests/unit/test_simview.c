@@ -665,6 +665,22 @@ static void test_picture(void **state)
     text[n] = '\0';
     assert_non_null(strstr(text, "collision t=8.0 s"));
     assert_non_null(strstr(text, "1 collision(s)"));
+    assert_null(strstr(text, "held"));
+    sv_run_free(&r);
+
+    /* A robot on hold for 4 s shows where and for how long. */
+    two_plan_run(&r, 0);
+    add(&r, GADPP_CHAN_ROBOT_STATE, enc_state(11.5, 5, 6, 2, 0, 2), 1800);
+    add(&r, GADPP_CHAN_ROBOT_STATE, enc_state(12.0, 5, 6, 4, 0, 2), 1900);
+    assert_int_equal(sv_run_stats(&r, 1.0, &s, err, sizeof err), 0);
+    assert_int_equal(sv_draw_run(svg, &scn, &r, &s, 600, err, sizeof err), 0);
+    f = fopen(svg, "r");
+    assert_non_null(f);
+    n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = '\0';
+    assert_non_null(strstr(text, "held 4 s from t=8 s"));
+    assert_non_null(strstr(text, "did not arrive"));
     tmp_path(svg, sizeof svg, "no-such-dir/run.svg");
     assert_int_equal(sv_draw_run(svg, &scn, &r, &s, 600, err, sizeof err), -1);
     assert_true(err[0] != '\0');

@@ -10,6 +10,8 @@
 
 #include <gadpp_host/svg.h>
 
+#include "gadpp_robot_state_t.h"
+
 /* Colour-blind safe, distinct from the paths' blue and the robot's purple. */
 static const char *const cluster_colour[] = {"#1b9e77", "#d95f02", "#7570b3", "#e7298a",
                                              "#66a61e", "#e6ab02", "#a6761d", "#666666",
@@ -169,6 +171,26 @@ static void draw_robot(gadpp_svg *s, const sv_run *r)
             snprintf(buf, sizeof buf, "  collision t=%.1f s", r->poses[i].t);
             gadpp_svg_label(s, pts[i].x, pts[i].y, buf, "#d73027", 12);
         }
+    /* Where the robot stood still on hold (safety stop or stale path) for
+     * more than 3 s: a stuck run shows where and for how long. */
+    for (int i = 0; i < r->n_poses;) {
+        int j = i;
+        if (r->poses[i].status != GADPP_ROBOT_STATE_T_STATUS_HOLDING) {
+            i++;
+            continue;
+        }
+        while (j + 1 < r->n_poses && r->poses[j + 1].status == GADPP_ROBOT_STATE_T_STATUS_HOLDING)
+            j++;
+        if (r->poses[j].t - r->poses[i].t > 3.0) {
+            gadpp_svg_style ring = {"#e08214", NULL, 2, 1, 1};
+            char buf[48];
+            gadpp_svg_circle(s, pts[j].x, pts[j].y, 0.9, &ring);
+            snprintf(buf, sizeof buf, "  held %.0f s from t=%.0f s", r->poses[j].t - r->poses[i].t,
+                     r->poses[i].t);
+            gadpp_svg_label(s, pts[j].x, pts[j].y - 1.5, buf, "#e08214", 11);
+        }
+        i = j + 1;
+    }
     free(pts);
 }
 

@@ -16,7 +16,8 @@
 /// obstacle's trajectory from the ground truth with its shape at a few
 /// moments, every published path (older ones fainter, the last one's
 /// control points as dots), the trajectory the robot drove (red rings
-/// where its collision count rose), and a legend
+/// where its collision count rose, orange where it held still for over
+/// 3 s), and a legend
 /// with the figures in `st`. Returns 0, or -1 with err set (unwritable
 /// file). Allocates only inside the call; reentrant.
 int sv_draw_run(const char *path, const gadpp_scenario *scn, const sv_run *r, const sv_stats *st,
