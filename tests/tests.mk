@@ -21,3 +21,6 @@ $(BUILD)/tests/%: $(BUILD)/san/tests/unit/%.o $(TEST_LIBS)
 	$(CXX) $(SAN) -o $@ $< $(TEST_LIBS) $(TEST_SYSLIBS)
 
 UNIT_TESTS += $(UNIT_BINS)
+
+# Fuzzing: message decoders, handlers and loaders (test-fuzz-short, fuzz-msgs).
+-include tests/fuzz/fuzz.mk

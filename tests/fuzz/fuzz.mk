@@ -1,0 +1,95 @@
+# tests/fuzz/ - libFuzzer targets for everything that reads bytes from
+# outside: the loaders (host/fuzz/: native, MovingAI, .scen and .tri maps,
+# scenarios, JSON), every LCM type's generated decoder (fuzz_decode.c, one
+# binary per type), and the handlers the processes run on received bytes
+# (firmware node and UART framing, base station, robot path rules).
+#
+#   make test-fuzz-short   replays tests/fuzz/regress/<target>/ and fuzzes
+#                          every target FUZZ_SHORT_SECONDS (in `make test`)
+#   make fuzz-msgs         the message targets FUZZ_SECONDS each (`make fuzz`,
+#                          beside host.mk's fuzz-host for the loaders)
+#
+# Everything is built with clang: sources once into objects with
+# -fsanitize=fuzzer-no-link (so coverage reaches into the code under test),
+# then linked per target with -fsanitize=fuzzer. Corpora grow in
+# build/fuzz/corpus/<target>, crashes land in build/fuzz/crashes/<target>/.
+
+FUZZ_DIR := $(BUILD)/fuzz
+FUZZ_SHORT_SECONDS ?= 4
+# make fuzz means long runs: 10 minutes a target unless FUZZ_SECONDS is
+# given (host.mk's default of 60 s is a makefile default, so it yields).
+ifeq ($(origin FUZZ_SECONDS),file)
+FUZZ_SECONDS := 600
+endif
+
+FZ_CC := clang
+FZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+FZ_CFLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g $(FZ_SAN) $(REAL_DEF) \
+             -Ilib/include -Ihost/include -Ifirmware/include -Ibasestation -Irobot -Itests/fuzz -I$(GEN)
+
+$(FUZZ_DIR)/obj/%.o: %.c | $(MSGS_STAMP)
+	@mkdir -p $(@D)
+	$(FZ_CC) $(FZ_CFLAGS) -fsanitize=fuzzer-no-link $(DEPFLAGS) -c $< -o $@
+# lcm-gen's code: gnu99 and no warnings, as msgs.mk builds it.
+$(FUZZ_DIR)/obj/$(GEN)/%.o: $(GEN)/%.c $(MSGS_STAMP)
+	@mkdir -p $(@D)
+	$(FZ_CC) -std=gnu99 -w -O1 -g $(FZ_SAN) -fsanitize=fuzzer-no-link -I$(GEN) -c $< -o $@
+
+# The decoder targets' copy records the generated code's mallocs (fuzz_alloc.h).
+$(FUZZ_DIR)/obj-dec/%.o: $(GEN)/%.c tests/fuzz/fuzz_alloc.h $(MSGS_STAMP)
+	@mkdir -p $(@D)
+	$(FZ_CC) -std=gnu99 -w -O1 -g $(FZ_SAN) -fsanitize=fuzzer-no-link -I$(GEN) \
+	    -include tests/fuzz/fuzz_alloc.h -c $< -o $@
+
+fz_objs = $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(1))
+FZ_LIB_OBJS := $(call fz_objs,$(LIB_SRCS))
+FZ_MSG_OBJS := $(call fz_objs,$(MSGS_SRCS))
+FZ_HOST_OBJS := $(call fz_objs,$(HOST_SRCS))
+FZ_FW_OBJS := $(call fz_objs,$(FW_SRCS))
+FZ_BS_OBJS := $(call fz_objs,$(BS_SRCS))
+FZ_ROBOT_OBJS := $(call fz_objs,robot/path_accept.c robot/controller.c)
+FZ_LINK = $(FZ_CC) $(FZ_SAN) -fsanitize=fuzzer -o $@ $^
+
+FZ_DECODE_TARGETS := $(patsubst %,decode_%,$(MSGS_TYPES))
+FZ_DECODE_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_DECODE_TARGETS))
+FZ_DEC_OBJS := $(patsubst $(GEN)/%.c,$(FUZZ_DIR)/obj-dec/%.o,$(MSGS_SRCS))
+$(FZ_DECODE_BINS): $(FUZZ_DIR)/fuzz_decode_%: tests/fuzz/fuzz_decode.c tests/fuzz/fuzz_records.h \
+                   tests/fuzz/fuzz_alloc.h $(FZ_DEC_OBJS) | $(MSGS_STAMP)
+	@mkdir -p $(@D)
+	$(FZ_CC) $(FZ_CFLAGS) -fsanitize=fuzzer -DFUZZ_TYPE=$* $(if $(filter path,$*),-DFUZZ_PATH_T) \
+	    -o $@ $< $(FZ_DEC_OBJS) $(LCM_LIBS)
+
+$(FUZZ_DIR)/fuzz_fw_node: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_fw_node.o $(FZ_FW_OBJS) $(FZ_LIB_OBJS) $(FZ_MSG_OBJS)
+	$(FZ_LINK) $(LCM_LIBS) -lm
+$(FUZZ_DIR)/fuzz_fw_frame: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_fw_frame.o $(FZ_FW_OBJS) $(FZ_LIB_OBJS) $(FZ_MSG_OBJS)
+	$(FZ_LINK) $(LCM_LIBS) -lm
+$(FUZZ_DIR)/fuzz_bs_node: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_bs_node.o $(FZ_BS_OBJS) $(FZ_HOST_OBJS) $(FZ_LIB_OBJS) $(FZ_MSG_OBJS)
+	$(FZ_LINK) $(LCM_LIBS) -lccd -lm
+$(FUZZ_DIR)/fuzz_robot_accept: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_robot_accept.o $(FZ_ROBOT_OBJS) $(FZ_HOST_OBJS) $(FZ_LIB_OBJS) $(FZ_MSG_OBJS)
+	$(FZ_LINK) $(LCM_LIBS) -lm
+
+FZ_MSG_TARGETS := $(FZ_DECODE_TARGETS) fw_node fw_frame bs_node robot_accept
+FZ_MSG_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_MSG_TARGETS))
+# host.mk builds these three; the short run covers them too.
+FZ_LOADER_TARGETS := map scenario json
+FZ_LOADER_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_LOADER_TARGETS))
+
+# Seeds: valid encoded messages and episodes, written by a host program.
+FZ_SEEDS_BIN := $(FUZZ_DIR)/gadpp-fuzz-seeds
+$(BUILD)/host/tests/fuzz/seeds.o: | $(MSGS_STAMP)
+$(BUILD)/host/tests/fuzz/seeds.o: EXTRA_CFLAGS = -Ifirmware/include
+$(FZ_SEEDS_BIN): $(BUILD)/host/tests/fuzz/seeds.o $(FW_LIB) $(LIB_HOST) $(MSGS_LIB)
+	@mkdir -p $(@D)
+	$(CC) -o $@ $^ $(LCM_LIBS) -lm
+
+.PHONY: fuzz-build test-fuzz-short fuzz-msgs
+fuzz-build: $(FZ_MSG_BINS) $(FZ_LOADER_BINS) $(FZ_SEEDS_BIN)
+
+test-fuzz-short: fuzz-build
+	@timeout 600 tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_SHORT_SECONDS) $(FZ_LOADER_TARGETS) $(FZ_MSG_TARGETS)
+
+fuzz-msgs: fuzz-build
+	@tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(FZ_MSG_TARGETS)
+
+TEST_STEPS += test-fuzz-short
+FUZZ_STEPS += fuzz-msgs

@@ -1,0 +1,353 @@
+/*
+ * seeds.c - gadpp-fuzz-seeds DIR: writes the message fuzz targets' seed
+ * corpora into DIR/<target>/: valid encoded messages of every LCM type for
+ * the decoders, and short episodes (fuzz_records.h) a node, the base
+ * station and the robot would accept, so that fuzzing starts deep inside
+ * the handlers instead of at the type-hash check.
+ */
+#include <errno.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <fw/frame.h>
+#include <fw/wire.h>
+
+#include "gadpp_alert_t.h"
+#include "gadpp_detection_t.h"
+#include "gadpp_ground_truth_t.h"
+#include "gadpp_header_t.h"
+#include "gadpp_heartbeat_t.h"
+#include "gadpp_obstacle_t.h"
+#include "gadpp_path_t.h"
+#include "gadpp_report_t.h"
+#include "gadpp_robot_state_t.h"
+#include "gadpp_track_event_t.h"
+
+static const char *root;
+static uint8_t ep[1 << 16];
+static size_t ep_len;
+
+static void die(const char *what)
+{
+    fprintf(stderr, "gadpp-fuzz-seeds: %s: %s\n", what, strerror(errno));
+    exit(1);
+}
+
+static void save(const char *target, const char *name, const void *buf, size_t len)
+{
+    char path[512];
+    FILE *f;
+    snprintf(path, sizeof path, "%s/%s", root, target);
+    if (mkdir(path, 0755) != 0 && errno != EEXIST)
+        die(path);
+    snprintf(path, sizeof path, "%s/%s/%s", root, target, name);
+    if (!(f = fopen(path, "wb")) || fwrite(buf, 1, len, f) != len || fclose(f) != 0)
+        die(path);
+}
+
+static void rec(uint8_t sel, const void *buf, size_t len)
+{
+    if (ep_len + 3 + len > sizeof ep) {
+        fprintf(stderr, "gadpp-fuzz-seeds: episode too long\n");
+        exit(1);
+    }
+    ep[ep_len++] = sel;
+    ep[ep_len++] = (uint8_t)len;
+    ep[ep_len++] = (uint8_t)(len >> 8);
+    memcpy(ep + ep_len, buf, len);
+    ep_len += len;
+}
+
+static void hdr(gadpp_header_t *h, int sender, int64_t seq)
+{
+    memset(h, 0, sizeof *h);
+    h->version = GADPP_HEADER_T_VERSION;
+    h->sender = sender;
+    h->seq = seq;
+    h->utime = 1000000 + seq * 50000;
+    h->boot_id = 77;
+}
+
+static double vx4[4] = { -0.5, 0.5, 0.5, -0.5 }, vy4[4] = { -0.5, -0.5, 0.5, 0.5 };
+
+static void obstacle(gadpp_obstacle_t *o, int id, double x, double y, int square)
+{
+    memset(o, 0, sizeof *o);
+    o->id = id;
+    o->x = x;
+    o->y = y;
+    o->vx = 0.5;
+    o->radius = square ? 0.71 : 0.5;
+    if (square) {
+        o->shape = GADPP_OBSTACLE_T_SHAPE_POLYGON;
+        o->n_vertices = 4;
+        o->vertex_x = vx4;
+        o->vertex_y = vy4;
+    }
+}
+
+static int enc_alert(uint8_t *buf, int cap, int sender, int64_t seq, double x)
+{
+    gadpp_alert_t a;
+    gadpp_track_event_t ev[2];
+    memset(&a, 0, sizeof a);
+    hdr(&a.hdr, sender, seq);
+    a.cluster_id = 1;
+    a.head_id = sender;
+    a.head_term = 1;
+    a.snapshot = 1;
+    a.n_events = 2;
+    a.events = ev;
+    memset(ev, 0, sizeof ev);
+    ev[0].kind = GADPP_TRACK_EVENT_T_APPEARED;
+    obstacle(&ev[0].track, 1, x, 8, 0);
+    ev[0].last_seen_utime = a.hdr.utime;
+    ev[1].kind = GADPP_TRACK_EVENT_T_MOVED;
+    obstacle(&ev[1].track, 2, 14, 10, 1);
+    ev[1].last_seen_utime = a.hdr.utime;
+    return gadpp_alert_t_encode(buf, 0, cap, &a);
+}
+
+static int enc_robot(uint8_t *buf, int cap, int64_t seq, double x, double y)
+{
+    gadpp_robot_state_t s;
+    memset(&s, 0, sizeof s);
+    hdr(&s.hdr, 2000, seq);
+    s.x = x;
+    s.y = y;
+    s.v = 1;
+    s.goal_x = 18;
+    s.goal_y = 2;
+    s.radius = 0.4;
+    s.plan_id = -1;
+    s.status = GADPP_ROBOT_STATE_T_STATUS_WAITING;
+    return gadpp_robot_state_t_encode(buf, 0, cap, &s);
+}
+
+static int enc_heartbeat(uint8_t *buf, int cap, int sender, int64_t seq, int role)
+{
+    gadpp_heartbeat_t h;
+    memset(&h, 0, sizeof h);
+    hdr(&h.hdr, sender, seq);
+    h.node_id = sender;
+    h.cluster_id = 1;
+    h.role = (int8_t)role;
+    h.head_id = sender;
+    h.x = 3;
+    h.y = 4;
+    h.head_term = role;
+    return gadpp_heartbeat_t_encode(buf, 0, cap, &h);
+}
+
+static int enc_report(uint8_t *buf, int cap, int sender, int64_t seq, int64_t sense_utime, int n)
+{
+    gadpp_report_t r;
+    gadpp_detection_t d[3];
+    int i;
+    memset(&r, 0, sizeof r);
+    hdr(&r.hdr, sender, seq);
+    r.node_id = sender;
+    r.cluster_id = 1;
+    r.sense_utime = sense_utime;
+    r.n_detections = (int16_t)n;
+    r.detections = d;
+    for (i = 0; i < n; i++) {
+        d[i].x = 1 + i;
+        d[i].y = 2;
+        d[i].radius = 0.4;
+        d[i].range = 2.2f;
+    }
+    return gadpp_report_t_encode(buf, 0, cap, &r);
+}
+
+static int enc_path(uint8_t *buf, int cap, int64_t seq, int64_t plan, int with_points)
+{
+    gadpp_path_t p;
+    double cx[4] = { 2, 6, 12, 18 }, cy[4] = { 2, 6, 2, 2 };
+    double px[5] = { 2, 5, 9, 13, 18 }, py[5] = { 2, 3.5, 4, 3, 2 };
+    int32_t as[1] = { 5 };
+    int64_t aq[1] = { 3 };
+    memset(&p, 0, sizeof p);
+    hdr(&p.hdr, 1000, seq);
+    p.plan_id = plan;
+    p.based_on_robot_seq = seq;
+    p.n_alerts = 1;
+    p.alert_sender = as;
+    p.alert_seq = aq;
+    p.start_x = 2;
+    p.start_y = 2;
+    p.goal_x = 18;
+    p.goal_y = 2;
+    p.degree = 3;
+    p.n_ctrl = 4;
+    p.ctrl_x = cx;
+    p.ctrl_y = cy;
+    p.n_points = with_points ? 5 : 0;
+    p.point_x = px;
+    p.point_y = py;
+    p.length = 17;
+    p.plan_ms = 12;
+    return gadpp_path_t_encode(buf, 0, cap, &p);
+}
+
+static void decoder_seeds(void)
+{
+    static uint8_t b[8192];
+    int n;
+    gadpp_header_t h;
+    gadpp_obstacle_t o;
+    gadpp_ground_truth_t g;
+    gadpp_obstacle_t obs[2];
+    gadpp_detection_t d = { 1.5, -2, 0.3, 2.5f };
+    gadpp_track_event_t e;
+
+    hdr(&h, 5, 1);
+    n = gadpp_header_t_encode(b, 0, sizeof b, &h);
+    save("decode_header", "valid", b, (size_t)n);
+    obstacle(&o, 3, 4, 5, 1);
+    n = gadpp_obstacle_t_encode(b, 0, sizeof b, &o);
+    save("decode_obstacle", "square", b, (size_t)n);
+    obstacle(&o, 3, 4, 5, 0);
+    n = gadpp_obstacle_t_encode(b, 0, sizeof b, &o);
+    save("decode_obstacle", "disc", b, (size_t)n);
+    memset(&g, 0, sizeof g);
+    hdr(&g.hdr, 2001, 4);
+    obstacle(&obs[0], 1, 3, 3, 0);
+    obstacle(&obs[1], 2, 7, 3, 1);
+    g.n_obstacles = 2;
+    g.obstacles = obs;
+    n = gadpp_ground_truth_t_encode(b, 0, sizeof b, &g);
+    save("decode_ground_truth", "two", b, (size_t)n);
+    n = gadpp_detection_t_encode(b, 0, sizeof b, &d);
+    save("decode_detection", "one", b, (size_t)n);
+    n = enc_report(b, sizeof b, 6, 2, 1000000, 3);
+    save("decode_report", "three", b, (size_t)n);
+    n = enc_heartbeat(b, sizeof b, 6, 2, 1);
+    save("decode_heartbeat", "head", b, (size_t)n);
+    memset(&e, 0, sizeof e);
+    e.kind = GADPP_TRACK_EVENT_T_MOVED;
+    obstacle(&e.track, 9, 1, 1, 1);
+    n = gadpp_track_event_t_encode(b, 0, sizeof b, &e);
+    save("decode_track_event", "moved", b, (size_t)n);
+    n = enc_alert(b, sizeof b, 5, 3, 6);
+    save("decode_alert", "two", b, (size_t)n);
+    n = enc_robot(b, sizeof b, 3, 2, 2);
+    save("decode_robot_state", "waiting", b, (size_t)n);
+    n = enc_path(b, sizeof b, 3, 10, 1);
+    save("decode_path", "points", b, (size_t)n);
+    n = enc_path(b, sizeof b, 3, 10, 0);
+    save("decode_path", "ctrl-only", b, (size_t)n);
+}
+
+static void fw_seeds(void)
+{
+    static uint8_t b[4096], f[4096 + FW_FRAME_OVERHEAD];
+    uint8_t tick = 10, sense[6] = { 20, 10, 16, 226, 240, 20 };
+    int64_t seq = 1, t;
+    int n, k;
+    /* A peer (6) that is head, then goes silent: node 5 hears its reports,
+     * then takes over and alerts on what it senses itself. */
+    ep_len = 0;
+    rec(4, sense, sizeof sense);
+    for (k = 0, t = 1000000; k < 8; k++, t += 200000) {
+        n = enc_heartbeat(b, sizeof b, 6, seq++, 1);
+        rec(2, b, (size_t)n);
+        n = enc_report(b, sizeof b, 6, seq++, t + 200000, 2);
+        rec(1, b, (size_t)n);
+        rec(0, &tick, 1);
+        rec(0, &tick, 1);
+    }
+    rec(1, b, (size_t)n);       /* a replay */
+    for (k = 0; k < 30; k++)
+        rec(0, &tick, 1);
+    save("fw_node", "takeover", ep, ep_len);
+    ep_len = 0;
+    for (k = 0; k < 100; k++)
+        rec(0, &tick, 1);
+    rec(4, sense, sizeof sense);
+    for (k = 0; k < 40; k++)
+        rec(0, &tick, 1);
+    save("fw_node", "alone", ep, ep_len);
+
+    ep_len = 0;
+    n = enc_report(b, sizeof b, 6, 1, 1000000, 2);
+    k = fw_frame_encode(f, sizeof f, FW_CHAN_REPORT, b, (size_t)n);
+    memcpy(ep, f, (size_t)k);
+    ep_len = (size_t)k;
+    n = enc_heartbeat(b, sizeof b, 6, 2, 0);
+    k = fw_frame_encode(f, sizeof f, FW_CHAN_HEARTBEAT, b, (size_t)n);
+    memcpy(ep + ep_len, f, (size_t)k);
+    ep_len += (size_t)k;
+    save("fw_frame", "report-heartbeat", ep, ep_len);
+}
+
+static void bs_seeds(void)
+{
+    static uint8_t b[8192];
+    int n;
+    ep_len = 0;
+    n = enc_robot(b, sizeof b, 1, 2, 2);
+    rec(1, b, (size_t)n);
+    rec(3, NULL, 0);
+    n = enc_heartbeat(b, sizeof b, 5, 1, 1);
+    rec(2, b, (size_t)n);
+    n = enc_alert(b, sizeof b, 5, 2, 6);
+    rec(0, b, (size_t)n);
+    rec(0, b, (size_t)n);   /* a duplicate */
+    n = enc_robot(b, sizeof b, 2, 2.5, 2.2);
+    rec(1, b, (size_t)n);
+    rec(3, NULL, 0);
+    save("bs_node", "episode", ep, ep_len);
+    ep_len = 0;
+    n = enc_alert(b, sizeof b, 6, 9, 4);
+    rec(0, b, (size_t)n);
+    rec(0, b, (size_t)n - 7);   /* truncated */
+    save("bs_node", "alerts", ep, ep_len);
+}
+
+static void robot_seeds(void)
+{
+    static uint8_t b[8192];
+    uint8_t pos[4] = { 200, 0, 200, 0 }, drove = 5;
+    int n;
+    ep_len = 0;
+    rec(1, pos, sizeof pos);
+    n = enc_path(b, sizeof b, 1, 10, 1);
+    rec(0, b, (size_t)n);
+    rec(0, b, (size_t)n);   /* a replay */
+    rec(2, &drove, 1);
+    n = enc_path(b, sizeof b, 2, 11, 0);
+    rec(0, b, (size_t)n);
+    n = enc_path(b, sizeof b, 3, 9, 1);
+    rec(0, b, (size_t)n);   /* an older plan */
+    save("robot_accept", "episode", ep, ep_len);
+    /* A path, one message of another base-station boot, the path again. */
+    ep_len = 0;
+    rec(1, pos, sizeof pos);
+    n = enc_path(b, sizeof b, 1, 10, 1);
+    rec(0, b, (size_t)n);
+    b[30] ^= 1;                 /* the first byte of boot_id (offset 30, auth.h) */
+    rec(0, b, (size_t)n);
+    b[30] ^= 1;
+    rec(0, b, (size_t)n);
+    save("robot_accept", "boot-flap", ep, ep_len);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc != 2) {
+        fprintf(stderr, "usage: gadpp-fuzz-seeds DIR\n");
+        return 2;
+    }
+    root = argv[1];
+    if (mkdir(root, 0755) != 0 && errno != EEXIST)
+        die(root);
+    decoder_seeds();
+    fw_seeds();
+    bs_seeds();
+    robot_seeds();
+    return 0;
+}
