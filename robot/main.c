@@ -206,7 +206,7 @@ int main(int argc, char **argv)
             }
         } else if (!strcmp(o, "--safety-spread")) {
             if (parse_double(o, argv[++i], &spread) < 0 || spread < 0) {
-                fprintf(stderr, "gadpp-robot: --safety-spread must be >= 0 m/s\n");
+                fprintf(stderr, "gadpp-robot: --safety-spread must be >= 0 (a share of the mover's speed)\n");
                 return 2;
             }
             if (spread == 0)

@@ -250,6 +250,7 @@ struct robot_world {
     int have_field = 0;
     double fx0 = 0, fy0 = 0, fx1 = 0, fy1 = 0;
     int mode = 0;        // MODE_*: what the safety rule is doing about movers
+    std::vector<char> visible; // per mover: in sight of the robot this step
     double v_back = 0;   // backing-off speed chosen, m/s
 };
 
@@ -327,7 +328,7 @@ robot_world *robot_world_create(const robot_world_config *cfg, char *err, size_t
     if (k.safety_horizon == 0)
         k.safety_horizon = 1.0;
     if (k.safety_spread == 0)
-        k.safety_spread = 0.5;
+        k.safety_spread = 0.3;
     else if (k.safety_spread < 0)
         k.safety_spread = 0; // explicitly none
     if (!std::isfinite(k.safety_spread) || k.safety_spread > 100) {
@@ -828,26 +829,28 @@ double profile_gap(const robot_world *w, const Profile &pr, double horizon, doub
     // forward while it brakes, then backwards).
     double reach = std::fmax(std::fabs(profile_dist(pr, horizon)),
                              pr.v0 * pr.t_coast + pr.v0 * pr.v0 / (2 * w->cfg.max_accel));
-    for (const auto &m : w->movers) {
-        if (!m.body->IsEnabled())
+    for (size_t mi = 0; mi < w->movers.size(); mi++) {
+        const Mover &m = w->movers[mi];
+        if (!m.body->IsEnabled() || !w->visible[mi])
             continue;
         b2Vec2 o = m.body->GetPosition();
         double clear = w->cfg.radius + m.o->radius + mult * w->cfg.safety_margin;
         // Too far for either to close the distance within the horizon: the
         // gap only matters where it is small, so a lower bound will do.
-        double lb = std::hypot(o.x - p.x, o.y - p.y) - clear - reach -
-                    (std::hypot(m.vx, m.vy) + w->cfg.safety_spread) * horizon;
+        double speed = std::hypot(m.vx, m.vy), spread = w->cfg.safety_spread * speed;
+        double lb = std::hypot(o.x - p.x, o.y - p.y) - clear - reach - (speed + spread) * horizon;
         if (lb > 0) {
             best = std::fmin(best, lb);
             continue;
         }
         for (double t = 0; t <= horizon + 1e-9; t += kPredictStep) {
             double d = profile_dist(pr, t);
-            // The clearance grows with the prediction's age: a mover may
-            // turn or reverse (a scripted bounce does) where the straight
-            // extrapolation cannot see it.
+            // The clearance grows with the prediction's age, in proportion
+            // to the mover's speed: a mover may turn or reverse (a scripted
+            // bounce does) where the straight extrapolation cannot see it;
+            // one standing still is taken to stay.
             double g = std::hypot(o.x + m.vx * t - (p.x + c * d), o.y + m.vy * t - (p.y + s * d)) -
-                       clear - w->cfg.safety_spread * t;
+                       clear - spread * t;
             if (g < best)
                 best = g;
         }
@@ -865,6 +868,30 @@ double robot_world_speed_cap(robot_world *w, robot_hazard *why)
         if (why)
             *why = h;
         return cap;
+    }
+    // A mover behind a wall is no threat yet: scripted movers keep to their
+    // corridors (Box2D lets a kinematic body pass through static ones, the
+    // scenarios do not), and a robot cannot see through walls either. It
+    // counts once any of three sight lines (to its centre and to either
+    // side of it) is clear.
+    w->visible.assign(w->movers.size(), 0);
+    for (size_t mi = 0; mi < w->movers.size(); mi++) {
+        const Mover &m = w->movers[mi];
+        if (!m.body->IsEnabled())
+            continue;
+        b2Vec2 p = w->robot->GetPosition(), o = m.body->GetPosition();
+        double dx = o.x - p.x, dy = o.y - p.y, dl = std::hypot(dx, dy);
+        if (dl < 1e-6) {
+            w->visible[mi] = 1;
+            continue;
+        }
+        double nx = -dy / dl * m.o->radius, ny = dx / dl * m.o->radius;
+        for (int side = -1; side <= 1 && !w->visible[mi]; side++) {
+            RayClosest cb;
+            w->world.RayCast(&cb, p, b2Vec2((float)(o.x + side * nx), (float)(o.y + side * ny)));
+            if (cb.fraction >= 1.0f)
+                w->visible[mi] = 1;
+        }
     }
     // Static: brake so as to stop `margin` short of whatever is ahead.
     double d_stop_max = k.max_speed * k.max_speed / (2 * k.max_accel);

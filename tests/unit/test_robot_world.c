@@ -439,7 +439,7 @@ static void test_safety_drives_out_of_the_way(void **state)
  * driving on into it both end in contact; the rule backs off (reverse at up
  * to half speed) until the disc has stopped and braking is safe again. A
  * robot that only ever brakes is hit. */
-static int backoff_run(int brake_only, int *saw_backoff, double *x_end)
+static int backoff_run(int brake_only, int *saw_backoff, double *x_end, double *x_max)
 {
     gadpp_scenario s;
     robot_sim m;
@@ -455,7 +455,9 @@ static int backoff_run(int brake_only, int *saw_backoff, double *x_end)
     assert_int_equal(robot_sim_init(&m, &s, NULL, err, sizeof err), 0);
     assert_int_equal(offer(&m, 1, 1, px, py, 2), ROBOT_PATH_OK);
     *saw_backoff = 0;
+    *x_max = 0;
     for (i = 0; i < 12 * 60; i++) {
+        *x_max = fmax(*x_max, robot_world_pose(m.world).x);
         if (brake_only) {
             /* the same robot with a rule that can only stop */
             robot_hazard h;
@@ -477,16 +479,55 @@ static int backoff_run(int brake_only, int *saw_backoff, double *x_end)
 static void test_safety_backs_off_from_head_on(void **state)
 {
     int b_rule, b_brake;
-    double x_rule, x_brake;
-    int c_rule = backoff_run(0, &b_rule, &x_rule);
-    int c_brake = backoff_run(1, &b_brake, &x_brake);
+    double x_rule, x_brake, m_rule, m_brake;
+    int c_rule = backoff_run(0, &b_rule, &x_rule, &m_rule);
+    int c_brake = backoff_run(1, &b_brake, &x_brake, &m_brake);
     (void)state;
-    print_message("head-on: %d collision(s) backing off (to x %.2f), %d braking only\n",
-                  c_rule, x_rule, c_brake);
+    print_message("head-on: %d collision(s) backing off (from x %.2f to %.2f), %d braking only\n",
+                  c_rule, m_rule, x_rule, c_brake);
     assert_true(b_rule);
     assert_int_equal(c_rule, 0);
-    assert_true(x_rule < 8.0); /* it went backwards */
+    assert_true(x_rule < m_rule - 0.3); /* it went backwards */
     assert_true(c_brake >= 1);
+}
+
+/* A mover passing in the next corridor, 1.6 m away across a wall: out of
+ * sight, so the robot drives on; the same mover in the open makes it hold
+ * (the prediction's clearance grows with its age). */
+static double wall_run(int with_wall, int *collisions)
+{
+    gadpp_scenario s;
+    robot_sim m;
+    char err[300];
+    gadpp_scn_obstacle ob;
+    gadpp_scn_waypoint w[2] = {{0, 16, 11.6}, {10, 6, 11.6}};
+    double px[2] = {2, 18}, py[2] = {10, 10}, held;
+    scn_open(&s, 20, 20, 2, 10, 18, 10);
+    circle_obstacle(&ob, 1, 0.4, GADPP_SCN_ONCE, w, 2, NULL, 0);
+    s.obstacles = &ob;
+    s.n_obstacles = 1;
+    assert_int_equal(robot_sim_init(&m, &s, NULL, err, sizeof err), 0);
+    if (with_wall)
+        assert_int_equal(robot_world_add_box(m.world, 0, 10.8, 20, 11.0, err, sizeof err), 1);
+    assert_int_equal(offer(&m, 1, 1, px, py, 2), ROBOT_PATH_OK);
+    run_until_done(&m, 40, NULL);
+    assert_int_equal(m.status, GADPP_ROBOT_STATE_T_STATUS_ARRIVED);
+    *collisions = robot_world_collisions(m.world);
+    held = m.hold_moving_s;
+    robot_sim_free(&m);
+    return held;
+}
+
+static void test_mover_behind_a_wall_is_no_threat(void **state)
+{
+    int c_wall, c_open;
+    double h_wall = wall_run(1, &c_wall), h_open = wall_run(0, &c_open);
+    (void)state;
+    print_message("behind a wall: held %.2f s; in the open: held %.2f s\n", h_wall, h_open);
+    assert_true(h_wall == 0.0);
+    assert_true(h_open > 0.0);
+    assert_int_equal(c_wall, 0);
+    assert_int_equal(c_open, 0);
 }
 
 /* Static shapes: concave polygons triangulated, large convex ones split,
@@ -828,6 +869,7 @@ int main(void)
         cmocka_unit_test(test_safety_stops_for_crossing_obstacle),
         cmocka_unit_test(test_safety_drives_out_of_the_way),
         cmocka_unit_test(test_safety_backs_off_from_head_on),
+        cmocka_unit_test(test_mover_behind_a_wall_is_no_threat),
         cmocka_unit_test(test_polygons_and_rays),
         cmocka_unit_test(test_grid_cells_merged),
         cmocka_unit_test(test_every_benchmark_map_builds),
