@@ -132,7 +132,6 @@ int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us)
 {
     gadpp_robot_state_t s;
     bs_drop_reason why;
-    (void)now_us;
     if (gadpp_robot_state_t_decode(data, 0, len, &s) < 0) {
         bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_ROBOT_STATE, len);
         return 1;
@@ -145,6 +144,7 @@ int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us)
     }
     n->robot = s;
     n->have_robot = 1;
+    n->robot_rx_us = now_us;
     n->stats.robot_states++;
     /* After a restart the robot may follow a plan issued by the previous
      * run with an id above ours: stay above it. */
@@ -244,6 +244,10 @@ int bs_node_step(bs_node *n, int64_t now_us)
     if (!n->have_robot || n->robot.status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED ||
         n->robot.status == GADPP_ROBOT_STATE_T_STATUS_STOPPED) {
         n->change_pending = 0;
+        return 0;
+    }
+    if ((double)(now_us - n->robot_rx_us) > BS_ROBOT_STALE_S * 1e6) {
+        n->stats.robot_stale_steps++;
         return 0;
     }
     if (n->have_path) {
@@ -360,6 +364,7 @@ int bs_node_write_summary(const bs_node *n, FILE *f)
             s->plan_failed);
     fprintf(f, "  \"exact_rejected_attempts\": %ld,\n  \"publish_errors\": %ld,\n", s->exact_rejected,
             s->publish_errors);
+    fprintf(f, "  \"robot_stale_steps\": %ld,\n", s->robot_stale_steps);
     fprintf(f, "  \"last_plan_id\": %lld,\n", (long long)n->cur_plan_id);
     fprintf(f, "  \"reasons\": {");
     for (int r = 1; r < BS_REPLAN_REASON_COUNT; r++)

@@ -24,6 +24,12 @@
 #include "world.h"
 #include "gadpp_path_t.h"
 
+/// A robot state older than this (simulation seconds) is no pose to plan
+/// from: the base station waits for the robot instead of planning blind.
+#ifndef BS_ROBOT_STALE_S
+#define BS_ROBOT_STALE_S 3.0
+#endif
+
 /// Samples kept for the summary's medians and percentiles.
 #ifndef BS_NODE_MAX_SAMPLES
 #define BS_NODE_MAX_SAMPLES 4096
@@ -62,6 +68,7 @@ typedef struct bs_stats {
     long alerts_applied;
     long robot_states;
     long heartbeats;
+    long robot_stale_steps;     ///< decisions skipped: no robot state for BS_ROBOT_STALE_S
 } bs_stats;
 
 typedef struct bs_node {
@@ -79,6 +86,7 @@ typedef struct bs_node {
     /* the robot */
     int have_robot;
     gadpp_robot_state_t robot;  ///< scalars only (no arrays in robot_state_t)
+    int64_t robot_rx_us;        ///< when it arrived (simulation time)
     /* identity */
     int64_t next_plan_id;
     int64_t seq;

@@ -264,6 +264,10 @@ static void test_restart_keeps_plan_ids_increasing(void **state)
     assert_int_equal(P[1]->hdr.seq, 1);                  /* a new boot counts from 1 */
     assert_true(P[1]->hdr.boot_id != P[0]->hdr.boot_id || P[1]->hdr.boot_id > 0);
 
+    /* A robot that has gone silent is no pose to plan from. */
+    assert_int_equal(bs_node_step(&N, 10 * S), 0);
+    assert_int_equal(N.stats.robot_stale_steps, 1);
+
     /* The robot at its goal: no more planning. */
     fx_robot(&r, 3, 18, 2, 0);
     r.goal_x = 18;
@@ -294,8 +298,15 @@ static void test_periodic_keeps_equal_path_and_summary(void **state)
     assert_int_equal(bs_node_step(&N, 1 * S), 1);
     /* Periodic replans from the same pose find about the same path: the
      * robot keeps the one it has. */
-    for (int k = 1; k <= 3; k++)
+    for (int k = 1; k <= 3; k++) {
+        fx_robot(&r, 1 + k, 2, 2, 0);
+        r.goal_x = 18;
+        r.goal_y = 2;
+        r.hdr.utime = (1 + 6 * k) * S;
+        len = encode_robot(&r);
+        assert_int_equal(bs_node_on_robot(&N, buf, len, (1 + 6 * k) * S), 0);
         bs_node_step(&N, (1 + 6 * k) * S);
+    }
     assert_int_equal(N.replan.n_reason[BS_REPLAN_PERIODIC], 3);
     assert_true(N.stats.rejected_hysteresis + N.stats.published == 4);
     assert_true(N.stats.rejected_hysteresis >= 2);
