@@ -1,8 +1,9 @@
 # tools/sim - the whole system, end to end: tools/sim/gadpp-sim runs the
 # sensor-node processes, the base station and the robot over LCM in private
 # network namespaces and judges the run; `make sim` is the README's main
-# command, `make tables` the paper's Tables 5-7; the system tests run one
-# full multi-process run per paper field and one across three namespaces.
+# command, `make tables` the paper's Tables 5-7; the system tests check the
+# launcher's own verdict and cleanup, then run one full multi-process run
+# per paper field and one across three namespaces.
 #
 #   make sim [SCENARIO=maps/scenarios/paper-100.scn] [SEED=3] [SPEEDUP=4]
 #   make tables [TABLES_SPEEDUP=6] [TABLES_SEEDS=10]
@@ -16,7 +17,7 @@ SIM_DEPS := $(BIN)/gadpp-node $(BIN)/gadpp-field $(BIN)/gadpp-basestation $(BIN)
             $(BIN)/gadpp-simview $(BIN)/gadpp-simmon
 
 .PHONY: sim sim-run tables tables-run test-system-paper50 test-system-paper100 \
-        test-system-three-hosts
+        test-system-three-hosts test-system-verdict
 
 sim: deps
 	@$(MAKE) --no-print-directory sim-run
@@ -34,5 +35,7 @@ test-system-paper100: $(SIM_DEPS)
 	@timeout 110 tests/sim/system_paper100.sh
 test-system-three-hosts: $(SIM_DEPS)
 	@timeout 110 tests/sim/system_three_hosts.sh
+test-system-verdict: $(SIM_DEPS)
+	@timeout 90 tests/sim/system_verdict.sh
 
-TEST_STEPS += test-system-paper50 test-system-paper100 test-system-three-hosts
+TEST_STEPS += test-system-verdict test-system-paper50 test-system-paper100 test-system-three-hosts
