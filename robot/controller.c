@@ -185,7 +185,9 @@ static double lookahead(const robot_ctrl *c)
 
 /* The pursuit point on the path itself, before blending. Past the end of
  * the path (the robot overshot) it is the end point, so the robot turns
- * back instead of chasing the virtual extension away. */
+ * back instead of chasing the virtual extension away. "Past" is only asked
+ * near the end: elsewhere the robot may well be beyond the plane of the
+ * last segment (a path that spirals in, or doubles back). */
 static void raw_target(const robot_ctrl *c, robot_pose pose, double *tx, double *ty)
 {
     int m = c->n - 1;
@@ -193,12 +195,13 @@ static void raw_target(const robot_ctrl *c, robot_pose pose, double *tx, double 
     double dx = ex - c->px[m - 1], dy = ey - c->py[m - 1];
     double len = c->ps[m] - c->ps[m - 1];
     double along = ((pose.x - ex) * dx + (pose.y - ey) * dy) / len;
-    if (along >= 0.0) {
+    double ld = lookahead(c);
+    if (along >= 0.0 && c->ps[m] - c->s <= ld) {
         *tx = ex;
         *ty = ey;
         return;
     }
-    point_at(c, c->s + lookahead(c), tx, ty);
+    point_at(c, c->s + ld, tx, ty);
 }
 
 int robot_ctrl_set_path(robot_ctrl *c, const double *x, const double *y, int n,

@@ -290,6 +290,27 @@ static void test_reversal_switch_is_rate_limited(void **state)
     robot_ctrl_free(&c);
 }
 
+/* A path that doubles back: the robot starts beyond the plane of the last
+ * segment (which points back towards its side), and must still follow the
+ * whole U, not head for the end point across the middle. */
+static void test_doubling_back_path(void **state)
+{
+    robot_ctrl c;
+    robot_ctrl_config k = cfg2();
+    robot_pose p = {0, 0, 0};
+    double x[4] = {0, 10, 10, 2}, y[4] = {0, 0, 4, 4};
+    run r;
+    (void)state;
+    assert_int_equal(robot_ctrl_init(&c, &k, NULL, 0), 0);
+    assert_int_equal(robot_ctrl_set_path(&c, x, y, 4, 1, p), 0);
+    r = drive(&c, &p, 40, 0);
+    print_message("doubling back: arrived %d in %.2f s, cut %.3f m\n", r.arrived, r.t, r.err_max);
+    assert_true(r.arrived);
+    assert_true(r.t > 10.0); /* 22 m at 2 m/s, not the 4.5 m straight across */
+    assert_true(r.err_max < 0.6);
+    robot_ctrl_free(&c);
+}
+
 /* Unusable polylines are refused and the path in use is kept. */
 static void test_bad_paths_keep_the_old_one(void **state)
 {
@@ -379,6 +400,7 @@ int main(void)
         cmocka_unit_test(test_switch_mid_drive_is_smooth),
         cmocka_unit_test(test_corner_keeps_heading_command_continuous),
         cmocka_unit_test(test_reversal_switch_is_rate_limited),
+        cmocka_unit_test(test_doubling_back_path),
         cmocka_unit_test(test_bad_paths_keep_the_old_one),
         cmocka_unit_test(test_speed_cap_brakes_and_resumes),
         cmocka_unit_test(test_project_and_wrap),
