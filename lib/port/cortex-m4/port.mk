@@ -58,7 +58,7 @@ test-port-m4: $(PORT_M4_SELFTEST) $(PORT_M4_OVERFLOW)
 	  grep -q '^FAULT: stack overflow' $(PORT_M4_OVERFLOW).out && [ $$rc -eq 99 ] \
 	    || { echo "test-port-m4: FAILED (exit $$rc, want the overflow reported with 99)"; exit 1; }
 	@if $(ARM_CC) $(ARM_ARCH) -o $(BUILD)/cortex-m4/port/overflow.elf $(BUILD)/cortex-m4/port/selftest.o \
-	     $(PORT_M4_OBJS) $(PORT_M4_LDFLAGS) -Wl,--defsym=__stack_size=0x400000 > $(BUILD)/cortex-m4/port/overflow.log 2>&1; then \
+	     $(PORT_M4_OBJS) $(subst $@.map,$(BUILD)/cortex-m4/port/overflow.elf.map,$(PORT_M4_LDFLAGS)) -Wl,--defsym=__stack_size=0x400000 > $(BUILD)/cortex-m4/port/overflow.log 2>&1; then \
 	   echo "test-port-m4: FAILED: a 4 MiB stack linked"; exit 1; \
 	 elif grep -q 'RAM overflow' $(BUILD)/cortex-m4/port/overflow.log; then \
 	   echo "test-port-m4: a stack of the whole RAM is refused at link time (RAM overflow): ok"; \
