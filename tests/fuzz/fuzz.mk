@@ -93,3 +93,12 @@ fuzz-msgs: fuzz-build
 
 TEST_STEPS += test-fuzz-short
 FUZZ_STEPS += fuzz-msgs
+
+# gadpp-inject: malformed, truncated, replayed and spoofed messages on every
+# channel of a live run (tests/sim/reliability_inject.sh).
+INJECT_BIN := $(BIN)/gadpp-inject
+$(BUILD)/host/tests/fuzz/inject.o: | $(MSGS_STAMP)
+$(INJECT_BIN): $(BUILD)/host/tests/fuzz/inject.o $(LIB_HOST) $(MSGS_LIB)
+	@mkdir -p $(@D)
+	$(CC) -o $@ $^ $(LCM_LIBS) -lm
+ALL_TARGETS += $(INJECT_BIN)
