@@ -138,12 +138,17 @@ int robot_world_body_count(const robot_world *w);
 int robot_world_field(const robot_world *w, double *x0, double *y0, double *x1, double *y1);
 
 /// The safety rule: the largest speed (m/s, 0..max_speed) the robot may
-/// command now, *why it is capped (NULL allowed). A negative value (with
-/// ROBOT_HAZARD_BACKOFF) means: stop, then reverse at up to that speed, to
-/// get out of a mover's way. Stateful: after a stop for a moving obstacle it
-/// resumes only once the way is clear by 1.5x the margin, so it does not
-/// creep into a crossing obstacle; an escape, once chosen, is kept until
-/// braking alone would be safe.
+/// command now, *why it is capped (NULL allowed). Static shapes: rays along
+/// the heading cap the speed so the robot stops safety_margin short. Movers
+/// in sight (not behind a static shape) are extrapolated at their velocity
+/// with a clearance growing by safety_spread * speed per second; the robot
+/// goes on only if it could still stop clear after 0.25 s more, else it
+/// holds (0), or, when even stopping would be hit, drives on at full speed
+/// (ROBOT_HAZARD_ESCAPE) or backs off: a negative value with
+/// ROBOT_HAZARD_BACKOFF means stop, then reverse at up to that speed.
+/// Stateful: after a stop it resumes only once the way is clear by 1.5x the
+/// margin at every speed up to max_speed, and a manoeuvre under way is kept
+/// unless another keeps 0.2 m more room. Not reentrant (one world).
 double robot_world_speed_cap(robot_world *w, robot_hazard *why);
 
 /// Scripted obstacles: how many, and the state of the i-th (0-based).
