@@ -345,6 +345,17 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
     json_str(f, m->reason);
     fprintf(f, ",\n  \"time_s\": %.3f,\n  \"t_start_s\": %.3f,\n  \"t_end_s\": %.3f,\n",
             m->t_end - m->t0, m->t0, m->t_end);
+    {
+        /* time_s counts from the start; the drive itself from the first path */
+        double first = -1.0;
+        for (i = 0; i < m->n_events; i++)
+            if (m->events[i].verdict == ROBOT_PATH_OK) {
+                first = m->events[i].t - m->t0;
+                break;
+            }
+        fprintf(f, "  \"first_path_s\": %.3f,\n  \"drive_time_s\": %.3f,\n", first,
+                first >= 0 ? m->t_end - m->t0 - first : 0.0);
+    }
     fprintf(f, "  \"distance_m\": %.3f,\n  \"collisions\": %d,\n",
             robot_world_distance(m->world), robot_world_collisions(m->world));
     fprintf(f, "  \"collision_events\": [");
