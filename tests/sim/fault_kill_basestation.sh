@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # fault_kill_basestation.sh - kill -9 of the base station 10 s into the
-# paper's 50 m run, restarted by this script 6 s later with the same
+# paper's 50 m run, restarted by this script 6 s (simulation) after the kill with the same
 # arguments and clock (a new boot_id). While it is gone nobody replans: the
 # robot keeps to its last accepted path under its on-board safety rule
 # (holding when a mover threatens, stopping at the path's end if that is
@@ -16,7 +16,7 @@ fault_start fault_kill_basestation --scenario "$SIM_ROOT/maps/scenarios/paper-50
     --speedup "${FAULT_SPEEDUP_ARG:-3}" --max-latency-ms 60000 --timeout 120
 fault_wait_sim 10
 fault_kill_basestation
-fault_wait_sim 16
+fault_wait_sim "$(awk -v t="$FAULT_AT" 'BEGIN{print t + 6}')"
 fault_restart_basestation
 fault_finish
 fault_check_arrival

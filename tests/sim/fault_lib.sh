@@ -93,6 +93,7 @@ fault_start() {
         sleep 0.05
     done
     [ -n "$bs" ] || { cat "$FAULT_OUT.out"; sim_die "the base station did not start"; }
+    FAULT_BS_PID=$bs
     FAULT_EPOCH=$(tr '\0' '\n' < "/proc/$bs/environ" | sed -n 's/^GADPP_EPOCH_US=//p')
     FAULT_SPEEDUP=$(tr '\0' '\n' < "/proc/$bs/environ" | sed -n 's/^GADPP_SPEEDUP=//p')
     [ -n "$FAULT_EPOCH" ] && [ -n "$FAULT_SPEEDUP" ] || sim_die "no shared clock in the environment"
@@ -141,8 +142,11 @@ fault_kill_node() {
 
 # The base station's command line and clock, kept for its restart.
 fault_kill_basestation() {
-    local pid
-    pid=$(fault_child gadpp-basestation) || sim_die "no base station to kill"
+    local pid=$FAULT_BS_PID
+    # Found once at the start: searching the process tree again would put
+    # the kill late on a loaded machine.
+    [ "$(readlink "/proc/$pid/exe" 2>/dev/null)" = "$FBIN/gadpp-basestation" ] ||
+        sim_die "the base station (pid $pid) is not running"
     mapfile -d '' FAULT_BS_CMD < "/proc/$pid/cmdline"
     kill -KILL "$pid" || sim_die "the base station (pid $pid) could not be killed"
     FAULT_AT=$(fault_sim_now)

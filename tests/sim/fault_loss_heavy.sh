@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# fault_loss_heavy.sh - twice fault_loss.sh's impairment: loss 40 %, delay
+# 50 ms +/- 25 ms (reordering), duplicate 10 %, on the paper's 50 m field.
+# Arrival is not demanded here (a head may be declared dead for lack of
+# heartbeats, alerts and paths go missing for seconds); no collision is,
+# and the run must end in arrival or a safe stop that the summary reports.
+set -u
+. "$(dirname "$0")/fault_lib.sh"
+fault_start fault_loss_heavy --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 2 \
+    --speedup "${FAULT_SPEEDUP_ARG:-3}" --max-latency-ms 60000 --min-replans 0
+fault_netem --loss 0.4 --delay 50 --jitter 25 --duplicate 0.1 --seed 11
+fault_finish
+fault_check "no collision" "${COLLISIONS:-x}" = 0
+fault_check "arrived, or a safe stop reported (status $STATUS)" "$ARRIVED" = true -o "$STATUS" = stopped
+read -r pk dr < <(sed -n 's/.*packets \([0-9]*\), dropped \([0-9]*\) .*/\1 \2/p' "$FAULT_OUT.netem")
+fault_check "loss near 40 % (${dr:-0} of ${pk:-0})" awk: "${pk:-0} > 0 && ${dr:-0} / ${pk:-1} > 0.36 && ${dr:-0} / ${pk:-1} < 0.44"
+fault_done
