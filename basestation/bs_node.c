@@ -62,7 +62,15 @@ int bs_node_init(bs_node *n, const bs_node_config *cfg, bs_publish_fn publish, v
             snprintf(err, errlen, "base station: node id %d outside 1..999", cfg->node_ids[i]);
             return -1;
         }
-    bs_world_init(&n->world, NULL);
+    {
+        bs_world_config wc;
+        bs_world_default_config(&wc);
+        wc.patrol_window_s = cfg->patrol_window_s;
+        if (bs_world_init(&n->world, &wc) != 0) {
+            snprintf(err, errlen, "base station: bad patrol window %g", cfg->patrol_window_s);
+            return -1;
+        }
+    }
 
     memset(&rc, 0, sizeof rc);
     rc.robot_radius = cfg->robot_radius;

@@ -47,6 +47,7 @@ typedef struct bs_node_config {
     double resolution;          ///< planner cell [the map's]
     double horizon_s;           ///< obstacle-motion horizon [8]
     double max_motion_m;        ///< obstacle-motion distance cap [5]
+    double patrol_window_s;     ///< patrol regions (world.h) [off]
     FILE *log;                  ///< one line per event; NULL = quiet
 } bs_node_config;
 

@@ -232,6 +232,8 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
     out->evaluations = 0;
     for (int attempt = 0; attempt < p->cfg.max_attempts; attempt++) {
         gadpp_planner_config c = p->pcfg;
+        const bs_obstacle *use = obs;
+        int n_use = n_obs;
         stop_ctx sc;
         gadpp_curve curve;
         int64_t t0;
@@ -243,7 +245,17 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
         double extra = p->cfg.clear_margin + attempt * p->field.resolution;
         if (rc == GADPP_ERR_BLOCKED)
             extra = 0;
-        if ((rc = bs_planner_draw(p, pose, goal, obs, n_obs, 1.0 + 0.5 * attempt, extra)) < 0)
+        /* The last attempt does without the patrol regions (a guess about
+         * the future, not a sighting): better a path that only avoids the
+         * obstacles as they move than none. */
+        if (attempt > 0 && attempt == p->cfg.max_attempts - 1) {
+            n_use = 0;
+            for (int k = 0; k < n_obs; k++)
+                if (!(obs[k].uid & BS_WORLD_REGION_UID))
+                    p->filtered[n_use++] = obs[k];
+            use = p->filtered;
+        }
+        if ((rc = bs_planner_draw(p, pose, goal, use, n_use, 1.0 + 0.5 * attempt, extra)) < 0)
             break;
         c.robot_radius = (gadpp_real)(R + extra);
         /* A retry gets a larger budget too: the field it searches is the
@@ -288,11 +300,11 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
         for (far = 0, s = 0; far + 1 < n && s < 1.0; far++)
             s += hypot(out->x[far + 1] - out->x[far], out->y[far + 1] - out->y[far]);
         tm.offset_m = 0;
-        ok = bs_exact_check_timed(p->exact, obs, n_obs, out->x, out->y, n, 0, R + out->tol, &tm,
+        ok = bs_exact_check_timed(p->exact, use, n_use, out->x, out->y, n, 0, R + out->tol, &tm,
                                   &out->hit) == 0;
         if (ok) {
             tm.offset_m = s;
-            ok = bs_exact_check_timed(p->exact, obs, n_obs, out->x, out->y, n, far,
+            ok = bs_exact_check_timed(p->exact, use, n_use, out->x, out->y, n, far,
                                       R + out->tol + p->cfg.clear_margin, &tm, &out->hit) == 0;
         }
         if (ok) {

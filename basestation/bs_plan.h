@@ -91,6 +91,7 @@ typedef struct bs_planner {
     uint32_t n_plans;
     long n_exact_fail;          ///< attempts the exact check rejected
     long n_shrunk;              ///< obstacles drawn shrunk to free the robot's start
+    bs_obstacle filtered[BS_WORLD_MAX_TRACKS];  ///< the obstacles without patrol regions
 } bs_planner;
 
 /// Rasterises the map, sizes and checks the workspace. `exact` (not owned)

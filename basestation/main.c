@@ -27,7 +27,7 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: gadpp-basestation (--scenario FILE | --map FILE --goal X,Y --radius R)\n"
             "         [--speed V] [--lcm-url URL] [--summary OUT.json] [--duration S]\n"
-            "         [--seed N] [--evals N] [--resolution M] [--horizon S] [--max-motion M] [--quiet]\n"
+            "         [--seed N] [--evals N] [--resolution M] [--horizon S] [--max-motion M] [--patrol-window S] [--quiet]\n"
             "Subscribes to GADPP_ALERT, GADPP_HEARTBEAT and GADPP_ROBOT_STATE, replans with\n"
             "GADPP and publishes GADPP_PATH. Stops on SIGINT/SIGTERM or after --duration\n"
             "seconds and writes the JSON summary. Time comes from GADPP_EPOCH_US/GADPP_SPEEDUP.\n");
@@ -66,7 +66,7 @@ int main(int argc, char **argv)
 {
     const char *scn_path = NULL, *map_path = NULL, *url = NULL, *summary = NULL;
     double goal_x = NAN, goal_y = NAN, radius = 0, speed = 0, duration = 0, resolution = 0,
-           horizon = 0, max_motion = 0, num;
+           horizon = 0, max_motion = 0, patrol = 0, num;
     long evals = 0;
     unsigned long seed = 1;
     int quiet = 0, rc = 1, have_scn = 0;
@@ -108,7 +108,7 @@ int main(int argc, char **argv)
                 return 2;
         } else if (!strcmp(a, "--radius") || !strcmp(a, "--speed") || !strcmp(a, "--duration") ||
                    !strcmp(a, "--resolution") || !strcmp(a, "--horizon") || !strcmp(a, "--seed") ||
-                   !strcmp(a, "--max-motion") ||
+                   !strcmp(a, "--max-motion") || !strcmp(a, "--patrol-window") ||
                    !strcmp(a, "--evals")) {
             if (parse_double(a, v, &num))
                 return 2;
@@ -128,6 +128,8 @@ int main(int argc, char **argv)
                 horizon = num;
             else if (!strcmp(a, "--max-motion"))
                 max_motion = num;
+            else if (!strcmp(a, "--patrol-window"))
+                patrol = num;
             else if (!strcmp(a, "--seed"))
                 seed = (unsigned long)num;
             else
@@ -188,6 +190,7 @@ int main(int argc, char **argv)
     cfg.resolution = resolution;
     cfg.horizon_s = horizon;
     cfg.max_motion_m = max_motion;
+    cfg.patrol_window_s = patrol;
     cfg.log = quiet ? NULL : stderr;
     if (isnan(cfg.goal_x) || !(cfg.robot_radius > 0)) {
         fprintf(stderr, "gadpp-basestation: --map needs --goal X,Y (or a map goal) and --radius R\n");

@@ -13,6 +13,7 @@ void bs_world_default_config(bs_world_config *cfg)
     cfg->max_predict_s = 3.0;
     cfg->merge_dist = 1.0;
     cfg->merge_speed = 1.0;
+    cfg->patrol_window_s = 0;
 }
 
 static int bad(double v)
@@ -27,7 +28,7 @@ int bs_world_init(bs_world *w, const bs_world_config *cfg)
     bs_world_default_config(&d);
     if (cfg) {
         if (bad(cfg->expire_s) || bad(cfg->unseen_s) || bad(cfg->max_predict_s) ||
-            bad(cfg->merge_dist) || bad(cfg->merge_speed))
+            bad(cfg->merge_dist) || bad(cfg->merge_speed) || !isfinite(cfg->patrol_window_s))
             return -1;
         if (cfg->expire_s > 0)
             d.expire_s = cfg->expire_s;
@@ -39,6 +40,7 @@ int bs_world_init(bs_world *w, const bs_world_config *cfg)
             d.merge_dist = cfg->merge_dist;
         if (cfg->merge_speed > 0)
             d.merge_speed = cfg->merge_speed;
+        d.patrol_window_s = cfg->patrol_window_s;
     }
     w->cfg = d;
     w->next_uid = 1;
@@ -125,6 +127,126 @@ static int shape_differs(const bs_shape *a, const bs_shape *b)
     return 0;
 }
 
+/* Remembers the sighting if the last one is at least 0.5 s older; the
+ * oldest is forgotten when the ring is full. */
+static void hist_add(bs_track *t)
+{
+    if (t->n_hist > 0 && t->last_seen_us - t->hist_t[t->n_hist - 1] < 500000)
+        return;
+    if (t->n_hist == BS_WORLD_HIST) {
+        memmove(&t->hist_x[0], &t->hist_x[1], sizeof t->hist_x[0] * (BS_WORLD_HIST - 1));
+        memmove(&t->hist_y[0], &t->hist_y[1], sizeof t->hist_y[0] * (BS_WORLD_HIST - 1));
+        memmove(&t->hist_vx[0], &t->hist_vx[1], sizeof t->hist_vx[0] * (BS_WORLD_HIST - 1));
+        memmove(&t->hist_vy[0], &t->hist_vy[1], sizeof t->hist_vy[0] * (BS_WORLD_HIST - 1));
+        memmove(&t->hist_t[0], &t->hist_t[1], sizeof t->hist_t[0] * (BS_WORLD_HIST - 1));
+        t->n_hist--;
+    }
+    t->hist_x[t->n_hist] = t->shape.x;
+    t->hist_y[t->n_hist] = t->shape.y;
+    t->hist_vx[t->n_hist] = t->vx;
+    t->hist_vy[t->n_hist] = t->vy;
+    t->hist_t[t->n_hist] = t->last_seen_us;
+    t->n_hist++;
+}
+
+static double cross_o(double ox, double oy, double ax, double ay, double bx, double by)
+{
+    return (ax - ox) * (by - oy) - (ay - oy) * (bx - ox);
+}
+
+/* The patrol region of a track, if it has turned back within the window:
+ * the convex hull (monotone chain, counter-clockwise) of its recent centres
+ * and its predicted one, as a polygon grown by the track's extent (pad).
+ * Returns 1 when there is one. */
+static int patrol_region(const bs_world *w, const bs_track *t, double px, double py, int64_t now_us,
+                         bs_obstacle *o)
+{
+    double x[BS_WORLD_HIST + 1], y[BS_WORLD_HIST + 1], hx[2 * BS_WORLD_HIST + 4], hy[2 * BS_WORLD_HIST + 4];
+    double v = hypot(t->vx, t->vy), cx = 0, cy = 0, r = 0;
+    int n = 0, turned = 0, k = 0;
+    int64_t since = now_us - (int64_t)(w->cfg.patrol_window_s * 1e6);
+    if (w->cfg.patrol_window_s <= 0 || v < 0.2)
+        return 0;
+    for (int i = 0; i < t->n_hist; i++) {
+        if (t->hist_t[i] < since)
+            continue;
+        if (t->hist_vx[i] * t->vx + t->hist_vy[i] * t->vy < 0 && hypot(t->hist_vx[i], t->hist_vy[i]) >= 0.2)
+            turned = 1;
+        x[n] = t->hist_x[i];
+        y[n] = t->hist_y[i];
+        n++;
+    }
+    if (!turned)
+        return 0;
+    x[n] = px;
+    y[n] = py;
+    n++;
+    /* insertion sort by x, then y (n <= 16) */
+    for (int i = 1; i < n; i++)
+        for (int j = i; j > 0 && (x[j] < x[j - 1] || (x[j] == x[j - 1] && y[j] < y[j - 1])); j--) {
+            double tx = x[j], ty = y[j];
+            x[j] = x[j - 1];
+            y[j] = y[j - 1];
+            x[j - 1] = tx;
+            y[j - 1] = ty;
+        }
+    for (int i = 0; i < n; i++) {
+        while (k >= 2 && cross_o(hx[k - 2], hy[k - 2], hx[k - 1], hy[k - 1], x[i], y[i]) <= 0)
+            k--;
+        hx[k] = x[i];
+        hy[k++] = y[i];
+    }
+    for (int i = n - 2, lo = k + 1; i >= 0; i--) {
+        while (k >= lo && cross_o(hx[k - 2], hy[k - 2], hx[k - 1], hy[k - 1], x[i], y[i]) <= 0)
+            k--;
+        hx[k] = x[i];
+        hy[k++] = y[i];
+    }
+    k--;                                   /* the last point repeats the first */
+    if (k < 2)
+        return 0;
+    if (k == 2) {
+        /* Back and forth on a line: a sliver a centimetre wide around it. */
+        double dx = hx[1] - hx[0], dy = hy[1] - hy[0], l = hypot(dx, dy), nx, ny;
+        double ax = hx[0], ay = hy[0], bx = hx[1], by = hy[1];
+        if (l < 1e-6)
+            return 0;
+        nx = -dy / l * 0.01;
+        ny = dx / l * 0.01;
+        hx[0] = ax - nx; hy[0] = ay - ny;
+        hx[1] = bx - nx; hy[1] = by - ny;
+        hx[2] = bx + nx; hy[2] = by + ny;
+        hx[3] = ax + nx; hy[3] = ay + ny;
+        k = 4;
+    }
+    if (k > BS_MAX_VERTICES)
+        k = BS_MAX_VERTICES;               /* cannot happen: n <= 16 */
+    memset(o, 0, sizeof *o);
+    for (int i = 0; i < k; i++) {
+        cx += hx[i];
+        cy += hy[i];
+    }
+    cx /= k;
+    cy /= k;
+    o->shape.kind = BS_SHAPE_POLYGON;
+    o->shape.x = cx;
+    o->shape.y = cy;
+    o->shape.n = k;
+    for (int i = 0; i < k; i++) {
+        o->shape.px[i] = hx[i] - cx;
+        o->shape.py[i] = hy[i] - cy;
+        r = fmax(r, hypot(o->shape.px[i], o->shape.py[i]));
+    }
+    o->shape.radius = r;
+    o->pad = t->shape.radius;
+    o->uid = t->uid | BS_WORLD_REGION_UID;
+    o->last_seen_us = t->last_seen_us;
+    o->n_tracks = 1;
+    o->cluster_id = t->cluster_id;
+    o->track_id = t->track_id;
+    return 1;
+}
+
 int bs_world_apply_alert(bs_world *w, const gadpp_alert_t *a, int64_t now_us)
 {
     uint8_t seen[BS_WORLD_MAX_TRACKS];
@@ -190,6 +312,7 @@ int bs_world_apply_alert(bs_world *w, const gadpp_alert_t *a, int64_t now_us)
             t->vx = e->track.vx;
             t->vy = e->track.vy;
             t->last_seen_us = e->last_seen_utime;
+            hist_add(t);
         }
     }
     if (a->snapshot) {
@@ -313,6 +436,22 @@ int bs_world_obstacles(const bs_world *w, int64_t now_us, bs_obstacle *out, int 
             out[count] = o;
         }
         count++;
+    }
+    /* Patrol regions of the merged obstacles' leading tracks. */
+    for (int r = 0; r < n; r++) {
+        int primary = -1;
+        bs_obstacle o;
+        if (uf_find(parent, r) != r)
+            continue;
+        for (int i = 0; i < n; i++)
+            if (uf_find(parent, i) == r &&
+                (primary < 0 || w->tracks[idx[i]].last_seen_us > w->tracks[idx[primary]].last_seen_us))
+                primary = i;
+        if (patrol_region(w, &w->tracks[idx[primary]], px[primary], py[primary], now_us, &o)) {
+            if (count < cap)
+                out[count] = o;
+            count++;
+        }
     }
     return count;
 }

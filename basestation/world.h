@@ -64,7 +64,24 @@ typedef struct bs_world_config {
     double merge_dist;      ///< tracks of two clusters whose centres are closer than
                             ///< this plus the smaller radius are one obstacle [1.0]
     double merge_speed;     ///< ... unless their velocities differ by more, m/s [1.0]
+    /// Patrols: a track seen turning back (a velocity more than 90 degrees
+    /// from an earlier one within this many seconds) is expected to keep
+    /// going back and forth, so the region it swept lately (the convex hull
+    /// of its recent centres, grown by its extent) is reported as one more,
+    /// still obstacle. 0 or negative: off [off]. Off by default: on
+    /// paper-100 it found the patrols, but late, with the robot already
+    /// inside one, and plans failed more often (basestation/README.md).
+    double patrol_window_s;
 } bs_world_config;
+
+/// Sightings remembered per track (the patrol region's hull has at most
+/// this many corners, and BS_MAX_VERTICES bounds a polygon).
+#ifndef BS_WORLD_HIST
+#define BS_WORLD_HIST 15
+#endif
+
+/// uids of patrol regions: the track's obstacle uid with this bit set.
+#define BS_WORLD_REGION_UID 0x80000000u
 
 typedef struct bs_track {
     int used;
@@ -77,6 +94,11 @@ typedef struct bs_track {
     double vx, vy;
     int64_t last_seen_us;   ///< sighting time, from the head
     int64_t news_us;        ///< base-station time of the last alert about it
+    /* recent sightings, at least 0.5 s apart, for patrol regions */
+    int n_hist;
+    double hist_x[BS_WORLD_HIST], hist_y[BS_WORLD_HIST];
+    double hist_vx[BS_WORLD_HIST], hist_vy[BS_WORLD_HIST];
+    int64_t hist_t[BS_WORLD_HIST];
 } bs_track;
 
 typedef struct bs_cluster_state {
@@ -124,7 +146,8 @@ int bs_world_apply_alert(bs_world *w, const gadpp_alert_t *a, int64_t now_us);
 int bs_world_expire(bs_world *w, int64_t now_us);
 
 /// The obstacles at time now_us: tracks predicted forward (at most
-/// max_predict_s), duplicates across clusters merged. Writes up to cap
+/// max_predict_s), duplicates across clusters merged, then the patrol
+/// regions (uid | BS_WORLD_REGION_UID, velocity 0). Writes up to cap
 /// obstacles, returns how many there are (may exceed cap: then only cap
 /// were written).
 int bs_world_obstacles(const bs_world *w, int64_t now_us, bs_obstacle *out, int cap);

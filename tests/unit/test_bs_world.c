@@ -272,6 +272,71 @@ static void test_late_sighting_only_refreshes(void **state)
     assert_true(O[0].last_seen_us == 5 * S);
 }
 
+/* A disc reported every 0.5 s moving along x at vx (positions given by
+ * the caller's motion function), from t0 to t1 seconds. */
+static long long seq_patrol;
+
+static void report(double t, double x, double y, double vx, double vy)
+{
+    fx_alert f;
+    fx_alert_init(&f, 5, 0, ++seq_patrol, (long long)(t * S));
+    fx_disc(&f, GADPP_TRACK_EVENT_T_MOVED, 1, x, y, 1.0, vx, vy, (long long)(t * S));
+    bs_world_apply_alert(&W, &f.a, (long long)(t * S));
+}
+
+static void test_patrol_region(void **state)
+{
+    int n;
+    bs_world_config pc;
+    (void)state;
+    bs_world_default_config(&pc);
+    assert_true(pc.patrol_window_s == 0);                /* off unless asked for */
+    pc.patrol_window_s = 12;
+    assert_int_equal(bs_world_init(&W, &pc), 0);
+    seq_patrol = 0;
+    /* Bouncing between x = 10 and x = 20 at 2 m/s along y = 50. */
+    for (double t = 0; t <= 8.01; t += 0.5) {
+        double ph = fmod(t, 10.0), x = ph < 5 ? 10 + 2 * ph : 20 - 2 * (ph - 5);
+        report(t, x, 50, ph < 5 ? 2 : -2, 0);
+    }
+    n = bs_world_obstacles(&W, 8 * S, O, 32);
+    assert_int_equal(n, 2);
+    assert_int_equal(O[1].uid, O[0].uid | BS_WORLD_REGION_UID);
+    assert_true(O[1].vx == 0 && O[1].vy == 0);
+    assert_true(O[1].pad == 1.0);
+    assert_int_equal(O[1].shape.kind, BS_SHAPE_POLYGON);
+    assert_true(O[1].shape.n >= 4);
+    /* The region covers the track the ring remembers (the last 15
+     * sightings, x = 12 .. 20) and the way back. */
+    assert_true(O[1].shape.x - O[1].shape.radius <= 12.01);
+    assert_true(O[1].shape.x + O[1].shape.radius >= 19.99);
+    assert_true(fabs(O[1].shape.y - 50) < 0.02);
+
+    /* One way only: no region. */
+    assert_int_equal(bs_world_init(&W, &pc), 0);
+    for (double t = 0; t <= 8.01; t += 0.5)
+        report(t, 10 + t, 50, 1, 0);
+    assert_int_equal(bs_world_obstacles(&W, 8 * S, O, 32), 1);
+
+    /* Turned once, long ago: the region is forgotten after the window. */
+    assert_int_equal(bs_world_init(&W, &pc), 0);
+    for (double t = 0; t <= 4.01; t += 0.5)
+        report(t, 10 + t, 50, 1, 0);
+    for (double t = 4.5; t <= 30.01; t += 0.5)
+        report(t, 14 - (t - 4) * 0.1, 50, -0.3, 0);
+    assert_int_equal(bs_world_obstacles(&W, 30 * S, O, 32), 1);
+
+    /* Off (the default): the same bouncing gives no region. */
+    {
+        init_world();
+        for (double t = 0; t <= 8.01; t += 0.5) {
+            double ph = fmod(t, 10.0), x = ph < 5 ? 10 + 2 * ph : 20 - 2 * (ph - 5);
+            report(t, x, 50, ph < 5 ? 2 : -2, 0);
+        }
+        assert_int_equal(bs_world_obstacles(&W, 8 * S, O, 32), 1);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -284,6 +349,7 @@ int main(void)
         cmocka_unit_test(test_head_terms),
         cmocka_unit_test(test_capacity_and_alert_seqs),
         cmocka_unit_test(test_late_sighting_only_refreshes),
+        cmocka_unit_test(test_patrol_region),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }
