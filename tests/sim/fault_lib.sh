@@ -110,7 +110,8 @@ fault_netem() {
     # subshell, and its PID not the one to signal.
     nsenter -t "$FAULT_SIM" -n -- "$FBIN/gadpp-netem" "$@" > "$FAULT_OUT.netem" 2>&1 &
     FAULT_NETEM=$!
-    for ((i = 0; i < 100; i++)); do
+    # Up to 10 s: a loaded machine can take seconds to start a process.
+    for ((i = 0; i < 500; i++)); do
         grep -q ready "$FAULT_OUT.netem" 2>/dev/null && break
         kill -0 "$FAULT_NETEM" 2>/dev/null || break
         sleep 0.02
@@ -121,11 +122,15 @@ fault_netem() {
 
 fault_netem_stop() {
     [ -n "$FAULT_NETEM" ] || return 0
+    if ! kill -0 "$FAULT_NETEM" 2>/dev/null; then
+        fault_say "FAIL: gadpp-netem ended before the run did: the rest went unimpaired"
+        FAULT_FAILS=$((FAULT_FAILS + 1))
+    fi
     kill -TERM "$FAULT_NETEM" 2>/dev/null
     wait "$FAULT_NETEM" 2>/dev/null
     FAULT_NETEM=
     fault_in_ns iptables -F OUTPUT 2>/dev/null
-    fault_say "$(tail -n 1 "$FAULT_OUT.netem")"
+    fault_say "$(grep -v ready "$FAULT_OUT.netem" | tr '\n' ' ')"
 }
 
 # fault_node_pid ID: from gadpp-field's pidfile ("id pid cluster" lines).
@@ -188,6 +193,11 @@ fault_finish() {
     REPLANS=$(sim_json_num "$S" replans)
     fault_say "robot $STATUS, arrived $ARRIVED, collisions $COLLISIONS, time ${TIME_S} s," \
               "replans $REPLANS (gadpp-sim exit status $FAULT_SIM_RC)"
+    if [ "${COLLISIONS:-0}" != 0 ] && [ -f "$FAULT_OUT/run.lcmlog" ]; then
+        fault_say "first collision: $("$FBIN/gadpp-faultcheck" --log "$FAULT_OUT/run.lcmlog" \
+            --fault-at 0 | awk '$1 == "first_collision_t" {t = $2} $1 == "first_collision_at" {a = $2}
+                               END {print "t = " t " s at (" a ")"}')"
+    fi
 }
 
 # fault_check NAME CONDITION...: evaluates CONDITION (a test(1) expression or

@@ -16,7 +16,11 @@ fault_finish
 fault_check_arrival
 read -r pk dr dp < <(sed -n 's/.*packets \([0-9]*\), dropped \([0-9]*\) .*duplicated \([0-9]*\),.*/\1 \2 \3/p' \
     "$FAULT_OUT.netem")
-fault_check "impairment saw traffic ($pk packets)" "${pk:-0}" -gt 1000
+ev=$(grep -o '"events": [0-9]*' "$FAULT_OUT/summary.json" | grep -o '[0-9]*$')
+# The logger hears what got through, about 0.8 x 1.05 of the packets: many
+# more would mean traffic bypassed the impairment (fail-open).
+fault_check "the impairment saw the run's traffic (${pk:-0} packets, ${ev:-?} logged)" \
+    awk: "${pk:-0} > 1000 && ${ev:-1e9} < 0.95 * ${pk:-0}"
 pk=${pk:-0} dr=${dr:-0} dp=${dp:-0}
 fault_check "loss near 20 % ($dr of $pk)" awk: "$pk > 0 && $dr / $pk > 0.17 && $dr / $pk < 0.23"
 fault_check "duplicates near 5 % of the kept ($dp)" awk: "$pk > $dr && $dp / ($pk - $dr) > 0.03 && $dp / ($pk - $dr) < 0.07"

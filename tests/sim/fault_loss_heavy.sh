@@ -13,5 +13,10 @@ fault_finish
 fault_check "no collision" "${COLLISIONS:-x}" = 0
 fault_check "arrived, or a safe stop reported (status $STATUS)" "$ARRIVED" = true -o "$STATUS" = stopped
 read -r pk dr < <(sed -n 's/.*packets \([0-9]*\), dropped \([0-9]*\) .*/\1 \2/p' "$FAULT_OUT.netem")
+ev=$(grep -o '"events": [0-9]*' "$FAULT_OUT/summary.json" | grep -o '[0-9]*$')
+# The logger hears what got through: about 0.6 x 1.1 of the packets. Many
+# more would mean traffic bypassed the impairment.
+fault_check "the impairment saw the run's traffic (${pk:-0} packets, ${ev:-?} logged)" \
+    awk: "${pk:-0} > 1000 && ${ev:-1e9} < 0.8 * ${pk:-0}"
 fault_check "loss near 40 % (${dr:-0} of ${pk:-0})" awk: "${pk:-0} > 0 && ${dr:-0} / ${pk:-1} > 0.36 && ${dr:-0} / ${pk:-1} < 0.44"
 fault_done

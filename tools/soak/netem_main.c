@@ -54,7 +54,7 @@ typedef struct netem {
     int raw;                /* raw IPv4 socket for duplicates */
     pending heap[NETEM_MAX_PENDING];
     int n;
-    long overflow, send_errors, verdict_errors;
+    long overflow, send_errors, verdict_errors, recv_errors;
 } netem;
 
 static volatile sig_atomic_t g_stop;
@@ -274,20 +274,25 @@ int main(int argc, char **argv)
             ssize_t len = recv(fd, buf, sizeof buf, MSG_DONTWAIT);
             if (len > 0)
                 nfq_handle_packet(h, buf, (int)len);
+            else if (len < 0 && errno != EAGAIN && errno != EINTR)
+                ne.recv_errors++;
             /* ENOBUFS: the kernel's netlink buffer overflowed; fail-open
-             * has let those packets through, so go on. */
+             * has let those packets through unimpaired, so go on (and
+             * count it: many means the impairment did not apply). */
         }
     }
     while (ne.n > 0) {
         pending p = heap_pop(&ne);
         release(&ne, &p);
     }
+    if (g_stop)
+        printf("gadpp-netem: stopping on signal %d\n", (int)g_stop);
     printf("gadpp-netem: packets %ld, dropped %ld (%.1f %%), duplicated %ld, mean delay %.1f ms,"
-           " overflow %ld, send errors %ld, verdict errors %ld\n",
+           " overflow %ld, send errors %ld, verdict errors %ld, receive errors %ld\n",
            ne.im.packets, ne.im.dropped,
            ne.im.packets ? 100.0 * (double)ne.im.dropped / (double)ne.im.packets : 0.0,
            ne.im.duplicated, ne.im.delayed ? ne.im.delay_sum_ms / (double)ne.im.delayed : 0.0,
-           ne.overflow, ne.send_errors, ne.verdict_errors);
+           ne.overflow, ne.send_errors, ne.verdict_errors, ne.recv_errors);
     rc = 0;
 cleanup:
     if (ne.qh)
