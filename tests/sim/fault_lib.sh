@@ -172,8 +172,15 @@ fault_restart_basestation() {
 # restarted base station writes its summary on TERM, before gadpp-sim
 # reads it), then waits for gadpp-sim and loads its verdict.
 fault_finish() {
-    local robot i
-    robot=$(fault_child gadpp-robot)
+    local robot= i
+    # The robot starts at t = 0, maybe after this is called: find it first,
+    # or everything started here would be stopped before the run began.
+    for ((i = 0; i < 600; i++)); do
+        robot=$(fault_child gadpp-robot) && break
+        kill -0 "$FAULT_SIM" 2>/dev/null || break
+        sleep 0.1
+    done
+    [ -n "$robot" ] || fault_say "the robot never started (see $FAULT_OUT.out)"
     while [ -n "$robot" ] && kill -0 "$robot" 2>/dev/null; do sleep 0.1; done
     if [ -n "$FAULT_BS2" ]; then
         kill -TERM "$FAULT_BS2" 2>/dev/null
