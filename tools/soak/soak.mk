@@ -5,7 +5,7 @@
 #
 #   make test-faults     the quick fault scenarios (part of make test)
 #   make faults          every fault scenario in tests/sim/fault_*.sh
-#   make soak [SOAK_SEEDS=1..100] [SOAK_SPEEDUP=4]
+#   make soak [SOAK_SEEDS=1..100] [SOAK_SPEEDUP=5]
 #                        randomized scenarios -> build/soak/summary.{md,csv}
 #   make test-soak-smoke three seeds of the soak (part of make test)
 #   make valgrind-sim    base station, robot and two nodes under valgrind
@@ -14,7 +14,7 @@
 # NFQUEUE rule gives it the packets, it drops, delays and repeats them.
 
 SOAK_SEEDS ?= 1..100
-SOAK_SPEEDUP ?= 4
+SOAK_SPEEDUP ?= 5
 SOAK_LIB_SRCS := tools/soak/impair.c tools/soak/soakgen.c tools/soak/faultlog.c
 SOAK_LIB := $(BUILD)/host/libgadpp_soak.a
 SOAK_LIB_SAN := $(BUILD)/san/libgadpp_soak.a
@@ -51,10 +51,12 @@ FAULT_ALL := $(patsubst tests/sim/%.sh,%,$(sort $(wildcard tests/sim/fault_*.sh)
 FAULT_ALL := $(filter-out fault_lib fault_valgrind,$(FAULT_ALL))
 
 .PHONY: test-faults faults soak soak-run test-soak-smoke valgrind-sim
+# Every script runs even after a failure; the step fails at the end.
 test-faults: $(FAULT_DEPS)
-	@set -e; for f in $(FAULT_QUICK); do timeout 150 tests/sim/$$f.sh; done
+	@fail=0; for f in $(FAULT_QUICK); do timeout 150 tests/sim/$$f.sh || fail=1; done; \
+	[ $$fail -eq 0 ]
 faults: $(FAULT_DEPS)
-	@set -e; fail=0; for f in $(FAULT_ALL); do timeout 300 tests/sim/$$f.sh || fail=1; done; \
+	@fail=0; for f in $(FAULT_ALL); do timeout 300 tests/sim/$$f.sh || fail=1; done; \
 	[ $$fail -eq 0 ]
 
 soak: deps
