@@ -6,8 +6,9 @@
  *   malformed  random bytes, half of them behind the channel's correct LCM
  *              type hash so that they get past the first check;
  *   truncated  a genuine message cut short;
- *   replayed   a genuine message at least --replay-age seconds old, verbatim
- *              (its MAC is valid: only sequence tracking can refuse it);
+ *   replayed   a genuine message heard earlier (the oldest kept of the last
+ *              64, at least --replay-age seconds old when there is one),
+ *              verbatim: its MAC is valid, only sequence tracking can refuse it;
  *   spoofed    a genuine message with its seq raised by 1000 and its utime
  *              by 1 us, so that it looks newer and still decodes; its MAC
  *              no longer matches (only on --spoof channels: those the
@@ -40,7 +41,7 @@
 #include "gadpp_robot_state_t.h"
 
 #define N_CHAN 6
-#define RING 16
+#define RING 64
 #define MSG_MAX 65536
 #define SENT_RING 256
 
@@ -154,18 +155,39 @@ static void on_message(const lcm_recv_buf_t *rb, const char *channel_name, void 
     k->t = now_s();
 }
 
-/* The newest kept message at least `age` seconds old, or NULL. */
-static const captured *pick(const channel *c, double age)
+/* The newest kept message, or NULL. */
+static const captured *newest(const channel *c)
 {
     const captured *best = NULL;
+    int i;
+    for (i = 0; i < RING; i++) {
+        const captured *k = &c->ring[i];
+        if (k->buf && (!best || k->t > best->t))
+            best = k;
+    }
+    return best;
+}
+
+/* For a replay: the newest kept message at least `age` seconds old, else
+ * the oldest kept one (busy channels turn the ring over faster than age),
+ * NULL when nothing is older than 50 ms (it might not be delivered yet). */
+static const captured *old_one(const channel *c, double age)
+{
+    const captured *best = NULL, *oldest = NULL;
     double t = now_s();
     int i;
     for (i = 0; i < RING; i++) {
         const captured *k = &c->ring[i];
-        if (k->buf && t - k->t >= age && (!best || k->t > best->t))
+        if (!k->buf)
+            continue;
+        if (t - k->t >= age && (!best || k->t > best->t))
             best = k;
+        if (!oldest || k->t < oldest->t)
+            oldest = k;
     }
-    return best;
+    if (best)
+        return best;
+    return oldest && t - oldest->t >= 0.05 ? oldest : NULL;
 }
 
 static void add_be64(uint8_t *p, uint64_t d)
@@ -194,19 +216,19 @@ static int inject_one(lcm_t *lcm, channel *c, int kind, double replay_age)
                 out[i] = (uint8_t)((uint64_t)c->hash >> (56 - 8 * i));
         break;
     case K_TRUNCATED:
-        if (!(k = pick(c, 0)) || k->len < 2)
+        if (!(k = newest(c)) || k->len < 2)
             return 0;
         len = 1 + (int)(rnd() % (uint64_t)(k->len - 1));
         memcpy(out, k->buf, (size_t)len);
         break;
     case K_REPLAYED:
-        if (!c->replay || !(k = pick(c, replay_age)))
+        if (!c->replay || !(k = old_one(c, replay_age)))
             return 0;
         len = k->len;
         memcpy(out, k->buf, (size_t)len);
         break;
     default:
-        if (!c->spoof || !(k = pick(c, 0)) || k->len < GADPP_AUTH_MIN_MSG)
+        if (!c->spoof || !(k = newest(c)) || k->len < GADPP_AUTH_MIN_MSG)
             return 0;
         len = k->len;
         memcpy(out, k->buf, (size_t)len);

@@ -2,22 +2,33 @@
 # reliability_inject.sh - the paper's dynamic 50 m field, run by gadpp-sim
 # unchanged, while gadpp-inject (tests/fuzz/inject.c) sits on the run's
 # private network and publishes malformed, truncated, replayed and spoofed
-# messages on every channel. With a deployment key (gadpp-keygen, handed to
-# every process through GADPP_KEY_FILE) the receivers must refuse them all
-# and count them, and the run must still reach the goal without collision:
-#  - spoofs (valid-looking, seq raised, MAC broken) of alerts and paths are
-#    counted as authentication failures, one for one;
-#  - replays (genuine, valid MAC) are counted as stale / replayed;
-#  - malformed and truncated messages are counted as malformed (or, behind
-#    a good type hash, fail authentication first).
-# RELIABILITY_KEY=0 runs the same without a key (only the MAC checks go).
+# messages on every channel (RELIABILITY_RATE a second, 60 by default).
+# Every process gets a fresh deployment key (gadpp-keygen) through
+# GADPP_KEY_FILE. The receivers must refuse and count all of it, and the
+# robot must still reach the goal without a collision:
+#  - spoofs (a genuine message with seq and utime raised: it parses and
+#    looks newer, but its MAC no longer matches) count as "auth";
+#  - replays (genuine, valid MAC) count as replays / stale;
+#  - malformed and truncated messages count as malformed ("decode"), or as
+#    "auth" when they happen to parse (random bytes behind a good type hash);
+#  - the robot follows no path the base station did not publish.
+# The verdict is taken from the processes' own summaries (robot.json,
+# basestation.json, nodes/*.stats): gadpp-sim's monitor believes any
+# robot_state_t on the network, injected ones included, so its summary is
+# printed but not judged.
+#
+#   RELIABILITY_LOSS=0.2   also lose 20 % of all datagrams (gadpp-netem)
+#   RELIABILITY_SPEEDUP=3  simulation speed-up
 set -u
 . "$(dirname "$0")/fault_lib.sh"
 SPEEDUP=${RELIABILITY_SPEEDUP:-3}
 RATE=${RELIABILITY_RATE:-60}
+LOSS=${RELIABILITY_LOSS:-0}
 NAME=reliability_inject
+[ "$LOSS" = 0 ] || NAME=reliability_inject_loss
 OUT=$SIM_ROOT/build/sim/$NAME
 URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
+SPOOF=GADPP_REPORT,GADPP_HEARTBEAT,GADPP_ALERT,GADPP_ROBOT_STATE,GADPP_PATH
 INJ=
 
 rel_cleanup() {
@@ -30,27 +41,82 @@ for b in gadpp-inject gadpp-keygen; do
     [ -x "$FBIN/$b" ] || sim_die "$FBIN/$b is missing: run 'make' first"
 done
 mkdir -p "$SIM_ROOT/build/sim"
-if [ "${RELIABILITY_KEY:-1}" = 1 ]; then
-    KEY=$SIM_ROOT/build/sim/$NAME.key
-    rm -f "$KEY"
-    "$FBIN/gadpp-keygen" "$KEY" || sim_die "gadpp-keygen failed"
-    export GADPP_KEY_FILE=$KEY
-else
-    unset GADPP_KEY_FILE
-fi
+KEY=$SIM_ROOT/build/sim/$NAME.key
+rm -f "$KEY"
+"$FBIN/gadpp-keygen" "$KEY" || sim_die "gadpp-keygen failed"
+export GADPP_KEY_FILE=$KEY
 
 fault_start $NAME --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
     --speedup "$SPEEDUP" --max-latency-ms 60000
+[ "$LOSS" = 0 ] || fault_netem --loss "$LOSS" --seed 7
 nsenter -t "$FAULT_SIM" -n -- "$FBIN/gadpp-inject" --lcm-url "$URL" --duration 600 --rate "$RATE" \
-    --seed 5 --summary "$OUT.inject" > "$OUT.inject.log" 2>&1 &
+    --seed 5 --spoof "$SPOOF" --summary "$OUT.inject" > "$OUT.inject.log" 2>&1 &
 INJ=$!
-fault_say "gadpp-inject (pid $INJ) at $RATE messages/s, key ${GADPP_KEY_FILE:-none}"
+fault_say "gadpp-inject (pid $INJ) at $RATE messages/s, key $KEY, loss $LOSS"
 fault_finish
 kill -TERM "$INJ" 2>/dev/null; wait "$INJ" 2>/dev/null; INJ=
-fault_check_arrival
-sent() { awk -v c="$1" -v k="$2" '$1 == c && $2 == k {print $3}' "$OUT.inject"; }
-fault_say "injected: $(awk '$1 != "captured" {n += $3} END {print n}' "$OUT.inject") messages"
-cat "$OUT.inject" | sed 's/^/    /'
-fault_say "base station: $(grep -o '"dropped_by": {[^}]*}' "$OUT/basestation.json")"
-fault_say "robot: $(grep -o '"paths_received": [0-9]*' "$OUT/robot.json"), $(grep -o '"rejected_by": {[^}]*}' "$OUT/robot.json")"
+[ -s "$OUT.inject" ] || sim_die "gadpp-inject wrote no summary ($OUT.inject.log)"
+
+sent() {    # sent KIND CHANNEL...: what gadpp-inject published
+    local k=$1 n=0 c v; shift
+    for c in "$@"; do
+        v=$(awk -v c="GADPP_$c" -v k="$k" '$1 == c && $2 == k {print $3}' "$OUT.inject")
+        n=$((n + ${v:-0}))
+    done
+    echo $n
+}
+count() {   # count FILE OBJECT KEY: a number inside "OBJECT": {...}
+    local v
+    v=$(grep -o "\"$2\": {[^}]*}" "$1" 2>/dev/null | grep -o "\"$3\": [0-9]*" | grep -o '[0-9]*$')
+    echo "${v:-0}"
+}
+num() { local v; v=$(sim_json_num "$1" "$2" 2>/dev/null); echo "${v:-0}"; }
+# What must have been counted, allowing for datagrams LCM or the kernel
+# lost under load (and the impairment's share).
+f=$(awk -v l="$LOSS" 'BEGIN{print 0.8 * (1 - l)}')
+atleast() { fault_check "$1 ($2 >= $f x $3)" awk: "$2 >= $f * $3 && $3 > 0"; }
+
+R=$OUT/robot.json B=$OUT/basestation.json
+fault_say "injected $(awk '$1 != "captured" {n += $3} END {print n}' "$OUT.inject") messages" \
+          "($(awk '$1 == "captured" {printf "%s%s %s", s, substr($2, 7), $3; s=", "}' "$OUT.inject") heard)"
+fault_say "base station: $(grep -o '"dropped_by": {[^}]*}' "$B")"
+fault_say "robot: $(grep -o '"paths_received": [0-9]*' "$R"), $(grep -o '"rejected_by": {[^}]*}' "$R")"
+
+fault_check "the robot reached the goal (robot.json)" "$(sed -n 's/^  "arrived": \(true\|false\),$/\1/p' "$R")" = true
+fault_check "no collision (robot.json)" "$(num "$R" collisions)" = 0
+fault_check "the robot used only published paths ($(num "$R" paths_used) used, $(num "$B" published) published)" \
+    "$(num "$R" paths_used)" -le "$(num "$B" published)"
+
+# The robot: GADPP_PATH.
+atleast "robot: spoofed paths refused as auth" "$(count "$R" rejected_by auth)" "$(sent spoofed PATH)"
+atleast "robot: replayed paths refused as replays" "$(count "$R" rejected_by replay)" "$(sent replayed PATH)"
+atleast "robot: malformed and truncated paths refused" "$(count "$R" rejected_by decode)" \
+    "$(( $(sent malformed PATH) + $(sent truncated PATH) ))"
+
+# The base station: GADPP_ALERT, GADPP_ROBOT_STATE, GADPP_HEARTBEAT.
+BSCH="ALERT ROBOT_STATE HEARTBEAT"
+# shellcheck disable=SC2086
+{
+atleast "base station: spoofs refused as auth" "$(count "$B" dropped_by auth)" "$(sent spoofed $BSCH)"
+atleast "base station: replays refused as stale" "$(count "$B" dropped_by stale)" "$(sent replayed $BSCH)"
+atleast "base station: malformed, truncated and spoofed refused" \
+    "$(( $(count "$B" dropped_by malformed) + $(count "$B" dropped_by auth) ))" \
+    "$(( $(sent malformed $BSCH) + $(sent truncated $BSCH) + $(sent spoofed $BSCH) ))"
+}
+
+# Every sensor node hears all of GADPP_REPORT and GADPP_HEARTBEAT, and GADPP_TRUTH.
+nodes=0 bad=""
+for s in "$OUT"/nodes/node-*.stats; do
+    [ -f "$s" ] || continue
+    nodes=$((nodes + 1))
+    v() { local x; x=$(sed -n "s/^$1=//p" "$s"); echo "${x:-0}"; }
+    refused=$(( $(v auth_failed) + $(v rx_malformed) ))
+    want=$(( $(sent malformed REPORT HEARTBEAT) + $(sent truncated REPORT HEARTBEAT) + $(sent spoofed REPORT HEARTBEAT) ))
+    awk "BEGIN{exit !($refused >= $f * $want && $(v auth_failed) >= $f * $(sent spoofed REPORT HEARTBEAT) &&
+                      $(v truth_malformed) >= $f * $(( $(sent malformed TRUTH) + $(sent truncated TRUTH) )))}" ||
+        bad="$bad $(basename "$s" .stats) (auth $(v auth_failed), malformed $(v rx_malformed), truth $(v truth_malformed))"
+done
+fault_say "node 1: $(tr '\n' ' ' < "$OUT/nodes/node-1.stats" | grep -o 'rx_malformed=[0-9]*\|rx_replayed=[0-9]*\|truth_malformed=[0-9]*\|auth_failed=[0-9]*' | tr '\n' ' ')"
+fault_check "every node ($nodes) refused the forged, malformed and truncated reports, heartbeats and truths${bad:+:$bad}" \
+    "$nodes" -gt 0 -a -z "$bad"
 fault_done
