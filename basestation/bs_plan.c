@@ -217,7 +217,7 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
                    int n_obs, bs_plan_out *out)
 {
     bs_exact_timing tm;
-    double R = p->cfg.robot_radius;
+    double R = p->cfg.robot_radius, extra, factor;
     int rc = GADPP_ERR_NOPATH;
     if (n_obs > BS_WORLD_MAX_TRACKS)
         n_obs = BS_WORLD_MAX_TRACKS;
@@ -230,6 +230,13 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
     out->plan_ms = 0;
     out->n_points = 0;
     out->evaluations = 0;
+    /* How the retries adapt to what went wrong: a plan the exact check
+     * refused gets more inflation (a cell of margin, half again the
+     * motion); no path at all gets less motion margin (the exact check
+     * still holds it to the obstacles' sweeps); a blocked start loses the
+     * clearance margin (the robot stands closer than that to something). */
+    extra = p->cfg.clear_margin;
+    factor = 1.0;
     for (int attempt = 0; attempt < p->cfg.max_attempts; attempt++) {
         gadpp_planner_config c = p->pcfg;
         const bs_obstacle *use = obs;
@@ -239,12 +246,16 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
         int64_t t0;
         int n, far, ok;
         double s;
-        /* Each retry adds a cell of margin and half again the motion; but
-         * when the robot stands closer than the margin to something, the
-         * margin itself is what blocks the start, and it is dropped. */
-        double extra = p->cfg.clear_margin + attempt * p->field.resolution;
-        if (rc == GADPP_ERR_BLOCKED)
-            extra = 0;
+        if (attempt > 0) {
+            if (rc == BS_PLAN_ERR_EXACT) {
+                extra += p->field.resolution;
+                factor += 0.5;
+            } else if (rc == GADPP_ERR_BLOCKED) {
+                extra = 0;
+            } else {
+                factor *= 0.5;
+            }
+        }
         /* The last attempt does without the patrol regions (a guess about
          * the future, not a sighting): better a path that only avoids the
          * obstacles as they move than none. */
@@ -255,7 +266,7 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
                     p->filtered[n_use++] = obs[k];
             use = p->filtered;
         }
-        if ((rc = bs_planner_draw(p, pose, goal, use, n_use, 1.0 + 0.5 * attempt, extra)) < 0)
+        if ((rc = bs_planner_draw(p, pose, goal, use, n_use, factor, extra)) < 0)
             break;
         c.robot_radius = (gadpp_real)(R + extra);
         /* A retry gets a larger budget too: the field it searches is the
