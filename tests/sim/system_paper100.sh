@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # system_paper100.sh - the whole system on the paper's dynamic 100 m field:
 # 36 sensor-node processes, the base station and the robot/world process
-# over LCM in a private network namespace, at 3x speed (about 35 s).
+# over LCM in a private network namespace, at 2x speed (about 55 s).
 set -u
 . "$(dirname "$0")/lib.sh"
 system_run system_paper100 --scenario "$SIM_ROOT/maps/scenarios/paper-100.scn" --seed 1 \
-    --speedup 3 --quiet
+    --speedup 2 --quiet

@@ -9,7 +9,7 @@
 set -u
 . "$(dirname "$0")/lib.sh"
 system_run system_three_hosts --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 2 \
-    --speedup 3 --hosts 3 --quiet || exit 1
+    --speedup 2 --hosts 3 --quiet || exit 1
 grep -q '^  "hosts": 3,$' "$SIM_ROOT/build/sim/system_three_hosts/summary.json" ||
     { echo "system_three_hosts: FAIL: the summary does not say 3 hosts"; exit 1; }
 ns=$SIM_ROOT/build/sim/system_three_hosts/netns.txt

@@ -272,7 +272,8 @@ static void test_merge_paths(void **state)
     sv_run_init(&b);
     add(&b, GADPP_CHAN_PATH, enc_line(1, 0, 0, 10, 0, 4, 12.0), 1001);
     add(&b, GADPP_CHAN_PATH, enc_line(2, 5, 0, 5, 10, 2, 30.0), 1501);
-    assert_int_equal(sv_run_merge_paths(&a, &b, err, sizeof err), 1);
+    add(&b, GADPP_CHAN_ROBOT_STATE, enc_state(3.0, 5, 1, 1, 0, 2), 1601);
+    assert_int_equal(sv_run_merge(&a, &b, err, sizeof err), 1);
     assert_int_equal(a.n_paths, 3);
     assert_int_equal(a.n_paths_merged, 1);
     /* Kept in the order the loggers heard them. */
@@ -283,12 +284,26 @@ static void test_merge_paths(void **state)
     assert_int_equal(s.plans_missing, 0);
     assert_true(fabs(s.path_length_m - 15.0) < 1e-3);
     /* Merging again adds nothing. */
-    assert_int_equal(sv_run_merge_paths(&a, &b, err, sizeof err), 0);
+    assert_int_equal(sv_run_merge(&a, &b, err, sizeof err), 0);
     sv_run_free(&b);
     /* Nor does an empty second log. */
     sv_run_init(&b);
-    assert_int_equal(sv_run_merge_paths(&a, &b, err, sizeof err), 0);
+    assert_int_equal(sv_run_merge(&a, &b, err, sizeof err), 0);
     assert_int_equal(a.n_paths, 3);
+    sv_run_free(&b);
+    /* The first log lost its tail: the robot's arrival is in the second. */
+    sv_run_init(&b);
+    add(&b, GADPP_CHAN_ROBOT_STATE, enc_state(7.5, 5, 10, 3, 0, 2), 1701);
+    add(&b, GADPP_CHAN_ROBOT_STATE, enc_state(9.0, 5, 12, 1, 0, 3), 1901);
+    add(&b, GADPP_CHAN_ROBOT_STATE, enc_state(9.5, 5, 12, 3, 0, 3), 1951);
+    assert_int_equal(sv_run_merge(&a, &b, err, sizeof err), 2);
+    assert_int_equal(a.n_poses, 5);
+    assert_int_equal(a.n_poses_merged, 2);
+    assert_true(a.poses[4].t == 9.5 && a.poses[4].status == 3);
+    assert_int_equal(sv_run_stats(&a, 1.0, &s, err, sizeof err), 0);
+    assert_true(s.arrived);
+    assert_int_equal(s.plans_followed, 3);
+    assert_true(fabs(s.path_length_m - 17.0) < 1e-3);
     sv_run_free(&a);
     sv_run_free(&b);
 }

@@ -310,7 +310,7 @@ void sv_run_free(sv_run *r)
     sv_run_init(r);
 }
 
-int sv_run_merge_paths(sv_run *dst, const sv_run *src, char *err, size_t errlen)
+int sv_run_merge(sv_run *dst, const sv_run *src, char *err, size_t errlen)
 {
     int added = 0;
     for (int i = 0; i < src->n_paths; i++) {
@@ -338,9 +338,21 @@ int sv_run_merge_paths(sv_run *dst, const sv_run *src, char *err, size_t errlen)
         added++;
         dst->n_paths_merged++;
     }
+    /* The tail of the robot's states: a logger that lags behind when it is
+     * stopped loses what it had not written yet, and the last states say
+     * whether the robot arrived. */
+    for (int i = 0; i < src->n_poses; i++) {
+        if (dst->n_poses > 0 && src->poses[i].t <= dst->poses[dst->n_poses - 1].t)
+            continue;
+        if (grow((void **)&dst->poses, &dst->cap_poses, dst->n_poses, sizeof *dst->poses) < 0)
+            goto oom;
+        dst->poses[dst->n_poses++] = src->poses[i];
+        dst->n_poses_merged++;
+        added++;
+    }
     return added;
 oom:
-    snprintf(err, errlen, "out of memory merging paths");
+    snprintf(err, errlen, "out of memory merging a second log");
     return -1;
 }
 

@@ -80,7 +80,8 @@ typedef struct sv_run {
     long n_reports, n_heartbeats, n_truths;
     long n_undecodable;     ///< GADPP_* events that did not decode
     long n_other;           ///< events on channels that are not GADPP's
-    int n_paths_merged;     ///< paths taken from a second log (sv_run_merge_paths)
+    int n_paths_merged;     ///< paths taken from a second log (sv_run_merge)
+    int n_poses_merged;     ///< robot states taken from a second log
     int64_t first_us, last_us;  ///< logger clock of the first and last event
 } sv_run;
 
@@ -99,12 +100,14 @@ int sv_run_load(sv_run *r, const char *path, char *err, size_t errlen);
 
 void sv_run_free(sv_run *r);
 
-/// Copies into dst every path of src whose plan id dst lacks, in order of
-/// the logger clock: a second recorder's log fills the gaps of the first
-/// (a listener whose queue overflowed under load drops datagrams, and a
-/// lost plan would leave a hole in the executed path). Returns the number
-/// of paths added, or -1 when out of memory (err says so).
-int sv_run_merge_paths(sv_run *dst, const sv_run *src, char *err, size_t errlen);
+/// Fills the gaps of dst (the lcm-logger record) from src (a second
+/// recorder's): every path of src whose plan id dst lacks, in order of the
+/// logger clock, and the robot states of src later than dst's last one. A
+/// listener whose queue overflows under load drops datagrams, and a logger
+/// stopped while behind loses its unwritten tail; a lost plan would leave a
+/// hole in the executed path, and lost last states would hide an arrival.
+/// Returns the number of messages added, or -1 when out of memory (err set).
+int sv_run_merge(sv_run *dst, const sv_run *src, char *err, size_t errlen);
 
 /// A sample's middle and tail: nearest-rank median and 95th percentile.
 typedef struct sv_dist {

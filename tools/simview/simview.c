@@ -9,7 +9,7 @@
  *                 [--min-replans N] [--min-alerts N] [--quiet]
  *
  * --backup-log is a second record of the run (gadpp-simmon --record): paths
- * the first log lacks are taken from it.
+ * the first log lacks, and robot states after its last, are taken from it.
  * --min-replans defaults to 1 when the scenario's obstacles move or hide,
  * else to none.
  *
@@ -137,7 +137,7 @@ int main(int argc, char **argv)
         /* A missing second record is not fatal: the first is the log. */
         if (sv_run_load(&second, backup, err, sizeof err) != 0)
             fprintf(stderr, "gadpp-simview: backup log: %s\n", err);
-        else if (sv_run_merge_paths(&run, &second, err, sizeof err) < 0) {
+        else if (sv_run_merge(&run, &second, err, sizeof err) < 0) {
             fprintf(stderr, "gadpp-simview: %s\n", err);
             sv_run_free(&second);
             goto done;

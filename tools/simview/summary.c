@@ -202,9 +202,9 @@ int sv_summary_write(FILE *f, const sv_meta *m, const sv_run *r, const sv_stats 
     jstr(f, m->log_path);
     fprintf(f, ", \"events\": %ld, \"robot_states\": %d, \"paths\": %d, \"truths\": %ld, "
                "\"reports\": %ld, \"heartbeats\": %ld, \"undecodable\": %ld, \"other\": %ld, "
-               "\"paths_from_backup\": %d},\n",
+               "\"paths_from_backup\": %d, \"states_from_backup\": %d},\n",
             r->n_events, r->n_poses, r->n_paths, r->n_truths, r->n_reports, r->n_heartbeats,
-            r->n_undecodable, r->n_other, r->n_paths_merged);
+            r->n_undecodable, r->n_other, r->n_paths_merged, r->n_poses_merged);
     fprintf(f, "  \"picture\": ");
     jstr(f, m->svg_path);
     fprintf(f, "\n}\n");
