@@ -482,11 +482,24 @@ static void test_check(void **state)
     lim.min_replans = 0;
 
     /* Latency: 1200 ms simulated is 600 ms wall at speed-up 2. */
-    lim.max_latency_ms = 1000;
+    lim.max_latency_p95_ms = 1000;
     assert_int_equal(sv_check(&s, &x, &lim, 1.0, why), 1);
     assert_true(has(why, 1, "latency p95 1200 ms"));
     assert_int_equal(sv_check(&s, &x, &lim, 2.0, why), 0);
+    lim.max_latency_p95_ms = 0;
+    /* The median has its own, tighter default bound of 500 ms. */
+    y = x;
+    y.latency_sim_ms.median = 800;
+    assert_int_equal(sv_check(&s, &y, &lim, 1.0, why), 1);
+    assert_true(has(why, 1, "latency median 800 ms (wall) over the bound 500 ms"));
+    assert_int_equal(sv_check(&s, &y, &lim, 2.0, why), 0);
+    lim.max_latency_ms = 900;
+    assert_int_equal(sv_check(&s, &y, &lim, 1.0, why), 0);
     lim.max_latency_ms = 0;
+    /* Past the default p95 bound of 10 s. */
+    y = x;
+    y.latency_sim_ms.p95 = 12000;
+    assert_true(has(why, sv_check(&s, &y, &lim, 1.0, why), "p95 12000 ms (wall) over the bound 10000 ms"));
 
     bad = s;
     bad.arrived = 0;

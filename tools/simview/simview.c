@@ -5,11 +5,13 @@
  *   gadpp-simview --log FILE --scenario FILE [--backup-log FILE] [--svg OUT.svg]
  *                 [--summary OUT.json]
  *                 [--bs-summary F] [--robot-summary F] [--seed N] [--speedup K]
- *                 [--hosts N] [--grid-cell M] [--max-latency-ms MS]
+ *                 [--hosts N] [--grid-cell M] [--max-latency-ms MS] [--max-latency-p95-ms MS]
  *                 [--min-replans N] [--min-alerts N] [--quiet]
  *
  * --backup-log is a second record of the run (gadpp-simmon --record): paths
  * the first log lacks, and robot states after its last, are taken from it.
+ * --max-latency-ms bounds the median alert -> path latency (wall, 500 ms),
+ * --max-latency-p95-ms its 95th percentile (10 s): see summary.h for why.
  * --min-replans defaults to 1 when the scenario's obstacles move or hide,
  * else to none.
  *
@@ -33,7 +35,8 @@ static void usage(FILE *f)
     fprintf(f, "usage: gadpp-simview --log FILE --scenario FILE [--backup-log FILE] [--svg OUT.svg]\n"
                "         [--summary OUT.json]\n"
                "         [--bs-summary F] [--robot-summary F] [--seed N] [--speedup K] [--hosts N]\n"
-               "         [--grid-cell M] [--max-latency-ms MS] [--min-replans N] [--min-alerts N]\n"
+               "         [--grid-cell M] [--max-latency-ms MS] [--max-latency-p95-ms MS]\n"
+               "         [--min-replans N] [--min-alerts N]\n"
                "         [--quiet]\n");
 }
 
@@ -96,6 +99,9 @@ int main(int argc, char **argv)
         else if (!strcmp(o, "--max-latency-ms")) {
             if (parse_num(o, a, 1e-3, 1e9, &v)) return 2;
             lim.max_latency_ms = v;
+        } else if (!strcmp(o, "--max-latency-p95-ms")) {
+            if (parse_num(o, a, 1e-3, 1e9, &v)) return 2;
+            lim.max_latency_p95_ms = v;
         } else if (!strcmp(o, "--min-replans")) {
             if (parse_num(o, a, -1, 1e6, &v)) return 2;
             lim.min_replans = (int)v;

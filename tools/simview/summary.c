@@ -111,7 +111,8 @@ int sv_check(const sv_stats *s, const sv_external *x, const sv_limits *lim, doub
              char why[SV_MAX_FAILURES][SV_FAILURE_LEN])
 {
     int n = 0;
-    double max_lat = lim->max_latency_ms > 0 ? lim->max_latency_ms : 2000;
+    double max_med = lim->max_latency_ms > 0 ? lim->max_latency_ms : 500;
+    double max_p95 = lim->max_latency_p95_ms > 0 ? lim->max_latency_p95_ms : 10000;
     int min_alerts = lim->min_alerts == 0 ? 1 : lim->min_alerts;
     int replans = s->plans > 0 ? s->plans - 1 : 0;
 
@@ -136,10 +137,14 @@ int sv_check(const sv_stats *s, const sv_external *x, const sv_limits *lim, doub
         n = fail(why, n, "%d replan(s) published, expected at least %d", replans, lim->min_replans);
     if (x->have_bs && min_alerts > 0 && x->alerts_applied < 1)
         n = fail(why, n, "the base station applied no alert");
-    if (x->have_bs && x->latency_sim_ms.n > 0 && speedup > 0 &&
-        x->latency_sim_ms.p95 / speedup > max_lat)
-        n = fail(why, n, "alert -> path latency p95 %.0f ms (wall) over the bound %.0f ms",
-                 x->latency_sim_ms.p95 / speedup, max_lat);
+    if (x->have_bs && x->latency_sim_ms.n > 0 && speedup > 0) {
+        if (x->latency_sim_ms.median / speedup > max_med)
+            n = fail(why, n, "alert -> path latency median %.0f ms (wall) over the bound %.0f ms",
+                     x->latency_sim_ms.median / speedup, max_med);
+        if (x->latency_sim_ms.p95 / speedup > max_p95)
+            n = fail(why, n, "alert -> path latency p95 %.0f ms (wall) over the bound %.0f ms",
+                     x->latency_sim_ms.p95 / speedup, max_p95);
+    }
     if (s->plans_missing > 0)
         n = fail(why, n, "%d followed plan(s) missing from the log (lost datagrams?)", s->plans_missing);
     return n;
