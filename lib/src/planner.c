@@ -9,7 +9,8 @@
  * three sub-processes, in this order: 'Obstacles' (every control point on a
  * free cell), 'Distance threshold' (every pair of control points, start and
  * goal included, at least r apart) and 'Valid path' (the curve, flattened
- * within a tolerance of 5% of a cell, touches no blocked cell of the field
+ * within a tolerance of 5% of a cell (0.5% with radius 0, where no
+ * inflation covers the tolerance), touches no blocked cell of the field
  * inflated by the robot radius plus that tolerance). Fitness is f = 1/D, D
  * the arc length (equation 4-5). A generation begins with reproduction (the
  * best chromosome is copied unchanged), then pairs q_a != q_b are drawn by
@@ -39,7 +40,12 @@
  *   1. Guide. A* (astar.c) on the inflated grid finds a cell route, which is
  *      string-pulled while walking it back (a waypoint is kept only where
  *      the straight segment from the last waypoint would hit a blocked
- *      cell), giving an any-angle polyline through cell centres.
+ *      cell), giving an any-angle polyline through cell centres. Each turn
+ *      is then pulled to the blocked corner it wraps round (its cell moved
+ *      while that shortens the route, its point moved to CORNER_GAP from
+ *      the corner inside the cell) and waypoints that became redundant are
+ *      dropped: a cell holding a waypoint stands for that point, not its
+ *      centre, so the GA's control points can hug corners.
  *   2. Genes stay cells. Selected cells are ordered by their projection
  *      (arc length of the nearest route point) along the route, so the
  *      guide fixes the topology (which side of each wall) and the GA places
@@ -50,14 +56,17 @@
  *      addition, 30%), or a shift (50%): two bit flips that remove one
  *      selected cell and add a free cell up to max(2, r) cells away, which
  *      lets a control point slide towards a corner in one generation.
- *      The distance threshold r holds between the selected cells; start and
+ *      The distance threshold r holds between the selected cells (on their
+ *      integer offsets, since a cell's point may be a snapped corner); start and
  *      goal are exempt here, because a robot replanning from its pose may
  *      need a control point right next to itself to get round a corner.
  *   3. Path. The ordered points Q_0 = start, Q_1..Q_n, Q_n+1 = goal are
  *      joined by cubic pieces. The tangent at Q_i is the bisector of the
  *      unit directions to and from it (the heading at the start when
  *      replanning from a pose); piece i has handles of length lambda*|Q_i+1 -
- *      Q_i| along those tangents, lambda = 1/3 or, if that piece collides,
+ *      Q_i| along those tangents, each scaled by cos^4 of the angle between
+ *      the tangent and the chord (at least 1/8: short handles at tight turns),
+ *      lambda = 1/3 or, if that piece collides,
  *      1/6, 1/12, ..., 1/96, 1/384, 1/1536 (shortened near obstacles, a rule that depends on the
  *      geometry only). Both sides of a joint use the same tangent direction
  *      with positive lengths, so the path is G1 at every joint.
@@ -96,6 +105,11 @@
 #include "util.h"
 
 #define TOL_FRAC GADPP_REAL(0.05)       /* flattening tolerance, in cells */
+#ifndef TOL_FRAC0
+#define TOL_FRAC0 GADPP_REAL(0.005)     /* the same with radius 0 */
+#endif
+#define CORNER_GAP GADPP_REAL(0.15)
+#define TIGHTEN_STEPS 4     /* route corners: gap to the blocked cell, in cells */
 #define N_LAMBDA 8
 #define PAPER_MAX_CTRL (GADPP_BEZIER_MAX_POINTS - 3)  /* + start, goal, heading point */
 #define DEFAULT_MAX_CTRL ((GADPP_PLAN_MAX_CTRL - 1) / 3 - 1)
@@ -125,6 +139,7 @@ typedef struct piece_entry {
 typedef struct proj_entry {
     int32_t cell;         /* -1 empty */
     gadpp_real key;
+    int32_t at;           /* route waypoint whose point the cell stands for, or -1 */
 } proj_entry;
 
 typedef struct eval_result {
@@ -470,6 +485,26 @@ static int spacing_ok(const gadpp_vec2 *p, int n, gadpp_real spacing2, int ends_
     return 1;
 }
 
+/* Default mode: the threshold holds between the selected cells (a cell's
+ * point may sit off its centre, at a route corner), measured on integer
+ * cell offsets; distinct cells are always a cell apart, so r <= 1 cell
+ * needs no pass over the O(n^2) pairs. */
+static int cells_spaced(const plan_ctx *c, const gadpp_chrom *q)
+{
+    gadpp_real r2 = c->spacing2 / (c->res * c->res);
+    int i, j;
+    if (r2 <= GADPP_REAL(1.0))
+        return 1;
+    for (i = 0; i < q->n; i++)
+        for (j = i + 1; j < q->n; j++) {
+            int dx = (int)(q->genes[i] % c->width) - (int)(q->genes[j] % c->width);
+            int dy = (int)(q->genes[i] / c->width) - (int)(q->genes[j] / c->width);
+            if ((gadpp_real)(dx * dx + dy * dy) < r2)
+                return 0;
+        }
+    return 1;
+}
+
 int gadpp_plan_validate(const gadpp_planner_config *cfg, const gadpp_field *field,
                         const gadpp_curve *curve, const gadpp_vec2 *points, int n_points)
 {
@@ -555,6 +590,99 @@ static gadpp_vec2 route_point(const plan_ctx *c, gadpp_real s, gadpp_vec2 *dir)
     }
 }
 
+static int blocked_at(const plan_ctx *c, int x, int y)
+{
+    return x < 0 || y < 0 || x >= c->width || y >= c->height
+           || cell_blocked(c, (int32_t)y * c->width + x);
+}
+
+/* Moves each interior waypoint from its cell's centre towards the corner of
+ * the cell that touches a blocked cell on the inside of the turn, stopping
+ * CORNER_GAP cells short of it along both axes (so the point stays inside
+ * its cell). A centre lies up to 0.7 cells from the corner the route wraps
+ * round, so in 4-wide corridors a path through centres is ~9% longer than
+ * the optimum; through these points it is not. A waypoint keeps its centre
+ * when the moved point would lose sight of its neighbours. Near the point
+ * the curve runs along the bisector of the turn, on the free side of the
+ * corner, so the small gap is enough. */
+static void snap_corners(plan_ctx *c)
+{
+    int i;
+    for (i = 1; i + 1 < c->n_route; i++) {
+        gadpp_vec2 w, in, out, inward, best;
+        gadpp_real best_score = GADPP_REAL(0.0), half = GADPP_REAL(0.5) * c->res;
+        gadpp_real gap = CORNER_GAP * c->res;
+        int32_t cell = cell_at(c, c->route[i]);
+        int ix, iy, sx, sy, steps;
+        if (cell < 0)
+            continue;
+        w = cell_centre(c, cell);
+        ix = (int)(cell % c->width);
+        iy = (int)(cell / c->width);
+        /* Pull the waypoint cell by cell towards the inside of its turn
+         * while that shortens the route and keeps the neighbours in sight:
+         * a grid path need not pass next to the corner it turns round. */
+        for (steps = 0; steps < TIGHTEN_STEPS; steps++) {
+            gadpp_real here = gadpp_v2_dist(c->route[i - 1], w) + gadpp_v2_dist(w, c->route[i + 1]);
+            gadpp_real gain = GADPP_REAL(0.0);
+            int bx = ix, by = iy, dx, dy;
+            for (dy = -1; dy <= 1; dy++)
+                for (dx = -1; dx <= 1; dx++) {
+                    gadpp_vec2 q;
+                    gadpp_real g;
+                    if ((dx == 0 && dy == 0) || blocked_at(c, ix + dx, iy + dy))
+                        continue;
+                    q = cell_centre(c, (int32_t)(iy + dy) * c->width + ix + dx);
+                    g = here - gadpp_v2_dist(c->route[i - 1], q) - gadpp_v2_dist(q, c->route[i + 1]);
+                    if (g > gain && gadpp_field_segment_free(&c->grid, c->route[i - 1], q, c->mask)
+                        && gadpp_field_segment_free(&c->grid, q, c->route[i + 1], c->mask)) {
+                        gain = g;
+                        bx = ix + dx;
+                        by = iy + dy;
+                    }
+                }
+            if (bx == ix && by == iy)
+                break;
+            ix = bx;
+            iy = by;
+            cell = (int32_t)iy * c->width + ix;
+            w = cell_centre(c, cell);
+            c->route[i] = w;
+        }
+        best = w;
+        in = unit(gadpp_v2_sub(w, c->route[i - 1]));
+        out = unit(gadpp_v2_sub(c->route[i + 1], w));
+        inward = gadpp_v2_sub(out, in);
+        for (sy = -1; sy <= 1; sy += 2)
+            for (sx = -1; sx <= 1; sx += 2) {
+                gadpp_vec2 v = gadpp_v2(w.x + (gadpp_real)sx * half, w.y + (gadpp_real)sy * half);
+                gadpp_real score = gadpp_v2_dot(gadpp_v2_sub(v, w), inward);
+                if (score > best_score
+                    && (blocked_at(c, ix + sx, iy) || blocked_at(c, ix, iy + sy)
+                        || blocked_at(c, ix + sx, iy + sy))) {
+                    best_score = score;
+                    best = gadpp_v2(v.x - (gadpp_real)sx * gap, v.y - (gadpp_real)sy * gap);
+                }
+            }
+        if (best_score > GADPP_REAL(0.0) && cell_at(c, best) == cell
+            && gadpp_field_segment_free(&c->grid, c->route[i - 1], best, c->mask)
+            && gadpp_field_segment_free(&c->grid, best, c->route[i + 1], c->mask))
+            c->route[i] = best;
+    }
+}
+
+/* Drops every waypoint that the previous kept one and the next one can see
+ * past (snapping corners opens such shortcuts). */
+static void pull_route(plan_ctx *c)
+{
+    int i, n = 1;
+    for (i = 1; i + 1 < c->n_route; i++)
+        if (!gadpp_field_segment_free(&c->grid, c->route[n - 1], c->route[i + 1], c->mask))
+            c->route[n++] = c->route[i];
+    c->route[n++] = c->route[c->n_route - 1];
+    c->n_route = n;
+}
+
 /* A* on the grid, then string-pulling while walking the parents back from
  * the goal. The A* memory is `scratch` and is dead afterwards. */
 static int build_route(plan_ctx *c, void *scratch, size_t scratch_len)
@@ -596,6 +724,8 @@ static int build_route(plan_ctx *c, void *scratch, size_t scratch_len)
     }
     c->route[0] = c->start;
     c->route[c->n_route - 1] = c->goal;
+    snap_corners(c);
+    pull_route(c);
     c->route_s[0] = GADPP_REAL(0.0);
     for (i = 1; i < c->n_route; i++)
         c->route_s[i] = c->route_s[i - 1] + gadpp_v2_dist(c->route[i - 1], c->route[i]);
@@ -606,18 +736,32 @@ static int build_route(plan_ctx *c, void *scratch, size_t scratch_len)
 /* ------------------------------------------------------------------ */
 /* decoding and evaluation                                             */
 
-/* Route projection of a cell's centre, memoised by cell (a pure function
- * of the cell, so the cache changes nothing but the time). */
-static gadpp_real cell_key(plan_ctx *c, int32_t cell, gadpp_vec2 p)
+/* The waypoint of the route that lies in `cell` (snapped towards its
+ * corner), or -1: such a cell stands for that point rather than its centre. */
+static int32_t route_waypoint_in(const plan_ctx *c, int32_t cell)
 {
-    proj_entry *e;
-    if (c->cache_n <= 0)
-        return route_project(c, p);
-    e = &c->proj[((uint32_t)cell * 0x9e3779b1u >> 7) % (uint32_t)c->cache_n];
-    if (e->cell != cell) {
+    int i;
+    for (i = 1; i + 1 < c->n_route; i++)
+        if (cell_at(c, c->route[i]) == cell)
+            return i;
+    return -1;
+}
+
+/* The point a selected cell stands for (its centre, or its route
+ * waypoint) and that point's route projection, memoised by cell (a pure
+ * function of the cell, so the cache changes nothing but the time). */
+static gadpp_real cell_point(plan_ctx *c, int32_t cell, gadpp_vec2 *p)
+{
+    proj_entry *e, local;
+    e = &local;
+    if (c->cache_n > 0)
+        e = &c->proj[((uint32_t)cell * 0x9e3779b1u >> 7) % (uint32_t)c->cache_n];
+    if (e == &local || e->cell != cell) {
         e->cell = cell;
-        e->key = route_project(c, p);
+        e->at = route_waypoint_in(c, cell);
+        e->key = route_project(c, e->at >= 0 ? c->route[e->at] : cell_centre(c, cell));
     }
+    *p = e->at >= 0 ? c->route[e->at] : cell_centre(c, cell);
     return e->key;
 }
 
@@ -655,7 +799,7 @@ static int decode(plan_ctx *c, const gadpp_chrom *q)
     for (i = 0; i < q->n; i++) {
         int32_t cell = q->genes[i];
         gadpp_vec2 p = cell_centre(c, cell);
-        gadpp_real k = c->cfg.mode == GADPP_MODE_PAPER ? GADPP_REAL(0.0) : cell_key(c, cell, p);
+        gadpp_real k = c->cfg.mode == GADPP_MODE_PAPER ? GADPP_REAL(0.0) : cell_point(c, cell, &p);
         /* Insertion sort: stable (equal keys stay in cell order), so the
          * order depends on the genes only. */
         for (j = m; j > off && goes_after(c, c->pid[j - 1], c->key[j - 1], cell, k); j--) {
@@ -689,14 +833,31 @@ static gadpp_vec2 tangent_at(const plan_ctx *c, int i, int m)
     return unit(t);
 }
 
+/* Handle length factor at a piece's end whose tangent makes an angle phi
+ * with the chord: cos^4(phi), at least 1/8. A handle along a tangent that
+ * leaves the chord pushes the piece out sideways by about its length times
+ * sin(phi); at a tight turn (a maze corner) a full third of the chord made
+ * the path ~4% longer, while on a straight run the factor is ~1 and the
+ * piece stays as smooth as before. */
+static gadpp_real handle_scale(gadpp_real cosphi)
+{
+    gadpp_real g = cosphi * cosphi;
+    g = g * g;
+    if (cosphi < GADPP_REAL(0.0) || g < GADPP_REAL(0.125))
+        g = GADPP_REAL(0.125);
+    return g;
+}
+
 /* The cubic of piece i with the given lambda index. */
 static void piece_ctrl(const plan_ctx *c, int i, int m, int li, gadpp_vec2 *b)
 {
     gadpp_vec2 t0 = tangent_at(c, i, m), t1 = tangent_at(c, i + 1, m);
-    gadpp_real h = gadpp_v2_dist(c->pts[i], c->pts[i + 1]) * LAMBDA[li];
+    gadpp_vec2 chord = gadpp_v2_sub(c->pts[i + 1], c->pts[i]);
+    gadpp_real len = gadpp_v2_len(chord), h = len * LAMBDA[li];
+    gadpp_vec2 u = unit(chord);
     b[0] = c->pts[i];
-    b[1] = gadpp_v2_add(c->pts[i], gadpp_v2_scale(t0, h));
-    b[2] = gadpp_v2_sub(c->pts[i + 1], gadpp_v2_scale(t1, h));
+    b[1] = gadpp_v2_add(c->pts[i], gadpp_v2_scale(t0, h * handle_scale(gadpp_v2_dot(t0, u))));
+    b[2] = gadpp_v2_sub(c->pts[i + 1], gadpp_v2_scale(t1, h * handle_scale(gadpp_v2_dot(t1, u))));
     b[3] = c->pts[i + 1];
 }
 
@@ -783,7 +944,7 @@ static void evaluate(plan_ctx *c, const gadpp_chrom *q, eval_result *r, gadpp_pl
         return;
     }
     if (c->cfg.mode == GADPP_MODE_PAPER ? !spacing_ok(c->pts, m, c->spacing2, 1)
-                                         : !spacing_ok(c->pts + 1, m - 2, c->spacing2, 0)) {
+                                         : !cells_spaced(c, q)) {
         r->status = GADPP_INVALID_SPACING;
         return;
     }
@@ -1325,7 +1486,10 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
     c->width = field->width;
     c->height = field->height;
     c->res = field->resolution;
-    c->tol = TOL_FRAC * c->res;
+    /* With a radius the inflation adds the tolerance, so a chord within tol
+     * of the curve is safe; without one nothing covers it, and paths through
+     * snapped corners pass that close to blocked cells. */
+    c->tol = (c->cfg.robot_radius > GADPP_REAL(0.0) ? TOL_FRAC : TOL_FRAC0) * c->res;
     c->spacing = c->cfg.min_spacing > GADPP_REAL(0.0) ? c->cfg.min_spacing
                  : default_spacing(c->cfg.mode, c->res);
     c->spacing2 = c->spacing * c->spacing;
