@@ -16,12 +16,15 @@
  *  - malloc count x size before checking that the input holds that much
  *    (up to 16 GB for a 32-bit count; fz_malloc refuses above 16 MB);
  *  - compute an array's byte size as int count * 8, which overflows for a
- *    32-bit count above 268435455 and defeats the length check: the
- *    decoder then writes through the NULL (or huge) array it got. Only
- *    path_t has an int32 count (n_points). A 100-byte message crashes any
- *    process that hands it to gadpp_path_t_decode unchecked, so this target
- *    skips such inputs to keep looking for other faults, and the robot's
- *    pre-check is fuzzed against the same input (regress/robot_accept/).
+ *    32-bit count above 268435455 or below -268435456 and defeats the
+ *    length check: above, the decoder writes through the NULL (or huge)
+ *    array it got (a crash); below, the wrapped size can come out small
+ *    and positive, and the message "decodes" with a negative n_points and
+ *    24 unread bytes. Only path_t has an int32 count (n_points). A 100-byte
+ *    message crashes any process that hands it to gadpp_path_t_decode
+ *    unchecked, so this target skips such inputs to keep looking for other
+ *    faults, and the robot's pre-check is fuzzed against the same inputs
+ *    (regress/robot_accept/).
  */
 #include <stdint.h>
 #include <stdlib.h>
@@ -69,7 +72,12 @@ static int path_count_overflows(const uint8_t *d, size_t size)
     pos += 2 + n * 16;                  /* control points */
     if (n > 0x7fff || size < pos + 4)
         return 0;
-    return (int32_t)be(d + pos, 4) > 0x7fffffff / 8;
+    {
+        int64_t v = be(d + pos, 4);
+        if (v >= 0x80000000LL)
+            v -= 0x100000000LL;     /* the int32 as sent */
+        return v > 0x7fffffff / 8 || v < -0x7fffffff / 8 - 1;
+    }
 }
 #endif
 
