@@ -258,6 +258,22 @@ int bs_node_step(bs_node *n, int64_t now_us)
         n->stats.robot_stale_steps++;
         return 0;
     }
+    /* A patrol region the robot already stands in (it was found late) is
+     * no guide: the robot has to get out, around the obstacle itself. */
+    {
+        int m = 0;
+        for (int k = 0; k < n_obs; k++) {
+            bs_exact_dyn d;
+            if (obs[k].uid & BS_WORLD_REGION_UID) {
+                bs_exact_still(&obs[k], &d);
+                if (bs_exact_check_polyline(NULL, &d, 1, &n->robot.x, &n->robot.y, 1, 0,
+                                            n->cfg.robot_radius + 0.5, NULL) == 1)
+                    continue;
+            }
+            obs[m++] = obs[k];
+        }
+        n_obs = m;
+    }
     if (n->have_path) {
         path.x = n->cur.x;
         path.y = n->cur.y;
