@@ -37,5 +37,5 @@ system_run() {
         echo "$name: FAILED (outputs in $out)"
         return 1
     fi
-    echo "$name: passed"
+    echo "$name: the run passed its checks"
 }

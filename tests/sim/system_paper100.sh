@@ -5,4 +5,5 @@
 set -u
 . "$(dirname "$0")/lib.sh"
 system_run system_paper100 --scenario "$SIM_ROOT/maps/scenarios/paper-100.scn" --seed 1 \
-    --speedup 2 --quiet
+    --speedup 2 --quiet || exit 1
+echo "system_paper100: passed"

@@ -5,4 +5,5 @@
 set -u
 . "$(dirname "$0")/lib.sh"
 system_run system_paper50 --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
-    --speedup 2 --quiet
+    --speedup 2 --quiet || exit 1
+echo "system_paper50: passed"
