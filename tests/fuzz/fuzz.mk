@@ -102,3 +102,12 @@ $(INJECT_BIN): $(BUILD)/host/tests/fuzz/inject.o $(LIB_HOST) $(MSGS_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ $(LCM_LIBS) -lm
 ALL_TARGETS += $(INJECT_BIN)
+
+# The processes under injection, with a deployment key; the second run also
+# loses 20 % of all datagrams (gadpp-netem, as tests/sim/fault_loss.sh).
+.PHONY: test-reliability-inject test-reliability-loss
+test-reliability-inject: $(INJECT_BIN) $(BIN)/gadpp-keygen
+	@timeout 300 tests/sim/reliability_inject.sh
+test-reliability-loss: $(INJECT_BIN) $(BIN)/gadpp-keygen
+	@RELIABILITY_LOSS=0.2 timeout 300 tests/sim/reliability_inject.sh
+TEST_STEPS += test-reliability-inject test-reliability-loss

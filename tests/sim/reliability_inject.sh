@@ -82,6 +82,10 @@ fault_say "injected $(awk '$1 != "captured" {n += $3} END {print n}' "$OUT.injec
 fault_say "base station: $(grep -o '"dropped_by": {[^}]*}' "$B")"
 fault_say "robot: $(grep -o '"paths_received": [0-9]*' "$R"), $(grep -o '"rejected_by": {[^}]*}' "$R")"
 
+if [ "$LOSS" != 0 ]; then
+    read -r pk dr < <(sed -n 's/.*packets \([0-9]*\), dropped \([0-9]*\) .*/\1 \2/p' "$FAULT_OUT.netem" | tail -n 1)
+    fault_check "the impairment dropped datagrams (${dr:-0} of ${pk:-0})" "${dr:-0}" -gt 0
+fi
 fault_check "the robot reached the goal (robot.json)" "$(sed -n 's/^  "arrived": \(true\|false\),$/\1/p' "$R")" = true
 fault_check "no collision (robot.json)" "$(num "$R" collisions)" = 0
 fault_check "the robot used only published paths ($(num "$R" paths_used) used, $(num "$B" published) published)" \
