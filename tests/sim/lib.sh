@@ -3,11 +3,32 @@
 # check around a gadpp-sim run.
 #
 #   . "$(dirname "$0")/lib.sh"
+#   sim_test_netns 60 "$0" "$@"              into a private namespace (first line)
+#   sim_track PID; sim_traps                 stop what the script started, on exit
 #   system_run NAME [gadpp-sim options...]   run, check, print the wall time
 
 SIM_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 # shellcheck source=tools/sim/simlib.sh
 . "$SIM_ROOT/tools/sim/simlib.sh"
+
+# sim_test_netns SECONDS "$0" "$@": a test script's entry. Unless already
+# inside, re-runs the script in a private network namespace holding only lo
+# (unshare -n as root, unshare -rn as a user), bounded by `timeout SECONDS`
+# (0: no bound); inside, brings lo up with multicast routed on it.
+sim_test_netns() {
+    local secs=$1 t=() ns=(unshare -n); shift
+    if [ -z "${GADPP_SIM_NETNS:-}" ]; then
+        [ "$(id -u)" -eq 0 ] || ns=(unshare -rn)
+        [ "$secs" -gt 0 ] && t=(timeout "$secs")
+        exec env GADPP_SIM_NETNS=1 "${t[@]}" "${ns[@]}" bash "$@"
+    fi
+    ip link set lo up && ip route add 224.0.0.0/4 dev lo ||
+        sim_die "no namespace network (lo up, 224.0.0.0/4 on lo)"
+}
+
+# sim_track PID...: processes started by the script itself, stopped with
+# everything else by sim_stop_all (sim_traps sets that up on exit).
+sim_track() { SIM_PIDS+=("$@"); }
 
 # system_run NAME OPTIONS...: gadpp-sim with OPTIONS into build/sim/NAME,
 # then checks beyond its own verdict: the summary says passed, the picture
