@@ -598,6 +598,7 @@ static void test_summary_json(void **state)
     sv_stats s;
     sv_external x = good_external();
     sv_meta m;
+    sv_limits lim;
     gadpp_json *j;
     const gadpp_json *v;
     FILE *f;
@@ -611,6 +612,9 @@ static void test_summary_json(void **state)
     m.speedup = 4;
     m.hosts = 3;
     m.grid_cell_m = 1;
+    memset(&lim, 0, sizeof lim);
+    lim.min_replans = 2;
+    m.limits = &lim;
     snprintf(why[0], SV_FAILURE_LEN, "a reason");
     tmp_path(path, sizeof path, "summary.json");
     f = fopen(path, "w");
@@ -627,6 +631,11 @@ static void test_summary_json(void **state)
     assert_true(gadpp_json_get(j, "collisions")->number == 0);
     assert_true(gadpp_json_get(j, "alerts")->number == 2);
     assert_true(gadpp_json_get(j, "replans")->number == 1);
+    v = gadpp_json_get(j, "checks");
+    assert_true(gadpp_json_get(v, "latency_median_ms")->number == 500);
+    assert_true(gadpp_json_get(v, "latency_p95_ms")->number == 10000);
+    assert_true(gadpp_json_get(v, "min_replans")->number == 2);
+    assert_true(gadpp_json_get(v, "min_alerts")->number == 1);
     v = gadpp_json_get(j, "alert_to_path_ms");
     assert_true(gadpp_json_get(v, "p95")->number == 300);  /* 1200 sim ms at 4x */
     v = gadpp_json_get(j, "alert_to_path_sim_ms");

@@ -172,6 +172,7 @@ int main(int argc, char **argv)
     meta.log_path = log_path;
     meta.svg_path = svg;
     meta.grid_cell_m = cell;
+    meta.limits = &lim;
     if (out) {
         FILE *f = fopen(out, "w");
         int bad = !f || sv_summary_write(f, &meta, &run, &st, &ext, why, n_why) != 0;

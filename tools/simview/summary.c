@@ -107,13 +107,25 @@ static const char *status_name(int st)
     }
 }
 
+sv_limits sv_limits_effective(const sv_limits *lim)
+{
+    sv_limits e = *lim;
+    if (!(e.max_latency_ms > 0))
+        e.max_latency_ms = 500;
+    if (!(e.max_latency_p95_ms > 0))
+        e.max_latency_p95_ms = 10000;
+    if (e.min_alerts == 0)
+        e.min_alerts = 1;
+    return e;
+}
+
 int sv_check(const sv_stats *s, const sv_external *x, const sv_limits *lim, double speedup,
              char why[SV_MAX_FAILURES][SV_FAILURE_LEN])
 {
     int n = 0;
-    double max_med = lim->max_latency_ms > 0 ? lim->max_latency_ms : 500;
-    double max_p95 = lim->max_latency_p95_ms > 0 ? lim->max_latency_p95_ms : 10000;
-    int min_alerts = lim->min_alerts == 0 ? 1 : lim->min_alerts;
+    sv_limits e = sv_limits_effective(lim);
+    double max_med = e.max_latency_ms, max_p95 = e.max_latency_p95_ms;
+    int min_alerts = e.min_alerts;
     int replans = s->plans > 0 ? s->plans - 1 : 0;
 
     if (!x->have_robot)
@@ -179,7 +191,15 @@ int sv_summary_write(FILE *f, const sv_meta *m, const sv_run *r, const sv_stats 
         fputs(i ? ", " : "", f);
         jstr(f, why[i]);
     }
-    fprintf(f, "],\n  \"arrived\": %s,\n  \"collisions\": %d,\n", s->arrived ? "true" : "false",
+    fprintf(f, "],\n");
+    if (m->limits) {
+        sv_limits e = sv_limits_effective(m->limits);
+        fprintf(f, "  \"checks\": {\"latency_median_ms\": %g, \"latency_p95_ms\": %g, "
+                   "\"min_replans\": %d, \"min_alerts\": %d},\n", e.max_latency_ms,
+                e.max_latency_p95_ms, e.min_replans > 0 ? e.min_replans : 0,
+                e.min_alerts > 0 ? e.min_alerts : 0);
+    }
+    fprintf(f, "  \"arrived\": %s,\n  \"collisions\": %d,\n", s->arrived ? "true" : "false",
             s->collisions > x->collisions ? s->collisions : x->collisions);
     fprintf(f, "  \"robot_status\": ");
     jstr(f, x->have_robot ? x->status : status_name(s->final_status));

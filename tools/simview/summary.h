@@ -53,6 +53,9 @@ typedef struct sv_limits {
 #define SV_MAX_FAILURES 16
 #define SV_FAILURE_LEN 200
 
+/// The bounds lim asks for, its zero fields replaced by their defaults.
+sv_limits sv_limits_effective(const sv_limits *lim);
+
 /// Checks the outcome: arrival, zero collisions, alerts received, replans
 /// made, latency within the bound, the processes' own reports present and
 /// agreeing with the log. Writes one sentence per failure into why and
@@ -69,6 +72,7 @@ typedef struct sv_meta {
     int hosts;                  ///< network namespaces the processes ran in
     const char *log_path, *svg_path;
     double grid_cell_m;
+    const sv_limits *limits;    ///< the checks applied (NULL: not written)
 } sv_meta;
 
 /// Writes summary.json (one key per line at the top level, so shell
