@@ -198,12 +198,20 @@ fault_finish() {
     STATUS=$(sed -n 's/^  "robot_status": "\([a-z]*\)",$/\1/p' "$S")
     TIME_S=$(sim_json_num "$S" time_s)
     REPLANS=$(sim_json_num "$S" replans)
+    # The robot is the authority on its own arrival and contacts (the log
+    # can miss its last state).
+    local R=$FAULT_OUT/robot.json ra rc
+    if [ -f "$R" ]; then
+        ra=$(sed -n 's/^  "arrived": \(true\|false\),$/\1/p' "$R")
+        rc=$(sim_json_num "$R" collisions)
+        [ "$ra" = true ] && ARRIVED=true STATUS=arrived
+        [ -n "$rc" ] && [ "$rc" -gt "${COLLISIONS:-0}" ] && COLLISIONS=$rc
+    fi
     fault_say "robot $STATUS, arrived $ARRIVED, collisions $COLLISIONS, time ${TIME_S} s," \
               "replans $REPLANS (gadpp-sim exit status $FAULT_SIM_RC)"
-    if [ "${COLLISIONS:-0}" != 0 ] && [ -f "$FAULT_OUT/run.lcmlog" ]; then
-        fault_say "first collision: $("$FBIN/gadpp-faultcheck" --log "$FAULT_OUT/run.lcmlog" \
-            --fault-at 0 | awk '$1 == "first_collision_t" {t = $2} $1 == "first_collision_at" {a = $2}
-                               END {print "t = " t " s at (" a ")"}')"
+    if [ "${COLLISIONS:-0}" != 0 ] && [ -f "$R" ]; then
+        fault_say "collisions (t, obstacle, where; obstacle 0 is the static map):" \
+            "$(grep -o '"collision_events": \[.*\]' "$R" | head -c 400)"
     fi
 }
 
