@@ -41,11 +41,11 @@
  *      string-pulled while walking it back (a waypoint is kept only where
  *      the straight segment from the last waypoint would hit a blocked
  *      cell), giving an any-angle polyline through cell centres. Each turn
- *      is then pulled to the blocked corner it wraps round (its cell moved
- *      while that shortens the route, its point moved to CORNER_GAP from
- *      the corner inside the cell) and waypoints that became redundant are
- *      dropped: a cell holding a waypoint stands for that point, not its
- *      centre, so the GA's control points can hug corners.
+ *      is then moved to the corner point nearby (CORNER_GAP inside a free
+ *      cell from a blocked corner) that shortens the route most, or split
+ *      into two such points round the end of a thin wall, and waypoints
+ *      that became redundant are dropped: a cell holding a waypoint stands
+ *      for that point, not its centre, so control points can hug corners.
  *   2. Genes stay cells. Selected cells are ordered by their projection
  *      (arc length of the nearest route point) along the route, so the
  *      guide fixes the topology (which side of each wall) and the GA places
@@ -105,11 +105,10 @@
 #include "util.h"
 
 #define TOL_FRAC GADPP_REAL(0.05)       /* flattening tolerance, in cells */
-#ifndef TOL_FRAC0
 #define TOL_FRAC0 GADPP_REAL(0.005)     /* the same with radius 0 */
-#endif
 #define CORNER_GAP GADPP_REAL(0.15)
-#define TIGHTEN_STEPS 4     /* route corners: gap to the blocked cell, in cells */
+#define SNAP_REACH 2                    /* route corners: search radius, cells */
+#define SNAP_TRIES 16                   /* route corners: sight tests per waypoint */     /* route corners: gap to the blocked cell, in cells */
 #define N_LAMBDA 8
 #define PAPER_MAX_CTRL (GADPP_BEZIER_MAX_POINTS - 3)  /* + start, goal, heading point */
 #define DEFAULT_MAX_CTRL ((GADPP_PLAN_MAX_CTRL - 1) / 3 - 1)
@@ -596,78 +595,133 @@ static int blocked_at(const plan_ctx *c, int x, int y)
            || cell_blocked(c, (int32_t)y * c->width + x);
 }
 
-/* Moves each interior waypoint from its cell's centre towards the corner of
- * the cell that touches a blocked cell on the inside of the turn, stopping
- * CORNER_GAP cells short of it along both axes (so the point stays inside
- * its cell). A centre lies up to 0.7 cells from the corner the route wraps
- * round, so in 4-wide corridors a path through centres is ~9% longer than
- * the optimum; through these points it is not. A waypoint keeps its centre
- * when the moved point would lose sight of its neighbours. Near the point
- * the curve runs along the bisector of the turn, on the free side of the
- * corner, so the small gap is enough. */
-static void snap_corners(plan_ctx *c)
+/* Corner points (see snap_corners) of the free cells within SNAP_REACH of
+ * cell (ix, iy); returns how many were written to p. */
+static int corner_points(const plan_ctx *c, int ix, int iy, gadpp_vec2 *p)
 {
-    int i;
-    for (i = 1; i + 1 < c->n_route; i++) {
-        gadpp_vec2 w, in, out, inward, best;
-        gadpp_real best_score = GADPP_REAL(0.0), half = GADPP_REAL(0.5) * c->res;
-        gadpp_real gap = CORNER_GAP * c->res;
-        int32_t cell = cell_at(c, c->route[i]);
-        int ix, iy, sx, sy, steps;
-        if (cell < 0)
-            continue;
-        w = cell_centre(c, cell);
-        ix = (int)(cell % c->width);
-        iy = (int)(cell / c->width);
-        /* Pull the waypoint cell by cell towards the inside of its turn
-         * while that shortens the route and keeps the neighbours in sight:
-         * a grid path need not pass next to the corner it turns round. */
-        for (steps = 0; steps < TIGHTEN_STEPS; steps++) {
-            gadpp_real here = gadpp_v2_dist(c->route[i - 1], w) + gadpp_v2_dist(w, c->route[i + 1]);
-            gadpp_real gain = GADPP_REAL(0.0);
-            int bx = ix, by = iy, dx, dy;
-            for (dy = -1; dy <= 1; dy++)
-                for (dx = -1; dx <= 1; dx++) {
-                    gadpp_vec2 q;
-                    gadpp_real g;
-                    if ((dx == 0 && dy == 0) || blocked_at(c, ix + dx, iy + dy))
-                        continue;
-                    q = cell_centre(c, (int32_t)(iy + dy) * c->width + ix + dx);
-                    g = here - gadpp_v2_dist(c->route[i - 1], q) - gadpp_v2_dist(q, c->route[i + 1]);
-                    if (g > gain && gadpp_field_segment_free(&c->grid, c->route[i - 1], q, c->mask)
-                        && gadpp_field_segment_free(&c->grid, q, c->route[i + 1], c->mask)) {
-                        gain = g;
-                        bx = ix + dx;
-                        by = iy + dy;
-                    }
-                }
-            if (bx == ix && by == iy)
-                break;
-            ix = bx;
-            iy = by;
-            cell = (int32_t)iy * c->width + ix;
-            w = cell_centre(c, cell);
-            c->route[i] = w;
+    gadpp_real half = GADPP_REAL(0.5) * c->res, gap = CORNER_GAP * c->res;
+    int n = 0, x, y, sx, sy;
+    for (y = iy - SNAP_REACH; y <= iy + SNAP_REACH; y++)
+        for (x = ix - SNAP_REACH; x <= ix + SNAP_REACH; x++) {
+            gadpp_vec2 m;
+            if (blocked_at(c, x, y))
+                continue;
+            m = cell_centre(c, (int32_t)y * c->width + x);
+            for (sy = -1; sy <= 1; sy += 2)
+                for (sx = -1; sx <= 1; sx += 2)
+                    if (blocked_at(c, x + sx, y) || blocked_at(c, x, y + sy) || blocked_at(c, x + sx, y + sy))
+                        p[n++] = gadpp_v2(m.x + (gadpp_real)sx * (half - gap),
+                                          m.y + (gadpp_real)sy * (half - gap));
         }
-        best = w;
-        in = unit(gadpp_v2_sub(w, c->route[i - 1]));
-        out = unit(gadpp_v2_sub(c->route[i + 1], w));
-        inward = gadpp_v2_sub(out, in);
-        for (sy = -1; sy <= 1; sy += 2)
-            for (sx = -1; sx <= 1; sx += 2) {
-                gadpp_vec2 v = gadpp_v2(w.x + (gadpp_real)sx * half, w.y + (gadpp_real)sy * half);
-                gadpp_real score = gadpp_v2_dot(gadpp_v2_sub(v, w), inward);
-                if (score > best_score
-                    && (blocked_at(c, ix + sx, iy) || blocked_at(c, ix, iy + sy)
-                        || blocked_at(c, ix + sx, iy + sy))) {
-                    best_score = score;
-                    best = gadpp_v2(v.x - (gadpp_real)sx * gap, v.y - (gadpp_real)sy * gap);
+    return n;
+}
+
+/* A waypoint that no single corner point can replace often turns round
+ * the end of a thin wall, which takes two corners: replaces it by the
+ * shortest visible pair (a, b) of corner points near it, when that is
+ * shorter. Returns 1 when it did (the route then has one more waypoint;
+ * the caller checked the room). */
+static int split_corner(plan_ctx *c, int i, int ix, int iy)
+{
+    enum { NC = (2 * SNAP_REACH + 1) * (2 * SNAP_REACH + 1) * 4 };
+    gadpp_vec2 p[NC], prev = c->route[i - 1], next = c->route[i + 1];
+    unsigned char from_prev[NC], to_next[NC];
+    gadpp_real here = gadpp_v2_dist(prev, c->route[i]) + gadpp_v2_dist(c->route[i], next);
+    gadpp_real limit = GADPP_REAL(0.0);
+    int n = corner_points(c, ix, iy, p), a, b, t, k;
+    for (k = 0; k < n; k++) {
+        from_prev[k] = (unsigned char)gadpp_field_segment_free(&c->grid, prev, p[k], c->mask);
+        to_next[k] = (unsigned char)gadpp_field_segment_free(&c->grid, p[k], next, c->mask);
+    }
+    /* Pairs in order of length, each tested for sight between a and b. */
+    for (t = 0; t < SNAP_TRIES; t++) {
+        int ba = -1, bb = -1;
+        gadpp_real best = here;
+        for (a = 0; a < n; a++) {
+            gadpp_real da;
+            if (!from_prev[a])
+                continue;
+            da = gadpp_v2_dist(prev, p[a]);
+            for (b = 0; b < n; b++) {
+                gadpp_real d;
+                if (b == a || !to_next[b] || cell_at(c, p[a]) == cell_at(c, p[b])
+                    || cell_at(c, p[a]) == cell_at(c, prev) || cell_at(c, p[b]) == cell_at(c, next))
+                    continue;
+                d = da + gadpp_v2_dist(p[a], p[b]) + gadpp_v2_dist(p[b], next);
+                if (d < best && d > limit) {
+                    best = d;
+                    ba = a;
+                    bb = b;
                 }
             }
-        if (best_score > GADPP_REAL(0.0) && cell_at(c, best) == cell
-            && gadpp_field_segment_free(&c->grid, c->route[i - 1], best, c->mask)
-            && gadpp_field_segment_free(&c->grid, best, c->route[i + 1], c->mask))
-            c->route[i] = best;
+        }
+        if (ba < 0)
+            return 0;
+        if (gadpp_field_segment_free(&c->grid, p[ba], p[bb], c->mask)) {
+            for (k = c->n_route; k > i + 1; k--)
+                c->route[k] = c->route[k - 1];
+            c->route[i] = p[ba];
+            c->route[i + 1] = p[bb];
+            c->n_route++;
+            return 1;
+        }
+        limit = best;   /* ties past the limit are skipped: a bounded search */
+    }
+    return 0;
+}
+
+/* Moves each interior waypoint to the corner point, within SNAP_REACH
+ * cells of its cell, that makes the route through its neighbours shortest
+ * while both stay in sight. A corner point lies CORNER_GAP cells inside a
+ * free cell from a vertex that touches a blocked cell, so the point's cell
+ * is the gene that stands for it. A centre lies up to 0.7 cells from the
+ * corner the route wraps round, and a grid path need not pass next to it
+ * at all: in 4-wide corridors a route through centres is ~9% longer than
+ * the optimum. Near the point the curve runs along the bisector of the
+ * turn, on the free side of the corner, so the small gap is enough. Only
+ * the SNAP_TRIES shortest candidates are tested for sight. */
+static void snap_corners(plan_ctx *c)
+{
+    enum { NC = (2 * SNAP_REACH + 1) * (2 * SNAP_REACH + 1) * 4 };
+    int i;
+    for (i = 1; i + 1 < c->n_route; i++) {
+        gadpp_vec2 prev = c->route[i - 1], next = c->route[i + 1], w = c->route[i], cand[NC];
+        gadpp_real cost[NC], here = gadpp_v2_dist(prev, w) + gadpp_v2_dist(w, next);
+        int32_t cell = cell_at(c, w);
+        int n = 0, all, k, ix, iy, t;
+        if (cell < 0)
+            continue;
+        ix = (int)(cell % c->width);
+        iy = (int)(cell / c->width);
+        all = corner_points(c, ix, iy, cand);
+        for (k = 0; k < all; k++) {
+            gadpp_real d = gadpp_v2_dist(prev, cand[k]) + gadpp_v2_dist(cand[k], next);
+            if (d < here) {
+                cand[n] = cand[k];
+                cost[n] = d;
+                n++;
+            }
+        }
+        for (t = 0; t < SNAP_TRIES && n > 0; t++) {
+            int bk = 0;
+            for (k = 1; k < n; k++)
+                if (cost[k] < cost[bk])
+                    bk = k;
+            /* Two waypoints in one cell could not both be genes. */
+            if (cell_at(c, cand[bk]) != cell_at(c, prev) && cell_at(c, cand[bk]) != cell_at(c, next)
+                && gadpp_field_segment_free(&c->grid, prev, cand[bk], c->mask)
+                && gadpp_field_segment_free(&c->grid, cand[bk], next, c->mask)) {
+                c->route[i] = cand[bk];
+                break;
+            }
+            cand[bk] = cand[n - 1];
+            cost[bk] = cost[n - 1];
+            n--;
+        }
+        /* A chromosome holds max_control_points waypoints at most. */
+        if ((t == SNAP_TRIES || n == 0) && c->n_route - 1 < c->cfg.max_control_points
+            && c->n_route + 2 < c->route_cap && split_corner(c, i, ix, iy))
+            i++;
     }
 }
 
