@@ -65,14 +65,14 @@ for t in "$@"; do
     "$bin" "${opts[@]}" -max_total_time="$secs" -print_final_stats=1 \
         -artifact_prefix="$crashes/" "$corpus" ${seeds:+$seeds/$t} > "$log" 2>&1
     rc=$?
-    execs=$(grep -oE '^stat::number_of_executed_units: *[0-9]+' "$log" | grep -oE '[0-9]+$')
-    last=$(grep -E '^#[0-9]+' "$log" | tail -n 1)
+    execs=$(grep -aoE '^stat::number_of_executed_units: *[0-9]+' "$log" | grep -oE '[0-9]+$')
+    last=$(grep -aE '^#[0-9]+' "$log" | tail -n 1)
     cov=$(grep -oE 'cov: [0-9]+' <<< "$last" | grep -oE '[0-9]+')
     ft=$(grep -oE 'ft: [0-9]+' <<< "$last" | grep -oE '[0-9]+')
     corp=$(grep -oE 'corp: [0-9]+' <<< "$last" | grep -oE '[0-9]+')
     if [ $rc -ne 0 ]; then
         echo "fuzz $t: CRASH (exit $rc) after ${execs:-?} execs; input in $crashes/, log $log:"
-        grep -E 'ERROR|SUMMARY|fuzz property|runtime error' "$log" | head -n 5
+        grep -aE 'ERROR|SUMMARY|fuzz property|runtime error' "$log" | head -n 5
         fail=1
         continue
     fi
