@@ -12,7 +12,8 @@
 # Everything is built with clang: sources once into objects with
 # -fsanitize=fuzzer-no-link (so coverage reaches into the code under test),
 # then linked per target with -fsanitize=fuzzer. Corpora grow in
-# build/fuzz/corpus/<target>, crashes land in build/fuzz/crashes/<target>/.
+# build/fuzz/corpora/<target> (host.mk's fuzz-host empties build/fuzz/corpus),
+# crashes land in build/fuzz/crashes/<target>/.
 
 FUZZ_DIR := $(BUILD)/fuzz
 FUZZ_SHORT_SECONDS ?= 4

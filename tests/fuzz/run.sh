@@ -1,7 +1,7 @@
 #!/bin/bash
 # run.sh FUZZ_DIR SECONDS TARGET... - replays every regression input of each
 # target (tests/fuzz/regress/<target>/), then fuzzes it SECONDS from its
-# corpus (FUZZ_DIR/corpus/<target>, seeded from maps/, tests/data/ and
+# corpus (FUZZ_DIR/corpora/<target>, seeded from maps/, tests/data/ and
 # gadpp-fuzz-seeds' encoded messages). One line per target:
 #   fuzz <target>: <execs> execs in <s> s, cov <n>, ft <n>, corpus <n>, regress <n> ok
 # A crash fails the run; its input is in FUZZ_DIR/crashes/<target>/, and
@@ -40,7 +40,7 @@ fail=0
 total_execs=0
 for t in "$@"; do
     bin=$dir/fuzz_$t
-    corpus=$dir/corpus/$t
+    corpus=$dir/corpora/$t
     crashes=$dir/crashes/$t
     regress=$src/tests/fuzz/regress/$t
     mkdir -p "$corpus" "$crashes"
