@@ -8,8 +8,9 @@
  *
  * Properties: nothing crashes or leaks (the generated decoder's leak on
  * truncated input must be kept away by bs_msgs_alert_wire_ok), every
- * message is either used or counted as dropped, and every path published
- * is finite and encodes.
+ * message is either used or counted as dropped, no message (channel,
+ * sender, boot_id, seq) is used twice whatever came between, and every
+ * path published is finite and encodes.
  */
 #include <math.h>
 #include <stdint.h>
@@ -26,6 +27,23 @@ static gadpp_map_polygon POLY;
 static gadpp_map_point WALL[4] = { { 9, 0 }, { 11, 0 }, { 11, 12 }, { 9, 12 } };
 static uint8_t wire[1 << 18];
 static long published;
+
+static int64_t be64(const uint8_t *p)
+{
+    uint64_t v = 0;
+    int i;
+    for (i = 0; i < 8; i++)
+        v = v << 8 | p[i];
+    return (int64_t)v;
+}
+
+/* The header of every used message (offsets in gadpp/auth.h). */
+typedef struct used_msg {
+    int sel;
+    int32_t sender;
+    int64_t seq, boot;
+} used_msg;
+static used_msg used_log[4096];
 
 static int capture(void *ctx, const gadpp_path_t *p)
 {
@@ -88,6 +106,22 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FZ_CHECK(rc == 0 || rc == 1, "handler returned %d", rc);
         handled++;
         used += rc == 0;
+        if (rc == 0 && r.len >= 38) {
+            used_msg u;
+            long i;
+            u.sel = sel;
+            u.sender = (int32_t)((uint32_t)r.data[10] << 24 | (uint32_t)r.data[11] << 16 |
+                                 (uint32_t)r.data[12] << 8 | r.data[13]);
+            u.seq = be64(r.data + 14);
+            u.boot = be64(r.data + 30);
+            for (i = 0; i < used - 1 && i < 4096; i++)
+                FZ_CHECK(used_log[i].sel != u.sel || used_log[i].sender != u.sender ||
+                         used_log[i].seq != u.seq || used_log[i].boot != u.boot,
+                         "channel %d sender %d boot %lld seq %lld used twice", sel, (int)u.sender,
+                         (long long)u.boot, (long long)u.seq);
+            if (used - 1 < 4096)
+                used_log[used - 1] = u;
+        }
         FZ_CHECK(N.msgs.accepted + bs_msgs_total_dropped(&N.msgs) == handled,
                  "%ld handled, %ld accepted + %ld dropped", handled, N.msgs.accepted,
                  bs_msgs_total_dropped(&N.msgs));

@@ -306,6 +306,16 @@ static void bs_seeds(void)
     rec(0, b, (size_t)n);
     rec(0, b, (size_t)n - 7);   /* truncated */
     save("bs_node", "alerts", ep, ep_len);
+    /* An alert, one of another boot of the same head at the same time, the
+     * first again. */
+    ep_len = 0;
+    n = enc_alert(b, sizeof b, 5, 4, 6);
+    rec(0, b, (size_t)n);
+    b[30] ^= 1;
+    rec(0, b, (size_t)n);
+    b[30] ^= 1;
+    rec(0, b, (size_t)n);
+    save("bs_node", "boot-flap", ep, ep_len);
 }
 
 static void robot_seeds(void)
