@@ -215,7 +215,7 @@ int gadpp_astar_search(gadpp_astar *a, int sx, int sy, int gx, int gy,
                        gadpp_astar_stats *st)
 {
     const gadpp_field *f;
-    size_t cells, i;
+    size_t cells;
     int w, rc;
 
     if (!a || !a->node)
@@ -233,8 +233,9 @@ int gadpp_astar_search(gadpp_astar *a, int sx, int sy, int gx, int gy,
         return GADPP_ERR_BLOCKED;
 
     cells = (size_t)w * (size_t)f->height;
-    for (i = 0; i < cells; i++)
-        node_set(a, (uint32_t)i, unseen(a));
+    /* unseen() is all ones in either width: one memset instead of a
+     * byte-by-byte node_set per cell (a tenth of a 520 x 520 search). */
+    gadpp_memset(a->node, 0xff, cells * (size_t)a->node_bytes);
     a->start = sy * w + sx;
     a->goal = gy * w + gx;
     node_set(a, (uint32_t)a->start, 0);

@@ -1483,14 +1483,20 @@ static void inflate_copy(uint8_t *cells, int w, int h, gadpp_real rr_cells)
                 }
             }
         }
-    /* The outside of the grid is an obstacle too: gap to it is x cells. */
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++) {
-            int gx = x < w - 1 - x ? x : w - 1 - x, gy = y < h - 1 - y ? y : h - 1 - y;
-            int g = gx < gy ? gx : gy;
-            if ((gadpp_real)g < rr_cells)
+    /* The outside of the grid is an obstacle too: gap to it is x cells.
+     * Only the band of cells nearer than rr_cells to an edge is visited. */
+    for (y = 0; y < h; y++) {
+        int gy = y < h - 1 - y ? y : h - 1 - y;
+        if ((gadpp_real)gy < rr_cells) {
+            for (x = 0; x < w; x++)
                 cells[y * w + x] |= 2u;
+            continue;
         }
+        for (x = 0; x < w && (gadpp_real)x < rr_cells; x++)
+            cells[y * w + x] |= 2u;
+        for (x = w - 1; x >= 0 && (gadpp_real)(w - 1 - x) < rr_cells; x--)
+            cells[y * w + x] |= 2u;
+    }
 }
 
 typedef struct carve {
