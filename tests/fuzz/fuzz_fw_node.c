@@ -8,8 +8,9 @@
  * alerts with hostile traffic mixed in.
  *
  * Properties: nothing crashes or leaks, every message the node itself
- * sends decodes exactly with the generated decoders, and every received
- * message is counted once as accepted, ignored or dropped.
+ * sends decodes exactly with the generated decoders, every received
+ * message is counted once as accepted, ignored or dropped, and no message
+ * (sender, boot_id, seq) is accepted twice whatever came between.
  */
 #include <stdint.h>
 #include <string.h>
@@ -101,6 +102,22 @@ static int hal_should_stop(void *ctx)
     return 1;
 }
 
+static int64_t be64(const uint8_t *p)
+{
+    uint64_t v = 0;
+    int i;
+    for (i = 0; i < 8; i++)
+        v = v << 8 | p[i];
+    return (int64_t)v;
+}
+
+/* Headers of the accepted messages (offsets in gadpp/auth.h). */
+typedef struct accepted_msg {
+    uint32_t sender;
+    int64_t seq, boot;
+} accepted_msg;
+static accepted_msg acc_log[1024];
+
 static uint32_t received(const fw_stats *s)
 {
     return s->rx_ok + s->rx_foreign + s->rx_self + s->rx_malformed + s->rx_bad_version +
@@ -116,7 +133,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                                 hal_config_load, hal_config_save, hal_should_stop };
     fz_reader in = { data, size };
     fz_record r;
-    uint32_t messages = 0;
+    uint32_t messages = 0, n_acc = 0;
     now_us = 1000000;
     n_seen = 0;
     FZ_CHECK(fw_node_init(&node, &hal) == 0, "init");
@@ -135,7 +152,22 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 n_seen++;
             }
         } else {
+            uint32_t ok_before = node.stats.rx_ok;
             int rc = fw_node_on_message(&node, (fw_chan)sel, r.data, r.len);
+            if (node.stats.rx_ok != ok_before && r.len >= 38) {
+                accepted_msg m;
+                uint32_t i;
+                m.sender = (uint32_t)r.data[10] << 24 | (uint32_t)r.data[11] << 16 |
+                           (uint32_t)r.data[12] << 8 | r.data[13];
+                m.seq = be64(r.data + 14);
+                m.boot = be64(r.data + 30);
+                for (i = 0; i < n_acc; i++)
+                    FZ_CHECK(acc_log[i].sender != m.sender || acc_log[i].seq != m.seq ||
+                             acc_log[i].boot != m.boot, "sender %u boot %lld seq %lld accepted twice",
+                             m.sender, (long long)m.boot, (long long)m.seq);
+                if (n_acc < 1024)
+                    acc_log[n_acc++] = m;
+            }
             FZ_CHECK(rc <= 0, "on_message returned %d", rc);
             if (sel != FW_CHAN_ALERT)
                 messages++;
