@@ -44,6 +44,11 @@ for t in "$@"; do
     crashes=$dir/crashes/$t
     regress=$src/tests/fuzz/regress/$t
     mkdir -p "$corpus" "$crashes"
+    if [ ! -x "$bin" ]; then
+        echo "fuzz $t: $bin is missing (make fuzz-build)"
+        fail=1
+        continue
+    fi
     # allocator_may_return_null: as glibc, refuse an impossible malloc with
     # NULL instead of aborting (the code under test must cope with NULL).
     export ASAN_OPTIONS=allocator_may_return_null=1:detect_leaks=1
