@@ -10,7 +10,8 @@
  * free cell), 'Distance threshold' (every pair of control points, start and
  * goal included, at least r apart) and 'Valid path' (the curve, flattened
  * within a tolerance of 5% of a cell (0.5% with radius 0, where no
- * inflation covers the tolerance), touches no blocked cell of the field
+ * inflation covers the tolerance; with a radius, as much as the cell
+ * inflation leaves room for, see flatten_tol), touches no blocked cell of the field
  * inflated by the robot radius plus that tolerance). Fitness is f = 1/D, D
  * the arc length (equation 4-5). A generation begins with reproduction (the
  * best chromosome is copied unchanged), then pairs q_a != q_b are drawn by
@@ -1499,6 +1500,29 @@ static void inflate_copy(uint8_t *cells, int w, int h, gadpp_real rr_cells)
     }
 }
 
+/* The flattening tolerance, in cells, that the inflation by rr_cells
+ * (inflate_copy) covers for a robot of radius_cells. A cell stays unmarked
+ * only when every blocked square is at least sqrt(gx^2 + gy^2) cells away,
+ * gx and gy whole numbers with gx^2 + gy^2 >= rr^2; the least such value,
+ * m, bounds every unmarked cell's distance, so a chord through unmarked
+ * cells within sqrt(m) - radius of the curve keeps the curve clear. That
+ * is often several times the nominal tolerance (0.5 cells for 0.3 m on
+ * 0.2 m cells against 0.05), and a piece then flattens into fewer chords.
+ * Never below TOL_FRAC, at most one cell; 0.999 absorbs rounding. */
+static gadpp_real flatten_tol(gadpp_real radius_cells, gadpp_real rr_cells)
+{
+    gadpp_real r2 = rr_cells * rr_cells, t;
+    int lim = (int)rr_cells + 2, gx, gy, m = -1;
+    for (gx = 0; gx <= lim; gx++)
+        for (gy = gx; gy <= lim; gy++) {
+            int v = gx * gx + gy * gy;
+            if ((gadpp_real)v >= r2 && (m < 0 || v < m))
+                m = v;
+        }
+    t = (gadpp_sqrt((gadpp_real)m) - radius_cells) * GADPP_REAL(0.999);
+    return t < TOL_FRAC ? TOL_FRAC : (t > GADPP_REAL(1.0) ? GADPP_REAL(1.0) : t);
+}
+
 typedef struct carve {
     unsigned char *p, *end;
 } carve;
@@ -1571,6 +1595,7 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
         for (i = 0; i < n; i++)
             copy[i] = (field->cells[i] & c->cfg.obstacle_mask) ? 1u : 0u;
         inflate_copy(copy, c->width, c->height, (c->cfg.robot_radius + c->tol) / c->res);
+        c->tol = flatten_tol(c->cfg.robot_radius / c->res, (c->cfg.robot_radius + c->tol) / c->res) * c->res;
         c->grid.cells = copy;
         c->mask = 3u;
     } else {
