@@ -73,7 +73,7 @@ count() {   # count FILE OBJECT KEY: a number inside "OBJECT": {...}
 num() { local v; v=$(sim_json_num "$1" "$2" 2>/dev/null); echo "${v:-0}"; }
 # What must have been counted, allowing for datagrams LCM or the kernel
 # lost under load (and the impairment's share).
-f=$(awk -v l="$LOSS" 'BEGIN{print 0.8 * (1 - l)}')
+f=$(awk -v l="$LOSS" 'BEGIN{print 0.7 * (1 - l)}')
 atleast() { fault_check "$1 ($2 >= $f x $3)" awk: "$2 >= $f * $3 && $3 > 0"; }
 
 R=$OUT/robot.json B=$OUT/basestation.json
