@@ -137,9 +137,8 @@ typedef struct piece_entry {
 } piece_entry;
 
 typedef struct proj_entry {
-    int32_t cell;         /* -1 empty */
+    int32_t tag;          /* -1 empty; the cell, or -2 - cell when it holds a route waypoint */
     gadpp_real key;
-    int32_t at;           /* route waypoint whose point the cell stands for, or -1 */
 } proj_entry;
 
 typedef struct eval_result {
@@ -803,20 +802,38 @@ static int32_t route_waypoint_in(const plan_ctx *c, int32_t cell)
 }
 
 /* The point a selected cell stands for (its centre, or its route
- * waypoint) and that point's route projection, memoised by cell (a pure
- * function of the cell, so the cache changes nothing but the time). */
+ * waypoint) and its key along the route (the centre's projection, or the
+ * waypoint's arc length), memoised by cell (a pure function of the cell,
+ * so the cache changes nothing but the time). */
 static gadpp_real cell_point(plan_ctx *c, int32_t cell, gadpp_vec2 *p)
 {
     proj_entry *e, local;
+    int lo, hi;
+    local.tag = -1;
     e = &local;
     if (c->cache_n > 0)
         e = &c->proj[((uint32_t)cell * 0x9e3779b1u >> 7) % (uint32_t)c->cache_n];
-    if (e == &local || e->cell != cell) {
-        e->cell = cell;
-        e->at = route_waypoint_in(c, cell);
-        e->key = route_project(c, e->at >= 0 ? c->route[e->at] : cell_centre(c, cell));
+    if (e->tag != cell && e->tag != -2 - cell) {
+        int32_t at = route_waypoint_in(c, cell);
+        e->tag = at >= 0 ? -2 - cell : cell;
+        e->key = at >= 0 ? c->route_s[at] : route_project(c, cell_centre(c, cell));
     }
-    *p = e->at >= 0 ? c->route[e->at] : cell_centre(c, cell);
+    if (e->tag == cell) {
+        *p = cell_centre(c, cell);
+        return e->key;
+    }
+    /* A waypoint's key is its route_s, which increases along the route:
+     * found again by bisection, so an entry stays 8 bytes. */
+    lo = 1;
+    hi = c->n_route - 2;
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (c->route_s[mid] < e->key)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    *p = c->route[lo];
     return e->key;
 }
 
@@ -1637,7 +1654,7 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
         if (c->cache && c->proj) {
             gadpp_memset(c->cache, 0, (size_t)c->cache_n * sizeof(piece_entry));
             for (i = 0; i < (size_t)c->cache_n; i++)
-                c->proj[i].cell = -1;
+                c->proj[i].tag = -1;
         }
     }
     if (!genes || !c->pop || !c->next || !c->ev || !c->nev || !c->pts || !c->pid || !c->key
