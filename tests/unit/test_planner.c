@@ -697,6 +697,33 @@ static void test_movingai_maze(void **state)
     assert_true(result.length < 715.8f);
 }
 
+/* Radius 0 on 1 m cells, round the end of a 4-cell-thick wall: the
+ * any-angle optimum touches the wall's two corners. Control points at cell
+ * centres cannot come closer than half a cell to them (3.6% longer here
+ * before any smoothing);
+ * the planner's snapped corner points can, and the path must still not
+ * touch the wall. */
+static void test_corner_hugging(void **state)
+{
+    gadpp_planner_config c;
+    gadpp_field f;
+    gadpp_vec2 s = v2(5.5f, 10.5f), g = v2(5.5f, 29.5f);
+    double opt = 2 * sqrt(18.5 * 18.5 + 7.5 * 7.5) + 4;
+    int x, y;
+    (void)state;
+    memset(cells, 0, sizeof cells);
+    assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, 40, 40, 1.0f, v2(0, 0)), 0);
+    for (y = 18; y < 22; y++)
+        for (x = 0; x < 24; x++)
+            gadpp_field_set(&f, x, y, GADPP_CELL_STATIC);
+    gadpp_planner_default_config(&c, GADPP_MODE_DEFAULT);
+    assert_int_equal(plan(&c, &f, s, g, &result), 0);
+    check_path(&result, &f, 0.0f);
+    printf("    corner: length %.3f, optimum %.3f (ratio %.4f)\n", (double)result.length, opt,
+           (double)result.length / opt);
+    assert_true(result.length < 1.025 * opt);
+}
+
 /* The microcontroller case: 100 x 100 cells, P = 32. */
 static void test_workspace_size(void **state)
 {
@@ -734,6 +761,7 @@ int main(void)
         cmocka_unit_test(test_budgets),
         cmocka_unit_test(test_degenerate),
         cmocka_unit_test(test_movingai_maze),
+        cmocka_unit_test(test_corner_hugging),
         cmocka_unit_test(test_workspace_size),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
