@@ -66,7 +66,7 @@
  *      unit directions to and from it (the heading at the start when
  *      replanning from a pose); piece i has handles of length lambda*|Q_i+1 -
  *      Q_i| along those tangents, each scaled by cos^4 of the angle between
- *      the tangent and the chord (at least 1/8: short handles at tight turns),
+ *      the tangent and the chord (at least 1/2: shorter handles at tight turns),
  *      lambda = 1/3 or, if that piece collides,
  *      1/6, 1/12, ..., 1/96, 1/384, 1/1536 (shortened near obstacles, a rule that depends on the
  *      geometry only). Both sides of a joint use the same tangent direction
@@ -906,17 +906,18 @@ static gadpp_vec2 tangent_at(const plan_ctx *c, int i, int m)
 }
 
 /* Handle length factor at a piece's end whose tangent makes an angle phi
- * with the chord: cos^4(phi), at least 1/8. A handle along a tangent that
+ * with the chord: cos^4(phi), at least 1/2. A handle along a tangent that
  * leaves the chord pushes the piece out sideways by about its length times
- * sin(phi); at a tight turn (a maze corner) a full third of the chord made
- * the path ~4% longer, while on a straight run the factor is ~1 and the
- * piece stays as smooth as before. */
+ * sin(phi); at the corners of 4-wide maze corridors full handles made the
+ * path ~1.5% longer. The floor keeps the turn from becoming a kink: 1/8
+ * saved another 0.2% of length on MovingAI but doubled the integral of
+ * curvature squared on the ten maps, 1/2 leaves it below what it was. */
 static gadpp_real handle_scale(gadpp_real cosphi)
 {
     gadpp_real g = cosphi * cosphi;
     g = g * g;
-    if (cosphi < GADPP_REAL(0.0) || g < GADPP_REAL(0.125))
-        g = GADPP_REAL(0.125);
+    if (cosphi < GADPP_REAL(0.0) || g < GADPP_REAL(0.5))
+        g = GADPP_REAL(0.5);
     return g;
 }
 
