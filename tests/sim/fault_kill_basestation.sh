@@ -29,4 +29,5 @@ fault_check "the restarted base station planned (see $FAULT_OUT.bs-restart.log)"
     -n "$(grep -m1 'path plan_id' "$FAULT_OUT.bs-restart.log")"
 fault_check "a new path followed within ${BOUND} s of the restart (${FC_follow_s} s)" \
     awk: "$FC_follow_s >= 0 && $FC_follow_s <= $BOUND"
+fault_note "outage=${FAULT_AT}..${RECOVER_AT} new_path_s=$FC_new_path_s follow_s=$FC_follow_s"
 fault_done

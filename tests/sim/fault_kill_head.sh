@@ -22,4 +22,5 @@ fault_check "a new head within the 8.01 s bound (${FC_failover_s} s)" \
     awk: "$FC_failover_s >= 0 && $FC_failover_s <= 8.01"
 fault_check "the new head's alerts within 8.51 s (${FC_alert_resume_s} s)" \
     awk: "$FC_alert_resume_s >= 0 && $FC_alert_resume_s <= 8.51"
+fault_note "failover_s=$FC_failover_s alert_resume_s=$FC_alert_resume_s"
 fault_done

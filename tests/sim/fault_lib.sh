@@ -212,6 +212,8 @@ fault_finish() {
     if [ "${COLLISIONS:-0}" != 0 ] && [ -f "$R" ]; then
         fault_say "collisions (t, obstacle, where; obstacle 0 is the static map):" \
             "$(grep -o '"collision_events": \[.*\]' "$R" | head -c 400)"
+        FAULT_CONTACTS=$(grep -o '{"t": [0-9.]*, "obstacle": [0-9-]*' "$R" |
+            sed 's/{"t": \([0-9.]*\), "obstacle": \([0-9-]*\)/t\1@obstacle\2/' | paste -sd ,)
     fi
 }
 
@@ -244,7 +246,20 @@ fault_check_arrival() {
     fault_check "no collision" "${COLLISIONS:-x}" = 0
 }
 
+# fault_note TEXT: a figure worth keeping, into the result line.
+FAULT_NOTES= FAULT_CONTACTS=
+fault_note() { FAULT_NOTES="$FAULT_NOTES${FAULT_NOTES:+; }$*"; }
+
+# One line per finished script in build/sim/fault-results.txt, so a series
+# of runs (make faults, repeated) can be counted afterwards.
+fault_record() {
+    echo "$(date -u +%FT%TZ) $FAULT_NAME $1 arrived=${ARRIVED:-?} collisions=${COLLISIONS:-?}" \
+         "status=${STATUS:-?}${FAULT_CONTACTS:+ contacts=$FAULT_CONTACTS}${FAULT_NOTES:+ $FAULT_NOTES}" \
+         >> "$SIM_ROOT/build/sim/fault-results.txt"
+}
+
 fault_done() {
+    if [ "$FAULT_FAILS" -eq 0 ]; then fault_record passed; else fault_record FAILED; fi
     if [ "$FAULT_FAILS" -eq 0 ]; then
         fault_say "passed ($FAULT_CHECKS checks)"
         exit 0

@@ -27,4 +27,5 @@ fault_check "duplicates near 5 % of the kept ($dp)" awk: "$pk > $dr && $dp / ($p
 # What the receivers did with the duplicates and the gaps.
 fault_say "base station messages: $(grep -o '"dropped_by": {[^}]*}' "$FAULT_OUT/basestation.json")"
 fault_say "robot paths: $(grep -o '"paths_received": [0-9]*' "$FAULT_OUT/robot.json"), $(grep -o '"rejected_by": {[^}]*}' "$FAULT_OUT/robot.json")"
+fault_note "packets=$pk dropped=$dr duplicated=$dp"
 fault_done

@@ -19,4 +19,5 @@ ev=$(grep -o '"events": [0-9]*' "$FAULT_OUT/summary.json" | grep -o '[0-9]*$')
 fault_check "the impairment saw the run's traffic (${pk:-0} packets, ${ev:-?} logged)" \
     awk: "${pk:-0} > 1000 && ${ev:-1e9} < 0.8 * ${pk:-0}"
 fault_check "loss near 40 % (${dr:-0} of ${pk:-0})" awk: "${pk:-0} > 0 && ${dr:-0} / ${pk:-1} > 0.36 && ${dr:-0} / ${pk:-1} < 0.44"
+fault_note "packets=$pk dropped=$dr"
 fault_done
