@@ -9,7 +9,7 @@
  * three sub-processes, in this order: 'Obstacles' (every control point on a
  * free cell), 'Distance threshold' (every pair of control points, start and
  * goal included, at least r apart) and 'Valid path' (the curve, flattened
- * within a tolerance of 5% of a cell (0.5% with radius 0, where no
+ * within a tolerance of 5% of a cell (2% with radius 0, where no
  * inflation covers the tolerance; with a radius, as much as the cell
  * inflation leaves room for, see flatten_tol), touches no blocked cell of the field
  * inflated by the robot radius plus that tolerance). Fitness is f = 1/D, D
@@ -106,7 +106,7 @@
 #include "util.h"
 
 #define TOL_FRAC GADPP_REAL(0.05)       /* flattening tolerance, in cells */
-#define TOL_FRAC0 GADPP_REAL(0.005)     /* the same with radius 0 */
+#define TOL_FRAC0 GADPP_REAL(0.02)      /* the same with radius 0 */
 #define CORNER_GAP GADPP_REAL(0.15)
 #define SNAP_REACH 2                    /* route corners: search radius, cells */
 #define SNAP_TRIES 16                   /* route corners: sight tests per waypoint */     /* route corners: gap to the blocked cell, in cells */
