@@ -97,7 +97,7 @@
  *         piece and projection caches (default mode)   40 bytes per entry,
  *           piece_cache entries, or [0]: what the A* region leaves, 256..4096
  *   plus 64 bytes of alignment slack. For 100 x 100 cells, P = 32, default
- *   mode: 38208 bytes for radius 0, 48208 with a radius (test_planner.c
+ *   mode: 38216 bytes for radius 0, 48216 with a radius (test_planner.c
  *   prints them); on the Cortex-M4F the plan's stack adds about 10.4 KB.
  */
 #include <gadpp/planner.h>
