@@ -116,7 +116,11 @@ fault_netem() {
         kill -0 "$FAULT_NETEM" 2>/dev/null || break
         sleep 0.02
     done
-    grep -q ready "$FAULT_OUT.netem" || { cat "$FAULT_OUT.netem"; sim_die "gadpp-netem did not start"; }
+    if ! grep -q ready "$FAULT_OUT.netem"; then
+        cat "$FAULT_OUT.netem"
+        kill -0 "$FAULT_SIM" 2>/dev/null || { tail -n 5 "$FAULT_OUT.out"; sim_die "gadpp-sim ended at start"; }
+        sim_die "gadpp-netem did not start"
+    fi
     fault_say "$(head -n 1 "$FAULT_OUT.netem")"
 }
 
