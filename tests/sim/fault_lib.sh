@@ -21,6 +21,9 @@
 
 . "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 FBIN=$SIM_ROOT/build/bin
+# The run's processes come from GADPP_SIM_BIN when set (gadpp-sim's own
+# override, e.g. a snapshot of build/bin); the fault tools from build/bin.
+SBIN=${GADPP_SIM_BIN:-$FBIN}
 FAULT_SIM= FAULT_BS2= FAULT_NETEM= FAULT_FAILS=0 FAULT_CHECKS=0
 FAULT_EPOCH= FAULT_SPEEDUP=
 
@@ -40,10 +43,10 @@ trap 'echo "fault: interrupted" >&2; exit 130' INT TERM
 
 fault_say() { echo "$FAULT_NAME: $*"; }
 
-# fault_child EXE: PID of the launcher's child running build/bin/EXE (the
+# fault_child EXE: PID of the launcher's child running $SBIN/EXE (the
 # robot runs under timeout, so one level deeper is searched too).
 fault_child() {
-    local want=$FBIN/$1 p q
+    local want=$SBIN/$1 p q
     for p in $(ps -o pid= --ppid "$FAULT_SIM" 2>/dev/null); do
         [ "$(readlink "/proc/$p/exe" 2>/dev/null)" = "$want" ] && { echo "$p"; return 0; }
         for q in $(ps -o pid= --ppid "$p" 2>/dev/null); do
@@ -154,7 +157,7 @@ fault_kill_basestation() {
     local pid=$FAULT_BS_PID
     # Found once at the start: searching the process tree again would put
     # the kill late on a loaded machine.
-    [ "$(readlink "/proc/$pid/exe" 2>/dev/null)" = "$FBIN/gadpp-basestation" ] ||
+    [ "$(readlink "/proc/$pid/exe" 2>/dev/null)" = "$SBIN/gadpp-basestation" ] ||
         sim_die "the base station (pid $pid) is not running"
     mapfile -d '' FAULT_BS_CMD < "/proc/$pid/cmdline"
     kill -KILL "$pid" || sim_die "the base station (pid $pid) could not be killed"

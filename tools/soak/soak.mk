@@ -51,13 +51,17 @@ FAULT_ALL := $(patsubst tests/sim/%.sh,%,$(sort $(wildcard tests/sim/fault_*.sh)
 FAULT_ALL := $(filter-out fault_lib fault_valgrind,$(FAULT_ALL))
 
 .PHONY: test-faults faults soak soak-run test-soak-smoke valgrind-sim
-# Every script runs even after a failure; the step fails at the end.
+# Every script runs even after a failure; the step fails at the end. The
+# processes run from a copy of build/bin taken first, so that a relink
+# during the series (another make) cannot remove a binary under a run.
+FAULT_SNAP = rm -rf $(BUILD)/fault-bin && cp -a $(BIN) $(BUILD)/fault-bin && \
+             export GADPP_SIM_BIN=$(CURDIR)/$(BUILD)/fault-bin
 test-faults: $(FAULT_DEPS)
-	@fail=0; for f in $(FAULT_QUICK); do timeout 150 tests/sim/$$f.sh || fail=1; done; \
-	[ $$fail -eq 0 ]
+	@$(FAULT_SNAP); fail=0; \
+	for f in $(FAULT_QUICK); do timeout 150 tests/sim/$$f.sh || fail=1; done; [ $$fail -eq 0 ]
 faults: $(FAULT_DEPS)
-	@fail=0; for f in $(FAULT_ALL); do timeout 300 tests/sim/$$f.sh || fail=1; done; \
-	[ $$fail -eq 0 ]
+	@$(FAULT_SNAP); fail=0; \
+	for f in $(FAULT_ALL); do timeout 300 tests/sim/$$f.sh || fail=1; done; [ $$fail -eq 0 ]
 
 soak: deps
 	@$(MAKE) --no-print-directory soak-run
