@@ -107,9 +107,9 @@
 
 #define TOL_FRAC GADPP_REAL(0.05)       /* flattening tolerance, in cells */
 #define TOL_FRAC0 GADPP_REAL(0.02)      /* the same with radius 0 */
-#define CORNER_GAP GADPP_REAL(0.15)
+#define CORNER_GAP GADPP_REAL(0.15)     /* route corners: gap to the blocked cell, in cells */
 #define SNAP_REACH 2                    /* route corners: search radius, cells */
-#define SNAP_TRIES 16                   /* route corners: sight tests per waypoint */     /* route corners: gap to the blocked cell, in cells */
+#define SNAP_TRIES 16                   /* route corners: sight tests per waypoint */
 #define N_LAMBDA 8
 #define PAPER_MAX_CTRL (GADPP_BEZIER_MAX_POINTS - 3)  /* + start, goal, heading point */
 #define DEFAULT_MAX_CTRL ((GADPP_PLAN_MAX_CTRL - 1) / 3 - 1)
