@@ -51,6 +51,12 @@ static void on_frame(const lcm_recv_buf_t *rb, const char *channel, void *user)
         h->queue_full++;
         return;
     }
+    /* Authentication before the queue: a forged frame costs no slot. */
+    if (h->key && rb->data_size >= GADPP_AUTH_MIN_MSG && rb->data_size <= FW_RADIO_MTU &&
+        gadpp_auth_verify(h->key, rb->data, rb->data_size) != 0) {
+        h->auth_failed++;
+        return;
+    }
     f = &h->queue[(h->head + h->count++) % FW_HOST_QUEUE];
     f->chan = strcmp(channel, GADPP_CHAN_REPORT) == 0 ? FW_CHAN_REPORT : FW_CHAN_HEARTBEAT;
     if (rb->data_size > FW_RADIO_MTU) {
@@ -66,6 +72,35 @@ static int finite(double v)
     return v - v == v - v;
 }
 
+/* 1 when buf[0..len) is exactly one ground_truth_t by its counts, judged
+ * from the wire format alone: lcm-gen's decoder leaks what it allocated
+ * when a message is truncated (tests/fuzz/README.md), and this HAL
+ * listens to anything on GADPP_TRUTH. Layout: hash 8, header 46,
+ * n_obstacles 2, then per obstacle id 4, shape 1, five doubles 40,
+ * n_vertices 2 and two arrays of n_vertices doubles. */
+static int truth_wire_ok(const uint8_t *b, size_t len)
+{
+    size_t pos = 8 + 46 + 2;
+    int n, k;
+    if (len < pos)
+        return 0;
+    n = (int16_t)(uint16_t)(b[pos - 2] << 8 | b[pos - 1]);
+    if (n < 0)
+        return 0;
+    for (k = 0; k < n; k++) {
+        int nv;
+        if (len < pos + 47)
+            return 0;
+        nv = (int16_t)(uint16_t)(b[pos + 45] << 8 | b[pos + 46]);
+        if (nv < 0)
+            return 0;
+        pos += 47 + (size_t)nv * 16;
+        if (len < pos)
+            return 0;
+    }
+    return pos == len;
+}
+
 static void on_truth(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     fw_host *h = user;
@@ -73,7 +108,7 @@ static void on_truth(const lcm_recv_buf_t *rb, const char *channel, void *user)
     int i, n = 0;
     (void)channel;
     h->truth_msgs++;
-    if (rb->data_size > 0x7fffffff ||
+    if (rb->data_size > 0x7fffffff || !truth_wire_ok(rb->data, rb->data_size) ||
         gadpp_ground_truth_t_decode(rb->data, 0, (int)rb->data_size, &g) < 0) {
         h->truth_malformed++;
         return;
@@ -103,6 +138,14 @@ static int host_send(void *ctx, fw_chan chan, const uint8_t *buf, size_t len)
     const char *name = chan_name(chan);
     if (!name)
         return GADPP_ERR_INVAL;
+    if (h->key) {
+        if (len > sizeof h->tx)
+            return GADPP_ERR_NOSPC;
+        memcpy(h->tx, buf, len);
+        if (gadpp_auth_sign(h->key, h->tx, len) != 0)
+            return GADPP_ERR_INVAL;
+        buf = h->tx;
+    }
     return lcm_publish(h->lcm, name, buf, (unsigned int)len) < 0 ? GADPP_ERR_INVAL : 0;
 }
 

@@ -3,12 +3,15 @@
  *
  *   gadpp-node --id N --x X --y Y --cluster C [--lcm-url URL] [--scenario FILE]
  *              [--seed S] [--state FILE] [--stats FILE] [--epoch-us US] [--speedup K]
+ *              [--key FILE]
  *
  * The scenario, when given, supplies the sensing range, period, noise,
  * detection probability and heartbeat period (maps/FORMAT.md). The clock is
  * the shared simulation clock: --epoch-us/--speedup, else GADPP_EPOCH_US /
  * GADPP_SPEEDUP. Runs until SIGINT or SIGTERM, then prints its counters (to
- * stderr, and as key=value lines to --stats FILE).
+ * stderr, and as key=value lines to --stats FILE). With a deployment key
+ * (--key FILE, else $GADPP_KEY_FILE; gadpp_host/keyfile.h) every message is
+ * signed and every received one must carry a valid MAC.
  */
 #include <errno.h>
 #include <stdio.h>
@@ -16,16 +19,19 @@
 #include <string.h>
 
 #include <fw/node.h>
+#include <gadpp_host/keyfile.h>
 #include <gadpp_host/scenario.h>
 #include "hal_host.h"
 
 static fw_node node; /* static, as on the board: about 40 KB */
+static gadpp_auth_key key;
 
 static void usage(void)
 {
     fprintf(stderr,
             "usage: gadpp-node --id N --x X --y Y --cluster C [--lcm-url URL] [--scenario FILE]\n"
-            "                  [--seed S] [--state FILE] [--stats FILE] [--epoch-us US] [--speedup K]\n");
+            "                  [--seed S] [--state FILE] [--stats FILE] [--epoch-us US] [--speedup K]\n"
+            "                  [--key FILE]\n");
 }
 
 static int parse_long(const char *opt, const char *s, long lo, long hi, long *out)
@@ -64,14 +70,14 @@ static void print_stats(FILE *f, const fw_node *n, const fw_host *h, const char 
             "rx_malformed=%u%srx_bad_version=%u%srx_invalid=%u%srx_replayed=%u%srx_stale=%u%s"
             "rx_oversize=%u%speers_full=%u%stx_ok=%u%stx_errors=%u%sreports=%u%sdetections=%u%s"
             "alerts=%u%ssnapshots=%u%sevents=%u%stakeovers=%u%sstepdowns=%u%s"
-            "truth_msgs=%u%struth_malformed=%u%squeue_full=%u\n",
+            "truth_msgs=%u%struth_malformed=%u%squeue_full=%u%sauth_failed=%u\n",
             n->me.id, sep, n->me.cluster, sep, (int)n->state, sep, n->head_id, sep,
             (long long)n->head_term, sep, s->rx_ok, sep, s->rx_foreign, sep, s->rx_malformed, sep,
             s->rx_bad_version, sep, s->rx_invalid, sep, s->rx_replayed, sep, s->rx_stale, sep,
             s->rx_oversize, sep, s->peers_full, sep, s->tx_ok, sep, s->tx_errors, sep, s->reports,
             sep, s->detections, sep, s->alerts, sep, s->snapshots, sep, s->events, sep,
             s->takeovers, sep, s->stepdowns, sep, h->truth_msgs, sep, h->truth_malformed, sep,
-            h->queue_full);
+            h->queue_full, sep, h->auth_failed);
 }
 
 int main(int argc, char **argv)
@@ -81,7 +87,7 @@ int main(int argc, char **argv)
     fw_host host;
     fw_hal hal;
     gadpp_simclock clock;
-    const char *url = NULL, *scn_path = NULL, *state = NULL, *stats = NULL;
+    const char *url = NULL, *scn_path = NULL, *state = NULL, *stats = NULL, *key_path = NULL;
     char err[512];
     int have = 0, i, rc;
     long v;
@@ -141,6 +147,8 @@ int main(int argc, char **argv)
             state = val;
         } else if (!strcmp(a, "--stats")) {
             stats = val;
+        } else if (!strcmp(a, "--key")) {
+            key_path = val;
         } else {
             fprintf(stderr, "gadpp-node: unknown option %s\n", a);
             usage();
@@ -165,10 +173,16 @@ int main(int argc, char **argv)
         cfg.hb_period_us = (int64_t)(s.heartbeat_period * 1e6 + 0.5);
         gadpp_scenario_free(&s);
     }
+    key_path = gadpp_keyfile_path(key_path);
+    if (key_path && gadpp_keyfile_load(key_path, &key, err, sizeof err) < 0) {
+        fprintf(stderr, "gadpp-node %d: %s\n", id.id, err);
+        return 2;
+    }
     if (fw_host_open(&host, url, &id, &cfg, &clock, state, &hal, err, sizeof err) < 0) {
         fprintf(stderr, "gadpp-node %d: %s\n", id.id, err);
         return 1;
     }
+    host.key = key_path ? &key : NULL;
     fw_host_install_signals();
     if ((rc = fw_node_init(&node, &hal)) < 0) {
         fprintf(stderr, "gadpp-node %d: init failed (%d): check the sensing and heartbeat "
