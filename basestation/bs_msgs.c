@@ -13,7 +13,7 @@
 enum { BS_KIND_ALERT = 0, BS_KIND_HEARTBEAT = 1, BS_KIND_ROBOT = 2 };
 
 static const char *const drop_names[BS_DROP_COUNT] = {
-    "none", "malformed", "version", "sender", "stale", "nonfinite", "outside", "invalid"
+    "none", "malformed", "version", "sender", "stale", "nonfinite", "outside", "invalid", "auth"
 };
 
 const char *bs_drop_name(bs_drop_reason r)
@@ -111,6 +111,11 @@ void bs_msgs_count_malformed(bs_msgs *m, const char *channel, int len)
     drop(m, BS_DROP_MALFORMED, "%s: %d bytes that do not decode", channel ? channel : "?", len);
 }
 
+void bs_msgs_count_auth(bs_msgs *m, const char *channel, int len)
+{
+    drop(m, BS_DROP_AUTH, "%s: %d bytes whose MAC does not verify", channel ? channel : "?", len);
+}
+
 static int node_known(const bs_msgs *m, int32_t id)
 {
     if (id < 1 || id > GADPP_SENDER_NODE_MAX)
@@ -134,9 +139,10 @@ static bs_sender_track *find_sender(bs_msgs *m, int32_t sender, int kind)
 }
 
 /* The ordering rule of msgs/gadpp.lcm: seq strictly increasing per sender
- * and boot_id. A boot_id we have not seen is a restart only when its time is
- * not older than the newest message of the current boot; otherwise it is a
- * late packet from before the restart. Nothing is recorded here: commit_seq
+ * and boot_id. Another boot_id is a restart only when its time is newer than
+ * the newest message of the current boot; otherwise it is a late packet from
+ * before the restart (and an equal time must not pass either: one message of
+ * another boot would reopen the current boot's replay window). Nothing is recorded here: commit_seq
  * does that once the whole message has passed. */
 static bs_drop_reason check_seq(bs_msgs *m, const gadpp_header_t *h, int kind, const char *what)
 {
@@ -149,8 +155,8 @@ static bs_drop_reason check_seq(bs_msgs *m, const gadpp_header_t *h, int kind, c
                         (int)h->sender, (long long)h->seq, (long long)t->last_seq);
         return BS_DROP_NONE;
     }
-    if (h->utime < t->last_utime)
-        return drop(m, BS_DROP_STALE, "%s from %d: boot %lld older than current boot %lld", what,
+    if (h->utime <= t->last_utime)
+        return drop(m, BS_DROP_STALE, "%s from %d: boot %lld not newer than current boot %lld", what,
                     (int)h->sender, (long long)h->boot_id, (long long)t->boot_id);
     return BS_DROP_NONE;
 }

@@ -43,6 +43,7 @@ typedef enum bs_drop_reason {
     BS_DROP_NONFINITE,      ///< NaN or infinity in a number
     BS_DROP_OUTSIDE,        ///< a position outside the field
     BS_DROP_INVALID,        ///< a count, shape, kind, radius or speed out of range
+    BS_DROP_AUTH,           ///< MAC does not verify under the deployment key (gadpp/auth.h)
     BS_DROP_COUNT
 } bs_drop_reason;
 
@@ -105,6 +106,10 @@ int bs_msgs_alert_wire_ok(const void *buf, int len);
 
 /// Counts a message that did not decode at all.
 void bs_msgs_count_malformed(bs_msgs *m, const char *channel, int len);
+
+/// Counts a message whose MAC did not verify (forged, altered, or signed
+/// under another key).
+void bs_msgs_count_auth(bs_msgs *m, const char *channel, int len);
 
 /// Total drops over every reason.
 long bs_msgs_total_dropped(const bs_msgs *m);

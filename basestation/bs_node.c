@@ -109,6 +109,19 @@ void bs_node_free(bs_node *n)
     bs_exact_map_free(&n->exact);
 }
 
+/* With a key, the bytes as received must carry their sender's MAC. Checked
+ * once they are known to be a well-formed message (so that garbage counts
+ * as malformed) and before anything in them is believed (seq included: a
+ * forged seq must not advance the replay window). */
+static int authentic(bs_node *n, const void *data, int len, const char *channel)
+{
+    if (!n->cfg.key || gadpp_auth_verify(n->cfg.key, data, (size_t)len) == 0)
+        return 1;
+    bs_msgs_count_auth(&n->msgs, channel, len);
+    LOG(n, "drop %s", n->msgs.last_error);
+    return 0;
+}
+
 int bs_node_on_alert(bs_node *n, const void *data, int len, int64_t now_us, int64_t wall_us)
 {
     gadpp_alert_t a;
@@ -117,6 +130,10 @@ int bs_node_on_alert(bs_node *n, const void *data, int len, int64_t now_us, int6
     if (!bs_msgs_alert_wire_ok(data, len) || gadpp_alert_t_decode(data, 0, len, &a) < 0) {
         bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_ALERT, len);
         LOG(n, "drop %s", n->msgs.last_error);
+        return 1;
+    }
+    if (!authentic(n, data, len, GADPP_CHAN_ALERT)) {
+        gadpp_alert_t_decode_cleanup(&a);
         return 1;
     }
     why = bs_msgs_check_alert(&n->msgs, &a);
@@ -144,6 +161,10 @@ int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us)
         bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_ROBOT_STATE, len);
         return 1;
     }
+    if (!authentic(n, data, len, GADPP_CHAN_ROBOT_STATE)) {
+        gadpp_robot_state_t_decode_cleanup(&s);
+        return 1;
+    }
     why = bs_msgs_check_robot(&n->msgs, &s);
     if (why != BS_DROP_NONE) {
         LOG(n, "drop %s: %s", bs_drop_name(why), n->msgs.last_error);
@@ -168,6 +189,10 @@ int bs_node_on_heartbeat(bs_node *n, const void *data, int len)
     bs_drop_reason why;
     if (gadpp_heartbeat_t_decode(data, 0, len, &h) < 0) {
         bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_HEARTBEAT, len);
+        return 1;
+    }
+    if (!authentic(n, data, len, GADPP_CHAN_HEARTBEAT)) {
+        gadpp_heartbeat_t_decode_cleanup(&h);
         return 1;
     }
     why = bs_msgs_check_heartbeat(&n->msgs, &h);
@@ -442,9 +467,17 @@ static void on_heartbeat_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
     bs_node_on_heartbeat(c->n, rb->data, (int)rb->data_size);
 }
 
+/* Encodes, signs when there is a key, publishes. */
 static int lcm_publish_path(void *ctx, const gadpp_path_t *msg)
 {
-    return gadpp_path_t_publish((lcm_t *)ctx, GADPP_CHAN_PATH, msg) == 0 ? 0 : -1;
+    run_ctx *c = ctx;
+    int n = gadpp_path_t_encoded_size(msg), rc = -1;
+    uint8_t *buf = n > 0 ? malloc((size_t)n) : NULL;
+    if (buf && gadpp_path_t_encode(buf, 0, n, msg) == n &&
+        (!c->n->cfg.key || gadpp_auth_sign(c->n->cfg.key, buf, (size_t)n) == 0))
+        rc = lcm_publish(c->lcm, GADPP_CHAN_PATH, buf, (unsigned)n) == 0 ? 0 : -1;
+    free(buf);
+    return rc;
 }
 
 int bs_node_run(bs_node *n, const char *url, const gadpp_simclock *clock, double duration_s,
@@ -466,7 +499,7 @@ int bs_node_run(bs_node *n, const char *url, const gadpp_simclock *clock, double
     }
     if (!n->publish) {
         n->publish = lcm_publish_path;
-        n->publish_ctx = c.lcm;
+        n->publish_ctx = &c;
     }
     subs[0] = lcm_subscribe(c.lcm, GADPP_CHAN_ALERT, on_alert_raw, &c);
     subs[1] = lcm_subscribe(c.lcm, GADPP_CHAN_ROBOT_STATE, on_robot_raw, &c);

@@ -14,6 +14,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include <gadpp/auth.h>
 #include <gadpp_host/map.h>
 #include <gadpp_host/simclock.h>
 
@@ -49,6 +50,9 @@ typedef struct bs_node_config {
     double max_motion_m;        ///< obstacle-motion distance cap [5]
     double patrol_window_s;     ///< patrol regions (world.h) [off]
     FILE *log;                  ///< one line per event; NULL = quiet
+    /// Deployment key (not owned): received messages must carry a valid MAC
+    /// (else dropped as "auth"), published paths are signed. NULL: neither.
+    const gadpp_auth_key *key;
 } bs_node_config;
 
 /// Where a path goes: LCM in the process, a capture in tests.

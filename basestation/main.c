@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gadpp_host/keyfile.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
 
@@ -28,9 +29,12 @@ static void usage(FILE *f)
             "usage: gadpp-basestation (--scenario FILE | --map FILE --goal X,Y --radius R)\n"
             "         [--speed V] [--lcm-url URL] [--summary OUT.json] [--duration S]\n"
             "         [--seed N] [--evals N] [--resolution M] [--horizon S] [--max-motion M] [--patrol-window S] [--quiet]\n"
+            "         [--key FILE]\n"
             "Subscribes to GADPP_ALERT, GADPP_HEARTBEAT and GADPP_ROBOT_STATE, replans with\n"
             "GADPP and publishes GADPP_PATH. Stops on SIGINT/SIGTERM or after --duration\n"
-            "seconds and writes the JSON summary. Time comes from GADPP_EPOCH_US/GADPP_SPEEDUP.\n");
+            "seconds and writes the JSON summary. Time comes from GADPP_EPOCH_US/GADPP_SPEEDUP.\n"
+            "With a deployment key (--key FILE, else $GADPP_KEY_FILE) received messages must\n"
+            "carry a valid MAC and paths are signed.\n");
 }
 
 static int parse_double(const char *opt, const char *s, double *out)
@@ -64,7 +68,8 @@ bad:
 
 int main(int argc, char **argv)
 {
-    const char *scn_path = NULL, *map_path = NULL, *url = NULL, *summary = NULL;
+    const char *scn_path = NULL, *map_path = NULL, *url = NULL, *summary = NULL, *key_path = NULL;
+    static gadpp_auth_key key;
     double goal_x = NAN, goal_y = NAN, radius = 0, speed = 0, duration = 0, resolution = 0,
            horizon = 0, max_motion = 0, patrol = 0, num;
     long evals = 0;
@@ -103,6 +108,8 @@ int main(int argc, char **argv)
             url = v;
         else if (!strcmp(a, "--summary"))
             summary = v;
+        else if (!strcmp(a, "--key"))
+            key_path = v;
         else if (!strcmp(a, "--goal")) {
             if (parse_pair(a, v, &goal_x, &goal_y))
                 return 2;
@@ -192,6 +199,14 @@ int main(int argc, char **argv)
     cfg.max_motion_m = max_motion;
     cfg.patrol_window_s = patrol;
     cfg.log = quiet ? NULL : stderr;
+    key_path = gadpp_keyfile_path(key_path);
+    if (key_path) {
+        if (gadpp_keyfile_load(key_path, &key, err, sizeof err) != 0) {
+            fprintf(stderr, "gadpp-basestation: %s\n", err);
+            goto out;
+        }
+        cfg.key = &key;
+    }
     if (isnan(cfg.goal_x) || !(cfg.robot_radius > 0)) {
         fprintf(stderr, "gadpp-basestation: --map needs --goal X,Y (or a map goal) and --radius R\n");
         goto out;
