@@ -4,6 +4,7 @@
  *   gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]
  *               [--speedup K] [--epoch-us US] [--safety-off] [--quiet]
  *               [--straight] [--free-run] [--safety-margin M] [--safety-spread V]
+ *               [--key FILE]
  *
  * Steps the world at a fixed 60 Hz of simulation time, paced to the shared
  * clock (simclock.h: GADPP_EPOCH_US / GADPP_SPEEDUP, or the flags), takes
@@ -16,6 +17,10 @@
  * before any base station speaks; --free-run steps as fast as it can
  * instead of following the clock (with --lcm-url memq:// and --straight,
  * a benchmark of the world that needs no network).
+ *
+ * With a deployment key (--key FILE, else $GADPP_KEY_FILE) a path must carry
+ * the base station's MAC (else it is refused as "auth") and the robot's
+ * states are signed.
  */
 #include <errno.h>
 #include <math.h>
@@ -29,6 +34,7 @@
 #include <lcm/lcm.h>
 
 #include <gadpp_host/channels.h>
+#include <gadpp_host/keyfile.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
 
@@ -55,6 +61,8 @@ typedef struct app {
     lcm_t *lcm;
     int64_t boot_id;
     int64_t seq_state, seq_truth;
+    const gadpp_auth_key *key;      /* NULL: unauthenticated */
+    uint8_t tx[4096];               /* a robot_state_t being signed */
     gadpp_obstacle_t obs[MAX_TRUTH];
     double vx[MAX_TRUTH * GADPP_SCN_MAX_VERTICES], vy[MAX_TRUTH * GADPP_SCN_MAX_VERTICES];
     int quiet;
@@ -91,6 +99,12 @@ static void publish_state(app *a)
     m.hdr = header(a, GADPP_SENDER_ROBOT, ++a->seq_state);
     robot_sim_note_state(&a->sim, m.hdr.seq);
     robot_sim_fill_state(&a->sim, &m);
+    if (a->key) {
+        int n = gadpp_robot_state_t_encode(a->tx, 0, (int)sizeof a->tx, &m);
+        if (n > 0 && gadpp_auth_sign(a->key, a->tx, (size_t)n) == 0)
+            lcm_publish(a->lcm, GADPP_CHAN_ROBOT_STATE, a->tx, (unsigned)n);
+        return;
+    }
     gadpp_robot_state_t_publish(a->lcm, GADPP_CHAN_ROBOT_STATE, &m);
 }
 
@@ -125,7 +139,9 @@ static robot_path_verdict offer_straight(app *a, const gadpp_scenario *s)
     m.point_y = y;
     n = gadpp_path_t_encoded_size(&m);
     buf = malloc((size_t)n);
-    if (!buf || gadpp_path_t_encode(buf, 0, n, &m) != n) {
+    /* Signed as the base station would, so that it passes the same rules. */
+    if (!buf || gadpp_path_t_encode(buf, 0, n, &m) != n ||
+        (a->key && gadpp_auth_sign(a->key, buf, (size_t)n) != 0)) {
         free(buf);
         return ROBOT_PATH_DECODE;
     }
@@ -138,7 +154,8 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]\n"
                "                   [--speedup K] [--epoch-us US] [--safety-off] [--quiet]\n"
-               "                   [--straight] [--free-run] [--safety-margin M] [--safety-spread V]\n");
+               "                   [--straight] [--free-run] [--safety-margin M] [--safety-spread V]\n"
+               "                   [--key FILE]\n");
 }
 
 static int parse_double(const char *opt, const char *s, double *out)
@@ -156,7 +173,8 @@ static int parse_double(const char *opt, const char *s, double *out)
 int main(int argc, char **argv)
 {
     static app a; /* large (truth buffers): static, not on the stack */
-    const char *scn_path = NULL, *url = NULL, *summary = NULL;
+    const char *scn_path = NULL, *url = NULL, *summary = NULL, *key_path = NULL;
+    static gadpp_auth_key key;
     double speedup = 0, epoch = -1, margin = 0, spread = 0;
     int safety_off = 0, straight = 0, free_run = 0, i, rc = 1;
     char err[512];
@@ -194,6 +212,8 @@ int main(int argc, char **argv)
             url = argv[++i];
         } else if (!strcmp(o, "--summary")) {
             summary = argv[++i];
+        } else if (!strcmp(o, "--key")) {
+            key_path = argv[++i];
         } else if (!strcmp(o, "--speedup")) {
             if (parse_double(o, argv[++i], &speedup) < 0 || speedup < 1e-3 || speedup > 1e4) {
                 fprintf(stderr, "gadpp-robot: --speedup must be in [0.001, 10000]\n");
@@ -241,6 +261,16 @@ int main(int argc, char **argv)
     }
 
     memset(&opt, 0, sizeof opt);
+    key_path = gadpp_keyfile_path(key_path);
+    if (key_path) {
+        if (gadpp_keyfile_load(key_path, &key, err, sizeof err) < 0) {
+            fprintf(stderr, "gadpp-robot: %s\n", err);
+            gadpp_scenario_free(&scn);
+            return 2;
+        }
+        a.key = &key;
+        opt.accept.key = &key;
+    }
     opt.world.safety_off = safety_off;
     opt.world.safety_margin = margin;
     opt.world.safety_spread = spread;

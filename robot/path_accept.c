@@ -16,7 +16,7 @@
 
 static const char *const verdict_names[ROBOT_PATH_N_VERDICTS] = {
     "ok", "decode", "version", "sender", "replay", "stale", "duplicate",
-    "shape", "nonfinite", "field", "far"
+    "shape", "nonfinite", "field", "far", "auth"
 };
 
 const char *robot_path_verdict_name(robot_path_verdict v)
@@ -190,6 +190,14 @@ robot_path_verdict robot_accept_bytes(robot_accept *a, const void *buf, size_t l
         gadpp_path_t_decode_cleanup(&m);
         return verdict(a, ROBOT_PATH_DECODE, "path_t does not decode (LCM decoder failed)");
     }
+    /* After the structure (garbage stays "decode"), before any rule: a
+     * forged seq or boot_id must not move the replay window. */
+    if (a->cfg.key && gadpp_auth_verify(a->cfg.key, buf, len) != 0) {
+        a->msg_seq = m.hdr.seq;
+        a->msg_plan = m.plan_id;
+        gadpp_path_t_decode_cleanup(&m);
+        return verdict(a, ROBOT_PATH_AUTH, "MAC does not verify under the deployment key");
+    }
     v = robot_accept_msg(a, &m, rx, ry);
     gadpp_path_t_decode_cleanup(&m);
     return v;
@@ -213,7 +221,25 @@ robot_path_verdict robot_accept_msg(robot_accept *a, const gadpp_path_t *m,
         return verdict(a, ROBOT_PATH_SENDER, "header.sender %d, expected %d",
                        (int)m->hdr.sender, (int)k->sender);
     if (!a->have_boot || m->hdr.boot_id != a->boot_id) {
-        /* A new boot of the base station: its seq and plan ids start over. */
+        /* A new boot of the base station: its seq and plan ids start over.
+         * Only forwards, to a boot never seen before: otherwise one message
+         * of another boot would reopen the replay window of this one. */
+        int k;
+        for (k = 0; k < a->n_retired; k++)
+            if (a->retired[k] == m->hdr.boot_id)
+                return verdict(a, ROBOT_PATH_REPLAY, "boot %lld was superseded by boot %lld",
+                               (long long)m->hdr.boot_id, (long long)a->boot_id);
+        if (a->have_boot && m->hdr.utime < a->last_utime)
+            return verdict(a, ROBOT_PATH_REPLAY, "boot %lld at utime %lld is older than boot "
+                           "%lld (utime %lld)", (long long)m->hdr.boot_id,
+                           (long long)m->hdr.utime, (long long)a->boot_id,
+                           (long long)a->last_utime);
+        if (a->have_boot) {
+            a->retired[a->retired_next] = a->boot_id;
+            a->retired_next = (a->retired_next + 1) % 8;
+            if (a->n_retired < 8)
+                a->n_retired++;
+        }
         a->have_boot = 1;
         a->boot_id = m->hdr.boot_id;
         a->have_plan = 0;
@@ -222,6 +248,8 @@ robot_path_verdict robot_accept_msg(robot_accept *a, const gadpp_path_t *m,
                        (long long)m->hdr.seq, (long long)a->last_seq);
     }
     a->last_seq = m->hdr.seq;
+    if (m->hdr.utime > a->last_utime)
+        a->last_utime = m->hdr.utime;
     if (a->have_plan && m->plan_id < a->last_plan)
         return verdict(a, ROBOT_PATH_STALE, "plan_id %lld older than plan %lld in use",
                        (long long)m->plan_id, (long long)a->last_plan);

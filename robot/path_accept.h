@@ -5,9 +5,14 @@
  *  1. the bytes are a path_t: type hash, every count in range, exact length
  *     (checked before LCM's decoder runs, because that decoder mallocs the
  *     counts it reads and leaks on a truncated buffer);
+ *  1a. with a deployment key (cfg.key), the bytes carry the base station's
+ *     MAC (gadpp/auth.h), checked before anything in them is believed;
  *  2. header.version is known and the sender is the base station;
  *  3. header.seq is newer than the last one from that sender's boot_id (a
- *     new boot_id resets seq and plan tracking: the base station restarted);
+ *     new boot_id resets seq and plan tracking: the base station restarted,
+ *     which is believed only for a boot_id not seen before whose utime is
+ *     not older than the newest message of the current boot; else it is a
+ *     late or replayed message of an earlier boot, refused as a replay);
  *  4. plan_id is newer than the last plan accepted (equal = a duplicate);
  *  5. the polyline has 2..ROBOT_PATH_MAX_POINTS finite points (when it has
  *     none, the control points are flattened with the core's
@@ -28,6 +33,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include <gadpp/auth.h>
+
 #include "gadpp_path_t.h"
 
 typedef enum robot_path_verdict {
@@ -42,6 +49,7 @@ typedef enum robot_path_verdict {
     ROBOT_PATH_NONFINITE,   ///< NaN or infinity in the points
     ROBOT_PATH_FIELD,       ///< a point outside the field
     ROBOT_PATH_FAR,         ///< does not start near the robot
+    ROBOT_PATH_AUTH,        ///< MAC does not verify under the deployment key
     ROBOT_PATH_N_VERDICTS
 } robot_path_verdict;
 
@@ -53,6 +61,7 @@ typedef struct robot_accept_config {
     double start_window;        ///< metres [4.0]
     double flatten_tol;         ///< metres, for control-point-only paths [0.01]
     int32_t sender;             ///< accepted sender id [GADPP_SENDER_BASESTATION]
+    const gadpp_auth_key *key;  ///< deployment key, not owned [NULL: no MAC check]
 } robot_accept_config;
 
 /// How far the robot has driven since it published robot_state seq `seq`,
@@ -66,6 +75,9 @@ typedef struct robot_accept {
     double window;              ///< the window the last accepted path was judged with, metres
     int have_boot;
     int64_t boot_id, last_seq, last_plan;
+    int64_t last_utime;         ///< header utime of the newest message of the current boot
+    int64_t retired[8];         ///< boot ids superseded by a newer boot (a ring)
+    int n_retired, retired_next;
     int have_plan;
     long counts[ROBOT_PATH_N_VERDICTS];  ///< messages per verdict
     char reason[200];       ///< why the last message was rejected ("" when accepted)
