@@ -1,6 +1,8 @@
 /* test_auth.c - SHA-256 and HMAC-SHA256 against published vectors (FIPS
- * 180-4 examples, RFC 4231 test cases 1-7), and the message MAC against the
- * encoder lcm-gen generates from msgs/gadpp.lcm. */
+ * 180-4 examples, RFC 4231 test cases 1-7), the message MAC against the
+ * encoder lcm-gen generates from msgs/gadpp.lcm, key files, and the two
+ * receivers that check MACs in-process: the robot's path rules and the
+ * base station's message handling. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -19,6 +21,10 @@
 
 #include "gadpp_alert_t.h"
 #include "gadpp_path_t.h"
+
+/* The receivers that use the MAC: the robot's path rules, the base station. */
+#include "../../basestation/bs_node.h"
+#include "../../robot/path_accept.h"
 
 static void hex(const char *h, uint8_t *out, size_t n)
 {
@@ -380,6 +386,172 @@ static void test_keyfile(void **state)
     assert_int_equal(rmdir(dir), 0);
 }
 
+/* ---- the receivers ------------------------------------------------------ */
+
+static gadpp_auth_key deploy, stranger;
+
+static void keys(void)
+{
+    uint8_t kb[GADPP_AUTH_KEY_LEN];
+    int i;
+    for (i = 0; i < GADPP_AUTH_KEY_LEN; i++)
+        kb[i] = (uint8_t)(200 - i);
+    assert_int_equal(gadpp_auth_key_init(&deploy, kb, sizeof kb), 0);
+    kb[5] ^= 0x10;
+    assert_int_equal(gadpp_auth_key_init(&stranger, kb, sizeof kb), 0);
+}
+
+/* A straight path (1,1)-(9,1) from the base station, encoded, signed with k
+ * (NULL: unsigned). Returns its length. */
+static int path_bytes(uint8_t *buf, int cap, int64_t plan, int64_t seq, int64_t boot,
+                      int64_t utime, const gadpp_auth_key *k)
+{
+    static double x[5] = { 1, 3, 5, 7, 9 }, y[5] = { 1, 1, 1, 1, 1 };
+    gadpp_path_t m;
+    int n;
+    memset(&m, 0, sizeof m);
+    m.hdr.version = GADPP_HEADER_T_VERSION;
+    m.hdr.sender = 1000;
+    m.hdr.seq = seq;
+    m.hdr.utime = utime;
+    m.hdr.boot_id = boot;
+    m.plan_id = plan;
+    m.degree = 1;
+    m.n_points = 5;
+    m.point_x = x;
+    m.point_y = y;
+    n = gadpp_path_t_encode(buf, 0, cap, &m);
+    assert_true(n > 0);
+    if (k)
+        assert_int_equal(gadpp_auth_sign(k, buf, (size_t)n), 0);
+    return n;
+}
+
+static void test_robot_refuses_forged_paths(void **state)
+{
+    robot_accept a;
+    robot_accept_config c;
+    char err[200];
+    uint8_t b[2048], old[2048];
+    int n, n_old;
+    (void)state;
+    keys();
+    memset(&c, 0, sizeof c);
+    c.field_x1 = c.field_y1 = 10;
+    c.key = &deploy;
+    assert_int_equal(robot_accept_init(&a, &c, err, sizeof err), 0);
+    n = path_bytes(b, sizeof b, 1, 1, 7, 100, NULL);
+    assert_int_equal(robot_accept_bytes(&a, b, (size_t)n, 1, 1), ROBOT_PATH_AUTH);
+    n = path_bytes(b, sizeof b, 1, 1, 7, 100, &stranger);
+    assert_int_equal(robot_accept_bytes(&a, b, (size_t)n, 1, 1), ROBOT_PATH_AUTH);
+    assert_non_null(strstr(a.reason, "MAC"));
+    /* A forged message did not move the window: the genuine seq 1 passes. */
+    n_old = path_bytes(old, sizeof old, 1, 1, 7, 100, &deploy);
+    assert_int_equal(robot_accept_bytes(&a, old, (size_t)n_old, 1, 1), ROBOT_PATH_OK);
+    /* Altered after signing (a later plan id): refused. */
+    n = path_bytes(b, sizeof b, 2, 2, 7, 200, &deploy);
+    b[60] ^= 1;
+    assert_int_equal(robot_accept_bytes(&a, b, (size_t)n, 1, 1), ROBOT_PATH_AUTH);
+    b[60] ^= 1;
+    assert_int_equal(robot_accept_bytes(&a, b, (size_t)n, 1, 1), ROBOT_PATH_OK);
+    /* Garbage is still "decode", not "auth". */
+    assert_int_equal(robot_accept_bytes(&a, b, 20, 1, 1), ROBOT_PATH_DECODE);
+    /* Replays carry a valid MAC: the seq rules refuse them... */
+    assert_int_equal(robot_accept_bytes(&a, old, (size_t)n_old, 1, 1), ROBOT_PATH_REPLAY);
+    /* ...also after a genuine message of an earlier boot: an older boot
+     * does not reopen this boot's window. */
+    n = path_bytes(b, sizeof b, 9, 50, 6, 150, &deploy);
+    assert_int_equal(robot_accept_bytes(&a, b, (size_t)n, 1, 1), ROBOT_PATH_REPLAY);
+    assert_int_equal(robot_accept_bytes(&a, old, (size_t)n_old, 1, 1), ROBOT_PATH_REPLAY);
+    /* A newer boot (restarted base station) starts over. */
+    n = path_bytes(b, sizeof b, 1, 1, 8, 300, &deploy);
+    assert_int_equal(robot_accept_bytes(&a, b, (size_t)n, 1, 1), ROBOT_PATH_OK);
+    /* The superseded boot stays superseded, even with a later time. */
+    n = path_bytes(b, sizeof b, 20, 90, 7, 400, &deploy);
+    assert_int_equal(robot_accept_bytes(&a, b, (size_t)n, 1, 1), ROBOT_PATH_REPLAY);
+    assert_non_null(strstr(a.reason, "superseded"));
+    assert_int_equal(a.counts[ROBOT_PATH_AUTH], 3);
+    assert_string_equal(robot_path_verdict_name(ROBOT_PATH_AUTH), "auth");
+    robot_accept_free(&a);
+}
+
+static bs_node BS;
+static gadpp_map BSMAP;
+
+static int no_publish(void *ctx, const gadpp_path_t *p)
+{
+    (void)ctx; (void)p;
+    return 0;
+}
+
+static int alert_bytes(uint8_t *buf, int cap, int64_t seq, const gadpp_auth_key *k)
+{
+    gadpp_alert_t a;
+    gadpp_track_event_t ev;
+    int n;
+    memset(&a, 0, sizeof a);
+    memset(&ev, 0, sizeof ev);
+    a.hdr.version = GADPP_HEADER_T_VERSION;
+    a.hdr.sender = 5;
+    a.hdr.seq = seq;
+    a.hdr.utime = seq * 1000;
+    a.hdr.boot_id = 3;
+    a.cluster_id = 1;
+    a.head_id = 5;
+    a.head_term = 1;
+    a.n_events = 1;
+    a.events = &ev;
+    ev.kind = GADPP_TRACK_EVENT_T_APPEARED;
+    ev.track.id = 1;
+    ev.track.x = 5;
+    ev.track.y = 5;
+    ev.track.radius = 0.5;
+    n = gadpp_alert_t_encode(buf, 0, cap, &a);
+    assert_true(n > 0);
+    if (k)
+        assert_int_equal(gadpp_auth_sign(k, buf, (size_t)n), 0);
+    return n;
+}
+
+static void test_basestation_refuses_forged_alerts(void **state)
+{
+    bs_node_config c;
+    char err[256];
+    uint8_t b[2048];
+    int n;
+    (void)state;
+    keys();
+    memset(&BSMAP, 0, sizeof BSMAP);
+    snprintf(BSMAP.name, sizeof BSMAP.name, "auth-test");
+    BSMAP.width = BSMAP.height = 20;
+    BSMAP.resolution = 0.25;
+    memset(&c, 0, sizeof c);
+    c.map = &BSMAP;
+    c.goal_x = c.goal_y = 18;
+    c.robot_radius = 0.4;
+    c.robot_speed = 1;
+    c.max_evaluations = 100;
+    c.key = &deploy;
+    assert_int_equal(bs_node_init(&BS, &c, no_publish, NULL, err, sizeof err), 0);
+    n = alert_bytes(b, sizeof b, 1, NULL);
+    assert_int_equal(bs_node_on_alert(&BS, b, n, 1000, 1000), 1);
+    n = alert_bytes(b, sizeof b, 2, &stranger);
+    assert_int_equal(bs_node_on_alert(&BS, b, n, 1000, 1000), 1);
+    assert_int_equal(BS.msgs.dropped[BS_DROP_AUTH], 2);
+    assert_string_equal(bs_drop_name(BS_DROP_AUTH), "auth");
+    n = alert_bytes(b, sizeof b, 3, &deploy);
+    assert_int_equal(bs_node_on_alert(&BS, b, n, 1000, 1000), 0);
+    assert_int_equal(BS.stats.alerts_applied, 1);
+    /* The same genuine alert again: stale, not auth. */
+    assert_int_equal(bs_node_on_alert(&BS, b, n, 1000, 1000), 1);
+    assert_int_equal(BS.msgs.dropped[BS_DROP_STALE], 1);
+    /* Cut short: malformed, before any MAC is computed. */
+    assert_int_equal(bs_node_on_alert(&BS, b, n - 3, 1000, 1000), 1);
+    assert_int_equal(BS.msgs.dropped[BS_DROP_MALFORMED], 1);
+    assert_int_equal(BS.msgs.dropped[BS_DROP_AUTH], 2);
+    bs_node_free(&BS);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -392,6 +564,8 @@ int main(void)
         cmocka_unit_test(test_mac_offset_matches_encoder),
         cmocka_unit_test(test_sign_verify_message),
         cmocka_unit_test(test_keyfile),
+        cmocka_unit_test(test_robot_refuses_forged_paths),
+        cmocka_unit_test(test_basestation_refuses_forged_alerts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }
