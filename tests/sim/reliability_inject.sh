@@ -53,8 +53,14 @@ nsenter -t "$FAULT_SIM" -n -- "$FBIN/gadpp-inject" --lcm-url "$URL" --duration 6
     --seed 5 --spoof "$SPOOF" --summary "$OUT.inject" > "$OUT.inject.log" 2>&1 &
 INJ=$!
 fault_say "gadpp-inject (pid $INJ) at $RATE messages/s, key $KEY, loss $LOSS"
-fault_finish
+# The injection ends with the robot's run, while every receiver still
+# listens (gadpp-sim stops them next): then all it sent was heard.
+robot=
+for ((i = 0; i < 100; i++)); do robot=$(fault_child gadpp-robot) && break; sleep 0.1; done
+while [ -n "$robot" ] && kill -0 "$robot" 2>/dev/null; do sleep 0.1; done
 kill -TERM "$INJ" 2>/dev/null; wait "$INJ" 2>/dev/null; INJ=
+sleep 0.3
+fault_finish
 [ -s "$OUT.inject" ] || sim_die "gadpp-inject wrote no summary ($OUT.inject.log)"
 
 sent() {    # sent KIND CHANNEL...: what gadpp-inject published
