@@ -11,6 +11,7 @@
 #include "field.h"
 #include "metrics.h"
 #include "astar.h"
+#include "auth.h"
 #include "planner.h"
 
 #define GADPP_VERSION_MAJOR 0
