@@ -13,12 +13,8 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
 BIN="$ROOT/build/bin"
 SCN="${BS_BENCH_SCENARIO:-$ROOT/maps/scenarios/paper-100.scn}"
-if [ -z "${GADPP_IN_NETNS:-}" ]; then
-    if [ "$(id -u)" = 0 ]; then NS=(unshare -n); else NS=(unshare -rn); fi
-    exec timeout 90 "${NS[@]}" env GADPP_IN_NETNS=1 bash "$0" "$@"
-fi
-ip link set lo up
-ip route add 224.0.0.0/4 dev lo
+. "$ROOT/tests/sim/lib.sh"
+sim_test_netns 90 "$0" "$@"
 URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
 
 OUT="$ROOT/build/bench/basestation"

@@ -12,12 +12,8 @@ set -euo pipefail
 
 ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
 BIN="$ROOT/build/bin"
-if [ -z "${GADPP_IN_NETNS:-}" ]; then
-    if [ "$(id -u)" = 0 ]; then NS=(unshare -n); else NS=(unshare -rn); fi
-    exec timeout 80 "${NS[@]}" env GADPP_IN_NETNS=1 bash "$0" "$@"
-fi
-ip link set lo up
-ip route add 224.0.0.0/4 dev lo
+. "$ROOT/tests/sim/lib.sh"
+sim_test_netns 80 "$0" "$@"
 export LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
 URL="$LCM_DEFAULT_URL"
 

@@ -8,11 +8,8 @@
 # (counted as rx_stale), which the checker then reports as flicker.
 set -u
 cd "$(dirname "$0")/../.."
-if [ -z "${GADPP_NETNS:-}" ]; then
-    if [ "$(id -u)" -eq 0 ]; then exec env GADPP_NETNS=1 unshare -n "$0" "$@"; fi
-    exec env GADPP_NETNS=1 unshare -rn "$0" "$@"
-fi
-ip link set lo up && ip route add 224.0.0.0/4 dev lo || exit 1
+. tests/sim/lib.sh
+sim_test_netns 0 "$0" "$@"
 SCN=firmware/tests/field64.scn
 OUT=build/sim/firmware_field64
 URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'

@@ -11,11 +11,8 @@
 # Takes about 20 s. Every process it starts is stopped on exit.
 set -u
 cd "$(dirname "$0")/../.."
-if [ -z "${GADPP_NETNS:-}" ]; then
-    if [ "$(id -u)" -eq 0 ]; then exec env GADPP_NETNS=1 unshare -n "$0" "$@"; fi
-    exec env GADPP_NETNS=1 unshare -rn "$0" "$@"
-fi
-ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "firmware_net: no namespace network"; exit 1; }
+. tests/sim/lib.sh
+sim_test_netns 0 "$0" "$@"
 
 BIN=build/bin
 SCN=firmware/tests/field16.scn

@@ -24,10 +24,8 @@ OUT=${ROBOT_LCM_OUT:-$ROOT/build/tests/robot_lcm}
 rm -rf "$OUT"
 mkdir -p "$OUT"
 
-if [ "${1:-}" != "--inside" ]; then
-    if [ "$(id -u)" -eq 0 ]; then ns="unshare -n"; else ns="unshare -rn"; fi
-    exec timeout 60 $ns "$0" --inside
-fi
+. "$ROOT/tests/sim/lib.sh"
+sim_test_netns 60 "$0" "$@"
 
 pids=()
 cleanup() {
@@ -36,8 +34,6 @@ cleanup() {
 }
 trap cleanup EXIT
 
-ip link set lo up
-ip route add 224.0.0.0/4 dev lo
 URL='udpm://239.255.76.67:7667?ttl=0'
 export LCM_DEFAULT_URL=$URL
 
