@@ -328,7 +328,7 @@ robot_world *robot_world_create(const robot_world_config *cfg, char *err, size_t
     if (k.safety_horizon == 0)
         k.safety_horizon = 1.0;
     if (k.safety_spread == 0)
-        k.safety_spread = 0.3;
+        k.safety_spread = 1.0;
     else if (k.safety_spread < 0)
         k.safety_spread = 0; // explicitly none
     if (!std::isfinite(k.safety_spread) || k.safety_spread > 100) {

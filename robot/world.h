@@ -45,7 +45,9 @@ typedef struct robot_world_config {
     double safety_margin;   ///< metres kept free beyond the stopping distance [0.25]
     double safety_horizon;  ///< seconds moving obstacles are predicted beyond the stop time [1.0]
     double safety_spread;   ///< the predicted clearance grows by this times the mover's
-                            ///< speed per second, for movers that turn [0.3]; negative: none
+                            ///< speed per second, for movers that turn [1.0: a mover that
+                            ///< reverses is still covered half-way; 0.3 let bouncing
+                            ///< obstacles on paper-100 hit the robot]; negative: none
     int safety_off;         ///< 1: no safety rule (the cap is always max_speed)
     double dt;              ///< step, seconds [1/60]
     int no_walls;           ///< 1: no walls around the field (map loaders only)
