@@ -127,25 +127,6 @@ gadpp_vec2 gadpp_bezier_derivative(const gadpp_vec2 *p, int n, gadpp_real t, int
                     m * (m - GADPP_REAL(1.0)) * (w[2].y - GADPP_REAL(2.0) * w[1].y + w[0].y));
 }
 
-/* Largest coordinate extent of the control polygon: the scale of the
- * rounding noise in anything computed from it. */
-static gadpp_real polygon_extent(const gadpp_vec2 *p, int n)
-{
-    gadpp_real x0 = p[0].x, x1 = p[0].x, y0 = p[0].y, y1 = p[0].y;
-    int i;
-    for (i = 1; i < n; i++) {
-        x0 = gadpp_minr(x0, p[i].x);
-        x1 = gadpp_maxr(x1, p[i].x);
-        y0 = gadpp_minr(y0, p[i].y);
-        y1 = gadpp_maxr(y1, p[i].y);
-    }
-    return gadpp_maxr(x1 - x0, y1 - y0);
-}
-
-static gadpp_real degenerate_speed(const gadpp_vec2 *p, int n)
-{
-    return GADPP_REAL(64.0) * GADPP_REAL_EPS * (gadpp_real)(n - 1) * polygon_extent(p, n);
-}
 
 gadpp_real gadpp_bezier_curvature(const gadpp_vec2 *p, int n, gadpp_real t)
 {
@@ -164,7 +145,7 @@ gadpp_real gadpp_bezier_curvature(const gadpp_vec2 *p, int n, gadpp_real t)
     d1 = gadpp_v2(m * ((s * w[1].x + t * w[2].x) - (s * w[0].x + t * w[1].x)),
                   m * ((s * w[1].y + t * w[2].y) - (s * w[0].y + t * w[1].y)));
     speed = gadpp_v2_len(d1);
-    if (!(speed > degenerate_speed(p, n)))
+    if (!(speed > gadpp_degenerate_speed(p, n)))
         return GADPP_REAL(0.0);
     return gadpp_v2_cross(d1, d2) / (speed * speed * speed);
 }

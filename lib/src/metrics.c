@@ -162,18 +162,6 @@ static gadpp_real kappa2_ds(void *ctx, gadpp_vec2 d1, gadpp_vec2 d2)
     return kap * kap * speed;
 }
 
-static gadpp_real piece_extent(const gadpp_vec2 *p, int n)
-{
-    gadpp_real x0 = p[0].x, x1 = p[0].x, y0 = p[0].y, y1 = p[0].y;
-    int i;
-    for (i = 1; i < n; i++) {
-        x0 = gadpp_minr(x0, p[i].x);
-        x1 = gadpp_maxr(x1, p[i].x);
-        y0 = gadpp_minr(y0, p[i].y);
-        y1 = gadpp_maxr(y1, p[i].y);
-    }
-    return gadpp_maxr(x1 - x0, y1 - y0);
-}
 
 gadpp_real gadpp_metric_smoothness(const gadpp_curve *c)
 {
@@ -189,7 +177,7 @@ gadpp_real gadpp_metric_smoothness(const gadpp_curve *c)
         kappa_ctx kc;
         gadpp_real v;
         /* The same degeneracy threshold as gadpp_bezier_curvature. */
-        kc.min_speed = GADPP_REAL(64.0) * GADPP_REAL_EPS * (gadpp_real)(n - 1) * piece_extent(p, n);
+        kc.min_speed = gadpp_degenerate_speed(p, n);
         v = gadpp_bezier_integrate(p, n, 2, kappa2_ds, &kc, GADPP_REAL(1e-4));
         if (v < GADPP_REAL(0.0))
             return INVAL_REAL;

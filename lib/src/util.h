@@ -67,4 +67,21 @@ static inline gadpp_vec2 gadpp_v2_lerp(gadpp_vec2 a, gadpp_vec2 b, gadpp_real t)
     return gadpp_v2(s * a.x + t * b.x, s * a.y + t * b.y);
 }
 
+/* Speed |x'(t)| below which a Bezier piece counts as degenerate (its
+ * curvature taken as 0): the rounding noise of a control polygon of this
+ * extent. One definition, so bezier.c's curvature and metrics.c's
+ * smoothness agree on what is degenerate. */
+static inline gadpp_real gadpp_degenerate_speed(const gadpp_vec2 *p, int n)
+{
+    gadpp_real x0 = p[0].x, x1 = p[0].x, y0 = p[0].y, y1 = p[0].y;
+    int i;
+    for (i = 1; i < n; i++) {
+        x0 = gadpp_minr(x0, p[i].x);
+        x1 = gadpp_maxr(x1, p[i].x);
+        y0 = gadpp_minr(y0, p[i].y);
+        y1 = gadpp_maxr(y1, p[i].y);
+    }
+    return GADPP_REAL(64.0) * GADPP_REAL_EPS * (gadpp_real)(n - 1) * gadpp_maxr(x1 - x0, y1 - y0);
+}
+
 #endif /* GADPP_UTIL_H */
