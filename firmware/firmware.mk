@@ -38,7 +38,8 @@ $(BIN)/gadpp-field: $(BUILD)/host/firmware/host/field_main.o $(HOSTLIB) $(LIB_HO
 	$(CC) -o $@ $^ -lm
 
 # Decodes what the Cortex-M4F build sent on its UART (test-fw-qemu).
-$(BIN)/gadpp-fw-uartdump: $(BUILD)/host/firmware/host/uartdump_main.o $(FW_LIB) $(LIB_HOST) $(MSGS_LIB)
+$(BIN)/gadpp-fw-uartdump: $(BUILD)/host/firmware/host/uartdump_main.o $(FW_LIB) $(HOSTLIB) $(LIB_HOST) \
+                          $(MSGS_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ $(LCM_LIBS) -lm
 

@@ -5,17 +5,26 @@
  * frames and encoded messages are byte-compatible with the host's.
  *
  *   gadpp-fw-uartdump FILE [--expect-head] [--expect-appeared N]
- *   gadpp-fw-uartdump --feed FILE
+ *                          [--key KEYFILE | --expect-unsigned]
+ *   gadpp-fw-uartdump --feed FILE [--key KEYFILE --other-key KEYFILE2]
  *
  * Prints a count per kind of message. Exit 0 when every frame had a good
  * CRC, every payload decoded, and (--expect-head) heartbeats, reports and a
  * snapshot alert from a head were among them, and (--expect-appeared) at
- * least N APPEARED events were alerted; 1 otherwise.
+ * least N APPEARED events were alerted, and (--key) every radio frame's MAC
+ * verified under the key with gadpp_auth_verify, as a host receiver checks
+ * it, or (--expect-unsigned) every radio frame's mac was all zero, as an
+ * unkeyed node sends; 1 otherwise.
  *
  * --feed writes what the board's UART receives (tests/sim/firmware_qemu.sh
- * points it at QEMU's pipe): at once, a peer's heartbeat, the same bytes
- * again (a replay), a frame with a broken CRC and 20 junk bytes; 1 s later,
- * a sensor frame with two obstacles in range of the node at (2.5, 2.5).
+ * points it at QEMU's pipe): at once, a peer's heartbeat (seq 1), the same
+ * bytes again (a replay), a frame with a broken CRC, 20 junk bytes, the
+ * peer's heartbeat seq 2 with one bit of its x flipped after signing (the
+ * frame's CRC is good) and its heartbeat seq 3 signed under the other key;
+ * 1 s later, a sensor frame with two obstacles in range of the node at
+ * (2.5, 2.5). The heartbeats are signed under --key when given, else sent
+ * with mac zero. A keyed node counts the last two heartbeats as auth
+ * failures; an unkeyed one takes all three.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,6 +33,8 @@
 
 #include <fw/frame.h>
 #include <fw/wire.h>
+#include <gadpp/auth.h>
+#include <gadpp_host/keyfile.h>
 #include "gadpp_alert_t.h"
 
 static fw_frame_decoder dec;
@@ -39,26 +50,53 @@ static void put_f32(uint8_t *p, float v)
     p[3] = (uint8_t)(u >> 24);
 }
 
-static int feed(const char *path)
+/* The last byte of heartbeat_t.x (big-endian double): hash 8, header 46,
+ * node_id 4, cluster_id 4, role 1, head_id 4, then x. Flipping its low bit
+ * moves x by one ulp, so the message stays valid and only its MAC fails. */
+#define HB_X_LAST_BYTE (8 + 46 + 4 + 4 + 1 + 4 + 7)
+
+/* Encodes the peer's heartbeat number seq, signs it under k (mac zero when
+ * k is NULL), flips one bit when asked, frames it into fr. */
+static int peer_heartbeat(uint8_t *fr, size_t cap, int64_t seq, const gadpp_auth_key *k, int flip)
+{
+    static uint8_t msg[FW_RADIO_MTU];
+    fw_wire_hdr h = {7, 0, 1000, 77};
+    int n;
+    h.seq = seq;
+    h.utime = 1000 * seq;
+    n = fw_wire_encode_heartbeat(msg, sizeof msg, &h, 0, GADPP_HEARTBEAT_T_ROLE_MEMBER, 0, 7.5f, 2.5f, 0);
+    if (n <= HB_X_LAST_BYTE || (k && gadpp_auth_sign(k, msg, (size_t)n) != 0))
+        return -1;
+    if (flip)
+        msg[HB_X_LAST_BYTE] ^= 0x01;
+    return fw_frame_encode(fr, cap, FW_CHAN_HEARTBEAT, msg, (size_t)n);
+}
+
+static int feed(const char *path, const gadpp_auth_key *key, const gadpp_auth_key *other)
 {
     static uint8_t msg[FW_RADIO_MTU], fr[FW_RADIO_MTU + FW_FRAME_OVERHEAD];
     static const float obs[2][3] = {{4.0f, 3.0f, 0.5f}, {1.0f, 5.0f, 0.3f}};
-    fw_wire_hdr h = {7, 1, 1000, 77};
     struct timespec one = {1, 0};
     FILE *f = fopen(path, "wb");
-    int n, k, i;
+    int k, i;
     if (!f) {
         fprintf(stderr, "gadpp-fw-uartdump: cannot open %s\n", path);
         return 2;
     }
-    n = fw_wire_encode_heartbeat(msg, sizeof msg, &h, 0, GADPP_HEARTBEAT_T_ROLE_MEMBER, 0, 7.5f, 2.5f, 0);
-    k = fw_frame_encode(fr, sizeof fr, FW_CHAN_HEARTBEAT, msg, (size_t)n);
+    if ((k = peer_heartbeat(fr, sizeof fr, 1, key, 0)) < 0)
+        goto fail;
     fwrite(fr, 1, (size_t)k, f);
     fwrite(fr, 1, (size_t)k, f);        /* replayed */
     fr[k - 1] ^= 0x5a;                  /* CRC broken */
     fwrite(fr, 1, (size_t)k, f);
     for (i = 0; i < 20; i++)
         fputc(i == 3 ? 0x7e : 0x33, f); /* junk, with a false start inside */
+    if ((k = peer_heartbeat(fr, sizeof fr, 2, key, 1)) < 0)
+        goto fail;
+    fwrite(fr, 1, (size_t)k, f);        /* one bit flipped after signing */
+    if ((k = peer_heartbeat(fr, sizeof fr, 3, other, 0)) < 0)
+        goto fail;
+    fwrite(fr, 1, (size_t)k, f);        /* signed under another key */
     fflush(f);
     nanosleep(&one, NULL);
     msg[0] = 2;
@@ -71,36 +109,107 @@ static int feed(const char *path)
     fwrite(fr, 1, (size_t)k, f);
     fclose(f);
     return 0;
+fail:
+    fprintf(stderr, "gadpp-fw-uartdump: cannot build the peer's heartbeat\n");
+    fclose(f);
+    return 2;
 }
+
+static int load_key(const char *path, gadpp_auth_key *k)
+{
+    char err[512];
+    if (gadpp_keyfile_load(path, k, err, sizeof err) != 0) {
+        fprintf(stderr, "gadpp-fw-uartdump: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* 1 when the message's mac[16] is all zero: what an unkeyed sender leaves. */
+static int mac_is_zero(const uint8_t *msg, size_t len)
+{
+    size_t i;
+    if (len < GADPP_AUTH_MIN_MSG)
+        return 0;
+    for (i = 0; i < GADPP_AUTH_MAC_LEN; i++)
+        if (msg[GADPP_AUTH_MAC_OFFSET + i])
+            return 0;
+    return 1;
+}
+
+static gadpp_auth_key key, other_key;
 
 int main(int argc, char **argv)
 {
     FILE *f;
-    int c, i, expect_head = 0;
+    int c, i, expect_head = 0, expect_unsigned = 0;
+    const char *key_path = NULL, *other_path = NULL;
     long expect_appeared = 0, appeared = 0;
     long reports = 0, heartbeats = 0, head_beats = 0, alerts = 0, snapshots = 0, bad = 0, other = 0;
+    long mac_ok = 0, mac_bad = 0, unsigned_frames = 0;
 
-    if (argc == 3 && !strcmp(argv[1], "--feed"))
-        return feed(argv[2]);
+    if (argc >= 3 && !strcmp(argv[1], "--feed")) {
+        for (i = 3; i < argc; i++) {
+            if (!strcmp(argv[i], "--key") && i + 1 < argc)
+                key_path = argv[++i];
+            else if (!strcmp(argv[i], "--other-key") && i + 1 < argc)
+                other_path = argv[++i];
+            else {
+                fprintf(stderr, "gadpp-fw-uartdump: unknown --feed option %s\n", argv[i]);
+                return 2;
+            }
+        }
+        if (!key_path != !other_path) {
+            fprintf(stderr, "gadpp-fw-uartdump: --feed takes both --key and --other-key, or neither\n");
+            return 2;
+        }
+        if (key_path && (load_key(key_path, &key) || load_key(other_path, &other_key)))
+            return 2;
+        return feed(argv[2], key_path ? &key : NULL, key_path ? &other_key : NULL);
+    }
     for (i = 2; i < argc; i++) {
         if (!strcmp(argv[i], "--expect-head"))
             expect_head = 1;
         else if (!strcmp(argv[i], "--expect-appeared") && i + 1 < argc)
             expect_appeared = strtol(argv[++i], NULL, 10);
+        else if (!strcmp(argv[i], "--key") && i + 1 < argc)
+            key_path = argv[++i];
+        else if (!strcmp(argv[i], "--expect-unsigned"))
+            expect_unsigned = 1;
         else {
             fprintf(stderr, "gadpp-fw-uartdump: unknown option %s\n", argv[i]);
             return 2;
         }
     }
     if (argc < 2 || !(f = fopen(argv[1], "rb"))) {
-        fprintf(stderr, "usage: gadpp-fw-uartdump FILE [--expect-head] (cannot open %s)\n",
+        fprintf(stderr, "usage: gadpp-fw-uartdump FILE [--expect-head] [--expect-appeared N] "
+                "[--key KEYFILE | --expect-unsigned] (cannot open %s)\n",
                 argc > 1 ? argv[1] : "(none)");
+        return 2;
+    }
+    if (key_path && expect_unsigned) {
+        fprintf(stderr, "gadpp-fw-uartdump: --key and --expect-unsigned exclude each other\n");
+        fclose(f);
+        return 2;
+    }
+    if (key_path && load_key(key_path, &key)) {
+        fclose(f);
         return 2;
     }
     fw_frame_reset(&dec);
     while ((c = fgetc(f)) != EOF) {
         if (!fw_frame_feed(&dec, (uint8_t)c))
             continue;
+        if (dec.tag == FW_CHAN_REPORT || dec.tag == FW_CHAN_HEARTBEAT || dec.tag == FW_CHAN_ALERT) {
+            /* the bytes exactly as received, before decoding, as hal_host.c */
+            if (key_path) {
+                if (gadpp_auth_verify(&key, dec.buf, dec.len) == 0)
+                    mac_ok++;
+                else
+                    mac_bad++;
+            }
+            unsigned_frames += mac_is_zero(dec.buf, dec.len);
+        }
         if (dec.tag == FW_CHAN_REPORT) {
             gadpp_report_t r;
             if (fw_wire_decode_report(dec.buf, dec.len, &r, dets, FW_DET_MAX) == FW_WIRE_OK)
@@ -135,7 +244,15 @@ int main(int argc, char **argv)
            "(%ld as head), %ld alerts (%ld snapshots, %ld APPEARED events), %ld undecodable, %ld other\n",
            (unsigned long)dec.frames, (unsigned long)dec.crc_errors, (unsigned long)dec.junk_bytes,
            reports, heartbeats, head_beats, alerts, snapshots, appeared, bad, other);
+    printf("gadpp-fw-uartdump: %ld radio frames with mac all zero (unsigned)", unsigned_frames);
+    if (key_path)
+        printf("; under %s: %ld MACs verify, %ld fail", key_path, mac_ok, mac_bad);
+    printf("\n");
     if (dec.crc_errors || dec.junk_bytes || bad || other || !dec.frames)
+        return 1;
+    if (key_path && (mac_bad || !mac_ok))
+        return 1;
+    if (expect_unsigned && unsigned_frames != reports + heartbeats + alerts)
         return 1;
     if (expect_head && (!reports || !head_beats || !snapshots))
         return 1;

@@ -3,8 +3,10 @@
 # with the port's startup and linker script (lib/port/cortex-m4).
 #
 #   make cross            builds gadpp-node.elf and prints its flash and RAM
-#   make test-fw-qemu     runs it under QEMU for 2.5 s of board time, feeding
-#                         and decoding its UART0 on the host
+#   make test-fw-qemu     runs it under QEMU for 2.5 s of board time, keyed
+#                         and unkeyed, feeding its UART0 and decoding and
+#                         verifying what it sends on the host
+#   gadpp-fw-keypage      (host) writes the key page image from a key file
 #
 # LCM on the target: lcm-gen -c --c-no-pubsub output and lcm_coretypes.h,
 # copied from the installed package into the build folder at build time
@@ -41,6 +43,7 @@ $(BUILD)/cortex-m4/fwgen/%.o: $(FW_M4_STAMP)
 FW_M4_LOGIC := $(patsubst %.c,$(BUILD)/cortex-m4/%.o,$(FW_SRCS))
 FW_M4_OBJS := $(FW_M4_LOGIC) \
               $(BUILD)/cortex-m4/firmware/m4/hal_m4.o $(BUILD)/cortex-m4/firmware/m4/main_m4.o \
+              $(BUILD)/cortex-m4/firmware/m4/keypage.o \
               $(patsubst %,$(BUILD)/cortex-m4/fwgen/gadpp_%_t.o,$(FW_M4_TYPES))
 
 $(FW_M4_ELF): $(FW_M4_OBJS) $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LD)
@@ -59,9 +62,21 @@ fw-m4-size: $(FW_M4_ELF)
 	  0x$$(arm-none-eabi-nm -S $(FW_M4_ELF) | awk '$$4 == "node" {print $$2}')
 CROSS_TARGETS += fw-m4-size
 
+# Provisioning on the host: the key page image for QEMU's -device loader (or
+# a flash programmer), from a gadpp-keygen key file. The record layout is
+# keypage.c, the same object the board reads it with.
+FW_KEYPAGE_BIN := $(BIN)/gadpp-fw-keypage
+$(FW_KEYPAGE_BIN): $(BUILD)/host/firmware/m4/keypage_main.o $(BUILD)/host/firmware/m4/keypage.o \
+                   $(HOSTLIB) $(LIB_HOST)
+	@mkdir -p $(@D)
+	$(CC) -o $@ $^
+ALL_TARGETS += $(FW_KEYPAGE_BIN)
+
 # The board's HAL end to end under QEMU: tests/sim/firmware_qemu.sh feeds
-# UART0 through a pipe (a peer's heartbeat, a replay, a bad CRC, junk, then
-# a sensor frame) and decodes every frame the firmware sent, on the host.
-test-fw-qemu: $(FW_M4_ELF) $(BIN)/gadpp-fw-uartdump
-	timeout 60 tests/sim/firmware_qemu.sh $(FW_M4_ELF)
+# UART0 through a pipe (a peer's signed heartbeat, a replay, a bad CRC,
+# junk, a frame with one bit flipped, one signed under another key, then a
+# sensor frame), verifies every frame the firmware sent on the host, and
+# runs the node keyed, unkeyed and with a damaged key page.
+test-fw-qemu: $(FW_M4_ELF) $(BIN)/gadpp-fw-uartdump $(FW_KEYPAGE_BIN) $(BIN)/gadpp-keygen
+	timeout 90 tests/sim/firmware_qemu.sh $(FW_M4_ELF)
 TEST_STEPS += test-fw-qemu

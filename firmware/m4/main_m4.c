@@ -5,7 +5,9 @@
  * Under QEMU (FW_M4_RUN_US > 0) it runs for that much board time, then
  * prints its counters through semihosting and exits with 0 when it elected
  * itself head of its (otherwise empty) cluster and sent without error; on a
- * board (FW_M4_RUN_US = 0) the loop never returns.
+ * board (FW_M4_RUN_US = 0) the loop never returns. It says at boot whether
+ * it authenticates (a key in the key page, hal_m4.h) and exits with 4,
+ * before running, when the key page is damaged.
  */
 #include <stdio.h>
 #include <fw/node.h>
@@ -20,10 +22,18 @@ static fw_node node;
 int main(void)
 {
     fw_hal hal;
-    uint32_t crc, over, junk;
-    int rc;
+    uint32_t crc, over, junk, auth_failed;
+    int rc, keyed;
 
-    fw_m4_hal_init(&hal, FW_M4_RUN_US);
+    if (fw_m4_hal_init(&hal, FW_M4_RUN_US) < 0) {
+        printf("fw-m4: key page at 0x%08lx is damaged (marker set, record bad): not running\n",
+               (unsigned long)FW_M4_KEY_ADDR);
+        return 4;
+    }
+    keyed = fw_m4_auth_stats(&auth_failed);
+    printf(keyed ? "fw-m4: auth on: key from the key page; frames signed, MACs verified\n"
+                 : "fw-m4: auth off: no key in the key page; frames sent unsigned, none verified "
+                   "(as gadpp-node without --key)\n");
     if ((rc = fw_node_init(&node, &hal)) < 0) {
         printf("fw-m4: init failed: %d\n", rc);
         return 2;
@@ -39,6 +49,7 @@ int main(void)
     }
     rc = fw_node_run(&node);
     fw_m4_frame_stats(&crc, &over, &junk);
+    fw_m4_auth_stats(&auth_failed);
     printf("fw-m4: node %d cluster %d boot %lu state %d term %ld rc %d\n", (int)node.me.id,
            (int)node.me.cluster, (unsigned long)node.cfg.boot_count, (int)node.state,
            (long)node.head_term, rc);
@@ -46,9 +57,10 @@ int main(void)
            (unsigned long)node.stats.tx_ok, (unsigned long)node.stats.tx_errors,
            (unsigned long)node.stats.reports, (unsigned long)node.stats.detections,
            (unsigned long)node.stats.alerts, (unsigned long)node.stats.snapshots);
-    printf("fw-m4: rx_ok %lu rx_replayed %lu rx_malformed %lu uart crc_errors %lu oversize %lu "
-           "junk %lu\n", (unsigned long)node.stats.rx_ok, (unsigned long)node.stats.rx_replayed,
-           (unsigned long)node.stats.rx_malformed, (unsigned long)crc, (unsigned long)over,
+    printf("fw-m4: rx_ok %lu rx_replayed %lu rx_malformed %lu auth_failed %lu uart crc_errors %lu "
+           "oversize %lu junk %lu\n", (unsigned long)node.stats.rx_ok,
+           (unsigned long)node.stats.rx_replayed, (unsigned long)node.stats.rx_malformed,
+           (unsigned long)auth_failed, (unsigned long)crc, (unsigned long)over,
            (unsigned long)junk);
     return rc == 0 && node.state == FW_STATE_HEAD && node.stats.tx_errors == 0 &&
                    node.stats.tx_ok > 0 ? 0 : 1;
