@@ -11,6 +11,10 @@ $(HOSTLIB): $(patsubst %.c,$(BUILD)/host/%.o,$(HOST_SRCS))
 $(HOSTLIB_SAN): $(patsubst %.c,$(BUILD)/san/%.o,$(HOST_SRCS))
 	@mkdir -p $(@D); rm -f $@; ar rcs $@ $^
 
+# msg_wire.c checks bytes against the generated LCM types' fingerprints:
+# it includes their headers, and whatever links it also links $(MSGS_LIB).
+$(BUILD)/host/host/src/msg_wire.o $(BUILD)/san/host/src/msg_wire.o: | $(MSGS_STAMP)
+
 ALL_TARGETS += $(HOSTLIB)
 
 # Fuzzing (make fuzz): libFuzzer harnesses for every loader, built with clang
@@ -23,9 +27,11 @@ HOST_FUZZ_FLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g -fsanitize=fuzzer,a
                    -fno-sanitize-recover=undefined $(REAL_DEF) -Ilib/include -Ihost/include \
                    -DGADPP_FUZZ_MAPDIR='"$(CURDIR)/tests/data/maps"'
 
-$(BUILD)/fuzz/fuzz_%: host/fuzz/fuzz_%.c $(HOST_SRCS) $(LIB_SRCS)
+# The loaders need no LCM: msg_wire.c (the generated code's fingerprints) stays out.
+HOST_FUZZ_SRCS := $(filter-out host/src/msg_wire.c,$(HOST_SRCS))
+$(BUILD)/fuzz/fuzz_%: host/fuzz/fuzz_%.c $(HOST_FUZZ_SRCS) $(LIB_SRCS)
 	@mkdir -p $(@D)
-	clang $(HOST_FUZZ_FLAGS) -o $@ $< $(HOST_SRCS) $(LIB_SRCS) -lm
+	clang $(HOST_FUZZ_FLAGS) -o $@ $< $(HOST_FUZZ_SRCS) $(LIB_SRCS) -lm
 
 # Seeds: map files get the format byte the harness expects in front.
 .PHONY: fuzz-host
