@@ -50,6 +50,11 @@ $(FW_M4_ELF): $(FW_M4_OBJS) $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LD)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(ARM_ARCH) -o $@ $(FW_M4_OBJS) $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LDFLAGS) \
 	  -Wl,--defsym=__stack_size=8192
+	@# the port's linker script gives the image all 4 MiB: it must stop short
+	@# of the key page (keypage.h), below which the config page also lies
+	@flash=$$($(ARM_SIZE) $@ | tail -n 1 | awk '{print $$1 + $$2}'); \
+	  if [ $$flash -gt $$((0x003FE000)) ]; then \
+	    echo "$@: $$flash B of flash reach the key page at 0x003FE000"; rm -f $@; exit 1; fi
 
 .PHONY: fw-m4-size test-fw-qemu
 fw-m4-size: $(FW_M4_ELF)
