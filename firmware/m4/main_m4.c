@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <fw/node.h>
 #include "hal_m4.h"
+#include "port.h"
 
 #ifndef FW_M4_RUN_US
 #define FW_M4_RUN_US 0
@@ -25,6 +26,8 @@ int main(void)
     uint32_t crc, over, junk, auth_failed;
     int rc, keyed;
 
+    /* the stack meter: the 8 KiB thread stack must hold the MACs' SHA-256 too */
+    gadpp_port_stack_paint();
     if (fw_m4_hal_init(&hal, FW_M4_RUN_US) < 0) {
         printf("fw-m4: key page at 0x%08lx is damaged (marker set, record bad): not running\n",
                (unsigned long)FW_M4_KEY_ADDR);
@@ -62,6 +65,8 @@ int main(void)
            (unsigned long)node.stats.rx_replayed, (unsigned long)node.stats.rx_malformed,
            (unsigned long)auth_failed, (unsigned long)crc, (unsigned long)over,
            (unsigned long)junk);
+    printf("fw-m4: stack depth %lu of %lu B\n", (unsigned long)gadpp_port_stack_depth(),
+           (unsigned long)gadpp_port_stack_size());
     return rc == 0 && node.state == FW_STATE_HEAD && node.stats.tx_errors == 0 &&
                    node.stats.tx_ok > 0 ? 0 : 1;
 }
