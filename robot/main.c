@@ -4,7 +4,7 @@
  *   gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]
  *               [--speedup K] [--epoch-us US] [--safety-off] [--quiet]
  *               [--straight] [--free-run] [--safety-margin M] [--safety-spread V]
- *               [--key FILE]
+ *               [--key FILE] [--path-timeout S]
  *
  * Steps the world at a fixed 60 Hz of simulation time, paced to the shared
  * clock (simclock.h: GADPP_EPOCH_US / GADPP_SPEEDUP, or the flags), takes
@@ -17,6 +17,11 @@
  * before any base station speaks; --free-run steps as fast as it can
  * instead of following the clock (with --lcm-url memq:// and --straight,
  * a benchmark of the world that needs no network).
+ *
+ * --path-timeout S: hold when no fresh path message (a new plan, or the
+ * plan in use re-sent by the base station) has come for S simulation
+ * seconds (default ROBOT_PATH_TIMEOUT_S; 0 turns it off, and --straight,
+ * which has no base station behind it, starts with it off).
  *
  * With a deployment key (--key FILE, else $GADPP_KEY_FILE) a path must carry
  * the base station's MAC (else it is refused as "auth") and the robot's
@@ -71,9 +76,10 @@ typedef struct app {
 static void on_path(const lcm_recv_buf_t *rb, const char *chan, void *user)
 {
     app *a = user;
+    long refreshed = a->sim.n_refreshed;
     robot_path_verdict v = robot_sim_offer_bytes(&a->sim, rb->data, rb->data_size);
     (void)chan;
-    if (!a->quiet)
+    if (!a->quiet && a->sim.n_refreshed == refreshed)
         fprintf(stderr, "gadpp-robot: t=%.2f path plan %lld: %s%s%s\n",
                 robot_world_time(a->sim.world), (long long)a->sim.acc.msg_plan,
                 robot_path_verdict_name(v), v == ROBOT_PATH_OK ? "" : ": ",
@@ -155,7 +161,7 @@ static void usage(FILE *f)
     fprintf(f, "usage: gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]\n"
                "                   [--speedup K] [--epoch-us US] [--safety-off] [--quiet]\n"
                "                   [--straight] [--free-run] [--safety-margin M] [--safety-spread V]\n"
-               "                   [--key FILE]\n");
+               "                   [--key FILE] [--path-timeout S]\n");
 }
 
 static int parse_double(const char *opt, const char *s, double *out)
@@ -175,7 +181,7 @@ int main(int argc, char **argv)
     static app a; /* large (truth buffers): static, not on the stack */
     const char *scn_path = NULL, *url = NULL, *summary = NULL, *key_path = NULL;
     static gadpp_auth_key key;
-    double speedup = 0, epoch = -1, margin = 0, spread = 0;
+    double speedup = 0, epoch = -1, margin = 0, spread = 0, path_timeout = -1;
     int safety_off = 0, straight = 0, free_run = 0, i, rc = 1;
     char err[512];
     gadpp_scenario scn;
@@ -231,6 +237,12 @@ int main(int argc, char **argv)
             }
             if (spread == 0)
                 spread = -1; /* the world's "none" */
+        } else if (!strcmp(o, "--path-timeout")) {
+            if (parse_double(o, argv[++i], &path_timeout) < 0 || path_timeout < 0 ||
+                path_timeout > 1e6) {
+                fprintf(stderr, "gadpp-robot: --path-timeout must be >= 0 seconds (0: none)\n");
+                return 2;
+            }
         } else if (!strcmp(o, "--epoch-us")) {
             if (parse_double(o, argv[++i], &epoch) < 0 || epoch < 0) {
                 fprintf(stderr, "gadpp-robot: --epoch-us must be wall-clock microseconds\n");
@@ -274,6 +286,7 @@ int main(int argc, char **argv)
     opt.world.safety_off = safety_off;
     opt.world.safety_margin = margin;
     opt.world.safety_spread = spread;
+    opt.path_timeout = path_timeout >= 0 ? path_timeout : straight ? 0 : ROBOT_PATH_TIMEOUT_S;
     /* The run starts now on the shared clock (a launcher may have set the
      * epoch a little earlier); scripted obstacles are placed for that time. */
     opt.t0 = fmax(0.0, (double)gadpp_simclock_now_us(&clk) / 1e6);
@@ -336,8 +349,12 @@ int main(int argc, char **argv)
         struct timeval tv;
 
         while (!a.sim.done && robot_world_time(a.sim.world) + dt <= now && n < MAX_CATCHUP) {
+            int was_stale = a.sim.stale;
             robot_sim_step(&a.sim);
             n++;
+            if (!a.quiet && a.sim.stale != was_stale)
+                fprintf(stderr, "gadpp-robot: t=%.2f %s\n", robot_world_time(a.sim.world),
+                        a.sim.stale ? "no fresh path: holding" : "fresh path: driving on");
             if (a.sim.steps % state_every == 0)
                 publish_state(&a);
             if (a.sim.steps % truth_every == 0)

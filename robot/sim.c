@@ -97,6 +97,12 @@ int robot_sim_init(robot_sim *m, const gadpp_scenario *s, const robot_sim_option
         opt.accept.field_y1 = s->map.origin_y + s->map.height;
     }
     m->traj_step = opt.traj_step > 0 ? opt.traj_step : 0.2;
+    if (!(opt.path_timeout >= 0) || opt.path_timeout > 1e6) {
+        snprintf(err, errlen, "path_timeout = %g s, expected 0 (none) or a positive number of seconds",
+                 opt.path_timeout);
+        return -1;
+    }
+    m->path_timeout = opt.path_timeout;
     if (robot_ctrl_init(&m->ctrl, &opt.ctrl, err, errlen) < 0)
         return -1;
     if (robot_accept_init(&m->acc, &opt.accept, err, errlen) < 0) {
@@ -157,6 +163,18 @@ robot_path_verdict robot_sim_offer_bytes(robot_sim *m, const void *buf, size_t l
         if (!m->done)
             m->status = GADPP_ROBOT_STATE_T_STATUS_DRIVING;
     }
+    /* A duplicate got past the MAC, the sender and the seq rules: it is the
+     * base station re-sending the plan in use, i.e. alive and still behind
+     * it. Only the robot's own plan keeps it fresh this way. */
+    if (v == ROBOT_PATH_OK || (v == ROBOT_PATH_DUPLICATE && m->ctrl.plan_id == m->acc.msg_plan)) {
+        m->last_fresh_t = robot_world_time(m->world);
+        if (v == ROBOT_PATH_DUPLICATE) {
+            /* Counted as a refresh, not as a rejected message. */
+            m->acc.counts[ROBOT_PATH_DUPLICATE]--;
+            m->n_refreshed++;
+            return v; /* not an event: it comes several times a second */
+        }
+    }
     if (m->n_events < ROBOT_SIM_MAX_EVENTS) {
         robot_path_event *e = &m->events[m->n_events++];
         e->t = robot_world_time(m->world);
@@ -178,6 +196,18 @@ void robot_sim_step(robot_sim *m)
     if (m->done)
         return;
     cap = robot_world_speed_cap(m->world, &m->hazard);
+    /* A stale path: hold, but let the safety rule still back off or dash
+     * out of a mover's way (ESCAPE drives on along the path at full speed:
+     * the last plan is still the best guess of where free space is). */
+    {
+        int stale = m->path_timeout > 0 && m->ctrl.plan_id >= 0 &&
+                    robot_world_time(m->world) - m->last_fresh_t > m->path_timeout;
+        if (stale && !m->stale)
+            m->n_stale++;
+        m->stale = stale;
+        if (stale && cap > 0 && m->hazard != ROBOT_HAZARD_ESCAPE)
+            cap = 0;
+    }
     p = robot_world_pose(m->world);
     /* While backing off (or coming back from it) the controller holds at 0. */
     c = robot_ctrl_update(&m->ctrl, p, cap < 0 || m->v_rev < 0 ? 0.0 : cap, dt);
@@ -233,6 +263,10 @@ void robot_sim_step(robot_sim *m)
         }
     } else if (c.state == ROBOT_CTRL_NO_PATH) {
         m->status = GADPP_ROBOT_STATE_T_STATUS_WAITING;
+    } else if (m->stale && m->hazard != ROBOT_HAZARD_ESCAPE) {
+        m->status = GADPP_ROBOT_STATE_T_STATUS_HOLDING;
+        m->hold_s += dt;
+        m->hold_stale_s += dt;
     } else if (m->hazard == ROBOT_HAZARD_MOVING || m->hazard == ROBOT_HAZARD_BACKOFF ||
                (m->hazard == ROBOT_HAZARD_STATIC && cap < SIM_HOLD_SPEED)) {
         m->status = GADPP_ROBOT_STATE_T_STATUS_HOLDING;
@@ -368,7 +402,8 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
     }
     fprintf(f, "],\n");
     fprintf(f, "  \"paths_received\": %ld,\n  \"paths_used\": %ld,\n  \"paths_rejected\": %ld,\n",
-            robot_accept_total(&m->acc), m->n_plans_used, robot_accept_rejected(&m->acc));
+            robot_accept_total(&m->acc) + m->n_refreshed, m->n_plans_used,
+            robot_accept_rejected(&m->acc));
     fprintf(f, "  \"rejected_by\": {");
     for (i = 1, first = 1; i < ROBOT_PATH_N_VERDICTS; i++) {
         if (!m->acc.counts[i])
@@ -400,6 +435,9 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
             m->heading_jump_max, m->hold_s);
     fprintf(f, "  \"holding_moving_s\": %.3f,\n  \"holding_static_s\": %.3f,\n"
             "  \"holding_path_end_s\": %.3f,\n", m->hold_moving_s, m->hold_static_s, m->hold_end_s);
+    fprintf(f, "  \"path_timeout_s\": %.3f,\n  \"holding_stale_s\": %.3f,\n  \"stale_episodes\": %ld,\n"
+            "  \"paths_refreshed\": %ld,\n", m->path_timeout, m->hold_stale_s, m->n_stale,
+            m->n_refreshed);
     fprintf(f, "  \"escape_s\": %.3f,\n  \"backoff_s\": %.3f,\n",
             (double)m->n_escape * robot_world_dt(m->world),
             (double)m->n_backoff * robot_world_dt(m->world));

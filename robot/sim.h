@@ -4,9 +4,17 @@
  * and the clock; the tests feed it encoded messages and step it directly.
  *
  * Status (robot_state_t.STATUS_*): WAITING until a path is accepted,
- * DRIVING, HOLDING while the safety rule stops the robot or it stands at
- * the end of a path that is not the goal, ARRIVED within goal_tol of the
- * scenario's goal, STOPPED when the run was ended (timeout, signal).
+ * DRIVING, HOLDING while the safety rule stops the robot, it stands at
+ * the end of a path that is not the goal, or its path went stale, ARRIVED
+ * within goal_tol of the scenario's goal, STOPPED when the run was ended
+ * (timeout, signal).
+ *
+ * Stale path: the base station re-sends the plan in use every fraction of
+ * a second (same plan_id, newer seq, signed), so silence means it is gone
+ * or cut off, and the world it planned in is getting old. With a
+ * path_timeout, a robot that has heard neither a new plan nor its plan
+ * re-sent for that long holds where it is (the safety rule may still back
+ * off or dash out of a mover's way) until a fresh message comes.
  *
  * Not thread-safe; one per process. Owns the world and its buffers, keeps a
  * pointer to the scenario.
@@ -28,6 +36,10 @@
 #include "world.h"
 
 #define ROBOT_SIM_MAX_EVENTS 256
+/// gadpp-robot's default path_timeout, sim seconds: five of the base
+/// station's refresh periods (BS_PATH_REFRESH_S, 0.5 s), so that losing
+/// four refreshes in a row (0.2^4 = 0.16 % at 20 % loss) is not a hold.
+#define ROBOT_PATH_TIMEOUT_S 2.5
 /// Published states remembered for based_on_robot_seq (12.8 s at 20 Hz).
 #define ROBOT_SIM_STATE_RING 256
 
@@ -47,6 +59,10 @@ typedef struct robot_sim_options {
     robot_accept_config accept; ///< field defaults to the map's extent
     double traj_step;           ///< trajectory decimation, metres [0.2]
     double t0;                  ///< sim time the run starts at, seconds
+    /// Sim seconds without a fresh path message (a new plan accepted, or
+    /// the plan in use re-sent with a newer seq) before the robot holds
+    /// [0: no limit, for a sender that sends each path once].
+    double path_timeout;
 } robot_sim_options;
 
 typedef struct robot_sim {
@@ -68,6 +84,12 @@ typedef struct robot_sim {
     long err_n;
     double hold_s;
     double hold_moving_s, hold_static_s, hold_end_s; ///< holding_s by cause
+    double path_timeout;        ///< seconds, 0 = none (see robot_sim_options)
+    double last_fresh_t;        ///< sim time of the last fresh path message
+    int stale;                  ///< holding for a stale path now
+    long n_stale;               ///< times the path went stale
+    double hold_stale_s;        ///< time held for a stale path (part of holding_s)
+    long n_refreshed;           ///< re-sent copies of the plan in use
     double heading_jump_max;    ///< largest step change of the heading command, radians
     int prev_tracking;
     double prev_heading_cmd;

@@ -9,6 +9,9 @@
 #                  bending up over y = 12                         -> used mid-drive
 #   plan 1 seq 3   an older plan with a fresh seq                 -> stale, ignored
 #   plan 2 seq 2   the same message again                         -> replay, ignored
+# gadpp-path-send sends each path once (a base station re-sends the plan
+# in use), so this robot runs with --path-timeout 0; the stale-path hold
+# itself is tested in tests/unit/test_robot_world.c.
 # The robot must arrive with no collision, the summary must say all of the
 # above, and lcm-logger must have seen robot_state_t and ground_truth_t.
 # Then a robot that never gets a path is stopped with SIGTERM: it must
@@ -67,7 +70,7 @@ EOF
 lcm-logger -f --flush-interval=100 "$OUT/run.lcmlog" > "$OUT/logger.out" 2>&1 &
 pids+=($!)
 "$BIN/gadpp-robot" --scenario "$OUT/run.scn" --summary "$OUT/summary.json" \
-    --speedup 4 --lcm-url "$URL" > "$OUT/robot.out" 2>&1 &
+    --speedup 4 --path-timeout 0 --lcm-url "$URL" > "$OUT/robot.out" 2>&1 &
 robot=$!
 pids+=($robot)
 

@@ -175,6 +175,70 @@ static void test_follows_path_in_empty_world(void **state)
     robot_sim_free(&m);
 }
 
+/* A path that is not re-sent goes stale: after path_timeout the robot
+ * brakes to a stop and holds (status HOLDING, counted as a stale hold); the
+ * plan in use re-sent with a newer seq makes it fresh and the robot drives
+ * on; a replayed copy (old seq) does not. Without a timeout it never holds. */
+static void test_stale_path_holds_until_refreshed(void **state)
+{
+    gadpp_scenario s;
+    robot_sim m;
+    robot_sim_options o;
+    char err[300];
+    double x[2] = { 2, 18 }, y[2] = { 10, 10 }, v, w, x_held;
+    (void)state;
+    scn_open(&s, 20, 20, 2, 10, 18, 10);
+    memset(&o, 0, sizeof o);
+    o.path_timeout = -1;
+    assert_int_equal(robot_sim_init(&m, &s, &o, err, sizeof err), -1);
+    assert_non_null(strstr(err, "path_timeout"));
+    o.path_timeout = 1.0;
+    assert_int_equal(robot_sim_init(&m, &s, &o, err, sizeof err), 0);
+    assert_int_equal(offer(&m, 1, 1, x, y, 2), ROBOT_PATH_OK);
+    /* Fresh for 1 s: driving. */
+    while (robot_world_time(m.world) < 0.9)
+        robot_sim_step(&m);
+    assert_int_equal(m.status, GADPP_ROBOT_STATE_T_STATUS_DRIVING);
+    assert_false(m.stale);
+    /* Stale from 1 s: holding, and stopped within v^2 / 2a of braking. */
+    while (robot_world_time(m.world) < 4.0)
+        robot_sim_step(&m);
+    assert_true(m.stale);
+    assert_int_equal(m.status, GADPP_ROBOT_STATE_T_STATUS_HOLDING);
+    robot_world_velocity(m.world, &v, &w);
+    assert_true(fabs(v) < 0.01);
+    assert_int_equal(m.n_stale, 1);
+    assert_true(m.hold_stale_s > 1.5);
+    x_held = robot_world_pose(m.world).x;
+    assert_true(x_held > 2.3 && x_held < 6.0);
+    /* A replay of the first message is no sign of life. */
+    assert_int_equal(offer(&m, 1, 1, x, y, 2), ROBOT_PATH_REPLAY);
+    robot_sim_step(&m);
+    assert_true(m.stale);
+    assert_int_equal(m.n_events, 2);
+    /* The plan in use re-sent: fresh, counted as a refresh, not an event
+     * nor a rejection. */
+    assert_int_equal(offer(&m, 1, 2, x, y, 2), ROBOT_PATH_DUPLICATE);
+    assert_int_equal(m.n_refreshed, 1);
+    assert_int_equal(m.acc.counts[ROBOT_PATH_DUPLICATE], 0);
+    assert_int_equal(m.n_events, 2);
+    for (int i = 0; i < 30; i++)
+        robot_sim_step(&m);
+    assert_false(m.stale);
+    assert_int_equal(m.status, GADPP_ROBOT_STATE_T_STATUS_DRIVING);
+    assert_true(robot_world_pose(m.world).x > x_held);
+    robot_sim_free(&m);
+
+    /* path_timeout 0: the same single message carries the robot home. */
+    o.path_timeout = 0;
+    assert_int_equal(robot_sim_init(&m, &s, &o, err, sizeof err), 0);
+    assert_int_equal(offer(&m, 1, 1, x, y, 2), ROBOT_PATH_OK);
+    assert_true(run_until_done(&m, 30, NULL));
+    assert_true(robot_sim_success(&m));
+    assert_int_equal(m.n_stale, 0);
+    robot_sim_free(&m);
+}
+
 /* A box across the route. Safety off: the robot drives into it and the
  * contact is counted. Safety on: it stops short, holding, no contact. */
 static void box_run(int safety_off, int *collisions, double *x_end, int *holding)
@@ -863,6 +927,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_config_errors),
         cmocka_unit_test(test_follows_path_in_empty_world),
+        cmocka_unit_test(test_stale_path_holds_until_refreshed),
         cmocka_unit_test(test_forced_collision_is_counted),
         cmocka_unit_test(test_scripted_obstacles_on_time),
         cmocka_unit_test(test_hidden_obstacle_has_no_contact),
