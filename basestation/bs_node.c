@@ -44,6 +44,11 @@ int bs_node_init(bs_node *n, const bs_node_config *cfg, bs_publish_fn publish, v
         snprintf(err, errlen, "base station: goal (%g, %g) outside the map", cfg->goal_x, cfg->goal_y);
         return -1;
     }
+    if (!(cfg->refresh_s <= 3600)) {
+        snprintf(err, errlen, "base station: refresh period %g s, expected up to 3600 (0: default, "
+                 "< 0: never)", cfg->refresh_s);
+        return -1;
+    }
     n->cfg = *cfg;
     n->publish = publish;
     n->publish_ctx = publish_ctx;
@@ -203,7 +208,10 @@ int bs_node_on_heartbeat(bs_node *n, const void *data, int len)
     return 0;
 }
 
-static int publish_plan(bs_node *n, const bs_plan_out *o, int64_t now_us)
+/* A new plan (refresh = 0) takes the next plan id and the world's alert
+ * seqs as they are now; a refresh re-sends the plan in use exactly as it
+ * first went out, with only the header new. */
+static int publish_plan(bs_node *n, const bs_plan_out *o, int64_t now_us, int refresh)
 {
     gadpp_path_t msg;
     int32_t snd[BS_WORLD_MAX_CLUSTERS];
@@ -214,17 +222,27 @@ static int publish_plan(bs_node *n, const bs_plan_out *o, int64_t now_us)
     memset(&msg, 0, sizeof msg);
     msg.hdr.version = GADPP_HEADER_T_VERSION;
     msg.hdr.sender = GADPP_SENDER_BASESTATION;
-    msg.hdr.seq = ++n->seq;
     msg.hdr.utime = now_us;
     msg.hdr.boot_id = n->boot_id;
-    msg.plan_id = n->next_plan_id++;
-    msg.based_on_robot_seq = n->robot.hdr.seq;
-    msg.n_alerts = (int16_t)bs_world_alert_seqs(&n->world, snd, aseq, BS_WORLD_MAX_CLUSTERS);
+    if (refresh) {
+        msg.plan_id = n->cur_plan_id;
+        msg.based_on_robot_seq = n->cur_based_on_seq;
+        msg.n_alerts = (int16_t)n->cur_n_alerts;
+        memcpy(snd, n->cur_alert_sender, sizeof snd);
+        memcpy(aseq, n->cur_alert_seq, sizeof aseq);
+        msg.start_x = n->cur_start_x;
+        msg.start_y = n->cur_start_y;
+        msg.start_heading = n->cur_start_heading;
+    } else {
+        msg.plan_id = n->next_plan_id;
+        msg.based_on_robot_seq = n->robot.hdr.seq;
+        msg.n_alerts = (int16_t)bs_world_alert_seqs(&n->world, snd, aseq, BS_WORLD_MAX_CLUSTERS);
+        msg.start_x = n->robot.x;
+        msg.start_y = n->robot.y;
+        msg.start_heading = n->robot.heading;
+    }
     msg.alert_sender = snd;
     msg.alert_seq = aseq;
-    msg.start_x = n->robot.x;
-    msg.start_y = n->robot.y;
-    msg.start_heading = n->robot.heading;
     msg.goal_x = n->cfg.goal_x;
     msg.goal_y = n->cfg.goal_y;
     msg.degree = (int16_t)o->res.degree;
@@ -240,12 +258,29 @@ static int publish_plan(bs_node *n, const bs_plan_out *o, int64_t now_us)
     msg.point_y = (double *)o->y;
     msg.length = o->length;
     msg.plan_ms = o->plan_ms;
+    /* The seq is taken only by a message that goes out: a failed publish
+     * leaves no gap for the robot's replay window to wonder about. */
+    msg.hdr.seq = n->seq + 1;
     rc = n->publish ? n->publish(n->publish_ctx, &msg) : 0;
     if (rc != 0) {
         n->stats.publish_errors++;
         return -1;
     }
+    n->seq++;
+    n->last_publish_us = now_us;
+    if (refresh) {
+        n->stats.refreshed++;
+        return 0;
+    }
+    n->next_plan_id++;
     n->cur_plan_id = msg.plan_id;
+    n->cur_based_on_seq = msg.based_on_robot_seq;
+    n->cur_n_alerts = msg.n_alerts;
+    memcpy(n->cur_alert_sender, snd, sizeof snd);
+    memcpy(n->cur_alert_seq, aseq, sizeof aseq);
+    n->cur_start_x = msg.start_x;
+    n->cur_start_y = msg.start_y;
+    n->cur_start_heading = msg.start_heading;
     LOG(n, "path plan_id=%lld seq=%lld points=%d length=%.2f plan_ms=%.1f attempts=%d",
         (long long)msg.plan_id, (long long)msg.hdr.seq, o->n_points, o->length, o->plan_ms,
         o->attempts);
@@ -257,7 +292,7 @@ static int is_alert_reason(bs_replan_reason r)
     return r == BS_REPLAN_BLOCKED || r == BS_REPLAN_THREAT || r == BS_REPLAN_CLEARED;
 }
 
-int bs_node_step(bs_node *n, int64_t now_us)
+static int decide_and_plan(bs_node *n, int64_t now_us)
 {
     bs_obstacle obs[BS_WORLD_MAX_TRACKS], removed[BS_WORLD_MAX_REMOVED];
     int n_obs, n_removed;
@@ -358,7 +393,7 @@ int bs_node_step(bs_node *n, int64_t now_us)
      * and the latency see. */
     if (n->clock)
         now_us = gadpp_simclock_now_us(n->clock);
-    if (publish_plan(n, &n->out, now_us) != 0)
+    if (publish_plan(n, &n->out, now_us, 0) != 0)
         return 0;
     n->stats.published++;
     if (n->trigger_latched) {
@@ -376,6 +411,26 @@ int bs_node_step(bs_node *n, int64_t now_us)
     bs_replan_new_path(&n->replan);
     LOG(n, "replan %s: published", bs_replan_reason_name(why));
     return 1;
+}
+
+/* The plan in use is vouched for only while the robot is heard: without
+ * its pose the station cannot replan, so it falls silent and the robot's
+ * path goes stale (it holds) rather than driving on a plan nobody checks. */
+int bs_node_step(bs_node *n, int64_t now_us)
+{
+    double period = n->cfg.refresh_s == 0 ? BS_PATH_REFRESH_S : n->cfg.refresh_s;
+    if (decide_and_plan(n, now_us))
+        return 1;
+    if (period < 0 || !n->have_path || !n->have_robot ||
+        n->robot.status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED ||
+        n->robot.status == GADPP_ROBOT_STATE_T_STATUS_STOPPED ||
+        (double)(now_us - n->robot_rx_us) > BS_ROBOT_STALE_S * 1e6)
+        return 0;
+    if (n->clock)
+        now_us = gadpp_simclock_now_us(n->clock);
+    if ((double)(now_us - n->last_publish_us) >= period * 1e6)
+        publish_plan(n, &n->cur, now_us, 1);
+    return 0;
 }
 
 /* ---- summary ----------------------------------------------------------- */
@@ -408,7 +463,8 @@ int bs_node_write_summary(const bs_node *n, FILE *f)
 {
     const bs_stats *s = &n->stats;
     fprintf(f, "{\n");
-    fprintf(f, "  \"replans\": %ld,\n  \"published\": %ld,\n", s->planner_runs, s->published);
+    fprintf(f, "  \"replans\": %ld,\n  \"published\": %ld,\n  \"refreshed\": %ld,\n",
+            s->planner_runs, s->published, s->refreshed);
     fprintf(f, "  \"rejected_hysteresis\": %ld,\n  \"plan_failed\": %ld,\n", s->rejected_hysteresis,
             s->plan_failed);
     fprintf(f, "  \"exact_rejected_attempts\": %ld,\n  \"publish_errors\": %ld,\n", s->exact_rejected,

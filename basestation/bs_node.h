@@ -31,6 +31,13 @@
 #define BS_ROBOT_STALE_S 3.0
 #endif
 
+/// How often the plan in use is re-sent, simulation seconds: the same
+/// plan_id with a newer seq and utime (and a new MAC), so that the robot
+/// can tell a live base station standing by its plan from a silent one
+/// (robot/sim.h, path_timeout) and a lost path datagram is made good.
+#ifndef BS_PATH_REFRESH_S
+#define BS_PATH_REFRESH_S 0.5
+#endif
 /// Samples kept for the summary's medians and percentiles.
 #ifndef BS_NODE_MAX_SAMPLES
 #define BS_NODE_MAX_SAMPLES 4096
@@ -49,6 +56,7 @@ typedef struct bs_node_config {
     double horizon_s;           ///< obstacle-motion horizon [8]
     double max_motion_m;        ///< obstacle-motion distance cap [5]
     double patrol_window_s;     ///< patrol regions (world.h) [off]
+    double refresh_s;           ///< re-send period of the plan in use [BS_PATH_REFRESH_S]; < 0: never
     FILE *log;                  ///< one line per event; NULL = quiet
     /// Deployment key (not owned): received messages must carry a valid MAC
     /// (else dropped as "auth"), published paths are signed. NULL: neither.
@@ -66,6 +74,7 @@ typedef struct bs_stats {
     int n_plan;
     long planner_runs;          ///< requests to the planner ("replans")
     long published;
+    long refreshed;             ///< re-sent copies of the plan in use
     long rejected_hysteresis;   ///< valid plans that did not beat the current one
     long plan_failed;           ///< requests that produced nothing publishable
     long exact_rejected;        ///< attempts the exact check refused
@@ -88,6 +97,13 @@ typedef struct bs_node {
     int have_path;
     bs_plan_out cur;
     int64_t cur_plan_id;
+    /* what else went out with it, so that a refresh is the same plan */
+    int64_t cur_based_on_seq;
+    double cur_start_x, cur_start_y, cur_start_heading;
+    int cur_n_alerts;
+    int32_t cur_alert_sender[BS_WORLD_MAX_CLUSTERS];
+    int64_t cur_alert_seq[BS_WORLD_MAX_CLUSTERS];
+    int64_t last_publish_us;    ///< simulation time the plan in use last went out
     /* the robot */
     int have_robot;
     gadpp_robot_state_t robot;  ///< scalars only (no arrays in robot_state_t)
@@ -123,8 +139,11 @@ int bs_node_on_alert(bs_node *n, const void *data, int len, int64_t now_us, int6
 int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us);
 int bs_node_on_heartbeat(bs_node *n, const void *data, int len);
 
-/// One decision at simulation time now_us: expire, decide, plan, publish.
-/// Returns 1 when a path was published, 0 otherwise.
+/// One decision at simulation time now_us: expire, decide, plan, publish;
+/// or, when nothing new was published, re-send the plan in use once
+/// refresh_s has passed since it last went out (not once the robot has
+/// arrived or stopped). Returns 1 when a new path was published, 0
+/// otherwise (a refresh included).
 int bs_node_step(bs_node *n, int64_t now_us);
 
 /// Writes the JSON summary. Returns 0 or -1.

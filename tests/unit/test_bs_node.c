@@ -325,6 +325,103 @@ static void test_periodic_keeps_equal_path_and_summary(void **state)
     bs_node_free(&N);
 }
 
+/* Feeds robot state seq `seq` at simulation time t_us (the robot at (2, 2)). */
+static void robot_at(long long seq, int64_t t_us, int8_t status)
+{
+    gadpp_robot_state_t r;
+    int len;
+    fx_robot(&r, seq, 2, 2, 0);
+    r.goal_x = 18;
+    r.goal_y = 2;
+    r.hdr.utime = t_us;
+    r.status = status;
+    len = encode_robot(&r);
+    assert_int_equal(bs_node_on_robot(&N, buf, len, t_us), 0);
+}
+
+/* The plan in use goes out again every refresh period, the same plan with
+ * only the header new; not while the robot is unheard, not once it has
+ * arrived, never with refresh_s < 0. */
+static void test_refresh_resends_the_plan_in_use(void **state)
+{
+    int64_t t = 1 * S;
+    long long seq = 1;
+    (void)state;
+    init_node();
+    NP = 0;
+    robot_at(seq++, t, GADPP_ROBOT_STATE_T_STATUS_WAITING);
+    assert_int_equal(bs_node_step(&N, t), 1);
+    assert_int_equal(NP, 1);
+    /* Within the period: nothing. */
+    t += S / 5;
+    robot_at(seq++, t, GADPP_ROBOT_STATE_T_STATUS_DRIVING);
+    assert_int_equal(bs_node_step(&N, t), 0);
+    assert_int_equal(NP, 1);
+    /* A period on: the same plan, a newer seq and utime. */
+    t += S / 2;
+    robot_at(seq++, t, GADPP_ROBOT_STATE_T_STATUS_DRIVING);
+    assert_int_equal(bs_node_step(&N, t), 0);
+    assert_int_equal(NP, 2);
+    assert_int_equal(P[1]->plan_id, P[0]->plan_id);
+    assert_int_equal(P[1]->hdr.seq, P[0]->hdr.seq + 1);
+    assert_int_equal(P[1]->hdr.utime, t);
+    assert_int_equal(P[1]->based_on_robot_seq, P[0]->based_on_robot_seq);
+    assert_int_equal(P[1]->n_points, P[0]->n_points);
+    assert_int_equal(P[1]->n_ctrl, P[0]->n_ctrl);
+    assert_memory_equal(P[1]->point_x, P[0]->point_x, sizeof(double) * (size_t)P[0]->n_points);
+    assert_memory_equal(P[1]->ctrl_y, P[0]->ctrl_y, sizeof(double) * (size_t)P[0]->n_ctrl);
+    assert_true(P[1]->start_x == P[0]->start_x && P[1]->length == P[0]->length);
+    assert_int_equal(N.stats.refreshed, 1);
+    assert_int_equal(N.stats.published, 1);
+    /* The robot unheard for longer than BS_ROBOT_STALE_S: silence. */
+    t += (int64_t)((BS_ROBOT_STALE_S + 1) * 1e6);
+    assert_int_equal(bs_node_step(&N, t), 0);
+    assert_int_equal(NP, 2);
+    /* Heard again: refreshed again (or replanned: either way a message). */
+    robot_at(seq++, t, GADPP_ROBOT_STATE_T_STATUS_DRIVING);
+    bs_node_step(&N, t);
+    assert_int_equal(NP, 3);
+    /* Arrived: nothing more. */
+    t += 2 * S;
+    robot_at(seq++, t, GADPP_ROBOT_STATE_T_STATUS_ARRIVED);
+    assert_int_equal(bs_node_step(&N, t), 0);
+    assert_int_equal(NP, 3);
+    drop_paths();
+    bs_node_free(&N);
+
+    /* refresh_s < 0: never. */
+    init_node();
+    N.cfg.refresh_s = -1;
+    t = 1 * S;
+    robot_at(1, t, GADPP_ROBOT_STATE_T_STATUS_WAITING);
+    assert_int_equal(bs_node_step(&N, t), 1);
+    for (int k = 1; k <= 4; k++) {
+        robot_at(1 + k, t + k * S / 2, GADPP_ROBOT_STATE_T_STATUS_DRIVING);
+        bs_node_step(&N, t + k * S / 2);
+    }
+    assert_int_equal(N.stats.refreshed, 0);
+    drop_paths();
+    bs_node_free(&N);
+}
+
+static void test_refresh_period_checked(void **state)
+{
+    bs_node_config c;
+    (void)state;
+    make_map();
+    memset(&c, 0, sizeof c);
+    c.map = &M;
+    c.goal_x = 18;
+    c.goal_y = 2;
+    c.robot_radius = 0.4;
+    c.robot_speed = 1.5;
+    c.refresh_s = NAN;
+    assert_int_equal(bs_node_init(&N, &c, capture, NULL, err, sizeof err), -1);
+    assert_non_null(strstr(err, "refresh"));
+    c.refresh_s = 1e9;
+    assert_int_equal(bs_node_init(&N, &c, capture, NULL, err, sizeof err), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -333,6 +430,8 @@ int main(void)
         cmocka_unit_test(test_bad_bytes_never_plan),
         cmocka_unit_test(test_restart_keeps_plan_ids_increasing),
         cmocka_unit_test(test_periodic_keeps_equal_path_and_summary),
+        cmocka_unit_test(test_refresh_resends_the_plan_in_use),
+        cmocka_unit_test(test_refresh_period_checked),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }
