@@ -20,11 +20,12 @@
  * points it at QEMU's pipe): at once, a peer's heartbeat (seq 1), the same
  * bytes again (a replay), a frame with a broken CRC, 20 junk bytes, the
  * peer's heartbeat seq 2 with one bit of its x flipped after signing (the
- * frame's CRC is good) and its heartbeat seq 3 signed under the other key;
- * 1 s later, a sensor frame with two obstacles in range of the node at
+ * frame's CRC is good), its heartbeat seq 3 signed under the other key and
+ * a 10-byte heartbeat frame, too short to hold a header; 1 s later, a sensor frame with two obstacles in range of the node at
  * (2.5, 2.5). The heartbeats are signed under --key when given, else sent
- * with mac zero. A keyed node counts the last two heartbeats as auth
- * failures; an unkeyed one takes all three.
+ * with mac zero. A keyed node counts the flipped and the foreign heartbeat
+ * as auth failures; an unkeyed one takes all three. Both count the short
+ * frame as malformed (it is left to the decoder, as in hal_host.c).
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -97,6 +98,9 @@ static int feed(const char *path, const gadpp_auth_key *key, const gadpp_auth_ke
     if ((k = peer_heartbeat(fr, sizeof fr, 3, other, 0)) < 0)
         goto fail;
     fwrite(fr, 1, (size_t)k, f);        /* signed under another key */
+    memset(msg, 0x42, 10);
+    k = fw_frame_encode(fr, sizeof fr, FW_CHAN_HEARTBEAT, msg, 10);
+    fwrite(fr, 1, (size_t)k, f);        /* too short for a header */
     fflush(f);
     nanosleep(&one, NULL);
     msg[0] = 2;

@@ -3,7 +3,8 @@
 # mps2-an386 with its UART0 on a pipe: gadpp-fw-uartdump --feed plays the
 # radio and sensor modules (a peer's heartbeat, its replay, a frame with a
 # broken CRC, junk, the peer's heartbeat with one bit flipped after signing,
-# one signed under another key, then two obstacles), and everything the
+# one signed under another key, one too short for a header, then two
+# obstacles), and everything the
 # firmware sends is decoded, and its MACs checked, on the host with the host
 # build of the same codec and gadpp_auth_verify.
 #
@@ -74,6 +75,8 @@ check "keyed: the node found its key" logged keyed "auth on"
 check "keyed: flash config page" logged keyed "config page ok"
 check "keyed: signed heartbeat taken, its replay counted" logged keyed "rx_ok 1 rx_replayed 1 "
 check "keyed: flipped bit and foreign key counted as auth_failed" logged keyed " auth_failed 2 "
+check "keyed: a frame too short for a header left to the decoder (malformed)" \
+    logged keyed " rx_malformed 1 auth_failed"
 check "keyed: bad CRC counted" logged keyed "uart crc_errors 1 "
 check "keyed: every frame sent verifies under the key" \
     $BIN/gadpp-fw-uartdump "$OUT/keyed/uart.bin" --expect-head --expect-appeared 2 --key "$KEY"
@@ -84,7 +87,7 @@ run unkeyed
 check "unkeyed: the firmware exited with 0" [ "$(cat $OUT/unkeyed/rc)" = 0 ]
 check "unkeyed: the node says it runs without a key" logged unkeyed "auth off"
 check "unkeyed: all three heartbeats taken, MACs not checked" logged unkeyed "rx_ok 3 rx_replayed 1 "
-check "unkeyed: no auth failures" logged unkeyed " auth_failed 0 "
+check "unkeyed: no auth failures, the short frame malformed" logged unkeyed " rx_malformed 1 auth_failed 0 "
 check "unkeyed: every frame sent has mac zero" \
     $BIN/gadpp-fw-uartdump "$OUT/unkeyed/uart.bin" --expect-head --expect-appeared 2 --expect-unsigned
 refuses "unkeyed: the frames under the key" $BIN/gadpp-fw-uartdump "$OUT/unkeyed/uart.bin" --key "$KEY"
