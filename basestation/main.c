@@ -29,12 +29,13 @@ static void usage(FILE *f)
             "usage: gadpp-basestation (--scenario FILE | --map FILE --goal X,Y --radius R)\n"
             "         [--speed V] [--lcm-url URL] [--summary OUT.json] [--duration S]\n"
             "         [--seed N] [--evals N] [--resolution M] [--horizon S] [--max-motion M] [--patrol-window S] [--quiet]\n"
-            "         [--key FILE]\n"
+            "         [--key FILE] [--refresh S]\n"
             "Subscribes to GADPP_ALERT, GADPP_HEARTBEAT and GADPP_ROBOT_STATE, replans with\n"
             "GADPP and publishes GADPP_PATH. Stops on SIGINT/SIGTERM or after --duration\n"
             "seconds and writes the JSON summary. Time comes from GADPP_EPOCH_US/GADPP_SPEEDUP.\n"
             "With a deployment key (--key FILE, else $GADPP_KEY_FILE) received messages must\n"
-            "carry a valid MAC and paths are signed.\n");
+            "carry a valid MAC and paths are signed. The plan in use is re-sent every\n"
+            "--refresh simulation seconds (0.5; 0 turns it off) while the robot is heard.\n");
 }
 
 static int parse_double(const char *opt, const char *s, double *out)
@@ -71,7 +72,7 @@ int main(int argc, char **argv)
     const char *scn_path = NULL, *map_path = NULL, *url = NULL, *summary = NULL, *key_path = NULL;
     static gadpp_auth_key key;
     double goal_x = NAN, goal_y = NAN, radius = 0, speed = 0, duration = 0, resolution = 0,
-           horizon = 0, max_motion = 0, patrol = 0, num;
+           horizon = 0, max_motion = 0, patrol = 0, refresh = 0, num;
     long evals = 0;
     unsigned long seed = 1;
     int quiet = 0, rc = 1, have_scn = 0;
@@ -116,7 +117,7 @@ int main(int argc, char **argv)
         } else if (!strcmp(a, "--radius") || !strcmp(a, "--speed") || !strcmp(a, "--duration") ||
                    !strcmp(a, "--resolution") || !strcmp(a, "--horizon") || !strcmp(a, "--seed") ||
                    !strcmp(a, "--max-motion") || !strcmp(a, "--patrol-window") ||
-                   !strcmp(a, "--evals")) {
+                   !strcmp(a, "--evals") || !strcmp(a, "--refresh")) {
             if (parse_double(a, v, &num))
                 return 2;
             if (num < 0) {
@@ -139,6 +140,13 @@ int main(int argc, char **argv)
                 patrol = num;
             else if (!strcmp(a, "--seed"))
                 seed = (unsigned long)num;
+            else if (!strcmp(a, "--refresh")) {
+                if (num > 3600) {
+                    fprintf(stderr, "gadpp-basestation: --refresh must be at most 3600 s\n");
+                    return 2;
+                }
+                refresh = num > 0 ? num : -1; /* 0 on the command line: never */
+            }
             else
                 evals = (long)num;
         } else {
@@ -196,6 +204,7 @@ int main(int argc, char **argv)
     cfg.max_evaluations = evals;
     cfg.resolution = resolution;
     cfg.horizon_s = horizon;
+    cfg.refresh_s = refresh;
     cfg.max_motion_m = max_motion;
     cfg.patrol_window_s = patrol;
     cfg.log = quiet ? NULL : stderr;
