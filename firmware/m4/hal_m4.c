@@ -226,7 +226,8 @@ static void wipe(void *p, size_t n)
         *b++ = 0;
 }
 
-/* The key page's key, prepared for HMAC; the raw bytes leave RAM at once. */
+/* The key page's key, prepared for HMAC. The raw bytes leave RAM at once;
+ * the prepared states stand for the key too, and live only in M.key. */
 static int load_key(void)
 {
     const volatile uint8_t *page = (const volatile uint8_t *)FW_M4_KEY_ADDR;
@@ -242,6 +243,8 @@ static int load_key(void)
     wipe(rec, sizeof rec);
     wipe(key, sizeof key);
     M.keyed = st == FW_M4_KEYPAGE_KEY;
+    if (!M.keyed)
+        wipe(&M.key, sizeof M.key);
     return st < 0 ? GADPP_ERR_INVAL : 0;
 }
 
