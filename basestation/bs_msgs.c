@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include <gadpp_host/channels.h>
+#include <gadpp_host/msg_wire.h>
 
 enum { BS_KIND_ALERT = 0, BS_KIND_HEARTBEAT = 1, BS_KIND_ROBOT = 2 };
 
@@ -67,43 +68,9 @@ long bs_msgs_total_dropped(const bs_msgs *m)
     return n;
 }
 
-/* Sizes on the wire (msgs/gadpp.lcm): the type hash, header_t (int16,
- * int32, three int64, 16 bytes), alert_t's scalars up to n_events; per
- * event: kind, obstacle_t's id, shape, five doubles and n_vertices, then
- * two double arrays and last_seen_utime. */
-#define WIRE_HASH 8
-#define WIRE_HEADER (2 + 4 + 8 + 8 + 8 + 16)
-#define WIRE_ALERT_FIXED (WIRE_HASH + WIRE_HEADER + 4 + 4 + 8 + 1)
-#define WIRE_EVENT_FIXED (1 + 4 + 1 + 5 * 8)
-
-static int wire_i16(const uint8_t *b)
-{
-    return (int16_t)(uint16_t)((b[0] << 8) | b[1]);
-}
-
 int bs_msgs_alert_wire_ok(const void *buf, int len)
 {
-    const uint8_t *b = buf;
-    long pos = WIRE_ALERT_FIXED;
-    int n_events;
-    if (!buf || len < pos + 2)
-        return 0;
-    n_events = wire_i16(b + pos);
-    pos += 2;
-    if (n_events < 0)
-        return 0;
-    for (int k = 0; k < n_events; k++) {
-        int nv;
-        if (len < pos + WIRE_EVENT_FIXED + 2)
-            return 0;
-        nv = wire_i16(b + pos + WIRE_EVENT_FIXED);
-        if (nv < 0)
-            return 0;
-        pos += WIRE_EVENT_FIXED + 2 + 2L * 8 * nv + 8;
-        if (len < pos)
-            return 0;
-    }
-    return pos == len;
+    return len >= 0 && gadpp_msg_wire_ok(GADPP_MSG_ALERT, buf, (size_t)len);
 }
 
 void bs_msgs_count_malformed(bs_msgs *m, const char *channel, int len)

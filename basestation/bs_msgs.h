@@ -98,10 +98,10 @@ bs_drop_reason bs_msgs_check_robot(bs_msgs *m, const gadpp_robot_state_t *s);
 /// Same for a heartbeat (sender a known node).
 bs_drop_reason bs_msgs_check_heartbeat(bs_msgs *m, const gadpp_heartbeat_t *h);
 
-/// 1 when `len` bytes hold exactly one complete alert_t with non-negative
-/// counts, judged from the wire format alone, else 0. LCM's generated
-/// decoder leaks the arrays it has allocated when it meets a truncated
-/// message, so the base station checks this before decoding.
+/// 1 when `len` bytes hold exactly one well-formed alert_t, else 0 (a
+/// negative len or NULL buf gives 0): gadpp_msg_wire_ok(GADPP_MSG_ALERT, ...)
+/// of gadpp_host/msg_wire.h, which every host receiver runs before LCM's
+/// generated decoder (that one leaks and overflows on hostile bytes).
 int bs_msgs_alert_wire_ok(const void *buf, int len);
 
 /// Counts a message that did not decode at all.

@@ -11,6 +11,7 @@
 
 #include <gadpp/bezier.h>
 #include <gadpp_host/channels.h>
+#include <gadpp_host/msg_wire.h>
 
 #include "controller.h"
 
@@ -102,89 +103,16 @@ static robot_path_verdict verdict(robot_accept *a, robot_path_verdict v, const c
     return v;
 }
 
-/* ---- wire pre-check ---- */
-
-static int64_t be_int(const unsigned char *p, int bytes)
-{
-    uint64_t v = 0;
-    int i;
-    for (i = 0; i < bytes; i++)
-        v = (v << 8) | p[i];
-    if (bytes < 8 && (v >> (8 * bytes - 1)) & 1)
-        v |= ~(uint64_t)0 << (8 * bytes);
-    return (int64_t)v;
-}
-
-/* Walks the path_t layout (msgs/gadpp.lcm, LCM's big-endian encoding: the
- * type hash, then the fields in order, nested structs without a hash) and
- * checks each count against what is left, so that the decoder is only ever
- * given a buffer it can decode completely. Returns 0 or -1 with why. */
-static int precheck(const unsigned char *b, size_t len, char *why, size_t whylen)
-{
-    size_t pos = 8 + 46 + 8 + 8;    /* hash, header_t, plan_id, based_on_robot_seq */
-    int64_t n;
-    uint64_t hash = (uint64_t)__gadpp_path_t_get_hash();
-
-    if (len < 8 || (uint64_t)be_int(b, 8) != hash) {
-        snprintf(why, whylen, "%zu bytes without the path_t type hash", len);
-        return -1;
-    }
-#define NEED(k, what)                                                                   \
-    do {                                                                                \
-        if (len - pos < (size_t)(k) || pos > len) {                                     \
-            snprintf(why, whylen, "truncated at %s (byte %zu of %zu)", what, pos, len); \
-            return -1;                                                                  \
-        }                                                                               \
-    } while (0)
-    NEED(2, "n_alerts");
-    n = be_int(b + pos, 2);
-    pos += 2;
-    if (n < 0) {
-        snprintf(why, whylen, "n_alerts = %lld is negative", (long long)n);
-        return -1;
-    }
-    NEED(12 * n, "alert arrays");
-    pos += (size_t)(12 * n);
-    NEED(40 + 2 + 2, "start/goal/degree/n_ctrl");
-    pos += 42;
-    n = be_int(b + pos, 2);
-    pos += 2;
-    if (n < 0) {
-        snprintf(why, whylen, "n_ctrl = %lld is negative", (long long)n);
-        return -1;
-    }
-    NEED(16 * n, "control points");
-    pos += (size_t)(16 * n);
-    NEED(4, "n_points");
-    n = be_int(b + pos, 4);
-    pos += 4;
-    if (n < 0 || n > ROBOT_PATH_MAX_POINTS) {
-        snprintf(why, whylen, "n_points = %lld, expected 0..%d", (long long)n,
-                 ROBOT_PATH_MAX_POINTS);
-        return -1;
-    }
-    NEED(16 * n, "points");
-    pos += (size_t)(16 * n);
-    NEED(16, "length/plan_ms");
-    pos += 16;
-#undef NEED
-    if (pos != len) {
-        snprintf(why, whylen, "%zu trailing bytes after the message", len - pos);
-        return -1;
-    }
-    return 0;
-}
-
 robot_path_verdict robot_accept_bytes(robot_accept *a, const void *buf, size_t len,
                                       double rx, double ry)
 {
     gadpp_path_t m;
-    char why[120];
+    gadpp_wire_why why;
     robot_path_verdict v;
     a->msg_seq = a->msg_plan = -1;
-    if (!buf || len > (size_t)0x7fffffff || precheck(buf, len, why, sizeof why) < 0)
-        return verdict(a, ROBOT_PATH_DECODE, "path_t does not decode: %s",
-                       buf ? why : "no buffer");
+    /* LCM's decoder is only ever given one complete path_t (msg_wire.h). */
+    if (!gadpp_msg_wire_check(GADPP_MSG_PATH, buf, len, &why))
+        return verdict(a, ROBOT_PATH_DECODE, "path_t does not decode: %s", why.text);
     memset(&m, 0, sizeof m);
     if (gadpp_path_t_decode(buf, 0, (int)len, &m) < 0) {
         gadpp_path_t_decode_cleanup(&m);

@@ -13,6 +13,7 @@
 
 #include <gadpp/error.h>
 #include <gadpp_host/channels.h>
+#include <gadpp_host/msg_wire.h>
 #include "gadpp_ground_truth_t.h"
 
 static volatile sig_atomic_t stop_flag;
@@ -72,35 +73,6 @@ static int finite(double v)
     return v - v == v - v;
 }
 
-/* 1 when buf[0..len) is exactly one ground_truth_t by its counts, judged
- * from the wire format alone: lcm-gen's decoder leaks what it allocated
- * when a message is truncated (tests/fuzz/README.md), and this HAL
- * listens to anything on GADPP_TRUTH. Layout: hash 8, header 46,
- * n_obstacles 2, then per obstacle id 4, shape 1, five doubles 40,
- * n_vertices 2 and two arrays of n_vertices doubles. */
-static int truth_wire_ok(const uint8_t *b, size_t len)
-{
-    size_t pos = 8 + 46 + 2;
-    int n, k;
-    if (len < pos)
-        return 0;
-    n = (int16_t)(uint16_t)(b[pos - 2] << 8 | b[pos - 1]);
-    if (n < 0)
-        return 0;
-    for (k = 0; k < n; k++) {
-        int nv;
-        if (len < pos + 47)
-            return 0;
-        nv = (int16_t)(uint16_t)(b[pos + 45] << 8 | b[pos + 46]);
-        if (nv < 0)
-            return 0;
-        pos += 47 + (size_t)nv * 16;
-        if (len < pos)
-            return 0;
-    }
-    return pos == len;
-}
-
 static void on_truth(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     fw_host *h = user;
@@ -108,7 +80,10 @@ static void on_truth(const lcm_recv_buf_t *rb, const char *channel, void *user)
     int i, n = 0;
     (void)channel;
     h->truth_msgs++;
-    if (rb->data_size > 0x7fffffff || !truth_wire_ok(rb->data, rb->data_size) ||
+    /* This HAL listens to anything on GADPP_TRUTH, and lcm-gen's decoder
+     * leaks or overflows on what is not one complete ground_truth_t
+     * (gadpp_host/msg_wire.h): the bytes are checked first. */
+    if (!gadpp_msg_wire_ok(GADPP_MSG_GROUND_TRUTH, rb->data, rb->data_size) ||
         gadpp_ground_truth_t_decode(rb->data, 0, (int)rb->data_size, &g) < 0) {
         h->truth_malformed++;
         return;

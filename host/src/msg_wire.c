@@ -229,12 +229,12 @@ static int fail(walker *w, gadpp_wire_fault f, const wire_type *t, const wire_fi
                  fd->name, (long long)value, w->pos, (long)max);
         break;
     case GADPP_WIRE_TRUNCATED:
-        snprintf(y->text, sizeof y->text, "%s.%s runs past the end (byte %zu of %zu)", t->name,
+        snprintf(y->text, sizeof y->text, "truncated at %s.%s (byte %zu of %zu)", t->name,
                  fd->name, w->pos, w->len);
         break;
     case GADPP_WIRE_TRAILING:
-        snprintf(y->text, sizeof y->text, "%zu bytes after one complete %s", w->len - w->pos,
-                 t->name);
+        snprintf(y->text, sizeof y->text, "%zu trailing bytes after one complete %s",
+                 w->len - w->pos, t->name);
         break;
     default:
         snprintf(y->text, sizeof y->text, "%s", fault_names[f]);
@@ -346,7 +346,7 @@ int gadpp_msg_wire_check(gadpp_msg_type type, const void *buf, size_t len, gadpp
     if (len < 8 || (uint64_t)be_signed(w.b, 8) != (uint64_t)t->hash()) {
         fail(&w, GADPP_WIRE_HASH, t, NULL, 0, 0);
         if (why)
-            snprintf(why->text, sizeof why->text, "%zu bytes without the %s fingerprint", len,
+            snprintf(why->text, sizeof why->text, "%zu bytes without the %s type hash", len,
                      t->name);
         return 0;
     }

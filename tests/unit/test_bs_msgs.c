@@ -12,6 +12,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <gadpp_host/msg_wire.h>
+
 #include "../../basestation/bs_msgs.h"
 #include "test_bs_fixtures.h"
 
@@ -262,6 +264,16 @@ static void test_alert_wire_walk(void **state)
         assert_int_equal(bs_msgs_alert_wire_ok(b, cut), 0);
     assert_int_equal(bs_msgs_alert_wire_ok(b, n + 1), 0);
     assert_int_equal(bs_msgs_alert_wire_ok(NULL, n), 0);
+    assert_int_equal(bs_msgs_alert_wire_ok(b, -1), 0);
+    /* Another type's bytes (the wrong type hash). */
+    b[3] ^= 0x10;
+    assert_int_equal(bs_msgs_alert_wire_ok(b, n), 0);
+    b[3] ^= 0x10;
+    assert_int_equal(bs_msgs_alert_wire_ok(b, n), 1);
+    /* More events than an alert may carry, whatever follows. */
+    b[8 + 46 + 17] = (uint8_t)((GADPP_MSG_MAX_EVENTS + 1) >> 8);
+    b[8 + 46 + 18] = (uint8_t)(GADPP_MSG_MAX_EVENTS + 1);
+    assert_int_equal(bs_msgs_alert_wire_ok(b, n), 0);
     /* A negative event or vertex count. */
     f.a.n_events = 0;
     n = gadpp_alert_t_encode(b, 0, sizeof b, &f.a);

@@ -25,6 +25,7 @@
 #include <gadpp/field.h>
 #include <gadpp_host/channels.h>
 #include <gadpp_host/map.h>
+#include <gadpp_host/msg_wire.h>
 #include <gadpp_host/simclock.h>
 
 #include "gadpp_path_t.h"
@@ -194,14 +195,26 @@ static void check_path(checker *c, const gadpp_path_t *p)
     fflush(stdout);
 }
 
+/* The base station must never publish anything but complete path_t
+ * messages: one that is not is a violation, reported with why, and never
+ * handed to lcm-gen's decoder (it leaks or overflows on such bytes,
+ * gadpp_host/msg_wire.h). */
 static void on_path_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
 {
     checker *c = u;
     gadpp_path_t p;
+    gadpp_wire_why why;
     (void)ch;
-    if (gadpp_path_t_decode(rb->data, 0, (int)rb->data_size, &p) < 0) {
+    if (!gadpp_msg_wire_check(GADPP_MSG_PATH, rb->data, rb->data_size, &why) ||
+        gadpp_path_t_decode(rb->data, 0, (int)rb->data_size, &p) < 0) {
         c->malformed++;
-        violation(c, "a GADPP_PATH message of %lld bytes does not decode (%g)", (long long)rb->data_size, 0);
+        c->violations++;
+        if (c->n_report < MAX_REPORT)
+            snprintf(c->report[c->n_report++], sizeof c->report[0],
+                     "a GADPP_PATH message of %zu bytes is not one path_t: %s", (size_t)rb->data_size,
+                     why.text);
+        fprintf(stderr, "path-check: a GADPP_PATH message of %zu bytes is not one path_t: %s\n",
+                (size_t)rb->data_size, why.text);
         return;
     }
     check_path(c, &p);

@@ -15,6 +15,7 @@
 #include <gadpp/field.h>
 #include <gadpp/metrics.h>
 #include <gadpp_host/channels.h>
+#include <gadpp_host/msg_wire.h>
 
 #include "gadpp_alert_t.h"
 #include "gadpp_ground_truth_t.h"
@@ -52,11 +53,20 @@ static double *dup_doubles(const double *v, int n)
     return d;
 }
 
+/* A log holds whatever crossed the network, a run under fault injection
+ * included; lcm-gen's decoders leak or overflow on what is not one
+ * complete message (gadpp_host/msg_wire.h), so each record is checked
+ * first and one that fails counts as undecodable, never decoded. */
+static int wire_ok(gadpp_msg_type type, const void *data, int len)
+{
+    return len >= 0 && gadpp_msg_wire_ok(type, data, (size_t)len);
+}
+
 static int add_state(sv_run *r, const void *data, int len)
 {
     gadpp_robot_state_t m;
     sv_pose *p;
-    if (gadpp_robot_state_t_decode(data, 0, len, &m) < 0)
+    if (!wire_ok(GADPP_MSG_ROBOT_STATE, data, len) || gadpp_robot_state_t_decode(data, 0, len, &m) < 0)
         return 1;
     if (grow((void **)&r->poses, &r->cap_poses, r->n_poses, sizeof *r->poses) < 0) {
         gadpp_robot_state_t_decode_cleanup(&m);
@@ -79,7 +89,7 @@ static int add_path(sv_run *r, const void *data, int len, int64_t log_us)
 {
     gadpp_path_t m;
     sv_path *p;
-    if (gadpp_path_t_decode(data, 0, len, &m) < 0)
+    if (!wire_ok(GADPP_MSG_PATH, data, len) || gadpp_path_t_decode(data, 0, len, &m) < 0)
         return 1;
     if (grow((void **)&r->paths, &r->cap_paths, r->n_paths, sizeof *r->paths) < 0)
         goto oom;
@@ -115,7 +125,7 @@ static int add_alert(sv_run *r, const void *data, int len, int64_t log_us)
 {
     gadpp_alert_t m;
     sv_alert *a;
-    if (gadpp_alert_t_decode(data, 0, len, &m) < 0)
+    if (!wire_ok(GADPP_MSG_ALERT, data, len) || gadpp_alert_t_decode(data, 0, len, &m) < 0)
         return 1;
     if (grow((void **)&r->alerts, &r->cap_alerts, r->n_alerts, sizeof *r->alerts) < 0) {
         gadpp_alert_t_decode_cleanup(&m);
@@ -158,7 +168,8 @@ static int add_truth(sv_run *r, const void *data, int len)
 {
     gadpp_ground_truth_t m;
     int rc = 0;
-    if (gadpp_ground_truth_t_decode(data, 0, len, &m) < 0)
+    if (!wire_ok(GADPP_MSG_GROUND_TRUTH, data, len) ||
+        gadpp_ground_truth_t_decode(data, 0, len, &m) < 0)
         return 1;
     r->n_truths++;
     for (int i = 0; i < m.n_obstacles && rc == 0; i++) {
@@ -195,7 +206,7 @@ static int add_heartbeat(sv_run *r, const void *data, int len)
 {
     gadpp_heartbeat_t m;
     sv_node *nd = NULL;
-    if (gadpp_heartbeat_t_decode(data, 0, len, &m) < 0)
+    if (!wire_ok(GADPP_MSG_HEARTBEAT, data, len) || gadpp_heartbeat_t_decode(data, 0, len, &m) < 0)
         return 1;
     r->n_heartbeats++;
     for (int i = 0; i < r->n_nodes; i++)
