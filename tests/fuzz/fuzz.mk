@@ -69,7 +69,13 @@ $(FUZZ_DIR)/fuzz_bs_node: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_bs_node.o $(FZ_BS_OBJS
 $(FUZZ_DIR)/fuzz_robot_accept: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_robot_accept.o $(FZ_ROBOT_OBJS) $(FZ_HOST_OBJS) $(FZ_LIB_OBJS) $(FZ_MSG_OBJS)
 	$(FZ_LINK) $(LCM_LIBS) -lm
 
-FZ_MSG_TARGETS := $(FZ_DECODE_TARGETS) fw_node fw_frame bs_node robot_accept
+# The wire pre-check against the decoders (fuzz_msg_wire.c): it links the
+# malloc-recording copy of the generated code, as the decode targets do.
+$(FUZZ_DIR)/fuzz_msg_wire: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_msg_wire.o \
+                           $(FUZZ_DIR)/obj/host/src/msg_wire.o $(FZ_DEC_OBJS)
+	$(FZ_LINK) $(LCM_LIBS)
+
+FZ_MSG_TARGETS := $(FZ_DECODE_TARGETS) msg_wire fw_node fw_frame bs_node robot_accept
 FZ_MSG_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_MSG_TARGETS))
 # host.mk builds these three; the short run covers them too.
 FZ_LOADER_TARGETS := map scenario json

@@ -23,8 +23,9 @@
  *    24 unread bytes. Only path_t has an int32 count (n_points). A 100-byte
  *    message crashes any process that hands it to gadpp_path_t_decode
  *    unchecked, so this target skips such inputs to keep looking for other
- *    faults, and the robot's pre-check is fuzzed against the same inputs
- *    (regress/robot_accept/).
+ *    faults; the wire pre-check every process runs first (gadpp_host/
+ *    msg_wire.h) is fuzzed against the same inputs (regress/msg_wire/,
+ *    regress/robot_accept/).
  */
 #include <stdint.h>
 #include <stdlib.h>

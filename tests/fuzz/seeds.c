@@ -40,6 +40,11 @@ static void save(const char *target, const char *name, const void *buf, size_t l
 {
     char path[512];
     FILE *f;
+    /* fuzz_msg_wire judges every input as each type: all the decoders' seeds. */
+    if (strncmp(target, "decode_", 7) == 0) {
+        snprintf(path, sizeof path, "%s-%s", target + 7, name);
+        save("msg_wire", path, buf, len);
+    }
     snprintf(path, sizeof path, "%s/%s", root, target);
     if (mkdir(path, 0755) != 0 && errno != EEXIST)
         die(path);
