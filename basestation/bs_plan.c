@@ -133,11 +133,101 @@ static int fill_grown_polygon(gadpp_field *f, const bs_shape *s, double m, doubl
     return 0;
 }
 
+/* How much wider than its shape a mover is drawn per metre of its sweep:
+ * the velocity estimate's direction is uncertain (sensor noise, a turn
+ * about to come), so the swept band opens by a quarter of its length
+ * (about 14 degrees either side). */
+#define BS_SWEEP_SPREAD 0.25
+
+/* Distance from (px, py) to the segment from (ax, ay) along (ux, uy), a
+ * unit vector, for len metres. */
+static double seg_dist(double px, double py, double ax, double ay, double ux, double uy, double len)
+{
+    double t = (px - ax) * ux + (py - ay) * uy;
+    t = t < 0 ? 0 : t > len ? len : t;
+    return hypot(px - ax - t * ux, py - ay - t * uy);
+}
+
+/* Convex hull (Andrew's monotone chain) of n points, counter-clockwise,
+ * into hx/hy; returns its size. n <= 2 * BS_MAX_VERTICES. */
+static int hull(double *x, double *y, int n, double *hx, double *hy)
+{
+    int k = 0;
+    for (int i = 1; i < n; i++) { /* insertion sort by x, then y: n is small */
+        double tx = x[i], ty = y[i];
+        int j = i - 1;
+        for (; j >= 0 && (x[j] > tx || (x[j] == tx && y[j] > ty)); j--) {
+            x[j + 1] = x[j];
+            y[j + 1] = y[j];
+        }
+        x[j + 1] = tx;
+        y[j + 1] = ty;
+    }
+    for (int pass = 0; pass < 2; pass++) {
+        int lo = k;
+        for (int c = 0; c < n; c++) {
+            int i = pass == 0 ? c : n - 1 - c;
+            while (k >= lo + 2 &&
+                   (hx[k - 1] - hx[k - 2]) * (y[i] - hy[k - 2]) -
+                   (hy[k - 1] - hy[k - 2]) * (x[i] - hx[k - 2]) <= 0)
+                k--;
+            hx[k] = x[i];
+            hy[k] = y[i];
+            k++;
+        }
+        k--; /* the last point of each chain starts the other */
+    }
+    return k;
+}
+
+/* An obstacle the planner's grid must keep the robot from: its shape
+ * (scaled about its centre), swept along its velocity for sweep metres and
+ * grown by g all round. */
+static int fill_swept(gadpp_field *f, const bs_obstacle *o, double scale, double ux, double uy,
+                      double sweep, double g)
+{
+    double dx = ux * sweep, dy = uy * sweep;
+    int rc;
+    if (o->shape.kind == BS_SHAPE_DISC) {
+        double r = o->shape.radius * scale + g;
+        gadpp_vec2 a = { (gadpp_real)o->shape.x, (gadpp_real)o->shape.y };
+        gadpp_vec2 b = { (gadpp_real)(o->shape.x + dx), (gadpp_real)(o->shape.y + dy) };
+        if ((rc = gadpp_field_fill_circle(f, a, (gadpp_real)r, GADPP_CELL_DYNAMIC)) < 0)
+            return rc;
+        if (sweep > 0) {
+            gadpp_vec2 q[4];
+            gadpp_real nx = (gadpp_real)(-uy * r), ny = (gadpp_real)(ux * r);
+            if ((rc = gadpp_field_fill_circle(f, b, (gadpp_real)r, GADPP_CELL_DYNAMIC)) < 0)
+                return rc;
+            q[0].x = a.x - nx; q[0].y = a.y - ny;
+            q[1].x = b.x - nx; q[1].y = b.y - ny;
+            q[2].x = b.x + nx; q[2].y = b.y + ny;
+            q[3].x = a.x + nx; q[3].y = a.y + ny;
+            rc = gadpp_field_fill_polygon(f, q, 4, GADPP_CELL_DYNAMIC);
+        }
+        return rc < 0 ? rc : 0;
+    } else {
+        bs_shape sh = o->shape;
+        double x[2 * BS_MAX_VERTICES], y[2 * BS_MAX_VERTICES];
+        int n = 0;
+        for (int i = 0; i < sh.n; i++) {
+            x[n] = sh.px[i] * scale;
+            y[n++] = sh.py[i] * scale;
+            if (sweep > 0) {
+                x[n] = sh.px[i] * scale + dx;
+                y[n++] = sh.py[i] * scale + dy;
+            }
+        }
+        sh.n = hull(x, y, n, sh.px, sh.py);
+        return fill_grown_polygon(f, &sh, g, 0, 0);
+    }
+}
+
 int bs_planner_draw(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obstacle *obs,
                     int n_obs, double motion_factor, double extra_m)
 {
     size_t n = (size_t)p->field.width * (size_t)p->field.height;
-    double R = p->cfg.robot_radius, v_robot = p->cfg.robot_speed;
+    double R = p->cfg.robot_radius, v_robot = p->cfg.robot_speed, res = p->field.resolution;
     memcpy(p->field.cells, p->static_field.cells, n);
     for (int k = 0; k < n_obs; k++) {
         const bs_obstacle *o = &obs[k];
@@ -145,51 +235,55 @@ int bs_planner_draw(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_ob
         double dist = hypot(o->shape.x - pose.p.x, o->shape.y - pose.p.y);
         /* Time for the robot to reach it and pass it, at top speed. */
         double t = (fmax(dist - ext - R, 0) + 2 * (ext + R)) / v_robot;
-        double grow, room, motion, room_goal, start_room, scale;
+        double ux = v > 1e-9 ? o->vx / v : 1, uy = v > 1e-9 ? o->vy / v : 0;
+        double sweep, g0, scale, start_room;
         int rc;
         if (t > p->cfg.horizon_s)
             t = p->cfg.horizon_s;
-        motion = v * t;
-        if (motion > p->cfg.max_motion_m)
-            motion = p->cfg.max_motion_m;
-        grow = o->pad + extra_m + motion * motion_factor;
+        sweep = v * t;
+        if (sweep > p->cfg.max_motion_m)
+            sweep = p->cfg.max_motion_m;
+        sweep *= motion_factor;
+        g0 = o->pad + extra_m;
         /* Never draw an obstacle over the robot or the goal because of how
          * far it may move: the robot would be "inside" and no plan could
-         * start or end. */
-        room = dist - ext - R - extra_m - 2 * p->field.resolution;
-        room_goal = hypot(o->shape.x - goal.x, o->shape.y - goal.y) - ext - R - extra_m -
-                    2 * p->field.resolution;
-        if (room_goal < room)
-            room = room_goal;
-        if (grow > room)
-            grow = room > 0 ? room : 0;
+         * start or end. The sweep is shortened (bisection: the band only
+         * grows with it) until both are clear of it. */
+        {
+            double lo = 0, hi = 1, need = o->shape.radius + R + extra_m + 2 * res;
+#define BS_SWEEP_CLEAR(f)                                                                        \
+    (seg_dist(pose.p.x, pose.p.y, o->shape.x, o->shape.y, ux, uy, (f) * sweep) >                 \
+         need + g0 + BS_SWEEP_SPREAD * (f) * sweep &&                                            \
+     seg_dist(goal.x, goal.y, o->shape.x, o->shape.y, ux, uy, (f) * sweep) >                     \
+         need + g0 + BS_SWEEP_SPREAD * (f) * sweep)
+            if (!BS_SWEEP_CLEAR(1.0)) {
+                for (int it = 0; it < 12; it++) {
+                    double mid = 0.5 * (lo + hi);
+                    if (BS_SWEEP_CLEAR(mid))
+                        lo = mid;
+                    else
+                        hi = mid;
+                }
+                sweep *= lo;
+            }
+#undef BS_SWEEP_CLEAR
+        }
         /* An obstacle the robot is already close to (it held while the
          * obstacle came near) would put the start inside the planner's
-         * inflation: the grid then shows it shrunk about its centre, just
-         * enough for the start cell to be free, so that the GA can find a
-         * way out. The exact check still holds every path to the true
-         * shape, so a way out that grazes it is refused. */
+         * inflation even unswept: the grid then shows it shrunk about its
+         * centre, just enough for the start cell to be free, so that the GA
+         * can find a way out. The exact check still holds every path to the
+         * true shape, so a way out that grazes it is refused. */
         scale = 1;
-        start_room = dist - R - extra_m - 2 * p->field.resolution;
-        if (o->shape.radius + grow > start_room) {
-            grow = 0;
+        start_room = dist - R - extra_m - 2 * res;
+        if (sweep <= 0 && o->shape.radius + g0 > start_room) {
+            g0 = 0;
             scale = start_room > 0 ? start_room / o->shape.radius : 0;
             p->n_shrunk++;
         }
         if (scale <= 0)
             continue;
-        if (o->shape.kind == BS_SHAPE_DISC) {
-            gadpp_vec2 c = { (gadpp_real)o->shape.x, (gadpp_real)o->shape.y };
-            rc = gadpp_field_fill_circle(&p->field, c, (gadpp_real)(o->shape.radius * scale + grow),
-                                         GADPP_CELL_DYNAMIC);
-        } else {
-            bs_shape sh = o->shape;
-            for (int i = 0; i < sh.n; i++) {
-                sh.px[i] *= scale;
-                sh.py[i] *= scale;
-            }
-            rc = fill_grown_polygon(&p->field, &sh, grow, 0, 0);
-        }
+        rc = fill_swept(&p->field, o, scale, ux, uy, sweep, g0 + BS_SWEEP_SPREAD * sweep);
         if (rc < 0)
             return rc;
     }
