@@ -2,10 +2,14 @@
  * path_check.c - gadpp-path-check: listens to GADPP_PATH and checks every
  * path the base station publishes, independently of the base station's
  * own code:
- *  - the message: decodes, version, sender = base station, plan_id strictly
- *    increasing over the whole run (restarts included), header seq strictly
- *    increasing per boot, control points and polyline consistent, the
- *    polyline from the start pose to the goal;
+ *  - the message: one complete path_t (gadpp_host/msg_wire.h), version,
+ *    sender = base station, header seq strictly increasing per boot, a new
+ *    plan_id above every earlier one over the whole run (restarts
+ *    included), control points and polyline consistent, the polyline from
+ *    the start pose to the goal;
+ *  - a re-send of the plan in use (the base station repeats it while the
+ *    robot is heard): the same plan_id with a body identical to the
+ *    plan's first copy, only the header new; counted, not re-checked;
  *  - the geometry, with the core's field queries: the polyline touches no
  *    cell of the map or of the obstacles alerted in the script up to the
  *    alert seqs the path says it is based on (alerts marked `drop` never
@@ -50,8 +54,9 @@ typedef struct checker {
     void *scratch;
     size_t scratch_len;
     double radius, goal_x, goal_y;
-    long paths, violations, malformed;
+    long paths, violations, malformed, resent;
     int64_t last_plan_id;
+    uint64_t last_body;     /* digest of the last new plan's bytes after the header */
     int64_t last_boot, last_seq;
     int32_t expect_sender[MAX_EXPECT];
     int64_t expect_seq[MAX_EXPECT];
@@ -139,22 +144,39 @@ static int draw_obstacles(checker *c, const gadpp_path_t *p)
     return n;
 }
 
-static void check_path(checker *c, const gadpp_path_t *p)
+/* FNV-1a over a message's body: a re-send must repeat it byte for byte. */
+static uint64_t digest(const uint8_t *b, size_t n)
+{
+    uint64_t h = 14695981039346656037ull;
+    for (size_t i = 0; i < n; i++)
+        h = (h ^ b[i]) * 1099511628211ull;
+    return h;
+}
+
+static void check_path(checker *c, const gadpp_path_t *p, uint64_t body)
 {
     static gadpp_vec2 pts[1 << 16];
     int n_obs;
     double slack;
-    c->paths++;
     if (p->hdr.version != GADPP_HEADER_T_VERSION || p->hdr.sender != GADPP_SENDER_BASESTATION)
         violation(c, "plan %lld: header version/sender wrong (%g)", (long long)p->plan_id, p->hdr.sender);
-    if (p->plan_id <= c->last_plan_id)
-        violation(c, "plan %lld: plan_id not above the last one (%g)", (long long)p->plan_id,
-                  (double)c->last_plan_id);
-    c->last_plan_id = p->plan_id > c->last_plan_id ? p->plan_id : c->last_plan_id;
     if (p->hdr.boot_id == c->last_boot && p->hdr.seq <= c->last_seq)
         violation(c, "plan %lld: header seq not increasing (%g)", (long long)p->plan_id, (double)p->hdr.seq);
     c->last_boot = p->hdr.boot_id;
     c->last_seq = p->hdr.seq;
+    if (p->plan_id == c->last_plan_id) {
+        c->resent++;
+        if (body != c->last_body)
+            violation(c, "plan %lld: re-sent with a body that differs from its first copy (%g)",
+                      (long long)p->plan_id, (double)c->resent);
+        return;
+    }
+    c->paths++;
+    if (p->plan_id < c->last_plan_id)
+        violation(c, "plan %lld: plan_id not above the last one (%g)", (long long)p->plan_id,
+                  (double)c->last_plan_id);
+    c->last_plan_id = p->plan_id > c->last_plan_id ? p->plan_id : c->last_plan_id;
+    c->last_body = body;
     if (p->n_points < 2 || p->n_points > (1 << 16) || p->degree < 1 || p->n_ctrl < 2 ||
         (p->n_ctrl - 1) % p->degree != 0) {
         violation(c, "plan %lld: malformed shape (%g points)", (long long)p->plan_id, p->n_points);
@@ -204,6 +226,7 @@ static void on_path_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
     checker *c = u;
     gadpp_path_t p;
     gadpp_wire_why why;
+    size_t hdr;
     (void)ch;
     if (!gadpp_msg_wire_check(GADPP_MSG_PATH, rb->data, rb->data_size, &why) ||
         gadpp_path_t_decode(rb->data, 0, (int)rb->data_size, &p) < 0) {
@@ -217,7 +240,8 @@ static void on_path_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
                 (size_t)rb->data_size, why.text);
         return;
     }
-    check_path(c, &p);
+    hdr = 8 + (size_t)__gadpp_header_t_encoded_array_size(&p.hdr, 1);
+    check_path(c, &p, digest((const uint8_t *)rb->data + hdr, rb->data_size - hdr));
     gadpp_path_t_decode_cleanup(&p);
 }
 
@@ -327,16 +351,19 @@ int main(int argc, char **argv)
     if (out) {
         FILE *fo = fopen(out, "w");
         if (fo) {
-            fprintf(fo, "{\n  \"paths\": %ld,\n  \"violations\": %ld,\n  \"malformed\": %ld,\n"
-                        "  \"last_plan_id\": %lld,\n  \"expectations\": %d,\n  \"report\": [",
-                    c.paths, c.violations, c.malformed, (long long)c.last_plan_id, c.n_expect);
+            fprintf(fo, "{\n  \"paths\": %ld,\n  \"resent\": %ld,\n  \"violations\": %ld,\n"
+                        "  \"malformed\": %ld,\n  \"last_plan_id\": %lld,\n  \"expectations\": %d,\n"
+                        "  \"report\": [",
+                    c.paths, c.resent, c.violations, c.malformed, (long long)c.last_plan_id,
+                    c.n_expect);
             for (int i = 0; i < c.n_report; i++)
                 fprintf(fo, "%s\"%s\"", i ? ", " : "", c.report[i]);
             fprintf(fo, "]\n}\n");
             fclose(fo);
         }
     }
-    printf("path-check: %ld paths, %ld violations\n", c.paths, c.violations);
+    printf("path-check: %ld paths (%ld re-sent copies), %ld violations\n", c.paths, c.resent,
+           c.violations);
     rc = c.violations ? 1 : 0;
     free(c.static_cells);
     free(c.field.cells);
