@@ -158,8 +158,20 @@ static const wire_field path_fields[] = {
     F_BYTES("plan_ms", 8),
 };
 
-/* Enough for the longest table (path_t). */
+/* Enough for the longest table (path_t); a longer one does not compile. */
 #define WIRE_MAX_FIELDS 24
+#define WIRE_FITS(f) typedef char wire_fits_##f[sizeof f / sizeof f[0] <= WIRE_MAX_FIELDS ? 1 : -1]
+WIRE_FITS(header_fields);
+WIRE_FITS(obstacle_fields);
+WIRE_FITS(ground_truth_fields);
+WIRE_FITS(detection_fields);
+WIRE_FITS(report_fields);
+WIRE_FITS(heartbeat_fields);
+WIRE_FITS(track_event_fields);
+WIRE_FITS(alert_fields);
+WIRE_FITS(robot_state_fields);
+WIRE_FITS(path_fields);
+#undef WIRE_FITS
 
 typedef struct wire_type {
     const char *name;
