@@ -15,6 +15,11 @@
 
 #include "controller.h"
 
+/* The wire check runs first: it must let through every path these rules accept. */
+#if ROBOT_PATH_MAX_POINTS > GADPP_MSG_MAX_POINTS
+#error "ROBOT_PATH_MAX_POINTS above the wire limit GADPP_MSG_MAX_POINTS (gadpp_host/msg_wire.h)"
+#endif
+
 static const char *const verdict_names[ROBOT_PATH_N_VERDICTS] = {
     "ok", "decode", "version", "sender", "replay", "stale", "duplicate",
     "shape", "nonfinite", "field", "far", "auth"
