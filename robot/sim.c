@@ -207,6 +207,8 @@ void robot_sim_step(robot_sim *m)
         m->stale = stale;
         if (stale && cap > 0 && m->hazard != ROBOT_HAZARD_ESCAPE)
             cap = 0;
+        if (stale && m->hazard == ROBOT_HAZARD_ESCAPE)
+            m->stale_escape_s += robot_world_dt(m->world);
     }
     p = robot_world_pose(m->world);
     /* While backing off (or coming back from it) the controller holds at 0. */
@@ -435,9 +437,9 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
             m->heading_jump_max, m->hold_s);
     fprintf(f, "  \"holding_moving_s\": %.3f,\n  \"holding_static_s\": %.3f,\n"
             "  \"holding_path_end_s\": %.3f,\n", m->hold_moving_s, m->hold_static_s, m->hold_end_s);
-    fprintf(f, "  \"path_timeout_s\": %.3f,\n  \"holding_stale_s\": %.3f,\n  \"stale_episodes\": %ld,\n"
-            "  \"paths_refreshed\": %ld,\n", m->path_timeout, m->hold_stale_s, m->n_stale,
-            m->n_refreshed);
+    fprintf(f, "  \"path_timeout_s\": %.3f,\n  \"holding_stale_s\": %.3f,\n"
+            "  \"stale_escape_s\": %.3f,\n  \"stale_episodes\": %ld,\n  \"paths_refreshed\": %ld,\n",
+            m->path_timeout, m->hold_stale_s, m->stale_escape_s, m->n_stale, m->n_refreshed);
     fprintf(f, "  \"escape_s\": %.3f,\n  \"backoff_s\": %.3f,\n",
             (double)m->n_escape * robot_world_dt(m->world),
             (double)m->n_backoff * robot_world_dt(m->world));

@@ -89,6 +89,7 @@ typedef struct robot_sim {
     int stale;                  ///< holding for a stale path now
     long n_stale;               ///< times the path went stale
     double hold_stale_s;        ///< time held for a stale path (part of holding_s)
+    double stale_escape_s;      ///< time a stale path was driven to get out of a mover's way
     long n_refreshed;           ///< re-sent copies of the plan in use
     double heading_jump_max;    ///< largest step change of the heading command, radians
     int prev_tracking;

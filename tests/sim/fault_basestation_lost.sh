@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # fault_basestation_lost.sh - kill -9 of the base station 10 s into the
-# paper's 50 m run, never restarted. Nobody replans for the rest of the
-# run: the robot has only its last accepted path and its on-board safety
-# rule. It must not collide; it either reaches the goal on that path or
-# stops safely (the summary reports which). Obstacle 2 appears on the
-# route at t = 9 s and obstacle 4 reappears at 22 s, so the last path may
-# well run into them: holding is then the right answer.
+# paper's 50 m run, never restarted. Nobody replans or re-sends the plan
+# in use for the rest of the run, so the robot's path goes stale
+# (--path-timeout, 2.5 s after the last refresh) and it holds where it is,
+# under its on-board safety rule, until the scenario's time runs out. It
+# must not collide, must hold for a stale path for most of what is left of
+# the run, and must end in a safe stop that the summary reports.
 set -u
 . "$(dirname "$0")/fault_lib.sh"
 fault_start fault_basestation_lost --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
@@ -20,4 +20,11 @@ fault_log_figures --fault-at "$FAULT_AT"
 fault_say "after the kill: $FC_outage_states robot states ($FC_outage_driving driving," \
           "$FC_outage_holding holding), $FC_outage_driven_m m driven, final status $STATUS"
 fault_check "no path after the kill" awk: "$FC_new_path_s < 0"
+R=$FAULT_OUT/robot.json
+stale_s=$(sim_json_num "$R" holding_stale_s) t_end=$(sim_json_num "$R" t_end_s)
+fault_say "held for a stale path ${stale_s} s of the $(awk -v e="$t_end" -v k="$FAULT_AT" \
+          'BEGIN{printf "%.1f", e - k}') s after the kill"
+fault_check "the robot held for its stale path (${stale_s:-?} s >= half of the time after kill + 2.5 s)" \
+    awk: "${stale_s:-0} >= 0.5 * (${t_end:-1e9} - $FAULT_AT - 2.5) && ${stale_s:-0} > 0"
+fault_note "stale_hold_s=$stale_s"
 fault_done

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # fault_kill_basestation.sh - kill -9 of the base station 10 s into the
 # paper's 50 m run, restarted by this script 6 s (simulation) after the kill with the same
-# arguments and clock (a new boot_id). While it is gone nobody replans: the
-# robot keeps to its last accepted path under its on-board safety rule
-# (holding when a mover threatens, stopping at the path's end if that is
-# not the goal); it must not collide. After the restart the new base
+# arguments and clock (a new boot_id). While it is gone nobody replans or
+# re-sends the plan in use: 2.5 s (--path-timeout) after the last refresh
+# the robot's path is stale and it holds under its on-board safety rule
+# until a fresh path comes; it must not collide, and must have held for
+# most of the outage (at least outage - 2.5 s - 1 s). After the restart the new base
 # station hears the robot's periodic state and the heads' snapshots (every
 # 2 s) and must publish a path the robot follows within the bound
 # RECOVERY_BOUND_S (simulation seconds, default 3: one snapshot period
@@ -29,5 +30,9 @@ fault_check "the restarted base station planned (see $FAULT_OUT.bs-restart.log)"
     -n "$(grep -m1 'path plan_id' "$FAULT_OUT.bs-restart.log")"
 fault_check "a new path followed within ${BOUND} s of the restart (${FC_follow_s} s)" \
     awk: "$FC_follow_s >= 0 && $FC_follow_s <= $BOUND"
-fault_note "outage=${FAULT_AT}..${RECOVER_AT} new_path_s=$FC_new_path_s follow_s=$FC_follow_s"
+R=$FAULT_OUT/robot.json
+stale_s=$(sim_json_num "$R" holding_stale_s) esc_s=$(sim_json_num "$R" stale_escape_s)
+fault_check "the robot held for its stale path during the outage, but to get out of a mover's way (held ${stale_s:-?} s, escaped ${esc_s:-?} s)" \
+    awk: "${stale_s:-0} + ${esc_s:-0} >= ($RECOVER_AT - $FAULT_AT) - 2.5 - 1.0 && ${stale_s:-0} > 0"
+fault_note "outage=${FAULT_AT}..${RECOVER_AT} new_path_s=$FC_new_path_s follow_s=$FC_follow_s stale_hold_s=$stale_s stale_escape_s=$esc_s"
 fault_done
