@@ -189,6 +189,26 @@ static void test_stats_two_plans(void **state)
     sv_run_free(&r);
 }
 
+/* The base station's re-sends of the plan in use are one plan: kept once,
+ * as it first went out, and counted; the figures do not change. */
+static void test_refreshes_are_one_plan(void **state)
+{
+    sv_run r;
+    sv_stats s;
+    (void)state;
+    two_plan_run(&r, 1);
+    add(&r, GADPP_CHAN_PATH, enc_line(2, 5, 0, 5, 10, 2, 30.0), 1550);
+    add(&r, GADPP_CHAN_PATH, enc_line(2, 5, 0, 5, 10, 2, 30.0), 1650);
+    assert_int_equal(r.n_paths, 2);
+    assert_int_equal(r.n_refreshes, 2);
+    assert_int_equal(r.paths[1].log_us, 1500);
+    assert_int_equal(sv_run_stats(&r, 1.0, &s, err, sizeof err), 0);
+    assert_int_equal(s.plans, 2);
+    assert_true(s.plan_ms.sum == 42.0);
+    assert_true(fabs(s.path_length_m - 15.0) < 1e-3);
+    sv_run_free(&r);
+}
+
 static void test_stats_not_arrived(void **state)
 {
     sv_run r;
@@ -730,6 +750,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dist),
         cmocka_unit_test(test_stats_two_plans),
+        cmocka_unit_test(test_refreshes_are_one_plan),
         cmocka_unit_test(test_stats_not_arrived),
         cmocka_unit_test(test_stats_grid_cell),
         cmocka_unit_test(test_missing_and_malformed),

@@ -91,6 +91,14 @@ static int add_path(sv_run *r, const void *data, int len, int64_t log_us)
     sv_path *p;
     if (!wire_ok(GADPP_MSG_PATH, data, len) || gadpp_path_t_decode(data, 0, len, &m) < 0)
         return 1;
+    /* The base station re-sends the plan in use a few times a second: the
+     * run has one path per plan, kept as it first went out. */
+    for (int i = r->n_paths - 1; i >= 0; i--)
+        if (r->paths[i].plan_id == m.plan_id) {
+            r->n_refreshes++;
+            gadpp_path_t_decode_cleanup(&m);
+            return 0;
+        }
     if (grow((void **)&r->paths, &r->cap_paths, r->n_paths, sizeof *r->paths) < 0)
         goto oom;
     p = &r->paths[r->n_paths];

@@ -72,7 +72,8 @@ typedef struct sv_node {
 
 typedef struct sv_run {
     sv_pose *poses;  int n_poses, cap_poses;
-    sv_path *paths;  int n_paths, cap_paths;
+    sv_path *paths;  int n_paths, cap_paths;   ///< one per plan_id, its first copy
+    long n_refreshes;       ///< later copies of a plan (the base station's re-sends)
     sv_alert *alerts; int n_alerts, cap_alerts;
     sv_track *tracks; int n_tracks, cap_tracks;
     sv_node *nodes;  int n_nodes, cap_nodes;
