@@ -209,6 +209,35 @@ static void test_refreshes_are_one_plan(void **state)
     sv_run_free(&r);
 }
 
+/* With the key, a robot state or path without a valid MAC (a forgery on
+ * the network) is left out and counted; ground truth needs none. */
+static void test_key_leaves_out_forgeries(void **state)
+{
+    static const uint8_t secret[32] = { 1, 2, 3, 4, 5, 6, 7, 8, 9 };
+    gadpp_auth_key key;
+    sv_run r;
+    int len;
+    (void)state;
+    assert_int_equal(gadpp_auth_key_init(&key, secret, sizeof secret), 0);
+    sv_run_init(&r);
+    r.key = &key;
+    len = enc_state(1.0, 2, 3, 1, 0, 1);
+    assert_int_equal(gadpp_auth_sign(&key, buf, (size_t)len), 0);
+    add(&r, GADPP_CHAN_ROBOT_STATE, len, 100);
+    /* unsigned, and signed then altered: a forged collision count */
+    add(&r, GADPP_CHAN_ROBOT_STATE, enc_state(1.1, 9, 9, 1, 77, 1), 110);
+    len = enc_state(1.2, 2, 3, 1, 0, 1);
+    assert_int_equal(gadpp_auth_sign(&key, buf, (size_t)len), 0);
+    buf[len - 5] ^= 1;
+    add(&r, GADPP_CHAN_ROBOT_STATE, len, 120);
+    add(&r, GADPP_CHAN_PATH, enc_line(4, 0, 0, 1, 1, 1, 1.0), 130);
+    assert_int_equal(r.n_poses, 1);
+    assert_true(r.poses[0].x == 2 && r.poses[0].collisions == 0);
+    assert_int_equal(r.n_paths, 0);
+    assert_int_equal(r.n_unauthentic, 3);
+    sv_run_free(&r);
+}
+
 static void test_stats_not_arrived(void **state)
 {
     sv_run r;
@@ -751,6 +780,7 @@ int main(void)
         cmocka_unit_test(test_dist),
         cmocka_unit_test(test_stats_two_plans),
         cmocka_unit_test(test_refreshes_are_one_plan),
+        cmocka_unit_test(test_key_leaves_out_forgeries),
         cmocka_unit_test(test_stats_not_arrived),
         cmocka_unit_test(test_stats_grid_cell),
         cmocka_unit_test(test_missing_and_malformed),

@@ -19,6 +19,8 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include <gadpp/auth.h>
+
 /// One robot_state_t.
 typedef struct sv_pose {
     double t;               ///< simulation seconds (header utime)
@@ -81,6 +83,11 @@ typedef struct sv_run {
     long n_reports, n_heartbeats, n_truths;
     long n_undecodable;     ///< GADPP_* events that did not decode
     long n_other;           ///< events on channels that are not GADPP's
+    /// Deployment key (not owned), set by the caller after sv_run_init:
+    /// GADPP_* events but ground truth must carry its MAC, else they are
+    /// counted here and left out. NULL: every event is believed.
+    const gadpp_auth_key *key;
+    long n_unauthentic;
     int n_paths_merged;     ///< paths taken from a second log (sv_run_merge)
     int n_poses_merged;     ///< robot states taken from a second log
     int64_t first_us, last_us;  ///< logger clock of the first and last event

@@ -4,8 +4,11 @@
  * every few simulated seconds (sim time, robot position and status, alerts,
  * plans, collisions) plus one line per new path.
  *
- *   gadpp-simmon [--lcm-url URL] [--every S] [--prefix TEXT] [--record FILE] [--silent]
+ *   gadpp-simmon [--lcm-url URL] [--every S] [--prefix TEXT] [--record FILE] [--key FILE]
+ *                [--silent]
  *
+ * With a deployment key (--key FILE, else $GADPP_KEY_FILE) a message
+ * without a valid MAC is not part of the run it shows.
  * Runs until SIGINT/SIGTERM. Decodes through runlog.c, the same code that
  * reads the log afterwards, so the live figures and the summary agree.
  *
@@ -27,6 +30,7 @@
 #include <lcm/lcm.h>
 
 #include <gadpp_host/channels.h>
+#include <gadpp_host/keyfile.h>
 #include <gadpp_host/simclock.h>
 
 #include "gadpp_robot_state_t.h"
@@ -99,7 +103,8 @@ static void on_any(const lcm_recv_buf_t *rb, const char *chan, void *user)
 int main(int argc, char **argv)
 {
     static mon m;
-    const char *url = NULL, *record = NULL;
+    const char *url = NULL, *record = NULL, *key_path = NULL;
+    static gadpp_auth_key key;
     lcm_subscription_t *subs[3];
     struct sigaction sa;
     lcm_t *lcm;
@@ -111,7 +116,7 @@ int main(int argc, char **argv)
         const char *o = argv[i], *a = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
             printf("usage: gadpp-simmon [--lcm-url URL] [--every S] [--prefix TEXT] "
-                   "[--record FILE] [--silent]\n");
+                   "[--record FILE] [--key FILE] [--silent]\n");
             return 0;
         }
         if (!strcmp(o, "--silent")) {
@@ -127,6 +132,8 @@ int main(int argc, char **argv)
             url = a;
         } else if (!strcmp(o, "--record")) {
             record = a;
+        } else if (!strcmp(o, "--key")) {
+            key_path = a;
         } else if (!strcmp(o, "--prefix")) {
             m.prefix = a;
         } else if (!strcmp(o, "--every")) {
@@ -143,6 +150,17 @@ int main(int argc, char **argv)
         }
     }
     sv_run_init(&m.run);
+    /* With the deployment key the monitor believes what the processes
+     * would (runlog.h); the record keeps every datagram as heard. */
+    key_path = gadpp_keyfile_path(key_path);
+    if (key_path) {
+        char err[256];
+        if (gadpp_keyfile_load(key_path, &key, err, sizeof err) < 0) {
+            fprintf(stderr, "gadpp-simmon: %s\n", err);
+            return 2;
+        }
+        m.run.key = &key;
+    }
     if (!url && !getenv("LCM_DEFAULT_URL"))
         url = GADPP_LCM_URL_DEFAULT;
     lcm = lcm_create(url);

@@ -6,8 +6,11 @@
  *                 [--summary OUT.json]
  *                 [--bs-summary F] [--robot-summary F] [--seed N] [--speedup K]
  *                 [--hosts N] [--grid-cell M] [--max-latency-ms MS] [--max-latency-p95-ms MS]
- *                 [--min-replans N] [--min-alerts N] [--quiet]
+ *                 [--min-replans N] [--min-alerts N] [--key FILE] [--quiet]
  *
+ * With a deployment key (--key FILE, else $GADPP_KEY_FILE) only messages
+ * that carry a valid MAC count as the run (runlog.h): what the processes
+ * refused, forgeries injected on the network among them, is left out.
  * --backup-log is a second record of the run (gadpp-simmon --record): paths
  * the first log lacks, and robot states after its last, are taken from it.
  * --max-latency-ms bounds the median alert -> path latency (wall, 500 ms),
@@ -24,6 +27,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gadpp_host/keyfile.h>
 #include <gadpp_host/scenario.h>
 
 #include "runlog.h"
@@ -36,7 +40,7 @@ static void usage(FILE *f)
                "         [--summary OUT.json]\n"
                "         [--bs-summary F] [--robot-summary F] [--seed N] [--speedup K] [--hosts N]\n"
                "         [--grid-cell M] [--max-latency-ms MS] [--max-latency-p95-ms MS]\n"
-               "         [--min-replans N] [--min-alerts N]\n"
+               "         [--min-replans N] [--min-alerts N] [--key FILE]\n"
                "         [--quiet]\n");
 }
 
@@ -55,7 +59,8 @@ static int parse_num(const char *opt, const char *s, double lo, double hi, doubl
 int main(int argc, char **argv)
 {
     const char *log_path = NULL, *scn_path = NULL, *svg = NULL, *out = NULL, *bs = NULL,
-               *robot = NULL, *backup = NULL;
+               *robot = NULL, *backup = NULL, *key_path = NULL;
+    static gadpp_auth_key key;
     double seed = 0, speedup = 1, hosts = 1, cell = 1, v;
     int quiet = 0, rc = 2, n_why = 0, have_scn = 0, replans_given = 0;
     sv_limits lim;
@@ -88,6 +93,7 @@ int main(int argc, char **argv)
         if (!strcmp(o, "--log")) log_path = a;
         else if (!strcmp(o, "--scenario")) scn_path = a;
         else if (!strcmp(o, "--backup-log")) backup = a;
+        else if (!strcmp(o, "--key")) key_path = a;
         else if (!strcmp(o, "--svg")) svg = a;
         else if (!strcmp(o, "--summary")) out = a;
         else if (!strcmp(o, "--bs-summary")) bs = a;
@@ -133,6 +139,14 @@ int main(int argc, char **argv)
             dynamic |= scn.obstacles[i].n_waypoints > 1 || scn.obstacles[i].n_hidden > 0;
         lim.min_replans = dynamic ? 1 : -1;
     }
+    key_path = gadpp_keyfile_path(key_path);
+    if (key_path) {
+        if (gadpp_keyfile_load(key_path, &key, err, sizeof err) < 0) {
+            fprintf(stderr, "gadpp-simview: %s\n", err);
+            goto done;
+        }
+        run.key = &key;
+    }
     if (sv_run_load(&run, log_path, err, sizeof err) != 0) {
         fprintf(stderr, "gadpp-simview: %s\n", err);
         goto done;
@@ -140,6 +154,7 @@ int main(int argc, char **argv)
     if (backup) {
         sv_run second;
         sv_run_init(&second);
+        second.key = run.key;
         /* A missing second record is not fatal: the first is the log. */
         if (sv_run_load(&second, backup, err, sizeof err) != 0)
             fprintf(stderr, "gadpp-simview: backup log: %s\n", err);
@@ -148,8 +163,12 @@ int main(int argc, char **argv)
             sv_run_free(&second);
             goto done;
         }
+        run.n_unauthentic += second.n_unauthentic;
         sv_run_free(&second);
     }
+    if (run.n_unauthentic > 0 && !quiet)
+        printf("gadpp-simview: left out %ld message(s) without a valid MAC under the key\n",
+               run.n_unauthentic);
     if (sv_run_stats(&run, cell, &st, err, sizeof err) != 0) {
         fprintf(stderr, "gadpp-simview: %s: %s\n", log_path, err);
         goto done;
