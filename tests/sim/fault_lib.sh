@@ -179,10 +179,11 @@ fault_restart_basestation() {
 # restarted base station writes its summary on TERM, before gadpp-sim
 # reads it), then waits for gadpp-sim and loads its verdict.
 fault_finish() {
-    local robot= i
+    local robot=${FAULT_ROBOT:-} i
     # The robot starts at t = 0, maybe after this is called: find it first,
-    # or everything started here would be stopped before the run began.
-    for ((i = 0; i < 600; i++)); do
+    # or everything started here would be stopped before the run began (a
+    # script that waited for it already says so in FAULT_ROBOT).
+    for ((i = 0; i < 600 && ${#robot} == 0; i++)); do
         robot=$(fault_child gadpp-robot) && break
         kill -0 "$FAULT_SIM" 2>/dev/null || break
         sleep 0.1

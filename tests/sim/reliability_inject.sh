@@ -59,6 +59,7 @@ robot=
 for ((i = 0; i < 100; i++)); do robot=$(fault_child gadpp-robot) && break; sleep 0.1; done
 while [ -n "$robot" ] && kill -0 "$robot" 2>/dev/null; do sleep 0.1; done
 kill -TERM "$INJ" 2>/dev/null; wait "$INJ" 2>/dev/null; INJ=
+FAULT_ROBOT=$robot
 sleep 0.3
 fault_finish
 [ -s "$OUT.inject" ] || sim_die "gadpp-inject wrote no summary ($OUT.inject.log)"
