@@ -11,6 +11,7 @@
 
 #include <gadpp/error.h>
 #include <gadpp_host/channels.h>
+#include <gadpp_host/msg_wire.h>
 
 #include "gadpp_alert_t.h"
 #include "gadpp_heartbeat_t.h"
@@ -162,7 +163,9 @@ int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us)
 {
     gadpp_robot_state_t s;
     bs_drop_reason why;
-    if (gadpp_robot_state_t_decode(data, 0, len, &s) < 0) {
+    /* Exactly one robot_state_t: the decoder alone would take trailing bytes. */
+    if (len < 0 || !gadpp_msg_wire_ok(GADPP_MSG_ROBOT_STATE, data, (size_t)len) ||
+        gadpp_robot_state_t_decode(data, 0, len, &s) < 0) {
         bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_ROBOT_STATE, len);
         return 1;
     }
@@ -192,7 +195,8 @@ int bs_node_on_heartbeat(bs_node *n, const void *data, int len)
 {
     gadpp_heartbeat_t h;
     bs_drop_reason why;
-    if (gadpp_heartbeat_t_decode(data, 0, len, &h) < 0) {
+    if (len < 0 || !gadpp_msg_wire_ok(GADPP_MSG_HEARTBEAT, data, (size_t)len) ||
+        gadpp_heartbeat_t_decode(data, 0, len, &h) < 0) {
         bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_HEARTBEAT, len);
         return 1;
     }

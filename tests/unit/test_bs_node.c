@@ -225,6 +225,16 @@ static void test_bad_bytes_never_plan(void **state)
     fx_robot(&r, 1, 40, 2, 0);
     len = encode_robot(&r);
     assert_int_equal(bs_node_on_robot(&N, buf, len, 1 * S), 1);
+    /* A good robot state with a byte behind it is not one message. */
+    {
+        long malformed = N.msgs.dropped[BS_DROP_MALFORMED];
+        fx_robot(&r, 2, 2, 2, 0);
+        len = encode_robot(&r);
+        buf[len] = 0;
+        assert_int_equal(bs_node_on_robot(&N, buf, len + 1, 1 * S), 1);
+        assert_int_equal(N.msgs.dropped[BS_DROP_MALFORMED], malformed + 1);
+        assert_false(N.have_robot);
+    }
     assert_int_equal(bs_node_step(&N, 1 * S), 0);
     assert_int_equal(NP, 0);
     drop_paths();
