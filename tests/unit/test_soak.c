@@ -11,9 +11,12 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <gadpp_host/channels.h>
+#include <gadpp_host/msg_wire.h>
 #include <gadpp_host/scenario.h>
 
 #include "faultlog.h"
+#include "gadpp_alert_t.h"
 #include "gadpp_heartbeat_t.h"
 #include "gadpp_robot_state_t.h"
 #include "impair.h"
@@ -288,6 +291,124 @@ static void faultlog_nothing_happened(void **state)
     assert_true(f.first_collision_t == -1);
 }
 
+/* ---- faultlog: raw logged bytes ---- */
+
+static int encode_hb(uint8_t *buf, int cap)
+{
+    gadpp_heartbeat_t h;
+    memset(&h, 0, sizeof h);
+    h.hdr.version = GADPP_HEADER_T_VERSION;
+    h.hdr.utime = 2500000;
+    h.node_id = 4;
+    h.cluster_id = 1;
+    h.role = GADPP_HEARTBEAT_T_ROLE_HEAD;
+    h.head_id = 4;
+    return gadpp_heartbeat_t_encode(buf, 0, cap, &h);
+}
+
+/* An alert with two events, one a triangle: arrays nested in arrays, so a
+ * decoder handed short bytes would have allocated before failing. */
+static int encode_alert(uint8_t *buf, int cap)
+{
+    gadpp_alert_t a;
+    gadpp_track_event_t ev[2];
+    double vx[3] = {0, 1, 0}, vy[3] = {0, 0, 1};
+    memset(&a, 0, sizeof a);
+    memset(ev, 0, sizeof ev);
+    a.hdr.version = GADPP_HEADER_T_VERSION;
+    a.hdr.utime = 7250000;
+    a.cluster_id = 3;
+    a.head_id = 12;
+    a.n_events = 2;
+    a.events = ev;
+    ev[1].track.shape = 1;
+    ev[1].track.n_vertices = 3;
+    ev[1].track.vertex_x = vx;
+    ev[1].track.vertex_y = vy;
+    return gadpp_alert_t_encode(buf, 0, cap, &a);
+}
+
+static void faultlog_wire_one_message(void **state)
+{
+    uint8_t buf[1024];
+    int n = encode_hb(buf, (int)sizeof buf - 1), na;
+    soak_hb h = {-7, -7, -7, -7};
+    soak_alert_src a = {-7, -7, -7};
+    gadpp_wire_why why;
+    (void)state;
+    assert_true(n > 8);
+    buf[n] = 0;
+    assert_int_equal(soak_hb_from_wire(buf, (size_t)n - 1, &h, &why), 0);
+    assert_int_equal(why.fault, GADPP_WIRE_TRUNCATED);
+    assert_true(h.t == -7 && h.node_id == -7);     /* untouched */
+    assert_int_equal(soak_hb_from_wire(buf, (size_t)n + 1, &h, &why), 0);
+    assert_int_equal(why.fault, GADPP_WIRE_TRAILING);
+    assert_non_null(strstr(why.text, "byte"));
+    assert_int_equal(soak_hb_from_wire(NULL, 0, &h, NULL), 0);
+    assert_int_equal(soak_hb_from_wire(buf, (size_t)n, &h, &why), 1);
+    assert_true(h.t == 2.5);
+    assert_int_equal(h.node_id, 4);
+    assert_int_equal(h.cluster, 1);
+    assert_int_equal(h.role, GADPP_HEARTBEAT_T_ROLE_HEAD);
+    /* a heartbeat is no alert */
+    assert_int_equal(soak_alert_src_from_wire(buf, (size_t)n, &a, &why), 0);
+    assert_int_equal(why.fault, GADPP_WIRE_HASH);
+    na = encode_alert(buf, (int)sizeof buf - 1);
+    assert_true(na > n);
+    buf[na] = 0;
+    assert_int_equal(soak_alert_src_from_wire(buf, (size_t)na - 9, &a, &why), 0);
+    assert_int_equal(why.fault, GADPP_WIRE_TRUNCATED);
+    assert_true(a.t == -7 && a.head_id == -7);
+    assert_int_equal(soak_alert_src_from_wire(buf, (size_t)na + 1, &a, NULL), 0);
+    assert_int_equal(soak_alert_src_from_wire(buf, (size_t)na, &a, &why), 1);
+    assert_true(a.t == 7.25);
+    assert_int_equal(a.head_id, 12);
+    assert_int_equal(a.cluster, 3);
+}
+
+static void faultlog_side_skips_and_counts(void **state)
+{
+    uint8_t hb[512], al[1024];
+    int nh = encode_hb(hb, (int)sizeof hb - 1), na = encode_alert(al, (int)sizeof al - 1);
+    soak_side s;
+    gadpp_wire_why why;
+    int i;
+    (void)state;
+    hb[nh] = 0x5a;
+    al[na] = 0x5a;
+    memset(&s, 0, sizeof s);
+    assert_int_equal(soak_side_add(&s, GADPP_CHAN_HEARTBEAT, hb, (size_t)nh, &why), 1);
+    assert_int_equal(soak_side_add(&s, GADPP_CHAN_HEARTBEAT, hb, (size_t)nh - 1, &why), 0);
+    assert_int_equal(why.fault, GADPP_WIRE_TRUNCATED);
+    assert_int_equal(soak_side_add(&s, GADPP_CHAN_HEARTBEAT, hb, (size_t)nh + 1, &why), 0);
+    assert_int_equal(why.fault, GADPP_WIRE_TRAILING);
+    assert_int_equal(soak_side_add(&s, GADPP_CHAN_ALERT, al, (size_t)na - 1, &why), 0);
+    assert_int_equal(why.fault, GADPP_WIRE_TRUNCATED);
+    assert_int_equal(soak_side_add(&s, GADPP_CHAN_ALERT, al, (size_t)na + 1, &why), 0);
+    assert_int_equal(why.fault, GADPP_WIRE_TRAILING);
+    /* heartbeat bytes on the alert channel: the channel decides the type */
+    assert_int_equal(soak_side_add(&s, GADPP_CHAN_ALERT, hb, (size_t)nh, &why), 0);
+    assert_int_equal(why.fault, GADPP_WIRE_HASH);
+    assert_int_equal(soak_side_add(&s, GADPP_CHAN_ALERT, al, (size_t)na, &why), 1);
+    assert_int_equal(soak_side_add(&s, GADPP_CHAN_REPORT, al, 3, &why), 2);
+    assert_int_equal(s.n_hb, 1);
+    assert_int_equal(s.bad_hb, 2);
+    assert_int_equal(s.n_al, 1);
+    assert_int_equal(s.bad_al, 3);
+    assert_int_equal(s.no_memory, 0);
+    assert_int_equal(s.hb[0].node_id, 4);
+    assert_int_equal(s.al[0].head_id, 12);
+    /* past the first growth: every good one kept, in order */
+    for (i = 0; i < 600; i++)
+        assert_int_equal(soak_side_add(&s, GADPP_CHAN_HEARTBEAT, hb, (size_t)nh, NULL), 1);
+    assert_int_equal(s.n_hb, 601);
+    assert_true(s.cap_hb >= 601);
+    assert_int_equal(s.hb[600].cluster, 1);
+    soak_side_free(&s);
+    assert_null(s.hb);
+    assert_int_equal(s.n_hb, 0);
+}
+
 static void faultlog_rejects_bad_query(void **state)
 {
     sv_run r;
@@ -314,6 +435,8 @@ int main(void)
         cmocka_unit_test(faultlog_outage_and_recovery),
         cmocka_unit_test(faultlog_nothing_happened),
         cmocka_unit_test(faultlog_rejects_bad_query),
+        cmocka_unit_test(faultlog_wire_one_message),
+        cmocka_unit_test(faultlog_side_skips_and_counts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }

@@ -6,7 +6,10 @@
  * T and T2 are simulation seconds (when the fault began and when it was
  * undone, e.g. the base station restarted). Prints one "key value" line per
  * figure of soak_fault_result (faultlog.h), -1 for an event that never
- * happened, for the fault scripts to check against their bounds.
+ * happened, for the fault scripts to check against their bounds, then
+ * skipped_heartbeats and skipped_alerts: logged messages that failed
+ * gadpp_msg_wire_check and were left out (the first one's reason and the
+ * counts also go to stderr).
  * Exit status 0, or 2 on bad arguments or an unreadable log.
  */
 #include <errno.h>
@@ -19,62 +22,24 @@
 #include <gadpp_host/channels.h>
 
 #include "faultlog.h"
-#include "gadpp_alert_t.h"
-#include "gadpp_heartbeat_t.h"
 #include "runlog.h"
 
-typedef struct side {
-    soak_hb *hb;
-    int n_hb, cap_hb;
-    soak_alert_src *al;
-    int n_al, cap_al;
-} side;
-
-static int grow(void **p, int *cap, int n, size_t size)
-{
-    void *q;
-    if (n < *cap)
-        return 0;
-    q = realloc(*p, (size_t)(*cap ? *cap * 2 : 256) * size);
-    if (!q)
-        return -1;
-    *p = q;
-    *cap = *cap ? *cap * 2 : 256;
-    return 0;
-}
-
-/* Heartbeats and alert senders, which sv_run summarises away. */
-static int read_side(const char *path, side *s)
+/* Heartbeats and alert senders, which sv_run summarises away. A logged
+ * message that is not exactly one well-formed message of its channel's type
+ * (an injector's garbage, a truncated write) is skipped and counted, never
+ * decoded (soak_*_from_wire); the first one's reason goes to stderr. */
+static int read_side(const char *path, soak_side *s)
 {
     lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
     lcm_eventlog_event_t *ev;
     if (!log)
         return -1;
     while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
-        if (!strcmp(ev->channel, GADPP_CHAN_HEARTBEAT)) {
-            gadpp_heartbeat_t hb;
-            if (gadpp_heartbeat_t_decode(ev->data, 0, ev->datalen, &hb) >= 0) {
-                if (grow((void **)&s->hb, &s->cap_hb, s->n_hb, sizeof *s->hb) == 0) {
-                    soak_hb *h = &s->hb[s->n_hb++];
-                    h->t = (double)hb.hdr.utime / 1e6;
-                    h->node_id = hb.node_id;
-                    h->cluster = hb.cluster_id;
-                    h->role = hb.role;
-                }
-                gadpp_heartbeat_t_decode_cleanup(&hb);
-            }
-        } else if (!strcmp(ev->channel, GADPP_CHAN_ALERT)) {
-            gadpp_alert_t a;
-            if (gadpp_alert_t_decode(ev->data, 0, ev->datalen, &a) >= 0) {
-                if (grow((void **)&s->al, &s->cap_al, s->n_al, sizeof *s->al) == 0) {
-                    soak_alert_src *x = &s->al[s->n_al++];
-                    x->t = (double)a.hdr.utime / 1e6;
-                    x->head_id = a.head_id;
-                    x->cluster = a.cluster_id;
-                }
-                gadpp_alert_t_decode_cleanup(&a);
-            }
-        }
+        gadpp_wire_why why;
+        size_t len = ev->datalen > 0 ? (size_t)ev->datalen : 0;
+        if (soak_side_add(s, ev->channel, ev->data, len, &why) == 0 && s->bad_hb + s->bad_al == 1)
+            fprintf(stderr, "gadpp-faultcheck: %s: event %lld on %s skipped: %s\n", path,
+                    (long long)ev->eventnum, ev->channel, why.text);
         lcm_eventlog_free_event(ev);
     }
     lcm_eventlog_destroy(log);
@@ -104,7 +69,7 @@ int main(int argc, char **argv)
     soak_fault_result f;
     double cl = -1;
     sv_run run;
-    side s = {0};
+    soak_side s;
     char err[300];
     int i, rc = 2;
 
@@ -128,6 +93,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "gadpp-faultcheck: --log FILE and --fault-at T (>= 0) are required\n");
         return 2;
     }
+    memset(&s, 0, sizeof s);
     sv_run_init(&run);
     if (sv_run_load(&run, log, err, sizeof err)) {
         fprintf(stderr, "gadpp-faultcheck: %s\n", err);
@@ -155,10 +121,13 @@ int main(int argc, char **argv)
     printf("head_before %d\nhead_after %d\nfailover_s %.3f\nalert_resume_s %.3f\n"
            "max_alert_gap_s %.3f\n", f.head_before, f.head_after, f.failover_s,
            f.alert_resume_s, f.max_alert_gap_s);
+    printf("skipped_heartbeats %d\nskipped_alerts %d\n", s.bad_hb, s.bad_al);
+    if (s.bad_hb + s.bad_al)
+        fprintf(stderr, "gadpp-faultcheck: %s: %d heartbeat_t and %d alert_t messages skipped "
+                "(not one well-formed message each)\n", log, s.bad_hb, s.bad_al);
     rc = 0;
 cleanup:
     sv_run_free(&run);
-    free(s.hb);
-    free(s.al);
+    soak_side_free(&s);
     return rc;
 }

@@ -2,9 +2,112 @@
 #include "faultlog.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
+#include <gadpp_host/channels.h>
+
+#include "gadpp_alert_t.h"
 #include "gadpp_heartbeat_t.h"
 #include "gadpp_robot_state_t.h"
+
+/* msg_wire.h promises that a buffer which passed decodes in full; should
+ * LCM's decoder still disagree, the message is skipped like a bad one and
+ * *why says so (the check itself had found nothing). */
+static int decoder_refused(int got, size_t len, gadpp_wire_why *why)
+{
+    if (got == (int)len)
+        return 0;
+    if (why)
+        snprintf(why->text, sizeof why->text, "LCM's decoder took %d of %zu bytes", got, len);
+    return 1;
+}
+
+int soak_hb_from_wire(const void *buf, size_t len, soak_hb *out, gadpp_wire_why *why)
+{
+    gadpp_heartbeat_t hb;
+    if (!gadpp_msg_wire_check(GADPP_MSG_HEARTBEAT, buf, len, why))
+        return 0;
+    if (decoder_refused(gadpp_heartbeat_t_decode(buf, 0, (int)len, &hb), len, why))
+        return 0;
+    out->t = (double)hb.hdr.utime / 1e6;
+    out->node_id = hb.node_id;
+    out->cluster = hb.cluster_id;
+    out->role = hb.role;
+    gadpp_heartbeat_t_decode_cleanup(&hb);
+    return 1;
+}
+
+int soak_alert_src_from_wire(const void *buf, size_t len, soak_alert_src *out,
+                             gadpp_wire_why *why)
+{
+    gadpp_alert_t a;
+    if (!gadpp_msg_wire_check(GADPP_MSG_ALERT, buf, len, why))
+        return 0;
+    memset(&a, 0, sizeof a); /* a failed decode leaves the rest unset for cleanup */
+    if (decoder_refused(gadpp_alert_t_decode(buf, 0, (int)len, &a), len, why)) {
+        gadpp_alert_t_decode_cleanup(&a);
+        return 0;
+    }
+    out->t = (double)a.hdr.utime / 1e6;
+    out->head_id = a.head_id;
+    out->cluster = a.cluster_id;
+    gadpp_alert_t_decode_cleanup(&a);
+    return 1;
+}
+
+static int grow(void **p, int *cap, int n, size_t size)
+{
+    void *q;
+    if (n < *cap)
+        return 0;
+    q = realloc(*p, (size_t)(*cap ? *cap * 2 : 256) * size);
+    if (!q)
+        return -1;
+    *p = q;
+    *cap = *cap ? *cap * 2 : 256;
+    return 0;
+}
+
+int soak_side_add(soak_side *s, const char *channel, const void *buf, size_t len,
+                  gadpp_wire_why *why)
+{
+    if (!strcmp(channel, GADPP_CHAN_HEARTBEAT)) {
+        soak_hb h;
+        if (!soak_hb_from_wire(buf, len, &h, why)) {
+            s->bad_hb++;
+            return 0;
+        }
+        if (grow((void **)&s->hb, &s->cap_hb, s->n_hb, sizeof *s->hb)) {
+            s->no_memory++;
+            return -1;
+        }
+        s->hb[s->n_hb++] = h;
+        return 1;
+    }
+    if (!strcmp(channel, GADPP_CHAN_ALERT)) {
+        soak_alert_src a;
+        if (!soak_alert_src_from_wire(buf, len, &a, why)) {
+            s->bad_al++;
+            return 0;
+        }
+        if (grow((void **)&s->al, &s->cap_al, s->n_al, sizeof *s->al)) {
+            s->no_memory++;
+            return -1;
+        }
+        s->al[s->n_al++] = a;
+        return 1;
+    }
+    return 2;
+}
+
+void soak_side_free(soak_side *s)
+{
+    free(s->hb);
+    free(s->al);
+    memset(s, 0, sizeof *s);
+}
 
 int soak_fault_analyze(const sv_run *r, const soak_hb *hb, int n_hb, const soak_alert_src *al,
                        int n_al, const soak_fault_query *q, soak_fault_result *out)

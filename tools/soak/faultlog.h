@@ -6,11 +6,19 @@
  *
  * Input is a decoded run (tools/simview/runlog.h) plus the heartbeats and
  * alert senders, which sv_run does not keep one by one. Times are
- * simulation seconds (message header utime). Pure computation over the
- * caller's arrays: no I/O, no allocation, reentrant.
+ * simulation seconds (message header utime). soak_fault_analyze is pure
+ * computation over the caller's arrays: no I/O, no allocation, reentrant.
+ * soak_hb_from_wire and soak_alert_src_from_wire (and soak_side_add, which
+ * gathers them in growing arrays) take those two out of a log's raw bytes: a log holds whatever was on the bus (an injector's
+ * garbage included), so the bytes pass gadpp_msg_wire_check first and LCM's
+ * decoder never sees a buffer it would leak on or misread.
  */
 #ifndef SOAK_FAULTLOG_H
 #define SOAK_FAULTLOG_H
+
+#include <stddef.h>
+
+#include <gadpp_host/msg_wire.h>
 
 #include "runlog.h"
 
@@ -57,6 +65,40 @@ typedef struct soak_fault_result {
     double alert_resume_s;  ///< first alert of the cluster from a node other than head_before
     double max_alert_gap_s; ///< largest gap between the cluster's alerts, whole run
 } soak_fault_result;
+
+/// One logged heartbeat_t's bytes into *out. Returns 1, or 0 when
+/// buf[0..len) is not exactly one well-formed heartbeat_t (msg_wire.h):
+/// then *why (when not NULL) says why, *out is untouched and the bytes were
+/// never decoded. Reentrant, no allocation.
+int soak_hb_from_wire(const void *buf, size_t len, soak_hb *out, gadpp_wire_why *why);
+
+/// The same for one alert_t's sender. LCM's decoder allocates and frees the
+/// alert's events inside the call; nothing is kept.
+int soak_alert_src_from_wire(const void *buf, size_t len, soak_alert_src *out,
+                             gadpp_wire_why *why);
+
+/// Heartbeats and alert senders gathered from a log, and the messages left
+/// out. Zero-initialise; soak_side_free releases the arrays.
+typedef struct soak_side {
+    soak_hb *hb;
+    int n_hb, cap_hb;
+    soak_alert_src *al;
+    int n_al, cap_al;
+    int bad_hb, bad_al;     ///< skipped: not one well-formed message of the type
+    int no_memory;          ///< well-formed but dropped: the arrays could not grow
+} soak_side;
+
+/// Takes one logged event: on GADPP_HEARTBEAT a heartbeat_t, on GADPP_ALERT
+/// an alert_t, through the *_from_wire functions above. Returns 1 when it
+/// was kept, 0 when it was skipped (bad_hb / bad_al counted, *why, when not
+/// NULL, says why), -1 when it was well-formed but memory ran out
+/// (no_memory counted), 2 for another channel (ignored). Allocates; not
+/// reentrant on the same *s.
+int soak_side_add(soak_side *s, const char *channel, const void *buf, size_t len,
+                  gadpp_wire_why *why);
+
+/// Frees the arrays of *s and zeroes it.
+void soak_side_free(soak_side *s);
 
 /// Fills *out from the run. Returns 0, or -1 when the query is malformed
 /// (NaN times, recover_at before fault_at).
