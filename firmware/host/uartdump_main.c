@@ -36,6 +36,7 @@
 #include <fw/wire.h>
 #include <gadpp/auth.h>
 #include <gadpp_host/keyfile.h>
+#include <gadpp_host/msg_wire.h>
 #include "gadpp_alert_t.h"
 
 static fw_frame_decoder dec;
@@ -230,7 +231,15 @@ int main(int argc, char **argv)
             }
         } else if (dec.tag == FW_CHAN_ALERT) {
             gadpp_alert_t a;
-            if (gadpp_alert_t_decode(dec.buf, 0, dec.len, &a) == dec.len) {
+            gadpp_wire_why why;
+            /* The host build has no fw_wire alert decoder; lcm-gen's is
+             * handed only one complete alert_t (gadpp_host/msg_wire.h), so
+             * a damaged frame is counted, never decoded. */
+            if (!gadpp_msg_wire_check(GADPP_MSG_ALERT, dec.buf, (size_t)dec.len, &why)) {
+                fprintf(stderr, "gadpp-fw-uartdump: frame %lu: alert_t undecodable: %s\n",
+                        (unsigned long)dec.frames, why.text);
+                bad++;
+            } else if (gadpp_alert_t_decode(dec.buf, 0, dec.len, &a) == dec.len) {
                 alerts++;
                 snapshots += a.snapshot;
                 for (i = 0; i < a.n_events; i++)

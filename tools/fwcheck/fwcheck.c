@@ -23,6 +23,10 @@
  * moved beyond the threshold from the last alerted position) to reception.
  * It assumes the firmware's default derived timings (node.h): hb_timeout =
  * 3 heartbeats, lost_timeout = 3 sensing periods, gate 1 m, move 0.3 m.
+ * An alert or heartbeat that is not exactly one well-formed message
+ * (gadpp_msg_wire_check) is never decoded: it is counted ("undecodable"
+ * alerts, skipped heartbeats: the truth script's injected garbage arrives
+ * on GADPP_HEARTBEAT) and the first one's reason is printed with the count.
  * Prints a summary; exit 0 when every check passed, 1 otherwise.
  */
 #include <errno.h>
@@ -37,6 +41,7 @@
 
 #include <lcm/lcm.h>
 #include <gadpp_host/channels.h>
+#include <gadpp_host/msg_wire.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
 #include "gadpp_alert_t.h"
@@ -69,7 +74,23 @@ static volatile sig_atomic_t stop_flag;
 static void on_signal(int sig) { (void)sig; stop_flag = 1; }
 
 static rec_alert *alerts;
-static int n_alerts, decode_errors;
+static int n_alerts, decode_errors, bad_heartbeats;
+/* the first refused alert's and heartbeat's reason, for the summary */
+static char why_alert[sizeof ((gadpp_wire_why *)0)->text], why_hb[sizeof why_alert];
+
+/* Only bytes that are exactly one well-formed message reach LCM's decoder,
+ * which would allocate claimed counts, leak on a truncated message and
+ * accept trailing bytes (gadpp_host/msg_wire.h). Returns 1 when they may be
+ * decoded; else counts the frame and keeps the first reason. */
+static int wire_ok(gadpp_msg_type type, const lcm_recv_buf_t *rb, int *count, char *first)
+{
+    gadpp_wire_why why;
+    if (gadpp_msg_wire_check(type, rb->data, rb->data_size, &why))
+        return 1;
+    if (!(*count)++)
+        snprintf(first, sizeof why_alert, "%s", why.text);
+    return 0;
+}
 static head_view heads[MAX_CLUSTERS];
 static gadpp_simclock clk;
 
@@ -82,6 +103,8 @@ static void on_alert(const lcm_recv_buf_t *rb, const char *ch, void *u)
     int i;
     (void)ch;
     (void)u;
+    if (!wire_ok(GADPP_MSG_ALERT, rb, &decode_errors, why_alert))
+        return;
     if (gadpp_alert_t_decode(rb->data, 0, (int)rb->data_size, &a) < 0) {
         decode_errors++;
         return;
@@ -110,8 +133,14 @@ static void on_heartbeat(const lcm_recv_buf_t *rb, const char *ch, void *u)
     head_view *v;
     (void)ch;
     (void)u;
-    if (gadpp_heartbeat_t_decode(rb->data, 0, (int)rb->data_size, &h) < 0)
-        return; /* the injector's garbage: not ours to judge here */
+    /* The injector's garbage (gadpp-truth-script --garbage-hz) lands here:
+     * counted for the summary, not a failure of the field. */
+    if (!wire_ok(GADPP_MSG_HEARTBEAT, rb, &bad_heartbeats, why_hb))
+        return;
+    if (gadpp_heartbeat_t_decode(rb->data, 0, (int)rb->data_size, &h) < 0) {
+        bad_heartbeats++;
+        return;
+    }
     if (h.hdr.version != GADPP_HEADER_T_VERSION || h.role != GADPP_HEARTBEAT_T_ROLE_HEAD ||
         h.cluster_id < 0 || h.cluster_id >= MAX_CLUSTERS)
         return;
@@ -517,7 +546,11 @@ int main(int argc, char **argv)
         int n_all = 0;
         for (i = 0; i < n_up; i++) all[n_all++] = lat_up[i];
         for (i = 0; i < n_move; i++) all[n_all++] = lat_move[i];
-        fprintf(stderr, "gadpp-fw-check: %d alerts received, %d undecodable\n", n_alerts, decode_errors);
+        fprintf(stderr, "gadpp-fw-check: %d alerts received, %d undecodable%s%s%s\n", n_alerts,
+                decode_errors, *why_alert ? " (first: " : "", why_alert, *why_alert ? ")" : "");
+        if (bad_heartbeats)
+            fprintf(stderr, "gadpp-fw-check: %d heartbeats skipped, not one well-formed heartbeat_t "
+                    "(first: %s)\n", bad_heartbeats, why_hb);
         fprintf(stderr, "gadpp-fw-check: latency appear/reappear n=%d median %.0f ms p95 %.0f ms\n", n_up, um, u95);
         fprintf(stderr, "gadpp-fw-check: latency moved n=%d median %.0f ms p95 %.0f ms (+%d MOVED within "
                 "3 sigma of noise of the threshold, not timed)\n", n_move, mm, m95, n_move_noise);
@@ -533,9 +566,11 @@ int main(int argc, char **argv)
                            "lat_move_n=%d\nlat_move_median_ms=%.1f\nlat_move_p95_ms=%.1f\n"
                            "lat_all_median_ms=%.1f\nlat_all_p95_ms=%.1f\n"
                            "lat_down_median_ms=%.1f\nlat_down_p95_ms=%.1f\nfailover_ms=%.1f\n"
-                           "checks=%d\nfailures=%d\n", n_alerts, n_up, um, u95, n_move, mm, m95,
+                           "checks=%d\nfailures=%d\nundecodable_alerts=%d\nskipped_heartbeats=%d\n",
+                        n_alerts, n_up, um, u95, n_move, mm, m95,
                         pct(all, n_all, 0.5) * 1e3, pct(all, n_all, 0.95) * 1e3, dm, d95,
-                        t_first_new >= 0 ? (t_first_new - t_kill) * 1e3 : -1.0, checks, failures);
+                        t_first_new >= 0 ? (t_first_new - t_kill) * 1e3 : -1.0, checks, failures,
+                        decode_errors, bad_heartbeats);
                 fclose(f);
             }
         }

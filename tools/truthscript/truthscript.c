@@ -17,7 +17,10 @@
  * message with header.version bumped, and an exact replay of a captured
  * message. The counts of each kind (and of replays per original sender) go
  * to stderr and to --stats as key=value lines, so a test can compare them
- * with the nodes' counters.
+ * with the nodes' counters. Frames heard on those channels that are not
+ * exactly one well-formed report_t or heartbeat_t (our own garbage loops
+ * back) are never decoded nor captured: their count goes to stderr, with the
+ * first one's reason, and to --stats as heard_malformed.
  */
 #include <errno.h>
 #include <signal.h>
@@ -28,6 +31,7 @@
 
 #include <lcm/lcm.h>
 #include <gadpp_host/channels.h>
+#include <gadpp_host/msg_wire.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
 #include "gadpp_ground_truth_t.h"
@@ -52,6 +56,8 @@ typedef struct injector {
     unsigned long long rng;
     long random_bytes, short_hash, truncated, bad_version, replayed;
     long replay_from[1000];     /* replays by original sender id */
+    long heard_bad;             /* heard frames that were not one well-formed message */
+    char heard_bad_why[sizeof ((gadpp_wire_why *)0)->text];    /* the first one's reason */
 } injector;
 
 static unsigned rnd(injector *in)
@@ -64,20 +70,30 @@ static unsigned rnd(injector *in)
 }
 
 /* Our own injections loop back to us: only well-formed current-version
- * frames are kept, so that what we replay is always a real message.
- * Returns its sender id, or 0 for anything else. */
-static int genuine(const void *data, int len)
+ * frames are kept, so that what we replay is always a real message. Bytes
+ * that are not exactly one report_t or heartbeat_t never reach LCM's
+ * decoder (it would allocate claimed counts and leak on a truncated one,
+ * gadpp_host/msg_wire.h); with in, they are counted there and the first
+ * one's reason kept. Returns its sender id, or 0 for anything else. */
+static int genuine(injector *in, const void *data, int len)
 {
     gadpp_report_t r;
     gadpp_heartbeat_t h;
+    gadpp_wire_why wr, wh;
     int sender = 0;
-    if (gadpp_report_t_decode(data, 0, len, &r) == len) {
-        if (r.hdr.version == GADPP_HEADER_T_VERSION)
-            sender = r.hdr.sender;
-        gadpp_report_t_decode_cleanup(&r);
-    } else if (gadpp_heartbeat_t_decode(data, 0, len, &h) == len) {
-        if (h.hdr.version == GADPP_HEADER_T_VERSION)
+    if (gadpp_msg_wire_check(GADPP_MSG_REPORT, data, (size_t)len, &wr)) {
+        if (gadpp_report_t_decode(data, 0, len, &r) == len) {
+            if (r.hdr.version == GADPP_HEADER_T_VERSION)
+                sender = r.hdr.sender;
+            gadpp_report_t_decode_cleanup(&r);
+        }
+    } else if (gadpp_msg_wire_check(GADPP_MSG_HEARTBEAT, data, (size_t)len, &wh)) {
+        if (gadpp_heartbeat_t_decode(data, 0, len, &h) == len && h.hdr.version == GADPP_HEADER_T_VERSION)
             sender = h.hdr.sender;
+    } else if (in && !in->heard_bad++) {
+        /* the reason of the type whose fingerprint the bytes carry, if any */
+        snprintf(in->heard_bad_why, sizeof in->heard_bad_why, "%s",
+                 wr.fault != GADPP_WIRE_HASH ? wr.text : wh.text);
     }
     return sender >= 1 && sender < 1000 ? sender : 0;
 }
@@ -86,7 +102,7 @@ static void on_capture(const lcm_recv_buf_t *rb, const char *channel, void *user
 {
     injector *in = user;
     captured *c;
-    if (rb->data_size > CAP_LEN || !genuine(rb->data, (int)rb->data_size))
+    if (rb->data_size > CAP_LEN || !genuine(in, rb->data, (int)rb->data_size))
         return;
     c = &in->ring[in->n % CAPTURE];
     snprintf(c->chan, sizeof c->chan, "%s", channel);
@@ -136,7 +152,7 @@ static void inject(lcm_t *lcm, injector *in, long k)
     } else {
         lcm_publish(lcm, c->chan, buf, (unsigned)c->len);
         in->replayed++;
-        in->replay_from[genuine(buf, c->len)]++;
+        in->replay_from[genuine(NULL, buf, c->len)]++;
     }
 }
 
@@ -297,13 +313,17 @@ int main(int argc, char **argv)
     fprintf(stderr, "gadpp-truth-script: %lld truth messages; injected random=%ld short=%ld "
                     "truncated=%ld version=%ld replay=%ld\n", (long long)seq, in.random_bytes,
             in.short_hash, in.truncated, in.bad_version, in.replayed);
+    if (in.heard_bad)
+        fprintf(stderr, "gadpp-truth-script: %ld frames heard on %s/%s not captured, not one "
+                "well-formed message (first: %s)\n", in.heard_bad, GADPP_CHAN_REPORT,
+                GADPP_CHAN_HEARTBEAT, in.heard_bad_why);
     if (stats) {
         FILE *f = fopen(stats, "w");
         if (f) {
             fprintf(f, "truth=%lld\nrandom=%ld\nshort=%ld\ntruncated=%ld\nversion=%ld\nreplay=%ld\n"
-                       "malformed=%ld\n", (long long)seq, in.random_bytes, in.short_hash,
-                    in.truncated, in.bad_version, in.replayed,
-                    in.random_bytes + in.short_hash + in.truncated);
+                       "malformed=%ld\nheard_malformed=%ld\n", (long long)seq, in.random_bytes,
+                    in.short_hash, in.truncated, in.bad_version, in.replayed,
+                    in.random_bytes + in.short_hash + in.truncated, in.heard_bad);
             for (i = 1; i < 1000; i++)
                 if (in.replay_from[i])
                     fprintf(f, "replay_from_%d=%ld\n", i, in.replay_from[i]);
