@@ -15,6 +15,7 @@
 #include <time.h>
 
 #include <gadpp_host/channels.h>
+#include <gadpp_host/msg_wire.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
 
@@ -43,6 +44,7 @@ typedef struct robot {
     int64_t seq;
     int64_t boot_id;
     long paths_seen, paths_ignored;
+    long paths_malformed;       /* not one well-formed path_t: never decoded */
 } robot;
 
 /* ---- heads driven by a scenario's scripted obstacles (--scenario) ----
@@ -236,6 +238,29 @@ static void on_path(const lcm_recv_buf_t *rb, const char *ch, const gadpp_path_t
     r->arrived = 0;
 }
 
+/* lcm-gen's _subscribe would decode whatever arrives on GADPP_PATH (the
+ * script's own raw bytes included) with a decoder that allocates claimed
+ * counts and leaks on a truncated message: the bytes are checked first
+ * (gadpp_host/msg_wire.h), a bad one is counted and its reason printed. */
+static void on_path_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
+{
+    robot *r = u;
+    gadpp_path_t m;
+    gadpp_wire_why why;
+    int ok = gadpp_msg_wire_check(GADPP_MSG_PATH, rb->data, rb->data_size, &why);
+    memset(&m, 0, sizeof m); /* cleanup after a failed decode frees only what it set */
+    if (!ok || gadpp_path_t_decode(rb->data, 0, (int)rb->data_size, &m) != (int)rb->data_size) {
+        if (ok)
+            gadpp_path_t_decode_cleanup(&m);
+        r->paths_malformed++;
+        fprintf(stderr, "gadpp-alert-script: path_t on %s skipped: %s\n", ch,
+                ok ? "LCM's decoder refused it" : why.text);
+        return;
+    }
+    on_path(rb, ch, &m, u);
+    gadpp_path_t_decode_cleanup(&m);
+}
+
 static void drive(robot *r, double dt)
 {
     double left = r->speed * dt;
@@ -310,7 +335,7 @@ int main(int argc, char **argv)
     int next = 0;
     int64_t next_tick = 0;
     struct sigaction sa;
-    gadpp_path_t_subscription_t *sub;
+    lcm_subscription_t *sub;
 
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -372,8 +397,8 @@ int main(int argc, char **argv)
     r.goal_y = goal_y;
     r.radius = radius;
     r.boot_id = gadpp_wall_us();
-    sub = gadpp_path_t_subscribe(lcm, GADPP_CHAN_PATH, on_path, &r);
-    gadpp_path_t_subscription_set_queue_capacity(sub, 100);
+    sub = lcm_subscribe(lcm, GADPP_CHAN_PATH, on_path_raw, &r);
+    lcm_subscription_set_queue_capacity(sub, 100);
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
@@ -462,10 +487,13 @@ int main(int argc, char **argv)
         lcm_handle_timeout(lcm, 10);
         fflush(stdout);
     }
-    printf("robot: at (%.2f, %.2f), plan_id %lld, %s; paths seen %ld, ignored %ld\n", r.x, r.y,
+    printf("robot: at (%.2f, %.2f), plan_id %lld, %s; paths seen %ld, ignored %ld", r.x, r.y,
            r.path ? (long long)r.path->plan_id : -1LL, r.arrived ? "arrived" : "not arrived",
            r.paths_seen, r.paths_ignored);
-    gadpp_path_t_unsubscribe(lcm, sub);
+    if (r.paths_malformed)
+        printf(", %ld malformed (not decoded)", r.paths_malformed);
+    printf("\n");
+    lcm_unsubscribe(lcm, sub);
     if (r.path)
         gadpp_path_t_destroy(r.path);
     lcm_destroy(lcm);

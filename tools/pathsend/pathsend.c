@@ -29,6 +29,7 @@
 #include <lcm/lcm.h>
 
 #include <gadpp_host/channels.h>
+#include <gadpp_host/msg_wire.h>
 #include <gadpp_host/simclock.h>
 
 #include "gadpp_path_t.h"
@@ -192,18 +193,30 @@ typedef struct waiter {
     int got;
     double sim_t;
     double x, y;
+    long bad;               /* not one well-formed robot_state_t: never decoded */
 } waiter;
 
-static void on_state(const lcm_recv_buf_t *rb, const char *ch, const gadpp_robot_state_t *m,
-                     void *user)
+/* Raw bytes, not lcm-gen's _subscribe: its handler would decode whatever
+ * arrives on the channel, trailing bytes and all; only one complete
+ * robot_state_t (gadpp_host/msg_wire.h) is decoded, a bad one is counted and
+ * the first one's reason printed. */
+static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user)
 {
     waiter *w = user;
-    (void)rb;
-    (void)ch;
+    gadpp_robot_state_t m;
+    gadpp_wire_why why;
+    if (!gadpp_msg_wire_check(GADPP_MSG_ROBOT_STATE, rb->data, rb->data_size, &why) ||
+        gadpp_robot_state_t_decode(rb->data, 0, (int)rb->data_size, &m) != (int)rb->data_size) {
+        if (!w->bad++)
+            fprintf(stderr, "gadpp-path-send: robot_state_t on %s skipped: %s\n", ch,
+                    why.fault ? why.text : "LCM's decoder refused it");
+        return;
+    }
     w->got = 1;
-    w->sim_t = (double)m->hdr.utime / 1e6;
-    w->x = m->x;
-    w->y = m->y;
+    w->sim_t = (double)m.hdr.utime / 1e6;
+    w->x = m.x;
+    w->y = m.y;
+    gadpp_robot_state_t_decode_cleanup(&m);
 }
 
 int main(int argc, char **argv)
@@ -276,16 +289,18 @@ int main(int argc, char **argv)
         return 1;
     }
     if (wait_s > 0) {
-        waiter w = {0, 0, 0, 0};
+        waiter w = {0, 0, 0, 0, 0};
         int64_t until = gadpp_mono_us() + (int64_t)(wait_s * 1e6);
-        gadpp_robot_state_t_subscription_t *sub =
-            gadpp_robot_state_t_subscribe(lcm, GADPP_CHAN_ROBOT_STATE, on_state, &w);
+        lcm_subscription_t *sub = lcm_subscribe(lcm, GADPP_CHAN_ROBOT_STATE, on_state, &w);
         while (gadpp_mono_us() < until && (!w.got || w.sim_t < after))
             lcm_handle_timeout(lcm, 50);
-        gadpp_robot_state_t_unsubscribe(lcm, sub);
+        lcm_unsubscribe(lcm, sub);
         if (!w.got || w.sim_t < after) {
-            fprintf(stderr, "gadpp-path-send: no robot state%s within %.1f s\n",
-                    after >= 0 ? " at the requested sim time" : "", wait_s);
+            fprintf(stderr, "gadpp-path-send: no robot state%s within %.1f s", after >= 0 ?
+                    " at the requested sim time" : "", wait_s);
+            if (w.bad)
+                fprintf(stderr, " (%ld malformed robot_state_t skipped)", w.bad);
+            fputc('\n', stderr);
             lcm_destroy(lcm);
             return 1;
         }
