@@ -53,7 +53,8 @@ FZ_LINK = $(FZ_CC) $(FZ_SAN) -fsanitize=fuzzer -o $@ $^
 
 FZ_DECODE_TARGETS := $(patsubst %,decode_%,$(MSGS_TYPES))
 FZ_DECODE_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_DECODE_TARGETS))
-FZ_DEC_OBJS := $(patsubst $(GEN)/%.c,$(FUZZ_DIR)/obj-dec/%.o,$(MSGS_SRCS))
+FZ_DEC_OBJS := $(patsubst $(GEN)/%.c,$(FUZZ_DIR)/obj-dec/%.o,$(MSGS_SRCS)) \
+               $(FUZZ_DIR)/obj/tests/fuzz/fuzz_alloc.o
 $(FZ_DECODE_BINS): $(FUZZ_DIR)/fuzz_decode_%: tests/fuzz/fuzz_decode.c tests/fuzz/fuzz_records.h \
                    tests/fuzz/fuzz_alloc.h $(FZ_DEC_OBJS) | $(MSGS_STAMP)
 	@mkdir -p $(@D)

@@ -82,31 +82,6 @@ static int path_count_overflows(const uint8_t *d, size_t size)
 }
 #endif
 
-/* The blocks the generated decoder took during the current input. */
-static void *blocks[1 << 16];
-static size_t n_blocks;
-
-void *fz_malloc(size_t n)
-{
-    void *p;
-    if (n > FZ_ALLOC_MAX || n_blocks == sizeof blocks / sizeof blocks[0])
-        return NULL;
-    if ((p = malloc(n)) != NULL)
-        blocks[n_blocks++] = p;
-    return p;
-}
-
-void fz_alloc_forget(void)
-{
-    n_blocks = 0;
-}
-
-void fz_alloc_release(void)
-{
-    while (n_blocks > 0)
-        free(blocks[--n_blocks]);
-}
-
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

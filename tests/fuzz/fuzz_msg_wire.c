@@ -37,30 +37,6 @@
 #include "gadpp_robot_state_t.h"
 #include "gadpp_track_event_t.h"
 
-static void *blocks[1 << 16];
-static size_t n_blocks;
-
-void *fz_malloc(size_t n)
-{
-    void *p;
-    if (n > FZ_ALLOC_MAX || n_blocks == sizeof blocks / sizeof blocks[0])
-        return NULL;
-    if ((p = malloc(n)) != NULL)
-        blocks[n_blocks++] = p;
-    return p;
-}
-
-void fz_alloc_forget(void)
-{
-    n_blocks = 0;
-}
-
-void fz_alloc_release(void)
-{
-    while (n_blocks > 0)
-        free(blocks[--n_blocks]);
-}
-
 static uint8_t out[1 << 20];
 
 /* Decodes `size` bytes as T. Returns what _decode returned; when it
