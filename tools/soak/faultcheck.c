@@ -122,6 +122,9 @@ int main(int argc, char **argv)
            "max_alert_gap_s %.3f\n", f.head_before, f.head_after, f.failover_s,
            f.alert_resume_s, f.max_alert_gap_s);
     printf("skipped_heartbeats %d\nskipped_alerts %d\n", s.bad_hb, s.bad_al);
+    if (s.no_memory)
+        fprintf(stderr, "gadpp-faultcheck: %s: out of memory, %d heartbeats/alerts left out\n", log,
+                s.no_memory);
     if (s.bad_hb + s.bad_al)
         fprintf(stderr, "gadpp-faultcheck: %s: %d heartbeat_t and %d alert_t messages skipped "
                 "(not one well-formed message each)\n", log, s.bad_hb, s.bad_al);
