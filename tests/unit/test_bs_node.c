@@ -68,19 +68,25 @@ static void make_map(void)
 
 static int nodes[2] = { 5, 6 };
 
+/* The test field's configuration: the goal at (18, 2), behind the wall. */
+static void base_config(bs_node_config *c)
+{
+    make_map();
+    memset(c, 0, sizeof *c);
+    c->map = &M;
+    c->goal_x = 18;
+    c->goal_y = 2;
+    c->robot_radius = 0.4;
+    c->robot_speed = 1.5;
+    c->node_ids = nodes;
+    c->n_nodes = 2;
+    c->seed = 7;
+}
+
 static void init_node(void)
 {
     bs_node_config c;
-    make_map();
-    memset(&c, 0, sizeof c);
-    c.map = &M;
-    c.goal_x = 18;
-    c.goal_y = 2;
-    c.robot_radius = 0.4;
-    c.robot_speed = 1.5;
-    c.node_ids = nodes;
-    c.n_nodes = 2;
-    c.seed = 7;
+    base_config(&c);
     assert_int_equal(bs_node_init(&N, &c, capture, NULL, err, sizeof err), 0);
 }
 
@@ -418,13 +424,7 @@ static void test_refresh_period_checked(void **state)
 {
     bs_node_config c;
     (void)state;
-    make_map();
-    memset(&c, 0, sizeof c);
-    c.map = &M;
-    c.goal_x = 18;
-    c.goal_y = 2;
-    c.robot_radius = 0.4;
-    c.robot_speed = 1.5;
+    base_config(&c);
     c.refresh_s = NAN;
     assert_int_equal(bs_node_init(&N, &c, capture, NULL, err, sizeof err), -1);
     assert_non_null(strstr(err, "refresh"));
