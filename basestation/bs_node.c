@@ -367,6 +367,7 @@ static int decide_and_plan(bs_node *n, int64_t now_us)
     pose.heading = (gadpp_real)n->robot.heading;
     goal.x = (gadpp_real)n->cfg.goal_x;
     goal.y = (gadpp_real)n->cfg.goal_y;
+    n->planner.heading_free = fabs(n->robot.v) < BS_TURN_IN_PLACE_SPEED;
     rc = bs_planner_run(&n->planner, pose, goal, obs, n_obs, &n->out);
     n->stats.planner_runs++;
     n->stats.exact_rejected = n->planner.n_exact_fail;
@@ -473,7 +474,8 @@ int bs_node_write_summary(const bs_node *n, FILE *f)
             s->plan_failed);
     fprintf(f, "  \"exact_rejected_attempts\": %ld,\n  \"publish_errors\": %ld,\n", s->exact_rejected,
             s->publish_errors);
-    fprintf(f, "  \"robot_stale_steps\": %ld,\n", s->robot_stale_steps);
+    fprintf(f, "  \"robot_stale_steps\": %ld,\n  \"heading_free_plans\": %ld,\n",
+            s->robot_stale_steps, n->planner.n_heading_free);
     fprintf(f, "  \"last_plan_id\": %lld,\n", (long long)n->cur_plan_id);
     fprintf(f, "  \"reasons\": {");
     for (int r = 1; r < BS_REPLAN_REASON_COUNT; r++)

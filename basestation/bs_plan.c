@@ -322,6 +322,7 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
     tm.max_sweep_m = p->cfg.max_motion_m;
     out->attempts = 0;
     out->plan_ms = 0;
+    p->n_heading_free += p->heading_free != 0;
     out->n_points = 0;
     out->evaluations = 0;
     /* How the retries adapt to what went wrong: a plan the exact check
@@ -375,7 +376,8 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
         /* The last attempt lets go of the heading: when the robot faces an
          * obstacle it is close to, a path that must leave along the heading
          * does not exist, and turning on the spot is the way out. */
-        if (attempt > 0 && attempt == p->cfg.max_attempts - 1 && rc == GADPP_ERR_NOPATH)
+        if (p->heading_free ||
+            (attempt > 0 && attempt == p->cfg.max_attempts - 1 && rc == GADPP_ERR_NOPATH))
             rc = gadpp_plan(&c, &p->field, pose.p, goal, bs_workspace, p->ws_need, &out->res);
         else
             rc = gadpp_replan(&c, &p->field, pose, goal, p->have_prev ? &p->prev : NULL,

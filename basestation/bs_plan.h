@@ -91,6 +91,12 @@ typedef struct bs_planner {
     uint32_t n_plans;
     long n_exact_fail;          ///< attempts the exact check rejected
     long n_shrunk;              ///< obstacles drawn shrunk to free the robot's start
+    /// Set by the caller before bs_planner_run: the robot stands (almost)
+    /// still, so a plan need not leave along its heading: a differential
+    /// drive turns on the spot, where a curve tied to the heading would
+    /// start with a loop back (a near-cusp of huge curvature).
+    int heading_free;
+    long n_heading_free;        ///< plan requests made heading-free
     bs_obstacle filtered[BS_WORLD_MAX_TRACKS];  ///< the obstacles without patrol regions
 } bs_planner;
 

@@ -19,6 +19,7 @@
 #include "test_bs_fixtures.h"
 
 #define S 1000000LL
+#define TEST_PI 3.14159265358979323846
 
 static bs_node N;
 static gadpp_map M;
@@ -432,6 +433,47 @@ static void test_refresh_period_checked(void **state)
     assert_int_equal(bs_node_init(&N, &c, capture, NULL, err, sizeof err), -1);
 }
 
+/* Direction a published path leaves in (its first chord of 1 cm or more),
+ * radians. */
+static double first_bearing(const gadpp_path_t *p)
+{
+    int k = 1;
+    while (k + 1 < p->n_points &&
+           hypot(p->point_x[k] - p->point_x[0], p->point_y[k] - p->point_y[0]) < 0.01)
+        k++;
+    return atan2(p->point_y[k] - p->point_y[0], p->point_x[k] - p->point_x[0]);
+}
+
+/* A robot facing away from its way (west, the way out is north-east) gets
+ * a path that leaves along its heading while it drives, and one that
+ * leaves the way it should go when it stands still (it turns on the spot). */
+static void test_standing_robot_plans_heading_free(void **state)
+{
+    gadpp_robot_state_t r;
+    int len;
+    (void)state;
+    for (int standing = 0; standing <= 1; standing++) {
+        init_node();
+        NP = 0;
+        fx_robot(&r, 1, 3, 3, TEST_PI);
+        r.goal_x = 18;
+        r.goal_y = 2;
+        r.v = standing ? 0.0 : 1.0;
+        len = encode_robot(&r);
+        assert_int_equal(bs_node_on_robot(&N, buf, len, 1 * S), 0);
+        assert_int_equal(bs_node_step(&N, 1 * S), 1);
+        assert_int_equal(N.planner.n_heading_free, standing);
+        /* driving: along the heading, west (then it loops round: the
+         * near-cusp a standing robot is spared); standing: not west */
+        if (standing)
+            assert_true(cos(first_bearing(P[0]) - TEST_PI) < 0.5);
+        else
+            assert_true(cos(first_bearing(P[0]) - TEST_PI) > cos(30 * TEST_PI / 180));
+        drop_paths();
+        bs_node_free(&N);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -442,6 +484,7 @@ int main(void)
         cmocka_unit_test(test_periodic_keeps_equal_path_and_summary),
         cmocka_unit_test(test_refresh_resends_the_plan_in_use),
         cmocka_unit_test(test_refresh_period_checked),
+        cmocka_unit_test(test_standing_robot_plans_heading_free),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }
