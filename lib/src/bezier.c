@@ -10,6 +10,7 @@
  * (n-k)/(k+1) * t/s, from whichever end keeps t/s <= 1 (no overflow, and
  * the first weight s^n >= 2^-(n-1) is far from underflow).
  */
+#include <stdint.h>
 #include <gadpp/bezier.h>
 #include "util.h"
 
@@ -186,6 +187,29 @@ static void split_half(gadpp_vec2 *cur, gadpp_vec2 *right, int n)
     }
 }
 
+/* One half of split_half, in place and bit for bit the same: every point
+ * of either half is the same (a+b)/2 of the same two points of the level
+ * before (a+b = b+a exactly), only stored where the other half's points
+ * would have gone. The left half runs each level from the end, so that
+ * w[i-1] is still the previous level's when w[i] is computed. */
+static void half_in_place(gadpp_vec2 *w, int n, int right)
+{
+    int k, i;
+    for (k = 1; k < n; k++) {
+        if (right) {
+            for (i = 0; i < n - k; i++) {
+                w[i].x = GADPP_REAL(0.5) * (w[i].x + w[i + 1].x);
+                w[i].y = GADPP_REAL(0.5) * (w[i].y + w[i + 1].y);
+            }
+        } else {
+            for (i = n - 1; i >= k; i--) {
+                w[i].x = GADPP_REAL(0.5) * (w[i - 1].x + w[i].x);
+                w[i].y = GADPP_REAL(0.5) * (w[i - 1].y + w[i].y);
+            }
+        }
+    }
+}
+
 /* Every interior control point within sqrt(tol2) of the chord b0-b[n-1]
  * (see the bound in bezier.h). Squared, and the perpendicular case
  * multiplied out, so the test costs no sqrt and no division. */
@@ -215,14 +239,42 @@ static int polygon_flat(const gadpp_vec2 *b, int n, gadpp_real tol2)
     return 1;
 }
 
+#if GADPP_BEZIER_FLATTEN_DEPTH < 1 || GADPP_BEZIER_FLATTEN_DEPTH > 32
+#error "GADPP_BEZIER_FLATTEN_DEPTH must be 1..32: a subcurve's path is one 32-bit word"
+#endif
+#if GADPP_BEZIER_FLATTEN_POOL < GADPP_BEZIER_MAX_POINTS
+#error "GADPP_BEZIER_FLATTEN_POOL must hold at least one piece of GADPP_BEZIER_MAX_POINTS"
+#endif
+#define FLAT_DEPTH GADPP_BEZIER_FLATTEN_DEPTH
+#define FLAT_POOL GADPP_BEZIER_FLATTEN_POOL
+
+/* Rebuilds the pending right half of split depth-1 from the piece p, with
+ * the halvings the walk made to reach it, so that it is the walk's own
+ * polygon bit for bit. The way there is read off the stack: the entries
+ * still pending below it are exactly the splits where the walk went left
+ * (their right halves wait), and at every other level it went right. */
+static void replay(const gadpp_vec2 *p, int n, const int *sdepth, int below, int depth,
+                   gadpp_vec2 *w)
+{
+    uint_least32_t left = 0;
+    int k;
+    for (k = 0; k < below; k++)
+        left |= ((uint_least32_t)1) << (sdepth[k] - 1);
+    gadpp_memcpy(w, p, (size_t)n * sizeof w[0]);
+    for (k = 0; k < depth - 1; k++)
+        half_in_place(w, n, !((left >> k) & 1u));
+    half_in_place(w, n, 1);
+}
+
 int gadpp_bezier_flatten(const gadpp_vec2 *p, int n, gadpp_real tol,
                          int emit_first, gadpp_point_sink sink, void *ctx)
 {
     gadpp_vec2 cur[MAXP];
-    gadpp_vec2 stack[GADPP_BEZIER_FLATTEN_DEPTH][MAXP];
-    int sdepth[GADPP_BEZIER_FLATTEN_DEPTH];
+    gadpp_vec2 pool[FLAT_POOL];
+    int sdepth[FLAT_DEPTH];
+    gadpp_vec2 *slot = pool, *pool_end;
     gadpp_real tol2;
-    int top = 0, depth = 0, rc;
+    int top = 0, lost = 0, depth = 0, slots, rc;
 
     if (!p || !sink || !valid_n(n) || !gadpp_isfinite(tol) || !(tol > GADPP_REAL(0.0)) ||
         !points_finite(p, n))
@@ -234,21 +286,40 @@ int gadpp_bezier_flatten(const gadpp_vec2 *p, int n, gadpp_real tol,
     tol2 = tol * tol;
     gadpp_memcpy(cur, p, (size_t)n * sizeof cur[0]);
     /* Depth-first over the subdivision tree, left half first, so points
-     * come out in curve order; each pending right half sits on the stack
-     * with its depth (at most one per level). */
+     * come out in curve order; each pending right half (at most one per
+     * level) is pushed with its depth. The pool is a ring of `slots`
+     * polygons holding the most recent pushes, entries lost..top-1: those
+     * are popped soon and often. An older entry, whose slot a later push
+     * took, is rebuilt from p when popped (replay). That costs `depth`
+     * halvings, and happens only with more than `slots` halves pending at
+     * once: never for pieces of up to FLAT_POOL / FLAT_DEPTH points. */
+    slots = FLAT_POOL / n;
+    pool_end = pool + slots * n;
     for (;;) {
-        if (depth >= GADPP_BEZIER_FLATTEN_DEPTH || polygon_flat(cur, n, tol2)) {
+        if (depth >= FLAT_DEPTH || polygon_flat(cur, n, tol2)) {
             if ((rc = sink(ctx, cur[n - 1])) != 0)
                 return rc;
             if (top == 0)
                 return 0;
             top--;
-            gadpp_memcpy(cur, stack[top], (size_t)n * sizeof cur[0]);
             depth = sdepth[top];
+            if (top >= lost) {
+                if (slot == pool)
+                    slot = pool_end;
+                slot -= n;
+                gadpp_memcpy(cur, slot, (size_t)n * sizeof cur[0]);
+            } else {
+                lost = top;
+                replay(p, n, sdepth, top, depth, cur);
+            }
         } else {
-            split_half(cur, stack[top], n);
-            sdepth[top] = ++depth;
-            top++;
+            if (top - lost == slots)
+                lost++;
+            split_half(cur, slot, n);
+            slot += n;
+            if (slot == pool_end)
+                slot = pool;
+            sdepth[top++] = ++depth;
         }
     }
 }

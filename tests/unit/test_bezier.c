@@ -523,6 +523,128 @@ static void test_flatten_edges(void **state)
     assert_true(g_col.pts[g_col.n - 1].x == p[7].x);
 }
 
+/* The flattening as it was before its subdivision stack became a bounded
+ * ring (one full polygon per level, 8.8 KB of stack on the Cortex-M4F),
+ * kept here verbatim as the oracle: the ring, and the replay of halves
+ * that fell out of it, must not change a single bit of the output. */
+static void old_split_half(gadpp_vec2 *cur, gadpp_vec2 *right, int n)
+{
+    int k, i;
+    memcpy(right, cur, (size_t)n * sizeof right[0]);
+    for (k = 0; k < n; k++) {
+        cur[k] = right[0];
+        for (i = 0; i < n - 1 - k; i++) {
+            right[i].x = GADPP_REAL(0.5) * (right[i].x + right[i + 1].x);
+            right[i].y = GADPP_REAL(0.5) * (right[i].y + right[i + 1].y);
+        }
+    }
+}
+
+static int old_polygon_flat(const gadpp_vec2 *b, int n, gadpp_real tol2)
+{
+    gadpp_vec2 a = b[0], v;
+    gadpp_real len2;
+    int i;
+    v.x = b[n - 1].x - b[0].x;
+    v.y = b[n - 1].y - b[0].y;
+    len2 = v.x * v.x + v.y * v.y;
+    for (i = 1; i < n - 1; i++) {
+        gadpp_vec2 w;
+        gadpp_real proj, d2;
+        w.x = b[i].x - a.x;
+        w.y = b[i].y - a.y;
+        proj = w.x * v.x + w.y * v.y;
+        if (proj <= GADPP_REAL(0.0)) {
+            d2 = w.x * w.x + w.y * w.y;
+        } else if (proj >= len2) {
+            gadpp_vec2 e;
+            e.x = b[i].x - b[n - 1].x;
+            e.y = b[i].y - b[n - 1].y;
+            d2 = e.x * e.x + e.y * e.y;
+        } else {
+            gadpp_real c = w.x * v.y - w.y * v.x;
+            if (c * c > tol2 * len2)
+                return 0;
+            continue;
+        }
+        if (d2 > tol2)
+            return 0;
+    }
+    return 1;
+}
+
+static int old_flatten(const gadpp_vec2 *p, int n, gadpp_real tol, int emit_first,
+                       gadpp_point_sink sink, void *ctx)
+{
+    static gadpp_vec2 stack[GADPP_BEZIER_FLATTEN_DEPTH][MAXP];
+    gadpp_vec2 cur[MAXP];
+    int sdepth[GADPP_BEZIER_FLATTEN_DEPTH];
+    gadpp_real tol2;
+    int top = 0, depth = 0, rc;
+    if (emit_first && (rc = sink(ctx, p[0])) != 0)
+        return rc;
+    if (n == 1)
+        return 0;
+    tol2 = tol * tol;
+    memcpy(cur, p, (size_t)n * sizeof cur[0]);
+    for (;;) {
+        if (depth >= GADPP_BEZIER_FLATTEN_DEPTH || old_polygon_flat(cur, n, tol2)) {
+            if ((rc = sink(ctx, cur[n - 1])) != 0)
+                return rc;
+            if (top == 0)
+                return 0;
+            top--;
+            memcpy(cur, stack[top], (size_t)n * sizeof cur[0]);
+            depth = sdepth[top];
+        } else {
+            old_split_half(cur, stack[top], n);
+            sdepth[top] = ++depth;
+            top++;
+        }
+    }
+}
+
+static collect g_ref;
+
+/* Every degree, tolerances from coarse to the depth cap, the sink stopping
+ * the walk early, with and without the first point: the same return value
+ * and the same points, bit for bit. With the default pool a piece of n
+ * points keeps 128 / n pending halves, so from about 9 points on, deep
+ * walks rebuild halves that fell out of the ring; at 64 points (2 kept)
+ * nearly every pop past depth 3 is such a rebuild. */
+static void test_flatten_same_as_full_stack(void **state)
+{
+    static const double tols[] = { 10.0, 1.0, 0.1, 0.01, 1e-3 };
+    gadpp_rng r;
+    gadpp_vec2 p[MAXP];
+    int n, k, rc_new, rc_old, cases = 0;
+    long total = 0;
+    (void)state;
+    gadpp_rng_seed(&r, 11);
+    for (n = 1; n <= MAXP; n++)
+        for (k = 0; k < 5 + (n <= 12 || n % 16 == 0); k++) {
+            /* The sixth tolerance (below float noise at this size) runs
+             * the walk to the depth cap: 2^16 leaves, so only some n. */
+            gadpp_real tol = k < 5 ? (gadpp_real)tols[k] : GADPP_REAL(1e-30);
+            int first = (n + k) % 2, stop = (n % 7 == 0 && k == 3) ? 1 + n * 5 : 0;
+            random_points(&r, p, n, 100.0);
+            g_col.n = 0;
+            g_col.stop_at = stop;
+            g_ref.n = 0;
+            g_ref.stop_at = stop;
+            rc_new = gadpp_bezier_flatten(p, n, tol, first, collect_put, &g_col);
+            rc_old = old_flatten(p, n, tol, first, collect_put, &g_ref);
+            assert_int_equal(rc_new, rc_old);
+            assert_int_equal(g_col.n, g_ref.n);
+            assert_memory_equal(g_col.pts, g_ref.pts, (size_t)g_ref.n * sizeof g_ref.pts[0]);
+            total += g_ref.n;
+            cases++;
+        }
+    g_col.stop_at = 0;
+    print_message("flatten vs the full-stack walk: %d pieces, %ld points, all identical\n",
+                  cases, total);
+}
+
 /* ---- arc length ---- */
 
 static void test_length_straight_uneven(void **state)
@@ -714,6 +836,7 @@ int main(void)
         cmocka_unit_test(test_subdivision_paper_midpoints),
         cmocka_unit_test(test_flatten_within_tolerance),
         cmocka_unit_test(test_flatten_edges),
+        cmocka_unit_test(test_flatten_same_as_full_stack),
         cmocka_unit_test(test_length_straight_uneven),
         cmocka_unit_test(test_length_quarter_circle),
         cmocka_unit_test(test_length_parabola),

@@ -10,7 +10,8 @@
  * ratio recurrence in gadpp_real, and stay accurate at degree 40 and beyond.
  *
  * All functions are reentrant and allocate nothing; scratch space lives on
- * the stack and is bounded by GADPP_BEZIER_MAX_POINTS.
+ * the stack and is bounded by GADPP_BEZIER_MAX_POINTS (and, for flattening,
+ * GADPP_BEZIER_FLATTEN_POOL).
  *
  * Bad input, for every function below: a piece with n outside
  * 1..GADPP_BEZIER_MAX_POINTS or a NULL pointer is a caller error. Functions
@@ -29,20 +30,34 @@
 /// Largest number of control points of one Bezier piece (degree + 1).
 /// Stack use of the evaluators and of the quadrature is about
 /// 2 * GADPP_BEZIER_MAX_POINTS * sizeof(gadpp_vec2); flattening needs more
-/// (see GADPP_BEZIER_FLATTEN_DEPTH).
+/// (see GADPP_BEZIER_FLATTEN_POOL).
 #ifndef GADPP_BEZIER_MAX_POINTS
 #define GADPP_BEZIER_MAX_POINTS 64
 #endif
 
 /// Deepest midpoint subdivision gadpp_bezier_flatten goes to (2^depth
-/// segments per piece at most). Flattening keeps one control polygon per
-/// level on the stack: about (GADPP_BEZIER_FLATTEN_DEPTH + 1) *
-/// GADPP_BEZIER_MAX_POINTS * sizeof(gadpp_vec2) bytes (8.5 KiB for the
-/// defaults in float); lower either for a small MCU stack. A piece that is
-/// still not flat at this depth is emitted as it is: that happens only for
-/// tolerances near the rounding noise of gadpp_real at the curve's size.
+/// segments per piece at most; 1..32). A piece that is still not flat at
+/// this depth is emitted as it is: that happens only for tolerances near the
+/// rounding noise of gadpp_real at the curve's size.
 #ifndef GADPP_BEZIER_FLATTEN_DEPTH
 #define GADPP_BEZIER_FLATTEN_DEPTH 16
+#endif
+
+/// Control points gadpp_bezier_flatten keeps of the subdivision's pending
+/// halves (at least GADPP_BEZIER_MAX_POINTS). Its stack frame is about
+/// (GADPP_BEZIER_MAX_POINTS + GADPP_BEZIER_FLATTEN_POOL) * sizeof(gadpp_vec2)
+/// + 4 * GADPP_BEZIER_FLATTEN_DEPTH bytes (1.6 KiB for the defaults in
+/// float), whatever the degree. A piece of n points keeps POOL / n halves;
+/// one that needs more pending at once (never for n <= POOL /
+/// FLATTEN_DEPTH, 8 by default) rebuilds the older ones from its control
+/// points, with the same operations, so the output is the same and only
+/// slower. Lower it for a smaller stack, raise it for speed at high degree.
+#ifndef GADPP_BEZIER_FLATTEN_POOL
+#if GADPP_BEZIER_MAX_POINTS > 64
+#define GADPP_BEZIER_FLATTEN_POOL (2 * GADPP_BEZIER_MAX_POINTS)
+#else
+#define GADPP_BEZIER_FLATTEN_POOL 128
+#endif
 #endif
 
 /// Receives the points of a flattened curve one at a time. Return 0 to go on,
