@@ -607,28 +607,57 @@ typedef struct curve_check {
 } curve_check;
 
 /* Tests each flattening segment as it is produced, so a blocked curve stops
- * the subdivision at its first blocked segment and nothing is buffered. */
+ * the subdivision at its first blocked segment and nothing is buffered.
+ * The first point is tested only as the start of the first segment (a
+ * curve has degree >= 1, so there is one): gadpp_field_polyline_free of
+ * the flattening, and the planner's collision test. Testing it alone as
+ * well would add a square of slack around it and nothing else: the
+ * segment's walk visits every cell that contains it. */
 static int curve_sink(void *ctx, gadpp_vec2 p)
 {
     curve_check *cc = (curve_check *)ctx;
-    gadpp_vec2 a = cc->have_prev ? cc->prev : p;
+    if (cc->have_prev && !gadpp_field_segment_free(cc->f, cc->prev, p, cc->mask))
+        return 1;
     cc->prev = p;
     cc->have_prev = 1;
-    return gadpp_field_segment_free(cc->f, a, p, cc->mask) ? 0 : 1;
+    return 0;
 }
 
-int gadpp_field_curve_free(const gadpp_field *f, const gadpp_curve *c, gadpp_real tol, uint8_t mask)
+int gadpp_field_piece_free(const gadpp_field *f, const gadpp_vec2 *p, int n, gadpp_real tol,
+                           uint8_t mask)
 {
     curve_check cc;
     int rc;
-    if (!f || !c || !gadpp_isfinite(tol) || !(tol > GADPP_REAL(0.0)))
+    if (!f || !p || !gadpp_isfinite(tol) || !(tol > GADPP_REAL(0.0)))
         return GADPP_ERR_INVAL;
+    if (n == 1)
+        return gadpp_vec2_finite(p[0]) ? gadpp_field_segment_free(f, p[0], p[0], mask)
+                                       : GADPP_ERR_INVAL;
     cc.f = f;
     cc.prev = gadpp_v2(GADPP_REAL(0.0), GADPP_REAL(0.0));
     cc.have_prev = 0;
     cc.mask = mask;
-    rc = gadpp_curve_flatten(c, tol, curve_sink, &cc);
+    rc = gadpp_bezier_flatten(p, n, tol, 1, curve_sink, &cc);
     if (rc < 0)
         return rc;
     return rc == 0;
+}
+
+/* Piece by piece: a piece's flattening ends on its last control point
+ * exactly (the right halves never touch it), which is where the next one
+ * starts, so these are the chords of gadpp_curve_flatten's one polyline. */
+int gadpp_field_curve_free(const gadpp_field *f, const gadpp_curve *c, gadpp_real tol, uint8_t mask)
+{
+    int pieces, k, rc;
+    if (!f || !c || !gadpp_isfinite(tol) || !(tol > GADPP_REAL(0.0)))
+        return GADPP_ERR_INVAL;
+    pieces = gadpp_curve_pieces(c);
+    if (pieces < 0)
+        return pieces;
+    for (k = 0; k < pieces; k++) {
+        rc = gadpp_field_piece_free(f, c->ctrl + k * c->degree, c->degree + 1, tol, mask);
+        if (rc != 1)
+            return rc;
+    }
+    return 1;
 }

@@ -98,7 +98,8 @@
  *           piece_cache entries, or [0]: what the A* region leaves, 256..4096
  *   plus 64 bytes of alignment slack. For 100 x 100 cells, P = 32, default
  *   mode: 38216 bytes for radius 0, 48216 with a radius (test_planner.c
- *   prints them); on the Cortex-M4F the plan's stack adds about 10.4 KB.
+ *   prints them); on the Cortex-M4F the plan's stack adds about 3.7 KB
+ *   (make bench-mcu measures it).
  */
 #include <gadpp/planner.h>
 #include <gadpp/astar.h>
@@ -402,40 +403,16 @@ static int32_t cell_at(const plan_ctx *c, gadpp_vec2 p)
 }
 
 /* ------------------------------------------------------------------ */
-/* collision of one piece: flatten, test each chord on the grid        */
+/* collision of one piece                                              */
 
-typedef struct seg_sink {
-    const gadpp_field *f;
-    uint8_t mask;
-    gadpp_vec2 prev;
-    int have_prev;
-} seg_sink;
-
-static int seg_check(void *ctx, gadpp_vec2 p)
-{
-    seg_sink *s = (seg_sink *)ctx;
-    if (s->have_prev && !gadpp_field_segment_free(s->f, s->prev, p, s->mask))
-        return 1;
-    s->prev = p;
-    s->have_prev = 1;
-    return 0;
-}
-
-/* 1 free, 0 collides, negative error. */
+/* 1 free, 0 collides, negative error: the field's piece test (flatten,
+ * test each chord as it comes, stop at the first blocked one). A chord of
+ * length zero tests the point's cells without the flattening. */
 static int piece_free(const gadpp_field *f, uint8_t mask, const gadpp_vec2 *p, int n, gadpp_real tol)
 {
-    seg_sink s;
-    int rc;
-    s.f = f;
-    s.mask = mask;
-    s.have_prev = 0;
-    s.prev = p[0];
     if (n == 1 || (n == 2 && p[0].x == p[1].x && p[0].y == p[1].y))
         return gadpp_field_segment_free(f, p[0], p[0], mask);
-    rc = gadpp_bezier_flatten(p, n, tol, 1, seg_check, &s);
-    if (rc < 0)
-        return rc;
-    return rc == 0;
+    return gadpp_field_piece_free(f, p, n, tol, mask);
 }
 
 static gadpp_real piece_kappa(const gadpp_vec2 *p, int n)

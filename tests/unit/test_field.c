@@ -1142,6 +1142,132 @@ static void test_curve_errors(void **state)
     assert_int_equal(gadpp_field_curve_free(&f, &c, GADPP_REAL(0.01), 1), 0);
 }
 
+/* One Bezier piece: the verdict is exactly gadpp_field_polyline_free of
+ * the piece's flattening (its chords, the first point only as the start of
+ * the first one), the test the planner ran itself before it called this.
+ * Pieces of every size, on a cluttered field, many of them starting and
+ * ending on grid lines or corners where the slack decides; and the
+ * composite curve is the same over its one polyline. */
+static gadpp_vec2 flat_buf[1 << 16];
+
+static int flat_put(void *ctx, gadpp_vec2 p)
+{
+    int *n = (int *)ctx;
+    if (*n >= (int)(sizeof flat_buf / sizeof flat_buf[0]))
+        return -99;
+    flat_buf[(*n)++] = p;
+    return 0;
+}
+
+static void test_piece_is_polyline_of_flattening(void **state)
+{
+    static const int sizes[] = { 1, 2, 3, 4, 5, 8, 13, 30, GADPP_BEZIER_MAX_POINTS };
+    gadpp_field f = make(24, 18);
+    gadpp_rng r;
+    gadpp_vec2 p[GADPP_BEZIER_MAX_POINTS];
+    gadpp_curve c;
+    int t, s, i, nfree = 0, nblocked = 0;
+    (void)state;
+    gadpp_rng_seed(&r, 99);
+    random_fill(&f, &r, 0.05);
+    for (t = 0; t < 300; t++)
+        for (s = 0; s < (int)(sizeof sizes / sizeof sizes[0]); s++) {
+            int n = sizes[s], m = 0, got, want;
+            double x = urand(&r, 1, 23), y = urand(&r, 1, 17), w = t % 3 ? 2.0 : 8.0;
+            for (i = 0; i < n; i++)
+                p[i] = V(x + urand(&r, -w, w), y + urand(&r, -w, w));
+            if (t % 4 == 0) /* end points on grid lines and corners */
+                for (i = 0; i < n; i += n - 1 > 0 ? n - 1 : 1) {
+                    p[i] = V(floor((double)p[i].x + 0.5), (t % 8) ? (double)p[i].y : floor((double)p[i].y));
+                    if (n == 1)
+                        break;
+                }
+            got = gadpp_field_piece_free(&f, p, n, GADPP_REAL(0.02), GADPP_CELL_OBSTACLE);
+            assert_int_equal(gadpp_bezier_flatten(p, n, GADPP_REAL(0.02), 1, flat_put, &m), 0);
+            want = gadpp_field_polyline_free(&f, flat_buf, m, GADPP_CELL_OBSTACLE);
+            assert_int_equal(got, want);
+            if (n > 1 && n <= 13) {
+                /* three pieces of one curve: the same as its polyline */
+                gadpp_vec2 q[3 * 12 + 1];
+                int d = n - 1, k;
+                for (k = 0; k <= 3 * d; k++)
+                    q[k] = k <= d ? p[k] : V(x + urand(&r, -w, w), y + urand(&r, -w, w));
+                c.ctrl = q;
+                c.n_ctrl = 3 * d + 1;
+                c.degree = d;
+                m = gadpp_curve_flatten_to(&c, GADPP_REAL(0.02), flat_buf, (int)(sizeof flat_buf / sizeof flat_buf[0]));
+                assert_true(m >= 4);
+                assert_int_equal(gadpp_field_curve_free(&f, &c, GADPP_REAL(0.02), GADPP_CELL_OBSTACLE),
+                                 gadpp_field_polyline_free(&f, flat_buf, m, GADPP_CELL_OBSTACLE));
+            }
+            nfree += got;
+            nblocked += !got;
+        }
+    assert_true(nfree > 200 && nblocked > 200);
+}
+
+/* The first point counts as the start of the first chord, not on its own:
+ * a piece leaving a blocked square's corner diagonally, 1e-5 cells off it
+ * in x and y (more than the slack away from the square, 1.4e-5 against
+ * 1.3e-5), is free, although the point's own test, which widens by the
+ * slack in x and y separately, calls the point blocked. */
+static void test_piece_first_point(void **state)
+{
+    gadpp_field f = make(10, 10);
+    gadpp_vec2 p[2], one[1];
+    gadpp_curve c;
+    (void)state;
+    gadpp_field_set(&f, 5, 5, GADPP_CELL_STATIC);
+    p[0] = V(5.0 - 1e-5, 5.0 - 1e-5);
+    p[1] = V(6.0, 4.0);
+    assert_int_equal(gadpp_field_segment_free(&f, p[0], p[0], GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(gadpp_field_segment_free(&f, p[0], p[1], GADPP_CELL_OBSTACLE), 1);
+    assert_int_equal(gadpp_field_polyline_free(&f, p, 2, GADPP_CELL_OBSTACLE), 1);
+    assert_int_equal(gadpp_field_piece_free(&f, p, 2, GADPP_REAL(0.01), GADPP_CELL_OBSTACLE), 1);
+    c.ctrl = p;
+    c.n_ctrl = 2;
+    c.degree = 1;
+    assert_int_equal(gadpp_field_curve_free(&f, &c, GADPP_REAL(0.01), GADPP_CELL_OBSTACLE), 1);
+    /* n == 1 is the point alone, as polyline_free's */
+    assert_int_equal(gadpp_field_piece_free(&f, p, 1, GADPP_REAL(0.01), GADPP_CELL_OBSTACLE), 0);
+    one[0] = V(2.5, 2.5);
+    assert_int_equal(gadpp_field_piece_free(&f, one, 1, GADPP_REAL(0.01), GADPP_CELL_OBSTACLE), 1);
+    one[0] = V(12.5, 2.5);
+    assert_int_equal(gadpp_field_piece_free(&f, one, 1, GADPP_REAL(0.01), GADPP_CELL_OBSTACLE), 0);
+    /* a piece into the square is blocked, from either end */
+    p[1] = V(5.5, 5.5);
+    assert_int_equal(gadpp_field_piece_free(&f, p, 2, GADPP_REAL(0.01), GADPP_CELL_OBSTACLE), 0);
+    p[0] = V(5.5, 5.5);
+    p[1] = V(2.5, 2.5);
+    assert_int_equal(gadpp_field_piece_free(&f, p, 2, GADPP_REAL(0.01), GADPP_CELL_OBSTACLE), 0);
+}
+
+static void test_piece_errors(void **state)
+{
+    gadpp_field f = make(10, 10);
+    gadpp_vec2 p[GADPP_BEZIER_MAX_POINTS + 1];
+    int i;
+    (void)state;
+    for (i = 0; i <= GADPP_BEZIER_MAX_POINTS; i++)
+        p[i] = V(1 + 0.1 * i, 1 + 0.05 * i);
+    assert_int_equal(gadpp_field_piece_free(&f, p, 4, GADPP_REAL(0.01), 1), 1);
+    assert_int_equal(gadpp_field_piece_free(&f, NULL, 4, GADPP_REAL(0.01), 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_piece_free(NULL, p, 4, GADPP_REAL(0.01), 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_piece_free(&f, p, 0, GADPP_REAL(0.01), 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_piece_free(&f, p, -3, GADPP_REAL(0.01), 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_piece_free(&f, p, GADPP_BEZIER_MAX_POINTS + 1, GADPP_REAL(0.01), 1),
+                     GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_piece_free(&f, p, GADPP_BEZIER_MAX_POINTS, GADPP_REAL(0.01), 1), 1);
+    assert_int_equal(gadpp_field_piece_free(&f, p, 4, 0, 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_piece_free(&f, p, 4, -1, 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_piece_free(&f, p, 4, (gadpp_real)NAN, 1), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_piece_free(&f, p, 1, (gadpp_real)INFINITY, 1), GADPP_ERR_INVAL);
+    p[2].y = (gadpp_real)NAN;
+    assert_int_equal(gadpp_field_piece_free(&f, p, 4, GADPP_REAL(0.01), 1), GADPP_ERR_INVAL);
+    p[0].x = (gadpp_real)INFINITY;
+    assert_int_equal(gadpp_field_piece_free(&f, p, 1, GADPP_REAL(0.01), 1), GADPP_ERR_INVAL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1172,6 +1298,9 @@ int main(void)
         cmocka_unit_test(test_curve_simple),
         cmocka_unit_test(test_curve_random),
         cmocka_unit_test(test_curve_errors),
+        cmocka_unit_test(test_piece_is_polyline_of_flattening),
+        cmocka_unit_test(test_piece_first_point),
+        cmocka_unit_test(test_piece_errors),
         cmocka_unit_test(test_segment_throughput),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;

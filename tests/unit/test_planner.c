@@ -437,6 +437,121 @@ static void test_validation(void **state)
     assert_int_equal(gadpp_plan_validate(&c, &f, &cv, pts, 3), GADPP_ERR_INVAL);
 }
 
+/* The planner's test of a piece as it was before it called the field's
+ * (gadpp_field_piece_free), kept verbatim as the oracle: flatten, test
+ * each chord, the first point only as the start of the first chord; a lone
+ * point or a chord of length zero tests the point. */
+typedef struct old_seg_sink {
+    const gadpp_field *f;
+    uint8_t mask;
+    gadpp_vec2 prev;
+    int have_prev;
+} old_seg_sink;
+
+static int old_seg_check(void *ctx, gadpp_vec2 p)
+{
+    old_seg_sink *s = (old_seg_sink *)ctx;
+    if (s->have_prev && !gadpp_field_segment_free(s->f, s->prev, p, s->mask))
+        return 1;
+    s->prev = p;
+    s->have_prev = 1;
+    return 0;
+}
+
+static int old_piece_free(const gadpp_field *f, uint8_t mask, const gadpp_vec2 *p, int n, gadpp_real tol)
+{
+    old_seg_sink s;
+    int rc;
+    s.f = f;
+    s.mask = mask;
+    s.have_prev = 0;
+    s.prev = p[0];
+    if (n == 1 || (n == 2 && p[0].x == p[1].x && p[0].y == p[1].y))
+        return gadpp_field_segment_free(f, p[0], p[0], mask);
+    rc = gadpp_bezier_flatten(p, n, tol, 1, old_seg_check, &s);
+    if (rc < 0)
+        return rc;
+    return rc == 0;
+}
+
+static int old_verdict(const gadpp_field *f, const gadpp_curve *cv)
+{
+    int k, pieces = (cv->n_ctrl - 1) / cv->degree;
+    for (k = 0; k < pieces; k++)
+        if (old_piece_free(f, GADPP_CELL_OBSTACLE | GADPP_CELL_INFLATED, cv->ctrl + k * cv->degree,
+                           cv->degree + 1, 0.05f * f->resolution) != 1)
+            return GADPP_INVALID_PATH;
+    return GADPP_VALID;
+}
+
+/* 'Valid path' gives the old verdict on every curve: composite cubics,
+ * single curves of every degree (paper mode's), pieces of degree 1 with
+ * zero-length chords, on a field with static, dynamic and inflated cells,
+ * some curves starting on grid lines and corners, and one starting 1.8e-5
+ * cells off a blocked square's corner (blocked for the point test alone,
+ * free for the chord: the old planner said free). */
+static void test_validation_path_unchanged(void **state)
+{
+    gadpp_planner_config c;
+    gadpp_field f;
+    gadpp_rng r;
+    static gadpp_vec2 q[GADPP_BEZIER_MAX_POINTS * 3];
+    gadpp_curve cv;
+    int t, i, nvalid = 0, nblocked = 0;
+    (void)state;
+    assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, 60, 50, RES, v2(-1.0f, 0.5f)), 0);
+    gadpp_rng_seed(&r, 2024);
+    for (i = 0; i < 60 * 50; i++) {
+        uint32_t u = gadpp_rng_next(&r) % 100u;
+        f.cells[i] = u < 3 ? GADPP_CELL_STATIC : u < 5 ? GADPP_CELL_DYNAMIC
+                   : u < 7 ? GADPP_CELL_INFLATED : u < 8 ? GADPP_CELL_USER : 0;
+    }
+    gadpp_planner_default_config(&c, GADPP_MODE_DEFAULT);
+    cv.ctrl = q;
+    for (t = 0; t < 1500; t++) {
+        int kind = t % 3, n, got, want;
+        float x = -1.0f + 6.0f * gadpp_rng_uniform(&r), y = 0.5f + 5.0f * gadpp_rng_uniform(&r);
+        float w = (t % 4 == 0) ? 2.0f : 0.4f;
+        if (kind == 0) {
+            cv.degree = 3;
+            cv.n_ctrl = 3 * (1 + t % 4) + 1;
+        } else if (kind == 1) {
+            cv.degree = 1 + t % (GADPP_BEZIER_MAX_POINTS - 1);
+            cv.n_ctrl = cv.degree + 1;
+        } else {
+            cv.degree = 1;
+            cv.n_ctrl = 2 + t % 5;
+        }
+        n = cv.n_ctrl;
+        for (i = 0; i < n; i++)
+            q[i] = v2(x + w * (2.0f * gadpp_rng_uniform(&r) - 1.0f), y + w * (2.0f * gadpp_rng_uniform(&r) - 1.0f));
+        if (kind == 2)   /* repeated points: chords of length zero */
+            for (i = 1; i < n; i += 2)
+                q[i] = q[i - 1];
+        if (t % 5 == 0)  /* the start on a grid line or corner */
+            q[0] = v2(-1.0f + RES * floorf((q[0].x + 1.0f) / RES), (t % 10) ? q[0].y
+                      : 0.5f + RES * floorf((q[0].y - 0.5f) / RES));
+        got = gadpp_plan_validate(&c, &f, &cv, NULL, 0);
+        want = old_verdict(&f, &cv);
+        assert_int_equal(got, want);
+        nvalid += got == GADPP_VALID;
+        nblocked += got == GADPP_INVALID_PATH;
+    }
+    assert_true(nvalid > 150 && nblocked > 150);
+    /* Off a blocked corner, moving away: the cell (10, 10) of this field
+     * spans x in [0.0, 0.1], y in [1.5, 1.6]. */
+    gadpp_field_clear(&f, 0xff);
+    assert_int_equal(gadpp_field_set(&f, 10, 10, GADPP_CELL_STATIC), 0);
+    q[0] = v2(-1.8e-6f, 1.5f - 1.8e-6f);
+    q[1] = v2(0.1f, 1.4f);
+    cv.n_ctrl = 2;
+    cv.degree = 1;
+    assert_int_equal(gadpp_field_segment_free(&f, q[0], q[0], GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(old_verdict(&f, &cv), GADPP_VALID);
+    assert_int_equal(gadpp_plan_validate(&c, &f, &cv, NULL, 0), GADPP_VALID);
+    printf("    'valid path' as before on %d valid and %d blocked curves\n", nvalid, nblocked);
+}
+
 /* ---- both modes ---- */
 
 static void test_default_solves(void **state)
@@ -753,6 +868,7 @@ int main(void)
         cmocka_unit_test(test_mutation_semantics),
         cmocka_unit_test(test_roulette),
         cmocka_unit_test(test_validation),
+        cmocka_unit_test(test_validation_path_unchanged),
         cmocka_unit_test(test_default_solves),
         cmocka_unit_test(test_curvature_limit),
         cmocka_unit_test(test_paper_mode),

@@ -135,9 +135,22 @@ int gadpp_field_polyline_free(const gadpp_field *f, const gadpp_vec2 *pts, int n
 /// 1 when the curve's flattening at tolerance `tol` (metres) is free, else
 /// 0; GADPP_ERR_INVAL when the curve is malformed (see gadpp_curve_pieces)
 /// or tol is not finite and > 0. Each segment is tested as the flattening
-/// produces it, so a blocked curve stops early and nothing is buffered. The curve itself lies within
-/// `tol` of what was checked: pass a field inflated by at least `tol` more
-/// than the robot radius when that matters.
+/// produces it, so a blocked curve stops early and nothing is buffered; the
+/// first point is tested as the start of the first segment, as
+/// gadpp_field_polyline_free does for a polyline of two points or more.
+/// The curve itself lies within `tol` of what was checked: pass a field
+/// inflated by at least `tol` more than the robot radius when that matters.
 int gadpp_field_curve_free(const gadpp_field *f, const gadpp_curve *c, gadpp_real tol, uint8_t mask);
+
+/// The same test for one Bezier piece p[0..n-1] (1 <= n <=
+/// GADPP_BEZIER_MAX_POINTS, see gadpp_bezier_flatten): 1 when every chord
+/// of its flattening at `tol` is free, else 0, testing each chord as it is
+/// produced and stopping at the first blocked one. The first point is
+/// tested as the start of the first chord; n == 1 tests the point alone.
+/// GADPP_ERR_INVAL for NULL p, a bad n, a non-finite point, or tol not
+/// finite and > 0. gadpp_field_curve_free is this over every piece, and
+/// it is the planner's collision test of a piece. Reentrant.
+int gadpp_field_piece_free(const gadpp_field *f, const gadpp_vec2 *p, int n, gadpp_real tol,
+                           uint8_t mask);
 
 #endif /* GADPP_FIELD_H */
