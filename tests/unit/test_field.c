@@ -1207,10 +1207,10 @@ static void test_piece_is_polyline_of_flattening(void **state)
 }
 
 /* The first point counts as the start of the first chord, not on its own:
- * a piece leaving a blocked square's corner diagonally, 1e-5 cells off it
- * in x and y (more than the slack away from the square, 1.4e-5 against
- * 1.3e-5), is free, although the point's own test, which widens by the
- * slack in x and y separately, calls the point blocked. */
+ * a piece leaving a blocked square's corner diagonally, 84 EPS off it in x
+ * and y (1e-5 cells in float; 119 EPS from the square, more than the
+ * chord's slack), is free, although the point's own test, which widens by
+ * its slack in x and y separately, calls the point blocked. */
 static void test_piece_first_point(void **state)
 {
     gadpp_field f = make(10, 10);
@@ -1218,7 +1218,9 @@ static void test_piece_first_point(void **state)
     gadpp_curve c;
     (void)state;
     gadpp_field_set(&f, 5, 5, GADPP_CELL_STATIC);
-    p[0] = V(5.0 - 1e-5, 5.0 - 1e-5);
+    /* The point's own slack is 16 EPS (1 + 5) = 96 EPS; the chord's,
+     * reaching 6, is 112 EPS. */
+    p[0] = V(5.0 - 84.0 * (double)GADPP_REAL_EPS, 5.0 - 84.0 * (double)GADPP_REAL_EPS);
     p[1] = V(6.0, 4.0);
     assert_int_equal(gadpp_field_segment_free(&f, p[0], p[0], GADPP_CELL_OBSTACLE), 0);
     assert_int_equal(gadpp_field_segment_free(&f, p[0], p[1], GADPP_CELL_OBSTACLE), 1);

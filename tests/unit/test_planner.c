@@ -479,7 +479,7 @@ static int old_verdict(const gadpp_field *f, const gadpp_curve *cv)
     int k, pieces = (cv->n_ctrl - 1) / cv->degree;
     for (k = 0; k < pieces; k++)
         if (old_piece_free(f, GADPP_CELL_OBSTACLE | GADPP_CELL_INFLATED, cv->ctrl + k * cv->degree,
-                           cv->degree + 1, 0.05f * f->resolution) != 1)
+                           cv->degree + 1, GADPP_REAL(0.05) * f->resolution) != 1)
             return GADPP_INVALID_PATH;
     return GADPP_VALID;
 }
