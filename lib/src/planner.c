@@ -406,8 +406,10 @@ static int32_t cell_at(const plan_ctx *c, gadpp_vec2 p)
 /* collision of one piece                                              */
 
 /* 1 free, 0 collides, negative error: the field's piece test (flatten,
- * test each chord as it comes, stop at the first blocked one). A chord of
- * length zero tests the point's cells without the flattening. */
+ * test each chord as it comes, stop at the first blocked one). A lone
+ * point, or a chord of length zero, tests the point's cells directly: the
+ * same verdict for finite points, and (as before the field had the piece
+ * test) 0 rather than an error for an infinite one. */
 static int piece_free(const gadpp_field *f, uint8_t mask, const gadpp_vec2 *p, int n, gadpp_real tol)
 {
     if (n == 1 || (n == 2 && p[0].x == p[1].x && p[0].y == p[1].y))
