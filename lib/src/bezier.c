@@ -172,18 +172,21 @@ void gadpp_bezier_subdivide(const gadpp_vec2 *p, int n, gadpp_real t,
     }
 }
 
-/* The paper's t = 1/2 step, with cur becoming the left half in place;
- * (a+b)/2 is exact up to one rounding, like the paper's midpoints. */
-static void split_half(gadpp_vec2 *cur, gadpp_vec2 *right, int n)
+/* The paper's t = 1/2 step: w becomes the right half in place and the left
+ * half goes to `left`; (a+b)/2 is exact up to one rounding, like the
+ * paper's midpoints. Level k of de Casteljau's construction overwrites
+ * level k-1 from the front, each point still read before it is replaced,
+ * and its first point is the left half's k-th. */
+static void split_half(gadpp_vec2 *w, gadpp_vec2 *left, int n)
 {
     int k, i;
-    gadpp_memcpy(right, cur, (size_t)n * sizeof right[0]);
-    for (k = 0; k < n; k++) {
-        cur[k] = right[0];
-        for (i = 0; i < n - 1 - k; i++) {
-            right[i].x = GADPP_REAL(0.5) * (right[i].x + right[i + 1].x);
-            right[i].y = GADPP_REAL(0.5) * (right[i].y + right[i + 1].y);
+    left[0] = w[0];
+    for (k = 1; k < n; k++) {
+        for (i = 0; i < n - k; i++) {
+            w[i].x = GADPP_REAL(0.5) * (w[i].x + w[i + 1].x);
+            w[i].y = GADPP_REAL(0.5) * (w[i].y + w[i + 1].y);
         }
+        left[k] = w[0];
     }
 }
 
@@ -191,7 +194,8 @@ static void split_half(gadpp_vec2 *cur, gadpp_vec2 *right, int n)
  * of either half is the same (a+b)/2 of the same two points of the level
  * before (a+b = b+a exactly), only stored where the other half's points
  * would have gone. The left half runs each level from the end, so that
- * w[i-1] is still the previous level's when w[i] is computed. */
+ * w[i-1] is still the previous level's when w[i] is computed. Only the
+ * replay needs the left half in place. */
 static void half_in_place(gadpp_vec2 *w, int n, int right)
 {
     int k, i;
@@ -242,8 +246,8 @@ static int polygon_flat(const gadpp_vec2 *b, int n, gadpp_real tol2)
 #if GADPP_BEZIER_FLATTEN_DEPTH < 1 || GADPP_BEZIER_FLATTEN_DEPTH > 32
 #error "GADPP_BEZIER_FLATTEN_DEPTH must be 1..32: a subcurve's path is one 32-bit word"
 #endif
-#if GADPP_BEZIER_FLATTEN_POOL < GADPP_BEZIER_MAX_POINTS
-#error "GADPP_BEZIER_FLATTEN_POOL must hold at least one piece of GADPP_BEZIER_MAX_POINTS"
+#if GADPP_BEZIER_FLATTEN_POOL < 2 * GADPP_BEZIER_MAX_POINTS
+#error "GADPP_BEZIER_FLATTEN_POOL must hold two pieces of GADPP_BEZIER_MAX_POINTS"
 #endif
 #define FLAT_DEPTH GADPP_BEZIER_FLATTEN_DEPTH
 #define FLAT_POOL GADPP_BEZIER_FLATTEN_POOL
@@ -269,10 +273,9 @@ static void replay(const gadpp_vec2 *p, int n, const int *sdepth, int below, int
 int gadpp_bezier_flatten(const gadpp_vec2 *p, int n, gadpp_real tol,
                          int emit_first, gadpp_point_sink sink, void *ctx)
 {
-    gadpp_vec2 cur[MAXP];
     gadpp_vec2 pool[FLAT_POOL];
     int sdepth[FLAT_DEPTH];
-    gadpp_vec2 *slot = pool, *pool_end;
+    gadpp_vec2 *cur = pool, *pool_end;
     gadpp_real tol2;
     int top = 0, lost = 0, depth = 0, slots, rc;
 
@@ -284,17 +287,20 @@ int gadpp_bezier_flatten(const gadpp_vec2 *p, int n, gadpp_real tol,
     if (n == 1)
         return 0;
     tol2 = tol * tol;
-    gadpp_memcpy(cur, p, (size_t)n * sizeof cur[0]);
     /* Depth-first over the subdivision tree, left half first, so points
      * come out in curve order; each pending right half (at most one per
      * level) is pushed with its depth. The pool is a ring of `slots`
-     * polygons holding the most recent pushes, entries lost..top-1: those
-     * are popped soon and often. An older entry, whose slot a later push
+     * polygons: the current one, and just behind it the most recent
+     * pushes, entries lost..top-1, which are popped soon and often. A
+     * split leaves the right half where it is (the push) and writes the
+     * left half into the next slot, and a pop steps back onto its entry,
+     * so nothing is copied. An older entry, whose slot a later split
      * took, is rebuilt from p when popped (replay). That costs `depth`
-     * halvings, and happens only with more than `slots` halves pending at
-     * once: never for pieces of up to FLAT_POOL / FLAT_DEPTH points. */
+     * halvings, and happens only with `slots` - 1 halves pending at once:
+     * never for pieces of up to FLAT_POOL / (FLAT_DEPTH + 1) points. */
     slots = FLAT_POOL / n;
     pool_end = pool + slots * n;
+    gadpp_memcpy(cur, p, (size_t)n * sizeof cur[0]);
     for (;;) {
         if (depth >= FLAT_DEPTH || polygon_flat(cur, n, tol2)) {
             if ((rc = sink(ctx, cur[n - 1])) != 0)
@@ -304,21 +310,19 @@ int gadpp_bezier_flatten(const gadpp_vec2 *p, int n, gadpp_real tol,
             top--;
             depth = sdepth[top];
             if (top >= lost) {
-                if (slot == pool)
-                    slot = pool_end;
-                slot -= n;
-                gadpp_memcpy(cur, slot, (size_t)n * sizeof cur[0]);
+                if (cur == pool)
+                    cur = pool_end;
+                cur -= n;
             } else {
                 lost = top;
                 replay(p, n, sdepth, top, depth, cur);
             }
         } else {
-            if (top - lost == slots)
+            gadpp_vec2 *next = cur + n == pool_end ? pool : cur + n;
+            if (top - lost == slots - 1)
                 lost++;
-            split_half(cur, slot, n);
-            slot += n;
-            if (slot == pool_end)
-                slot = pool;
+            split_half(cur, next, n);
+            cur = next;
             sdepth[top++] = ++depth;
         }
     }

@@ -609,7 +609,7 @@ static collect g_ref;
 /* Every degree, tolerances from coarse to the depth cap, the sink stopping
  * the walk early, with and without the first point: the same return value
  * and the same points, bit for bit. With the default pool a piece of n
- * points keeps 128 / n pending halves, so from about 9 points on, deep
+ * points keeps 192 / n - 1 pending halves, so from 12 points on, deep
  * walks rebuild halves that fell out of the ring; at 64 points (2 kept)
  * nearly every pop past depth 3 is such a rebuild. */
 static void test_flatten_same_as_full_stack(void **state)

@@ -43,20 +43,22 @@
 #define GADPP_BEZIER_FLATTEN_DEPTH 16
 #endif
 
-/// Control points gadpp_bezier_flatten keeps of the subdivision's pending
-/// halves (at least GADPP_BEZIER_MAX_POINTS). Its stack frame is about
-/// (GADPP_BEZIER_MAX_POINTS + GADPP_BEZIER_FLATTEN_POOL) * sizeof(gadpp_vec2)
-/// + 4 * GADPP_BEZIER_FLATTEN_DEPTH bytes (1.6 KiB for the defaults in
-/// float), whatever the degree. A piece of n points keeps POOL / n halves;
-/// one that needs more pending at once (never for n <= POOL /
-/// FLATTEN_DEPTH, 8 by default) rebuilds the older ones from its control
-/// points, with the same operations, so the output is the same and only
-/// slower. Lower it for a smaller stack, raise it for speed at high degree.
+/// Control points of the polygons gadpp_bezier_flatten keeps: the current
+/// subcurve and the subdivision's pending halves (at least 2 *
+/// GADPP_BEZIER_MAX_POINTS). Its stack frame is about
+/// GADPP_BEZIER_FLATTEN_POOL * sizeof(gadpp_vec2) + 4 *
+/// GADPP_BEZIER_FLATTEN_DEPTH bytes (1.6 KiB for the defaults in float),
+/// whatever the degree. A piece of n points keeps POOL / n - 1 halves; one
+/// that needs more pending at once (never for n <= POOL / (FLATTEN_DEPTH +
+/// 1), 11 by default, which covers the planner's cubics and its paper mode
+/// up to 8 chosen cells) rebuilds the older ones from its control points
+/// with the same operations, so the output is the same, only slower. Lower
+/// it for a smaller stack, raise it for speed at high degree.
 #ifndef GADPP_BEZIER_FLATTEN_POOL
 #if GADPP_BEZIER_MAX_POINTS > 64
-#define GADPP_BEZIER_FLATTEN_POOL (2 * GADPP_BEZIER_MAX_POINTS)
+#define GADPP_BEZIER_FLATTEN_POOL (3 * GADPP_BEZIER_MAX_POINTS)
 #else
-#define GADPP_BEZIER_FLATTEN_POOL 128
+#define GADPP_BEZIER_FLATTEN_POOL 192
 #endif
 #endif
 
