@@ -25,6 +25,19 @@
 /* Braking uses this share of max_accel so that the accel-limited follower
  * of the braking curve never needs more than it has. */
 #define CTRL_BRAKE_SHARE 0.8
+/* Path curvature is measured as the heading change over this much arc
+ * length: the flattened curves' vertices are often millimetres apart, too
+ * close for the turn at one vertex to say anything. */
+#define CTRL_BEND_WINDOW 0.25
+/* Pure pursuit cuts a bend of radius R by R (1 - sqrt(1 - (L / 2R)^2)) with
+ * lookahead L: at 2 m/s (L = 1.6 m) a 1.2 m bend by 0.3 m, more than the
+ * planner's clearance margin. Half the radius keeps it near 3 % of R. The
+ * lookahead shrinks and grows at most CTRL_LD_RATE m/s, so the pursuit
+ * point (and the heading command) moves on smoothly; it never goes below
+ * CTRL_LD_FLOOR metres, where pursuit of a point so close would twitch. */
+#define CTRL_LD_SHARE 0.5
+#define CTRL_LD_RATE 2.0
+#define CTRL_LD_FLOOR 0.25
 
 robot_ctrl_config robot_ctrl_default_config(void)
 {
@@ -180,7 +193,9 @@ double robot_ctrl_project(const robot_ctrl *c, double x, double y,
 static double lookahead(const robot_ctrl *c)
 {
     double l = c->cfg.lookahead_gain * c->v;
-    return l > c->cfg.lookahead_min ? l : c->cfg.lookahead_min;
+    if (l < c->cfg.lookahead_min)
+        l = c->cfg.lookahead_min;
+    return c->ld_cap > 0.0 && l > c->ld_cap ? c->ld_cap : l;
 }
 
 /* The pursuit point on the path itself, before blending. Past the end of
@@ -297,6 +312,45 @@ static double clampd(double v, double lo, double hi)
     return v < lo ? lo : v > hi ? hi : v;
 }
 
+/* Looks at the bends within `horizon` metres ahead of s0. Returns the
+ * speed the robot may have now so that, braking at a_brake, it takes every
+ * one of them at no more than max_turn / curvature: sqrt(v_bend^2 +
+ * 2 a (s_bend - s0)). Why: pure pursuit slows for the arc to its pursuit
+ * point, a lookahead ahead; a bend tighter than the robot's turning circle
+ * at speed comes into view too late to brake for, and the robot swings wide
+ * of a path that was checked for clearance only where it lies. Also gives
+ * the largest curvature within `near` metres (for the lookahead). */
+static double bend_scan(const robot_ctrl *c, double s0, double horizon, double a_brake,
+                        double near, double *kappa_near)
+{
+    const robot_ctrl_config *k = &c->cfg;
+    double cap = k->max_speed, s_end = s0 + horizon;
+    int i = seg_at(c, s0 > 0.0 ? s0 : 0.0), j = i + 1;
+    *kappa_near = 0.0;
+    for (; i + 1 < c->n && c->ps[i] < s_end; i++) {
+        double h0, h1, turn, kappa, v_bend, v_now;
+        if (j <= i)
+            j = i + 1;
+        while (j + 1 < c->n && c->ps[j] - c->ps[i] < CTRL_BEND_WINDOW)
+            j++;
+        if (j + 1 >= c->n)
+            break;
+        h0 = atan2(c->py[i + 1] - c->py[i], c->px[i + 1] - c->px[i]);
+        h1 = atan2(c->py[j + 1] - c->py[j], c->px[j + 1] - c->px[j]);
+        turn = fabs(robot_wrap_angle(h1 - h0));
+        kappa = turn / fmax(c->ps[j + 1] - c->ps[i], CTRL_BEND_WINDOW);
+        if (c->ps[i] <= s0 + near && kappa > *kappa_near)
+            *kappa_near = kappa;
+        if (kappa * k->max_speed <= k->max_turn)
+            continue;
+        v_bend = k->max_turn / kappa;
+        v_now = sqrt(v_bend * v_bend + 2.0 * a_brake * fmax(0.0, c->ps[i] - s0));
+        if (v_now < cap)
+            cap = v_now;
+    }
+    return cap;
+}
+
 robot_cmd robot_ctrl_update(robot_ctrl *c, robot_pose pose, double speed_cap, double dt)
 {
     const robot_ctrl_config *k = &c->cfg;
@@ -325,6 +379,21 @@ robot_cmd robot_ctrl_update(robot_ctrl *c, robot_pose pose, double speed_cap, do
 
     m = c->n - 1;
     len = c->ps[m];
+    {
+        /* The lookahead for this step: bounded by the bends it would reach
+         * (see CTRL_LD_SHARE), changed at a bounded rate. */
+        double l_free = fmax(k->lookahead_gain * c->v, k->lookahead_min), kn, target, step;
+        double a_b = CTRL_BRAKE_SHARE * k->max_accel;
+        c->v_bend = bend_scan(c, c->s, k->max_speed * k->max_speed / (2.0 * a_b) + l_free, a_b,
+                              l_free + CTRL_BEND_WINDOW, &kn);
+        target = kn > 0.0 ? fmax(CTRL_LD_SHARE / kn, CTRL_LD_FLOOR) : l_free;
+        if (target > l_free)
+            target = l_free;
+        if (c->ld_cap <= 0.0)
+            c->ld_cap = l_free;
+        step = CTRL_LD_RATE * dt;
+        c->ld_cap += clampd(target - c->ld_cap, -step, step);
+    }
     ld = lookahead(c);
     /* Search ahead by more than the robot can travel in one step. The
      * closest point jumps along the path where the robot cuts the inside
@@ -382,6 +451,7 @@ robot_cmd robot_ctrl_update(robot_ctrl *c, robot_pose pose, double speed_cap, do
     vt = k->max_speed;
     if (fabs(sin(alpha)) > 1e-9)
         vt = fmin(vt, k->max_turn * d / (2.0 * fabs(sin(alpha))));
+    vt = fmin(vt, c->v_bend);
     {
         double creep = fmin(0.1, 0.2 * k->max_speed);
         double brake = sqrt(2.0 * CTRL_BRAKE_SHARE * k->max_accel *

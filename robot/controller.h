@@ -37,7 +37,9 @@ typedef struct robot_ctrl_config {
     double max_accel;       ///< m/s^2 [1.0]
     double max_turn;        ///< rad/s [1.5]
     double lookahead_min;   ///< metres [0.6]
-    double lookahead_gain;  ///< seconds: lookahead = max(min, gain * v) [0.8]
+    double lookahead_gain;  ///< seconds: lookahead = max(min, gain * v) [0.8], at most
+                            ///< half the radius of the tightest bend just ahead (but
+                            ///< not below CTRL_LD_FLOOR)
     double goal_tol;        ///< metres: arrival radius around the path's end [0.15]
     double blend_time;      ///< seconds the heading command takes to turn onto a new
                             ///< path [0.5]; longer for a large turn, so that the command
@@ -79,6 +81,10 @@ typedef struct robot_ctrl {
     double last_heading;    ///< the last heading command, radians
     /* command memory for the limits */
     double v, omega;
+    /// Cap on the lookahead from the tightest bend just ahead (half its
+    /// radius), moved at a bounded rate; 0 = none yet.
+    double ld_cap;
+    double v_bend;          ///< speed allowed by the bends ahead (this step), m/s
     robot_ctrl_state state;
 } robot_ctrl;
 

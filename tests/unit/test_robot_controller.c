@@ -158,6 +158,46 @@ static void test_curved_path_bounded_error(void **state)
     robot_ctrl_free(&c);
 }
 
+/* A hairpin: 6 m straight, a half circle of radius 0.6 m, 6 m back. At
+ * 2 m/s and 2 rad/s the robot turns on a 1 m radius, so it must have slowed
+ * to 1.2 m/s by the bend or it swings wide by half a metre: the speed ahead
+ * of a bend follows a braking curve down to max_turn x radius, and the
+ * tracking error stays under 10 cm. */
+static void test_slows_before_a_tight_bend(void **state)
+{
+    robot_ctrl c;
+    robot_ctrl_config k = cfg2();
+    robot_pose p = {0, 0, 0};
+    static double x[400], y[400];
+    int i, n = 0;
+    run r;
+    (void)state;
+    for (i = 0; i <= 120; i++) {
+        x[n] = 0.05 * i;
+        y[n++] = 0;
+    }
+    for (i = 1; i < 60; i++) {
+        double a = -ROBOT_PI / 2 + ROBOT_PI * i / 60.0;
+        x[n] = 6 + 0.6 * cos(a);
+        y[n++] = 0.6 + 0.6 * sin(a);
+    }
+    for (i = 0; i <= 120; i++) {
+        x[n] = 6 - 0.05 * i;
+        y[n++] = 1.2;
+    }
+    assert_int_equal(robot_ctrl_init(&c, &k, NULL, 0), 0);
+    assert_int_equal(robot_ctrl_set_path(&c, x, y, n, 9, p), 0);
+    r = drive(&c, &p, 40, 0);
+    assert_true(r.arrived);
+    print_message("hairpin: tracking error mean %.4f m, max %.4f m, %.2f s, top %.2f m/s\n",
+                  r.err_mean, r.err_max, r.t, r.v_max);
+    assert_true(r.err_max < 0.10);
+    assert_true(r.v_max > 1.9);     /* it still drives the straights at full speed */
+    assert_true(r.omega_max <= 2.0 + 1e-9);
+    assert_true(r.dv_max <= 1.0 * DT + 1e-9);
+    robot_ctrl_free(&c);
+}
+
 /* Facing away from the path, the robot turns in place first (no forward
  * speed while the heading error exceeds turn_in_place) and still arrives. */
 static void test_turns_in_place_when_facing_away(void **state)
@@ -396,6 +436,7 @@ int main(void)
         cmocka_unit_test(test_config_defaults_and_errors),
         cmocka_unit_test(test_straight_path),
         cmocka_unit_test(test_curved_path_bounded_error),
+        cmocka_unit_test(test_slows_before_a_tight_bend),
         cmocka_unit_test(test_turns_in_place_when_facing_away),
         cmocka_unit_test(test_switch_mid_drive_is_smooth),
         cmocka_unit_test(test_corner_keeps_heading_command_continuous),
