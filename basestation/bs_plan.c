@@ -41,7 +41,7 @@ int bs_planner_init(bs_planner *p, const bs_plan_config *cfg, const gadpp_map *m
         !(cfg->max_motion_m >= 0) ||
         !(cfg->resolution >= 0) || cfg->max_evaluations < 0 || cfg->max_attempts < 0 ||
         !(cfg->time_budget_ms >= 0) || !(cfg->flatten_frac >= 0) || cfg->flatten_frac > 0.5 ||
-        !(cfg->clear_margin >= 0))
+        !(cfg->clear_margin >= 0) || !(cfg->max_curvature <= 1e6))
         return fail(err, errlen, "robot radius and speed must be > 0 and finite, horizon, "
                     "resolution, budgets >= 0, flatten fraction in [0, 0.5]");
     p->cfg = *cfg;
@@ -59,6 +59,8 @@ int bs_planner_init(bs_planner *p, const bs_plan_config *cfg, const gadpp_map *m
         p->cfg.flatten_frac = 0.01;
     if (p->cfg.clear_margin == 0)
         p->cfg.clear_margin = 0.15;
+    if (p->cfg.max_curvature == 0)
+        p->cfg.max_curvature = 4;
     p->exact = exact;
 
     if (gadpp_map_to_field(map, p->cfg.resolution, &f, err, errlen) != 0)
@@ -368,6 +370,11 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
          * more cluttered one. */
         c.max_evaluations = p->pcfg.max_evaluations * (1 + attempt);
         c.seed = p->cfg.seed + p->n_plans * 16u + (uint32_t)attempt;
+        /* Smooth if it can be, a way out if it cannot: the last attempt
+         * takes any curvature. */
+        c.max_curvature = (gadpp_real)(p->cfg.max_curvature > 0 &&
+                                       !(attempt > 0 && attempt == p->cfg.max_attempts - 1)
+                                           ? p->cfg.max_curvature : 0);
         sc.deadline_us = gadpp_mono_us() + (int64_t)(p->cfg.time_budget_ms * 1000);
         c.should_stop = stop_at_deadline;
         c.stop_ctx = &sc;

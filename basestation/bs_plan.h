@@ -62,6 +62,12 @@ typedef struct bs_plan_config {
     /// obstacle comes within the radius itself, so a sensor's jitter on a
     /// fresh plan does not make it blocked at once.
     double clear_margin;
+    /// Curvature the GA should keep under, 1/m [4: a 0.25 m radius]; < 0:
+    /// none. A penalty, not a veto, and dropped on the last attempt. Why:
+    /// unlimited, a plan from a moving robot left along its heading and
+    /// looped straight back (curvature 30-50 1/m, a near-cusp no robot
+    /// follows at speed: it swings wide, and twice into a wall in the soak).
+    double max_curvature;
 } bs_plan_config;
 
 /// One plan, ready to publish.
