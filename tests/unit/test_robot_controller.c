@@ -123,15 +123,30 @@ static void test_straight_path(void **state)
     robot_ctrl_free(&c);
 }
 
+/* Drives `x, y` with cfg2 from rest at the origin facing +x; the run must
+ * arrive within 40 s and keep to the turn-rate and acceleration limits. */
+static run drive_cfg2(const double *x, const double *y, int n, int64_t plan)
+{
+    robot_ctrl c;
+    robot_ctrl_config k = cfg2();
+    robot_pose p = {0, 0, 0};
+    run r;
+    assert_int_equal(robot_ctrl_init(&c, &k, NULL, 0), 0);
+    assert_int_equal(robot_ctrl_set_path(&c, x, y, n, plan, p), 0);
+    r = drive(&c, &p, 40, 0);
+    assert_true(r.arrived);
+    assert_true(r.omega_max <= 2.0 + 1e-9);
+    assert_true(r.dv_max <= 1.0 * DT + 1e-9);
+    robot_ctrl_free(&c);
+    return r;
+}
+
 /* A quarter circle of radius 5 m flattened to 1 cm chords, then a straight
  * leg: mean tracking error under 3 cm, max under 10 cm (pure pursuit cuts a
  * curve by about L^2 / (2 R) at worst, here ~0.15 m before the speed limit of
  * the turn rate slows the lookahead). */
 static void test_curved_path_bounded_error(void **state)
 {
-    robot_ctrl c;
-    robot_ctrl_config k = cfg2();
-    robot_pose p = {0, 0, 0};
     static double x[200], y[200];
     int i, n = 0;
     run r;
@@ -145,17 +160,11 @@ static void test_curved_path_bounded_error(void **state)
     x[n] = 5;
     y[n] = 12;
     n++;
-    assert_int_equal(robot_ctrl_init(&c, &k, NULL, 0), 0);
-    assert_int_equal(robot_ctrl_set_path(&c, x, y, n, 7, p), 0);
-    r = drive(&c, &p, 40, 0);
-    assert_true(r.arrived);
+    r = drive_cfg2(x, y, n, 7);
     print_message("curve: tracking error mean %.4f m, max %.4f m, %.2f s\n", r.err_mean,
                   r.err_max, r.t);
     assert_true(r.err_mean < 0.03);
     assert_true(r.err_max < 0.10);
-    assert_true(r.omega_max <= 2.0 + 1e-9);
-    assert_true(r.dv_max <= 1.0 * DT + 1e-9);
-    robot_ctrl_free(&c);
 }
 
 /* A hairpin: 6 m straight, a half circle of radius 0.6 m, 6 m back. At
@@ -165,9 +174,6 @@ static void test_curved_path_bounded_error(void **state)
  * tracking error stays under 10 cm. */
 static void test_slows_before_a_tight_bend(void **state)
 {
-    robot_ctrl c;
-    robot_ctrl_config k = cfg2();
-    robot_pose p = {0, 0, 0};
     static double x[400], y[400];
     int i, n = 0;
     run r;
@@ -185,17 +191,11 @@ static void test_slows_before_a_tight_bend(void **state)
         x[n] = 6 - 0.05 * i;
         y[n++] = 1.2;
     }
-    assert_int_equal(robot_ctrl_init(&c, &k, NULL, 0), 0);
-    assert_int_equal(robot_ctrl_set_path(&c, x, y, n, 9, p), 0);
-    r = drive(&c, &p, 40, 0);
-    assert_true(r.arrived);
+    r = drive_cfg2(x, y, n, 9);
     print_message("hairpin: tracking error mean %.4f m, max %.4f m, %.2f s, top %.2f m/s\n",
                   r.err_mean, r.err_max, r.t, r.v_max);
     assert_true(r.err_max < 0.10);
     assert_true(r.v_max > 1.9);     /* it still drives the straights at full speed */
-    assert_true(r.omega_max <= 2.0 + 1e-9);
-    assert_true(r.dv_max <= 1.0 * DT + 1e-9);
-    robot_ctrl_free(&c);
 }
 
 /* Facing away from the path, the robot turns in place first (no forward
