@@ -74,9 +74,11 @@ test-soak-smoke: $(FAULT_DEPS)
 valgrind-sim: $(FAULT_DEPS)
 	@timeout 600 tests/sim/fault_valgrind.sh
 
-# Not in `make test` yet: killing the base station or a cluster head still
-# ends in a collision in some runs (the robot drives on along its last path
-# with no fresh plan, and does not evade obstacles on its own), and the soak
-# has collided in 4-6 of 100 runs. Until that is fixed these are run by hand
-# (`make test-faults`, `make soak`); gating CI on a known failure would only
-# block every other change.
+# In `make test`: the quick faults and three soak seeds. They were out of it
+# while killing the base station or a head could end in a collision (the
+# robot drove on along its last path with nobody replanning); since the base
+# station re-sends the plan in use and the robot holds when its path goes
+# stale, and movers are drawn swept along their velocity, every fault
+# scenario passes (`make faults`) and the soak has had no collision
+# (tools/soak/README.md has the figures).
+TEST_STEPS += test-faults test-soak-smoke
