@@ -139,7 +139,9 @@ static int fill_grown_polygon(gadpp_field *f, const bs_shape *s, double m, doubl
  * the velocity estimate's direction is uncertain (sensor noise, a turn
  * about to come), so the swept band opens by a quarter of its length
  * (about 14 degrees either side). */
+#ifndef BS_SWEEP_SPREAD
 #define BS_SWEEP_SPREAD 0.25
+#endif
 
 /* Distance from (px, py) to the segment from (ax, ay) along (ux, uy), a
  * unit vector, for len metres. */
