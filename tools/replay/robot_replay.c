@@ -1,0 +1,238 @@
+/*
+ * robot_replay.c - gadpp-robot-replay: the robot of a logged run, driven
+ * again offline by the same path messages.
+ *
+ *   gadpp-robot-replay --scenario FILE --log RUN.lcmlog [--from T --to T]
+ *                      [--path-timeout S] [--key FILE]
+ *
+ * Every GADPP_PATH message of the log is offered to a fresh robot_sim (the
+ * robot process without its transport: the same world, controller, path
+ * rules and safety rule) when the simulation clock reaches the time it was
+ * sent, and the world is stepped at 60 Hz to the end of the run. Between
+ * --from and --to it prints the robot's state every 0.05 s (pose, speed,
+ * what the safety rule is doing); at the end, whether it arrived and every
+ * collision. The robot's side of a run is deterministic given its paths, so
+ * while the replayed robot stays on the logged one's track it shows why a
+ * contact happened; a changed robot departs from the poses the paths were
+ * planned from, and from then on the replay only hints at what it would do.
+ * The logged paths' based_on_robot_seq refers to states of the run, not of
+ * the replay, so the start window of each path is the default one. The
+ * stale-path hold is off unless --path-timeout is given: lcm-logger drops
+ * datagrams under load, and a gap in the record is not one the robot saw.
+ *
+ * Exit status: 0 arrived without a collision, 1 not, 2 bad arguments or an
+ * unreadable scenario or log.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <lcm/eventlog.h>
+
+#include <gadpp_host/channels.h>
+#include <gadpp_host/keyfile.h>
+#include <gadpp_host/msg_wire.h>
+#include <gadpp_host/scenario.h>
+
+#include "gadpp_path_t.h"
+#include "sim.h"
+
+/* Offered this long after the header's send time: what delivery takes. */
+#define REPLAY_DELIVERY_S 0.03
+
+typedef struct replay_path {
+    double t;
+    int len;
+    unsigned char *bytes;
+} replay_path;
+
+static const char *const hazard_name[] = { "none", "static", "moving", "escape", "backoff" };
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: gadpp-robot-replay --scenario FILE --log RUN.lcmlog [--from T --to T]\n"
+               "                          [--path-timeout S] [--key FILE]\n");
+}
+
+static int number(const char *opt, const char *s, double lo, double hi, double *out)
+{
+    char *end;
+    errno = 0;
+    *out = strtod(s, &end);
+    if (end == s || *end || errno || !isfinite(*out) || *out < lo || *out > hi) {
+        fprintf(stderr, "gadpp-robot-replay: %s \"%s\": expected a number in [%g, %g]\n", opt, s,
+                lo, hi);
+        return -1;
+    }
+    return 0;
+}
+
+static int by_time(const void *a, const void *b)
+{
+    double x = ((const replay_path *)a)->t, y = ((const replay_path *)b)->t;
+    return x < y ? -1 : x > y;
+}
+
+/* The log's path messages, in send order. Returns how many, -1 on error. */
+static int load_paths(const char *path, replay_path **out, long *bad)
+{
+    lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
+    lcm_eventlog_event_t *ev;
+    replay_path *v = NULL;
+    int n = 0, cap = 0;
+    if (!log) {
+        fprintf(stderr, "gadpp-robot-replay: %s: cannot open the log: %s\n", path, strerror(errno));
+        return -1;
+    }
+    while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
+        gadpp_path_t m;
+        if (strcmp(ev->channel, GADPP_CHAN_PATH) || ev->datalen < 0 ||
+            !gadpp_msg_wire_ok(GADPP_MSG_PATH, ev->data, (size_t)ev->datalen) ||
+            gadpp_path_t_decode(ev->data, 0, ev->datalen, &m) < 0) {
+            *bad += !strcmp(ev->channel, GADPP_CHAN_PATH);
+            lcm_eventlog_free_event(ev);
+            continue;
+        }
+        if (n == cap) {
+            replay_path *g = realloc(v, sizeof *v * (size_t)(cap = cap ? 2 * cap : 64));
+            if (!g) {
+                gadpp_path_t_decode_cleanup(&m);
+                lcm_eventlog_free_event(ev);
+                break;
+            }
+            v = g;
+        }
+        v[n].t = (double)m.hdr.utime / 1e6 + REPLAY_DELIVERY_S;
+        v[n].len = ev->datalen;
+        v[n].bytes = malloc((size_t)ev->datalen);
+        gadpp_path_t_decode_cleanup(&m);
+        if (!v[n].bytes) {
+            lcm_eventlog_free_event(ev);
+            break;
+        }
+        memcpy(v[n].bytes, ev->data, (size_t)ev->datalen);
+        n++;
+        lcm_eventlog_free_event(ev);
+    }
+    lcm_eventlog_destroy(log);
+    qsort(v, (size_t)n, sizeof *v, by_time);
+    *out = v;
+    return n;
+}
+
+int main(int argc, char **argv)
+{
+    static gadpp_scenario scn;
+    static robot_sim m;
+    static gadpp_auth_key key;
+    const char *scn_path = NULL, *log_path = NULL, *key_path = NULL;
+    double from = -1, to = -1, timeout = 0;
+    replay_path *ps = NULL;
+    robot_sim_options o;
+    long bad = 0;
+    int np, next = 0, rc = 2;
+    char err[512];
+
+    for (int i = 1; i < argc; i++) {
+        const char *op = argv[i], *a = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(op, "--help") || !strcmp(op, "-h")) {
+            usage(stdout);
+            return 0;
+        }
+        if (!a) {
+            fprintf(stderr, "gadpp-robot-replay: %s needs a value\n", op);
+            usage(stderr);
+            return 2;
+        }
+        i++;
+        if (!strcmp(op, "--scenario"))
+            scn_path = a;
+        else if (!strcmp(op, "--log"))
+            log_path = a;
+        else if (!strcmp(op, "--key"))
+            key_path = a;
+        else if (!strcmp(op, "--from")) {
+            if (number(op, a, 0, 1e9, &from))
+                return 2;
+        } else if (!strcmp(op, "--to")) {
+            if (number(op, a, 0, 1e9, &to))
+                return 2;
+        } else if (!strcmp(op, "--path-timeout")) {
+            if (number(op, a, 0, 1e6, &timeout))
+                return 2;
+        } else {
+            fprintf(stderr, "gadpp-robot-replay: unknown option %s\n", op);
+            usage(stderr);
+            return 2;
+        }
+    }
+    if (!scn_path || !log_path) {
+        fprintf(stderr, "gadpp-robot-replay: --scenario and --log are required\n");
+        usage(stderr);
+        return 2;
+    }
+    if ((from < 0) != (to < 0) || (from >= 0 && to < from)) {
+        fprintf(stderr, "gadpp-robot-replay: --from and --to go together, from <= to\n");
+        return 2;
+    }
+    if (gadpp_scenario_load(scn_path, &scn, err, sizeof err) != 0) {
+        fprintf(stderr, "gadpp-robot-replay: %s\n", err);
+        return 2;
+    }
+    memset(&o, 0, sizeof o);
+    o.path_timeout = timeout;
+    key_path = gadpp_keyfile_path(key_path);
+    if (key_path) {
+        if (gadpp_keyfile_load(key_path, &key, err, sizeof err) < 0) {
+            fprintf(stderr, "gadpp-robot-replay: %s\n", err);
+            goto out_scn;
+        }
+        o.accept.key = &key;
+    }
+    if ((np = load_paths(log_path, &ps, &bad)) < 0)
+        goto out_scn;
+    if (np == 0) {
+        fprintf(stderr, "gadpp-robot-replay: %s: no path message in the log\n", log_path);
+        goto out_paths;
+    }
+    if (robot_sim_init(&m, &scn, &o, err, sizeof err) != 0) {
+        fprintf(stderr, "gadpp-robot-replay: %s\n", err);
+        goto out_paths;
+    }
+    printf("gadpp-robot-replay: %d path messages (%ld unreadable left out)\n", np, bad);
+    while (!m.done) {
+        double t = robot_world_time(m.world);
+        while (next < np && ps[next].t <= t) {
+            robot_sim_offer_bytes(&m, ps[next].bytes, (size_t)ps[next].len);
+            next++;
+        }
+        robot_sim_step(&m);
+        if (from >= 0 && t >= from && t <= to && m.steps % 3 == 0) {
+            robot_pose p = robot_world_pose(m.world);
+            double v, w;
+            robot_world_velocity(m.world, &v, &w);
+            printf("t=%.2f (%.3f, %.3f) heading %.3f v %.2f safety %s status %s collisions %d\n", t,
+                   p.x, p.y, p.heading, v, hazard_name[m.hazard], robot_sim_status_name(m.status),
+                   robot_world_collisions(m.world));
+        }
+    }
+    printf("gadpp-robot-replay: %s at t=%.2f s: %s; %d collision(s)", robot_sim_status_name(m.status),
+           m.t_end, m.reason, robot_world_collisions(m.world));
+    for (int i = 0; i < robot_world_collisions(m.world); i++) {
+        robot_world_collision e;
+        if (robot_world_collision_at(m.world, i, &e) == 0)
+            printf("%s t=%.3f obstacle %d at (%.3f, %.3f)", i ? "," : ":", e.t, e.obstacle_id, e.x, e.y);
+    }
+    printf("\n");
+    rc = robot_sim_success(&m) ? 0 : 1;
+    robot_sim_free(&m);
+out_paths:
+    for (int i = 0; i < np; i++)
+        free(ps[i].bytes);
+    free(ps);
+out_scn:
+    gadpp_scenario_free(&scn);
+    return rc;
+}
