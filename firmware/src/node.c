@@ -352,7 +352,11 @@ static int accept_header(fw_peer *p, const gadpp_header_t *h, int64_t t)
         if (h->boot_id == p->boot_id) {
             if (h->seq <= p->seq)
                 return 0;
-        } else if (h->utime <= p->utime) {
+        } else if (h->boot_id < p->boot_id || h->utime <= p->utime) {
+            /* Boot ids only grow (boot_count lives in config flash): an
+             * older one is an earlier boot's traffic, whatever its utime
+             * says. Found by fuzz_fw_node: boot A, boot B, then A again
+             * with a newer utime re-opened A's seqs. */
             return 0;
         }
     }

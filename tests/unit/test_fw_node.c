@@ -375,6 +375,12 @@ static void test_bad_input_dropped_and_counted(void **state)
     len = make_report(buf, 8, 1, t + 1, 78, 0, 1.0);
     assert_int_equal(fw_node_on_message(fw, FW_CHAN_REPORT, buf, (size_t)len), 0);
     assert_int_equal(fw->stats.rx_ok, 2);
+    /* back to the older boot 77 with a newer utime: its seqs stay closed
+     * (else seq 10 of boot 77 would be accepted a second time) */
+    len = make_report(buf, 8, 10, t + 2, 77, 0, 1.0);
+    assert_true(fw_node_on_message(fw, FW_CHAN_REPORT, buf, (size_t)len) < 0);
+    assert_int_equal(fw->stats.rx_replayed, 4);
+    assert_int_equal(fw->stats.rx_ok, 2);
 
     /* every truncation of a valid report */
     len = make_report(buf, 8, 100, t + 2, 78, 0, 1.0);

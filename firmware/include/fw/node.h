@@ -25,9 +25,13 @@
  *
  * Received messages are checked (wire.h) and then against a per-sender
  * record: a seq not newer than the last accepted one from the same boot_id is
- * a replay; a new boot_id is accepted only with a newer utime (so an old
- * boot's traffic cannot be replayed either). Everything refused is counted
- * in fw_stats, never fatal.
+ * a replay; a new boot_id is accepted only when it is greater (boot ids
+ * grow with the boot_count kept in config flash) and its utime newer, so an
+ * old boot's traffic cannot be replayed either. A node whose config flash is
+ * wiped restarts its boot ids low and is refused by peers that remember it
+ * until they forget it (their reboot, or its slot reused while it is
+ * silent): re-provision it with a boot_count above its old one. Everything
+ * refused is counted in fw_stats, never fatal.
  *
  * Memory: fw_node holds every buffer (26.5 KB on the Cortex-M4F with the
  * default capacities); declare it static. Single-threaded; distinct instances are independent.
