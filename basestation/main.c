@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
@@ -83,7 +84,6 @@ int main(int argc, char **argv)
     bs_node_config cfg;
     gadpp_simclock clock;
     char err[512];
-    struct sigaction sa;
 
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -228,11 +228,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "gadpp-basestation: %s\n", err);
         goto out;
     }
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    gadpp_cli_catch_stop(on_signal);
 
     if (bs_node_run(&node, url, &clock, duration, &g_stop, err, sizeof err) != 0) {
         fprintf(stderr, "gadpp-basestation: %s\n", err);

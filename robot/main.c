@@ -39,6 +39,7 @@
 #include <lcm/lcm.h>
 
 #include <gadpp_host/channels.h>
+#include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
@@ -188,7 +189,6 @@ int main(int argc, char **argv)
     gadpp_simclock clk;
     robot_sim_options opt;
     lcm_subscription_t *sub;
-    struct sigaction sa;
     int64_t mono0;
     long state_every, truth_every;
     double dt, sense;
@@ -312,11 +312,7 @@ int main(int argc, char **argv)
     }
     a.boot_id = gadpp_wall_us() ^ ((int64_t)getpid() << 40);
 
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    gadpp_cli_catch_stop(on_signal);
 
     dt = robot_world_dt(a.sim.world);
     sense = scn.sense_period > 0 && scn.sense_period < 0.1 ? scn.sense_period : 0.1;

@@ -29,6 +29,7 @@
 #include <sys/prctl.h>
 #endif
 
+#include <gadpp_host/cli.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
 
@@ -175,11 +176,10 @@ int main(int argc, char **argv)
         setenv("GADPP_SPEEDUP", buf, 1);
     }
 
+    gadpp_cli_catch_stop(on_signal);
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
     sigaction(SIGHUP, &sa, NULL);
 
     n = s.n_nodes;

@@ -13,6 +13,7 @@
 
 #include <gadpp/error.h>
 #include <gadpp_host/channels.h>
+#include <gadpp_host/cli.h>
 #include <gadpp_host/msg_wire.h>
 #include "gadpp_ground_truth_t.h"
 
@@ -26,12 +27,7 @@ static void on_signal(int sig)
 
 void fw_host_install_signals(void)
 {
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    gadpp_cli_catch_stop(on_signal);
 }
 
 static const char *chan_name(fw_chan c)

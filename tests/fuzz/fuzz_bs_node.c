@@ -29,15 +29,6 @@ static gadpp_map_point WALL[4] = { { 9, 0 }, { 11, 0 }, { 11, 12 }, { 9, 12 } };
 static uint8_t wire[1 << 18];
 static long published;
 
-static int64_t be64(const uint8_t *p)
-{
-    uint64_t v = 0;
-    int i;
-    for (i = 0; i < 8; i++)
-        v = v << 8 | p[i];
-    return (int64_t)v;
-}
-
 /* The header of every used message (offsets in gadpp/auth.h). */
 typedef struct used_msg {
     int sel;
@@ -113,8 +104,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             u.sel = sel;
             u.sender = (int32_t)((uint32_t)r.data[10] << 24 | (uint32_t)r.data[11] << 16 |
                                  (uint32_t)r.data[12] << 8 | r.data[13]);
-            u.seq = be64(r.data + 14);
-            u.boot = be64(r.data + 30);
+            u.seq = fz_be64(r.data + 14);
+            u.boot = fz_be64(r.data + 30);
             for (i = 0; i < used - 1 && i < 4096; i++)
                 FZ_CHECK(used_log[i].sel != u.sel || used_log[i].sender != u.sender ||
                          used_log[i].seq != u.seq || used_log[i].boot != u.boot,

@@ -102,15 +102,6 @@ static int hal_should_stop(void *ctx)
     return 1;
 }
 
-static int64_t be64(const uint8_t *p)
-{
-    uint64_t v = 0;
-    int i;
-    for (i = 0; i < 8; i++)
-        v = v << 8 | p[i];
-    return (int64_t)v;
-}
-
 /* Headers of the accepted messages (offsets in gadpp/auth.h). */
 typedef struct accepted_msg {
     uint32_t sender;
@@ -159,8 +150,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 uint32_t i;
                 m.sender = (uint32_t)r.data[10] << 24 | (uint32_t)r.data[11] << 16 |
                            (uint32_t)r.data[12] << 8 | r.data[13];
-                m.seq = be64(r.data + 14);
-                m.boot = be64(r.data + 30);
+                m.seq = fz_be64(r.data + 14);
+                m.boot = fz_be64(r.data + 30);
                 for (i = 0; i < n_acc; i++)
                     FZ_CHECK(acc_log[i].sender != m.sender || acc_log[i].seq != m.seq ||
                              acc_log[i].boot != m.boot, "sender %u boot %lld seq %lld accepted twice",

@@ -28,6 +28,17 @@ typedef struct fz_record {
     size_t len;
 } fz_record;
 
+/* A big-endian int64 (the LCM wire order) at p: header fields of a record
+ * read straight from its bytes (offsets in gadpp/auth.h). */
+static int64_t fz_be64(const uint8_t *p)
+{
+    uint64_t v = 0;
+    int i;
+    for (i = 0; i < 8; i++)
+        v = v << 8 | p[i];
+    return (int64_t)v;
+}
+
 /* 1 with the next record in *r, 0 at the end of the input. */
 static int fz_next(fz_reader *in, fz_record *r)
 {

@@ -15,6 +15,7 @@
 #include <time.h>
 
 #include <gadpp_host/channels.h>
+#include <gadpp_host/cli.h>
 #include <gadpp_host/msg_wire.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
@@ -334,7 +335,6 @@ int main(int argc, char **argv)
     char err[512];
     int next = 0;
     int64_t next_tick = 0;
-    struct sigaction sa;
     lcm_subscription_t *sub;
 
     for (int i = 1; i < argc; i++) {
@@ -399,11 +399,7 @@ int main(int argc, char **argv)
     r.boot_id = gadpp_wall_us();
     sub = lcm_subscribe(lcm, GADPP_CHAN_PATH, on_path_raw, &r);
     lcm_subscription_set_queue_capacity(sub, 100);
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    gadpp_cli_catch_stop(on_signal);
 
     while (!g_stop) {
         int64_t now = gadpp_simclock_now_us(&clock);

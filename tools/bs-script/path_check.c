@@ -28,6 +28,7 @@
 #include <gadpp/error.h>
 #include <gadpp/field.h>
 #include <gadpp_host/channels.h>
+#include <gadpp_host/cli.h>
 #include <gadpp_host/map.h>
 #include <gadpp_host/msg_wire.h>
 #include <gadpp_host/simclock.h>
@@ -255,7 +256,6 @@ int main(int argc, char **argv)
     gadpp_field f;
     lcm_t *lcm;
     lcm_subscription_t *sub;
-    struct sigaction sa;
     int64_t t_end;
     int rc = 0;
 
@@ -325,11 +325,7 @@ int main(int argc, char **argv)
     }
     sub = lcm_subscribe(lcm, GADPP_CHAN_PATH, on_path_raw, &c);
     lcm_subscription_set_queue_capacity(sub, 1000);
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    gadpp_cli_catch_stop(on_signal);
     printf("path-check ready\n");
     fflush(stdout);
     t_end = gadpp_mono_us() + (int64_t)(duration * 1e6);

@@ -41,6 +41,7 @@
 
 #include <lcm/lcm.h>
 #include <gadpp_host/channels.h>
+#include <gadpp_host/cli.h>
 #include <gadpp_host/msg_wire.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
@@ -278,7 +279,6 @@ int main(int argc, char **argv)
     char err[512];
     lcm_t *lcm;
     lcm_subscription_t *s1, *s2;
-    struct sigaction sa;
     double sense_p, hb_p, lost_to, hb_to, t_kill = -1, t_first_new = -1, snap_p = 2.0;
     int killed_id = -1, new_head = -1;
     long long killed_term = -1;
@@ -332,11 +332,7 @@ int main(int argc, char **argv)
     s2 = lcm_subscribe(lcm, GADPP_CHAN_HEARTBEAT, on_heartbeat, NULL);
     lcm_subscription_set_queue_capacity(s1, 4096);
     lcm_subscription_set_queue_capacity(s2, 4096);
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    gadpp_cli_catch_stop(on_signal);
     fprintf(stderr, "gadpp-fw-check: listening until t = %.1f s\n", duration);
 
     while (!stop_flag && now_s() < duration) {

@@ -27,6 +27,7 @@
 
 #include <gadpp/error.h>
 #include <gadpp/metrics.h>
+#include <gadpp_host/cli.h>
 #include <gadpp_host/scenario.h>
 
 #include "bs_plan.h"
@@ -42,18 +43,6 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: gadpp-bs-replay --scenario FILE --log RUN.lcmlog [--every S] [--from T]\n"
                "                       [--to T] [--max-curvature K] [--seed N] [--verbose]\n");
-}
-
-static int number(const char *opt, const char *s, double lo, double hi, double *out)
-{
-    char *end;
-    errno = 0;
-    *out = strtod(s, &end);
-    if (end == s || *end || errno || !isfinite(*out) || *out < lo || *out > hi) {
-        fprintf(stderr, "gadpp-bs-replay: %s \"%s\": expected a number in [%g, %g]\n", opt, s, lo, hi);
-        return -1;
-    }
-    return 0;
 }
 
 /* The scenario's obstacles present at time t, as the world model would
@@ -123,19 +112,19 @@ int main(int argc, char **argv)
         else if (!strcmp(o, "--log"))
             log_path = a;
         else if (!strcmp(o, "--every")) {
-            if (number(o, a, 0, 3600, &every))
+            if (gadpp_cli_number("gadpp-bs-replay", o, a, 0, 3600, &every))
                 return 2;
         } else if (!strcmp(o, "--from")) {
-            if (number(o, a, 0, 1e9, &from))
+            if (gadpp_cli_number("gadpp-bs-replay", o, a, 0, 1e9, &from))
                 return 2;
         } else if (!strcmp(o, "--to")) {
-            if (number(o, a, 0, 1e9, &to))
+            if (gadpp_cli_number("gadpp-bs-replay", o, a, 0, 1e9, &to))
                 return 2;
         } else if (!strcmp(o, "--max-curvature")) {
-            if (number(o, a, -1, 1e6, &kmax))
+            if (gadpp_cli_number("gadpp-bs-replay", o, a, -1, 1e6, &kmax))
                 return 2;
         } else if (!strcmp(o, "--seed")) {
-            if (number(o, a, 0, 4294967295.0, &seed))
+            if (gadpp_cli_number("gadpp-bs-replay", o, a, 0, 4294967295.0, &seed))
                 return 2;
         } else {
             fprintf(stderr, "gadpp-bs-replay: unknown option %s\n", o);

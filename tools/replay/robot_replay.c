@@ -32,6 +32,7 @@
 #include <lcm/eventlog.h>
 
 #include <gadpp_host/channels.h>
+#include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
 #include <gadpp_host/msg_wire.h>
 #include <gadpp_host/scenario.h>
@@ -54,19 +55,6 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: gadpp-robot-replay --scenario FILE --log RUN.lcmlog [--from T --to T]\n"
                "                          [--path-timeout S] [--key FILE]\n");
-}
-
-static int number(const char *opt, const char *s, double lo, double hi, double *out)
-{
-    char *end;
-    errno = 0;
-    *out = strtod(s, &end);
-    if (end == s || *end || errno || !isfinite(*out) || *out < lo || *out > hi) {
-        fprintf(stderr, "gadpp-robot-replay: %s \"%s\": expected a number in [%g, %g]\n", opt, s,
-                lo, hi);
-        return -1;
-    }
-    return 0;
 }
 
 static int by_time(const void *a, const void *b)
@@ -154,13 +142,13 @@ int main(int argc, char **argv)
         else if (!strcmp(op, "--key"))
             key_path = a;
         else if (!strcmp(op, "--from")) {
-            if (number(op, a, 0, 1e9, &from))
+            if (gadpp_cli_number("gadpp-robot-replay", op, a, 0, 1e9, &from))
                 return 2;
         } else if (!strcmp(op, "--to")) {
-            if (number(op, a, 0, 1e9, &to))
+            if (gadpp_cli_number("gadpp-robot-replay", op, a, 0, 1e9, &to))
                 return 2;
         } else if (!strcmp(op, "--path-timeout")) {
-            if (number(op, a, 0, 1e6, &timeout))
+            if (gadpp_cli_number("gadpp-robot-replay", op, a, 0, 1e6, &timeout))
                 return 2;
         } else {
             fprintf(stderr, "gadpp-robot-replay: unknown option %s\n", op);

@@ -30,6 +30,7 @@
 #include <lcm/lcm.h>
 
 #include <gadpp_host/channels.h>
+#include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
 #include <gadpp_host/simclock.h>
 
@@ -106,7 +107,6 @@ int main(int argc, char **argv)
     const char *url = NULL, *record = NULL, *key_path = NULL;
     static gadpp_auth_key key;
     lcm_subscription_t *subs[3];
-    struct sigaction sa;
     lcm_t *lcm;
     int rc = 0;
 
@@ -190,11 +190,7 @@ int main(int argc, char **argv)
         }
     }
 
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    gadpp_cli_catch_stop(on_signal);
     while (!g_stop)
         if (lcm_handle_timeout(lcm, 200) < 0) {
             if (!g_stop) {

@@ -35,6 +35,8 @@
 
 #include <libnetfilter_queue/libnetfilter_queue.h>
 
+#include <gadpp_host/cli.h>
+
 #include "impair.h"
 
 /* The mark the iptables rule skips, so duplicates are not queued again. */
@@ -195,7 +197,6 @@ int main(int argc, char **argv)
     soak_impair_config cfg = {0, 0, 0, 0, 1};
     double queue = 0, seed = 1;
     struct nfq_handle *h = NULL;
-    struct sigaction sa;
     char err[200];
     static char buf[65536 + 4096] __attribute__((aligned));
     int i, fd, rc = 1, one = 1, mark = NETEM_MARK;
@@ -227,10 +228,7 @@ int main(int argc, char **argv)
         return 2;
     }
 
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGTERM, &sa, NULL);
-    sigaction(SIGINT, &sa, NULL);
+    gadpp_cli_catch_stop(on_signal);
 
     ne.raw = socket(AF_INET, SOCK_RAW, IPPROTO_RAW);
     if (ne.raw < 0 || setsockopt(ne.raw, SOL_SOCKET, SO_MARK, &mark, sizeof mark) ||

@@ -25,7 +25,7 @@ $(SOAK_LIB): $(patsubst %.c,$(BUILD)/host/%.o,$(SOAK_LIB_SRCS))
 $(SOAK_LIB_SAN): $(patsubst %.c,$(BUILD)/san/%.o,$(SOAK_LIB_SRCS))
 	@mkdir -p $(@D); rm -f $@; ar rcs $@ $^
 
-$(BIN)/gadpp-netem: $(BUILD)/host/tools/soak/netem_main.o $(SOAK_LIB)
+$(BIN)/gadpp-netem: $(BUILD)/host/tools/soak/netem_main.o $(SOAK_LIB) $(HOSTLIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ -lnetfilter_queue -lnfnetlink -lm
 $(BIN)/gadpp-soakgen: $(BUILD)/host/tools/soak/soakgen_main.o $(SOAK_LIB) $(HOSTLIB) $(LIB_HOST)

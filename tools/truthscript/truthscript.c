@@ -31,6 +31,7 @@
 
 #include <lcm/lcm.h>
 #include <gadpp_host/channels.h>
+#include <gadpp_host/cli.h>
 #include <gadpp_host/msg_wire.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
@@ -221,7 +222,6 @@ int main(int argc, char **argv)
     gadpp_simclock clk;
     gadpp_scenario s;
     static injector in;
-    struct sigaction sa;
     char err[512];
     lcm_t *lcm;
     int64_t t, next_truth, next_garbage, end, seq = 0, boot;
@@ -280,11 +280,7 @@ int main(int argc, char **argv)
         lcm_subscription_set_queue_capacity(a, 4096);
         lcm_subscription_set_queue_capacity(b, 4096);
     }
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    gadpp_cli_catch_stop(on_signal);
 
     in.rng = 12345;
     boot = gadpp_wall_us();
