@@ -367,8 +367,7 @@ static int decide_and_plan(bs_node *n, int64_t now_us)
     pose.heading = (gadpp_real)n->robot.heading;
     goal.x = (gadpp_real)n->cfg.goal_x;
     goal.y = (gadpp_real)n->cfg.goal_y;
-    n->planner.heading_free = fabs(n->robot.v) < BS_TURN_IN_PLACE_SPEED;
-    rc = bs_planner_run(&n->planner, pose, goal, obs, n_obs, &n->out);
+    rc = bs_planner_run(&n->planner, pose, n->robot.v, goal, obs, n_obs, &n->out);
     n->stats.planner_runs++;
     n->stats.exact_rejected = n->planner.n_exact_fail;
     if (n->stats.n_plan < BS_NODE_MAX_SAMPLES)

@@ -38,13 +38,6 @@
 #ifndef BS_PATH_REFRESH_S
 #define BS_PATH_REFRESH_S 0.5
 #endif
-/// Below this speed (m/s, as the robot reports it) a plan starts in
-/// whatever direction is best, not along the robot's heading: the robot
-/// turns on the spot first (robot/controller.c turns in place when the path
-/// leaves more than its turn-in-place angle off its heading).
-#ifndef BS_TURN_IN_PLACE_SPEED
-#define BS_TURN_IN_PLACE_SPEED 0.2
-#endif
 /// Samples kept for the summary's medians and percentiles.
 #ifndef BS_NODE_MAX_SAMPLES
 #define BS_NODE_MAX_SAMPLES 4096

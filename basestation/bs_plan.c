@@ -311,9 +311,10 @@ static double polyline_length(const double *x, const double *y, int n)
     return s;
 }
 
-int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obstacle *obs,
-                   int n_obs, bs_plan_out *out)
+int bs_planner_run(bs_planner *p, gadpp_pose pose, double speed, gadpp_vec2 goal,
+                   const bs_obstacle *obs, int n_obs, bs_plan_out *out)
 {
+    int heading_free = fabs(speed) < BS_TURN_IN_PLACE_SPEED;
     bs_exact_timing tm;
     double R = p->cfg.robot_radius, extra, factor;
     int rc = GADPP_ERR_NOPATH;
@@ -326,7 +327,7 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
     tm.max_sweep_m = p->cfg.max_motion_m;
     out->attempts = 0;
     out->plan_ms = 0;
-    p->n_heading_free += p->heading_free != 0;
+    p->n_heading_free += heading_free;
     out->n_points = 0;
     out->evaluations = 0;
     /* How the retries adapt to what went wrong: a plan the exact check
@@ -385,7 +386,7 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obs
         /* The last attempt lets go of the heading: when the robot faces an
          * obstacle it is close to, a path that must leave along the heading
          * does not exist, and turning on the spot is the way out. */
-        if (p->heading_free ||
+        if (heading_free ||
             (attempt > 0 && attempt == p->cfg.max_attempts - 1 && rc == GADPP_ERR_NOPATH))
             rc = gadpp_plan(&c, &p->field, pose.p, goal, bs_workspace, p->ws_need, &out->res);
         else

@@ -97,12 +97,7 @@ typedef struct bs_planner {
     uint32_t n_plans;
     long n_exact_fail;          ///< attempts the exact check rejected
     long n_shrunk;              ///< obstacles drawn shrunk to free the robot's start
-    /// Set by the caller before bs_planner_run: the robot stands (almost)
-    /// still, so a plan need not leave along its heading: a differential
-    /// drive turns on the spot, where a curve tied to the heading would
-    /// start with a loop back (a near-cusp of huge curvature).
-    int heading_free;
-    long n_heading_free;        ///< plan requests made heading-free
+    long n_heading_free;        ///< plan requests made heading-free (robot standing)
     bs_obstacle filtered[BS_WORLD_MAX_TRACKS];  ///< the obstacles without patrol regions
 } bs_planner;
 
@@ -111,11 +106,22 @@ typedef struct bs_planner {
 int bs_planner_init(bs_planner *p, const bs_plan_config *cfg, const gadpp_map *map,
                     bs_exact_map *exact, char *err, size_t errlen);
 
-/// Plans from pose to goal around the obstacles (as the world has them
-/// now). Returns 0 with *out a plan that passed the exact check, a
-/// negative GADPP_ERR_* from the planner, or BS_PLAN_ERR_EXACT.
-int bs_planner_run(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obstacle *obs,
-                   int n_obs, bs_plan_out *out);
+/// Below this speed (m/s, as the robot reports it) a plan starts in
+/// whatever direction is best, not along the robot's heading: a
+/// differential drive turns on the spot (robot/controller.c turns in place
+/// when the path leaves more than its turn-in-place angle off its heading),
+/// where a curve tied to the heading would start with a loop back (a
+/// near-cusp of huge curvature).
+#ifndef BS_TURN_IN_PLACE_SPEED
+#define BS_TURN_IN_PLACE_SPEED 0.2
+#endif
+
+/// Plans from pose (the robot moving at `speed` m/s) to goal around the
+/// obstacles (as the world has them now). Returns 0 with *out a plan that
+/// passed the exact check, a negative GADPP_ERR_* from the planner, or
+/// BS_PLAN_ERR_EXACT.
+int bs_planner_run(bs_planner *p, gadpp_pose pose, double speed, gadpp_vec2 goal,
+                   const bs_obstacle *obs, int n_obs, bs_plan_out *out);
 
 /// The plan that was published becomes the warm start of the next one.
 void bs_planner_adopt(bs_planner *p, const bs_plan_out *out);

@@ -177,8 +177,7 @@ int main(int argc, char **argv)
         pose.p.x = (gadpp_real)q->x;
         pose.p.y = (gadpp_real)q->y;
         pose.heading = (gadpp_real)q->heading;
-        pl.heading_free = fabs(q->v) < 0.2;
-        r = bs_planner_run(&pl, pose, goal, obs, no, &out);
+        r = bs_planner_run(&pl, pose, q->v, goal, obs, no, &out);
         n++;
         ms += out.plan_ms;
         if (r != 0) {
