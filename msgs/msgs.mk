@@ -3,7 +3,7 @@
 
 MSGS_LCM := msgs/gadpp.lcm
 MSGS_STAMP := $(GEN)/.msgs-stamp
-MSGS_TYPES := header obstacle ground_truth detection report heartbeat track_event alert robot_state path
+MSGS_TYPES := header obstacle ground_truth detection report heartbeat track_event alert robot_state path scan track tracks
 MSGS_SRCS := $(patsubst %,$(GEN)/gadpp_%_t.c,$(MSGS_TYPES))
 MSGS_LIB := $(BUILD)/host/libgadpp_msgs.a
 MSGS_LIB_SAN := $(BUILD)/san/libgadpp_msgs.a

@@ -20,6 +20,9 @@
 #include "gadpp_heartbeat_t.h"
 #include "gadpp_obstacle_t.h"
 #include "gadpp_path_t.h"
+#include "gadpp_scan_t.h"
+#include "gadpp_track_t.h"
+#include "gadpp_tracks_t.h"
 #include "gadpp_report_t.h"
 #include "gadpp_robot_state_t.h"
 #include "gadpp_track_event_t.h"
@@ -158,6 +161,37 @@ static const wire_field path_fields[] = {
     F_BYTES("plan_ms", 8),
 };
 
+static const wire_field scan_fields[] = {
+    F_STRUCT("hdr", GADPP_MSG_HEADER),
+    F_BYTES("sense_utime", 8),
+    F_BYTES("x", 8),
+    F_BYTES("y", 8),
+    F_BYTES("heading", 8),
+    F_BYTES("angle_min", 4),
+    F_BYTES("angle_step", 4),
+    F_BYTES("range_max", 4),
+    F_COUNT16("n_ranges", GADPP_MSG_MAX_BEAMS),
+    F_ARRAY("ranges", 4, "n_ranges"),
+};
+
+static const wire_field track_fields[] = {
+    F_BYTES("id", 4),
+    F_BYTES("x", 8),
+    F_BYTES("y", 8),
+    F_BYTES("vx", 8),
+    F_BYTES("vy", 8),
+    F_BYTES("radius", 8),
+    F_BYTES("pos_sigma", 8),
+    F_BYTES("vel_sigma", 8),
+    F_BYTES("utime", 8),
+};
+
+static const wire_field tracks_fields[] = {
+    F_STRUCT("hdr", GADPP_MSG_HEADER),
+    F_COUNT16("n_tracks", GADPP_MSG_MAX_TRACKS),
+    F_STRUCTS("tracks", GADPP_MSG_TRACK, "n_tracks"),
+};
+
 /* Enough for the longest table (path_t); a longer one does not compile. */
 #define WIRE_MAX_FIELDS 24
 #define WIRE_FITS(f) typedef char wire_fits_##f[sizeof f / sizeof f[0] <= WIRE_MAX_FIELDS ? 1 : -1]
@@ -171,6 +205,9 @@ WIRE_FITS(track_event_fields);
 WIRE_FITS(alert_fields);
 WIRE_FITS(robot_state_fields);
 WIRE_FITS(path_fields);
+WIRE_FITS(scan_fields);
+WIRE_FITS(track_fields);
+WIRE_FITS(tracks_fields);
 #undef WIRE_FITS
 
 typedef struct wire_type {
@@ -192,6 +229,9 @@ static const wire_type types[GADPP_MSG_N_TYPES] = {
     [GADPP_MSG_ALERT] = T("alert_t", alert, alert_fields),
     [GADPP_MSG_ROBOT_STATE] = T("robot_state_t", robot_state, robot_state_fields),
     [GADPP_MSG_PATH] = T("path_t", path, path_fields),
+    [GADPP_MSG_SCAN] = T("scan_t", scan, scan_fields),
+    [GADPP_MSG_TRACK] = T("track_t", track, track_fields),
+    [GADPP_MSG_TRACKS] = T("tracks_t", tracks, tracks_fields),
 };
 #undef T
 

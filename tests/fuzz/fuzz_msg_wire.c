@@ -1,7 +1,7 @@
 /*
  * fuzz_msg_wire.c - the wire pre-check (gadpp_host/msg_wire.h) against
  * lcm-gen's own decoders, on every type at once: each input is judged as a
- * message of each of the ten types of msgs/gadpp.lcm.
+ * message of each of the thirteen types of msgs/gadpp.lcm.
  *
  * Properties, for every type:
  *  - passes => the generated _decode succeeds, consumes exactly the input,
@@ -35,7 +35,10 @@
 #include "gadpp_path_t.h"
 #include "gadpp_report_t.h"
 #include "gadpp_robot_state_t.h"
+#include "gadpp_scan_t.h"
 #include "gadpp_track_event_t.h"
+#include "gadpp_track_t.h"
+#include "gadpp_tracks_t.h"
 
 static uint8_t out[1 << 20];
 
@@ -77,6 +80,9 @@ static int round_trip(gadpp_msg_type t, const uint8_t *data, size_t size, int wa
     case GADPP_MSG_ALERT: ROUND_TRIP(gadpp_alert_t, data, size, want); break;
     case GADPP_MSG_ROBOT_STATE: ROUND_TRIP(gadpp_robot_state_t, data, size, want); break;
     case GADPP_MSG_PATH: ROUND_TRIP(gadpp_path_t, data, size, want); break;
+    case GADPP_MSG_SCAN: ROUND_TRIP(gadpp_scan_t, data, size, want); break;
+    case GADPP_MSG_TRACK: ROUND_TRIP(gadpp_track_t, data, size, want); break;
+    case GADPP_MSG_TRACKS: ROUND_TRIP(gadpp_tracks_t, data, size, want); break;
     default: break;
     }
     return r;

@@ -28,7 +28,10 @@
 #include "gadpp_path_t.h"
 #include "gadpp_report_t.h"
 #include "gadpp_robot_state_t.h"
+#include "gadpp_scan_t.h"
 #include "gadpp_track_event_t.h"
+#include "gadpp_track_t.h"
+#include "gadpp_tracks_t.h"
 
 /* ---- fixtures: one message of each type, every array non-empty ---- */
 
@@ -52,6 +55,11 @@ typedef struct fixtures {
     int64_t alert_seq[2];
     double cx[4], cy[4], px[5], py[5];
     gadpp_path_t path;
+    float ranges[6];
+    gadpp_scan_t scan;
+    gadpp_track_t track;
+    gadpp_track_t track_list[2];
+    gadpp_tracks_t tracks;
 } fixtures;
 
 static fixtures F;
@@ -160,6 +168,34 @@ static void make_fixtures(void)
     F.path.point_y = F.py;
     F.path.length = 12.7;
     F.path.plan_ms = 3.5;
+    header(&F.scan.hdr, 2001);
+    F.scan.sense_utime = 1200000;
+    F.scan.x = 1;
+    F.scan.y = 2;
+    F.scan.heading = 0.5;
+    F.scan.angle_min = -1.0f;
+    F.scan.angle_step = 0.4f;
+    F.scan.range_max = 10.0f;
+    for (int i = 0; i < 6; i++)
+        F.ranges[i] = i == 2 ? 0.0f : 1.5f + (float)i;
+    F.scan.n_ranges = 6;
+    F.scan.ranges = F.ranges;
+    for (int i = 0; i < 2; i++) {
+        gadpp_track_t *k = &F.track_list[i];
+        k->id = 40 + i;
+        k->x = 5 + i;
+        k->y = 6;
+        k->vx = 0.7;
+        k->vy = -0.2;
+        k->radius = 1.5;
+        k->pos_sigma = 0.2;
+        k->vel_sigma = 0.1;
+        k->utime = 1100000;
+    }
+    F.track = F.track_list[1];
+    header(&F.tracks.hdr, 1000);
+    F.tracks.n_tracks = 2;
+    F.tracks.tracks = F.track_list;
 }
 
 static const void *fixture(gadpp_msg_type t)
@@ -175,6 +211,9 @@ static const void *fixture(gadpp_msg_type t)
     case GADPP_MSG_ALERT: return &F.alert;
     case GADPP_MSG_ROBOT_STATE: return &F.robot;
     case GADPP_MSG_PATH: return &F.path;
+    case GADPP_MSG_SCAN: return &F.scan;
+    case GADPP_MSG_TRACK: return &F.track;
+    case GADPP_MSG_TRACKS: return &F.tracks;
     default: return NULL;
     }
 }
@@ -193,6 +232,9 @@ static int encode(gadpp_msg_type t, const void *m, uint8_t *b, int cap)
     case GADPP_MSG_ALERT: return gadpp_alert_t_encode(b, 0, cap, m);
     case GADPP_MSG_ROBOT_STATE: return gadpp_robot_state_t_encode(b, 0, cap, m);
     case GADPP_MSG_PATH: return gadpp_path_t_encode(b, 0, cap, m);
+    case GADPP_MSG_SCAN: return gadpp_scan_t_encode(b, 0, cap, m);
+    case GADPP_MSG_TRACK: return gadpp_track_t_encode(b, 0, cap, m);
+    case GADPP_MSG_TRACKS: return gadpp_tracks_t_encode(b, 0, cap, m);
     default: return -1;
     }
 }
@@ -222,6 +264,9 @@ static int decode(gadpp_msg_type t, const uint8_t *b, int n)
     case GADPP_MSG_ALERT: DECODE_ONE(gadpp_alert_t, b, n); break;
     case GADPP_MSG_ROBOT_STATE: DECODE_ONE(gadpp_robot_state_t, b, n); break;
     case GADPP_MSG_PATH: DECODE_ONE(gadpp_path_t, b, n); break;
+    case GADPP_MSG_SCAN: DECODE_ONE(gadpp_scan_t, b, n); break;
+    case GADPP_MSG_TRACK: DECODE_ONE(gadpp_track_t, b, n); break;
+    case GADPP_MSG_TRACKS: DECODE_ONE(gadpp_tracks_t, b, n); break;
     default: break;
     }
     return r;
@@ -367,6 +412,9 @@ static const count_case COUNTS[] = {
     /* the second event's polygon: after the first event (a disc, 1 + 47 + 8) */
     { GADPP_MSG_ALERT, "n_vertices", HASH + HDR + 19 + 56 + 1 + OBS_PRE, 2, 4,
       GADPP_MSG_MAX_VERTICES },
+    /* scan_t: sense_utime, pose (3 doubles), three floats, then n_ranges */
+    { GADPP_MSG_SCAN, "n_ranges", HASH + HDR + 8 + 24 + 12, 2, 6, GADPP_MSG_MAX_BEAMS },
+    { GADPP_MSG_TRACKS, "n_tracks", HASH + HDR, 2, 2, GADPP_MSG_MAX_TRACKS },
     { GADPP_MSG_PATH, "n_alerts", HASH + HDR + 16, 2, 2, GADPP_MSG_MAX_ALERTS },
     { GADPP_MSG_PATH, "n_ctrl", HASH + HDR + 18 + 2 * 12 + 42, 2, 4, GADPP_MSG_MAX_CTRL },
     { GADPP_MSG_PATH, "n_points", HASH + HDR + 18 + 2 * 12 + 44 + 4 * 16, 4, 5,
@@ -454,6 +502,8 @@ static gadpp_track_event_t big_events[GADPP_MSG_MAX_EVENTS + 1];
 static double big_d[GADPP_MSG_MAX_POINTS + 1];
 static int32_t big_i32[GADPP_MSG_MAX_ALERTS + 1];
 static int64_t big_i64[GADPP_MSG_MAX_ALERTS + 1];
+static float big_f[GADPP_MSG_MAX_BEAMS + 1];
+static gadpp_track_t big_tracks[GADPP_MSG_MAX_TRACKS + 1];
 
 static void at_limit(gadpp_msg_type t, const void *m, int64_t max, const char *field)
 {
@@ -501,6 +551,20 @@ static void test_limits_with_real_data(void **state)
     at_limit(GADPP_MSG_GROUND_TRUTH, &F.truth, GADPP_MSG_MAX_OBSTACLES, "n_obstacles");
     F.truth.n_obstacles++;
     over_limit(GADPP_MSG_GROUND_TRUTH, &F.truth, GADPP_MSG_MAX_OBSTACLES, "n_obstacles");
+
+    F.scan.ranges = big_f;
+    F.scan.n_ranges = GADPP_MSG_MAX_BEAMS;
+    at_limit(GADPP_MSG_SCAN, &F.scan, GADPP_MSG_MAX_BEAMS, "n_ranges");
+    F.scan.n_ranges++;
+    over_limit(GADPP_MSG_SCAN, &F.scan, GADPP_MSG_MAX_BEAMS, "n_ranges");
+
+    for (int i = 0; i <= GADPP_MSG_MAX_TRACKS; i++)
+        big_tracks[i] = F.track;
+    F.tracks.tracks = big_tracks;
+    F.tracks.n_tracks = GADPP_MSG_MAX_TRACKS;
+    at_limit(GADPP_MSG_TRACKS, &F.tracks, GADPP_MSG_MAX_TRACKS, "n_tracks");
+    F.tracks.n_tracks++;
+    over_limit(GADPP_MSG_TRACKS, &F.tracks, GADPP_MSG_MAX_TRACKS, "n_tracks");
 
     F.report.detections = big_dets;
     F.report.n_detections = GADPP_MSG_MAX_DETECTIONS;
@@ -572,7 +636,7 @@ static void test_every_lcm_type_is_known(void **state)
 {
     static const char *const known[] = {
         "const", "int8_t", "int16_t", "int32_t", "int64_t", "float", "double", "byte",
-        "header_t", "obstacle_t", "detection_t", "track_event_t"
+        "header_t", "obstacle_t", "detection_t", "track_event_t", "track_t"
     };
     FILE *f = fopen(GADPP_SRC_ROOT "/msgs/gadpp.lcm", "r");
     char line[512], name[128], first[128];

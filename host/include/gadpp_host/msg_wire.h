@@ -48,6 +48,10 @@
 #define GADPP_MSG_MAX_CTRL 8192
 /// path_t.n_points: polyline points (the robot and base station's limit).
 #define GADPP_MSG_MAX_POINTS 8192
+/// scan_t.n_ranges: beams of one sweep (a 0.25 degree lidar has 1440).
+#define GADPP_MSG_MAX_BEAMS 4096
+/// tracks_t.n_tracks: movers one tracker reports at once.
+#define GADPP_MSG_MAX_TRACKS 1024
 
 /// Every struct of msgs/gadpp.lcm, nested ones included (each can be
 /// encoded on its own, with its own fingerprint).
@@ -62,6 +66,9 @@ typedef enum gadpp_msg_type {
     GADPP_MSG_ALERT,
     GADPP_MSG_ROBOT_STATE,
     GADPP_MSG_PATH,
+    GADPP_MSG_SCAN,
+    GADPP_MSG_TRACK,
+    GADPP_MSG_TRACKS,
     GADPP_MSG_N_TYPES
 } gadpp_msg_type;
 
