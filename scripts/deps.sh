@@ -13,7 +13,7 @@ liblcm-dev liblcm-bin \
 libbox2d-dev libccd-dev libcmocka-dev \
 gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi qemu-system-arm \
 iproute2 util-linux clang llvm libclang-rt-14-dev valgrind iptables libnetfilter-queue-dev python3 \
-chromium"
+chromium liblcm-java openjdk-17-jdk-headless libjchart2d-java"
 
 missing=""
 for p in $PKGS; do

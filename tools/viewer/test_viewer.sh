@@ -154,5 +154,19 @@ msg=$("$VIEWER" /nonexistent 2>&1); rc=$?
 msg=$("$VIEWER" "$OUT" --bogus 2>&1); rc=$?
 [ $rc -eq 2 ] && echo "$msg" | grep -q "unknown option" || bad "bad option: exit $rc, '$msg'"
 
+# 5. lcm-spy's view: the run's log decoded in Java by the generated types,
+# found by fingerprint as lcm-spy finds them (tools/lcmspy); a message cut
+# short must not decode.
+JCP=/usr/share/java/lcm.jar:/usr/share/java/jchart2d.jar:$ROOT/build/java/gadpp-lcm.jar
+out=$(java -cp "$JCP" LogDecode "$LOG" 2>&1); rc=$?
+say "lcm-spy types: $(echo "$out" | tail -n 1)"
+[ $rc -eq 0 ] || bad "LogDecode on the run's log: exit $rc: $(echo "$out" | tail -n 3)"
+for ch in GADPP_TRUTH GADPP_HEARTBEAT GADPP_ALERT GADPP_ROBOT_STATE GADPP_PATH; do
+    echo "$out" | grep -Eq "^LogDecode: $ch: ([0-9]+) events, \1 decoded as gadpp\." ||
+        bad "LogDecode: $ch did not decode in full ($(echo "$out" | grep "$ch:"))"
+done
+java -cp "$JCP" LogDecode "$OUT/badmsg.lcmlog" > /dev/null 2>&1
+[ $? -eq 1 ] || bad "LogDecode accepted a robot state cut short"
+
 [ $fail -eq 0 ] || { say "FAILED (outputs in $OUT)"; exit 1; }
 say "passed"

@@ -54,7 +54,7 @@ $(BUILD)/san/tests/unit/test_viewer.o: INCLUDES += -Itools/viewer
 # machine's simulation lock when it has one), the page checked in headless
 # Chromium against the log (tools/viewer/test_viewer.sh).
 .PHONY: test-viewer
-test-viewer: $(VIEWER) $(SIM_DEPS)
+test-viewer: $(VIEWER) $(SIM_DEPS) $(GADPP_JAR)
 	@timeout 300 tools/viewer/test_viewer.sh
 
 TEST_STEPS += test-viewer
