@@ -11,6 +11,7 @@ const char *gadpp_strerror(int err)
     case GADPP_ERR_BLOCKED: return "start or goal inside an obstacle";
     case GADPP_ERR_NOPATH: return "no valid path found";
     case GADPP_ERR_LIMIT: return "compile-time capacity exceeded";
+    case GADPP_ERR_AUTH: return "message authentication failed";
     default: return err > 0 ? "count" : "unknown error";
     }
 }

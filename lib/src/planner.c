@@ -102,6 +102,7 @@
  *   (make bench-mcu measures it).
  */
 #include <gadpp/planner.h>
+#include "planner_ga.h"
 #include <gadpp/astar.h>
 #include <gadpp/error.h>
 #include "util.h"

@@ -12,6 +12,7 @@
  *    and the suffix of cells >= j of the other: a merge at the split point.
  */
 #include <gadpp/planner.h>
+#include "planner_ga.h"
 #include <gadpp/error.h>
 #include "util.h"
 

@@ -17,6 +17,7 @@
 
 #include <gadpp/gadpp.h>
 #include <gadpp/astar.h>
+#include "../../lib/src/planner_ga.h"   /* the GA's pieces, private to the core */
 
 #define SIDE 200
 #define RES 0.1f

@@ -53,6 +53,7 @@
 
 #include <gadpp/gadpp.h>
 #include <gadpp/astar.h>
+#include "../../lib/src/planner_ga.h"   /* the GA's pieces, private to the core */
 #include "measure.h"
 
 /* ------------------------------------------------------------------ */

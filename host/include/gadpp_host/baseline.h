@@ -22,6 +22,10 @@
 #include <stdint.h>
 #include <gadpp/field.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /// A baseline's answer. pts is a collision-free polyline (every segment
 /// passes gadpp_field_segment_free for the mask searched), start first and
 /// goal last, owned by the struct: free it with gadpp_baseline_path_free.
@@ -72,5 +76,9 @@ int gadpp_baseline_theta(const gadpp_field *f, uint8_t mask, gadpp_vec2 start, g
 /// search repeated without it. Returns as gadpp_baseline_astar.
 int gadpp_baseline_visibility(const gadpp_field *f, uint8_t mask, gadpp_vec2 start,
                               gadpp_vec2 goal, double upper_bound, gadpp_baseline_path *out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_HOST_BASELINE_H */

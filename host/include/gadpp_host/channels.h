@@ -4,6 +4,10 @@
 #ifndef GADPP_HOST_CHANNELS_H
 #define GADPP_HOST_CHANNELS_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define GADPP_CHAN_TRUTH "GADPP_TRUTH"
 #define GADPP_CHAN_REPORT "GADPP_REPORT"
 #define GADPP_CHAN_HEARTBEAT "GADPP_HEARTBEAT"
@@ -22,5 +26,9 @@
 /// Default LCM URL for runs: multicast with ttl=0 (never leaves the host),
 /// with a receive buffer large enough for bursts (RECIPES 1.5).
 #define GADPP_LCM_URL_DEFAULT "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_HOST_CHANNELS_H */

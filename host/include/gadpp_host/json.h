@@ -14,6 +14,10 @@
 #include <stdio.h>
 #include "map.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define GADPP_JSON_MAX_DEPTH 64
 
 typedef enum gadpp_json_type {
@@ -59,5 +63,9 @@ void gadpp_json_write_string(FILE *fp, const char *s);
 
 /// Writes `[[x,y],...]` with 17 significant digits (round-trips doubles).
 void gadpp_json_write_points(FILE *fp, const gadpp_map_point *pts, int n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_HOST_JSON_H */

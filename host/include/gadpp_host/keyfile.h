@@ -16,6 +16,10 @@
 
 #include <gadpp/auth.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /// Environment variable naming the key file when --key is not given.
 #define GADPP_KEY_FILE_ENV "GADPP_KEY_FILE"
 
@@ -33,5 +37,9 @@ int gadpp_keyfile_load(const char *path, gadpp_auth_key *k, char *err, size_t er
 /// from /dev/urandom. Returns 0, or -1 with err saying "path: reason"; a
 /// partly written file is removed.
 int gadpp_keyfile_create(const char *path, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_HOST_KEYFILE_H */

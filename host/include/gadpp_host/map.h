@@ -18,6 +18,10 @@
 #include <stdint.h>
 #include <gadpp/field.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct gadpp_map_point {
     double x;
     double y;
@@ -100,5 +104,9 @@ int gadpp_scen_load(const char *path, gadpp_scen *s, char *err, size_t errlen);
 int gadpp_scen_parse(const char *name, const char *buf, size_t len, gadpp_scen *s,
                      char *err, size_t errlen);
 void gadpp_scen_free(gadpp_scen *s);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_HOST_MAP_H */

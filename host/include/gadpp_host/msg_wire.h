@@ -34,6 +34,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /// obstacle_t.n_vertices: polygon corners (the scenario format allows 16).
 #define GADPP_MSG_MAX_VERTICES 64
 /// ground_truth_t.n_obstacles: obstacles the world reports at once.
@@ -110,5 +114,9 @@ const char *gadpp_msg_type_name(gadpp_msg_type type);
 
 /// Static name of a fault ("truncated", "hash", ...), "unknown" outside the enum.
 const char *gadpp_wire_fault_name(gadpp_wire_fault fault);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_HOST_MSG_WIRE_H */

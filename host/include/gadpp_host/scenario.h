@@ -13,6 +13,10 @@
 #include <stddef.h>
 #include "map.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define GADPP_SCN_MAX_VERTICES 16
 
 typedef enum gadpp_scn_motion {
@@ -85,5 +89,9 @@ void gadpp_scenario_free(gadpp_scenario *s);
 /// is present at t, 0 when hidden.
 int gadpp_scn_obstacle_at(const gadpp_scn_obstacle *o, double t,
                           double *x, double *y, double *vx, double *vy);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_HOST_SCENARIO_H */

@@ -11,6 +11,10 @@
 
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct gadpp_simclock {
     int64_t epoch_us;   ///< wall-clock microseconds at sim time 0
     double speedup;     ///< sim seconds per wall second, > 0
@@ -32,5 +36,9 @@ int64_t gadpp_simclock_now_us(const gadpp_simclock *c);
 
 /// Wall-clock microseconds to wait for `sim_us` of simulation time.
 int64_t gadpp_simclock_wall_for(const gadpp_simclock *c, int64_t sim_us);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_HOST_SIMCLOCK_H */

@@ -17,6 +17,10 @@
 #include "map.h"
 #include "scenario.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct gadpp_svg {
     FILE *fp;
     double x0, y0, w, h;    ///< world window, map units
@@ -68,5 +72,9 @@ void gadpp_svg_scenario(gadpp_svg *s, const gadpp_scenario *sc, double t);
 
 /// Closes the drawing. Returns 0, or -1 with err set when a write failed.
 int gadpp_svg_end(gadpp_svg *s, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_HOST_SVG_H */

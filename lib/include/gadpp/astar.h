@@ -27,6 +27,10 @@
 #include "real.h"
 #include "field.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /// Integer step costs (see above).
 #define GADPP_ASTAR_STRAIGHT 408u
 #define GADPP_ASTAR_DIAGONAL 577u
@@ -86,5 +90,9 @@ int gadpp_astar_parent(const gadpp_astar *a, int cell);
 /// GADPP_ERR_NOSPC when more than `cap` are needed (nothing useful is then
 /// in out), or GADPP_ERR_NOPATH when the last search found none.
 int gadpp_astar_path(const gadpp_astar *a, int32_t *out, int cap);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_ASTAR_H */

@@ -39,12 +39,11 @@
 
 #include <stddef.h>
 #include <stdint.h>
-#include <gadpp/error.h>
+#include <gadpp/error.h>   /* GADPP_ERR_AUTH, returned by gadpp_auth_verify */
 
-/// Returned by gadpp_auth_verify when the MAC does not match. Kept here
-/// (not in error.h) so that the code lives with the only module using it;
-/// its value is outside the range error.h uses.
-#define GADPP_ERR_AUTH (-16)
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 #define GADPP_SHA256_LEN 32         ///< digest bytes
 #define GADPP_SHA256_BLOCK 64       ///< block bytes
@@ -107,5 +106,9 @@ int gadpp_auth_verify(const gadpp_auth_key *k, const uint8_t *msg, size_t len);
 
 /// Constant-time comparison of a[0..n) and b[0..n): 1 when equal, else 0.
 int gadpp_auth_equal(const uint8_t *a, const uint8_t *b, size_t n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_AUTH_H */

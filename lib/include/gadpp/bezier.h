@@ -27,6 +27,10 @@
 
 #include "real.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /// Largest number of control points of one Bezier piece (degree + 1).
 /// Stack use of the evaluators and of the quadrature is about
 /// 2 * GADPP_BEZIER_MAX_POINTS * sizeof(gadpp_vec2); flattening needs more
@@ -167,5 +171,9 @@ int gadpp_curve_flatten_to(const gadpp_curve *c, gadpp_real tol,
 
 /// Arc length of the whole curve (sum of the pieces' gadpp_bezier_length).
 gadpp_real gadpp_curve_length(const gadpp_curve *c, gadpp_real rel_tol);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_BEZIER_H */

@@ -21,6 +21,10 @@
 #include "real.h"
 #include "bezier.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 enum gadpp_cell_flag {
     GADPP_CELL_STATIC = 0x01,   ///< part of the map
     GADPP_CELL_DYNAMIC = 0x02,  ///< an alerted, moving obstacle
@@ -152,5 +156,9 @@ int gadpp_field_curve_free(const gadpp_field *f, const gadpp_curve *c, gadpp_rea
 /// it is the planner's collision test of a piece. Reentrant.
 int gadpp_field_piece_free(const gadpp_field *f, const gadpp_vec2 *p, int n, gadpp_real tol,
                            uint8_t mask);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_FIELD_H */

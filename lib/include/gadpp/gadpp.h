@@ -13,9 +13,6 @@
 #include "astar.h"
 #include "auth.h"
 #include "planner.h"
-
-#define GADPP_VERSION_MAJOR 0
-#define GADPP_VERSION_MINOR 1
-#define GADPP_VERSION_PATCH 0
+#include "version.h"
 
 #endif /* GADPP_H */

@@ -15,6 +15,10 @@
 #include "bezier.h"
 #include "field.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /// Euclidean arc length in metres (gadpp_curve_length at rel_tol 1e-5).
 gadpp_real gadpp_metric_length(const gadpp_curve *c);
 
@@ -72,5 +76,9 @@ gadpp_real gadpp_metric_min_clearance(const gadpp_curve *c, const gadpp_field *f
 /// (0 for n <= 1; INVAL for n < 0, NULL pts with n > 0 or a non-finite
 /// point); smoothness and grid length are not defined for it here.
 gadpp_real gadpp_metric_polyline_length(const gadpp_vec2 *pts, int n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_METRICS_H */

@@ -2,12 +2,20 @@
  * real.h - the one real-number type of the GADPP core, and the 2D vector.
  *
  * Like libccd's ccd_real_t: `float` by default because a Cortex-M4F has a
- * single-precision FPU and nothing else; build with -DGADPP_DOUBLE for
- * double everywhere. Every literal in the core goes through GADPP_REAL() so
+ * single-precision FPU and nothing else; build the library with
+ * `make REAL=double` for double everywhere. Which one a library uses is
+ * recorded in its generated gadpp/config.h, included here, so that users
+ * never choose it on their own command line. Every literal in the core goes through GADPP_REAL() so
  * that a float build never silently promotes to double.
  */
 #ifndef GADPP_REAL_H
 #define GADPP_REAL_H
+
+#include <gadpp/config.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 #ifdef GADPP_DOUBLE
 typedef double gadpp_real;
@@ -34,5 +42,9 @@ typedef struct gadpp_pose {
     gadpp_vec2 p;
     gadpp_real heading;
 } gadpp_pose;
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_REAL_H */

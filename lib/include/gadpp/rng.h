@@ -11,6 +11,10 @@
 #include <stdint.h>
 #include "real.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct gadpp_rng {
     uint32_t s[4];
 } gadpp_rng;
@@ -26,5 +30,9 @@ uint32_t gadpp_rng_below(gadpp_rng *rng, uint32_t n);
 
 /// Uniform real in [0, 1): 24 random bits, so the value is exact in float and double.
 gadpp_real gadpp_rng_uniform(gadpp_rng *rng);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* GADPP_RNG_H */
