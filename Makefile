@@ -35,7 +35,7 @@ CC := gcc
 CXX := g++
 OPT ?= -O2 -g
 DEPFLAGS = -MMD -MP
-INCLUDES := -Ilib/include -Ihost/include -I$(GEN)
+INCLUDES := -Ilib/include -I$(BUILD)/config/host -Ihost/include -I$(GEN)
 # The portable core's promise: clean C99 under every warning we can name.
 CORE_WARN := -std=c99 -pedantic -Wall -Wextra -Wmissing-prototypes -Wshadow \
              -Wstrict-prototypes -Wdouble-promotion -Werror
@@ -77,6 +77,8 @@ include host/host.mk
 # Tools last: the system runs in tools/sim come after each part's own tests.
 -include tools/tools.mk
 -include tests/tests.mk
+# Installing for users (make install, test-install) needs every binary's rule.
+-include pkg/pkg.mk
 
 .PHONY: all build-all deps test test-run test-unit cross bench fuzz clean help
 

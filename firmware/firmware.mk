@@ -10,7 +10,7 @@ FW_LIB_SAN := $(BUILD)/san/libgadpp_fw.a
 # The logic is held to the core's warnings; the generated LCM headers are
 # included as system headers (-isystem) since lcm-gen's code is not ours.
 FW_INC := -Ifirmware/include -Ilib/include
-FW_HOST_INC := $(FW_INC) -isystem $(GEN)
+FW_HOST_INC := $(FW_INC) -I$(CONFIG_HOST) -isystem $(GEN)
 
 $(BUILD)/host/firmware/src/%.o: firmware/src/%.c | $(MSGS_STAMP)
 	@mkdir -p $(@D)

@@ -24,7 +24,7 @@ FUZZ_SECONDS ?= 60
 HOST_FUZZERS := map scenario json
 HOST_FUZZ_BINS := $(patsubst %,$(BUILD)/fuzz/fuzz_%,$(HOST_FUZZERS))
 HOST_FUZZ_FLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g -fsanitize=fuzzer,address,undefined \
-                   -fno-sanitize-recover=undefined $(REAL_DEF) -Ilib/include -Ihost/include \
+                   -fno-sanitize-recover=undefined $(REAL_DEF) -Ilib/include -I$(CONFIG_HOST) -Ihost/include \
                    -DGADPP_FUZZ_MAPDIR='"$(CURDIR)/tests/data/maps"'
 
 # The loaders need no LCM: msg_wire.c (the generated code's fingerprints) stays out.

@@ -2,6 +2,23 @@
 # sources: host release, host sanitized (unit tests), Cortex-M4F (cross).
 
 LIB_SRCS := $(sort $(wildcard lib/src/*.c))
+
+# The library's version (gadpp/config.h, gadpp.pc, the CMake package, the
+# shared library's SONAME libgadpp.so.MAJOR).
+GADPP_VERSION := 0.1.0
+# gadpp/config.h, one per build: the real type and the result capacity that
+# change public structs, so users read them from the library's own header
+# (and its link guard) rather than repeat them. PLAN_MAX_CTRL= overrides the
+# capacity (default 2048 on the host, 256 for Cortex-M4F, as planner.h says).
+PLAN_MAX_CTRL ?=
+CONFIG_HOST := $(BUILD)/config/host
+CONFIG_M4 := $(BUILD)/config/cortex-m4
+# Written while make reads this file, so it exists before any rule runs
+# and needs no prerequisite in every fragment; rewritten only on change.
+ifneq ($(shell lib/gen_config.sh $(CONFIG_HOST)/gadpp/config.h $(REAL) $(or $(PLAN_MAX_CTRL),2048) $(GADPP_VERSION) && \
+               lib/gen_config.sh $(CONFIG_M4)/gadpp/config.h $(REAL) $(or $(PLAN_MAX_CTRL),256) $(GADPP_VERSION) && echo ok),ok)
+$(error lib/gen_config.sh failed (see above))
+endif
 LIB_HOST := $(BUILD)/host/libgadpp.a
 LIB_SAN := $(BUILD)/san/libgadpp.a
 LIB_M4 := $(BUILD)/cortex-m4/libgadpp.a
@@ -9,7 +26,7 @@ LIB_M4 := $(BUILD)/cortex-m4/libgadpp.a
 ARM_CC := arm-none-eabi-gcc
 ARM_SIZE := arm-none-eabi-size
 ARM_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
-ARM_CFLAGS := $(ARM_ARCH) $(CORE_WARN) -Os -g -ffunction-sections -fdata-sections
+ARM_CFLAGS := $(ARM_ARCH) $(CORE_WARN) -Os -g -ffunction-sections -fdata-sections -I$(CONFIG_M4)
 
 # Same bits on every machine (make test-qemu compares host and Cortex-M4F
 # output bit for bit): no contraction of a*b+c into a fused multiply-add.
@@ -23,10 +40,10 @@ LIB_FPFLAGS := -ffp-contract=off -fno-fast-math
 # More specific than the generic host rules in the top Makefile, so these win.
 $(BUILD)/host/lib/%.o: lib/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CORE_WARN) $(OPT) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include $(DEPFLAGS) -c $< -o $@
+	$(CC) $(CORE_WARN) $(OPT) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include -I$(CONFIG_HOST) $(DEPFLAGS) -c $< -o $@
 $(BUILD)/san/lib/%.o: lib/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CORE_WARN) -O1 -g $(SAN) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include $(DEPFLAGS) -c $< -o $@
+	$(CC) $(CORE_WARN) -O1 -g $(SAN) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include -I$(CONFIG_HOST) $(DEPFLAGS) -c $< -o $@
 $(BUILD)/cortex-m4/lib/%.o: lib/%.c
 	@mkdir -p $(@D)
 	$(ARM_CC) $(ARM_CFLAGS) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include $(DEPFLAGS) -c $< -o $@

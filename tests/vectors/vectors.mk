@@ -28,7 +28,7 @@ VEC_DEFS := -include $(VEC_HAVE)
 # warnings and floating-point flags on both machines; and no
 # auto-vectorization on the host, because GCC's vectorizer can fuse
 # multiply-adds in spite of -ffp-contract=off (see check_nofma.sh).
-VEC_HOST_CFLAGS := $(CORE_WARN) $(OPT) $(LIB_FPFLAGS) -fno-tree-vectorize $(REAL_DEF) -Ilib/include
+VEC_HOST_CFLAGS := $(CORE_WARN) $(OPT) $(LIB_FPFLAGS) -fno-tree-vectorize $(REAL_DEF) -Ilib/include -I$(CONFIG_HOST)
 VEC_M4_CFLAGS := $(ARM_CFLAGS) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include -I$(PORT_M4_DIR) $(VEC_DEFS)
 
 $(BUILD)/host/tests/vectors/vectors.o: $(VEC_DIR)/vectors.c $(VEC_HAVE)
@@ -47,7 +47,7 @@ $(VEC_HOST): $(BUILD)/host/tests/vectors/vectors.o $(BUILD)/host/tests/vectors/m
 VEC_SAN := $(BUILD)/san/vectors
 $(VEC_SAN): $(VEC_DIR)/vectors.c $(VEC_DIR)/measure_none.c $(VEC_HAVE) $(LIB_SAN)
 	@mkdir -p $(@D)
-	$(CC) $(CORE_WARN) -O1 -g $(SAN) $(LIB_FPFLAGS) -fno-tree-vectorize $(REAL_DEF) -Ilib/include \
+	$(CC) $(CORE_WARN) -O1 -g $(SAN) $(LIB_FPFLAGS) -fno-tree-vectorize $(REAL_DEF) -Ilib/include -I$(CONFIG_HOST) \
 	  $(VEC_DEFS) -o $@ $(VEC_DIR)/vectors.c $(VEC_DIR)/measure_none.c $(LIB_SAN) -lm
 
 $(BUILD)/cortex-m4/tests/vectors/%.o: $(VEC_DIR)/%.c $(VEC_HAVE)
