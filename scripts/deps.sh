@@ -12,7 +12,8 @@ PKGS="build-essential pkg-config \
 liblcm-dev liblcm-bin \
 libbox2d-dev libccd-dev libcmocka-dev \
 gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi qemu-system-arm \
-iproute2 util-linux clang llvm libclang-rt-14-dev valgrind iptables libnetfilter-queue-dev python3"
+iproute2 util-linux clang llvm libclang-rt-14-dev valgrind iptables libnetfilter-queue-dev python3 \
+cmake help2man"
 
 missing=""
 for p in $PKGS; do
