@@ -15,6 +15,9 @@ $(HOSTLIB_SAN): $(patsubst %.c,$(BUILD)/san/%.o,$(HOST_SRCS))
 # it includes their headers, and whatever links it also links $(MSGS_LIB).
 $(BUILD)/host/host/src/msg_wire.o $(BUILD)/san/host/src/msg_wire.o: | $(MSGS_STAMP)
 
+# --version's text (see cli.c): the library's version, without the core's headers.
+$(BUILD)/host/host/src/cli.o $(BUILD)/san/host/src/cli.o: EXTRA_CFLAGS += -DGADPP_HOST_VERSION='"$(GADPP_VERSION)"'
+
 ALL_TARGETS += $(HOSTLIB)
 
 # Fuzzing (make fuzz): libFuzzer harnesses for every loader, built with clang
@@ -25,7 +28,7 @@ HOST_FUZZERS := map scenario json
 HOST_FUZZ_BINS := $(patsubst %,$(BUILD)/fuzz/fuzz_%,$(HOST_FUZZERS))
 HOST_FUZZ_FLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g -fsanitize=fuzzer,address,undefined \
                    -fno-sanitize-recover=undefined $(REAL_DEF) -Ilib/include -I$(CONFIG_HOST) -Ihost/include \
-                   -DGADPP_FUZZ_MAPDIR='"$(CURDIR)/tests/data/maps"'
+                   -DGADPP_FUZZ_MAPDIR='"$(CURDIR)/tests/data/maps"' -DGADPP_HOST_VERSION='"$(GADPP_VERSION)"'
 
 # The loaders need no LCM: msg_wire.c (the generated code's fingerprints) stays out.
 HOST_FUZZ_SRCS := $(filter-out host/src/msg_wire.c,$(HOST_SRCS))

@@ -25,7 +25,7 @@ endif
 
 FZ_CC := clang
 FZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
-FZ_CFLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g $(FZ_SAN) $(REAL_DEF) \
+FZ_CFLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g $(FZ_SAN) $(REAL_DEF) -DGADPP_HOST_VERSION='"$(GADPP_VERSION)"' \
              -Ilib/include -I$(CONFIG_HOST) -Ihost/include -Ifirmware/include -Ibasestation -Irobot -Itests/fuzz -I$(GEN)
 
 $(FUZZ_DIR)/obj/%.o: %.c | $(MSGS_STAMP)

@@ -11,6 +11,7 @@
 #include "plan_job.h"
 
 #include <gadpp/error.h>
+#include <gadpp_host/cli.h>
 #include <gadpp_host/json.h>
 #include <gadpp_host/map.h>
 #include <gadpp_host/svg.h>
@@ -24,27 +25,33 @@
 
 #define PROG "gadpp-plan"
 
-static void usage(FILE *fp)
-{
-    fputs("usage: " PROG " --map FILE (--start X,Y --goal X,Y | --scen FILE --scen-index N)\n"
-          "                  [--seed N] [--mode paper|default] [--radius R]\n"
-          "                  [--population N] [--generations N] [--resolution R]\n"
-          "                  [--svg FILE] [--json]\n"
-          "  FILE        native .map (metres), MovingAI .map (cells) or CTU .tri (centimetres)\n"
-          "  X,Y         a point in the map's own frame; without --start/--goal the map's own\n"
-          "              start and goal are used when it has them\n"
-          "  --scen      MovingAI scenario; row N (0 = first row) gives start and goal at\n"
-          "              cell centres: cell (c, r) is the point (c+0.5, r+0.5)\n"
-          "  --seed      random seed, 0..4294967295 [1]\n"
-          "  --mode      paper (one Bezier curve, as published) or default [default]\n"
-          "  --radius    robot radius in map units, >= 0 [0]\n"
-          "  --population, --generations   GA sizes; 0 keeps the mode's default\n"
-          "  --resolution  cell size in map units for native and .tri maps [the map's]\n"
-          "  --svg       draw map, path and control points\n"
-          "  --json      print one JSON object on stdout instead of text\n"
-          "exit status: 0 path found, 1 no path, 2 bad arguments or input\n",
-          fp);
-}
+static const char help[] =
+    PROG " - plans one path on a map with the GA planner and reports it\n"
+    "usage: " PROG " --map FILE (--start X,Y --goal X,Y | --scen FILE --scen-index N)\n"
+    "                  [--seed N] [--mode paper|default] [--radius R]\n"
+    "                  [--population N] [--generations N] [--resolution R]\n"
+    "                  [--svg FILE] [--json]\n"
+    "  --map FILE    native .map (metres), MovingAI .map (cells), CTU .tri (centimetres)\n"
+    "                or a ROS map_server .yaml (metres; maps/FORMAT.md)\n"
+    "  --start X,Y, --goal X,Y   a point in the map's own frame; without them the map's own\n"
+    "                start and goal are used when it has them\n"
+    "  --scen FILE   MovingAI scenario; row N (0 = first row) gives start and goal at\n"
+    "                cell centres: cell (c, r) is the point (c+0.5, r+0.5)\n"
+    "  --scen-index N  the row of --scen\n"
+    "  --seed N      random seed, 0..4294967295 [1]\n"
+    "  --mode M      paper (one Bezier curve, as published) or default [default]\n"
+    "  --radius R    robot radius in map units, >= 0 [0]\n"
+    "  --population N, --generations N   GA sizes; 0 keeps the mode's default\n"
+    "  --resolution R  cell size in map units for native and .tri maps [the map's]\n"
+    "  --svg FILE    draw map, path and control points\n"
+    "  --json        print one JSON object on stdout instead of text\n"
+    "  --help, --version\n"
+    "exit status: 0 path found, 1 no path, 2 bad arguments or input\n";
+
+static const gadpp_cli_opt opts[] = {
+    {"--map", 1}, {"--scen", 1}, {"--svg", 1}, {"--start", 1}, {"--goal", 1}, {"--mode", 1},
+    {"--scen-index", 1}, {"--seed", 1}, {"--population", 1}, {"--generations", 1},
+    {"--radius", 1}, {"--resolution", 1}, {"--json", 0}, {NULL, 0}};
 
 static int bad(const char *fmt, const char *a, const char *b)
 {
@@ -185,7 +192,9 @@ int main(int argc, char **argv)
     const char *map_path = NULL, *scen_path = NULL, *svg_path = NULL, *mode_s = "default";
     long scen_index = -1, seed = 1, population = 0, generations = 0;
     double radius = 0, resolution = 0;
-    int has_start = 0, has_goal = 0, json = 0, i, rc = 2;
+    int has_start = 0, has_goal = 0, json = 0, r, rc = 2;
+    const char *a, *v;
+    gadpp_cli cli;
     gadpp_vec2 start = {0, 0}, goal = {0, 0};
     gadpp_planner_config cfg;
     gadpp_mode mode = GADPP_MODE_DEFAULT;
@@ -194,25 +203,15 @@ int main(int argc, char **argv)
     pj_result res;
 
     if (argc < 2) {
-        usage(stderr);
+        fputs(help, stderr);
         return 2;
     }
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-            usage(stdout);
-            return 0;
-        }
+    gadpp_cli_begin(&cli, PROG, help, opts, 0, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &a, &v)) > 0) {
         if (!strcmp(a, "--json")) {
             json = 1;
             continue;
         }
-        if (strncmp(a, "--", 2) || !strcmp(a, "--"))
-            return bad("unexpected argument \"%s\"%s (see --help)", a, "");
-        if (!v)
-            return bad("%s needs a value%s", a, "");
-        i++;
         if (!strcmp(a, "--map")) {
             map_path = v;
         } else if (!strcmp(a, "--scen")) {
@@ -255,10 +254,10 @@ int main(int argc, char **argv)
                 return 2;
             if (!(resolution > 0))
                 return bad("--resolution \"%s\": must be > 0%s", v, "");
-        } else {
-            return bad("unknown option \"%s\"%s (see --help)", a, "");
         }
     }
+    if (r < 0)
+        return cli.status;
     if (!map_path)
         return bad("--map FILE is required%s%s", "", "");
     if (scen_path && (has_start || has_goal))
