@@ -24,20 +24,24 @@ static void on_signal(int sig)
     g_stop = 1;
 }
 
-static void usage(FILE *f)
-{
-    fprintf(f,
-            "usage: gadpp-basestation (--scenario FILE | --map FILE --goal X,Y --radius R)\n"
-            "         [--speed V] [--lcm-url URL] [--summary OUT.json] [--duration S]\n"
-            "         [--seed N] [--evals N] [--resolution M] [--horizon S] [--max-motion M] [--patrol-window S] [--quiet]\n"
-            "         [--key FILE] [--refresh S]\n"
-            "Subscribes to GADPP_ALERT, GADPP_HEARTBEAT and GADPP_ROBOT_STATE, replans with\n"
-            "GADPP and publishes GADPP_PATH. Stops on SIGINT/SIGTERM or after --duration\n"
-            "seconds and writes the JSON summary. Time comes from GADPP_EPOCH_US/GADPP_SPEEDUP.\n"
-            "With a deployment key (--key FILE, else $GADPP_KEY_FILE) received messages must\n"
-            "carry a valid MAC and paths are signed. The plan in use is re-sent every\n"
-            "--refresh simulation seconds (0.5; 0 turns it off) while the robot is heard.\n");
-}
+static const char help[] =
+    "gadpp-basestation - the base station: alerts -> world model -> replanning -> paths\n"
+    "usage: gadpp-basestation (--scenario FILE | --map FILE --goal X,Y --radius R)\n"
+    "         [--speed V] [--lcm-url URL] [--summary OUT.json] [--duration S]\n"
+    "         [--seed N] [--evals N] [--resolution M] [--horizon S] [--max-motion M]\n"
+    "         [--patrol-window S] [--quiet] [--key FILE] [--refresh S]\n"
+    "Subscribes to GADPP_ALERT, GADPP_HEARTBEAT and GADPP_ROBOT_STATE, replans with\n"
+    "GADPP and publishes GADPP_PATH. Stops on SIGINT/SIGTERM or after --duration\n"
+    "seconds and writes the JSON summary. Time comes from GADPP_EPOCH_US/GADPP_SPEEDUP.\n"
+    "With a deployment key (--key FILE, else $GADPP_KEY_FILE) received messages must\n"
+    "carry a valid MAC and paths are signed. The plan in use is re-sent every\n"
+    "--refresh simulation seconds (0.5; 0 turns it off) while the robot is heard.\n"
+    "  --scenario FILE   the scenario (map, goal, robot, sensor nodes)\n"
+    "  --map FILE        a map instead (native, MovingAI, .tri or ROS .yaml), with --goal and --radius\n"
+    "  --help, --version\n"
+    "exit status: 0 ran, 1 failed, 2 bad arguments\n";
+
+static const gadpp_cli_opt opts[] = {{"--scenario", 1}, {"--map", 1}, {"--lcm-url", 1}, {"--summary", 1}, {"--key", 1}, {"--goal", 1}, {"--radius", 1}, {"--speed", 1}, {"--duration", 1}, {"--resolution", 1}, {"--horizon", 1}, {"--seed", 1}, {"--max-motion", 1}, {"--patrol-window", 1}, {"--evals", 1}, {"--refresh", 1}, {"--quiet", 0}, {NULL, 0}};
 
 static int parse_double(const char *opt, const char *s, double *out)
 {
@@ -76,7 +80,9 @@ int main(int argc, char **argv)
            horizon = 0, max_motion = 0, patrol = 0, refresh = 0, num;
     long evals = 0;
     unsigned long seed = 1;
-    int quiet = 0, rc = 1, have_scn = 0;
+    int quiet = 0, rc = 1, have_scn = 0, r;
+    const char *a, *v;
+    gadpp_cli cli;
     static gadpp_scenario scn;
     static gadpp_map map;
     static bs_node node;
@@ -85,22 +91,12 @@ int main(int argc, char **argv)
     gadpp_simclock clock;
     char err[512];
 
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout);
-            return 0;
-        }
+    gadpp_cli_begin(&cli, "gadpp-basestation", help, opts, 0, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &a, &v)) > 0) {
         if (!strcmp(a, "--quiet")) {
             quiet = 1;
             continue;
         }
-        if (!v) {
-            fprintf(stderr, "gadpp-basestation: %s needs a value\n", a);
-            usage(stderr);
-            return 2;
-        }
-        i++;
         if (!strcmp(a, "--scenario"))
             scn_path = v;
         else if (!strcmp(a, "--map"))
@@ -149,17 +145,12 @@ int main(int argc, char **argv)
             }
             else
                 evals = (long)num;
-        } else {
-            fprintf(stderr, "gadpp-basestation: unknown option %s\n", a);
-            usage(stderr);
-            return 2;
         }
     }
-    if (!!scn_path == !!map_path) {
-        fprintf(stderr, "gadpp-basestation: give either --scenario or --map\n");
-        usage(stderr);
-        return 2;
-    }
+    if (r < 0)
+        return cli.status;
+    if (!!scn_path == !!map_path)
+        return gadpp_cli_usage(&cli, "give either --scenario or --map");
     memset(&cfg, 0, sizeof cfg);
     if (scn_path) {
         if (gadpp_scenario_load(scn_path, &scn, err, sizeof err) != 0) {

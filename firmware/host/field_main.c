@@ -90,6 +90,22 @@ static void stop_all(child *c, int n)
         sleep_ms(10);
 }
 
+static const char help[] =
+    "gadpp-field - starts one gadpp-node per node line of a scenario, on one clock\n"
+    "usage: gadpp-field --scenario FILE [--lcm-url URL] [--speedup K] [--epoch-us US]\n"
+    "                   [--duration S] [--pidfile FILE] [--stats-dir DIR] [--state-dir DIR]\n"
+    "                   [--node PATH] [--seed S]\n"
+    "  --scenario FILE   the field (node lines or a sensors grid)\n"
+    "  --speedup K, --epoch-us US   the shared simulation clock\n"
+    "  --duration S      stop every node after S seconds [run until SIGINT/SIGTERM]\n"
+    "  --pidfile FILE    one \"id pid cluster\" line per node\n"
+    "  --stats-dir DIR, --state-dir DIR   per-node counters and persistent config\n"
+    "  --node PATH       the gadpp-node binary [the one beside this one]\n"
+    "  --seed S          passed to every node\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--scenario", 1}, {"--lcm-url", 1}, {"--pidfile", 1}, {"--stats-dir", 1}, {"--node", 1}, {"--state-dir", 1}, {"--seed", 1}, {"--speedup", 1}, {"--duration", 1}, {"--epoch-us", 1}, {NULL, 0}};
+
 int main(int argc, char **argv)
 {
     const char *scn = NULL, *url = NULL, *pidfile = NULL, *statsdir = NULL, *node = NULL;
@@ -100,17 +116,14 @@ int main(int argc, char **argv)
     gadpp_scenario s;
     struct sigaction sa;
     child *kids;
-    int i, n;
+    int i, n, r;
+    const char *a, *v;
+    gadpp_cli cli;
     int64_t t_end = 0;
 
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+    gadpp_cli_begin(&cli, "gadpp-field", help, opts, 0, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &a, &v)) > 0) {
         char *end = NULL;
-        if (!v) {
-            fprintf(stderr, "gadpp-field: %s needs a value\n", a);
-            return 2;
-        }
-        i++;
         if (!strcmp(a, "--scenario")) scn = v;
         else if (!strcmp(a, "--lcm-url")) url = v;
         else if (!strcmp(a, "--pidfile")) pidfile = v;
@@ -136,13 +149,10 @@ int main(int argc, char **argv)
                 fprintf(stderr, "gadpp-field: --epoch-us \"%s\": expected a non-negative integer\n", v);
                 return 2;
             }
-        } else {
-            fprintf(stderr, "usage: gadpp-field --scenario FILE [--lcm-url URL] [--speedup K] "
-                            "[--epoch-us US] [--duration S] [--pidfile FILE] [--stats-dir DIR] "
-                            "[--state-dir DIR] [--node PATH] [--seed S]\n");
-            return 2;
         }
     }
+    if (r < 0)
+        return cli.status;
     if (!scn) {
         fprintf(stderr, "gadpp-field: --scenario FILE is required\n");
         return 2;

@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include <fw/node.h>
+#include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
 #include <gadpp_host/scenario.h>
 #include "hal_host.h"
@@ -26,13 +27,22 @@
 static fw_node node; /* static, as on the board: about 40 KB */
 static gadpp_auth_key key;
 
-static void usage(void)
-{
-    fprintf(stderr,
-            "usage: gadpp-node --id N --x X --y Y --cluster C [--lcm-url URL] [--scenario FILE]\n"
-            "                  [--seed S] [--state FILE] [--stats FILE] [--epoch-us US] [--speedup K]\n"
-            "                  [--key FILE]\n");
-}
+static const char help[] =
+    "gadpp-node - one sensor node (or cluster head) of the field, on LCM\n"
+    "usage: gadpp-node --id N --x X --y Y --cluster C [--lcm-url URL] [--scenario FILE]\n"
+    "                  [--seed S] [--state FILE] [--stats FILE] [--epoch-us US] [--speedup K]\n"
+    "                  [--key FILE]\n"
+    "  --id N            node id, 1..999\n"
+    "  --x X, --y Y      position, metres\n"
+    "  --cluster C       cluster id (the head is the cluster's node with the head role)\n"
+    "  --scenario FILE   the obstacles the node senses\n"
+    "  --state FILE      persistent config (\"flash\": boot_count)\n"
+    "  --stats FILE      counters written at exit\n"
+    "  --epoch-us US, --speedup K   the shared simulation clock\n"
+    "  --key FILE        deployment key: sign and verify messages\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--id", 1}, {"--cluster", 1}, {"--x", 1}, {"--y", 1}, {"--seed", 1}, {"--epoch-us", 1}, {"--speedup", 1}, {"--lcm-url", 1}, {"--scenario", 1}, {"--state", 1}, {"--stats", 1}, {"--key", 1}, {NULL, 0}};
 
 static int parse_long(const char *opt, const char *s, long lo, long hi, long *out)
 {
@@ -89,7 +99,9 @@ int main(int argc, char **argv)
     gadpp_simclock clock;
     const char *url = NULL, *scn_path = NULL, *state = NULL, *stats = NULL, *key_path = NULL;
     char err[512];
-    int have = 0, i, rc;
+    int have = 0, rc, r;
+    const char *a, *val;
+    gadpp_cli cli;
     long v;
     double d;
 
@@ -99,18 +111,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "gadpp-node: %s\n", err);
         return 2;
     }
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-            usage();
-            return 0;
-        }
-        if (!val) {
-            fprintf(stderr, "gadpp-node: %s needs a value\n", a);
-            usage();
-            return 2;
-        }
-        i++;
+    gadpp_cli_begin(&cli, "gadpp-node", help, opts, 0, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &a, &val)) > 0) {
         if (!strcmp(a, "--id")) {
             if (parse_long(a, val, 1, 999, &v)) return 2;
             id.id = (int32_t)v;
@@ -149,17 +151,12 @@ int main(int argc, char **argv)
             stats = val;
         } else if (!strcmp(a, "--key")) {
             key_path = val;
-        } else {
-            fprintf(stderr, "gadpp-node: unknown option %s\n", a);
-            usage();
-            return 2;
         }
     }
-    if (have != 15) {
-        fprintf(stderr, "gadpp-node: --id, --x, --y and --cluster are required\n");
-        usage();
-        return 2;
-    }
+    if (r < 0)
+        return cli.status;
+    if (have != 15)
+        return gadpp_cli_usage(&cli, "--id, --x, --y and --cluster are required");
     if (scn_path) {
         gadpp_scenario s;
         if (gadpp_scenario_load(scn_path, &s, err, sizeof err) < 0) {

@@ -35,6 +35,7 @@
 #include <fw/frame.h>
 #include <fw/wire.h>
 #include <gadpp/auth.h>
+#include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
 #include <gadpp_host/msg_wire.h>
 #include "gadpp_alert_t.h"
@@ -144,52 +145,64 @@ static int mac_is_zero(const uint8_t *msg, size_t len)
 
 static gadpp_auth_key key, other_key;
 
+static const char help[] =
+    "gadpp-fw-uartdump - decodes (or feeds) the Cortex-M4F node's UART frames\n"
+    "usage: gadpp-fw-uartdump FILE [--expect-head] [--expect-appeared N] [--key KEYFILE | --expect-unsigned]\n"
+    "       gadpp-fw-uartdump --feed FIFO [--key KEYFILE --other-key KEYFILE]\n"
+    "  FILE                 the UART0 output of a QEMU run: counts frames by kind, checks\n"
+    "                       the expectations below (exit 1 when one fails)\n"
+    "  --expect-head        the node must have reported as a cluster head\n"
+    "  --expect-appeared N  at least N obstacle-appeared alerts\n"
+    "  --key KEYFILE        frames must carry a valid MAC under this key\n"
+    "  --expect-unsigned    frames must carry no MAC\n"
+    "  --feed FIFO          write the test's input frames to FIFO (a peer's heartbeat, a\n"
+    "                       replay, a bad CRC, ...), signed when --key and --other-key are given\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--feed", 1}, {"--key", 1}, {"--other-key", 1}, {"--expect-head", 0}, {"--expect-appeared", 1}, {"--expect-unsigned", 0}, {NULL, 0}};
+
 int main(int argc, char **argv)
 {
     FILE *f;
-    int c, i, expect_head = 0, expect_unsigned = 0;
-    const char *key_path = NULL, *other_path = NULL;
+    int c, i, r, expect_head = 0, expect_unsigned = 0;
+    const char *key_path = NULL, *other_path = NULL, *feed_path = NULL, *a, *v;
+    gadpp_cli cli;
     long expect_appeared = 0, appeared = 0;
     long reports = 0, heartbeats = 0, head_beats = 0, alerts = 0, snapshots = 0, bad = 0, other = 0;
     long mac_ok = 0, mac_bad = 0, unsigned_frames = 0;
 
-    if (argc >= 3 && !strcmp(argv[1], "--feed")) {
-        for (i = 3; i < argc; i++) {
-            if (!strcmp(argv[i], "--key") && i + 1 < argc)
-                key_path = argv[++i];
-            else if (!strcmp(argv[i], "--other-key") && i + 1 < argc)
-                other_path = argv[++i];
-            else {
-                fprintf(stderr, "gadpp-fw-uartdump: unknown --feed option %s\n", argv[i]);
-                return 2;
-            }
-        }
-        if (!key_path != !other_path) {
-            fprintf(stderr, "gadpp-fw-uartdump: --feed takes both --key and --other-key, or neither\n");
+    gadpp_cli_begin(&cli, "gadpp-fw-uartdump", help, opts, 1, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &a, &v)) > 0) {
+        if (!strcmp(a, "--feed"))
+            feed_path = v;
+        else if (!strcmp(a, "--key"))
+            key_path = v;
+        else if (!strcmp(a, "--other-key"))
+            other_path = v;
+        else if (!strcmp(a, "--expect-head"))
+            expect_head = 1;
+        else if (!strcmp(a, "--expect-unsigned"))
+            expect_unsigned = 1;
+        else if (gadpp_cli_long("gadpp-fw-uartdump", a, v, 0, 1000000, &expect_appeared) < 0)
             return 2;
-        }
+    }
+    if (r < 0)
+        return cli.status;
+    if (feed_path) {
+        if (argc > cli.operand || expect_head || expect_unsigned || expect_appeared)
+            return gadpp_cli_usage(&cli, "--feed takes only --key and --other-key");
+        if (!key_path != !other_path)
+            return gadpp_cli_usage(&cli, "--feed takes both --key and --other-key, or neither");
         if (key_path && (load_key(key_path, &key) || load_key(other_path, &other_key)))
             return 2;
-        return feed(argv[2], key_path ? &key : NULL, key_path ? &other_key : NULL);
+        return feed(feed_path, key_path ? &key : NULL, key_path ? &other_key : NULL);
     }
-    for (i = 2; i < argc; i++) {
-        if (!strcmp(argv[i], "--expect-head"))
-            expect_head = 1;
-        else if (!strcmp(argv[i], "--expect-appeared") && i + 1 < argc)
-            expect_appeared = strtol(argv[++i], NULL, 10);
-        else if (!strcmp(argv[i], "--key") && i + 1 < argc)
-            key_path = argv[++i];
-        else if (!strcmp(argv[i], "--expect-unsigned"))
-            expect_unsigned = 1;
-        else {
-            fprintf(stderr, "gadpp-fw-uartdump: unknown option %s\n", argv[i]);
-            return 2;
-        }
-    }
-    if (argc < 2 || !(f = fopen(argv[1], "rb"))) {
-        fprintf(stderr, "usage: gadpp-fw-uartdump FILE [--expect-head] [--expect-appeared N] "
-                "[--key KEYFILE | --expect-unsigned] (cannot open %s)\n",
-                argc > 1 ? argv[1] : "(none)");
+    if (other_path)
+        return gadpp_cli_usage(&cli, "--other-key goes with --feed");
+    if (argc == cli.operand)
+        return gadpp_cli_usage(&cli, "FILE is required");
+    if (!(f = fopen(argv[cli.operand], "rb"))) {
+        fprintf(stderr, "gadpp-fw-uartdump: cannot open %s\n", argv[cli.operand]);
         return 2;
     }
     if (key_path && expect_unsigned) {

@@ -21,6 +21,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
 #include "keypage.h"
 
@@ -85,28 +86,49 @@ done:
     return rc;
 }
 
+static const char help[] =
+    "gadpp-fw-keypage - writes the sensor node's key page image from a key file\n"
+    "usage: gadpp-fw-keypage --key FILE OUT | --addr\n"
+    "  --key FILE   the gadpp-keygen key file\n"
+    "  OUT          the key page image to write (mode 0600; OUT must not exist), for QEMU's\n"
+    "               -device loader or a flash programmer\n"
+    "  --addr       print the key page's flash address instead\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--key", 1}, {"--addr", 0}, {NULL, 0}};
+
 int main(int argc, char **argv)
 {
     gadpp_auth_key k;
     uint8_t key[GADPP_AUTH_KEY_LEN];
     char err[512];
-    int rc = 1;
+    int rc = 1, r, addr = 0;
+    const char *key_path = NULL, *out = NULL, *a, *v;
+    gadpp_cli cli;
 
-    if (argc == 2 && !strcmp(argv[1], "--addr")) {
+    gadpp_cli_begin(&cli, "gadpp-fw-keypage", help, opts, 1, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &a, &v)) > 0) {
+        if (!strcmp(a, "--key"))
+            key_path = v;
+        else
+            addr = 1;
+    }
+    if (r < 0)
+        return cli.status;
+    if (addr) {
+        if (key_path || argc > cli.operand)
+            return gadpp_cli_usage(&cli, "--addr takes nothing else");
         printf("0x%08lx\n", (unsigned long)FW_M4_KEY_ADDR);
         return 0;
     }
-    if (argc != 4 || strcmp(argv[1], "--key") || argv[3][0] == '-') {
-        fprintf(stderr, "usage: gadpp-fw-keypage --key FILE OUT | --addr\n"
-                        "  writes the sensor node's key page image OUT (mode 0600; OUT must not "
-                        "exist)\n  from the gadpp-keygen key file FILE\n");
-        return 2;
-    }
-    if (gadpp_keyfile_load(argv[2], &k, err, sizeof err) != 0) {
+    if (!key_path || argc == cli.operand)
+        return gadpp_cli_usage(&cli, "needs --key FILE and OUT");
+    out = argv[cli.operand];
+    if (gadpp_keyfile_load(key_path, &k, err, sizeof err) != 0) {
         fprintf(stderr, "gadpp-fw-keypage: %s\n", err);
         return 1;
     }
-    if (read_key(argv[2], &k, key) == 0 && write_page(argv[3], key) == 0)
+    if (read_key(key_path, &k, key) == 0 && write_page(out, key) == 0)
         rc = 0;
     wipe(key, sizeof key);
     wipe(&k, sizeof k);

@@ -57,15 +57,27 @@ void gadpp_cli_begin(gadpp_cli *c, const char *prog, const char *help,
     c->max_operands = max_operands;
     c->argc = argc;
     c->argv = argv;
+    int nl = 0, ns = 0;
+    c->shortopts[ns++] = ':';   /* ':' for a missing value, '?' for the rest */
+    c->shortopts[ns++] = 'h';
     for (n = 0; opts && opts[n].name; n++) {
         /* A table longer than the room is the program's bug, found by the
          * --help test of every binary: the options past it are unknown. */
         if (n >= GADPP_CLI_MAX_OPTS)
             break;
-        c->lo[n].name = opts[n].name + 2;
-        c->lo[n].has_arg = opts[n].has_value ? required_argument : no_argument;
-        c->lo[n].val = KEY_OPT0 + n;
+        if (opts[n].name[1] != '-') {
+            c->shortopts[ns++] = opts[n].name[1];
+            if (opts[n].has_value)
+                c->shortopts[ns++] = ':';
+            continue;
+        }
+        c->lo[nl].name = opts[n].name + 2;
+        c->lo[nl].has_arg = opts[n].has_value ? required_argument : no_argument;
+        c->lo[nl].val = KEY_OPT0 + n;
+        nl++;
     }
+    c->shortopts[ns] = 0;
+    n = nl;
     c->lo[n].name = "help";
     c->lo[n].val = KEY_HELP;
     n++;
@@ -106,7 +118,7 @@ static int stop(gadpp_cli *c, int status)
 int gadpp_cli_next(gadpp_cli *c, const char **name, const char **value)
 {
     char opt[64];
-    int k = getopt_long(c->argc, c->argv, ":h", c->lo, NULL);
+    int k = getopt_long(c->argc, c->argv, c->shortopts, c->lo, NULL);
     *name = *value = NULL;
     if (k == -1) {
         c->operand = optind;
@@ -144,7 +156,15 @@ int gadpp_cli_next(gadpp_cli *c, const char **name, const char **value)
             return stop(c, gadpp_cli_usage(c, "%s takes no value", opt));
         return stop(c, gadpp_cli_usage(c, "unknown option \"%s\"", opt));
     }
-    *name = c->opts[k - KEY_OPT0].name;
+    if (k < KEY_OPT0) {   /* a one-letter option of the table */
+        const gadpp_cli_opt *o;
+        for (o = c->opts; o->name; o++)
+            if (o->name[1] == k && !o->name[2])
+                break;
+        *name = o->name;
+    } else {
+        *name = c->opts[k - KEY_OPT0].name;
+    }
     *value = optarg;
     return 1;
 }

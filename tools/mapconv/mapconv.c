@@ -8,6 +8,7 @@
  * gives a side in metres (the map keeps y_down 1, so it draws the same way
  * up); .tri triangles become polygons, scaled from centimetres to metres.
  */
+#include <gadpp_host/cli.h>
 #include <gadpp_host/map.h>
 
 #include <math.h>
@@ -15,12 +16,18 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void usage(FILE *fp)
-{
-    fputs("usage: gadpp-mapconv [--name NAME] [--cell METRES] IN OUT\n"
-          "  IN: MovingAI .map (type octile) or CTU .tri (centimetres); OUT: native .map\n",
-          fp);
-}
+static const char help[] =
+    "gadpp-mapconv - converts MovingAI, CTU .tri and ROS map_server maps to the native format\n"
+    "usage: gadpp-mapconv [--name NAME] [--cell METRES] IN OUT\n"
+    "  IN            MovingAI .map (type octile), CTU .tri (centimetres) or ROS map_server\n"
+    "                .yaml (with its PGM image; metres)\n"
+    "  OUT           the native .map to write (maps/FORMAT.md)\n"
+    "  --name NAME   the map's name, one word [the input's]\n"
+    "  --cell METRES side of a MovingAI cell [1]\n"
+    "  --help, --version\n"
+    "exit status: 0 written, 1 bad input, 2 bad arguments\n";
+
+static const gadpp_cli_opt opts[] = {{"--name", 1}, {"--cell", 1}, {NULL, 0}};
 
 int main(int argc, char **argv)
 {
@@ -28,38 +35,24 @@ int main(int argc, char **argv)
     double cell = 1.0;
     char err[1024];
     gadpp_map m, grid_as_native;
-    int i, rc = 1;
+    int r, rc = 1;
+    const char *a, *v;
+    gadpp_cli cli;
 
-    for (i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
-            usage(stdout);
-            return 0;
-        } else if (!strcmp(argv[i], "--name") && i + 1 < argc) {
-            name = argv[++i];
-        } else if (!strcmp(argv[i], "--cell") && i + 1 < argc) {
-            char *end;
-            cell = strtod(argv[++i], &end);
-            if (*end || !isfinite(cell) || !(cell > 0)) {
-                fprintf(stderr, "gadpp-mapconv: --cell \"%s\": expected a positive number of metres\n", argv[i]);
-                return 2;
-            }
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            fprintf(stderr, "gadpp-mapconv: unknown option \"%s\"\n", argv[i]);
-            usage(stderr);
-            return 2;
-        } else if (!in) {
-            in = argv[i];
-        } else if (!out) {
-            out = argv[i];
-        } else {
-            usage(stderr);
+    gadpp_cli_begin(&cli, "gadpp-mapconv", help, opts, 2, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &a, &v)) > 0) {
+        if (!strcmp(a, "--name")) {
+            name = v;
+        } else if (gadpp_cli_number("gadpp-mapconv", a, v, 1e-9, 1e9, &cell) < 0) {   /* --cell */
             return 2;
         }
     }
-    if (!in || !out) {
-        usage(stderr);
-        return 2;
-    }
+    if (r < 0)
+        return cli.status;
+    if (argc - cli.operand != 2)
+        return gadpp_cli_usage(&cli, "needs IN and OUT");
+    in = argv[cli.operand];
+    out = argv[cli.operand + 1];
     if (gadpp_map_load(in, &m, err, sizeof err)) {
         fprintf(stderr, "gadpp-mapconv: %s\n", err);
         return 1;

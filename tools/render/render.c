@@ -11,6 +11,7 @@
  * "points" get their own colours, any other point array is drawn grey. A
  * top-level array is one path.
  */
+#include <gadpp_host/cli.h>
 #include <gadpp_host/json.h>
 #include <gadpp_host/map.h>
 #include <gadpp_host/scenario.h>
@@ -21,13 +22,22 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void usage(FILE *fp)
-{
-    fputs("usage: gadpp-render --map FILE [--path RUN.json] [--points \"x,y;x,y;...\"] [--t SECONDS]\n"
-          "                    [--width PX] -o OUT.svg\n"
-          "  FILE: native or MovingAI .map, CTU .tri, or a .scn scenario (drawn at time --t)\n",
-          fp);
-}
+static const char help[] =
+    "gadpp-render - draws a map, a scenario or a plan to SVG\n"
+    "usage: gadpp-render --map FILE [--path RUN.json] [--points \"x,y;x,y;...\"] [--t SECONDS]\n"
+    "                    [--width PX] -o OUT.svg\n"
+    "  --map FILE     native or MovingAI .map, CTU .tri, ROS map_server .yaml, or a .scn\n"
+    "                 scenario (drawn at time --t)\n"
+    "  --path RUN.json  draw the paths of a gadpp-plan --json or a run summary\n"
+    "  --points P     control points to draw, \"x,y;x,y;...\"\n"
+    "  --t SECONDS    scenario time to draw [0]\n"
+    "  --width PX     picture width [900]\n"
+    "  -o OUT.svg     the picture to write\n"
+    "  --help, --version\n"
+    "exit status: 0 written, 1 bad input file, 2 bad arguments\n";
+
+static const gadpp_cli_opt opts[] = {{"--map", 1}, {"--path", 1}, {"--points", 1}, {"-o", 1},
+                                     {"--t", 1}, {"--width", 1}, {NULL, 0}};
 
 /* "x,y;x,y;..." into a new array. Returns the count, or -1 naming the bad pair. */
 static int parse_points_arg(const char *arg, gadpp_map_point **out)
@@ -123,44 +133,35 @@ int main(int argc, char **argv)
     gadpp_json *run = NULL;
     gadpp_map_point *pts = NULL;
     gadpp_svg svg;
-    int npts = 0, is_scn, i, rc = 1;
+    int npts = 0, is_scn, r, rc = 1;
+    const char *a, *v;
+    gadpp_cli cli;
     const char *ext;
 
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int has = i + 1 < argc;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-            usage(stdout);
-            return 0;
-        } else if (!strcmp(a, "--map") && has) {
-            map_path = argv[++i];
-        } else if (!strcmp(a, "--path") && has) {
-            run_path = argv[++i];
-        } else if (!strcmp(a, "--points") && has) {
-            points_arg = argv[++i];
-        } else if (!strcmp(a, "-o") && has) {
-            out = argv[++i];
-        } else if ((!strcmp(a, "--t") || !strcmp(a, "--width")) && has) {
-            char *end;
-            double v = strtod(argv[++i], &end);
-            if (*end || !isfinite(v) || v < 0) {
-                fprintf(stderr, "gadpp-render: %s \"%s\": expected a non-negative number\n", a, argv[i]);
+    gadpp_cli_begin(&cli, "gadpp-render", help, opts, 0, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &a, &v)) > 0) {
+        if (!strcmp(a, "--map")) {
+            map_path = v;
+        } else if (!strcmp(a, "--path")) {
+            run_path = v;
+        } else if (!strcmp(a, "--points")) {
+            points_arg = v;
+        } else if (!strcmp(a, "-o")) {
+            out = v;
+        } else {   /* --t, --width */
+            double x;
+            if (gadpp_cli_number("gadpp-render", a, v, 0, 1e9, &x) < 0)
                 return 2;
-            }
             if (a[2] == 't')
-                t = v;
+                t = x;
             else
-                width = v;
-        } else {
-            fprintf(stderr, "gadpp-render: unknown or incomplete argument \"%s\"\n", a);
-            usage(stderr);
-            return 2;
+                width = x;
         }
     }
-    if (!map_path || !out) {
-        usage(stderr);
-        return 2;
-    }
+    if (r < 0)
+        return cli.status;
+    if (!map_path || !out)
+        return gadpp_cli_usage(&cli, "%s is required", map_path ? "-o OUT.svg" : "--map FILE");
     ext = strrchr(map_path, '.');
     is_scn = ext && !strcmp(ext, ".scn");
     memset(&map, 0, sizeof map);

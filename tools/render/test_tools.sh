@@ -33,7 +33,7 @@ refuse "render: bad map"  "short-rows.map:6: grid row 1" "$BIN/gadpp-render" --m
 printf "{,}" >"$T/bad.json"
 refuse "render: bad json" "bad.json:1:2: member name expected" "$BIN/gadpp-render" --map maps/T_30.map --path "$T/bad.json" -o "$T/x.svg"
 refuse "render: bad points" "is not x,y" "$BIN/gadpp-render" --map maps/T_30.map --points "1,2;oops" -o "$T/x.svg"
-refuse "render: no output" "usage" "$BIN/gadpp-render" --map maps/T_30.map
+refuse "render: no output" "-o OUT.svg is required" "$BIN/gadpp-render" --map maps/T_30.map
 
 check "mapconv MovingAI" "$BIN/gadpp-mapconv" maps/movingai/arena.map "$T/arena.map"
 check "mapconv: header"  grep -qx 'gadpp-map 1' "$T/arena.map"

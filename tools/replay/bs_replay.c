@@ -39,11 +39,22 @@
 /* A plan with curvature above this somewhere counts as a near-cusp. */
 #define REPLAY_CUSP_KAPPA 5.0
 
-static void usage(FILE *f)
-{
-    fprintf(f, "usage: gadpp-bs-replay --scenario FILE --log RUN.lcmlog [--every S] [--from T]\n"
-               "                       [--to T] [--max-curvature K] [--seed N] [--verbose]\n");
-}
+static const char help[] =
+    "gadpp-bs-replay - asks the base station's planner again at every logged robot pose\n"
+    "usage: gadpp-bs-replay --scenario FILE --log RUN.lcmlog [--every S] [--from T]\n"
+    "                       [--to T] [--max-curvature K] [--seed N] [--verbose]\n"
+    "  --scenario FILE     the run's scenario (true obstacles)\n"
+    "  --log RUN.lcmlog    the run's log (lcm-logger)\n"
+    "  --every S           seconds between replayed poses [0.5]\n"
+    "  --from T, --to T    replay only logged times in [T, T] (seconds)\n"
+    "  --max-curvature K   planner curvature limit, 1/m [the base station's]\n"
+    "  --seed N            planner seed [1]\n"
+    "  --verbose           one line per replayed plan\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--scenario", 1}, {"--log", 1}, {"--every", 1}, {"--from", 1},
+                                     {"--to", 1}, {"--max-curvature", 1}, {"--seed", 1},
+                                     {"--verbose", 0}, {NULL, 0}};
 
 /* The scenario's obstacles present at time t, as the world model would
  * report them (true position, velocity and shape). */
@@ -87,26 +98,18 @@ int main(int argc, char **argv)
     double every = 0.5, from = 0, to = 1e12, kmax = 0, seed = 1, next = -INFINITY;
     double ms = 0, ksum = 0, ssum = 0;
     long n = 0, fails = 0, by[4] = {0}, planned = 0, cusps = 0;
-    int verbose = 0, rc = 2;
+    int verbose = 0, rc = 2, r;
+    const char *o, *a;
+    gadpp_cli cli;
     bs_plan_config pc;
     char err[512];
 
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *a = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            usage(stdout);
-            return 0;
-        }
+    gadpp_cli_begin(&cli, "gadpp-bs-replay", help, opts, 0, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &o, &a)) > 0) {
         if (!strcmp(o, "--verbose")) {
             verbose = 1;
             continue;
         }
-        if (!a) {
-            fprintf(stderr, "gadpp-bs-replay: %s needs a value\n", o);
-            usage(stderr);
-            return 2;
-        }
-        i++;
         if (!strcmp(o, "--scenario"))
             scn_path = a;
         else if (!strcmp(o, "--log"))
@@ -126,16 +129,12 @@ int main(int argc, char **argv)
         } else if (!strcmp(o, "--seed")) {
             if (gadpp_cli_number("gadpp-bs-replay", o, a, 0, 4294967295.0, &seed))
                 return 2;
-        } else {
-            fprintf(stderr, "gadpp-bs-replay: unknown option %s\n", o);
-            usage(stderr);
-            return 2;
         }
     }
+    if (r < 0)
+        return cli.status;
     if (!scn_path || !log_path) {
-        fprintf(stderr, "gadpp-bs-replay: --scenario and --log are required\n");
-        usage(stderr);
-        return 2;
+        return gadpp_cli_usage(&cli, "--scenario and --log are required");
     }
     if (gadpp_scenario_load(scn_path, &scn, err, sizeof err) != 0) {
         fprintf(stderr, "gadpp-bs-replay: %s\n", err);

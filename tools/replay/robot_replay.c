@@ -51,11 +51,19 @@ typedef struct replay_path {
 
 static const char *const hazard_name[] = { "none", "static", "moving", "escape", "backoff" };
 
-static void usage(FILE *f)
-{
-    fprintf(f, "usage: gadpp-robot-replay --scenario FILE --log RUN.lcmlog [--from T --to T]\n"
-               "                          [--path-timeout S] [--key FILE]\n");
-}
+static const char help[] =
+    "gadpp-robot-replay - drives the robot again by the paths of a logged run\n"
+    "usage: gadpp-robot-replay --scenario FILE --log RUN.lcmlog [--from T --to T]\n"
+    "                          [--path-timeout S] [--key FILE]\n"
+    "  --scenario FILE     the run's scenario\n"
+    "  --log RUN.lcmlog    the run's log (lcm-logger)\n"
+    "  --from T, --to T    print what the safety rule did between these times (seconds)\n"
+    "  --path-timeout S    the robot's stale-path timeout [the robot's]\n"
+    "  --key FILE          deployment key: verify the logged paths' MACs\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--scenario", 1}, {"--log", 1}, {"--key", 1}, {"--from", 1},
+                                     {"--to", 1}, {"--path-timeout", 1}, {NULL, 0}};
 
 static int by_time(const void *a, const void *b)
 {
@@ -120,21 +128,13 @@ int main(int argc, char **argv)
     replay_path *ps = NULL;
     robot_sim_options o;
     long bad = 0;
-    int np, next = 0, rc = 2;
+    int np, next = 0, rc = 2, r;
+    const char *op, *a;
+    gadpp_cli cli;
     char err[512];
 
-    for (int i = 1; i < argc; i++) {
-        const char *op = argv[i], *a = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(op, "--help") || !strcmp(op, "-h")) {
-            usage(stdout);
-            return 0;
-        }
-        if (!a) {
-            fprintf(stderr, "gadpp-robot-replay: %s needs a value\n", op);
-            usage(stderr);
-            return 2;
-        }
-        i++;
+    gadpp_cli_begin(&cli, "gadpp-robot-replay", help, opts, 0, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &op, &a)) > 0) {
         if (!strcmp(op, "--scenario"))
             scn_path = a;
         else if (!strcmp(op, "--log"))
@@ -150,16 +150,12 @@ int main(int argc, char **argv)
         } else if (!strcmp(op, "--path-timeout")) {
             if (gadpp_cli_number("gadpp-robot-replay", op, a, 0, 1e6, &timeout))
                 return 2;
-        } else {
-            fprintf(stderr, "gadpp-robot-replay: unknown option %s\n", op);
-            usage(stderr);
-            return 2;
         }
     }
+    if (r < 0)
+        return cli.status;
     if (!scn_path || !log_path) {
-        fprintf(stderr, "gadpp-robot-replay: --scenario and --log are required\n");
-        usage(stderr);
-        return 2;
+        return gadpp_cli_usage(&cli, "--scenario and --log are required");
     }
     if ((from < 0) != (to < 0) || (from >= 0 && to < from)) {
         fprintf(stderr, "gadpp-robot-replay: --from and --to go together, from <= to\n");

@@ -14,8 +14,8 @@
 extern "C" {
 #endif
 
-/// One long option of a program: its name with the dashes ("--map") and
-/// whether it takes a value.
+/// One option of a program: its name with the dashes ("--map", or a
+/// one-letter "-o") and whether it takes a value.
 typedef struct gadpp_cli_opt {
     const char *name;
     int has_value;      ///< 1: "--name VALUE" or "--name=VALUE"; 0: a flag
@@ -41,6 +41,7 @@ typedef struct gadpp_cli {
     int operand;                    ///< after 0: argv[operand..argc) are the operands
     const gadpp_cli_opt *opts;
     struct option lo[GADPP_CLI_MAX_OPTS + 3];
+    char shortopts[2 * GADPP_CLI_MAX_OPTS + 4];
 } gadpp_cli;
 
 /// Prepares a parse of argv for program `prog` with the options opts[]
