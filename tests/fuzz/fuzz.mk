@@ -106,7 +106,7 @@ FUZZ_STEPS += fuzz-msgs
 # channel of a live run (tests/sim/reliability_inject.sh).
 INJECT_BIN := $(BIN)/gadpp-inject
 $(BUILD)/host/tests/fuzz/inject.o: | $(MSGS_STAMP)
-$(INJECT_BIN): $(BUILD)/host/tests/fuzz/inject.o $(LIB_HOST) $(MSGS_LIB)
+$(INJECT_BIN): $(BUILD)/host/tests/fuzz/inject.o $(HOSTLIB) $(LIB_HOST) $(MSGS_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ $(LCM_LIBS) -lm
 ALL_TARGETS += $(INJECT_BIN)

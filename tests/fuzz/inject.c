@@ -31,6 +31,7 @@
 #include <time.h>
 
 #include <gadpp/auth.h>
+#include <gadpp_host/cli.h>
 #include <gadpp_host/channels.h>
 
 #include "gadpp_alert_t.h"
@@ -255,12 +256,19 @@ static void init_chan(channel *c, const char *name, int64_t hash, int replay)
     c->replay = replay;
 }
 
-static void usage(void)
-{
-    fprintf(stderr, "usage: gadpp-inject [--lcm-url URL] [--duration S] [--rate HZ] [--seed N]\n"
-                    "                    [--replay-age S] [--spoof CH,CH,...] [--summary FILE]\n");
-    exit(2);
-}
+static const char help[] =
+    "gadpp-inject - sends malformed, truncated, replayed and spoofed messages (test actor)\n"
+    "usage: gadpp-inject [--lcm-url URL] [--duration S] [--rate HZ] [--seed N]\n"
+    "                    [--replay-age S] [--spoof CH,CH,...] [--summary FILE]\n"
+    "  --duration S      how long to send [10]\n"
+    "  --rate HZ         messages per second, <= 1000 [20]\n"
+    "  --replay-age S    replay messages heard this long ago [1]\n"
+    "  --spoof CH,...    channels to spoof [GADPP_ALERT,GADPP_PATH]\n"
+    "  --summary FILE    what was sent and heard\n"
+    "  --help, --version\n"
+    "exit status: 0, or 2 on bad usage\n";
+
+static const gadpp_cli_opt opts[] = {{"--lcm-url", 1}, {"--summary", 1}, {"--spoof", 1}, {"--duration", 1}, {"--rate", 1}, {"--replay-age", 1}, {"--seed", 1}, {NULL, 0}};
 
 int main(int argc, char **argv)
 {
@@ -268,26 +276,23 @@ int main(int argc, char **argv)
     double duration = 10, rate = 20, replay_age = 1, t0, next;
     lcm_t *lcm;
     FILE *f;
-    int i, ch = 0;
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        char *end = NULL;
-        if (!v)
-            usage();
+    int i, r, ch = 0;
+    const char *a, *v;
+    gadpp_cli cli;
+    gadpp_cli_begin(&cli, "gadpp-inject", help, opts, 0, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &a, &v)) > 0) {
+        double x;
         if (!strcmp(a, "--lcm-url")) url = v;
         else if (!strcmp(a, "--summary")) summary = v;
         else if (!strcmp(a, "--spoof")) spoof = v;
-        else if (!strcmp(a, "--duration")) duration = strtod(v, &end);
-        else if (!strcmp(a, "--rate")) rate = strtod(v, &end);
-        else if (!strcmp(a, "--replay-age")) replay_age = strtod(v, &end);
-        else if (!strcmp(a, "--seed")) rng_state ^= strtoull(v, &end, 10) * 0x9E3779B97F4A7C15ull;
-        else usage();
-        if (end && *end) {
-            fprintf(stderr, "gadpp-inject: %s '%s': not a number\n", a, v);
-            return 2;
-        }
-        i++;
+        else if (gadpp_cli_number("gadpp-inject", a, v, 0, 1e18, &x) < 0) return 2;
+        else if (!strcmp(a, "--duration")) duration = x;
+        else if (!strcmp(a, "--rate")) rate = x;
+        else if (!strcmp(a, "--replay-age")) replay_age = x;
+        else rng_state ^= (uint64_t)x * 0x9E3779B97F4A7C15ull;   /* --seed */
     }
+    if (r < 0)
+        return cli.status;
     if (!(duration > 0) || !(rate > 0) || rate > 1000 || !(replay_age >= 0)) {
         fprintf(stderr, "gadpp-inject: --duration and --rate must be positive (rate <= 1000)\n");
         return 2;

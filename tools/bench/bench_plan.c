@@ -20,6 +20,7 @@
 #include <gadpp/metrics.h>
 #include <gadpp/planner.h>
 #include <gadpp/rng.h>
+#include <gadpp_host/cli.h>
 #include <gadpp_host/baseline.h>
 #include <gadpp_host/map.h>
 #include <gadpp_host/svg.h>
@@ -1199,44 +1200,36 @@ static long arg_long(const char *opt, const char *v, long lo, long hi)
     return x;
 }
 
+static const char help[] =
+    PROG " - planning benchmarks: the paper's tables, MovingAI, scaling, replanning\n"
+    "usage: " PROG " maps|movingai|scaling|replan --out DIR [options] [MAP...]\n"
+    "  maps:     [--radius R (0.3)] [--seeds N (10)] MAP...\n"
+    "  movingai: [--every K (50)] [--seed S (1)] MAP... (each with MAP.scen)\n"
+    "  scaling:  [--seeds N (3)]\n"
+    "  replan:   [--map FILE (maps/scenarios/field-100.map)] [--trials N (60)]\n"
+    "  --out DIR   where the tables (and raw results) go\n"
+    "  --help, --version\n";
+
 int main(int argc, char **argv)
 {
     const char *part, *out = NULL, *map = "maps/scenarios/field-100.map";
     double radius = 0.3;
-    int seeds = 10, every = 50, trials = 60, i, nfiles = 0;
+    int seeds = 0, every = 50, trials = 60, i, nfiles = 0;
     unsigned seed = 1;
     char *files[MAX_MAPS];
 
-    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
-        fputs("usage: " PROG " maps|movingai|scaling|replan --out DIR [options] [MAP...]\n"
-              "  maps:     [--radius R (0.3)] [--seeds N (10)] MAP...\n"
-              "  movingai: [--every K (50)] [--seed S (1)] MAP... (each with MAP.scen)\n"
-              "  scaling:  [--seeds N (3)]\n"
-              "  replan:   [--map FILE (maps/scenarios/field-100.map)] [--trials N (60)]\n",
-              argc < 2 ? stderr : stdout);
-        return argc < 2 ? 2 : 0;
-    }
-    part = argv[1];
-    if (!strcmp(part, "scaling"))
-        seeds = 3;
-    for (i = 2; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (a[0] != '-') {
-            if (nfiles == MAX_MAPS)
-                die("at most %d map files", MAX_MAPS);
-            files[nfiles++] = argv[i];
-            continue;
-        }
-        if (!v)
-            die("%s needs a value", a);
-        i++;
+    static const gadpp_cli_opt opts[] = {{"--out", 1}, {"--radius", 1}, {"--seeds", 1}, {"--seed", 1},
+                                         {"--every", 1}, {"--trials", 1}, {"--map", 1}, {NULL, 0}};
+    const char *a, *v;
+    gadpp_cli cli;
+    int r;
+    gadpp_cli_begin(&cli, PROG, help, opts, MAX_MAPS + 1, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &a, &v)) > 0) {
         if (!strcmp(a, "--out"))
             out = v;
         else if (!strcmp(a, "--radius")) {
-            char *end;
-            radius = strtod(v, &end);
-            if (end == v || *end || !isfinite(radius) || radius < 0)
-                die("--radius \"%s\": expected a number >= 0", v);
+            if (gadpp_cli_number(PROG, a, v, 0, 1e6, &radius) < 0)
+                return 2;
         } else if (!strcmp(a, "--seeds"))
             seeds = (int)arg_long(a, v, 1, 1000);
         else if (!strcmp(a, "--seed"))
@@ -1245,11 +1238,18 @@ int main(int argc, char **argv)
             every = (int)arg_long(a, v, 1, 1000000);
         else if (!strcmp(a, "--trials"))
             trials = (int)arg_long(a, v, 1, 100000);
-        else if (!strcmp(a, "--map"))
-            map = v;
         else
-            die("unknown option \"%s\"", a);
+            map = v;
     }
+    if (r < 0)
+        return cli.status;
+    if (argc == cli.operand)
+        return gadpp_cli_usage(&cli, "needs a part: maps, movingai, scaling or replan");
+    part = argv[cli.operand];
+    for (i = cli.operand + 1; i < argc; i++)
+        files[nfiles++] = argv[i];
+    if (!seeds)   /* not given: 3 for scaling, 10 for the rest */
+        seeds = strcmp(part, "scaling") ? 10 : 3;
     if (!out)
         die("--out DIR is required");
     if (!strcmp(part, "maps")) {

@@ -323,6 +323,31 @@ static int parse_num(const char *opt, const char *v, double *out)
     return 0;
 }
 
+/* "X,Y": two finite numbers and nothing else. Returns 0 or -1. */
+static int parse_xy(const char *s, double *x, double *y)
+{
+    char *end;
+    *x = strtod(s, &end);
+    if (end == s || *end != ',' || !isfinite(*x))
+        return -1;
+    s = end + 1;
+    *y = strtod(s, &end);
+    return end == s || *end || !isfinite(*y) ? -1 : 0;
+}
+
+static const char help[] =
+    "gadpp-alert-script - plays a script of alerts and robot states to the base station (test actor)\n"
+    "usage: gadpp-alert-script --script FILE --goal X,Y [--radius R] [--scenario FILE]\n"
+    "                          [--lcm-url URL] [--tail S]\n"
+    "  --script FILE    the script (tools/bs-script/script.h)\n"
+    "  --goal X,Y       the robot's goal\n"
+    "  --radius R       robot radius, metres\n"
+    "  --scenario FILE  send heartbeats for the scenario's cluster heads\n"
+    "  --tail S         keep running S seconds after the script\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--script", 1}, {"--scenario", 1}, {"--lcm-url", 1}, {"--tail", 1}, {"--radius", 1}, {"--goal", 1}, {NULL, 0}};
+
 int main(int argc, char **argv)
 {
     const char *script_path = NULL, *url = GADPP_LCM_URL_DEFAULT, *scn_path = NULL;
@@ -333,17 +358,14 @@ int main(int argc, char **argv)
     gadpp_simclock clock;
     lcm_t *lcm;
     char err[512];
-    int next = 0;
+    int next = 0, pr;
+    const char *a, *v;
+    gadpp_cli cli;
     int64_t next_tick = 0;
     lcm_subscription_t *sub;
 
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!v) {
-            fprintf(stderr, "gadpp-alert-script: %s needs a value\n", a);
-            return 2;
-        }
-        i++;
+    gadpp_cli_begin(&cli, "gadpp-alert-script", help, opts, 0, argc, argv);
+    while ((pr = gadpp_cli_next(&cli, &a, &v)) > 0) {
         if (!strcmp(a, "--script"))
             script_path = v;
         else if (!strcmp(a, "--scenario"))
@@ -357,21 +379,16 @@ int main(int argc, char **argv)
             if (parse_num(a, v, &radius))
                 return 2;
         } else if (!strcmp(a, "--goal")) {
-            if (sscanf(v, "%lf,%lf", &goal_x, &goal_y) != 2) {
-                fprintf(stderr, "gadpp-alert-script: --goal X,Y\n");
+            if (parse_xy(v, &goal_x, &goal_y) < 0) {
+                fprintf(stderr, "gadpp-alert-script: --goal \"%s\": expected X,Y\n", v);
                 return 2;
             }
-        } else {
-            fprintf(stderr, "usage: gadpp-alert-script --script FILE --goal X,Y [--radius R] "
-                            "[--scenario FILE] [--lcm-url URL] [--tail S]\n");
-            return 2;
         }
     }
-    if (!script_path || isnan(goal_x)) {
-        fprintf(stderr, "usage: gadpp-alert-script --script FILE --goal X,Y [--radius R] "
-                        "[--lcm-url URL] [--tail S]\n");
-        return 2;
-    }
+    if (pr < 0)
+        return cli.status;
+    if (!script_path || isnan(goal_x))
+        return gadpp_cli_usage(&cli, "--script FILE and --goal X,Y are required");
     if (bs_script_load(script_path, &sc, err, sizeof err)) {
         fprintf(stderr, "gadpp-alert-script: %s\n", err);
         return 1;

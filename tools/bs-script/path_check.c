@@ -246,6 +246,23 @@ static void on_path_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
     gadpp_path_t_decode_cleanup(&p);
 }
 
+static const char help[] =
+    "gadpp-path-check - checks the base station's paths against a script's obstacles (test actor)\n"
+    "usage: gadpp-path-check --script FILE --map FILE --goal X,Y [--radius R]\n"
+    "         [--lcm-url URL] [--duration S] [--out JSON] [--min-paths N]\n"
+    "         [--resolution M] [--expect-based SENDER:SEQ]...\n"
+    "  --script FILE    the alert script the base station was sent\n"
+    "  --map FILE       the static map\n"
+    "  --goal X,Y       the robot's goal; --radius R its radius, > 0 [0.3]\n"
+    "  --duration S     how long to listen, > 0 [30]\n"
+    "  --out JSON       the paths heard and their checks\n"
+    "  --min-paths N    fail with fewer paths [1]\n"
+    "  --resolution M   grid cell for the checks [the map's]\n"
+    "  --expect-based SENDER:SEQ   a path must be based on this alert (repeatable)\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--script", 1}, {"--map", 1}, {"--lcm-url", 1}, {"--out", 1}, {"--radius", 1}, {"--duration", 1}, {"--resolution", 1}, {"--min-paths", 1}, {"--goal", 1}, {"--expect-based", 1}, {NULL, 0}};
+
 int main(int argc, char **argv)
 {
     static checker c;
@@ -257,14 +274,16 @@ int main(int argc, char **argv)
     lcm_t *lcm;
     lcm_subscription_t *sub;
     int64_t t_end;
-    int rc = 0;
+    int rc = 0, r;
+    const char *a, *v;
+    gadpp_cli cli;
 
     c.goal_x = c.goal_y = NAN;
     c.radius = 0.3;
     c.last_plan_id = -1;
     c.last_boot = -1;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        const char *a = argv[i], *v = argv[i + 1];
+    gadpp_cli_begin(&cli, "gadpp-path-check", help, opts, 0, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &a, &v)) > 0) {
         if (!strcmp(a, "--script"))
             script = v;
         else if (!strcmp(a, "--map"))
@@ -273,14 +292,19 @@ int main(int argc, char **argv)
             url = v;
         else if (!strcmp(a, "--out"))
             out = v;
-        else if (!strcmp(a, "--radius"))
-            c.radius = atof(v);
-        else if (!strcmp(a, "--duration"))
-            duration = atof(v);
-        else if (!strcmp(a, "--resolution"))
-            resolution = atof(v);
-        else if (!strcmp(a, "--min-paths"))
-            min_paths = atol(v);
+        else if (!strcmp(a, "--radius")) {
+            if (gadpp_cli_number("gadpp-path-check", a, v, 1e-6, 1e3, &c.radius) < 0)
+                return 2;
+        } else if (!strcmp(a, "--duration")) {
+            if (gadpp_cli_number("gadpp-path-check", a, v, 1e-6, 1e6, &duration) < 0)
+                return 2;
+        } else if (!strcmp(a, "--resolution")) {
+            if (gadpp_cli_number("gadpp-path-check", a, v, 0, 1e3, &resolution) < 0)
+                return 2;
+        } else if (!strcmp(a, "--min-paths")) {
+            if (gadpp_cli_long("gadpp-path-check", a, v, 0, 1000000, &min_paths) < 0)
+                return 2;
+        }
         else if (!strcmp(a, "--goal")) {
             if (sscanf(v, "%lf,%lf", &c.goal_x, &c.goal_y) != 2)
                 goto usage;
@@ -291,9 +315,12 @@ int main(int argc, char **argv)
                 goto usage;
             c.expect_sender[c.n_expect] = (int32_t)s;
             c.expect_seq[c.n_expect++] = q;
-        } else
-            goto usage;
+        } else if (!strcmp(a, "--expect-based")) {
+            return gadpp_cli_usage(&cli, "--expect-based: at most %d", MAX_EXPECT);
+        }
     }
+    if (r < 0)
+        return cli.status;
     if (!script || !map_path || isnan(c.goal_x) || !(c.radius > 0) || !(duration > 0))
         goto usage;
     if (bs_script_load(script, &c.sc, err, sizeof err) || gadpp_map_load(map_path, &c.map, err, sizeof err)) {
@@ -368,8 +395,6 @@ int main(int argc, char **argv)
     bs_script_free(&c.sc);
     return rc;
 usage:
-    fprintf(stderr, "usage: gadpp-path-check --script FILE --map FILE --goal X,Y [--radius R]\n"
-                    "         [--lcm-url URL] [--duration S] [--out JSON] [--min-paths N]\n"
-                    "         [--resolution M] [--expect-based SENDER:SEQ]...\n");
-    return 2;
+    return gadpp_cli_usage(&cli, "--script, --map and --goal are required; --goal X,Y and "
+                                 "--expect-based SENDER:SEQ");
 }

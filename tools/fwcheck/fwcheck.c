@@ -40,6 +40,7 @@
 #include <sys/types.h>
 
 #include <lcm/lcm.h>
+#include <gadpp_host/cli.h>
 #include <gadpp_host/channels.h>
 #include <gadpp_host/cli.h>
 #include <gadpp_host/msg_wire.h>
@@ -263,6 +264,22 @@ static track_map *map_of(int c, int id, double t, double x, double y, int need_p
     return &maps[n_maps++];
 }
 
+static const char help[] =
+    "gadpp-fw-check - checks the sensor field's alerts against the ground truth (test actor)\n"
+    "usage: gadpp-fw-check --scenario FILE [--duration S] [--lcm-url URL]\n"
+    "                      [--pidfile F --kill-cluster C --kill-at T] [--report FILE]\n"
+    "                      [--latency-bound-ms MS] [--warmup S]\n"
+    "  --scenario FILE       the field's scenario\n"
+    "  --duration S          how long to listen [the scenario's]\n"
+    "  --pidfile F, --kill-cluster C, --kill-at T   kill -9 cluster C's head (from gadpp-field's\n"
+    "                        pidfile) at time T and check the cluster elects a new one\n"
+    "  --report FILE         the checks and latencies, JSON\n"
+    "  --latency-bound-ms MS  an alert must follow the truth within MS [1000]\n"
+    "  --warmup S            seconds before checks start [1.2]\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--scenario", 1}, {"--lcm-url", 1}, {"--pidfile", 1}, {"--report", 1}, {"--duration", 1}, {"--kill-at", 1}, {"--kill-cluster", 1}, {"--latency-bound-ms", 1}, {"--warmup", 1}, {NULL, 0}};
+
 typedef struct lc_event {
     int kind;       /* 0 up (APPEARED), 3 up (REAPPEARED), 2 down */
     double t;
@@ -282,35 +299,32 @@ int main(int argc, char **argv)
     double sense_p, hb_p, lost_to, hb_to, t_kill = -1, t_first_new = -1, snap_p = 2.0;
     int killed_id = -1, new_head = -1;
     long long killed_term = -1;
+    const char *o, *v;
+    gadpp_cli cli;
+    int r;
 
-    for (i = 1; i < argc; i++) {
-        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        char *end;
-        if (!v) {
-            fprintf(stderr, "gadpp-fw-check: %s needs a value\n", o);
-            return 2;
-        }
-        i++;
+    gadpp_cli_begin(&cli, "gadpp-fw-check", help, opts, 0, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &o, &v)) > 0) {
+        double x = 0;
         if (!strcmp(o, "--scenario")) scn = v;
         else if (!strcmp(o, "--lcm-url")) url = v;
         else if (!strcmp(o, "--pidfile")) pidfile = v;
         else if (!strcmp(o, "--report")) report = v;
-        else if (!strcmp(o, "--duration")) duration = strtod(v, &end);
-        else if (!strcmp(o, "--kill-at")) kill_at = strtod(v, &end);
-        else if (!strcmp(o, "--kill-cluster")) kill_cluster = atoi(v);
-        else if (!strcmp(o, "--latency-bound-ms")) lat_bound = strtod(v, &end) / 1000.0;
-        else if (!strcmp(o, "--warmup")) warmup = strtod(v, &end);
-        else {
-            fprintf(stderr, "gadpp-fw-check: unknown option %s\n", o);
-            return 2;
+        else if (gadpp_cli_number("gadpp-fw-check", o, v, 0, 1e7, &x) < 0) return 2;
+        else if (!strcmp(o, "--duration")) duration = x;
+        else if (!strcmp(o, "--kill-at")) kill_at = x;
+        else if (!strcmp(o, "--kill-cluster")) {
+            if (x != (int)x || x >= MAX_CLUSTERS)
+                return gadpp_cli_usage(&cli, "--kill-cluster \"%s\": a cluster id 0..%d", v, MAX_CLUSTERS - 1);
+            kill_cluster = (int)x;
         }
+        else if (!strcmp(o, "--latency-bound-ms")) lat_bound = x / 1000.0;
+        else warmup = x;   /* --warmup */
     }
-    if (!scn || (kill_at >= 0 && (!pidfile || kill_cluster < 0 || kill_cluster >= MAX_CLUSTERS))) {
-        fprintf(stderr, "usage: gadpp-fw-check --scenario FILE [--duration S] [--lcm-url URL] "
-                        "[--pidfile F --kill-cluster C --kill-at T] [--report FILE] "
-                        "[--latency-bound-ms MS] [--warmup S]\n");
-        return 2;
-    }
+    if (r < 0)
+        return cli.status;
+    if (!scn || (kill_at >= 0 && (!pidfile || kill_cluster < 0 || kill_cluster >= MAX_CLUSTERS)))
+        return gadpp_cli_usage(&cli, "--scenario is required; --kill-at needs --pidfile and --kill-cluster");
     if (gadpp_simclock_from_env(&clk, err, sizeof err) < 0 ||
         gadpp_scenario_load(scn, &scen, err, sizeof err) < 0) {
         fprintf(stderr, "gadpp-fw-check: %s\n", err);

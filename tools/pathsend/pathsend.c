@@ -28,6 +28,7 @@
 
 #include <lcm/lcm.h>
 
+#include <gadpp_host/cli.h>
 #include <gadpp_host/channels.h>
 #include <gadpp_host/msg_wire.h>
 #include <gadpp_host/simclock.h>
@@ -219,26 +220,38 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user)
     gadpp_robot_state_t_decode_cleanup(&m);
 }
 
+static const char help[] =
+    "gadpp-path-send - publishes one GADPP_PATH message (test actor)\n"
+    "usage: gadpp-path-send (--points FILE | --line \"X,Y ...\") --plan-id N [--seq S] [--boot-id B]\n"
+    "                       [--sender ID] [--ctrl-only DEGREE]\n"
+    "                       [--wait-state S [--after-sim T] [--from-robot]] [--lcm-url URL]\n"
+    "  --points FILE     the path's points, one \"X Y\" per line\n"
+    "  --line \"X,Y ...\"  the points on the command line\n"
+    "  --plan-id N, --seq S, --boot-id B, --sender ID   the message's header\n"
+    "  --ctrl-only DEGREE  send the points as control points of this degree\n"
+    "  --wait-state S    wait up to S seconds for a GADPP_ROBOT_STATE first; --after-sim T\n"
+    "                    until its time passes T; --from-robot: start at its position\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--points", 1}, {"--line", 1}, {"--lcm-url", 1}, {"--plan-id", 1}, {"--seq", 1}, {"--boot-id", 1}, {"--sender", 1}, {"--ctrl-only", 1}, {"--wait-state", 1}, {"--after-sim", 1}, {"--from-robot", 0}, {NULL, 0}};
+
 int main(int argc, char **argv)
 {
     const char *points = NULL, *line = NULL, *url = NULL;
     long long plan = -1, seq = -1, boot = 1, sender = GADPP_SENDER_BASESTATION, deg = 0;
     double wait_s = 0, after = -1;
-    int i, n, from_robot = 0;
+    int i, n, r, from_robot = 0;
+    const char *o, *v;
+    gadpp_cli cli;
     lcm_t *lcm;
     gadpp_path_t m;
 
-    for (i = 1; i < argc; i++) {
-        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+    gadpp_cli_begin(&cli, "gadpp-path-send", help, opts, 0, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &o, &v)) > 0) {
         if (!strcmp(o, "--from-robot")) {
             from_robot = 1;
             continue;
         }
-        if (!v) {
-            fprintf(stderr, "gadpp-path-send: %s needs a value\n", o);
-            return 2;
-        }
-        i++;
         if (!strcmp(o, "--points"))
             points = v;
         else if (!strcmp(o, "--line"))
@@ -261,21 +274,17 @@ int main(int argc, char **argv)
             if (parse_int64(o, v, &deg) < 0 || deg < 1)
                 return 2;
         } else if (!strcmp(o, "--wait-state")) {
-            wait_s = atof(v);
+            if (gadpp_cli_number("gadpp-path-send", o, v, 0, 1e6, &wait_s) < 0)
+                return 2;
         } else if (!strcmp(o, "--after-sim")) {
-            after = atof(v);
-        } else {
-            fprintf(stderr, "gadpp-path-send: unknown option %s\n", o);
-            return 2;
+            if (gadpp_cli_number("gadpp-path-send", o, v, 0, 1e9, &after) < 0)
+                return 2;
         }
     }
-    if ((!points) == (!line) || plan < 0) {
-        fprintf(stderr, "usage: gadpp-path-send (--points FILE | --line \"X,Y ...\") --plan-id N "
-                        "[--seq S] [--boot-id B] [--sender ID] [--ctrl-only DEGREE]\n"
-                        "                       [--wait-state S [--after-sim T] [--from-robot]] "
-                        "[--lcm-url URL]\n");
-        return 2;
-    }
+    if (r < 0)
+        return cli.status;
+    if ((!points) == (!line) || plan < 0)
+        return gadpp_cli_usage(&cli, "give --points or --line, and --plan-id");
     n = points ? read_points(points) : parse_line(line);
     if (n < 0)
         return 2;

@@ -19,6 +19,7 @@
 
 #include <lcm/eventlog.h>
 
+#include <gadpp_host/cli.h>
 #include <gadpp_host/channels.h>
 
 #include "faultlog.h"
@@ -62,6 +63,17 @@ static int num(const char *opt, const char *v, double *out)
     return 0;
 }
 
+static const char help[] =
+    "gadpp-faultcheck - judges a fault run's log: detection and recovery times (test actor)\n"
+    "usage: gadpp-faultcheck --log FILE --fault-at T [--recover-at T2] [--cluster C]\n"
+    "  --log FILE        the run's log\n"
+    "  --fault-at T      when the fault began, seconds (>= 0)\n"
+    "  --recover-at T2   when it ended\n"
+    "  --cluster C       the cluster whose head was killed\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--log", 1}, {"--fault-at", 1}, {"--recover-at", 1}, {"--cluster", 1}, {NULL, 0}};
+
 int main(int argc, char **argv)
 {
     const char *log = NULL;
@@ -71,23 +83,22 @@ int main(int argc, char **argv)
     sv_run run;
     soak_side s;
     char err[300];
-    int i, rc = 2;
+    int rc = 2, pr;
+    const char *a, *v;
+    gadpp_cli cli;
 
-    for (i = 1; i < argc; i += 2) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+    gadpp_cli_begin(&cli, "gadpp-faultcheck", help, opts, 0, argc, argv);
+    while ((pr = gadpp_cli_next(&cli, &a, &v)) > 0) {
         int r = 0;
-        if (!strcmp(a, "--log") && v) log = v;
+        if (!strcmp(a, "--log")) log = v;
         else if (!strcmp(a, "--fault-at")) r = num(a, v, &q.fault_at);
         else if (!strcmp(a, "--recover-at")) r = num(a, v, &q.recover_at);
-        else if (!strcmp(a, "--cluster")) r = num(a, v, &cl);
-        else {
-            fprintf(stderr, "usage: gadpp-faultcheck --log FILE --fault-at T [--recover-at T2]"
-                            " [--cluster C]\n");
-            return 2;
-        }
+        else r = num(a, v, &cl);   /* --cluster */
         if (r)
             return 2;
     }
+    if (pr < 0)
+        return cli.status;
     q.cluster = (int)cl;
     if (!log || q.fault_at < 0) {
         fprintf(stderr, "gadpp-faultcheck: --log FILE and --fault-at T (>= 0) are required\n");

@@ -185,11 +185,18 @@ static int parse_num(const char *opt, const char *v, double lo, double hi, doubl
     return 0;
 }
 
-static void usage(void)
-{
-    fprintf(stderr, "usage: gadpp-netem [--queue N] [--loss P] [--delay MS] [--jitter MS]\n"
-                    "                   [--duplicate P] [--seed S]   (P in [0, 1])\n");
-}
+static const char help[] =
+    "gadpp-netem - loses, delays and duplicates datagrams of an NFQUEUE (netem substitute)\n"
+    "usage: gadpp-netem [--queue N] [--loss P] [--delay MS] [--jitter MS]\n"
+    "                   [--duplicate P] [--seed S]   (P in [0, 1])\n"
+    "  --queue N       the NFQUEUE number [0]\n"
+    "  --loss P        drop probability\n"
+    "  --duplicate P   duplication probability\n"
+    "  --delay MS, --jitter MS   delay and its spread, milliseconds\n"
+    "  --seed S        random seed [1]\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--queue", 1}, {"--loss", 1}, {"--duplicate", 1}, {"--delay", 1}, {"--jitter", 1}, {"--seed", 1}, {NULL, 0}};
 
 int main(int argc, char **argv)
 {
@@ -199,29 +206,24 @@ int main(int argc, char **argv)
     struct nfq_handle *h = NULL;
     char err[200];
     static char buf[65536 + 4096] __attribute__((aligned));
-    int i, fd, rc = 1, one = 1, mark = NETEM_MARK;
+    int fd, rc = 1, one = 1, mark = NETEM_MARK, pr;
+    const char *a, *v;
+    gadpp_cli cli;
 
-    for (i = 1; i < argc; i += 2) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+    gadpp_cli_begin(&cli, "gadpp-netem", help, opts, 0, argc, argv);
+    while ((pr = gadpp_cli_next(&cli, &a, &v)) > 0) {
         int r;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-            usage();
-            return 0;
-        }
         if (!strcmp(a, "--queue")) r = parse_num(a, v, 0, 65535, &queue);
         else if (!strcmp(a, "--loss")) r = parse_num(a, v, 0, 1, &cfg.loss);
         else if (!strcmp(a, "--duplicate")) r = parse_num(a, v, 0, 1, &cfg.duplicate);
         else if (!strcmp(a, "--delay")) r = parse_num(a, v, 0, 10000, &cfg.delay_ms);
         else if (!strcmp(a, "--jitter")) r = parse_num(a, v, 0, 10000, &cfg.jitter_ms);
-        else if (!strcmp(a, "--seed")) r = parse_num(a, v, 0, 4294967295.0, &seed);
-        else {
-            fprintf(stderr, "gadpp-netem: unknown argument '%s'\n", a);
-            usage();
-            return 2;
-        }
+        else r = parse_num(a, v, 0, 4294967295.0, &seed);   /* --seed */
         if (r)
             return 2;
     }
+    if (pr < 0)
+        return cli.status;
     cfg.seed = (uint64_t)seed;
     if (soak_impair_init(&ne.im, &cfg, err, sizeof err)) {
         fprintf(stderr, "gadpp-netem: %s\n", err);

@@ -13,9 +13,20 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gadpp_host/cli.h>
 #include <gadpp_host/scenario.h>
 
 #include "soakgen.h"
+
+static const char help[] =
+    "gadpp-soakgen - writes one randomized dynamic scenario for the soak runs\n"
+    "usage: gadpp-soakgen --seed N --maps DIR --out FILE.scn\n"
+    "  --seed N        1..1000000000; the same seed writes the same scenario\n"
+    "  --maps DIR      where the scenario's map files are\n"
+    "  --out FILE.scn  the scenario to write\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--seed", 1}, {"--maps", 1}, {"--out", 1}, {NULL, 0}};
 
 int main(int argc, char **argv)
 {
@@ -26,30 +37,27 @@ int main(int argc, char **argv)
     gadpp_scenario scn;
     char err[600];
     FILE *f;
-    int i, n;
+    int n, r;
+    const char *a, *v;
+    gadpp_cli cli;
 
-    for (i = 1; i + 1 < argc; i += 2) {
-        if (!strcmp(argv[i], "--seed")) {
-            char *end;
-            errno = 0;
-            seed = strtoul(argv[i + 1], &end, 10);
-            if (errno || *end || end == argv[i + 1] || seed == 0 || seed > 1000000000UL) {
-                fprintf(stderr, "gadpp-soakgen: --seed '%s': expected 1..1000000000\n",
-                        argv[i + 1]);
-                return 2;
-            }
-        } else if (!strcmp(argv[i], "--maps")) {
-            maps = argv[i + 1];
-        } else if (!strcmp(argv[i], "--out")) {
-            outp = argv[i + 1];
+    gadpp_cli_begin(&cli, "gadpp-soakgen", help, opts, 0, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &a, &v)) > 0) {
+        long x;
+        if (!strcmp(a, "--maps")) {
+            maps = v;
+        } else if (!strcmp(a, "--out")) {
+            outp = v;
+        } else if (gadpp_cli_long("gadpp-soakgen", a, v, 1, 1000000000L, &x) < 0) {   /* --seed */
+            return 2;
         } else {
-            break;
+            seed = (unsigned long)x;
         }
     }
-    if (i != argc || !seed || !maps || !outp) {
-        fprintf(stderr, "usage: gadpp-soakgen --seed N --maps DIR --out FILE.scn\n");
-        return 2;
-    }
+    if (r < 0)
+        return cli.status;
+    if (!seed || !maps || !outp)
+        return gadpp_cli_usage(&cli, "--seed, --maps and --out are required");
     n = soak_gen((unsigned)seed, maps, text, sizeof text, &info, err, sizeof err);
     if (n < 0) {
         fprintf(stderr, "gadpp-soakgen: %s\n", err);

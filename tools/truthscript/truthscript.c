@@ -215,6 +215,19 @@ static int wait_until(lcm_t *lcm, const gadpp_simclock *clk, int64_t t_us)
     return 0;
 }
 
+static const char help[] =
+    "gadpp-truth-script - publishes a scenario's ground truth (and garbage) on LCM (test actor)\n"
+    "usage: gadpp-truth-script --scenario FILE [--lcm-url URL] [--rate-hz H] [--duration S]\n"
+    "                          [--garbage-hz G] [--garbage-from S] [--stats FILE]\n"
+    "  --scenario FILE    the obstacles' motion\n"
+    "  --rate-hz H        truth messages per second, > 0 [50]\n"
+    "  --duration S       stop after S seconds [the scenario's]\n"
+    "  --garbage-hz G     also send G malformed datagrams per second from --garbage-from S [1]\n"
+    "  --stats FILE       what was sent\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--scenario", 1}, {"--lcm-url", 1}, {"--stats", 1}, {"--rate-hz", 1}, {"--duration", 1}, {"--garbage-hz", 1}, {"--garbage-from", 1}, {NULL, 0}};
+
 int main(int argc, char **argv)
 {
     const char *scn = NULL, *url = NULL, *stats = NULL;
@@ -226,38 +239,25 @@ int main(int argc, char **argv)
     lcm_t *lcm;
     int64_t t, next_truth, next_garbage, end, seq = 0, boot;
     long k = 0;
-    int i;
+    int i, pr;
+    const char *a, *v;
+    gadpp_cli cli;
 
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+    gadpp_cli_begin(&cli, "gadpp-truth-script", help, opts, 0, argc, argv);
+    while ((pr = gadpp_cli_next(&cli, &a, &v)) > 0) {
         double *num = NULL;
-        char *endp;
-        if (!v) {
-            fprintf(stderr, "gadpp-truth-script: %s needs a value\n", a);
-            return 2;
-        }
-        i++;
         if (!strcmp(a, "--scenario")) scn = v;
         else if (!strcmp(a, "--lcm-url")) url = v;
         else if (!strcmp(a, "--stats")) stats = v;
         else if (!strcmp(a, "--rate-hz")) num = &rate;
         else if (!strcmp(a, "--duration")) num = &duration;
         else if (!strcmp(a, "--garbage-hz")) num = &ghz;
-        else if (!strcmp(a, "--garbage-from")) num = &gfrom;
-        else {
-            fprintf(stderr, "usage: gadpp-truth-script --scenario FILE [--lcm-url URL] [--rate-hz H] "
-                            "[--duration S] [--garbage-hz G] [--garbage-from S] [--stats FILE]\n");
+        else num = &gfrom;   /* --garbage-from */
+        if (num && gadpp_cli_number("gadpp-truth-script", a, v, 0, 999999, num) < 0)
             return 2;
-        }
-        if (num) {
-            errno = 0;
-            *num = strtod(v, &endp);
-            if (endp == v || *endp || errno || !(*num >= 0 && *num < 1e6)) {
-                fprintf(stderr, "gadpp-truth-script: %s \"%s\": expected a number >= 0\n", a, v);
-                return 2;
-            }
-        }
     }
+    if (pr < 0)
+        return cli.status;
     if (!scn || rate <= 0) {
         fprintf(stderr, "gadpp-truth-script: --scenario FILE is required, --rate-hz must be > 0\n");
         return 2;
