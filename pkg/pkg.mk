@@ -10,7 +10,8 @@
 # (SONAME libgadpp.so.MAJOR) with gadpp.pc and the CMake package
 # (lib/cmake/gadpp/), the Cortex-M4F archive with its own config.h
 # (lib/gadpp/cortex-m4/) and gadpp-cortex-m4.pc, the command-line tools
-# (bin/) and their man pages (share/man/man1/), LICENSE (share/doc/gadpp/).
+# (bin/) and their man pages (share/man/man1/, from --help by help2man),
+# LICENSE (share/doc/gadpp/).
 # The host support library (host/) stays inside the tree: it depends on
 # LCM and its API is the tools', not a user's.
 
@@ -41,6 +42,18 @@ ALL_TARGETS += $(LIB_SO)
 INSTALL_TOOLS := gadpp-plan gadpp-mapconv gadpp-render gadpp-bench-plan gadpp-keygen \
                  gadpp-bs-replay gadpp-robot-replay gadpp-basestation gadpp-node gadpp-field \
                  gadpp-fw-uartdump gadpp-fw-keypage gadpp-robot
+
+# Man pages from each tool's --help (help2man): the help text is the one
+# source, so the page cannot drift from the program. The first line of
+# every --help is "PROG - summary", which becomes the page's NAME line.
+MAN_DIR := $(BUILD)/man
+MAN_PAGES := $(patsubst %,$(MAN_DIR)/%.1,$(INSTALL_TOOLS))
+$(MAN_DIR)/%.1: $(BIN)/%
+	@mkdir -p $(@D)
+	@desc=$$($< --help 2>/dev/null | sed -n '1s/^[^ ]* - //p'); \
+	help2man --no-info --no-discard-stderr --version-string=$(GADPP_VERSION) \
+	  --name="$${desc:-a GADPP process}" --output=$@ $< || { rm -f $@; exit 1; }
+ALL_TARGETS += $(MAN_PAGES)
 
 PKG_GEN := $(BUILD)/pkg
 PKG_EMPTY :=
@@ -86,9 +99,10 @@ install-lib: $(LIB_HOST) $(LIB_SO) $(LIB_M4) $(PKG_FILES)
 	$(INSTALL) -m 644 $(PKG_GEN)/gadpp.pc $(PKG_GEN)/gadpp-cortex-m4.pc $(I_LIB)/pkgconfig/
 	$(INSTALL) -m 644 $(PKG_GEN)/gadppConfig.cmake $(PKG_GEN)/gadppConfigVersion.cmake $(I_LIB)/cmake/gadpp/
 	$(INSTALL) -m 644 LICENSE $(I_PREFIX)/share/doc/gadpp/LICENSE
-install-tools: $(addprefix $(BIN)/,$(INSTALL_TOOLS))
-	$(INSTALL) -d $(I_PREFIX)/bin
+install-tools: $(addprefix $(BIN)/,$(INSTALL_TOOLS)) $(MAN_PAGES)
+	$(INSTALL) -d $(I_PREFIX)/bin $(I_MAN)
 	$(INSTALL) -m 755 $(addprefix $(BIN)/,$(INSTALL_TOOLS)) $(I_PREFIX)/bin/
+	$(INSTALL) -m 644 $(MAN_PAGES) $(I_MAN)/
 
 uninstall:
 	rm -f $(addprefix $(I_INC)/,$(notdir $(PUBLIC_HEADERS)) config.h)
@@ -107,7 +121,16 @@ uninstall:
 # M4 archive links for the target, that a mismatched config fails to link,
 # and that uninstall leaves nothing behind.
 .PHONY: test-install
-test-install: $(LIB_HOST) $(LIB_SO) $(LIB_M4) $(addprefix $(BIN)/,$(INSTALL_TOOLS))
+test-install: $(LIB_HOST) $(LIB_SO) $(LIB_M4) $(addprefix $(BIN)/,$(INSTALL_TOOLS)) $(MAN_PAGES)
 	@pkg/test_install.sh "$(MAKE)" $(BUILD)/test-install
 
 TEST_STEPS += test-install
+
+# make test-cli: every binary in build/bin follows gadpp_host/cli.h's rules
+# (--help and --version exit 0, an unknown option exits 2 and is named) and
+# every installed tool has a man page.
+.PHONY: test-cli
+test-cli: build-all
+	@pkg/test_cli.sh $(BIN) $(MAN_DIR) $(GADPP_VERSION) "$(INSTALL_TOOLS)"
+
+TEST_STEPS += test-cli
