@@ -7,6 +7,7 @@
  * a failure leaves the caller's struct empty and owning nothing.
  */
 #include <gadpp_host/map.h>
+#include "map_ros.h"
 #include "text.h"
 
 #include <gadpp/error.h>
@@ -602,6 +603,8 @@ int gadpp_map_parse(const char *name, const char *buf, size_t len, gadpp_map_for
     case GADPP_MAP_NATIVE: rc = parse_native(name, buf, len, &tmp, err, errlen); break;
     case GADPP_MAP_MOVINGAI: rc = parse_movingai(name, buf, len, &tmp, err, errlen); break;
     case GADPP_MAP_TRI: rc = parse_tri(name, buf, len, &tmp, err, errlen); break;
+    case GADPP_MAP_ROS:
+        return gadpp_host_err(err, errlen, name, 0, "a ROS map is a YAML file naming an image: use gadpp_map_load");
     default: return gadpp_host_err(err, errlen, name, 0, "unknown map format %d", (int)fmt);
     }
     if (rc) {
@@ -655,6 +658,10 @@ int gadpp_map_load(const char *path, gadpp_map *m, char *err, size_t errlen)
     if (gadpp_host_read_file(path, &buf, &len, err, errlen))
         return -1;
     ext = gadpp_host_ext(path);
+    if (!strcasecmp(ext, "yaml") || !strcasecmp(ext, "yml")) {
+        free(buf);
+        return gadpp_host_map_load_ros(path, m, err, errlen);
+    }
     if (!strcasecmp(ext, "tri")) {
         fmt = GADPP_MAP_TRI;
     } else if (sniff_format(buf, len, &fmt)) {

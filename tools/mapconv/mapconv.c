@@ -69,10 +69,14 @@ int main(int argc, char **argv)
         fprintf(stderr, "gadpp-mapconv: %s is already a native map\n", in);
         goto done;
     }
+    if (m.format == GADPP_MAP_ROS && cell != 1.0) {
+        fprintf(stderr, "gadpp-mapconv: --cell is for MovingAI maps; %s is in metres already\n", in);
+        goto done;
+    }
     if (m.format == GADPP_MAP_TRI) {
         gadpp_map_scale(&m, 0.01);
         m.resolution = 0.1;
-    } else if (cell != 1.0) {
+    } else if (m.format == GADPP_MAP_MOVINGAI && cell != 1.0) {
         /* Write the grid once at one unit per cell, read it back as
          * rectangles, then scale those: the grid itself cannot scale. */
         if (gadpp_map_save_native(&m, out, err, sizeof err) ||

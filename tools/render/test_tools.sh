@@ -44,4 +44,19 @@ check "mapconv: metres"  grep -qx 'size 3 3.5' "$T/two.map"
 refuse "mapconv: native in" "already a native map" "$BIN/gadpp-mapconv" maps/T_30.map "$T/y.map"
 refuse "mapconv: degenerate" "degenerate triangle" "$BIN/gadpp-mapconv" tests/data/maps/degenerate.tri "$T/y.map"
 refuse "mapconv: missing"  "cannot open" "$BIN/gadpp-mapconv" /nonexistent.map "$T/y.map"
+# ROS map_server: a 20 x 10 pixel P5 image at 0.5 m, a wall with a gap at the
+# top; every tool that takes a map reads the YAML beside it.
+{ printf 'P5\n20 10\n255\n'; for r in 0 1 2 3 4 5 6 7 8 9; do for c in $(seq 0 19); do
+    if [ $c -eq 10 ] && [ $r -ge 3 ]; then printf '\000'; else printf '\376'; fi; done; done; } > "$T/room.pgm"
+printf 'image: room.pgm\nresolution: 0.5\norigin: [-5.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n' > "$T/room.yaml"
+check "mapconv ROS"      "$BIN/gadpp-mapconv" "$T/room.yaml" "$T/room.map"
+check "mapconv ROS: size" grep -qx 'size 10 5' "$T/room.map"
+check "mapconv ROS: wall" grep -q '^polygon ' "$T/room.map"
+check "render ROS"       "$BIN/gadpp-render" --map "$T/room.yaml" -o "$T/room.svg"
+check "plan ROS"         sh -c "'$BIN/gadpp-plan' --map '$T/room.yaml' --start -4,1 --goal 4,1 --json > '$T/plan.json'"
+check "plan ROS: detour" python3 -c "import json,sys; r=json.load(open('$T/plan.json')); sys.exit(0 if r['ok'] and r['length'] > 8.5 else 1)"
+printf 'image: room.pgm\nresolution: 0.5\norigin: [-5.0, 0.0]\n' > "$T/bad.yaml"
+refuse "mapconv ROS: bad origin" "bad.yaml:3: origin: expected" "$BIN/gadpp-mapconv" "$T/bad.yaml" "$T/y.map"
+refuse "plan ROS: bad origin" "bad.yaml:3: origin: expected" "$BIN/gadpp-plan" --map "$T/bad.yaml" --start 0,0 --goal 1,1
+refuse "mapconv ROS: --cell" "is for MovingAI maps" "$BIN/gadpp-mapconv" --cell 2 "$T/room.yaml" "$T/y.map"
 [ $fail -eq 0 ] && echo "test-host-tools: all passed" || { echo "test-host-tools: FAILED"; exit 1; }

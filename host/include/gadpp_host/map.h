@@ -1,12 +1,14 @@
 /*
  * map.h - maps as files describe them, on the host (the core never parses).
  *
- * Three formats, told apart by extension and checked by content:
+ * Four formats, told apart by extension and checked by content:
  *  - native `.map` text in metres (first line `gadpp-map 1`; maps/FORMAT.md),
  *  - MovingAI `.map` grids (first line `type octile`): x = column, y = row,
  *    cell (c, r) covers [c, c+1] x [r, r+1], one unit per cell,
  *  - CTU `.tri`: one obstacle triangle per line, `x1 y1 x2 y2 x3 y3`, in
- *    centimetres, kept in the file's units.
+ *    centimetres, kept in the file's units,
+ *  - ROS map_server `.yaml` (or `.yml`) naming a PGM image, in metres: the
+ *    blocked pixels (occupied or unknown) become rectangles (map_ros.c).
  *
  * A loader never crashes on a malformed file and never returns a silently
  * empty map: it fails with "FILE:LINE: reason" in the caller's buffer.
@@ -40,7 +42,8 @@ typedef struct gadpp_map_circle {
 typedef enum gadpp_map_format {
     GADPP_MAP_NATIVE = 0,
     GADPP_MAP_MOVINGAI = 1,
-    GADPP_MAP_TRI = 2
+    GADPP_MAP_TRI = 2,
+    GADPP_MAP_ROS = 3           ///< read only by gadpp_map_load: the YAML names an image file
 } gadpp_map_format;
 
 typedef struct gadpp_map {
