@@ -14,6 +14,7 @@
  * measured here; nothing is tuned to a target.
  */
 #include "../plan/plan_job.h"
+#include "ompl_log.h"
 
 #include <gadpp/error.h>
 #include <gadpp/field.h>
@@ -34,6 +35,9 @@
 
 #define PROG "gadpp-bench-plan"
 #define MAX_MAPS 16
+
+/* --ompl-log DIR: the maps part's runs also go to OMPL benchmark logs. */
+static ompl_log *g_ompl;
 
 /* ---- small helpers ---- */
 
@@ -510,6 +514,9 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
                     }
                     csv_plan_row(csv, "maps", s->name, 0, mode_name[mode], radii[ri],
                                  (unsigned)seed, &r, ok, s->res, ri == 1 ? blen(&s->v0) : NAN);
+                    if (ompl_log_add(g_ompl, s->name, radii[ri], mode_name[mode], (unsigned)seed, &r,
+                                     ok, ok && clear_of(&r, radii[ri], s->res), s->res) < 0)
+                        die("--ompl-log: out of memory");
                     fprintf(stderr, "[maps %3d/%d] %-15s %-7s r=%.2g seed %2d: %s %s m, %.1f ms\n",
                             done, total, s->name, mode_name[mode], radii[ri], seed,
                             ok ? "ok  " : "FAIL", ok ? num(r.length, 3) : "–", r.time_ms);
@@ -1208,6 +1215,8 @@ static const char help[] =
     "  scaling:  [--seeds N (3)]\n"
     "  replan:   [--map FILE (maps/scenarios/field-100.map)] [--trials N (60)]\n"
     "  --out DIR   where the tables (and raw results) go\n"
+    "  --ompl-log DIR  maps: also write one OMPL benchmark log per map and radius\n"
+    "              (DIR/MAP_rR.log, for ompl_benchmark_statistics.py and Planner Arena)\n"
     "  --help, --version\n";
 
 int main(int argc, char **argv)
@@ -1219,8 +1228,10 @@ int main(int argc, char **argv)
     char *files[MAX_MAPS];
 
     static const gadpp_cli_opt opts[] = {{"--out", 1}, {"--radius", 1}, {"--seeds", 1}, {"--seed", 1},
-                                         {"--every", 1}, {"--trials", 1}, {"--map", 1}, {NULL, 0}};
-    const char *a, *v;
+                                         {"--every", 1}, {"--trials", 1}, {"--map", 1}, {"--ompl-log", 1},
+                                         {NULL, 0}};
+    const char *a, *v, *ompl_dir = NULL;
+    char err[1100];
     gadpp_cli cli;
     int r;
     gadpp_cli_begin(&cli, PROG, help, opts, MAX_MAPS + 1, argc, argv);
@@ -1238,6 +1249,8 @@ int main(int argc, char **argv)
             every = (int)arg_long(a, v, 1, 1000000);
         else if (!strcmp(a, "--trials"))
             trials = (int)arg_long(a, v, 1, 100000);
+        else if (!strcmp(a, "--ompl-log"))
+            ompl_dir = v;
         else
             map = v;
     }
@@ -1252,10 +1265,17 @@ int main(int argc, char **argv)
         seeds = strcmp(part, "scaling") ? 10 : 3;
     if (!out)
         die("--out DIR is required");
+    if (ompl_dir && strcmp(part, "maps"))
+        return gadpp_cli_usage(&cli, "--ompl-log goes with the maps part");
+    if (ompl_dir && !(g_ompl = ompl_log_open(ompl_dir, err, sizeof err)))
+        die("%s", err);
     if (!strcmp(part, "maps")) {
         if (!nfiles)
             die("maps: no map files");
-        return part_maps(out, radius, seeds, nfiles, files);
+        r = part_maps(out, radius, seeds, nfiles, files);
+        if (ompl_log_close(g_ompl, err, sizeof err) < 0)
+            die("%s", err);
+        return r;
     }
     if (!strcmp(part, "movingai")) {
         if (!nfiles)
