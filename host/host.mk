@@ -24,7 +24,7 @@ ALL_TARGETS += $(HOSTLIB)
 # against the host and core sources, run FUZZ_SECONDS each from a corpus of
 # the shipped maps, scenarios and test files. Crashes land in build/fuzz/.
 FUZZ_SECONDS ?= 60
-HOST_FUZZERS := map scenario json
+HOST_FUZZERS := map scenario json pgm
 HOST_FUZZ_BINS := $(patsubst %,$(BUILD)/fuzz/fuzz_%,$(HOST_FUZZERS))
 HOST_FUZZ_FLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g -fsanitize=fuzzer,address,undefined \
                    -fno-sanitize-recover=undefined $(REAL_DEF) -Ilib/include -I$(CONFIG_HOST) -Ihost/include \
@@ -47,6 +47,8 @@ fuzz-host: $(HOST_FUZZ_BINS)
 	{ printf '\2'; cat tests/data/maps/two.tri; } > $$c/map/t_two; \
 	{ printf '\3'; head -n 40 maps/movingai/arena.map.scen; } > $$c/map/s_arena; \
 	cp maps/scenarios/*.scn $$c/scenario/; \
+	mkdir -p $$c/pgm; printf 'P5\n# s\n3 2\n255\n\376\000\200\376\376\000' > $$c/pgm/p5; \
+	printf 'P2\n3 2\n15\n0 15 7\n15 15 0\n' > $$c/pgm/p2; \
 	printf '{"path": [[0,0],[1,2.5e0]], "control_points": [{"x": 1, "y": -2}], "t": [true, false, null, "\\u00e9"]}' > $$c/json/run.json; \
 	for z in $(HOST_FUZZERS); do \
 	  echo "fuzz-host: $$z for $(FUZZ_SECONDS) s"; \

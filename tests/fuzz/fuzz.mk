@@ -79,7 +79,7 @@ $(FUZZ_DIR)/fuzz_msg_wire: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_msg_wire.o \
 FZ_MSG_TARGETS := $(FZ_DECODE_TARGETS) msg_wire fw_node fw_frame bs_node robot_accept
 FZ_MSG_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_MSG_TARGETS))
 # host.mk builds these three; the short run covers them too.
-FZ_LOADER_TARGETS := map scenario json
+FZ_LOADER_TARGETS := map scenario json pgm
 FZ_LOADER_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_LOADER_TARGETS))
 
 # Seeds: valid encoded messages and episodes, written by a host program.

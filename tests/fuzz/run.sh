@@ -17,7 +17,9 @@ mkdir -p "$seeds"
 "$dir/gadpp-fuzz-seeds" "$seeds" || exit 1
 
 # The loaders' seeds: the shipped files, with the map harness's format byte.
-mkdir -p "$seeds/map" "$seeds/scenario" "$seeds/json"
+mkdir -p "$seeds/map" "$seeds/scenario" "$seeds/json" "$seeds/pgm"
+printf 'P5\n# s\n3 2\n255\n\376\000\200\376\376\000' > "$seeds/pgm/p5"
+printf 'P2\n3 2\n15\n0 15 7\n15 15 0\n' > "$seeds/pgm/p2"
 for f in "$src"/maps/*.map "$src"/maps/scenarios/*.map "$src"/tests/data/maps/*.map; do
     { printf '\0'; cat "$f"; } > "$seeds/map/n_$(basename "$f")"
 done
