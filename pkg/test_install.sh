@@ -3,7 +3,7 @@
 # checked end to end (make test-install):
 #  1. make install into WORKDIR/root (DESTDIR) with PREFIX=/usr/local;
 #  2. pkg/example/plan_demo.c built through pkg-config (shared library:
-#     NEEDED libgadpp.so.MAJOR) and run;
+#     NEEDED libgadpp.so.MAJOR) and run, also compiled as C++;
 #  3. the same program through find_package(gadpp) with CMake (gadpp::gadpp
 #     and gadpp::gadpp_static) and run;
 #  4. the Cortex-M4F archive through gadpp-cortex-m4.pc, linked for the target;
@@ -40,6 +40,13 @@ gcc -std=c99 -Wall -Wextra -Werror -o "$work/plan_demo_pc" pkg/example/plan_demo
     || fail "plan_demo through pkg-config did not build"
 readelf -d "$work/plan_demo_pc" | grep -q "NEEDED.*\[$soname\]" || fail "plan_demo does not need $soname"
 LD_LIBRARY_PATH=$root$prefix/lib "$work/plan_demo_pc" || fail "plan_demo (pkg-config) exited $?"
+
+# 2b. The same program as C++: links only if every header has its extern "C".
+# shellcheck disable=SC2046
+g++ -std=c++17 -Wall -Wextra -Werror -x c++ -o "$work/plan_demo_cxx" pkg/example/plan_demo.c -x none \
+    $(pkg-config --cflags --libs gadpp) || fail "plan_demo as C++ did not build (extern \"C\"?)"
+LD_LIBRARY_PATH=$root$prefix/lib "$work/plan_demo_cxx" > /dev/null || fail "plan_demo (C++) exited $?"
+echo "test-install: plan_demo also builds and runs as C++"
 
 # 3. CMake, find_package(gadpp).
 cmake -S pkg/example -B "$work/cmake" -DCMAKE_PREFIX_PATH="$root$prefix" > "$work/cmake.log" 2>&1 \
