@@ -45,7 +45,9 @@ for t in "$@"; do
     corpus=$dir/corpora/$t
     crashes=$dir/crashes/$t
     regress=$src/tests/fuzz/regress/$t
-    mkdir -p "$corpus" "$crashes"
+    # A target gadpp-fuzz-seeds has no seeds for yet starts from an empty folder
+    # (libFuzzer exits on a missing one).
+    mkdir -p "$corpus" "$crashes" "$seeds/$t"
     if [ ! -x "$bin" ]; then
         echo "fuzz $t: $bin is missing (make fuzz-build)"
         fail=1
