@@ -509,6 +509,190 @@ static int has(char why[SV_MAX_FAILURES][SV_FAILURE_LEN], int n, const char *wha
     return 0;
 }
 
+
+/* ---- reaction to movers, from synthetic truth ---- */
+
+typedef struct synth_obs {
+    int id, shape;
+    double x, y, r, half; /* circle radius, or a square's half side */
+} synth_obs;
+
+static void add_truth(sv_run *r, double t, const synth_obs *o, int n)
+{
+    static double vx[8][4], vy[8][4];
+    gadpp_ground_truth_t g;
+    gadpp_obstacle_t ob[8];
+    memset(&g, 0, sizeof g);
+    memset(ob, 0, sizeof ob);
+    g.hdr.version = GADPP_HEADER_T_VERSION;
+    g.hdr.utime = (int64_t)llround(t * 1e6);
+    for (int i = 0; i < n; i++) {
+        ob[i].id = o[i].id;
+        ob[i].shape = (int8_t)o[i].shape;
+        ob[i].x = o[i].x;
+        ob[i].y = o[i].y;
+        ob[i].radius = o[i].shape ? o[i].half * 1.5 : o[i].r;
+        if (o[i].shape) {
+            double h = o[i].half;
+            vx[i][0] = -h; vy[i][0] = -h; vx[i][1] = h; vy[i][1] = -h;
+            vx[i][2] = h; vy[i][2] = h; vx[i][3] = -h; vy[i][3] = h;
+            ob[i].n_vertices = 4;
+            ob[i].vertex_x = vx[i];
+            ob[i].vertex_y = vy[i];
+        }
+    }
+    g.n_obstacles = (int16_t)n;
+    g.obstacles = ob;
+    add(r, GADPP_CHAN_TRUTH, gadpp_ground_truth_t_encode(buf, 0, sizeof buf, &g),
+        (int64_t)llround(t * 1e6));
+}
+
+/* Plan 1 along y = 0, plan 2 up x = 5 from t = 2.5 (the robot turned);
+ * truth every 0.5 s:
+ *   4, a disc, moves onto plan 1 at t = 1 and is off plan 2: 1.5 s, by a new path;
+ *   5, a square, appears on plan 2 at t = 4 and hides at t = 5: 1.0 s, by the mover;
+ *   6, a disc, appears ahead on plan 2 at t = 6 and stays: never cleared;
+ *   7, a disc on plan 2 behind the robot from t = 6: no event. */
+static void reaction_run(sv_run *r, double t_end, int arrive)
+{
+    sv_run_init(r);
+    add(r, GADPP_CHAN_PATH, enc_line(1, 0, 0, 20, 0, 4, 5.0), 0);
+    add(r, GADPP_CHAN_PATH, enc_line(2, 5, 0, 5, 10, 2, 5.0), 1);
+    for (int i = 0; i <= (int)(t_end * 2); i++) {
+        double t = 0.5 * i;
+        synth_obs o[4];
+        int n = 0;
+        if (t <= 2.0)
+            add(r, GADPP_CHAN_ROBOT_STATE, enc_state(t, 2 * t, 0, 1, 0, 1), 10 + 2 * i);
+        else
+            add(r, GADPP_CHAN_ROBOT_STATE,
+                enc_state(t, 5, t - 2.5, arrive && t >= t_end ? 3 : 1, 0, 2), 10 + 2 * i);
+        o[n++] = (synth_obs){4, 0, 10, t < 1.0 ? 5 : 0.3, 1, 0};
+        if (t >= 4.0 && t < 5.0)
+            o[n++] = (synth_obs){5, 1, 5, 6, 0, 1};
+        if (t >= 6.0) {
+            o[n++] = (synth_obs){6, 0, 5, 9, 0.5, 0};
+            o[n++] = (synth_obs){7, 0, 5, 1, 0.3, 0};
+        }
+        add_truth(r, t, o, n);
+    }
+}
+
+static void test_reaction(void **state)
+{
+    sv_run r;
+    sv_reaction x;
+    (void)state;
+    reaction_run(&r, 8.0, 0);
+    assert_int_equal(sv_reaction_of(&r, 0.5, &x, err, sizeof err), 0);
+    assert_int_equal(x.events, 3);
+    assert_int_equal(x.resolved, 2);
+    assert_int_equal(x.by_new_path, 1);
+    assert_int_equal(x.by_mover, 1);
+    assert_int_equal(x.unresolved, 1);
+    assert_int_equal(x.all.n, 2);
+    assert_true(fabs(x.all.median - 1.0) < 1e-9);  /* nearest rank of {1.0, 1.5} */
+    assert_true(fabs(x.all.max - 1.5) < 1e-9);
+    assert_true(fabs(x.all.p95 - 1.5) < 1e-9);
+    assert_int_equal(x.replan.n, 1);
+    assert_true(fabs(x.replan.median - 1.5) < 1e-9);
+
+    /* Bad radius: an error naming it. */
+    assert_int_equal(sv_reaction_of(&r, -1, &x, err, sizeof err), -1);
+    assert_non_null(strstr(err, "radius"));
+    sv_run_free(&r);
+
+    /* Arrival ends the judging: 6 was still on the path, but the robot is
+     * at the goal, so the open event counts as never cleared, and nothing
+     * after the arrival opens one. */
+    reaction_run(&r, 6.0, 1);
+    assert_int_equal(sv_reaction_of(&r, 0.5, &x, err, sizeof err), 0);
+    assert_int_equal(x.events, 2);
+    assert_int_equal(x.resolved, 2);
+    assert_int_equal(x.unresolved, 0);
+    sv_run_free(&r);
+
+    /* No truth in the log: nothing measured, all zero. */
+    two_plan_run(&r, 1);
+    assert_int_equal(sv_reaction_of(&r, 0.5, &x, err, sizeof err), 0);
+    assert_int_equal(x.events, 0);
+    assert_int_equal(x.all.n, 0);
+    sv_run_free(&r);
+}
+
+static void test_reaction_check(void **state)
+{
+    sv_extra e;
+    sv_limits lim;
+    char why[SV_MAX_FAILURES][SV_FAILURE_LEN];
+    double v[3] = {0.5, 1.0, 4.0};
+    (void)state;
+    memset(&e, 0, sizeof e);
+    memset(&lim, 0, sizeof lim);
+    /* Unchecked without a bound. */
+    assert_int_equal(sv_check_reaction(&e, &lim, 0, why), 0);
+    lim.max_reaction_p95_s = 3;
+    assert_int_equal(sv_check_reaction(&e, &lim, 0, why), 1);
+    assert_non_null(strstr(why[0], "no reaction time"));
+    e.have_reaction = 1;
+    e.reaction.events = 4;
+    e.reaction.resolved = 3;
+    e.reaction.unresolved = 1;
+    e.reaction.all = sv_dist_of(v, 3);
+    assert_int_equal(sv_check_reaction(&e, &lim, 0, why), 2);
+    assert_non_null(strstr(why[0], "p95 4.00 s"));
+    assert_non_null(strstr(why[1], "never got a clear path"));
+    lim.max_reaction_p95_s = 4;
+    lim.max_reaction_unresolved = 1;
+    assert_int_equal(sv_check_reaction(&e, &lim, 0, why), 0);
+}
+
+static void test_traj(void **state)
+{
+    static double xy[2 * 400];
+    sv_traj t;
+    int n = 0;
+    const double R = 5, h = 0.2, pi = 3.14159265358979;
+    (void)state;
+    /* A straight run: no curvature; 10 cells across on 1 m cells. */
+    for (int i = 0; i <= 50; i++) {
+        xy[2 * i] = 0.5 + 0.2 * i;
+        xy[2 * i + 1] = 0.5;
+    }
+    assert_int_equal(sv_traj_measure(xy, 51, 1.0, &t, err, sizeof err), 0);
+    assert_true(fabs(t.length_m - 10) < 1e-9);
+    assert_true(t.smoothness < 1e-12);
+    assert_true(fabs(t.grid_length - 10) < 1e-3);
+
+    /* A circle sampled every 0.2 m: the sum converges to 2 pi / R. */
+    for (double s = 0; s <= 2 * pi * R + 1e-9; s += h, n++) {
+        xy[2 * n] = R * cos(s / R);
+        xy[2 * n + 1] = R * sin(s / R);
+    }
+    assert_int_equal(sv_traj_measure(xy, n, 1.0, &t, err, sizeof err), 0);
+    assert_true(fabs(t.smoothness - 2 * pi / R) < 0.02 * 2 * pi / R);
+    assert_true(fabs(t.length_m - 2 * pi * R) < 0.3);
+
+    /* A right-angle corner between 1 m segments, with a repeated point
+     * (a stop) that must not count as a turn. */
+    {
+        double c[8] = {0, 0, 1, 0, 1, 0, 1, 1};
+        assert_int_equal(sv_traj_measure(c, 4, 1.0, &t, err, sizeof err), 0);
+        assert_true(fabs(t.smoothness - (pi / 2) * (pi / 2)) < 1e-6);
+        assert_true(fabs(t.max_turn_rad - pi / 2) < 1e-9);
+        assert_true(fabs(t.length_m - 2) < 1e-12);
+    }
+    /* Bad input: errors naming the problem. */
+    xy[3] = NAN;
+    assert_int_equal(sv_traj_measure(xy, 3, 1.0, &t, err, sizeof err), -1);
+    assert_non_null(strstr(err, "point 1"));
+    assert_int_equal(sv_traj_measure(xy, -1, 1.0, &t, err, sizeof err), -1);
+    assert_int_equal(sv_traj_measure(xy, 1, 0, &t, err, sizeof err), -1);
+    assert_non_null(strstr(err, "grid cell"));
+    assert_int_equal(sv_traj_measure(NULL, 0, 1.0, &t, err, sizeof err), 0);
+    assert_int_equal(t.points, 0);
+}
+
 static void test_check(void **state)
 {
     char why[SV_MAX_FAILURES][SV_FAILURE_LEN];
@@ -608,9 +792,27 @@ static void test_external(void **state)
                    " \"plan_ms\": {\"n\": 9, \"median\": 5, \"p95\": 20, \"max\": 21, \"mean\": 6},"
                    " \"latency_ms\": {\"n\": 3, \"median\": 100, \"p95\": 900, \"max\": 900, \"mean\": 300}}");
     write_file(robot, "{\"arrived\": true, \"collisions\": 0, \"time_s\": 41.5, \"distance_m\": 80.25,"
-                      " \"status\": \"arrived\", \"reason\": \"arrived 0.1 m from the goal\"}");
+                      " \"status\": \"arrived\", \"reason\": \"arrived 0.1 m from the goal\","
+                      " \"first_path_s\": 0.25, \"trajectory\": [[0, 0], [1, 0], [2, 0.5]]}");
     sv_external_load(&x, bs, robot, warn, sizeof warn);
     assert_string_equal(warn, "");
+    assert_true(x.have_first_path && x.first_path_s == 0.25);
+    assert_int_equal(x.traj_n, 3);
+    assert_true(x.traj[4] == 2 && x.traj[5] == 0.5);
+    sv_external_free(&x);
+    assert_null(x.traj);
+    /* A robot that accepted no path says -1: no figure, not 0. */
+    write_file(robot, "{\"arrived\": false, \"first_path_s\": -1, \"trajectory\": [[0, 0], [1]]}");
+    sv_external_load(&x, NULL, robot, warn, sizeof warn);
+    assert_true(x.have_robot);
+    assert_false(x.have_first_path);
+    assert_int_equal(x.traj_n, 0);
+    assert_non_null(strstr(warn, "trajectory"));
+    sv_external_free(&x);
+    write_file(robot, "{\"arrived\": true, \"collisions\": 0, \"time_s\": 41.5, \"distance_m\": 80.25,"
+                      " \"status\": \"arrived\", \"reason\": \"arrived 0.1 m from the goal\"}");
+    sv_external_load(&x, bs, robot, warn, sizeof warn);
+    assert_false(x.have_first_path);
     assert_true(x.have_bs && x.have_robot);
     assert_int_equal(x.planner_runs, 9);
     assert_int_equal(x.published, 4);
@@ -696,7 +898,46 @@ static void test_summary_json(void **state)
     assert_non_null(gadpp_json_get(j, "smoothness"));
     assert_non_null(gadpp_json_get(j, "time_s"));
     assert_non_null(gadpp_json_get(j, "path_length_grid"));
+    /* Not measured: null, never 0. */
+    assert_int_equal(gadpp_json_get(j, "reaction_s")->type, GADPP_JSON_NULL);
+    assert_int_equal(gadpp_json_get(j, "driven")->type, GADPP_JSON_NULL);
+    assert_int_equal(gadpp_json_get(j, "first_path_s")->type, GADPP_JSON_NULL);
     gadpp_json_free(j);
+
+    {
+        sv_extra e;
+        double q[2] = {1.0, 1.5};
+        memset(&e, 0, sizeof e);
+        e.have_reaction = 1;
+        e.reaction.events = 3;
+        e.reaction.resolved = 2;
+        e.reaction.unresolved = 1;
+        e.reaction.all = sv_dist_of(q, 2);
+        e.have_traj = 1;
+        e.traj.points = 5;
+        e.traj.length_m = 12.5;
+        e.traj.smoothness = 0.75;
+        m.extra = &e;
+        x.have_first_path = 1;
+        x.first_path_s = 0.4;
+        f = fopen(path, "w");
+        assert_non_null(f);
+        assert_int_equal(sv_summary_write(f, &m, &r, &s, &x, why, 1), 0);
+        fclose(f);
+        assert_int_equal(gadpp_json_load(path, &j, err, sizeof err), 0);
+        assert_true(gadpp_json_get(j, "first_path_s")->number == 0.4);
+        v = gadpp_json_get(j, "reaction_s");
+        assert_true(gadpp_json_get(v, "events")->number == 3);
+        assert_true(gadpp_json_get(v, "unresolved")->number == 1);
+        assert_true(gadpp_json_get(v, "median")->number == 1.0);
+        assert_true(gadpp_json_get(v, "max")->number == 1.5);
+        /* No event closed by a new path: its quantiles are null. */
+        assert_int_equal(gadpp_json_get(v, "replan_median")->type, GADPP_JSON_NULL);
+        v = gadpp_json_get(j, "driven");
+        assert_true(gadpp_json_get(v, "length_m")->number == 12.5);
+        assert_true(gadpp_json_get(v, "smoothness")->number == 0.75);
+        gadpp_json_free(j);
+    }
     sv_run_free(&r);
 }
 
@@ -789,6 +1030,9 @@ int main(void)
         cmocka_unit_test(test_truth_and_heartbeats),
         cmocka_unit_test(test_nearest),
         cmocka_unit_test(test_load),
+        cmocka_unit_test(test_reaction),
+        cmocka_unit_test(test_reaction_check),
+        cmocka_unit_test(test_traj),
         cmocka_unit_test(test_check),
         cmocka_unit_test(test_external),
         cmocka_unit_test(test_summary_json),

@@ -180,6 +180,11 @@ static int add_truth(sv_run *r, const void *data, int len)
         gadpp_ground_truth_t_decode(data, 0, len, &m) < 0)
         return 1;
     r->n_truths++;
+    if (grow((void **)&r->truth_t, &r->cap_truth_t, r->n_truth_t, sizeof *r->truth_t) < 0) {
+        gadpp_ground_truth_t_decode_cleanup(&m);
+        return -1;
+    }
+    r->truth_t[r->n_truth_t++] = (double)m.hdr.utime / 1e6;
     for (int i = 0; i < m.n_obstacles && rc == 0; i++) {
         const gadpp_obstacle_t *o = &m.obstacles[i];
         sv_track *k = track_for(r, o);
@@ -335,6 +340,7 @@ void sv_run_free(sv_run *r)
     free(r->alerts);
     free(r->tracks);
     free(r->nodes);
+    free(r->truth_t);
     sv_run_init(r);
 }
 
@@ -647,4 +653,268 @@ out:
     free(followed);
     free(found);
     return rc;
+}
+
+/* ---- reaction to movers on the path in use ---- */
+
+/* Signed distance from (x, y) to a track's footprint centred at (cx, cy):
+ * negative inside. */
+static double footprint_dist(const sv_track *k, double cx, double cy, double x, double y)
+{
+    double best = INFINITY;
+    int inside = 0, n = k->n_vertices;
+    if (k->shape != 1 || n < 3)
+        return hypot(x - cx, y - cy) - k->radius;
+    for (int i = 0, j = n - 1; i < n; j = i++) {
+        double ax = cx + k->vx[j], ay = cy + k->vy[j], bx = cx + k->vx[i], by = cy + k->vy[i];
+        double ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
+        double u = l2 > 0 ? ((x - ax) * ex + (y - ay) * ey) / l2 : 0;
+        u = u < 0 ? 0 : u > 1 ? 1 : u;
+        best = fmin(best, hypot(x - (ax + u * ex), y - (ay + u * ey)));
+        if ((ay > y) != (by > y) && x < ax + (y - ay) * ex / ey)
+            inside = !inside;
+    }
+    return inside ? -best : best;
+}
+
+/* Points along a plan's curve, dense enough that a footprint cannot pass
+ * between two of them unseen at the robot's scale. */
+typedef struct curve_samples {
+    int n;
+    double *x, *y;
+} curve_samples;
+
+#define SV_SAMPLES_PER_PIECE 24
+
+static int sample_curve(const sv_path *p, curve_samples *cs)
+{
+    int pieces = path_pieces(p), n;
+    if (pieces < 1)
+        return -1;
+    n = pieces * SV_SAMPLES_PER_PIECE + 1;
+    cs->x = malloc(sizeof *cs->x * (size_t)n);
+    cs->y = malloc(sizeof *cs->y * (size_t)n);
+    if (!cs->x || !cs->y)
+        return -2;
+    for (int i = 0; i < n; i++) {
+        gadpp_vec2 q = piece_point(p, (double)i / SV_SAMPLES_PER_PIECE);
+        cs->x[i] = (double)q.x;
+        cs->y[i] = (double)q.y;
+    }
+    cs->n = n;
+    return 0;
+}
+
+typedef struct open_event {
+    double t0;              /* -1: none open */
+    int64_t plan0;
+} open_event;
+
+int sv_reaction_of(const sv_run *r, double robot_radius, sv_reaction *out, char *err,
+                   size_t errlen)
+{
+    curve_samples *cs = NULL;
+    open_event *open = NULL;
+    int *cursor = NULL, pose_i = -1, rc = 0, n_all = 0, n_rep = 0;
+    double *all = NULL, *rep = NULL, *times = NULL;
+    int cap = 0;
+
+    memset(out, 0, sizeof *out);
+    if (!(robot_radius >= 0) || !isfinite(robot_radius)) {
+        snprintf(err, errlen, "robot radius %g: must be a non-negative number of metres",
+                 robot_radius);
+        return -1;
+    }
+    if (r->n_truth_t == 0 || r->n_paths == 0 || r->n_poses == 0)
+        return 0;
+    cs = calloc((size_t)r->n_paths, sizeof *cs);
+    open = malloc(sizeof *open * (size_t)(r->n_tracks + 1));
+    cursor = calloc((size_t)r->n_tracks + 1, sizeof *cursor);
+    times = malloc(sizeof *times * (size_t)r->n_truth_t);
+    if (!cs || !open || !cursor || !times)
+        goto oom;
+    for (int k = 0; k < r->n_tracks; k++)
+        open[k].t0 = -1;
+    /* The truth times in order; a track's samples are in the order of its
+     * messages, which one publisher sends in time order. */
+    memcpy(times, r->truth_t, sizeof *times * (size_t)r->n_truth_t);
+    qsort(times, (size_t)r->n_truth_t, sizeof *times, cmp_double);
+
+    for (int j = 0; j < r->n_truth_t; j++) {
+        double t = times[j];
+        const sv_pose *pose;
+        const sv_path *p = NULL;
+        const curve_samples *c;
+        int pi = -1, near = 0;
+        double best = INFINITY;
+        if (j > 0 && t == times[j - 1])
+            continue;
+        while (pose_i + 1 < r->n_poses && r->poses[pose_i + 1].t <= t)
+            pose_i++;
+        for (int k = 0; k < r->n_tracks; k++)
+            while (cursor[k] < r->tracks[k].n && r->tracks[k].t[cursor[k]] < t)
+                cursor[k]++;
+        if (pose_i < 0)
+            continue;
+        pose = &r->poses[pose_i];
+        /* Past the goal there is no path in use to be unsafe. */
+        if (pose->status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED)
+            break;
+        if (pose->plan_id < 0)
+            continue;
+        for (int i = 0; i < r->n_paths; i++)
+            if (r->paths[i].plan_id == pose->plan_id)
+                pi = i;
+        if (pi < 0)
+            continue; /* a plan the log lacks: nothing to judge it by */
+        p = &r->paths[pi];
+        if (cs[pi].n == 0) {
+            int e = sample_curve(p, &cs[pi]);
+            if (e == -2)
+                goto oom;
+            if (e < 0) {
+                snprintf(err, errlen, "plan %lld: malformed curve (degree %d, %d control points)",
+                         (long long)p->plan_id, p->degree, p->n_ctrl);
+                rc = -1;
+                goto out;
+            }
+        }
+        c = &cs[pi];
+        for (int i = 0; i < c->n; i++) {
+            double d = hypot(c->x[i] - pose->x, c->y[i] - pose->y);
+            if (d < best) {
+                best = d;
+                near = i;
+            }
+        }
+        for (int k = 0; k < r->n_tracks; k++) {
+            const sv_track *tk = &r->tracks[k];
+            int visible = cursor[k] < tk->n && tk->t[cursor[k]] == t, blocked = 0;
+            for (int i = near; visible && i < c->n && !blocked; i++)
+                blocked = footprint_dist(tk, tk->x[cursor[k]], tk->y[cursor[k]], c->x[i],
+                                         c->y[i]) < robot_radius;
+            if (blocked && open[k].t0 < 0) {
+                open[k].t0 = t;
+                open[k].plan0 = pose->plan_id;
+                out->events++;
+            } else if (!blocked && open[k].t0 >= 0) {
+                if (n_all == cap) {
+                    int nc = cap ? cap * 2 : 64;
+                    double *a = realloc(all, sizeof *a * (size_t)nc);
+                    double *b = a ? realloc(rep, sizeof *b * (size_t)nc) : NULL;
+                    if (a) all = a;
+                    if (b) rep = b;
+                    if (!a || !b)
+                        goto oom;
+                    cap = nc;
+                }
+                all[n_all++] = t - open[k].t0;
+                if (pose->plan_id != open[k].plan0) {
+                    rep[n_rep++] = t - open[k].t0;
+                    out->by_new_path++;
+                } else {
+                    out->by_mover++;
+                }
+                out->resolved++;
+                open[k].t0 = -1;
+            }
+        }
+    }
+    out->unresolved = out->events - out->resolved;
+    out->all = sv_dist_of(all, n_all);
+    out->replan = sv_dist_of(rep, n_rep);
+    goto out;
+oom:
+    snprintf(err, errlen, "out of memory measuring reaction times");
+    rc = -1;
+out:
+    if (cs)
+        for (int i = 0; i < r->n_paths; i++) {
+            free(cs[i].x);
+            free(cs[i].y);
+        }
+    free(cs);
+    free(open);
+    free(cursor);
+    free(times);
+    free(all);
+    free(rep);
+    return rc;
+}
+
+/* ---- the driven trajectory ---- */
+
+/* Segment i -> i + 1 of a point list, in double. */
+static double xy_dx(const gadpp_vec2 *p, int i) { return (double)p[i + 1].x - (double)p[i].x; }
+static double xy_dy(const gadpp_vec2 *p, int i) { return (double)p[i + 1].y - (double)p[i].y; }
+
+int sv_traj_measure(const double *xy, int n, double grid_cell_m, sv_traj *out, char *err,
+                    size_t errlen)
+{
+    gadpp_vec2 *pts = NULL;
+    int m = 0;
+    uint8_t cell = 0;
+    gadpp_field grid;
+
+    memset(out, 0, sizeof *out);
+    if (n < 0 || (n > 0 && !xy)) {
+        snprintf(err, errlen, "trajectory: %d points", n);
+        return -1;
+    }
+    if (!(grid_cell_m > 0) || !isfinite(grid_cell_m)) {
+        snprintf(err, errlen, "grid cell size %g: must be a positive number of metres", grid_cell_m);
+        return -1;
+    }
+    out->points = n;
+    pts = malloc(sizeof *pts * (size_t)(n + 1));
+    if (!pts) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    for (int i = 0; i < n; i++) {
+        double x = xy[2 * i], y = xy[2 * i + 1];
+        if (!isfinite(x) || !isfinite(y)) {
+            snprintf(err, errlen, "trajectory point %d: not a finite position", i);
+            free(pts);
+            return -1;
+        }
+        /* Repeated points carry no direction. */
+        if (m > 0 && x == (double)pts[m - 1].x && y == (double)pts[m - 1].y)
+            continue;
+        pts[m].x = (gadpp_real)x;
+        pts[m].y = (gadpp_real)y;
+        m++;
+    }
+    for (int i = 1; i < m; i++) {
+        double ax = xy_dx(pts, i - 1), ay = xy_dy(pts, i - 1);
+        out->length_m += hypot(ax, ay);
+        if (i + 1 < m) {
+            double bx = xy_dx(pts, i), by = xy_dy(pts, i);
+            double a = hypot(ax, ay), b = hypot(bx, by);
+            double turn = fabs(atan2(ax * by - ay * bx, ax * bx + ay * by));
+            out->smoothness += turn * turn / (0.5 * (a + b));
+            if (turn > out->max_turn_rad)
+                out->max_turn_rad = turn;
+        }
+    }
+    if (m >= 2) {
+        gadpp_curve cv;
+        gadpp_real g;
+        memset(&grid, 0, sizeof grid);
+        grid.width = grid.height = 1;
+        grid.resolution = (gadpp_real)grid_cell_m;
+        grid.cells = &cell;
+        cv.ctrl = pts;
+        cv.n_ctrl = m;
+        cv.degree = 1;
+        g = gadpp_metric_grid_length(&cv, &grid);
+        if (g < 0) {
+            snprintf(err, errlen, "trajectory: cannot measure its grid length");
+            free(pts);
+            return -1;
+        }
+        out->grid_length = (double)g;
+    }
+    free(pts);
+    return 0;
 }

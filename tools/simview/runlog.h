@@ -79,6 +79,7 @@ typedef struct sv_run {
     sv_alert *alerts; int n_alerts, cap_alerts;
     sv_track *tracks; int n_tracks, cap_tracks;
     sv_node *nodes;  int n_nodes, cap_nodes;
+    double *truth_t; int n_truth_t, cap_truth_t; ///< simulation seconds of each ground_truth_t
     long n_events;          ///< events in the log, every channel
     long n_reports, n_heartbeats, n_truths;
     long n_undecodable;     ///< GADPP_* events that did not decode
@@ -158,5 +159,59 @@ int sv_run_stats(const sv_run *r, double grid_cell_m, sv_stats *s, char *err, si
 /// searched from u_min on (so a path that loops back is not cut early).
 /// Returns -1 when p has no valid curve.
 double sv_path_nearest(const sv_path *p, double x, double y, double u_min);
+
+/// How fast the robot came to hold a safe path again after a mover made
+/// the one in use unsafe, judged from the world's ground truth (not from
+/// what the sensors or the base station believed).
+///
+/// At every ground_truth_t time t the path in use is the plan the robot's
+/// latest state (at or before t) names, and its remaining part runs from
+/// the point of that plan's curve nearest the robot to its end. A mover
+/// blocks it when its true footprint (disc or polygon) comes closer than
+/// the robot's radius to any point of that remaining part. An event opens
+/// when a mover goes from not blocking to blocking the path in use (it
+/// appears on it, moves onto it, reappears on it, or a new plan is adopted
+/// that it blocks) and closes at the first truth time when the path in use
+/// is clear of that mover again: the reaction time is the difference. An
+/// event closes "by a new path" when the robot holds another plan than at
+/// the start, else "by the mover" (it left the path on its own). Events
+/// still open when the robot arrives or the log ends never got a clear
+/// path. Times are simulation seconds, resolved to the truth rate.
+typedef struct sv_reaction {
+    int events;             ///< events opened
+    int resolved;           ///< of those, closed by a clear path in use
+    int by_new_path;        ///< closed while the robot held another plan than at the start
+    int by_mover;           ///< closed on the same plan (the mover left it)
+    int unresolved;         ///< never closed before arrival or the end of the log
+    sv_dist all;            ///< reaction times of the resolved events, simulation s
+    sv_dist replan;         ///< of the ones closed by a new path
+} sv_reaction;
+
+/// Computes r's reaction times for a robot of the given radius (metres,
+/// >= 0). Returns 0, or -1 with err (bad radius, out of memory, malformed
+/// curve).
+int sv_reaction_of(const sv_run *r, double robot_radius, sv_reaction *out, char *err,
+                   size_t errlen);
+
+/// A driven trajectory (the robot's own Box2D positions, sampled at a fixed
+/// travelled distance) measured like a planned curve.
+typedef struct sv_traj {
+    int points;             ///< samples given
+    double length_m;        ///< sum of the segments, metres
+    double grid_length;     ///< the paper's grid length in grid_cell_m cells
+    /** Discrete integral of squared curvature, 1/m: each interior vertex
+     *  turning by theta between segments of lengths a and b adds
+     *  theta^2 / ((a + b) / 2), which converges to the integral of
+     *  kappa^2 ds as the samples get dense (a circle of radius R gives
+     *  2 pi / R). A turn on the spot is a corner, and counts as one. */
+    double smoothness;
+    double max_turn_rad;    ///< largest turn at one vertex
+} sv_traj;
+
+/// Measures the polyline xy[0..2n-1] (x0, y0, x1, y1, ...); repeated points
+/// are skipped. Returns 0, or -1 with err for n < 0, a non-finite point or
+/// a bad cell size.
+int sv_traj_measure(const double *xy, int n, double grid_cell_m, sv_traj *out, char *err,
+                    size_t errlen);
 
 #endif /* GADPP_SIMVIEW_RUNLOG_H */

@@ -6,7 +6,8 @@
  *                 [--summary OUT.json]
  *                 [--bs-summary F] [--robot-summary F] [--seed N] [--speedup K]
  *                 [--hosts N] [--grid-cell M] [--max-latency-ms MS] [--max-latency-p95-ms MS]
- *                 [--min-replans N] [--min-alerts N] [--key FILE] [--quiet]
+ *                 [--min-replans N] [--min-alerts N] [--max-reaction-p95-s S]
+ *                 [--max-reaction-unresolved N] [--key FILE] [--quiet]
  *
  * With a deployment key (--key FILE, else $GADPP_KEY_FILE) only messages
  * that carry a valid MAC count as the run (runlog.h): what the processes
@@ -16,7 +17,10 @@
  * --max-latency-ms bounds the median alert -> path latency (wall, 500 ms),
  * --max-latency-p95-ms its 95th percentile (10 s): see summary.h for why.
  * --min-replans defaults to 1 when the scenario's obstacles move or hide,
- * else to none.
+ * else to none. --max-reaction-p95-s bounds the 95th percentile of the
+ * reaction to movers on the path in use (simulation seconds, runlog.h's
+ * sv_reaction; not checked unless given), --max-reaction-unresolved the
+ * events that never got a clear path (default 0 with the p95 bound).
  *
  * Exit status: 0 the run passed every check, 1 it failed one (each reason is
  * printed), 2 bad arguments or an unreadable log, scenario or output.
@@ -40,7 +44,8 @@ static void usage(FILE *f)
                "         [--summary OUT.json]\n"
                "         [--bs-summary F] [--robot-summary F] [--seed N] [--speedup K] [--hosts N]\n"
                "         [--grid-cell M] [--max-latency-ms MS] [--max-latency-p95-ms MS]\n"
-               "         [--min-replans N] [--min-alerts N] [--key FILE]\n"
+               "         [--min-replans N] [--min-alerts N] [--max-reaction-p95-s S]\n"
+               "         [--max-reaction-unresolved N] [--key FILE]\n"
                "         [--quiet]\n");
 }
 
@@ -67,12 +72,15 @@ int main(int argc, char **argv)
     sv_run run;
     sv_stats st;
     sv_external ext;
+    sv_extra extra;
     sv_meta meta;
     gadpp_scenario scn;
     char err[512], warn[600];
     char why[SV_MAX_FAILURES][SV_FAILURE_LEN];
 
     memset(&lim, 0, sizeof lim);
+    memset(&ext, 0, sizeof ext);
+    memset(&extra, 0, sizeof extra);
     sv_run_init(&run);
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i], *a = i + 1 < argc ? argv[i + 1] : NULL;
@@ -112,6 +120,12 @@ int main(int argc, char **argv)
             if (parse_num(o, a, -1, 1e6, &v)) return 2;
             lim.min_replans = (int)v;
             replans_given = 1;
+        } else if (!strcmp(o, "--max-reaction-p95-s")) {
+            if (parse_num(o, a, 1e-3, 1e6, &v)) return 2;
+            lim.max_reaction_p95_s = v;
+        } else if (!strcmp(o, "--max-reaction-unresolved")) {
+            if (parse_num(o, a, 0, 1e6, &v)) return 2;
+            lim.max_reaction_unresolved = (int)v;
         } else if (!strcmp(o, "--min-alerts")) {
             if (parse_num(o, a, -1, 1e9, &v)) return 2;
             lim.min_alerts = (int)v;
@@ -177,6 +191,20 @@ int main(int argc, char **argv)
     if (warn[0])
         fprintf(stderr, "gadpp-simview: %s\n", warn);
     n_why = sv_check(&st, &ext, &lim, speedup, why);
+    if (run.n_truth_t > 0 && st.plans > 0) {
+        if (sv_reaction_of(&run, scn.robot_radius, &extra.reaction, err, sizeof err) != 0) {
+            fprintf(stderr, "gadpp-simview: %s: %s\n", log_path, err);
+            goto done;
+        }
+        extra.have_reaction = 1;
+    }
+    if (ext.traj_n >= 2) {
+        if (sv_traj_measure(ext.traj, ext.traj_n, cell, &extra.traj, err, sizeof err) != 0)
+            fprintf(stderr, "gadpp-simview: robot summary: %s\n", err);
+        else
+            extra.have_traj = 1;
+    }
+    n_why = sv_check_reaction(&extra, &lim, n_why, why);
 
     if (svg && sv_draw_run(svg, &scn, &run, &st, 900, err, sizeof err) != 0) {
         fprintf(stderr, "gadpp-simview: %s\n", err);
@@ -192,6 +220,7 @@ int main(int argc, char **argv)
     meta.svg_path = svg;
     meta.grid_cell_m = cell;
     meta.limits = &lim;
+    meta.extra = &extra;
     if (out) {
         FILE *f = fopen(out, "w");
         int bad = !f || sv_summary_write(f, &meta, &run, &st, &ext, why, n_why) != 0;
@@ -215,10 +244,21 @@ int main(int argc, char **argv)
                    ext.latency_sim_ms.p95 / speedup, ext.latency_sim_ms.n, ext.planner_runs,
                    ext.plan_failed);
     }
+    if (!quiet && extra.have_reaction)
+        printf("run: reaction to a mover on the path: %d event(s), %d got a clear path "
+               "(%d by a new one), median %.2f s, p95 %.2f s, max %.2f s (simulation); %d never\n",
+               extra.reaction.events, extra.reaction.resolved, extra.reaction.by_new_path,
+               extra.reaction.all.median, extra.reaction.all.p95, extra.reaction.all.max,
+               extra.reaction.unresolved);
+    if (!quiet && extra.have_traj)
+        printf("run: driven %.2f m (%.1f grid cells), smoothness %.4g /m over %d samples\n",
+               extra.traj.length_m, extra.traj.grid_length, extra.traj.smoothness,
+               extra.traj.points);
     for (int i = 0; i < n_why; i++)
         printf("FAIL: %s\n", why[i]);
     rc = n_why ? 1 : 0;
 done:
+    sv_external_free(&ext);
     sv_run_free(&run);
     if (have_scn)
         gadpp_scenario_free(&scn);

@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include <stdarg.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <gadpp_host/json.h>
@@ -37,6 +38,41 @@ static void copy_str(char *dst, size_t cap, const gadpp_json *o, const char *key
 {
     const gadpp_json *v = gadpp_json_get(o, key);
     snprintf(dst, cap, "%s", v && v->type == GADPP_JSON_STRING ? v->string : "");
+}
+
+/* The robot's trajectory into x->traj; a malformed one is left out with
+ * a warning (the run's other figures still stand). */
+static void load_traj(sv_external *x, const gadpp_json *arr, char *warn, size_t warnlen)
+{
+    gadpp_map_point *pts = NULL;
+    char err[256];
+    int n;
+    if (!arr)
+        return;
+    n = gadpp_json_points(arr, &pts, err, sizeof err);
+    if (n < 0) {
+        snprintf(warn, warnlen, "robot summary: trajectory: %s; ", err);
+        return;
+    }
+    x->traj = malloc(sizeof *x->traj * (size_t)(2 * n + 1));
+    if (!x->traj) {
+        snprintf(warn, warnlen, "robot summary: trajectory: out of memory; ");
+        free(pts);
+        return;
+    }
+    for (int i = 0; i < n; i++) {
+        x->traj[2 * i] = pts[i].x;
+        x->traj[2 * i + 1] = pts[i].y;
+    }
+    x->traj_n = n;
+    free(pts);
+}
+
+void sv_external_free(sv_external *x)
+{
+    free(x->traj);
+    x->traj = NULL;
+    x->traj_n = 0;
 }
 
 void sv_external_load(sv_external *x, const char *bs_json, const char *robot_json, char *warn,
@@ -76,6 +112,9 @@ void sv_external_load(sv_external *x, const char *bs_json, const char *robot_jso
             x->distance_m = num(j, "distance_m", 0);
             copy_str(x->status, sizeof x->status, j, "status");
             copy_str(x->reason, sizeof x->reason, j, "reason");
+            x->first_path_s = num(j, "first_path_s", -1);
+            x->have_first_path = x->first_path_s >= 0;
+            load_traj(x, gadpp_json_get(j, "trajectory"), warn + used, warnlen - used);
         } else {
             snprintf(warn + used, warnlen - used, "robot summary: %s",
                      j ? "not a JSON object" : err);
@@ -162,6 +201,23 @@ int sv_check(const sv_stats *s, const sv_external *x, const sv_limits *lim, doub
     return n;
 }
 
+int sv_check_reaction(const sv_extra *e, const sv_limits *lim, int n,
+                      char why[SV_MAX_FAILURES][SV_FAILURE_LEN])
+{
+    const sv_reaction *r = &e->reaction;
+    if (!(lim->max_reaction_p95_s > 0))
+        return n;
+    if (!e->have_reaction)
+        return fail(why, n, "no reaction time could be measured (no ground truth or no path in the log)");
+    if (r->all.n > 0 && r->all.p95 > lim->max_reaction_p95_s)
+        n = fail(why, n, "reaction to a mover on the path p95 %.2f s (simulation) over the bound %.2f s",
+                 r->all.p95, lim->max_reaction_p95_s);
+    if (r->unresolved > lim->max_reaction_unresolved)
+        n = fail(why, n, "%d mover event(s) on the path never got a clear path, at most %d allowed",
+                 r->unresolved, lim->max_reaction_unresolved);
+    return n;
+}
+
 static void jstr(FILE *f, const char *s)
 {
     gadpp_json_write_string(f, s ? s : "");
@@ -172,6 +228,38 @@ static void jdist(FILE *f, const char *key, const sv_dist *d, double scale, cons
     fprintf(f, "  \"%s\": {\"n\": %d, \"median\": %.3f, \"p95\": %.3f, \"max\": %.3f, \"mean\": %.3f%s},\n",
             key, d->n, d->median * scale, d->p95 * scale, d->max * scale, d->mean * scale,
             extra ? extra : "");
+}
+
+/* A distribution's median, p95 and max, or nulls when it is empty. */
+static void jquant(FILE *f, const char *prefix, const sv_dist *d)
+{
+    if (d->n > 0)
+        fprintf(f, ", \"%smedian\": %.3f, \"%sp95\": %.3f, \"%smax\": %.3f, \"%smean\": %.3f",
+                prefix, d->median, prefix, d->p95, prefix, d->max, prefix, d->mean);
+    else
+        fprintf(f, ", \"%smedian\": null, \"%sp95\": null, \"%smax\": null, \"%smean\": null",
+                prefix, prefix, prefix, prefix);
+}
+
+static void write_extra(FILE *f, const sv_extra *e)
+{
+    if (e && e->have_reaction) {
+        const sv_reaction *r = &e->reaction;
+        fprintf(f, "  \"reaction_s\": {\"events\": %d, \"resolved\": %d, \"by_new_path\": %d, "
+                   "\"by_mover\": %d, \"unresolved\": %d", r->events, r->resolved, r->by_new_path,
+                r->by_mover, r->unresolved);
+        jquant(f, "", &r->all);
+        jquant(f, "replan_", &r->replan);
+        fprintf(f, ", \"clock\": \"sim\"},\n");
+    } else {
+        fprintf(f, "  \"reaction_s\": null,\n");
+    }
+    if (e && e->have_traj && e->traj.points >= 2)
+        fprintf(f, "  \"driven\": {\"points\": %d, \"length_m\": %.3f, \"length_grid\": %.2f, "
+                   "\"smoothness\": %.6g, \"max_turn_rad\": %.4f},\n", e->traj.points,
+                e->traj.length_m, e->traj.grid_length, e->traj.smoothness, e->traj.max_turn_rad);
+    else
+        fprintf(f, "  \"driven\": null,\n");
 }
 
 int sv_summary_write(FILE *f, const sv_meta *m, const sv_run *r, const sv_stats *s,
@@ -195,9 +283,13 @@ int sv_summary_write(FILE *f, const sv_meta *m, const sv_run *r, const sv_stats 
     if (m->limits) {
         sv_limits e = sv_limits_effective(m->limits);
         fprintf(f, "  \"checks\": {\"latency_median_ms\": %g, \"latency_p95_ms\": %g, "
-                   "\"min_replans\": %d, \"min_alerts\": %d},\n", e.max_latency_ms,
+                   "\"min_replans\": %d, \"min_alerts\": %d", e.max_latency_ms,
                 e.max_latency_p95_ms, e.min_replans > 0 ? e.min_replans : 0,
                 e.min_alerts > 0 ? e.min_alerts : 0);
+        if (e.max_reaction_p95_s > 0)
+            fprintf(f, ", \"reaction_p95_s\": %g, \"reaction_unresolved\": %d",
+                    e.max_reaction_p95_s, e.max_reaction_unresolved);
+        fprintf(f, "},\n");
     }
     fprintf(f, "  \"arrived\": %s,\n  \"collisions\": %d,\n", s->arrived ? "true" : "false",
             s->collisions > x->collisions ? s->collisions : x->collisions);
@@ -223,6 +315,12 @@ int sv_summary_write(FILE *f, const sv_meta *m, const sv_run *r, const sv_stats 
     fprintf(f, "  \"path_length\": %.3f,\n  \"path_length_grid\": %.2f,\n  \"grid_cell_m\": %g,\n",
             s->path_length_m, s->path_grid_length, m->grid_cell_m);
     fprintf(f, "  \"smoothness\": %.6g,\n  \"driven_m\": %.3f,\n", s->smoothness, s->driven_m);
+    /* What the robot took to be under way, from its first state (robot.json). */
+    if (x->have_robot && x->have_first_path)
+        fprintf(f, "  \"first_path_s\": %.3f,\n", x->first_path_s);
+    else
+        fprintf(f, "  \"first_path_s\": null,\n");
+    write_extra(f, m->extra);
     fprintf(f, "  \"log\": {\"file\": ");
     jstr(f, m->log_path);
     fprintf(f, ", \"events\": %ld, \"robot_states\": %d, \"paths\": %d, \"truths\": %ld, "

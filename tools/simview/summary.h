@@ -28,6 +28,15 @@ typedef struct sv_external {
     double time_s, distance_m;
     char status[32];
     char reason[160];
+    /** The robot's first accepted path, simulation seconds after its
+     *  first state (robot.json first_path_s); have_first_path 0 when the
+     *  robot accepted none or did not say. */
+    int have_first_path;
+    double first_path_s;
+    /** The robot's Box2D trajectory (robot.json "trajectory", x0, y0, x1,
+     *  ...; owned, free with sv_external_free), traj_n points. */
+    double *traj;
+    int traj_n;
 } sv_external;
 
 /// Reads the two summaries (either path may be NULL). A path that is given
@@ -35,6 +44,10 @@ typedef struct sv_external {
 /// in warn (the run's verdict then says the process gave no summary).
 void sv_external_load(sv_external *x, const char *bs_json, const char *robot_json, char *warn,
                       size_t warnlen);
+
+/// Frees what sv_external_load allocated (the trajectory); x stays valid
+/// and empty of it.
+void sv_external_free(sv_external *x);
 
 /// What a run must show to pass. Zero fields take the defaults noted.
 typedef struct sv_limits {
@@ -46,6 +59,12 @@ typedef struct sv_limits {
      * catches a base station that hangs. */
     double max_latency_ms;      ///< median bound (0: 500)
     double max_latency_p95_ms;  ///< p95 bound (0: 10000)
+    /** Reaction to a mover on the path in use (sv_reaction), simulation
+     *  seconds: bound on the 95th percentile over resolved events and on
+     *  the events that never got a clear path (0: not checked; the
+     *  unresolved bound is checked only with the p95 bound). */
+    double max_reaction_p95_s;
+    int max_reaction_unresolved;
     int min_replans;        ///< new paths after the first (0: none required; < 0: none)
     int min_alerts;         ///< alert messages (0: 1; < 0: none required)
 } sv_limits;
@@ -63,6 +82,22 @@ sv_limits sv_limits_effective(const sv_limits *lim);
 int sv_check(const sv_stats *s, const sv_external *x, const sv_limits *lim, double speedup,
              char why[SV_MAX_FAILURES][SV_FAILURE_LEN]);
 
+/// What the summary reports beyond the log's sv_stats: the reaction to
+/// movers and the driven trajectory's measures. have_* 0: not measured
+/// (no truth in the log, no trajectory in the robot's summary), and the
+/// summary then writes null, never 0.
+typedef struct sv_extra {
+    int have_reaction;
+    sv_reaction reaction;
+    int have_traj;
+    sv_traj traj;
+} sv_extra;
+
+/// Checks the reaction bounds of lim against e; appends to why from n on
+/// and returns the new count.
+int sv_check_reaction(const sv_extra *e, const sv_limits *lim, int n,
+                      char why[SV_MAX_FAILURES][SV_FAILURE_LEN]);
+
 /// Identity of the run, copied into the summary as given.
 typedef struct sv_meta {
     const char *scenario;       ///< scenario name
@@ -73,6 +108,7 @@ typedef struct sv_meta {
     const char *log_path, *svg_path;
     double grid_cell_m;
     const sv_limits *limits;    ///< the checks applied (NULL: not written)
+    const sv_extra *extra;      ///< reaction and trajectory (NULL: written as null)
 } sv_meta;
 
 /// Writes summary.json (one key per line at the top level, so shell
