@@ -584,7 +584,7 @@ static void test_reaction(void **state)
     sv_reaction x;
     (void)state;
     reaction_run(&r, 8.0, 0);
-    assert_int_equal(sv_reaction_of(&r, 0.5, &x, err, sizeof err), 0);
+    assert_int_equal(sv_reaction_of(&r, 0.5, NULL, 0, &x, err, sizeof err), 0);
     assert_int_equal(x.events, 3);
     assert_int_equal(x.resolved, 2);
     assert_int_equal(x.by_new_path, 1);
@@ -598,7 +598,7 @@ static void test_reaction(void **state)
     assert_true(fabs(x.replan.median - 1.5) < 1e-9);
 
     /* Bad radius: an error naming it. */
-    assert_int_equal(sv_reaction_of(&r, -1, &x, err, sizeof err), -1);
+    assert_int_equal(sv_reaction_of(&r, -1, NULL, 0, &x, err, sizeof err), -1);
     assert_non_null(strstr(err, "radius"));
     sv_run_free(&r);
 
@@ -606,7 +606,7 @@ static void test_reaction(void **state)
      * at the goal, so the open event counts as never cleared, and nothing
      * after the arrival opens one. */
     reaction_run(&r, 6.0, 1);
-    assert_int_equal(sv_reaction_of(&r, 0.5, &x, err, sizeof err), 0);
+    assert_int_equal(sv_reaction_of(&r, 0.5, NULL, 0, &x, err, sizeof err), 0);
     assert_int_equal(x.events, 2);
     assert_int_equal(x.resolved, 2);
     assert_int_equal(x.unresolved, 0);
@@ -614,7 +614,7 @@ static void test_reaction(void **state)
 
     /* No truth in the log: nothing measured, all zero. */
     two_plan_run(&r, 1);
-    assert_int_equal(sv_reaction_of(&r, 0.5, &x, err, sizeof err), 0);
+    assert_int_equal(sv_reaction_of(&r, 0.5, NULL, 0, &x, err, sizeof err), 0);
     assert_int_equal(x.events, 0);
     assert_int_equal(x.all.n, 0);
     sv_run_free(&r);

@@ -710,8 +710,18 @@ typedef struct open_event {
     int64_t plan0;
 } open_event;
 
-int sv_reaction_of(const sv_run *r, double robot_radius, sv_reaction *out, char *err,
-                   size_t errlen)
+static int is_mover(const int *movers, int n_movers, int id)
+{
+    if (!movers)
+        return 1;
+    for (int i = 0; i < n_movers; i++)
+        if (movers[i] == id)
+            return 1;
+    return 0;
+}
+
+int sv_reaction_of(const sv_run *r, double robot_radius, const int *movers, int n_movers,
+                   sv_reaction *out, char *err, size_t errlen)
 {
     curve_samples *cs = NULL;
     open_event *open = NULL;
@@ -790,6 +800,8 @@ int sv_reaction_of(const sv_run *r, double robot_radius, sv_reaction *out, char 
         for (int k = 0; k < r->n_tracks; k++) {
             const sv_track *tk = &r->tracks[k];
             int visible = cursor[k] < tk->n && tk->t[cursor[k]] == t, blocked = 0;
+            if (!is_mover(movers, n_movers, tk->id))
+                continue;
             for (int i = near; visible && i < c->n && !blocked; i++)
                 blocked = footprint_dist(tk, tk->x[cursor[k]], tk->y[cursor[k]], c->x[i],
                                          c->y[i]) < robot_radius;

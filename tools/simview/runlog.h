@@ -188,10 +188,12 @@ typedef struct sv_reaction {
 } sv_reaction;
 
 /// Computes r's reaction times for a robot of the given radius (metres,
-/// >= 0). Returns 0, or -1 with err (bad radius, out of memory, malformed
-/// curve).
-int sv_reaction_of(const sv_run *r, double robot_radius, sv_reaction *out, char *err,
-                   size_t errlen);
+/// >= 0). Only the obstacles whose ids are in movers[0..n_movers-1] are
+/// judged (the scenario's moving or hiding ones: a path grazing a static
+/// obstacle is no mover event); movers NULL judges every obstacle. Returns
+/// 0, or -1 with err (bad radius, out of memory, malformed curve).
+int sv_reaction_of(const sv_run *r, double robot_radius, const int *movers, int n_movers,
+                   sv_reaction *out, char *err, size_t errlen);
 
 /// A driven trajectory (the robot's own Box2D positions, sampled at a fixed
 /// travelled distance) measured like a planned curve.

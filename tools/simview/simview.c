@@ -192,7 +192,14 @@ int main(int argc, char **argv)
         fprintf(stderr, "gadpp-simview: %s\n", warn);
     n_why = sv_check(&st, &ext, &lim, speedup, why);
     if (run.n_truth_t > 0 && st.plans > 0) {
-        if (sv_reaction_of(&run, scn.robot_radius, &extra.reaction, err, sizeof err) != 0) {
+        /* Movers: the obstacles that move or hide (the static ones are
+         * the map's business, not a reaction's). */
+        int movers[256], n_movers = 0;
+        for (int i = 0; i < scn.n_obstacles && n_movers < 256; i++)
+            if (scn.obstacles[i].n_waypoints > 1 || scn.obstacles[i].n_hidden > 0)
+                movers[n_movers++] = scn.obstacles[i].id;
+        if (sv_reaction_of(&run, scn.robot_radius, movers, n_movers, &extra.reaction, err,
+                           sizeof err) != 0) {
             fprintf(stderr, "gadpp-simview: %s: %s\n", log_path, err);
             goto done;
         }
