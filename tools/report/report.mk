@@ -17,4 +17,5 @@ flaky: build-all
 	    --steps "test-unit $(TEST_STEPS)"
 
 report:
-	@tools/report/make-report --build $(BUILD) --out docs/results.md
+	@tools/report/make-report --build $(BUILD) --out docs/results.md \
+	    --mcu "$(ARM_SIZE) $(LIB_M4) $(VEC_OUT)/m4.txt"
