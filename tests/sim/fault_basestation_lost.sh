@@ -8,14 +8,20 @@
 # the run, and must end in a safe stop that the summary reports.
 set -u
 . "$(dirname "$0")/fault_lib.sh"
+# Once the base station is gone nothing can give the robot a clear path:
+# the reaction is not measurable after the kill, so it is not checked
+# (the robot's hold on its stale path is, below). The latency samples all
+# come from before the kill and keep the healthy bounds.
+FAULT_REACT_P95_S=
 fault_start fault_basestation_lost --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
-    --speedup "${FAULT_SPEEDUP_ARG:-4}" --max-latency-ms 60000 --min-replans 0
+    --speedup "${FAULT_SPEEDUP_ARG:-4}" --min-replans 0
 fault_wait_sim 10
 fault_kill_basestation
 fault_finish
 fault_check "no collision" "${COLLISIONS:-x}" = 0
 fault_check "arrived, or a safe stop reported (status $STATUS)" \
     "$ARRIVED" = true -o "$STATUS" = stopped -o "$STATUS" = holding
+fault_check_bounds
 fault_log_figures --fault-at "$FAULT_AT"
 fault_say "after the kill: $FC_outage_states robot states ($FC_outage_driving driving," \
           "$FC_outage_holding holding), $FC_outage_driven_m m driven, final status $STATUS"

@@ -13,14 +13,19 @@
 set -u
 . "$(dirname "$0")/fault_lib.sh"
 BOUND=${RECOVERY_BOUND_S:-3}
+# No base station for 6 s, then up to the 3 s recovery bound below before
+# its first path is followed: a mover on the path in that window waits
+# for both (2 + 6 + 3 s).
+FAULT_REACT_P95_S=11
 fault_start fault_kill_basestation --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
-    --speedup "${FAULT_SPEEDUP_ARG:-3}" --max-latency-ms 60000 --timeout 120
+    --speedup "${FAULT_SPEEDUP_ARG:-3}" --timeout 120
 fault_wait_sim 10
 fault_kill_basestation
 fault_wait_sim "$(awk -v t="$FAULT_AT" 'BEGIN{print t + 6}')"
 fault_restart_basestation
 fault_finish
 fault_check_arrival
+fault_check_bounds
 fault_log_figures --fault-at "$FAULT_AT" --recover-at "$RECOVER_AT"
 fault_say "outage ${FAULT_AT}..${RECOVER_AT} s: $FC_outage_states robot states" \
           "($FC_outage_driving driving, $FC_outage_holding holding), top speed" \

@@ -8,12 +8,17 @@
 # (a snapshot first) must follow within one sensing period (0.5 s) more.
 set -u
 . "$(dirname "$0")/fault_lib.sh"
+# While cluster 0 has no head its movers raise no alert: the checks below
+# allow 8.51 s until the new head's first alert, so a mover on the path in
+# that window may wait that long for a clear one (2 + 8.51 s).
+FAULT_REACT_P95_S=10.5
 fault_start fault_kill_head --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
-    --speedup "${FAULT_SPEEDUP_ARG:-3}" --max-latency-ms 60000
+    --speedup "${FAULT_SPEEDUP_ARG:-3}"
 fault_wait_sim 4
 fault_kill_node 1
 fault_finish
 fault_check_arrival
+fault_check_bounds
 fault_log_figures --fault-at "$FAULT_AT" --cluster 0
 fault_say "cluster 0: head $FC_head_before -> $FC_head_after after ${FC_failover_s} s," \
           "its alerts after ${FC_alert_resume_s} s (largest alert gap ${FC_max_alert_gap_s} s)"

@@ -8,11 +8,12 @@
 set -u
 . "$(dirname "$0")/fault_lib.sh"
 fault_start fault_kill_node --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
-    --speedup "${FAULT_SPEEDUP_ARG:-3}" --max-latency-ms 60000
+    --speedup "${FAULT_SPEEDUP_ARG:-3}"
 fault_wait_sim 5
 fault_kill_node 6
 fault_finish
 fault_check_arrival
+fault_check_bounds
 fault_check "gadpp-field saw node 6 die by signal 9" \
     -n "$(grep 'node 6 (pid [0-9]*) killed by signal 9' "$FAULT_OUT/field.log")"
 fault_log_figures --fault-at "$FAULT_AT" --cluster 0

@@ -14,6 +14,7 @@
 #   fault_kill_node ID                        kill -9 one sensor node
 #   fault_kill_basestation / fault_restart_basestation
 #   fault_finish                              wait for the end, read the verdict
+#   fault_check_bounds                        latency and reaction within the bounds
 #   fault_check NAME EXPR                     one named check, counted
 #
 # Times are simulation seconds of the run's shared clock (GADPP_EPOCH_US,
@@ -25,6 +26,23 @@ FBIN=$SIM_ROOT/build/bin
 # override, e.g. a snapshot of build/bin); the fault tools from build/bin.
 SBIN=${GADPP_SIM_BIN:-$FBIN}
 FAULT_SIM= FAULT_BS2= FAULT_NETEM= FAULT_FAILS=0 FAULT_CHECKS=0
+
+# The bounds every fault run is checked against (fault_check_bounds), and
+# passed to gadpp-sim so that its summary records them. They come from the
+# healthy run, fault_none.sh (paper-50, seed 1, speed-up 3), measured five
+# times under the machine's simulation lock on 2026-12-18: alert -> path
+# median 4.1-12.5 ms and p95 10.6-39.6 ms (wall, 4-9 samples a run);
+# reaction to a mover on the path in use (docs/summary.md) median 0.2-0.5 s,
+# max 0.5 s (simulation), no event left without a clear path. The bounds
+# keep a margin of 8x (median), 25x (p95: a stretch with no path at all
+# sits in the tail, as a 525 ms p95 of one healthy paper-50 run at speed-up 2
+# showed) and 4x (reaction). A script whose fault must stretch one sets it
+# before fault_start, with its reason beside it; an empty reaction bound
+# means the fault makes the reaction unmeasurable, said there too.
+FAULT_LAT_MEDIAN_MS=100
+FAULT_LAT_P95_MS=1000
+FAULT_REACT_P95_S=2
+FAULT_REACT_UNRESOLVED=0
 FAULT_EPOCH= FAULT_SPEEDUP=
 
 fault_cleanup() {
@@ -83,7 +101,10 @@ fault_start() {
     FAULT_NAME=$1; shift
     FAULT_OUT=$SIM_ROOT/build/sim/$FAULT_NAME
     mkdir -p "$SIM_ROOT/build/sim"
-    "$SIM_ROOT/tools/sim/gadpp-sim" --out "$FAULT_OUT" --quiet "$@" > "$FAULT_OUT.out" 2>&1 &
+    local bounds=(--max-latency-ms "$FAULT_LAT_MEDIAN_MS" --max-latency-p95-ms "$FAULT_LAT_P95_MS")
+    [ -n "$FAULT_REACT_P95_S" ] && bounds+=(--max-reaction-p95-s "$FAULT_REACT_P95_S"
+                                           --max-reaction-unresolved "$FAULT_REACT_UNRESOLVED")
+    "$SIM_ROOT/tools/sim/gadpp-sim" --out "$FAULT_OUT" --quiet "$@" "${bounds[@]}" > "$FAULT_OUT.out" 2>&1 &
     FAULT_SIM=$!
     for ((i = 0; i < 100; i++)); do
         [ "$(readlink "/proc/$FAULT_SIM/ns/net" 2>/dev/null)" != "$(readlink /proc/$$/ns/net)" ] &&
@@ -246,6 +267,26 @@ fault_log_figures() {
     while read -r k v; do
         printf -v "FC_$k" '%s' "$v"
     done < <("$FBIN/gadpp-faultcheck" --log "$FAULT_OUT/run.lcmlog" "$@")
+}
+
+# fault_check_bounds: the run's alert -> path latency (wall ms, the base
+# station's own figure) and its reaction to movers on the path (simulation
+# s, judged from ground truth) against the bounds above.
+fault_check_bounds() {
+    local med p95 rp95 unres
+    med=$(sim_json_sub "$S" alert_to_path_ms median) p95=$(sim_json_sub "$S" alert_to_path_ms p95)
+    fault_check "alert -> path median ${med:-missing} ms <= $FAULT_LAT_MEDIAN_MS ms" \
+        awk: "${med:-1e18} <= $FAULT_LAT_MEDIAN_MS"
+    fault_check "alert -> path p95 ${p95:-missing} ms <= $FAULT_LAT_P95_MS ms" \
+        awk: "${p95:-1e18} <= $FAULT_LAT_P95_MS"
+    [ -n "$FAULT_REACT_P95_S" ] || return 0
+    rp95=$(sim_json_sub "$S" reaction_s p95) unres=$(sim_json_sub "$S" reaction_s unresolved)
+    # No event resolved gives no p95: then only the unresolved count speaks.
+    fault_check "reaction to movers on the path p95 ${rp95:-none} s <= $FAULT_REACT_P95_S s" \
+        awk: "${rp95:-0} <= $FAULT_REACT_P95_S"
+    fault_check "mover events never cleared ${unres:-missing} <= $FAULT_REACT_UNRESOLVED" \
+        awk: "${unres:-1e18} <= $FAULT_REACT_UNRESOLVED"
+    fault_note "latency_ms=$med/$p95 reaction_p95_s=${rp95:-none} unresolved=$unres"
 }
 
 # The common end: arrival without collision, then the script's own checks.

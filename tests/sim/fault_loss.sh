@@ -9,11 +9,19 @@
 set -u
 . "$(dirname "$0")/fault_lib.sh"
 SPEEDUP=${FAULT_SPEEDUP_ARG:-3}
+# A lost report or alert delays what the base station knows by a sensing
+# period (0.5 s): at 20 % loss per datagram the chain report -> head ->
+# alert gets through with p = 0.64 a period, 95 % of the time within 3
+# periods, so the reaction may take 1.5 s more than the healthy bound. The
+# 20 +- 10 ms delay adds at most 30 ms to alert -> path (one hop: the path
+# is stamped when it leaves), inside the healthy bound's margin.
+FAULT_REACT_P95_S=3.5
 fault_start fault_loss --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
-    --speedup "$SPEEDUP" --max-latency-ms 60000
+    --speedup "$SPEEDUP"
 fault_netem --loss 0.2 --delay 20 --jitter 10 --duplicate 0.05 --seed 7
 fault_finish
 fault_check_arrival
+fault_check_bounds
 read -r pk dr dp < <(sed -n 's/.*packets \([0-9]*\), dropped \([0-9]*\) .*duplicated \([0-9]*\),.*/\1 \2 \3/p' \
     "$FAULT_OUT.netem")
 ev=$(grep -o '"events": [0-9]*' "$FAULT_OUT/summary.json" | grep -o '[0-9]*$')

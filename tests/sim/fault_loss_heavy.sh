@@ -6,12 +6,20 @@
 # and the run must end in arrival or a safe stop that the summary reports.
 set -u
 . "$(dirname "$0")/fault_lib.sh"
+# At 40 % loss the chain report -> head -> alert gets through with p = 0.36
+# a sensing period (0.5 s), 95 % of the time within 7 periods: 3.5 s more
+# for the reaction. The 50 +- 25 ms delay adds up to 75 ms to each alert ->
+# path sample (one hop), which would eat the healthy median bound's margin:
+# 100 + 75, rounded up.
+FAULT_REACT_P95_S=5.5
+FAULT_LAT_MEDIAN_MS=200
 fault_start fault_loss_heavy --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 2 \
-    --speedup "${FAULT_SPEEDUP_ARG:-3}" --max-latency-ms 60000 --min-replans 0
+    --speedup "${FAULT_SPEEDUP_ARG:-3}" --min-replans 0
 fault_netem --loss 0.4 --delay 50 --jitter 25 --duplicate 0.1 --seed 11
 fault_finish
 fault_check "no collision" "${COLLISIONS:-x}" = 0
 fault_check "arrived, or a safe stop reported (status $STATUS)" "$ARRIVED" = true -o "$STATUS" = stopped
+fault_check_bounds
 read -r pk dr < <(sed -n 's/.*packets \([0-9]*\), dropped \([0-9]*\) .*/\1 \2/p' "$FAULT_OUT.netem")
 ev=$(grep -o '"events": [0-9]*' "$FAULT_OUT/summary.json" | grep -o '[0-9]*$')
 # The logger hears what got through: about 0.6 x 1.1 of the packets. Many

@@ -5,7 +5,8 @@
 set -u
 . "$(dirname "$0")/fault_lib.sh"
 fault_start fault_none --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
-    --speedup "${FAULT_SPEEDUP_ARG:-3}" --max-latency-ms 60000
+    --speedup "${FAULT_SPEEDUP_ARG:-3}"
 fault_finish
 fault_check_arrival
+fault_check_bounds
 fault_done

@@ -46,8 +46,12 @@ rm -f "$KEY"
 "$FBIN/gadpp-keygen" "$KEY" || sim_die "gadpp-keygen failed"
 export GADPP_KEY_FILE=$KEY
 
+# The healthy bounds (fault_lib.sh): the injected messages must not slow
+# the base station down. With 20 % loss the reaction may take 1.5 s more,
+# as in fault_loss.sh (a lost report or alert costs a sensing period).
+[ "$LOSS" = 0 ] || FAULT_REACT_P95_S=3.5
 fault_start $NAME --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
-    --speedup "$SPEEDUP" --max-latency-ms 60000
+    --speedup "$SPEEDUP"
 [ "$LOSS" = 0 ] || fault_netem --loss "$LOSS" --seed 7
 nsenter -t "$FAULT_SIM" -n -- "$FBIN/gadpp-inject" --lcm-url "$URL" --duration 600 --rate "$RATE" \
     --seed 5 --spoof "$SPOOF" --summary "$OUT.inject" > "$OUT.inject.log" 2>&1 &
@@ -63,6 +67,9 @@ FAULT_ROBOT=$robot
 sleep 0.3
 fault_finish
 [ -s "$OUT.inject" ] || sim_die "gadpp-inject wrote no summary ($OUT.inject.log)"
+# Latency from the base station's own summary; reaction from the log read
+# under the key, so injected robot states are left out of it.
+fault_check_bounds
 
 sent() {    # sent KIND CHANNEL...: what gadpp-inject published
     local k=$1 n=0 c v; shift

@@ -597,6 +597,17 @@ static void test_reaction(void **state)
     assert_int_equal(x.replan.n, 1);
     assert_true(fabs(x.replan.median - 1.5) < 1e-9);
 
+    /* Only the movers named are judged: 6 (the one never cleared) left
+     * out, as a static obstacle would be. */
+    {
+        const int movers[2] = {4, 5};
+        assert_int_equal(sv_reaction_of(&r, 0.5, movers, 2, &x, err, sizeof err), 0);
+        assert_int_equal(x.events, 2);
+        assert_int_equal(x.resolved, 2);
+        assert_int_equal(x.unresolved, 0);
+        assert_int_equal(sv_reaction_of(&r, 0.5, movers, 0, &x, err, sizeof err), 0);
+        assert_int_equal(x.events, 0);
+    }
     /* Bad radius: an error naming it. */
     assert_int_equal(sv_reaction_of(&r, -1, NULL, 0, &x, err, sizeof err), -1);
     assert_non_null(strstr(err, "radius"));
