@@ -174,14 +174,15 @@ double sv_path_nearest(const sv_path *p, double x, double y, double u_min);
 /// that it blocks) and closes at the first truth time when the path in use
 /// is clear of that mover again: the reaction time is the difference. An
 /// event closes "by a new path" when the robot holds another plan than at
-/// the start, else "by the mover" (it left the path on its own). Events
+/// the start, else "by the mover" (it left the path, or the robot got past
+/// it: the remaining part no longer reaches it). Events
 /// still open when the robot arrives or the log ends never got a clear
 /// path. Times are simulation seconds, resolved to the truth rate.
 typedef struct sv_reaction {
     int events;             ///< events opened
     int resolved;           ///< of those, closed by a clear path in use
     int by_new_path;        ///< closed while the robot held another plan than at the start
-    int by_mover;           ///< closed on the same plan (the mover left it)
+    int by_mover;           ///< closed on the same plan (the mover left it, or the robot got past it)
     int unresolved;         ///< never closed before arrival or the end of the log
     sv_dist all;            ///< reaction times of the resolved events, simulation s
     sv_dist replan;         ///< of the ones closed by a new path
