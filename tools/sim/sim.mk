@@ -17,7 +17,7 @@ SIM_DEPS := $(BIN)/gadpp-bs-replay $(BIN)/gadpp-robot-replay $(BIN)/gadpp-node $
             $(BIN)/gadpp-simview $(BIN)/gadpp-simmon
 
 .PHONY: sim sim-run tables tables-run test-system-paper50 test-system-paper100 \
-        test-system-three-hosts test-system-verdict
+        test-system-three-hosts test-system-verdict test-tables-count
 
 sim: deps
 	@$(MAKE) --no-print-directory sim-run
@@ -35,7 +35,10 @@ test-system-paper100: $(SIM_DEPS)
 	@timeout 110 tests/sim/system_paper100.sh
 test-system-three-hosts: $(SIM_DEPS)
 	@timeout 110 tests/sim/system_three_hosts.sh
+# paper-tables' counting on made-up runs (no processes, no network).
+test-tables-count:
+	@timeout 30 tests/sim/tables_count.sh
 test-system-verdict: $(SIM_DEPS)
 	@timeout 90 tests/sim/system_verdict.sh
 
-TEST_STEPS += test-system-verdict test-system-paper50 test-system-paper100 test-system-three-hosts
+TEST_STEPS += test-tables-count test-system-verdict test-system-paper50 test-system-paper100 test-system-three-hosts
