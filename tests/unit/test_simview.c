@@ -613,9 +613,8 @@ static void test_reaction(void **state)
     assert_non_null(strstr(err, "radius"));
     sv_run_free(&r);
 
-    /* Arrival ends the judging: 6 was still on the path, but the robot is
-     * at the goal, so the open event counts as never cleared, and nothing
-     * after the arrival opens one. */
+    /* Arrival ends the judging: 6 appears on the path at the very state
+     * that says arrived, so no event opens for it. */
     reaction_run(&r, 6.0, 1);
     assert_int_equal(sv_reaction_of(&r, 0.5, NULL, 0, &x, err, sizeof err), 0);
     assert_int_equal(x.events, 2);
