@@ -10,9 +10,11 @@ set -u
 . "$(dirname "$0")/fault_lib.sh"
 # Once the base station is gone nothing can give the robot a clear path:
 # the reaction is not measurable after the kill, so it is not checked
-# (the robot's hold on its stale path is, below). The latency samples all
-# come from before the kill and keep the healthy bounds.
+# (the robot's hold on its stale path is, below). The latency is the base
+# station's own figure, in the summary it writes at exit: killed with
+# SIGKILL it writes none, so there is no latency to check either.
 FAULT_REACT_P95_S=
+FAULT_LAT_MEDIAN_MS= FAULT_LAT_P95_MS=
 fault_start fault_basestation_lost --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
     --speedup "${FAULT_SPEEDUP_ARG:-4}" --min-replans 0
 fault_wait_sim 10

@@ -12,6 +12,14 @@ set -u
 # allow 8.51 s until the new head's first alert, so a mover on the path in
 # that window may wait that long for a clear one (2 + 8.51 s).
 FAULT_REACT_P95_S=10.5
+# The base station's latency clock starts at the first alert that changed
+# its world and stops at the next path published for an alert; a run with
+# this failover showed one sample of 5.27 s (simulation), about the 5.8 s
+# failover (p95 1757 ms wall of 11 samples at speed-up 3, against 40 ms in
+# the healthy run): a clock started before the kill can run through it. So
+# the p95 may take the failover's whole 8.51 s allowance on top of the
+# healthy bound, in wall ms at this run's speed-up.
+FAULT_LAT_P95_MS=$(awk -v k="${FAULT_SPEEDUP_ARG:-3}" 'BEGIN{printf "%d", 1000 + 8510 / k}')
 fault_start fault_kill_head --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
     --speedup "${FAULT_SPEEDUP_ARG:-3}"
 fault_wait_sim 4

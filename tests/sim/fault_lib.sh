@@ -37,8 +37,8 @@ FAULT_SIM= FAULT_BS2= FAULT_NETEM= FAULT_FAILS=0 FAULT_CHECKS=0
 # keep a margin of 8x (median), 25x (p95: a stretch with no path at all
 # sits in the tail, as a 525 ms p95 of one healthy paper-50 run at speed-up 2
 # showed) and 4x (reaction). A script whose fault must stretch one sets it
-# before fault_start, with its reason beside it; an empty reaction bound
-# means the fault makes the reaction unmeasurable, said there too.
+# before fault_start, with its reason beside it; an empty bound means the
+# fault makes that figure unmeasurable, said there too.
 FAULT_LAT_MEDIAN_MS=100
 FAULT_LAT_P95_MS=1000
 FAULT_REACT_P95_S=2
@@ -101,7 +101,9 @@ fault_start() {
     FAULT_NAME=$1; shift
     FAULT_OUT=$SIM_ROOT/build/sim/$FAULT_NAME
     mkdir -p "$SIM_ROOT/build/sim"
-    local bounds=(--max-latency-ms "$FAULT_LAT_MEDIAN_MS" --max-latency-p95-ms "$FAULT_LAT_P95_MS")
+    local bounds=()
+    [ -n "$FAULT_LAT_MEDIAN_MS" ] && bounds+=(--max-latency-ms "$FAULT_LAT_MEDIAN_MS"
+                                             --max-latency-p95-ms "$FAULT_LAT_P95_MS")
     [ -n "$FAULT_REACT_P95_S" ] && bounds+=(--max-reaction-p95-s "$FAULT_REACT_P95_S"
                                            --max-reaction-unresolved "$FAULT_REACT_UNRESOLVED")
     "$SIM_ROOT/tools/sim/gadpp-sim" --out "$FAULT_OUT" --quiet "$@" "${bounds[@]}" > "$FAULT_OUT.out" 2>&1 &
@@ -275,10 +277,13 @@ fault_log_figures() {
 fault_check_bounds() {
     local med p95 rp95 unres
     med=$(sim_json_sub "$S" alert_to_path_ms median) p95=$(sim_json_sub "$S" alert_to_path_ms p95)
-    fault_check "alert -> path median ${med:-missing} ms <= $FAULT_LAT_MEDIAN_MS ms" \
-        awk: "${med:-1e18} <= $FAULT_LAT_MEDIAN_MS"
-    fault_check "alert -> path p95 ${p95:-missing} ms <= $FAULT_LAT_P95_MS ms" \
-        awk: "${p95:-1e18} <= $FAULT_LAT_P95_MS"
+    # A run without a sample has no figure: that fails, it is not a 0.
+    if [ -n "$FAULT_LAT_MEDIAN_MS" ]; then
+        fault_check "alert -> path median ${med:-missing} ms <= $FAULT_LAT_MEDIAN_MS ms" \
+            awk: "${med:-1e18} <= $FAULT_LAT_MEDIAN_MS"
+        fault_check "alert -> path p95 ${p95:-missing} ms <= $FAULT_LAT_P95_MS ms" \
+            awk: "${p95:-1e18} <= $FAULT_LAT_P95_MS"
+    fi
     [ -n "$FAULT_REACT_P95_S" ] || return 0
     rp95=$(sim_json_sub "$S" reaction_s p95) unres=$(sim_json_sub "$S" reaction_s unresolved)
     # No event resolved gives no p95: then only the unresolved count speaks.

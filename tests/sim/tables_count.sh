@@ -24,7 +24,7 @@ summary() { # DIR PASSED FIRST_PATH DRIVEN FAILURES
   "path_length_grid": 80.00,
   "smoothness": 2.5,
   "first_path_s": $3,
-  "reaction_s": {"events": 2, "resolved": 2, "by_new_path": 2, "by_mover": 0, "unresolved": 0, "median": 0.400, "p95": 0.600, "max": 0.600, "mean": 0.500, "replan_median": 0.400, "replan_p95": 0.600, "replan_max": 0.600, "replan_mean": 0.500, "clock": "sim"},
+  "reaction_s": {"mover_events": 2, "resolved": 2, "by_new_path": 2, "by_mover": 0, "unresolved": 0, "median": 0.400, "p95": 0.600, "max": 0.600, "mean": 0.500, "replan_median": 0.400, "replan_p95": 0.600, "replan_max": 0.600, "replan_mean": 0.500, "clock": "sim"},
   "driven": $4
 }
 JSON

@@ -937,7 +937,7 @@ static void test_summary_json(void **state)
         assert_int_equal(gadpp_json_load(path, &j, err, sizeof err), 0);
         assert_true(gadpp_json_get(j, "first_path_s")->number == 0.4);
         v = gadpp_json_get(j, "reaction_s");
-        assert_true(gadpp_json_get(v, "events")->number == 3);
+        assert_true(gadpp_json_get(v, "mover_events")->number == 3);
         assert_true(gadpp_json_get(v, "unresolved")->number == 1);
         assert_true(gadpp_json_get(v, "median")->number == 1.0);
         assert_true(gadpp_json_get(v, "max")->number == 1.5);

@@ -225,6 +225,12 @@ static void jstr(FILE *f, const char *s)
 
 static void jdist(FILE *f, const char *key, const sv_dist *d, double scale, const char *extra)
 {
+    /* No sample, no figure: null, never a 0 that reads as "instant". */
+    if (d->n <= 0) {
+        fprintf(f, "  \"%s\": {\"n\": 0, \"median\": null, \"p95\": null, \"max\": null, "
+                   "\"mean\": null%s},\n", key, extra ? extra : "");
+        return;
+    }
     fprintf(f, "  \"%s\": {\"n\": %d, \"median\": %.3f, \"p95\": %.3f, \"max\": %.3f, \"mean\": %.3f%s},\n",
             key, d->n, d->median * scale, d->p95 * scale, d->max * scale, d->mean * scale,
             extra ? extra : "");
@@ -245,7 +251,7 @@ static void write_extra(FILE *f, const sv_extra *e)
 {
     if (e && e->have_reaction) {
         const sv_reaction *r = &e->reaction;
-        fprintf(f, "  \"reaction_s\": {\"events\": %d, \"resolved\": %d, \"by_new_path\": %d, "
+        fprintf(f, "  \"reaction_s\": {\"mover_events\": %d, \"resolved\": %d, \"by_new_path\": %d, "
                    "\"by_mover\": %d, \"unresolved\": %d", r->events, r->resolved, r->by_new_path,
                 r->by_mover, r->unresolved);
         jquant(f, "", &r->all);
