@@ -16,6 +16,13 @@ SPEEDUP=${FAULT_SPEEDUP_ARG:-3}
 # 20 +- 10 ms delay adds at most 30 ms to alert -> path (one hop: the path
 # is stamped when it leaves), inside the healthy bound's margin.
 FAULT_REACT_P95_S=3.5
+# A lost alert leaves a track where the mover was: the exact check may then
+# refuse every plan until news comes or the track expires (the base
+# station's expire_s, 6 s), and the latency clock runs through that stretch
+# (two runs of this scenario: p95 606 and 1539 ms wall, against at most 57
+# ms in seven healthy runs). So the p95 may take one expiry on top of the
+# healthy bound, in wall ms at this run's speed-up.
+FAULT_LAT_P95_MS=$(awk -v k="${FAULT_SPEEDUP_ARG:-3}" 'BEGIN{printf "%d", 1000 + 6000 / k}')
 fault_start fault_loss --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
     --speedup "$SPEEDUP"
 fault_netem --loss 0.2 --delay 20 --jitter 10 --duplicate 0.05 --seed 7

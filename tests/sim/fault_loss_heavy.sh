@@ -13,6 +13,13 @@ set -u
 # 100 + 75, rounded up.
 FAULT_REACT_P95_S=5.5
 FAULT_LAT_MEDIAN_MS=200
+# A lost alert leaves a track where the mover was: the exact check may then
+# refuse every plan until news comes or the track expires (the base
+# station's expire_s, 6 s), and the latency clock runs through that stretch
+# (fault_loss.sh: p95 606 and 1539 ms wall in two runs, against at most
+# 57 ms in seven healthy runs; here 109 and 452 ms). So the p95 may take one expiry on top of the
+# healthy bound, in wall ms at this run's speed-up.
+FAULT_LAT_P95_MS=$(awk -v k="${FAULT_SPEEDUP_ARG:-3}" 'BEGIN{printf "%d", 1000 + 6000 / k}')
 fault_start fault_loss_heavy --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 2 \
     --speedup "${FAULT_SPEEDUP_ARG:-3}" --min-replans 0
 fault_netem --loss 0.4 --delay 50 --jitter 25 --duplicate 0.1 --seed 11

@@ -50,6 +50,9 @@ export GADPP_KEY_FILE=$KEY
 # the base station down. With 20 % loss the reaction may take 1.5 s more,
 # as in fault_loss.sh (a lost report or alert costs a sensing period).
 [ "$LOSS" = 0 ] || FAULT_REACT_P95_S=3.5
+# And a lost alert may leave a stale track that refuses plans until it
+# expires (6 s): the p95 may take one expiry more, as in fault_loss.sh.
+[ "$LOSS" = 0 ] || FAULT_LAT_P95_MS=$(awk -v k="$SPEEDUP" 'BEGIN{printf "%d", 1000 + 6000 / k}')
 fault_start $NAME --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
     --speedup "$SPEEDUP"
 [ "$LOSS" = 0 ] || fault_netem --loss "$LOSS" --seed 7
