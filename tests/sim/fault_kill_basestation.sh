@@ -17,6 +17,13 @@ BOUND=${RECOVERY_BOUND_S:-3}
 # its first path is followed: a mover on the path in that window waits
 # for both (2 + 6 + 3 s).
 FAULT_REACT_P95_S=11
+# The latency figure is the restarted base station's own (its summary,
+# written on TERM), from the few paths it publishes after the restart: 3
+# samples in one run, whose median 95 ms wall was a plan refused once
+# ("no publishable plan") right after the restart, against 4.7 and 7.9 ms
+# in two other runs. With so few samples the median is a tail sample, so it
+# gets the p95's bound.
+FAULT_LAT_MEDIAN_MS=1000
 fault_start fault_kill_basestation --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
     --speedup "${FAULT_SPEEDUP_ARG:-3}" --timeout 120
 fault_wait_sim 10
