@@ -8,10 +8,10 @@
 # and every installed tool (TOOLS) has a man page naming it.
 set -u
 bin=$1 man=$2 version=$3 tools=$4
-# Not yet on gadpp_cli: their mains belong to other work (robot/main.c is
-# being rewritten; tools/simview/ has its own owner). Listed, so that a new
-# binary cannot slip through unchecked.
-pending="gadpp-robot gadpp-simview gadpp-simmon"
+# Binaries not yet on gadpp_cli, listed so that a new one cannot slip
+# through unchecked: gadpp-robot's main is rewritten on the robot's own
+# senses (issue 11), which moves it onto gadpp_cli.
+pending="gadpp-robot"
 t=$(mktemp -d); trap 'rm -rf "$t"' EXIT
 fail=0 n=0
 ko() { echo "  FAIL $1: $2"; fail=1; }
