@@ -24,7 +24,7 @@ typedef struct scn_build {
     int node_cap, obs_cap;
     int *wp_cap, *hid_cap, *decl_line;   /* per obstacle */
     int line_name, line_map, line_duration, line_start, line_goal, line_robot;
-    int line_sensing, line_heartbeat, line_grid, line_node;
+    int line_sensing, line_heartbeat, line_grid, line_node, line_lidar;
     int grid_nx, grid_ny, grid_cx, grid_cy, grid_over;
     double over[4];
 } scn_build;
@@ -250,6 +250,63 @@ static int parse_line(scn_build *b, const gadpp_host_lines *L, const char *name,
         s->sense_period = v[1];
         s->sense_noise = v[2];
         s->sense_pdetect = v[3];
+    } else if (!strcmp(k, "lidar")) {
+        /* Any subset of the keys, each once; the rest keep their defaults. */
+        static const char *const keys[] = {"range", "beams", "fov", "period", "noise", "dropout"};
+        gadpp_scn_lidar *ld = &s->lidar;
+        int seen[6] = {0}, i, kk;
+        if (once(&b->line_lidar, L, name, err, errlen))
+            return -1;
+        if (L->ntok < 3 || (L->ntok - 1) % 2)
+            return gadpp_host_err(err, errlen, name, L->lineno,
+                                  "lidar: expected KEY VALUE pairs (range R beams N fov DEG period S "
+                                  "noise SIGMA dropout P)");
+        for (i = 1; i + 1 < L->ntok; i += 2) {
+            double v;
+            for (kk = 0; kk < 6; kk++)
+                if (!strcmp(L->tok[i], keys[kk]))
+                    break;
+            if (kk == 6)
+                return gadpp_host_err(err, errlen, name, L->lineno, "lidar: unknown key \"%s\"", L->tok[i]);
+            if (seen[kk])
+                return gadpp_host_err(err, errlen, name, L->lineno, "lidar: key \"%s\" given twice", keys[kk]);
+            seen[kk] = 1;
+            if (num(L, i + 1, &v, name, keys[kk], err, errlen))
+                return -1;
+            switch (kk) {
+            case 0:
+                if (!(v > 0) || v > 1000)
+                    return gadpp_host_err(err, errlen, name, L->lineno, "lidar range %g must be in (0, 1000] metres", v);
+                ld->range = v;
+                break;
+            case 1:
+                if (v != floor(v) || v < 2 || v > GADPP_SCN_LIDAR_MAX_BEAMS)
+                    return gadpp_host_err(err, errlen, name, L->lineno, "lidar beams %g must be a whole number in [2, %d]",
+                                          v, GADPP_SCN_LIDAR_MAX_BEAMS);
+                ld->beams = (int)v;
+                break;
+            case 2:
+                if (!(v > 0) || v > 360)
+                    return gadpp_host_err(err, errlen, name, L->lineno, "lidar fov %g must be in (0, 360] degrees", v);
+                ld->fov = v * 3.14159265358979323846 / 180.0;
+                break;
+            case 3:
+                if (!(v >= 0.01) || v > 10)
+                    return gadpp_host_err(err, errlen, name, L->lineno, "lidar period %g must be in [0.01, 10] seconds", v);
+                ld->period = v;
+                break;
+            case 4:
+                if (!(v >= 0) || v > 10)
+                    return gadpp_host_err(err, errlen, name, L->lineno, "lidar noise %g must be in [0, 10] metres", v);
+                ld->noise = v;
+                break;
+            default:
+                if (!(v >= 0 && v < 1))
+                    return gadpp_host_err(err, errlen, name, L->lineno, "lidar dropout %g must be in [0, 1)", v);
+                ld->dropout = v;
+                break;
+            }
+        }
     } else if (!strcmp(k, "heartbeat")) {
         if (once(&b->line_heartbeat, L, name, err, errlen) || nargs(L, 1, "heartbeat SECONDS", name, err, errlen) ||
             num(L, 1, &s->heartbeat_period, name, "heartbeat", err, errlen))
@@ -588,6 +645,12 @@ int gadpp_scenario_parse(const char *name, const char *dir, const char *buf, siz
     if (!buf)
         return gadpp_host_err(err, errlen, name, 0, "no data");
     memset(&b, 0, sizeof b);
+    b.s.lidar.range = GADPP_SCN_LIDAR_RANGE;
+    b.s.lidar.beams = GADPP_SCN_LIDAR_BEAMS;
+    b.s.lidar.fov = GADPP_SCN_LIDAR_FOV_DEG * 3.14159265358979323846 / 180.0;
+    b.s.lidar.period = GADPP_SCN_LIDAR_PERIOD;
+    b.s.lidar.noise = GADPP_SCN_LIDAR_NOISE;
+    b.s.lidar.dropout = GADPP_SCN_LIDAR_DROPOUT;
     gadpp_host_lines_init(&L, buf, len, 1);
     while ((rc = gadpp_host_lines_next(&L)) == 1) {
         if (L.ntok == 0)

@@ -276,6 +276,45 @@ static void test_errors(void **state)
 
 /* The scenarios shipped in maps/scenarios/ load, and their obstacles keep
  * clear of the robot's start and goal at all times. */
+/* The robot's lidar: defaults without the statement, any subset of keys. */
+static void test_lidar(void **state)
+{
+    gadpp_scenario s;
+    (void)state;
+    assert_int_equal(parse_base_plus("", &s), 0);
+    assert_true(s.lidar.range == GADPP_SCN_LIDAR_RANGE);
+    assert_int_equal(s.lidar.beams, GADPP_SCN_LIDAR_BEAMS);
+    assert_true(fabs(s.lidar.fov - 2 * 3.14159265358979323846) < 1e-12);
+    assert_true(s.lidar.period == GADPP_SCN_LIDAR_PERIOD);
+    assert_true(s.lidar.noise == GADPP_SCN_LIDAR_NOISE);
+    assert_true(s.lidar.dropout == GADPP_SCN_LIDAR_DROPOUT);
+    gadpp_scenario_free(&s);
+
+    assert_int_equal(parse_base_plus("lidar beams 720 fov 270 range 8.5\n", &s), 0);
+    assert_int_equal(s.lidar.beams, 720);
+    assert_true(fabs(s.lidar.fov - 1.5 * 3.14159265358979323846) < 1e-12);
+    assert_true(s.lidar.range == 8.5);
+    assert_true(s.lidar.period == GADPP_SCN_LIDAR_PERIOD); /* untouched */
+    gadpp_scenario_free(&s);
+
+    assert_int_equal(parse_base_plus("lidar period 0.05 noise 0 dropout 0.1\n", &s), 0);
+    assert_true(s.lidar.period == 0.05 && s.lidar.noise == 0 && s.lidar.dropout == 0.1);
+    gadpp_scenario_free(&s);
+
+    expect_error("lidar\n", "lidar: expected KEY VALUE pairs");
+    expect_error("lidar range\n", "lidar: expected KEY VALUE pairs");
+    expect_error("lidar range 5 range 6\n", "key \"range\" given twice");
+    expect_error("lidar spin 3\n", "lidar: unknown key \"spin\"");
+    expect_error("lidar range -1\n", "lidar range -1 must be in (0, 1000]");
+    expect_error("lidar beams 10.5\n", "lidar beams 10.5 must be a whole number");
+    expect_error("lidar beams 5000\n", "lidar beams 5000 must be a whole number in [2, 4096]");
+    expect_error("lidar fov 400\n", "lidar fov 400 must be in (0, 360]");
+    expect_error("lidar period 0\n", "lidar period 0 must be in [0.01, 10]");
+    expect_error("lidar noise nan\n", "\"nan\" is not finite");
+    expect_error("lidar dropout 1\n", "lidar dropout 1 must be in [0, 1)");
+    expect_error("lidar range 5\nlidar range 6\n", "duplicate `lidar` line");
+}
+
 static void test_shipped(void **state)
 {
     static const char *const names[] = {"paper-50", "paper-50-static", "paper-100", "paper-100-static",
@@ -314,6 +353,7 @@ int main(void)
         cmocka_unit_test(test_explicit_nodes_and_obstacles),
         cmocka_unit_test(test_motion),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_lidar),
         cmocka_unit_test(test_shipped),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;

@@ -49,6 +49,27 @@ typedef struct gadpp_scn_node {
     int cluster;            ///< >= 0
 } gadpp_scn_node;
 
+/// The robot's onboard lidar. Every field has a default (GADPP_SCN_LIDAR_*)
+/// that a small indoor robot's 2D lidar has; the `lidar` statement sets any
+/// of them.
+typedef struct gadpp_scn_lidar {
+    double range;           ///< metres a return can come from [12]
+    int beams;              ///< beams per sweep, evenly spread over the fov [360]
+    double fov;             ///< field of view, radians, centred on the heading [2 pi]
+    double period;          ///< seconds between sweeps [0.1]
+    double noise;           ///< range noise standard deviation, metres [0.02]
+    double dropout;         ///< probability that a beam returns nothing [0.02]
+} gadpp_scn_lidar;
+
+#define GADPP_SCN_LIDAR_RANGE 12.0
+#define GADPP_SCN_LIDAR_BEAMS 360
+#define GADPP_SCN_LIDAR_FOV_DEG 360.0
+#define GADPP_SCN_LIDAR_PERIOD 0.1
+#define GADPP_SCN_LIDAR_NOISE 0.02
+#define GADPP_SCN_LIDAR_DROPOUT 0.02
+/// Beams one sweep may have (scan_t's wire limit, GADPP_MSG_MAX_BEAMS).
+#define GADPP_SCN_LIDAR_MAX_BEAMS 4096
+
 typedef struct gadpp_scenario {
     char name[64];
     char map_path[512];     ///< resolved relative to the scenario file
@@ -67,6 +88,8 @@ typedef struct gadpp_scenario {
     double sense_noise;     ///< standard deviation of position noise, metres
     double sense_pdetect;   ///< probability of detecting an obstacle in range
     double heartbeat_period;///< seconds
+    /* the robot's own planar range sensor (`lidar`; defaults when absent) */
+    gadpp_scn_lidar lidar;
     /* dynamic obstacles */
     int n_obstacles;
     gadpp_scn_obstacle *obstacles;   ///< owned
