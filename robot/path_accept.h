@@ -37,6 +37,8 @@
 
 #include "gadpp_path_t.h"
 
+#include "seq_window.h"
+
 typedef enum robot_path_verdict {
     ROBOT_PATH_OK = 0,
     ROBOT_PATH_DECODE,      ///< not a well-formed path_t
@@ -73,11 +75,8 @@ typedef struct robot_accept {
     robot_travel_fn travel;     ///< optional (NULL: the window is start_window)
     void *travel_ctx;
     double window;              ///< the window the last accepted path was judged with, metres
-    int have_boot;
-    int64_t boot_id, last_seq, last_plan;
-    int64_t last_utime;         ///< header utime of the newest message of the current boot
-    int64_t retired[8];         ///< boot ids superseded by a newer boot (a ring)
-    int n_retired, retired_next;
+    robot_seq_window win;       ///< rule 3: the base station's seq and boot
+    int64_t last_plan;
     int have_plan;
     long counts[ROBOT_PATH_N_VERDICTS];  ///< messages per verdict
     char reason[200];       ///< why the last message was rejected ("" when accepted)
