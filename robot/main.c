@@ -2,9 +2,18 @@
  * main.c - gadpp-robot: the robot and its world as one process.
  *
  *   gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]
- *               [--speedup K] [--epoch-us US] [--safety-off] [--quiet]
+ *               [--speedup K] [--epoch-us US] [--safety MODE] [--quiet]
  *               [--straight] [--free-run] [--safety-margin M] [--safety-spread V]
- *               [--key FILE] [--path-timeout S]
+ *               [--key FILE] [--path-timeout S] [--seed N]
+ *
+ * --safety MODE: where the safety rule's movers come from: both (default:
+ * the robot's own lidar tracks and the base station's tracks from
+ * GADPP_TRACKS), onboard, network, off (no rule; --safety-off is the same),
+ * or oracle, a REFERENCE ONLY mode that reads every mover's true pose and
+ * velocity from the world, and that the summary and every log line mark.
+ * Each lidar sweep is published on GADPP_SCAN and the robot's own tracks on
+ * GADPP_ROBOT_TRACKS (5 Hz), so a run's log holds what the robot saw.
+ * --seed N seeds the lidar's noise (default 1).
  *
  * Steps the world at a fixed 60 Hz of simulation time, paced to the shared
  * clock (simclock.h: GADPP_EPOCH_US / GADPP_SPEEDUP, or the flags), takes
@@ -47,6 +56,7 @@
 #include "gadpp_ground_truth_t.h"
 #include "gadpp_path_t.h"
 #include "gadpp_robot_state_t.h"
+#include "gadpp_tracks_t.h"
 
 #include "sim.h"
 
@@ -66,10 +76,13 @@ typedef struct app {
     robot_sim sim;
     lcm_t *lcm;
     int64_t boot_id;
-    int64_t seq_state, seq_truth;
+    int64_t seq_state, seq_truth, seq_tracks;
     const gadpp_auth_key *key;      /* NULL: unauthenticated */
     uint8_t tx[4096];               /* a robot_state_t being signed */
     gadpp_obstacle_t obs[MAX_TRUTH];
+    robot_track own[ROBOT_TRACKER_MAX_TRACKS];
+    gadpp_track_t own_msg[ROBOT_TRACKER_MAX_TRACKS];
+    uint8_t tracks_tx[ROBOT_TRACKER_MAX_TRACKS * 80 + 256];
     double vx[MAX_TRUTH * GADPP_SCN_MAX_VERTICES], vy[MAX_TRUTH * GADPP_SCN_MAX_VERTICES];
     int quiet;
 } app;
@@ -85,6 +98,24 @@ static void on_path(const lcm_recv_buf_t *rb, const char *chan, void *user)
                 robot_world_time(a->sim.world), (long long)a->sim.acc.msg_plan,
                 robot_path_verdict_name(v), v == ROBOT_PATH_OK ? "" : ": ",
                 v == ROBOT_PATH_OK ? "" : a->sim.acc.reason);
+}
+
+static void on_tracks(const lcm_recv_buf_t *rb, const char *chan, void *user)
+{
+    app *a = user;
+    robot_tracks_verdict v = robot_sim_offer_tracks(&a->sim, rb->data, rb->data_size);
+    (void)chan;
+    if (!a->quiet && v != ROBOT_TRACKS_OK)
+        fprintf(stderr, "gadpp-robot: t=%.2f tracks refused: %s: %s\n",
+                robot_world_time(a->sim.world), robot_tracks_verdict_name(v), a->sim.tracks_reason);
+}
+
+/* A sweep as the world took it: published for the log (the lidar is the
+ * robot's own wired sensor, so it is not signed). */
+static void on_scan(void *ctx, const void *buf, size_t len)
+{
+    app *a = ctx;
+    lcm_publish(a->lcm, GADPP_CHAN_SCAN, buf, (unsigned)len);
 }
 
 static gadpp_header_t header(const app *a, int32_t sender, int64_t seq)
@@ -113,6 +144,34 @@ static void publish_state(app *a)
         return;
     }
     gadpp_robot_state_t_publish(a->lcm, GADPP_CHAN_ROBOT_STATE, &m);
+}
+
+/* The robot's own tracks, for the log and the viewer: signed like its states. */
+static void publish_own_tracks(app *a)
+{
+    gadpp_tracks_t m;
+    int i, n = robot_sim_own_tracks(&a->sim, a->own, ROBOT_TRACKER_MAX_TRACKS), len;
+    int64_t now = (int64_t)llround(robot_world_time(a->sim.world) * 1e6);
+    memset(&m, 0, sizeof m);
+    m.hdr = header(a, GADPP_SENDER_ROBOT, ++a->seq_tracks);
+    for (i = 0; i < n; i++) {
+        gadpp_track_t *g = &a->own_msg[i];
+        g->id = a->own[i].id;
+        g->x = a->own[i].x;
+        g->y = a->own[i].y;
+        g->vx = a->own[i].vx;
+        g->vy = a->own[i].vy;
+        g->radius = a->own[i].radius;
+        g->pos_sigma = a->own[i].pos_sigma;
+        g->vel_sigma = a->own[i].vel_sigma;
+        g->utime = now;
+    }
+    m.n_tracks = (int16_t)n;
+    m.tracks = a->own_msg;
+    len = gadpp_tracks_t_encode(a->tracks_tx, 0, (int)sizeof a->tracks_tx, &m);
+    if (len <= 0 || (a->key && gadpp_auth_sign(a->key, a->tracks_tx, (size_t)len) != 0))
+        return;
+    lcm_publish(a->lcm, GADPP_CHAN_ROBOT_TRACKS, a->tracks_tx, (unsigned)len);
 }
 
 static void publish_truth(app *a)
@@ -160,9 +219,11 @@ static robot_path_verdict offer_straight(app *a, const gadpp_scenario *s)
 static void usage(FILE *f)
 {
     fprintf(f, "usage: gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]\n"
-               "                   [--speedup K] [--epoch-us US] [--safety-off] [--quiet]\n"
+               "                   [--speedup K] [--epoch-us US] [--safety MODE] [--quiet]\n"
                "                   [--straight] [--free-run] [--safety-margin M] [--safety-spread V]\n"
-               "                   [--key FILE] [--path-timeout S]\n");
+               "                   [--key FILE] [--path-timeout S] [--seed N]\n"
+               "  --safety both|onboard|network|off|oracle  (default both; oracle is a\n"
+               "                   reference that reads the world's truth; --safety-off = off)\n");
 }
 
 static int parse_double(const char *opt, const char *s, double *out)
@@ -183,14 +244,16 @@ int main(int argc, char **argv)
     const char *scn_path = NULL, *url = NULL, *summary = NULL, *key_path = NULL;
     static gadpp_auth_key key;
     double speedup = 0, epoch = -1, margin = 0, spread = 0, path_timeout = -1;
-    int safety_off = 0, straight = 0, free_run = 0, i, rc = 1;
+    int straight = 0, free_run = 0, i, rc = 1;
+    robot_safety_source source = ROBOT_SAFETY_BOTH;
+    double seed = 1;
     char err[512];
     gadpp_scenario scn;
     gadpp_simclock clk;
     robot_sim_options opt;
     lcm_subscription_t *sub;
     int64_t mono0;
-    long state_every, truth_every;
+    long state_every, truth_every, tracks_every;
     double dt, sense;
     FILE *f;
 
@@ -201,7 +264,7 @@ int main(int argc, char **argv)
             usage(stdout);
             return 0;
         } else if (!strcmp(o, "--safety-off")) {
-            safety_off = 1;
+            source = ROBOT_SAFETY_OFF;
         } else if (!strcmp(o, "--quiet")) {
             a.quiet = 1;
         } else if (!strcmp(o, "--straight")) {
@@ -212,6 +275,18 @@ int main(int argc, char **argv)
             fprintf(stderr, "gadpp-robot: %s needs a value\n", o);
             usage(stderr);
             return 2;
+        } else if (!strcmp(o, "--safety")) {
+            if (robot_safety_source_parse(argv[++i], &source) < 0) {
+                fprintf(stderr, "gadpp-robot: --safety \"%s\": expected both, onboard, network, "
+                        "off or oracle\n", argv[i]);
+                return 2;
+            }
+        } else if (!strcmp(o, "--seed")) {
+            if (parse_double(o, argv[++i], &seed) < 0 || seed < 0 || seed > 4e9 ||
+                seed != floor(seed)) {
+                fprintf(stderr, "gadpp-robot: --seed must be a whole number in [0, 4e9]\n");
+                return 2;
+            }
         } else if (!strcmp(o, "--scenario")) {
             scn_path = argv[++i];
         } else if (!strcmp(o, "--lcm-url")) {
@@ -283,9 +358,13 @@ int main(int argc, char **argv)
         a.key = &key;
         opt.accept.key = &key;
     }
-    opt.world.safety_off = safety_off;
-    opt.world.safety_margin = margin;
-    opt.world.safety_spread = spread;
+    opt.source = source;
+    opt.safety.margin = margin;
+    opt.safety.spread = spread;
+    /* Never 0: xorshift's state must not be. */
+    opt.lidar_seed = 0x9e3779b97f4a7c15ull ^ (uint64_t)seed;
+    opt.on_scan = on_scan;
+    opt.on_scan_ctx = &a;
     opt.path_timeout = path_timeout >= 0 ? path_timeout : straight ? 0 : ROBOT_PATH_TIMEOUT_S;
     /* The run starts now on the shared clock (a launcher may have set the
      * epoch a little earlier); scripted obstacles are placed for that time. */
@@ -310,6 +389,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "gadpp-robot: cannot subscribe to %s\n", GADPP_CHAN_PATH);
         goto out;
     }
+    if (!lcm_subscribe(a.lcm, GADPP_CHAN_TRACKS, on_tracks, &a)) {
+        fprintf(stderr, "gadpp-robot: cannot subscribe to %s\n", GADPP_CHAN_TRACKS);
+        goto out;
+    }
     a.boot_id = gadpp_wall_us() ^ ((int64_t)getpid() << 40);
 
     gadpp_cli_catch_stop(on_signal);
@@ -318,15 +401,22 @@ int main(int argc, char **argv)
     sense = scn.sense_period > 0 && scn.sense_period < 0.1 ? scn.sense_period : 0.1;
     state_every = lround(1.0 / (20.0 * dt));
     truth_every = lround(sense / dt);
+    tracks_every = lround(1.0 / (5.0 * dt));
+    if (tracks_every < 1)
+        tracks_every = 1;
     if (state_every < 1)
         state_every = 1;
     if (truth_every < 1)
         truth_every = 1;
     if (!a.quiet)
         fprintf(stderr, "gadpp-robot: %s, start (%.2f, %.2f) goal (%.2f, %.2f), %d obstacles, "
-                "%d bodies, t0 %.2f s, speed-up %g\n", scn.name, scn.start.x, scn.start.y,
-                scn.goal.x, scn.goal.y, scn.n_obstacles, robot_world_body_count(a.sim.world),
-                opt.t0, clk.speedup);
+                "%d bodies, t0 %.2f s, speed-up %g, safety %s\n", scn.name, scn.start.x,
+                scn.start.y, scn.goal.x, scn.goal.y, scn.n_obstacles,
+                robot_world_body_count(a.sim.world), opt.t0, clk.speedup,
+                robot_safety_source_name(source));
+    if (source == ROBOT_SAFETY_ORACLE)
+        fprintf(stderr, "gadpp-robot: REFERENCE MODE: the safety rule reads the world's true "
+                "movers (--safety oracle); this run says nothing about the robot's own sensing\n");
     if (straight && offer_straight(&a, &scn) != ROBOT_PATH_OK) {
         fprintf(stderr, "gadpp-robot: the straight path was refused: %s\n", a.sim.acc.reason);
         goto out;
@@ -355,6 +445,8 @@ int main(int argc, char **argv)
                 publish_state(&a);
             if (a.sim.steps % truth_every == 0)
                 publish_truth(&a);
+            if (a.sim.steps % tracks_every == 0)
+                publish_own_tracks(&a);
         }
         if (a.sim.done)
             break;

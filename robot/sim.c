@@ -7,6 +7,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gadpp/auth.h>
+#include <gadpp_host/channels.h>
+#include <gadpp_host/msg_wire.h>
+
 /* Below this cap the robot counts as held by the safety rule, m/s. */
 #define SIM_HOLD_SPEED 0.05
 
@@ -20,6 +24,40 @@ const char *robot_sim_status_name(int status)
     case GADPP_ROBOT_STATE_T_STATUS_STOPPED: return "stopped";
     default: return "unknown";
     }
+}
+
+static const char *const source_names[ROBOT_SAFETY_N_SOURCES] = {
+    "both", "onboard", "network", "off", "oracle"
+};
+
+const char *robot_safety_source_name(robot_safety_source s)
+{
+    return (int)s >= 0 && s < ROBOT_SAFETY_N_SOURCES ? source_names[s] : "unknown";
+}
+
+int robot_safety_source_parse(const char *name, robot_safety_source *out)
+{
+    int i;
+    for (i = 0; i < ROBOT_SAFETY_N_SOURCES; i++)
+        if (name && !strcmp(name, source_names[i])) {
+            *out = (robot_safety_source)i;
+            return 0;
+        }
+    return -1;
+}
+
+const char *robot_tracks_verdict_name(robot_tracks_verdict v)
+{
+    static const char *const names[ROBOT_TRACKS_N_VERDICTS] = {
+        "ok", "decode", "auth", "version", "sender", "replay", "value"
+    };
+    return (int)v >= 0 && v < ROBOT_TRACKS_N_VERDICTS ? names[v] : "unknown";
+}
+
+/* The robot's map knowledge, for the tracker and the safety rule. */
+static double map_ray(void *ctx, double x0, double y0, double x1, double y1)
+{
+    return robot_world_static_ray(ctx, x0, y0, x1, y1);
 }
 
 static void traj_add(robot_sim *m, double x, double y, int force)
@@ -103,6 +141,34 @@ int robot_sim_init(robot_sim *m, const gadpp_scenario *s, const robot_sim_option
         return -1;
     }
     m->path_timeout = opt.path_timeout;
+    if ((int)opt.source < 0 || opt.source >= ROBOT_SAFETY_N_SOURCES) {
+        snprintf(err, errlen, "safety source %d unknown", (int)opt.source);
+        return -1;
+    }
+    m->source = opt.source;
+    if (opt.safety.radius == 0)
+        opt.safety.radius = s->robot_radius;
+    if (opt.safety.max_speed == 0)
+        opt.safety.max_speed = opt.ctrl.max_speed;
+    if (opt.safety.max_accel == 0)
+        opt.safety.max_accel = opt.ctrl.max_accel;
+    opt.safety.off = opt.source == ROBOT_SAFETY_OFF;
+    if (robot_safety_init(&m->safety, &opt.safety, err, errlen) < 0)
+        return -1;
+    /* A scenario built in code (tests) may leave the lidar zeroed. */
+    m->lidar = s->lidar;
+    if (m->lidar.beams == 0) {
+        m->lidar.range = GADPP_SCN_LIDAR_RANGE;
+        m->lidar.beams = GADPP_SCN_LIDAR_BEAMS;
+        m->lidar.fov = GADPP_SCN_LIDAR_FOV_DEG * ROBOT_PI / 180.0;
+        m->lidar.period = GADPP_SCN_LIDAR_PERIOD;
+        m->lidar.noise = GADPP_SCN_LIDAR_NOISE;
+        m->lidar.dropout = GADPP_SCN_LIDAR_DROPOUT;
+    }
+    m->lidar_rng = opt.lidar_seed ? opt.lidar_seed : 1;
+    m->on_scan = opt.on_scan;
+    m->on_scan_ctx = opt.on_scan_ctx;
+    m->min_clearance = INFINITY;
     if (robot_ctrl_init(&m->ctrl, &opt.ctrl, err, errlen) < 0)
         return -1;
     if (robot_accept_init(&m->acc, &opt.accept, err, errlen) < 0) {
@@ -119,6 +185,15 @@ int robot_sim_init(robot_sim *m, const gadpp_scenario *s, const robot_sim_option
         snprintf(err, errlen, "%s", sub);
         goto fail;
     }
+    {
+        robot_tracker_config tk;
+        memset(&tk, 0, sizeof tk);
+        tk.range_noise = m->lidar.noise > 0 ? m->lidar.noise : 0.005;
+        tk.max_speed = opt.ctrl.max_speed;
+        if (robot_tracker_init(&m->tracker, &tk, map_ray, m->world, err, errlen) < 0)
+            goto fail;
+    }
+    m->next_scan_t = opt.t0;
     m->t0 = m->t_end = opt.t0;
     m->status = GADPP_ROBOT_STATE_T_STATUS_WAITING;
     p = robot_world_pose(m->world);
@@ -186,6 +261,194 @@ robot_path_verdict robot_sim_offer_bytes(robot_sim *m, const void *buf, size_t l
     return v;
 }
 
+/* The world's lidar sweep, encoded as it is published, then read back by
+ * the control side through the same checks as any message. */
+static void sweep(robot_sim *m)
+{
+    gadpp_scan_t sc;
+    robot_pose p = robot_world_pose(m->world);
+    double a0, step;
+    int n = robot_world_scan(m->world, &m->lidar, &m->lidar_rng, m->ranges,
+                             GADPP_SCN_LIDAR_MAX_BEAMS, &a0, &step), len;
+    if (n < 0)
+        return;
+    memset(&sc, 0, sizeof sc);
+    sc.hdr.version = GADPP_HEADER_T_VERSION;
+    sc.hdr.sender = GADPP_SENDER_WORLD;
+    sc.hdr.seq = ++m->scan_seq;
+    sc.hdr.utime = (int64_t)llround(robot_world_time(m->world) * 1e6);
+    sc.sense_utime = sc.hdr.utime;
+    sc.x = p.x;
+    sc.y = p.y;
+    sc.heading = p.heading;
+    sc.angle_min = (float)a0;
+    sc.angle_step = (float)step;
+    sc.range_max = (float)m->lidar.range;
+    sc.n_ranges = (int16_t)n;
+    sc.ranges = m->ranges;
+    len = gadpp_scan_t_encode(m->scan_buf, 0, (int)sizeof m->scan_buf, &sc);
+    if (len <= 0)
+        return;
+    if (m->on_scan)
+        m->on_scan(m->on_scan_ctx, m->scan_buf, (size_t)len);
+    robot_sim_take_scan(m, m->scan_buf, (size_t)len);
+}
+
+int robot_sim_take_scan(robot_sim *m, const void *buf, size_t len)
+{
+    gadpp_scan_t sc;
+    robot_scan rs;
+    int r;
+    if (!gadpp_msg_wire_ok(GADPP_MSG_SCAN, buf, len)) {
+        m->scans_bad++;
+        return -1;
+    }
+    memset(&sc, 0, sizeof sc);
+    if (gadpp_scan_t_decode(buf, 0, (int)len, &sc) < 0) {
+        gadpp_scan_t_decode_cleanup(&sc);
+        m->scans_bad++;
+        return -1;
+    }
+    rs.t = (double)sc.sense_utime / 1e6;
+    rs.x = sc.x;
+    rs.y = sc.y;
+    rs.heading = sc.heading;
+    rs.angle_min = sc.angle_min;
+    rs.angle_step = sc.angle_step;
+    rs.range_max = sc.range_max;
+    rs.n = sc.n_ranges;
+    rs.ranges = sc.ranges;
+    r = robot_tracker_update(&m->tracker, &rs);
+    gadpp_scan_t_decode_cleanup(&sc);
+    if (r < 0)
+        m->scans_bad++;
+    else
+        m->scans++;
+    return r;
+}
+
+int robot_sim_own_tracks(const robot_sim *m, robot_track *out, int cap)
+{
+    return robot_tracker_tracks(&m->tracker, robot_world_time(m->world), out, cap);
+}
+
+static robot_tracks_verdict tracks_verdict(robot_sim *m, robot_tracks_verdict v, const char *why)
+{
+    m->tracks_counts[v]++;
+    snprintf(m->tracks_reason, sizeof m->tracks_reason, "%s", why);
+    return v;
+}
+
+robot_tracks_verdict robot_sim_offer_tracks(robot_sim *m, const void *buf, size_t len)
+{
+    gadpp_tracks_t t;
+    gadpp_wire_why why;
+    char reason[160];
+    int i, k = 0;
+    if (!gadpp_msg_wire_check(GADPP_MSG_TRACKS, buf, len, &why))
+        return tracks_verdict(m, ROBOT_TRACKS_DECODE, why.text);
+    memset(&t, 0, sizeof t);
+    if (gadpp_tracks_t_decode(buf, 0, (int)len, &t) < 0) {
+        gadpp_tracks_t_decode_cleanup(&t);
+        return tracks_verdict(m, ROBOT_TRACKS_DECODE, "LCM decoder failed");
+    }
+    /* The MAC first: a forged seq or boot must not move the window. */
+    if (m->acc.cfg.key && gadpp_auth_verify(m->acc.cfg.key, buf, len) != 0) {
+        gadpp_tracks_t_decode_cleanup(&t);
+        return tracks_verdict(m, ROBOT_TRACKS_AUTH, "MAC does not verify under the deployment key");
+    }
+    if (t.hdr.version != GADPP_HEADER_T_VERSION) {
+        gadpp_tracks_t_decode_cleanup(&t);
+        return tracks_verdict(m, ROBOT_TRACKS_VERSION, "header.version unknown");
+    }
+    if (t.hdr.sender != GADPP_SENDER_BASESTATION) {
+        gadpp_tracks_t_decode_cleanup(&t);
+        return tracks_verdict(m, ROBOT_TRACKS_SENDER, "not from the base station");
+    }
+    for (i = 0; i < t.n_tracks; i++) {
+        const gadpp_track_t *g = &t.tracks[i];
+        if (!isfinite(g->x) || !isfinite(g->y) || !isfinite(g->vx) || !isfinite(g->vy) ||
+            !(g->radius >= 0 && g->radius < 1000) || !(g->pos_sigma >= 0 && g->pos_sigma < 1e3) ||
+            !(g->vel_sigma >= 0 && g->vel_sigma < 1e3) || hypot(g->vx, g->vy) > 1e3) {
+            gadpp_tracks_t_decode_cleanup(&t);
+            snprintf(reason, sizeof reason, "track %d: a non-finite or impossible number", i);
+            return tracks_verdict(m, ROBOT_TRACKS_VALUE, reason);
+        }
+    }
+    if (robot_seq_window_admit(&m->net_win, &t.hdr, reason, sizeof reason) == ROBOT_SEQ_REPLAY) {
+        gadpp_tracks_t_decode_cleanup(&t);
+        return tracks_verdict(m, ROBOT_TRACKS_REPLAY, reason);
+    }
+    /* The newest picture replaces the last one whole. */
+    for (i = 0; i < t.n_tracks && k < ROBOT_SIM_MAX_NET_TRACKS; i++) {
+        const gadpp_track_t *g = &t.tracks[i];
+        robot_track *r = &m->net[k++];
+        r->id = g->id;
+        r->source = ROBOT_TRACK_NETWORK;
+        r->x = g->x;
+        r->y = g->y;
+        r->vx = g->vx;
+        r->vy = g->vy;
+        r->radius = g->radius;
+        r->pos_sigma = g->pos_sigma;
+        r->vel_sigma = g->vel_sigma;
+        r->age = 0;
+        m->net_seen[k - 1] = (double)g->utime / 1e6;
+    }
+    m->n_net = k;
+    gadpp_tracks_t_decode_cleanup(&t);
+    return tracks_verdict(m, ROBOT_TRACKS_OK, "");
+}
+
+/* What the safety rule weighs this step, by the configured source. */
+static void gather_hazards(robot_sim *m)
+{
+    double now = robot_world_time(m->world);
+    int i, n = 0;
+    if (m->source == ROBOT_SAFETY_ORACLE) {
+        /* The labelled reference: the world's truth, exact and immediate. */
+        int k = robot_world_n_obstacles(m->world);
+        for (i = 0; i < k && n < ROBOT_SIM_MAX_HAZARDS; i++) {
+            robot_world_obstacle o;
+            robot_track *t;
+            if (robot_world_get_obstacle(m->world, i, &o) < 0 || !o.present)
+                continue;
+            t = &m->hazards[n++];
+            memset(t, 0, sizeof *t);
+            t->id = o.id;
+            t->source = ROBOT_TRACK_ORACLE;
+            t->x = o.x;
+            t->y = o.y;
+            t->vx = o.vx;
+            t->vy = o.vy;
+            t->radius = o.radius;
+        }
+        m->n_hazards = n;
+        return;
+    }
+    if (m->source == ROBOT_SAFETY_BOTH || m->source == ROBOT_SAFETY_ONBOARD)
+        n = robot_tracker_tracks(&m->tracker, now, m->hazards, ROBOT_SIM_MAX_HAZARDS);
+    if (m->source == ROBOT_SAFETY_BOTH || m->source == ROBOT_SAFETY_NETWORK) {
+        for (i = 0; i < m->n_net && n < ROBOT_SIM_MAX_HAZARDS; i++) {
+            const robot_track *g = &m->net[i];
+            robot_track *t;
+            double age = now - m->net_seen[i];
+            if (age > ROBOT_SIM_NET_MAX_AGE)
+                continue;
+            if (age < 0)
+                age = 0;
+            t = &m->hazards[n++];
+            *t = *g;
+            /* Predicted from its sighting to now. */
+            t->x = g->x + g->vx * age;
+            t->y = g->y + g->vy * age;
+            t->pos_sigma = hypot(g->pos_sigma, g->vel_sigma * age);
+            t->age = age;
+        }
+    }
+    m->n_hazards = n;
+}
+
 void robot_sim_step(robot_sim *m)
 {
     robot_pose p;
@@ -195,7 +458,25 @@ void robot_sim_step(robot_sim *m)
 
     if (m->done)
         return;
-    cap = robot_world_speed_cap(m->world, &m->hazard);
+    if (robot_world_time(m->world) + 1e-9 >= m->next_scan_t) {
+        sweep(m);
+        m->next_scan_t += m->lidar.period;
+    }
+    {
+        robot_hazard before = m->hazard;
+        robot_safety_input in;
+        gather_hazards(m);
+        in.pose = robot_world_pose(m->world);
+        in.v = m->last_cmd.v;
+        in.tracks = m->hazards;
+        in.n_tracks = m->n_hazards;
+        in.ray = map_ray;
+        in.ray_ctx = m->world;
+        cap = robot_safety_cap(&m->safety, &in, &m->hazard);
+        if (m->hazard == ROBOT_HAZARD_MOVING && before != ROBOT_HAZARD_MOVING &&
+            before != ROBOT_HAZARD_ESCAPE && before != ROBOT_HAZARD_BACKOFF)
+            m->n_safe_stops++;
+    }
     /* A stale path: hold, but let the safety rule still back off or dash
      * out of a mover's way (ESCAPE drives on along the path at full speed:
      * the last plan is still the best guess of where free space is). */
@@ -246,6 +527,11 @@ void robot_sim_step(robot_sim *m)
     m->n_backoff += m->hazard == ROBOT_HAZARD_BACKOFF;
     robot_world_step(m->world, v_out, w_out);
     m->steps++;
+    {
+        double cl = robot_world_mover_clearance(m->world);
+        if (cl < m->min_clearance)
+            m->min_clearance = cl;
+    }
     m->t_end = robot_world_time(m->world);
     p = robot_world_pose(m->world);
     traj_add(m, p.x, p.y, 0);
@@ -443,6 +729,20 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
     fprintf(f, "  \"escape_s\": %.3f,\n  \"backoff_s\": %.3f,\n",
             (double)m->n_escape * robot_world_dt(m->world),
             (double)m->n_backoff * robot_world_dt(m->world));
+    fprintf(f, "  \"safety\": \"%s\",\n  \"safety_reference_oracle\": %s,\n",
+            robot_safety_source_name(m->source), m->source == ROBOT_SAFETY_ORACLE ? "true" : "false");
+    fprintf(f, "  \"safe_stops\": %ld,\n  \"min_clearance_m\": %.3f,\n", m->n_safe_stops,
+            isfinite(m->min_clearance) ? m->min_clearance : -1.0);
+    fprintf(f, "  \"lidar\": {\"scans\": %ld, \"bad_scans\": %ld, \"returns\": %ld, "
+            "\"static_returns\": %ld, \"detections\": %ld, \"tracks_made\": %ld, "
+            "\"tracks_lost\": %ld},\n", m->scans, m->scans_bad, m->tracker.returns,
+            m->tracker.static_returns, m->tracker.detections, m->tracker.tracks_made,
+            m->tracker.tracks_lost);
+    fprintf(f, "  \"network_tracks\": {");
+    for (i = 0; i < ROBOT_TRACKS_N_VERDICTS; i++)
+        fprintf(f, "%s\"%s\": %ld", i ? ", " : "", robot_tracks_verdict_name((robot_tracks_verdict)i),
+                m->tracks_counts[i]);
+    fprintf(f, "},\n");
     fprintf(f, "  \"final_pose\": [%.3f, %.3f, %.4f],\n  \"goal\": [%.3f, %.3f],\n"
             "  \"goal_distance_m\": %.3f,\n", p.x, p.y, p.heading, m->scn->goal.x,
             m->scn->goal.y, gd);

@@ -16,6 +16,14 @@
  * re-sent for that long holds where it is (the safety rule may still back
  * off or dash out of a mover's way) until a fresh message comes.
  *
+ * What keeps the robot safe comes from what the robot itself could know
+ * (safety.h): its lidar sweeps, taken by the world every lidar period and
+ * handed to the control side only as encoded scan_t bytes (so the tracker
+ * reads exactly what is published and logged), the base station's tracks
+ * (tracks_t, judged like paths: wire check, MAC, sender, seq per boot), the
+ * static map, and its own pose. The world's truth reaches the control only
+ * in the labelled reference mode ROBOT_SAFETY_ORACLE.
+ *
  * Not thread-safe; one per process. Owns the world and its buffers, keeps a
  * pointer to the scenario.
  */
@@ -30,9 +38,14 @@
 
 #include "gadpp_obstacle_t.h"
 #include "gadpp_robot_state_t.h"
+#include "gadpp_scan_t.h"
+#include "gadpp_tracks_t.h"
 
 #include "controller.h"
 #include "path_accept.h"
+#include "safety.h"
+#include "seq_window.h"
+#include "tracker.h"
 #include "world.h"
 
 #define ROBOT_SIM_MAX_EVENTS 256
@@ -42,6 +55,45 @@
 #define ROBOT_PATH_TIMEOUT_S 2.5
 /// Published states remembered for based_on_robot_seq (12.8 s at 20 Hz).
 #define ROBOT_SIM_STATE_RING 256
+
+/// The base station's tracks kept at most (tracks_t beyond this are cut).
+#define ROBOT_SIM_MAX_NET_TRACKS 128
+/// A base-station track older than this (since its sighting) is dropped, s.
+#define ROBOT_SIM_NET_MAX_AGE 3.0
+/// Tracks the safety rule weighs at once (onboard and network together).
+#define ROBOT_SIM_MAX_HAZARDS 256
+
+/// Where the safety rule's movers come from.
+typedef enum robot_safety_source {
+    ROBOT_SAFETY_BOTH = 0,      ///< the robot's lidar tracks and the network's (default)
+    ROBOT_SAFETY_ONBOARD,       ///< the lidar tracks alone
+    ROBOT_SAFETY_NETWORK,       ///< the base station's tracks alone
+    ROBOT_SAFETY_OFF,           ///< no safety rule: the network and replanning only
+    ROBOT_SAFETY_ORACLE,        ///< REFERENCE ONLY: every mover's true pose and velocity
+    ROBOT_SAFETY_N_SOURCES
+} robot_safety_source;
+
+/// Static name ("both", "onboard", "network", "off", "oracle"); parse
+/// returns 0, or -1 for a name it does not know.
+const char *robot_safety_source_name(robot_safety_source s);
+int robot_safety_source_parse(const char *name, robot_safety_source *out);
+
+/// Why a tracks_t was refused.
+typedef enum robot_tracks_verdict {
+    ROBOT_TRACKS_OK = 0,
+    ROBOT_TRACKS_DECODE,        ///< not a well-formed tracks_t
+    ROBOT_TRACKS_AUTH,          ///< MAC does not verify under the deployment key
+    ROBOT_TRACKS_VERSION,
+    ROBOT_TRACKS_SENDER,        ///< not from the base station
+    ROBOT_TRACKS_REPLAY,        ///< seq not newer, or an old boot
+    ROBOT_TRACKS_VALUE,         ///< a non-finite or impossible number
+    ROBOT_TRACKS_N_VERDICTS
+} robot_tracks_verdict;
+
+const char *robot_tracks_verdict_name(robot_tracks_verdict v);
+
+/// Called with every lidar sweep as an encoded scan_t (to publish it).
+typedef void (*robot_scan_sink)(void *ctx, const void *buf, size_t len);
 
 /// One path message and what became of it.
 typedef struct robot_path_event {
@@ -63,6 +115,11 @@ typedef struct robot_sim_options {
     /// the plan in use re-sent with a newer seq) before the robot holds
     /// [0: no limit, for a sender that sends each path once].
     double path_timeout;
+    robot_safety_config safety; ///< radius/speed/accel default to the scenario's robot
+    robot_safety_source source; ///< [ROBOT_SAFETY_BOTH]
+    uint64_t lidar_seed;        ///< the lidar noise's seed [1]
+    robot_scan_sink on_scan;    ///< optional: every sweep's scan_t bytes
+    void *on_scan_ctx;
 } robot_sim_options;
 
 typedef struct robot_sim {
@@ -76,6 +133,32 @@ typedef struct robot_sim {
     char reason[200];           ///< why the run ended
     robot_cmd last_cmd;
     robot_hazard hazard;
+    robot_safety_source source;
+    robot_safety safety;
+    robot_tracker tracker;
+    /* the lidar */
+    gadpp_scn_lidar lidar;
+    uint64_t lidar_rng;
+    double next_scan_t;
+    long scan_seq;
+    robot_scan_sink on_scan;
+    void *on_scan_ctx;
+    float ranges[GADPP_SCN_LIDAR_MAX_BEAMS];
+    unsigned char scan_buf[GADPP_SCN_LIDAR_MAX_BEAMS * 4 + 256];
+    long scans, scans_bad;
+    /* the base station's tracks */
+    robot_seq_window net_win;
+    robot_track net[ROBOT_SIM_MAX_NET_TRACKS];
+    double net_seen[ROBOT_SIM_MAX_NET_TRACKS]; ///< each one's sighting time, sim seconds
+    int n_net;
+    long tracks_counts[ROBOT_TRACKS_N_VERDICTS];
+    char tracks_reason[160];
+    /* what the safety rule weighed in the last step */
+    robot_track hazards[ROBOT_SIM_MAX_HAZARDS];
+    int n_hazards;
+    long n_safe_stops;          ///< times the rule went from driving to holding for a mover
+    /* the world's measurement, for reports only: never read by the control */
+    double min_clearance;       ///< smallest true gap between the robot and a mover, metres
     double v_rev;               ///< reversing speed while backing off, m/s (<= 0)
     long n_escape, n_backoff;   ///< steps spent driving out of a mover's way, backing off
     /* measurements */
@@ -110,6 +193,18 @@ typedef struct robot_sim {
 int robot_sim_init(robot_sim *m, const gadpp_scenario *s, const robot_sim_options *o,
                    char *err, size_t errlen);
 void robot_sim_free(robot_sim *m);
+
+/// Offers an encoded tracks_t (from GADPP_TRACKS): the base station's
+/// movers replace the ones it sent before. Returns the verdict (counted).
+robot_tracks_verdict robot_sim_offer_tracks(robot_sim *m, const void *buf, size_t len);
+
+/// Takes an encoded scan_t (the world's sweep, as published) into the
+/// tracker. Returns the detections it made, or -1 when it is refused
+/// (counted as scans_bad).
+int robot_sim_take_scan(robot_sim *m, const void *buf, size_t len);
+
+/// The robot's own confirmed tracks now, at most cap.
+int robot_sim_own_tracks(const robot_sim *m, robot_track *out, int cap);
 
 /// Offers an encoded path_t (from GADPP_PATH); returns the verdict. An
 /// accepted path becomes the controller's path at once.

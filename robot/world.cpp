@@ -6,6 +6,7 @@
 // reaches b2PolygonShape::Set, which otherwise silently turns a degenerate
 // polygon into a 2 m box.
 #include <box2d/box2d.h>
+#include <box2d/b2_distance.h>
 
 #include <algorithm>
 #include <cmath>
@@ -27,15 +28,6 @@ const double kMinArea = 1e-5;
 // A scripted obstacle faster than this between two steps is a jump (a
 // script's discontinuity), done by teleport rather than by velocity.
 const double kTeleportSpeed = 100.0;
-// Sampling step of the moving-obstacle prediction, seconds.
-const double kPredictStep = 0.05;
-// What the safety rule is doing about moving obstacles.
-enum { MODE_FREE = 0, MODE_HOLD = 1, MODE_ESCAPE = 2, MODE_BACKOFF = 3 };
-// Metres of gap a different manoeuvre must win by before the rule switches.
-const double kSwitchGain = 0.2;
-// Reaction time the safety rule allows itself before braking, seconds: it
-// runs every step, so this is slack for the prediction, not a latency.
-const double kReact = 0.25;
 
 Tag tag_of(b2Fixture *f) // non-const: GetUserData() has no const overload in 2.4.1
 {
@@ -249,9 +241,6 @@ struct robot_world {
     double distance = 0;
     int have_field = 0;
     double fx0 = 0, fy0 = 0, fx1 = 0, fy1 = 0;
-    int mode = 0;        // MODE_*: what the safety rule is doing about movers
-    std::vector<char> visible; // per mover: in sight of the robot this step
-    double v_back = 0;   // backing-off speed chosen, m/s
 };
 
 namespace {
@@ -295,18 +284,41 @@ void place_mover(robot_world *w, Mover &m, double t)
     (void)w;
 }
 
+// The closest hit along a ray: static shapes only (the map), or movers
+// too (what a lidar sees). The robot's own disc is never hit.
 class RayClosest : public b2RayCastCallback {
 public:
+    explicit RayClosest(bool movers_too = false) : movers(movers_too) {}
     float fraction = 1.0f;
+    bool movers;
     float ReportFixture(b2Fixture *f, const b2Vec2 &, const b2Vec2 &, float frac) override
     {
-        if (tag_of(f) != TAG_STATIC)
-            return -1.0f; // the robot itself and movers are not walls
+        Tag t = tag_of(f);
+        if (t != TAG_STATIC && !(movers && t == TAG_MOVER))
+            return -1.0f; // filter: go on as if it were not there
         if (frac < fraction)
             fraction = frac;
         return frac;
     }
 };
+
+// xorshift64* (Vigna): the lidar's noise, reproducible from a seed.
+double uniform01(uint64_t *s)
+{
+    uint64_t x = *s;
+    x ^= x >> 12;
+    x ^= x << 25;
+    x ^= x >> 27;
+    *s = x;
+    return (double)((x * 2685821657736338717ull) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+double gaussian(uint64_t *s)
+{
+    // Box-Muller; u1 in (0, 1] so the log is finite.
+    double u1 = 1.0 - uniform01(s), u2 = uniform01(s);
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
+}
 
 } // namespace
 
@@ -323,27 +335,13 @@ robot_world *robot_world_create(const robot_world_config *cfg, char *err, size_t
         k.max_speed = 1.0;
     if (k.max_accel == 0)
         k.max_accel = 1.0;
-    if (k.safety_margin == 0)
-        k.safety_margin = 0.25;
-    if (k.safety_horizon == 0)
-        k.safety_horizon = 1.0;
-    if (k.safety_spread == 0)
-        k.safety_spread = 1.0;
-    else if (k.safety_spread < 0)
-        k.safety_spread = 0; // explicitly none
-    if (!std::isfinite(k.safety_spread) || k.safety_spread > 100) {
-        set_err(err, errlen, "world config: safety_spread = %g, expected a finite value up to 100",
-                k.safety_spread);
-        return nullptr;
-    }
     if (k.dt == 0)
         k.dt = 1.0 / 60.0;
     const struct {
         const char *name;
         double v, max;
     } checks[] = {{"radius", k.radius, 100},         {"max_speed", k.max_speed, 100},
-                  {"max_accel", k.max_accel, 1000},  {"safety_margin", k.safety_margin, 100},
-                  {"safety_horizon", k.safety_horizon, 100}, {"dt", k.dt, 1}};
+                  {"max_accel", k.max_accel, 1000},  {"dt", k.dt, 1}};
     for (const auto &c : checks) {
         if (!std::isfinite(c.v) || c.v <= 0 || c.v > c.max) {
             set_err(err, errlen, "world config: %s = %g, expected 0 (default) or in (0, %g]",
@@ -765,6 +763,48 @@ int robot_world_field(const robot_world *w, double *x0, double *y0, double *x1, 
     return w->have_field;
 }
 
+double robot_world_static_ray(const robot_world *w, double x0, double y0, double x1, double y1)
+{
+    if (!(std::hypot(x1 - x0, y1 - y0) > 1e-6))
+        return 1.0; // Box2D's ray cast needs a direction
+    RayClosest cb;
+    w->world.RayCast(&cb, b2Vec2((float)x0, (float)y0), b2Vec2((float)x1, (float)y1));
+    return cb.fraction;
+}
+
+int robot_world_scan(const robot_world *w, const gadpp_scn_lidar *ld, uint64_t *rng,
+                     float *ranges, int cap, double *angle_min, double *angle_step)
+{
+    const int n = ld->beams;
+    if (n < 2 || n > cap || !(ld->range > 0) || !(ld->fov > 0) || !rng || !*rng)
+        return -1;
+    // A full circle has no beam at both ends; a sector has one at each edge.
+    const bool full = ld->fov >= 2 * 3.14159265358979323846 - 1e-9;
+    const double step = full ? ld->fov / n : ld->fov / (n - 1);
+    const double a0 = -0.5 * ld->fov + (full ? 0.5 * step : 0.0);
+    b2Vec2 p = w->robot->GetPosition();
+    for (int i = 0; i < n; i++) {
+        double a = w->heading + a0 + i * step;
+        b2Vec2 q((float)(p.x + std::cos(a) * ld->range), (float)(p.y + std::sin(a) * ld->range));
+        RayClosest cb(true);
+        w->world.RayCast(&cb, p, q);
+        double r = 0; // no return
+        if (cb.fraction < 1.0f) {
+            r = cb.fraction * ld->range + ld->noise * gaussian(rng);
+            if (r < 0.01)
+                r = 0.01;
+            if (r > ld->range)
+                r = 0;
+        }
+        if (ld->dropout > 0 && uniform01(rng) < ld->dropout)
+            r = 0;
+        ranges[i] = (float)r;
+    }
+    *angle_min = a0;
+    *angle_step = step;
+    return n;
+}
+
 // Free distance from the robot's disc along direction `dir` (radians) to
 // the nearest static shape, capped at `range`. Five rays spanning the
 // disc's width, each from the disc's centre line; a ray at lateral offset o
@@ -798,180 +838,31 @@ double robot_world_free_ahead(const robot_world *w, double range)
     return free_along(w, w->heading, range);
 }
 
-// A speed profile along the current heading: speed v0 for t_coast seconds,
-// then accelerating at acc (negative: braking) until v_end, then steady.
-struct Profile {
-    double v0, t_coast, acc, v_end;
-};
-
-double profile_dist(const Profile &p, double t)
+double robot_world_mover_clearance(const robot_world *w)
 {
-    if (t <= p.t_coast)
-        return p.v0 * t;
-    double d = p.v0 * p.t_coast, tau = t - p.t_coast;
-    double t_ramp = p.acc != 0 ? (p.v_end - p.v0) / p.acc : 0;
-    if (t_ramp < 0)
-        t_ramp = 0;
-    if (tau < t_ramp)
-        return d + p.v0 * tau + 0.5 * p.acc * tau * tau;
-    return d + p.v0 * t_ramp + 0.5 * p.acc * t_ramp * t_ramp + p.v_end * (tau - t_ramp);
-}
-
-// Smallest gap (centre distance minus the clearance) between the robot
-// moving along `pr` and every present mover extrapolated at its scripted
-// velocity, over [0, horizon] seconds.
-double profile_gap(const robot_world *w, const Profile &pr, double horizon, double mult)
-{
-    double c = std::cos(w->heading), s = std::sin(w->heading);
-    b2Vec2 p = w->robot->GetPosition();
     double best = INFINITY;
-    // Farthest the profile gets from the start either way (a back-off goes
-    // forward while it brakes, then backwards).
-    double reach = std::fmax(std::fabs(profile_dist(pr, horizon)),
-                             pr.v0 * pr.t_coast + pr.v0 * pr.v0 / (2 * w->cfg.max_accel));
-    for (size_t mi = 0; mi < w->movers.size(); mi++) {
-        const Mover &m = w->movers[mi];
-        if (!m.body->IsEnabled() || !w->visible[mi])
+    const b2Fixture *rf = w->robot->GetFixtureList();
+    b2DistanceProxy pa;
+    pa.Set(rf->GetShape(), 0);
+    for (const auto &m : w->movers) {
+        if (!m.body->IsEnabled())
             continue;
-        b2Vec2 o = m.body->GetPosition();
-        double clear = w->cfg.radius + m.o->radius + mult * w->cfg.safety_margin;
-        // Too far for either to close the distance within the horizon: the
-        // gap only matters where it is small, so a lower bound will do.
-        double speed = std::hypot(m.vx, m.vy), spread = w->cfg.safety_spread * speed;
-        double lb = std::hypot(o.x - p.x, o.y - p.y) - clear - reach - (speed + spread) * horizon;
-        if (lb > 0) {
-            best = std::fmin(best, lb);
-            continue;
-        }
-        for (double t = 0; t <= horizon + 1e-9; t += kPredictStep) {
-            double d = profile_dist(pr, t);
-            // The clearance grows with the prediction's age, in proportion
-            // to the mover's speed: a mover may turn or reverse (a scripted
-            // bounce does) where the straight extrapolation cannot see it;
-            // one standing still is taken to stay.
-            double g = std::hypot(o.x + m.vx * t - (p.x + c * d), o.y + m.vy * t - (p.y + s * d)) -
-                       clear - spread * t;
-            if (g < best)
-                best = g;
+        for (const b2Fixture *f = m.body->GetFixtureList(); f; f = f->GetNext()) {
+            b2DistanceInput in;
+            b2DistanceOutput out;
+            b2SimplexCache cache;
+            cache.count = 0;
+            in.proxyA = pa;
+            in.proxyB.Set(f->GetShape(), 0);
+            in.transformA = w->robot->GetTransform();
+            in.transformB = m.body->GetTransform();
+            in.useRadii = true;
+            b2Distance(&out, &cache, &in);
+            if (out.distance < best)
+                best = out.distance;
         }
     }
     return best;
-}
-
-double robot_world_speed_cap(robot_world *w, robot_hazard *why)
-{
-    const robot_world_config &k = w->cfg;
-    robot_hazard h = ROBOT_HAZARD_NONE;
-    double cap = k.max_speed;
-    if (k.safety_off) {
-        w->mode = MODE_FREE;
-        if (why)
-            *why = h;
-        return cap;
-    }
-    // A mover behind a wall is no threat yet: scripted movers keep to their
-    // corridors (Box2D lets a kinematic body pass through static ones, the
-    // scenarios do not), and a robot cannot see through walls either. It
-    // counts once any of three sight lines (to its centre and to either
-    // side of it) is clear.
-    w->visible.assign(w->movers.size(), 0);
-    for (size_t mi = 0; mi < w->movers.size(); mi++) {
-        const Mover &m = w->movers[mi];
-        if (!m.body->IsEnabled())
-            continue;
-        b2Vec2 p = w->robot->GetPosition(), o = m.body->GetPosition();
-        double dx = o.x - p.x, dy = o.y - p.y, dl = std::hypot(dx, dy);
-        if (dl < 1e-6) {
-            w->visible[mi] = 1;
-            continue;
-        }
-        double nx = -dy / dl * m.o->radius, ny = dx / dl * m.o->radius;
-        for (int side = -1; side <= 1 && !w->visible[mi]; side++) {
-            RayClosest cb;
-            w->world.RayCast(&cb, p, b2Vec2((float)(o.x + side * nx), (float)(o.y + side * ny)));
-            if (cb.fraction >= 1.0f)
-                w->visible[mi] = 1;
-        }
-    }
-    // Static: brake so as to stop `margin` short of whatever is ahead.
-    double d_stop_max = k.max_speed * k.max_speed / (2 * k.max_accel);
-    double free = robot_world_free_ahead(w, d_stop_max + 2 * k.safety_margin);
-    double cap_s = std::sqrt(2 * k.max_accel * std::fmax(0.0, free - k.safety_margin));
-    if (cap_s < cap) {
-        cap = cap_s;
-        h = ROBOT_HAZARD_STATIC;
-    }
-    // Moving: the robot may go on if it could still stop safely after one
-    // more reaction time (kReact) at its speed: every mover predicted at its
-    // velocity stays clear of it over the stop time plus the horizon. If
-    // not, it brakes and holds. Only when braking cannot avoid the mover
-    // either (it is coming at the robot) does it take whichever of holding,
-    // driving on at full speed or backing off keeps the largest gap, with
-    // hysteresis (kSwitchGain) between them. Resuming after a stop
-    // asks for 1.5x the margin at every speed the robot will pass through on
-    // the way back to full speed (a faster robot can be past a crossing that
-    // a slower one meets), so a stop is not undone at the next step.
-    const double a = k.max_accel, vmax = k.max_speed;
-    const double v = std::fmax(w->v_cmd, 0.0);
-    static const double kResumeFracs[4] = {0.1, 0.25, 0.5, 1.0};
-    bool go = true;
-    if (w->mode != MODE_FREE) {
-        for (double f : kResumeFracs) {
-            Profile ctb{f * vmax, kReact, -a, 0.0};
-            if (profile_gap(w, ctb, kReact + f * vmax / a + k.safety_horizon, 1.5) < 0) {
-                go = false;
-                break;
-            }
-        }
-    } else {
-        double v0 = std::fmax(v, 0.1 * vmax);
-        Profile ctb{v0, kReact, -a, 0.0};
-        go = profile_gap(w, ctb, kReact + v0 / a + k.safety_horizon, 1.0) >= 0;
-    }
-    if (go) {
-        w->mode = MODE_FREE;
-    } else {
-        double horizon = vmax / a + k.safety_horizon;
-        Profile brake{v, 0.0, -a, 0.0};
-        double gb = profile_gap(w, brake, horizon, 1.0);
-        if (gb >= 0) {
-            w->mode = MODE_HOLD;
-        } else {
-            // Backing off: up to half speed, no further than the free space
-            // behind allows (less the margin).
-            double behind = free_along(w, w->heading + ROBOT_PI, 2.0 + k.safety_margin);
-            double vrev = std::fmin(0.5 * vmax,
-                                    std::sqrt(2 * a * std::fmax(0.0, behind - k.safety_margin)));
-            Profile escape{v, 0.0, a, vmax}, back{v, 0.0, -a, -vrev};
-            double g[4];
-            g[MODE_FREE] = -INFINITY;
-            g[MODE_HOLD] = gb;
-            g[MODE_ESCAPE] = profile_gap(w, escape, horizon, 1.0);
-            g[MODE_BACKOFF] = vrev > 0.05 ? profile_gap(w, back, horizon, 1.0) : -INFINITY;
-            int best = MODE_HOLD;
-            if (g[MODE_ESCAPE] > g[best])
-                best = MODE_ESCAPE;
-            if (g[MODE_BACKOFF] > g[best])
-                best = MODE_BACKOFF;
-            // A manoeuvre under way is kept unless another is clearly better:
-            // flipping between them halfway is worse than either.
-            if (w->mode == MODE_FREE || g[best] > g[w->mode] + kSwitchGain)
-                w->mode = best;
-            w->v_back = vrev;
-        }
-        if (w->mode == MODE_ESCAPE) {
-            h = ROBOT_HAZARD_ESCAPE;
-        } else if (w->mode == MODE_BACKOFF) {
-            cap = -w->v_back;
-            h = ROBOT_HAZARD_BACKOFF;
-        } else {
-            cap = 0;
-            h = ROBOT_HAZARD_MOVING;
-        }
-    }
-    if (why)
-        *why = h;
-    return cap;
 }
 
 int robot_world_n_obstacles(const robot_world *w)

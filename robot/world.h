@@ -12,9 +12,14 @@
  *  - the robot, a dynamic disc driven by (v, omega): the world integrates
  *    the heading and sets the disc's velocity, contacts still deflect it;
  *  - a contact listener counting robot-obstacle contacts (collisions);
- *  - the safety rule: a speed cap from ray casts against static shapes and
- *    predicted approach of the kinematic ones within the stopping distance
- *    plus a margin.
+ *  - the robot's lidar: ray casts against every body but the robot, with
+ *    range noise and dropouts (robot_world_scan);
+ *  - the static map as the robot knows it: rays against the static shapes
+ *    alone (robot_world_static_ray), which is all the robot's control
+ *    (safety.h, tracker.h) may ask of this world.
+ * The truth (robot_world_get_obstacle) is for the world's own publishing,
+ * the contact count and the labelled oracle reference mode, never for the
+ * robot's control.
  *
  * Units: metres, seconds, radians. Not thread-safe; one world per process
  * or test. The world keeps pointers to the scripted obstacles it was given
@@ -24,6 +29,7 @@
 #define ROBOT_WORLD_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -40,27 +46,11 @@ typedef struct robot_world robot_world;
 /// A zero field means the default in brackets.
 typedef struct robot_world_config {
     double radius;          ///< robot disc radius, metres [0.3]
-    double max_speed;       ///< m/s, the speed the safety rule assumes the robot wants [1.0]
-    double max_accel;       ///< m/s^2, for stopping distances [1.0]
-    double safety_margin;   ///< metres kept free beyond the stopping distance [0.25]
-    double safety_horizon;  ///< seconds moving obstacles are predicted beyond the stop time [1.0]
-    double safety_spread;   ///< the predicted clearance grows by this times the mover's
-                            ///< speed per second, for movers that turn [1.0: a mover that
-                            ///< reverses is still covered half-way; 0.3 let bouncing
-                            ///< obstacles on paper-100 hit the robot]; negative: none
-    int safety_off;         ///< 1: no safety rule (the cap is always max_speed)
+    double max_speed;       ///< m/s [1.0]
+    double max_accel;       ///< m/s^2 [1.0]
     double dt;              ///< step, seconds [1/60]
     int no_walls;           ///< 1: no walls around the field (map loaders only)
 } robot_world_config;
-
-/// Why the safety rule capped the speed.
-typedef enum robot_hazard {
-    ROBOT_HAZARD_NONE = 0,
-    ROBOT_HAZARD_STATIC = 1,    ///< a wall or static obstacle within the stopping distance
-    ROBOT_HAZARD_MOVING = 2,    ///< a kinematic obstacle predicted to come too close: stop
-    ROBOT_HAZARD_ESCAPE = 3,    ///< one that would reach the robot even stopped: drive on, out of its way
-    ROBOT_HAZARD_BACKOFF = 4    ///< the same, but backing away keeps more room: reverse
-} robot_hazard;
 
 /// One collision (contact episode).
 typedef struct robot_world_collision {
@@ -139,19 +129,10 @@ int robot_world_body_count(const robot_world *w);
 /// The field: lower and upper corner. 0 before a map was added.
 int robot_world_field(const robot_world *w, double *x0, double *y0, double *x1, double *y1);
 
-/// The safety rule: the largest speed (m/s, 0..max_speed) the robot may
-/// command now, *why it is capped (NULL allowed). Static shapes: rays along
-/// the heading cap the speed so the robot stops safety_margin short. Movers
-/// in sight (not behind a static shape) are extrapolated at their velocity
-/// with a clearance growing by safety_spread * speed per second; the robot
-/// goes on only if it could still stop clear after 0.25 s more, else it
-/// holds (0), or, when even stopping would be hit, drives on at full speed
-/// (ROBOT_HAZARD_ESCAPE) or backs off: a negative value with
-/// ROBOT_HAZARD_BACKOFF means stop, then reverse at up to that speed.
-/// Stateful: after a stop it resumes only once the way is clear by 1.5x the
-/// margin at every speed up to max_speed, and a manoeuvre under way is kept
-/// unless another keeps 0.2 m more room. Not reentrant (one world).
-double robot_world_speed_cap(robot_world *w, robot_hazard *why);
+/// The smallest true gap between the robot's disc and any present mover,
+/// metres (0 when touching; INFINITY with none): the world's measurement for
+/// reports, never an input of the robot's control.
+double robot_world_mover_clearance(const robot_world *w);
 
 /// Scripted obstacles: how many, and the state of the i-th (0-based).
 /// Returns 0, or -1 when i is out of range.
@@ -159,8 +140,23 @@ int robot_world_n_obstacles(const robot_world *w);
 int robot_world_get_obstacle(const robot_world *w, int i, robot_world_obstacle *out);
 
 /// Free distance ahead of the robot along its heading to the nearest static
-/// shape, metres (capped at `range`), from the rays the safety rule casts.
+/// shape, metres (capped at `range`): five rays across the disc's width.
 double robot_world_free_ahead(const robot_world *w, double range);
+
+/// The static map: the fraction (0..1) of the way from (x0, y0) to (x1, y1)
+/// at which the first static shape is met, 1 when the segment is free.
+/// Movers and the robot are not part of it.
+double robot_world_static_ray(const robot_world *w, double x0, double y0, double x1, double y1);
+
+/// One lidar sweep from the robot's pose: ld->beams beams over ld->fov
+/// centred on the heading (a full circle: none at both ends), ranges[i] the
+/// distance to the first body along beam i (walls and present movers) with
+/// Gaussian noise of ld->noise, 0 for no return (beyond ld->range, or lost
+/// with probability ld->dropout). *rng is the noise's state (never 0).
+/// Writes the first beam's angle from the heading and the spacing. Returns
+/// the number of beams, or -1 when they do not fit in cap or ld is bad.
+int robot_world_scan(const robot_world *w, const gadpp_scn_lidar *ld, uint64_t *rng,
+                     float *ranges, int cap, double *angle_min, double *angle_step);
 
 #ifdef __cplusplus
 }

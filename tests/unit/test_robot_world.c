@@ -112,6 +112,86 @@ static int run_until_done(robot_sim *m, double t_max, int *saw_holding)
     return m->done;
 }
 
+/* The safety rule on its own, outside robot_sim: fed either the world's
+ * truth (the oracle reference) or the robot's own lidar tracks, exactly as
+ * sim.c feeds it. */
+typedef struct rule_rig {
+    robot_safety sf;
+    robot_tracker tr;
+    int onboard;
+    double next_scan;
+    uint64_t rng;
+    float ranges[GADPP_SCN_LIDAR_MAX_BEAMS];
+    robot_track tracks[64];
+} rule_rig;
+
+static double rig_ray(void *ctx, double x0, double y0, double x1, double y1)
+{
+    return robot_world_static_ray(ctx, x0, y0, x1, y1);
+}
+
+static void rig_init(rule_rig *g, robot_world *w, double vmax, int onboard)
+{
+    robot_safety_config k;
+    char err[200];
+    memset(&k, 0, sizeof k);
+    k.max_speed = vmax;
+    assert_int_equal(robot_safety_init(&g->sf, &k, err, sizeof err), 0);
+    assert_int_equal(robot_tracker_init(&g->tr, NULL, rig_ray, w, err, sizeof err), 0);
+    g->onboard = onboard;
+    g->next_scan = robot_world_time(w);
+    g->rng = 12345;
+}
+
+static double rig_cap(rule_rig *g, robot_world *w, double v, robot_hazard *h)
+{
+    robot_safety_input in;
+    int n = 0, i;
+    if (g->onboard) {
+        if (robot_world_time(w) + 1e-9 >= g->next_scan) {
+            gadpp_scn_lidar ld = {12.0, 360, 2 * ROBOT_PI, 0.1, 0.02, 0.02};
+            robot_pose p = robot_world_pose(w);
+            robot_scan sc;
+            double a0, st;
+            sc.n = robot_world_scan(w, &ld, &g->rng, g->ranges, GADPP_SCN_LIDAR_MAX_BEAMS, &a0, &st);
+            assert_int_equal(sc.n, 360);
+            sc.t = robot_world_time(w);
+            sc.x = p.x;
+            sc.y = p.y;
+            sc.heading = p.heading;
+            sc.angle_min = a0;
+            sc.angle_step = st;
+            sc.range_max = ld.range;
+            sc.ranges = g->ranges;
+            assert_true(robot_tracker_update(&g->tr, &sc) >= 0);
+            g->next_scan += ld.period;
+        }
+        n = robot_tracker_tracks(&g->tr, robot_world_time(w), g->tracks, 64);
+    } else {
+        for (i = 0; i < robot_world_n_obstacles(w) && n < 64; i++) {
+            robot_world_obstacle o;
+            robot_track *t = &g->tracks[n];
+            assert_int_equal(robot_world_get_obstacle(w, i, &o), 0);
+            if (!o.present)
+                continue;
+            memset(t, 0, sizeof *t);
+            t->x = o.x;
+            t->y = o.y;
+            t->vx = o.vx;
+            t->vy = o.vy;
+            t->radius = o.radius;
+            n++;
+        }
+    }
+    in.pose = robot_world_pose(w);
+    in.v = v;
+    in.tracks = g->tracks;
+    in.n_tracks = n;
+    in.ray = rig_ray;
+    in.ray_ctx = w;
+    return robot_safety_cap(&g->sf, &in, h);
+}
+
 /* ---- tests ---- */
 
 static void test_config_errors(void **state)
@@ -249,7 +329,7 @@ static void box_run(int safety_off, int *collisions, double *x_end, int *holding
     char err[300];
     double px[2] = {2, 18}, py[2] = {10, 10};
     memset(&o, 0, sizeof o);
-    o.world.safety_off = safety_off;
+    o.source = safety_off ? ROBOT_SAFETY_OFF : ROBOT_SAFETY_BOTH;
     scn_open(&s, 20, 20, 2, 10, 18, 10);
     s.duration = 15;
     assert_int_equal(robot_sim_init(&m, &s, &o, err, sizeof err), 0);
@@ -402,7 +482,7 @@ static void crossing_run(int safety_off, int *collisions, int *holding, int *arr
     gadpp_scn_waypoint w[2] = {{0, 8, 2}, {8, 8, 18}};
     double px[2] = {2, 18}, py[2] = {10, 10};
     memset(&o, 0, sizeof o);
-    o.world.safety_off = safety_off;
+    o.source = safety_off ? ROBOT_SAFETY_OFF : ROBOT_SAFETY_BOTH;
     scn_open(&s, 20, 20, 2, 10, 18, 10);
     s.duration = 40;
     circle_obstacle(&ob, 1, 0.5, GADPP_SCN_ONCE, w, 2, NULL, 0);
@@ -440,8 +520,9 @@ static void test_safety_stops_for_crossing_obstacle(void **state)
  * speed, is already too close to stop clear of its track. Braking (what a
  * stop-only rule does) gets the robot hit; the rule sees that stopping
  * cannot avoid it and drives on out of its way (hazard ESCAPE), no contact. */
-static int escape_run(int brake_only, int *saw_escape)
+static int escape_run(int brake_only, int onboard, int *saw_escape)
 {
+    static rule_rig g;
     robot_world *w;
     robot_ctrl c;
     robot_world_config k;
@@ -467,11 +548,12 @@ static int escape_run(int brake_only, int *saw_escape)
     assert_int_equal(robot_ctrl_init(&c, &kc, NULL, 0), 0);
     assert_int_equal(robot_ctrl_set_path(&c, px, py, 2, 1, p), 0);
     c.v = 2.0; /* already at full speed */
+    rig_init(&g, w, 2.0, onboard);
     robot_world_step(w, 2.0, 0.0);
     *saw_escape = 0;
     for (i = 0; i < 8 * 60; i++) {
         robot_hazard h;
-        double cap = robot_world_speed_cap(w, &h);
+        double cap = rig_cap(&g, w, c.v, &h);
         robot_cmd cmd;
         if (h == ROBOT_HAZARD_ESCAPE)
             *saw_escape = 1;
@@ -488,15 +570,21 @@ static int escape_run(int brake_only, int *saw_escape)
 
 static void test_safety_drives_out_of_the_way(void **state)
 {
-    int esc_rule, esc_brake;
-    int c_rule = escape_run(0, &esc_rule);
-    int c_brake = escape_run(1, &esc_brake);
+    int esc_rule, esc_brake, esc_lidar, esc_oracle_brake;
+    int c_rule = escape_run(0, 0, &esc_rule);
+    int c_brake = escape_run(1, 0, &esc_oracle_brake);
+    int c_lidar = escape_run(0, 1, &esc_lidar);
+    int c_lidar_brake = escape_run(1, 1, &esc_brake);
     (void)state;
-    print_message("out of the way: %d collision(s) with the rule (escape %d), %d braking only\n",
-                  c_rule, esc_rule, c_brake);
+    print_message("out of the way: %d collision(s) with the rule on truth (escape %d), %d braking "
+                  "only; on its own lidar %d (escape %d), %d braking only\n", c_rule, esc_rule,
+                  c_brake, c_lidar, esc_lidar, c_lidar_brake);
     assert_true(esc_rule);
     assert_int_equal(c_rule, 0);
     assert_true(c_brake >= 1);
+    assert_true(esc_lidar);
+    assert_int_equal(c_lidar, 0);
+    assert_true(c_lidar_brake >= 1);
 }
 
 /* A disc coming head-on at a robot that has stopped for it: staying put or
@@ -505,6 +593,8 @@ static void test_safety_drives_out_of_the_way(void **state)
  * robot that only ever brakes is hit. */
 static int backoff_run(int brake_only, int *saw_backoff, double *x_end, double *x_max)
 {
+    static rule_rig g;
+    double v_last = 0;
     gadpp_scenario s;
     robot_sim m;
     char err[300];
@@ -518,6 +608,9 @@ static int backoff_run(int brake_only, int *saw_backoff, double *x_end, double *
     s.n_obstacles = 1;
     assert_int_equal(robot_sim_init(&m, &s, NULL, err, sizeof err), 0);
     assert_int_equal(offer(&m, 1, 1, px, py, 2), ROBOT_PATH_OK);
+    /* The stop-only rule gets the best knowledge there is, the world's truth:
+     * stopping still cannot avoid the disc. */
+    rig_init(&g, m.world, 2.0, 0);
     *saw_backoff = 0;
     *x_max = 0;
     for (i = 0; i < 12 * 60; i++) {
@@ -525,10 +618,11 @@ static int backoff_run(int brake_only, int *saw_backoff, double *x_end, double *
         if (brake_only) {
             /* the same robot with a rule that can only stop */
             robot_hazard h;
-            double cap = robot_world_speed_cap(m.world, &h);
+            double cap = rig_cap(&g, m.world, v_last, &h);
             robot_cmd c = robot_ctrl_update(&m.ctrl, robot_world_pose(m.world),
                                             h != ROBOT_HAZARD_NONE ? 0.0 : fmax(cap, 0.0), DT);
             robot_world_step(m.world, c.v, c.omega);
+            v_last = c.v;
         } else {
             robot_sim_step(&m);
             *saw_backoff |= m.hazard == ROBOT_HAZARD_BACKOFF;
@@ -575,6 +669,8 @@ static double wall_run(int with_wall, int *collisions)
         assert_int_equal(robot_world_add_box(m.world, 0, 10.8, 20, 11.0, err, sizeof err), 1);
     assert_int_equal(offer(&m, 1, 1, px, py, 2), ROBOT_PATH_OK);
     run_until_done(&m, 40, NULL);
+    if (m.status != GADPP_ROBOT_STATE_T_STATUS_ARRIVED)
+        robot_sim_write_summary(&m, stderr, 0);
     assert_int_equal(m.status, GADPP_ROBOT_STATE_T_STATUS_ARRIVED);
     *collisions = robot_world_collisions(m.world);
     held = m.hold_moving_s;

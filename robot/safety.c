@@ -1,0 +1,283 @@
+/*
+ * safety.c - the robot's safety rule from its own knowledge (see safety.h).
+ */
+#include "safety.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* Sampling step of the mover prediction, seconds. */
+#define PREDICT_STEP 0.05
+/* What the rule is doing about movers. */
+enum { MODE_FREE = 0, MODE_HOLD = 1, MODE_ESCAPE = 2, MODE_BACKOFF = 3 };
+/* Metres of gap a different manoeuvre must win by before the rule switches:
+ * flipping between manoeuvres halfway is worse than either. */
+#define SWITCH_GAIN 0.2
+/* Reaction time the rule allows itself before braking, seconds: it runs
+ * every step, so this is slack for the prediction, not a latency. */
+#define REACT 0.25
+
+int robot_safety_init(robot_safety *s, const robot_safety_config *cfg, char *err, size_t errlen)
+{
+    robot_safety_config k;
+    memset(s, 0, sizeof *s);
+    memset(&k, 0, sizeof k);
+    if (cfg)
+        k = *cfg;
+    if (k.radius == 0)
+        k.radius = 0.3;
+    if (k.max_speed == 0)
+        k.max_speed = 1.0;
+    if (k.max_accel == 0)
+        k.max_accel = 1.0;
+    if (k.margin == 0)
+        k.margin = 0.25;
+    if (k.horizon == 0)
+        k.horizon = 1.0;
+    if (k.spread == 0)
+        k.spread = 1.0;
+    else if (k.spread < 0)
+        k.spread = 0; /* explicitly none */
+    if (k.sigma_k == 0)
+        k.sigma_k = 3.0;
+    else if (k.sigma_k < 0)
+        k.sigma_k = 0;
+    {
+        const struct {
+            const char *name;
+            double v, max;
+        } checks[] = {{"radius", k.radius, 100},         {"max_speed", k.max_speed, 100},
+                      {"max_accel", k.max_accel, 1000},  {"margin", k.margin, 100},
+                      {"horizon", k.horizon, 100}};
+        size_t i;
+        for (i = 0; i < sizeof checks / sizeof checks[0]; i++)
+            if (!isfinite(checks[i].v) || checks[i].v <= 0 || checks[i].v > checks[i].max) {
+                snprintf(err, errlen, "safety config: %s = %g, expected 0 (default) or in (0, %g]",
+                         checks[i].name, checks[i].v, checks[i].max);
+                return -1;
+            }
+    }
+    if (!isfinite(k.spread) || k.spread > 100 || !isfinite(k.sigma_k) || k.sigma_k > 10) {
+        snprintf(err, errlen, "safety config: spread = %g (expected up to 100), sigma_k = %g "
+                 "(expected up to 10)", k.spread, k.sigma_k);
+        return -1;
+    }
+    s->cfg = k;
+    return 0;
+}
+
+double robot_safety_free_along(const robot_safety *s, const robot_safety_input *in, double dir,
+                               double range)
+{
+    /* A ray at lateral offset o meets the disc's rim at sqrt(r^2 - o^2),
+     * so that much is subtracted. */
+    static const double offs[5] = {-1.0, -0.5, 0.0, 0.5, 1.0};
+    const double r = s->cfg.radius;
+    double c = cos(dir), sn = sin(dir), best = range;
+    int i;
+    for (i = 0; i < 5; i++) {
+        double o = offs[i] * r * 0.999, front = sqrt(r * r - o * o), len = range + front;
+        double ax = in->pose.x - sn * o, ay = in->pose.y + c * o;
+        double f = in->ray(in->ray_ctx, ax, ay, ax + c * len, ay + sn * len);
+        if (f < 1.0) {
+            double free = f * len - front;
+            if (free < best)
+                best = free < 0 ? 0 : free;
+        }
+    }
+    return best;
+}
+
+/* A speed profile along the current heading: speed v0 for t_coast seconds,
+ * then accelerating at acc (negative: braking) until v_end, then steady. */
+typedef struct profile {
+    double v0, t_coast, acc, v_end;
+} profile;
+
+static double profile_dist(const profile *p, double t)
+{
+    double d, tau, t_ramp;
+    if (t <= p->t_coast)
+        return p->v0 * t;
+    d = p->v0 * p->t_coast;
+    tau = t - p->t_coast;
+    t_ramp = p->acc != 0 ? (p->v_end - p->v0) / p->acc : 0;
+    if (t_ramp < 0)
+        t_ramp = 0;
+    if (tau < t_ramp)
+        return d + p->v0 * tau + 0.5 * p->acc * tau * tau;
+    return d + p->v0 * t_ramp + 0.5 * p->acc * t_ramp * t_ramp + p->v_end * (tau - t_ramp);
+}
+
+/* Seconds over which a track's velocity uncertainty widens its predicted
+ * place. Beyond them the spread allowance (a mover that turns) dominates
+ * and the rule, run again every step, sees the track's newer estimate; a
+ * longer reach would keep a robot from ever passing a parked mover, whose
+ * filtered velocity keeps some uncertainty forever. */
+#define VEL_SIGMA_T 1.5
+
+/* The clearance around a track, `t` seconds into the prediction, beyond
+ * its extent: a mover may turn or reverse where the straight extrapolation
+ * cannot see it (spread x its speed per second since it was last seen),
+ * and its velocity is only known to vel_sigma. */
+static double widen(const robot_safety *s, const robot_track *m, double t)
+{
+    double since = m->age + t;
+    return s->cfg.spread * hypot(m->vx, m->vy) * since + m->vel_sigma * fmin(since, VEL_SIGMA_T);
+}
+
+/* Smallest gap (centre distance minus the clearance) between the robot
+ * moving along `pr` and every track in sight, over [0, horizon] seconds. */
+static double profile_gap(const robot_safety *s, const robot_safety_input *in, const profile *pr,
+                          double horizon, double mult)
+{
+    double c = cos(in->pose.heading), sn = sin(in->pose.heading), best = INFINITY;
+    /* Farthest the profile gets from the start either way (a back-off goes
+     * forward while it brakes, then backwards). */
+    double reach = fmax(fabs(profile_dist(pr, horizon)),
+                        pr->v0 * pr->t_coast + pr->v0 * pr->v0 / (2 * s->cfg.max_accel));
+    int i, n = in->n_tracks < 256 ? in->n_tracks : 256;
+    for (i = 0; i < n; i++) {
+        const robot_track *m = &in->tracks[i];
+        double speed, clear, lb, t;
+        if (!s->visible[i])
+            continue;
+        speed = hypot(m->vx, m->vy);
+        clear = s->cfg.radius + m->radius + mult * s->cfg.margin + s->cfg.sigma_k * m->pos_sigma;
+        /* Too far for either to close the distance within the horizon: the
+         * gap only matters where it is small, so a lower bound will do. */
+        lb = hypot(m->x - in->pose.x, m->y - in->pose.y) - clear - reach - speed * horizon -
+             widen(s, m, horizon);
+        if (lb > 0) {
+            best = fmin(best, lb);
+            continue;
+        }
+        for (t = 0; t <= horizon + 1e-9; t += PREDICT_STEP) {
+            double d = profile_dist(pr, t);
+            double g = hypot(m->x + m->vx * t - (in->pose.x + c * d),
+                             m->y + m->vy * t - (in->pose.y + sn * d)) - clear - widen(s, m, t);
+            if (g < best)
+                best = g;
+        }
+    }
+    return best;
+}
+
+/* A track behind a wall is no threat yet: it counts once any of three sight
+ * lines (to its centre and to either side of it) is clear of the map. */
+static void sight(robot_safety *s, const robot_safety_input *in)
+{
+    int i, n = in->n_tracks < 256 ? in->n_tracks : 256;
+    for (i = 0; i < n; i++) {
+        const robot_track *m = &in->tracks[i];
+        double dx = m->x - in->pose.x, dy = m->y - in->pose.y, dl = hypot(dx, dy), nx, ny;
+        int side;
+        s->visible[i] = 0;
+        if (dl < 1e-6 || dl < m->radius + s->cfg.radius) {
+            s->visible[i] = 1;
+            continue;
+        }
+        nx = -dy / dl * m->radius;
+        ny = dx / dl * m->radius;
+        for (side = -1; side <= 1 && !s->visible[i]; side++)
+            if (in->ray(in->ray_ctx, in->pose.x, in->pose.y, m->x + side * nx, m->y + side * ny) >=
+                1.0)
+                s->visible[i] = 1;
+    }
+}
+
+double robot_safety_cap(robot_safety *s, const robot_safety_input *in, robot_hazard *why)
+{
+    const robot_safety_config *k = &s->cfg;
+    robot_hazard h = ROBOT_HAZARD_NONE;
+    const double a = k->max_accel, vmax = k->max_speed;
+    const double v = fmax(in->v, 0.0);
+    static const double resume_fracs[4] = {0.1, 0.25, 0.5, 1.0};
+    double cap = vmax, d_stop_max, free, cap_s;
+    int go = 1, f;
+
+    s->min_gap = INFINITY;
+    if (k->off) {
+        s->mode = MODE_FREE;
+        if (why)
+            *why = h;
+        return cap;
+    }
+    sight(s, in);
+    /* Static: brake so as to stop `margin` short of whatever is ahead. */
+    d_stop_max = vmax * vmax / (2 * a);
+    free = robot_safety_free_along(s, in, in->pose.heading, d_stop_max + 2 * k->margin);
+    cap_s = sqrt(2 * a * fmax(0.0, free - k->margin));
+    if (cap_s < cap) {
+        cap = cap_s;
+        h = ROBOT_HAZARD_STATIC;
+    }
+    /* Moving: go on if the robot could still stop safely after REACT more
+     * seconds at its speed. If not, brake and hold. Only when braking
+     * cannot avoid the mover either (it is coming at the robot) take
+     * whichever of holding, driving on at full speed or backing off keeps
+     * the largest gap, with hysteresis. Resuming after a stop asks for 1.5x
+     * the margin at every speed the robot will pass through on the way back
+     * to full speed (a faster robot can be past a crossing that a slower one
+     * meets), so that a stop is not undone at the next step. */
+    if (s->mode != MODE_FREE) {
+        for (f = 0; f < 4; f++) {
+            profile ctb = {resume_fracs[f] * vmax, REACT, -a, 0.0};
+            double g = profile_gap(s, in, &ctb, REACT + resume_fracs[f] * vmax / a + k->horizon, 1.5);
+            s->min_gap = fmin(s->min_gap, g);
+            if (g < 0) {
+                go = 0;
+                break;
+            }
+        }
+    } else {
+        double v0 = fmax(v, 0.1 * vmax);
+        profile ctb = {v0, REACT, -a, 0.0};
+        double g = profile_gap(s, in, &ctb, REACT + v0 / a + k->horizon, 1.0);
+        s->min_gap = g;
+        go = g >= 0;
+    }
+    if (go) {
+        s->mode = MODE_FREE;
+    } else {
+        double horizon = vmax / a + k->horizon;
+        profile brake = {v, 0.0, -a, 0.0};
+        double gb = profile_gap(s, in, &brake, horizon, 1.0);
+        if (gb >= 0) {
+            s->mode = MODE_HOLD;
+        } else {
+            /* Backing off: up to half speed, no further than the free space
+             * behind allows (less the margin). */
+            double behind = robot_safety_free_along(s, in, in->pose.heading + ROBOT_PI,
+                                                    2.0 + k->margin);
+            double vrev = fmin(0.5 * vmax, sqrt(2 * a * fmax(0.0, behind - k->margin)));
+            profile escape = {v, 0.0, a, vmax}, back = {v, 0.0, -a, -vrev};
+            double g[4];
+            int best = MODE_HOLD;
+            g[MODE_FREE] = -INFINITY;
+            g[MODE_HOLD] = gb;
+            g[MODE_ESCAPE] = profile_gap(s, in, &escape, horizon, 1.0);
+            g[MODE_BACKOFF] = vrev > 0.05 ? profile_gap(s, in, &back, horizon, 1.0) : -INFINITY;
+            if (g[MODE_ESCAPE] > g[best])
+                best = MODE_ESCAPE;
+            if (g[MODE_BACKOFF] > g[best])
+                best = MODE_BACKOFF;
+            if (s->mode == MODE_FREE || g[best] > g[s->mode] + SWITCH_GAIN)
+                s->mode = best;
+            s->v_back = vrev;
+        }
+        if (s->mode == MODE_ESCAPE) {
+            h = ROBOT_HAZARD_ESCAPE;
+        } else if (s->mode == MODE_BACKOFF) {
+            cap = -s->v_back;
+            h = ROBOT_HAZARD_BACKOFF;
+        } else {
+            cap = 0;
+            h = ROBOT_HAZARD_MOVING;
+        }
+    }
+    if (why)
+        *why = h;
+    return cap;
+}
