@@ -417,13 +417,67 @@ static int decide_and_plan(bs_node *n, int64_t now_us)
     return 1;
 }
 
+/* The world model's movers, as last sighted (the robot predicts them
+ * itself, knowing their age), after every change and at least every
+ * BS_TRACKS_PERIOD_S: the robot slows for a mover its lidar cannot see yet. */
+static void publish_tracks(bs_node *n, int64_t now_us)
+{
+    static bs_obstacle obs[BS_WORLD_MAX_TRACKS];
+    static gadpp_track_t tk[BS_WORLD_MAX_TRACKS];
+    gadpp_tracks_t msg;
+    int i, k;
+    if (!n->publish_tracks)
+        return;
+    if (n->stats.alerts_applied == n->tracks_sent_changes &&
+        (double)(now_us - n->tracks_sent_us) < BS_TRACKS_PERIOD_S * 1e6)
+        return;
+    k = bs_world_obstacles(&n->world, now_us, obs, BS_WORLD_MAX_TRACKS);
+    for (i = 0; i < k; i++) {
+        const bs_obstacle *o = &obs[i];
+        /* bs_world_obstacles predicted it to now (up to max_predict_s);
+         * the message carries the sighting, so undo that part. */
+        double back = (double)(now_us - o->last_seen_us) / 1e6;
+        if (back < 0)
+            back = 0;
+        if (back > n->world.cfg.max_predict_s)
+            back = n->world.cfg.max_predict_s;
+        tk[i].id = (int32_t)o->uid;
+        tk[i].x = o->shape.x - o->vx * back;
+        tk[i].y = o->shape.y - o->vy * back;
+        tk[i].vx = o->vx;
+        tk[i].vy = o->vy;
+        tk[i].radius = o->shape.radius + o->pad;
+        tk[i].pos_sigma = BS_TRACK_POS_SIGMA;
+        tk[i].vel_sigma = BS_TRACK_VEL_SIGMA;
+        tk[i].utime = o->last_seen_us;
+    }
+    memset(&msg, 0, sizeof msg);
+    msg.hdr.version = GADPP_HEADER_T_VERSION;
+    msg.hdr.sender = GADPP_SENDER_BASESTATION;
+    msg.hdr.utime = now_us;
+    msg.hdr.boot_id = n->boot_id;
+    msg.hdr.seq = n->seq + 1;
+    msg.n_tracks = (int16_t)k;
+    msg.tracks = tk;
+    if (n->publish_tracks(n->publish_tracks_ctx, &msg) != 0) {
+        n->stats.publish_errors++;
+        return;
+    }
+    n->seq++;
+    n->stats.tracks_sent++;
+    n->tracks_sent_changes = n->stats.alerts_applied;
+    n->tracks_sent_us = now_us;
+}
+
 /* The plan in use is vouched for only while the robot is heard: without
  * its pose the station cannot replan, so it falls silent and the robot's
  * path goes stale (it holds) rather than driving on a plan nobody checks. */
 int bs_node_step(bs_node *n, int64_t now_us)
 {
     double period = n->cfg.refresh_s == 0 ? BS_PATH_REFRESH_S : n->cfg.refresh_s;
-    if (decide_and_plan(n, now_us))
+    int published = decide_and_plan(n, now_us);
+    publish_tracks(n, n->clock ? gadpp_simclock_now_us(n->clock) : now_us);
+    if (published)
         return 1;
     if (period < 0 || !n->have_path || !n->have_robot ||
         n->robot.status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED ||
@@ -469,6 +523,7 @@ int bs_node_write_summary(const bs_node *n, FILE *f)
     fprintf(f, "{\n");
     fprintf(f, "  \"replans\": %ld,\n  \"published\": %ld,\n  \"refreshed\": %ld,\n",
             s->planner_runs, s->published, s->refreshed);
+    fprintf(f, "  \"tracks_sent\": %ld,\n", s->tracks_sent);
     fprintf(f, "  \"rejected_hysteresis\": %ld,\n  \"plan_failed\": %ld,\n", s->rejected_hysteresis,
             s->plan_failed);
     fprintf(f, "  \"exact_rejected_attempts\": %ld,\n  \"publish_errors\": %ld,\n", s->exact_rejected,
@@ -529,6 +584,18 @@ static void on_heartbeat_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
 }
 
 /* Encodes, signs when there is a key, publishes. */
+static int lcm_publish_tracks(void *ctx, const gadpp_tracks_t *msg)
+{
+    run_ctx *c = ctx;
+    int n = gadpp_tracks_t_encoded_size(msg), rc = -1;
+    uint8_t *buf = n > 0 ? malloc((size_t)n) : NULL;
+    if (buf && gadpp_tracks_t_encode(buf, 0, n, msg) == n &&
+        (!c->n->cfg.key || gadpp_auth_sign(c->n->cfg.key, buf, (size_t)n) == 0))
+        rc = lcm_publish(c->lcm, GADPP_CHAN_TRACKS, buf, (unsigned)n) == 0 ? 0 : -1;
+    free(buf);
+    return rc;
+}
+
 static int lcm_publish_path(void *ctx, const gadpp_path_t *msg)
 {
     run_ctx *c = ctx;
@@ -562,6 +629,10 @@ int bs_node_run(bs_node *n, const char *url, const gadpp_simclock *clock, double
         n->publish = lcm_publish_path;
         n->publish_ctx = &c;
     }
+    if (!n->publish_tracks) {
+        n->publish_tracks = lcm_publish_tracks;
+        n->publish_tracks_ctx = &c;
+    }
     subs[0] = lcm_subscribe(c.lcm, GADPP_CHAN_ALERT, on_alert_raw, &c);
     subs[1] = lcm_subscribe(c.lcm, GADPP_CHAN_ROBOT_STATE, on_robot_raw, &c);
     subs[2] = lcm_subscribe(c.lcm, GADPP_CHAN_HEARTBEAT, on_heartbeat_raw, &c);
@@ -591,5 +662,7 @@ int bs_node_run(bs_node *n, const char *url, const gadpp_simclock *clock, double
     lcm_destroy(c.lcm);
     if (n->publish == lcm_publish_path)
         n->publish = NULL;
+    if (n->publish_tracks == lcm_publish_tracks)
+        n->publish_tracks = NULL;
     return 0;
 }

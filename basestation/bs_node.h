@@ -24,6 +24,7 @@
 #include "replan.h"
 #include "world.h"
 #include "gadpp_path_t.h"
+#include "gadpp_tracks_t.h"
 
 /// A robot state older than this (simulation seconds) is no pose to plan
 /// from: the base station waits for the robot instead of planning blind.
@@ -65,6 +66,20 @@ typedef struct bs_node_config {
 
 /// Where a path goes: LCM in the process, a capture in tests.
 typedef int (*bs_publish_fn)(void *ctx, const gadpp_path_t *msg);
+/// Where the tracked movers go (tracks_t to the robot); NULL: nowhere.
+typedef int (*bs_publish_tracks_fn)(void *ctx, const gadpp_tracks_t *msg);
+
+/// How often the world model's movers go to the robot at least, simulation
+/// seconds; every change of the world (an alert that changed a track) sends
+/// them at once.
+#ifndef BS_TRACKS_PERIOD_S
+#define BS_TRACKS_PERIOD_S 0.5
+#endif
+/// The 1-sigma position and velocity the base station claims for a track
+/// at its sighting: the nodes' sensing noise and the heads' velocity
+/// estimates from sightings half a second apart.
+#define BS_TRACK_POS_SIGMA 0.2
+#define BS_TRACK_VEL_SIGMA 0.3
 
 typedef struct bs_stats {
     double latency_ms[BS_NODE_MAX_SAMPLES];      ///< alert header utime -> path publish (sim)
@@ -83,6 +98,7 @@ typedef struct bs_stats {
     long robot_states;
     long heartbeats;
     long robot_stale_steps;     ///< decisions skipped: no robot state for BS_ROBOT_STALE_S
+    long tracks_sent;           ///< tracks_t messages sent to the robot
 } bs_stats;
 
 typedef struct bs_node {
@@ -122,6 +138,10 @@ typedef struct bs_node {
     bs_stats stats;
     bs_publish_fn publish;
     void *publish_ctx;
+    bs_publish_tracks_fn publish_tracks;
+    void *publish_tracks_ctx;
+    long tracks_sent_changes;   ///< alerts_applied when the movers last went out
+    int64_t tracks_sent_us;     ///< simulation time they last went out
     const gadpp_simclock *clock;    ///< time of publishing; NULL: the step's time
 } bs_node;
 

@@ -107,7 +107,7 @@ static void on_tracks(const lcm_recv_buf_t *rb, const char *chan, void *user)
     (void)chan;
     if (!a->quiet && v != ROBOT_TRACKS_OK)
         fprintf(stderr, "gadpp-robot: t=%.2f tracks refused: %s: %s\n",
-                robot_world_time(a->sim.world), robot_tracks_verdict_name(v), a->sim.tracks_reason);
+                robot_world_time(a->sim.world), robot_tracks_verdict_name(v), a->sim.net.reason);
 }
 
 /* A sweep as the world took it: published for the log (the lidar is the

@@ -115,7 +115,7 @@ static double profile_dist(const profile *p, double t)
  * and the rule, run again every step, sees the track's newer estimate; a
  * longer reach would keep a robot from ever passing a parked mover, whose
  * filtered velocity keeps some uncertainty forever. */
-#define VEL_SIGMA_T 1.5
+#define VEL_SIGMA_T 1.0
 
 /* The clearance around a track, `t` seconds into the prediction, beyond
  * its extent: a mover may turn or reverse where the straight extrapolation

@@ -7,9 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gadpp/auth.h>
 #include <gadpp_host/channels.h>
-#include <gadpp_host/msg_wire.h>
 
 /* Below this cap the robot counts as held by the safety rule, m/s. */
 #define SIM_HOLD_SPEED 0.05
@@ -44,14 +42,6 @@ int robot_safety_source_parse(const char *name, robot_safety_source *out)
             return 0;
         }
     return -1;
-}
-
-const char *robot_tracks_verdict_name(robot_tracks_verdict v)
-{
-    static const char *const names[ROBOT_TRACKS_N_VERDICTS] = {
-        "ok", "decode", "auth", "version", "sender", "replay", "value"
-    };
-    return (int)v >= 0 && v < ROBOT_TRACKS_N_VERDICTS ? names[v] : "unknown";
 }
 
 /* The robot's map knowledge, for the tracker and the safety rule. */
@@ -169,6 +159,7 @@ int robot_sim_init(robot_sim *m, const gadpp_scenario *s, const robot_sim_option
     m->on_scan = opt.on_scan;
     m->on_scan_ctx = opt.on_scan_ctx;
     m->min_clearance = INFINITY;
+    robot_net_tracks_init(&m->net, opt.accept.key);
     if (robot_ctrl_init(&m->ctrl, &opt.ctrl, err, errlen) < 0)
         return -1;
     if (robot_accept_init(&m->acc, &opt.accept, err, errlen) < 0) {
@@ -296,30 +287,14 @@ static void sweep(robot_sim *m)
 
 int robot_sim_take_scan(robot_sim *m, const void *buf, size_t len)
 {
-    gadpp_scan_t sc;
     robot_scan rs;
     int r;
-    if (!gadpp_msg_wire_ok(GADPP_MSG_SCAN, buf, len)) {
+    if (robot_scan_from_bytes(buf, len, &rs, m->scan_ranges_in, GADPP_SCN_LIDAR_MAX_BEAMS, NULL,
+                              0) < 0) {
         m->scans_bad++;
         return -1;
     }
-    memset(&sc, 0, sizeof sc);
-    if (gadpp_scan_t_decode(buf, 0, (int)len, &sc) < 0) {
-        gadpp_scan_t_decode_cleanup(&sc);
-        m->scans_bad++;
-        return -1;
-    }
-    rs.t = (double)sc.sense_utime / 1e6;
-    rs.x = sc.x;
-    rs.y = sc.y;
-    rs.heading = sc.heading;
-    rs.angle_min = sc.angle_min;
-    rs.angle_step = sc.angle_step;
-    rs.range_max = sc.range_max;
-    rs.n = sc.n_ranges;
-    rs.ranges = sc.ranges;
     r = robot_tracker_update(&m->tracker, &rs);
-    gadpp_scan_t_decode_cleanup(&sc);
     if (r < 0)
         m->scans_bad++;
     else
@@ -332,72 +307,9 @@ int robot_sim_own_tracks(const robot_sim *m, robot_track *out, int cap)
     return robot_tracker_tracks(&m->tracker, robot_world_time(m->world), out, cap);
 }
 
-static robot_tracks_verdict tracks_verdict(robot_sim *m, robot_tracks_verdict v, const char *why)
-{
-    m->tracks_counts[v]++;
-    snprintf(m->tracks_reason, sizeof m->tracks_reason, "%s", why);
-    return v;
-}
-
 robot_tracks_verdict robot_sim_offer_tracks(robot_sim *m, const void *buf, size_t len)
 {
-    gadpp_tracks_t t;
-    gadpp_wire_why why;
-    char reason[160];
-    int i, k = 0;
-    if (!gadpp_msg_wire_check(GADPP_MSG_TRACKS, buf, len, &why))
-        return tracks_verdict(m, ROBOT_TRACKS_DECODE, why.text);
-    memset(&t, 0, sizeof t);
-    if (gadpp_tracks_t_decode(buf, 0, (int)len, &t) < 0) {
-        gadpp_tracks_t_decode_cleanup(&t);
-        return tracks_verdict(m, ROBOT_TRACKS_DECODE, "LCM decoder failed");
-    }
-    /* The MAC first: a forged seq or boot must not move the window. */
-    if (m->acc.cfg.key && gadpp_auth_verify(m->acc.cfg.key, buf, len) != 0) {
-        gadpp_tracks_t_decode_cleanup(&t);
-        return tracks_verdict(m, ROBOT_TRACKS_AUTH, "MAC does not verify under the deployment key");
-    }
-    if (t.hdr.version != GADPP_HEADER_T_VERSION) {
-        gadpp_tracks_t_decode_cleanup(&t);
-        return tracks_verdict(m, ROBOT_TRACKS_VERSION, "header.version unknown");
-    }
-    if (t.hdr.sender != GADPP_SENDER_BASESTATION) {
-        gadpp_tracks_t_decode_cleanup(&t);
-        return tracks_verdict(m, ROBOT_TRACKS_SENDER, "not from the base station");
-    }
-    for (i = 0; i < t.n_tracks; i++) {
-        const gadpp_track_t *g = &t.tracks[i];
-        if (!isfinite(g->x) || !isfinite(g->y) || !isfinite(g->vx) || !isfinite(g->vy) ||
-            !(g->radius >= 0 && g->radius < 1000) || !(g->pos_sigma >= 0 && g->pos_sigma < 1e3) ||
-            !(g->vel_sigma >= 0 && g->vel_sigma < 1e3) || hypot(g->vx, g->vy) > 1e3) {
-            gadpp_tracks_t_decode_cleanup(&t);
-            snprintf(reason, sizeof reason, "track %d: a non-finite or impossible number", i);
-            return tracks_verdict(m, ROBOT_TRACKS_VALUE, reason);
-        }
-    }
-    if (robot_seq_window_admit(&m->net_win, &t.hdr, reason, sizeof reason) == ROBOT_SEQ_REPLAY) {
-        gadpp_tracks_t_decode_cleanup(&t);
-        return tracks_verdict(m, ROBOT_TRACKS_REPLAY, reason);
-    }
-    /* The newest picture replaces the last one whole. */
-    for (i = 0; i < t.n_tracks && k < ROBOT_SIM_MAX_NET_TRACKS; i++) {
-        const gadpp_track_t *g = &t.tracks[i];
-        robot_track *r = &m->net[k++];
-        r->id = g->id;
-        r->source = ROBOT_TRACK_NETWORK;
-        r->x = g->x;
-        r->y = g->y;
-        r->vx = g->vx;
-        r->vy = g->vy;
-        r->radius = g->radius;
-        r->pos_sigma = g->pos_sigma;
-        r->vel_sigma = g->vel_sigma;
-        r->age = 0;
-        m->net_seen[k - 1] = (double)g->utime / 1e6;
-    }
-    m->n_net = k;
-    gadpp_tracks_t_decode_cleanup(&t);
-    return tracks_verdict(m, ROBOT_TRACKS_OK, "");
+    return robot_net_tracks_offer(&m->net, buf, len);
 }
 
 /* What the safety rule weighs this step, by the configured source. */
@@ -428,24 +340,9 @@ static void gather_hazards(robot_sim *m)
     }
     if (m->source == ROBOT_SAFETY_BOTH || m->source == ROBOT_SAFETY_ONBOARD)
         n = robot_tracker_tracks(&m->tracker, now, m->hazards, ROBOT_SIM_MAX_HAZARDS);
-    if (m->source == ROBOT_SAFETY_BOTH || m->source == ROBOT_SAFETY_NETWORK) {
-        for (i = 0; i < m->n_net && n < ROBOT_SIM_MAX_HAZARDS; i++) {
-            const robot_track *g = &m->net[i];
-            robot_track *t;
-            double age = now - m->net_seen[i];
-            if (age > ROBOT_SIM_NET_MAX_AGE)
-                continue;
-            if (age < 0)
-                age = 0;
-            t = &m->hazards[n++];
-            *t = *g;
-            /* Predicted from its sighting to now. */
-            t->x = g->x + g->vx * age;
-            t->y = g->y + g->vy * age;
-            t->pos_sigma = hypot(g->pos_sigma, g->vel_sigma * age);
-            t->age = age;
-        }
-    }
+    if (m->source == ROBOT_SAFETY_BOTH || m->source == ROBOT_SAFETY_NETWORK)
+        n += robot_net_tracks_at(&m->net, now, ROBOT_SIM_NET_MAX_AGE, m->hazards + n,
+                                 ROBOT_SIM_MAX_HAZARDS - n);
     m->n_hazards = n;
 }
 
@@ -741,7 +638,7 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
     fprintf(f, "  \"network_tracks\": {");
     for (i = 0; i < ROBOT_TRACKS_N_VERDICTS; i++)
         fprintf(f, "%s\"%s\": %ld", i ? ", " : "", robot_tracks_verdict_name((robot_tracks_verdict)i),
-                m->tracks_counts[i]);
+                m->net.counts[i]);
     fprintf(f, "},\n");
     fprintf(f, "  \"final_pose\": [%.3f, %.3f, %.4f],\n  \"goal\": [%.3f, %.3f],\n"
             "  \"goal_distance_m\": %.3f,\n", p.x, p.y, p.heading, m->scn->goal.x,

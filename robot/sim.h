@@ -44,7 +44,7 @@
 #include "controller.h"
 #include "path_accept.h"
 #include "safety.h"
-#include "seq_window.h"
+#include "sensing_msgs.h"
 #include "tracker.h"
 #include "world.h"
 
@@ -56,8 +56,6 @@
 /// Published states remembered for based_on_robot_seq (12.8 s at 20 Hz).
 #define ROBOT_SIM_STATE_RING 256
 
-/// The base station's tracks kept at most (tracks_t beyond this are cut).
-#define ROBOT_SIM_MAX_NET_TRACKS 128
 /// A base-station track older than this (since its sighting) is dropped, s.
 #define ROBOT_SIM_NET_MAX_AGE 3.0
 /// Tracks the safety rule weighs at once (onboard and network together).
@@ -77,20 +75,6 @@ typedef enum robot_safety_source {
 /// returns 0, or -1 for a name it does not know.
 const char *robot_safety_source_name(robot_safety_source s);
 int robot_safety_source_parse(const char *name, robot_safety_source *out);
-
-/// Why a tracks_t was refused.
-typedef enum robot_tracks_verdict {
-    ROBOT_TRACKS_OK = 0,
-    ROBOT_TRACKS_DECODE,        ///< not a well-formed tracks_t
-    ROBOT_TRACKS_AUTH,          ///< MAC does not verify under the deployment key
-    ROBOT_TRACKS_VERSION,
-    ROBOT_TRACKS_SENDER,        ///< not from the base station
-    ROBOT_TRACKS_REPLAY,        ///< seq not newer, or an old boot
-    ROBOT_TRACKS_VALUE,         ///< a non-finite or impossible number
-    ROBOT_TRACKS_N_VERDICTS
-} robot_tracks_verdict;
-
-const char *robot_tracks_verdict_name(robot_tracks_verdict v);
 
 /// Called with every lidar sweep as an encoded scan_t (to publish it).
 typedef void (*robot_scan_sink)(void *ctx, const void *buf, size_t len);
@@ -147,12 +131,8 @@ typedef struct robot_sim {
     unsigned char scan_buf[GADPP_SCN_LIDAR_MAX_BEAMS * 4 + 256];
     long scans, scans_bad;
     /* the base station's tracks */
-    robot_seq_window net_win;
-    robot_track net[ROBOT_SIM_MAX_NET_TRACKS];
-    double net_seen[ROBOT_SIM_MAX_NET_TRACKS]; ///< each one's sighting time, sim seconds
-    int n_net;
-    long tracks_counts[ROBOT_TRACKS_N_VERDICTS];
-    char tracks_reason[160];
+    float scan_ranges_in[GADPP_SCN_LIDAR_MAX_BEAMS]; ///< a decoded sweep's ranges
+    robot_net_tracks net;       ///< the base station's tracks
     /* what the safety rule weighed in the last step */
     robot_track hazards[ROBOT_SIM_MAX_HAZARDS];
     int n_hazards;

@@ -96,6 +96,11 @@ void robot_track_predict(const robot_tracker_config *cfg, const robot_track_stat
     out->source = ROBOT_TRACK_ONBOARD;
     out->x = s->x + s->vx * dt;
     out->y = s->y + s->vy * dt;
+    if (s->rigid && s->bx1 >= s->bx0) {
+        /* The box's centre, which moves with the track's point. */
+        out->x += 0.5 * (s->bx0 + s->bx1);
+        out->y += 0.5 * (s->by0 + s->by1);
+    }
     out->vx = s->vx;
     out->vy = s->vy;
     out->radius = s->radius;
@@ -107,6 +112,9 @@ void robot_track_predict(const robot_tracker_config *cfg, const robot_track_stat
 typedef struct detection {
     double x, y, r;
     double sigma;       /* 1-sigma of the centre estimate, metres */
+    int fitted;         /* the centre is a circle fit's */
+    int informative;    /* enough returns that a failed fit says "not a disc" */
+    int p0, np;         /* its beams: det_pts[p0 .. p0 + np - 1] */
     int track;          /* associated track index, -1 none */
 } detection;
 
@@ -187,6 +195,8 @@ static void detect(const robot_tracker *tr, const int *idx, int k, double sx, do
     /* A fitted circle's centre is known to about the range noise; a flat
      * face's centre moves with the view, the more the bigger the shape. */
     d->sigma = fitted ? 0.02 + 0.02 * r : 0.05 + 0.1 * r;
+    d->fitted = fitted;
+    d->informative = k >= 5;
     d->x = cx;
     d->y = cy;
     d->r = r + 2 * tr->cfg.range_noise;
@@ -195,11 +205,125 @@ static void detect(const robot_tracker *tr, const int *idx, int k, double sx, do
 
 #define MAX_DETECTIONS 128
 
+/* The detection's returns, thinned evenly to at most ROBOT_TRACK_POINTS,
+ * become the track's reference for the next match. */
+static void keep_points(const robot_tracker *tr, robot_track_state *t, const detection *d)
+{
+    int i, n = d->np < ROBOT_TRACK_POINTS ? d->np : ROBOT_TRACK_POINTS;
+    for (i = 0; i < n; i++) {
+        int b = tr->det_pts[d->p0 + (int)((long)i * d->np / n)];
+        t->ptx[i] = (float)tr->px[b];
+        t->pty[i] = (float)tr->py[b];
+    }
+    t->n_pts = n;
+}
+
+/* A rigid track's box grows round the detection's returns, relative to
+ * the track's point; the track's disc is the box's circumscribed circle. */
+static void grow_box(const robot_tracker *tr, robot_track_state *t, const detection *d)
+{
+    int i;
+    for (i = 0; i < d->np; i++) {
+        int b = tr->det_pts[d->p0 + i];
+        double u = tr->px[b] - t->x, v = tr->py[b] - t->y;
+        t->bx0 = fmin(t->bx0, u);
+        t->bx1 = fmax(t->bx1, u);
+        t->by0 = fmin(t->by0, v);
+        t->by1 = fmax(t->by1, v);
+    }
+    if (t->bx1 >= t->bx0)
+        t->radius = 0.5 * hypot(t->bx1 - t->bx0, t->by1 - t->by0) + 2 * tr->cfg.range_noise;
+}
+
+/* The largest distance from (cx, cy) to the detection's returns, plus the
+ * range noise twice. */
+static double extent(const robot_tracker *tr, const detection *d, double cx, double cy)
+{
+    double r = 0;
+    int i;
+    for (i = 0; i < d->np; i++) {
+        int b = tr->det_pts[d->p0 + i];
+        double e = hypot(tr->px[b] - cx, tr->py[b] - cy);
+        if (e > r)
+            r = e;
+    }
+    return r + 2 * tr->cfg.range_noise;
+}
+
+/* Translation-only ICP, point to line: how far the returns moved since the
+ * track's last sighting, starting from the predicted shift (gx, gy). Each
+ * round pairs every new return with the nearest old one (shifted) and
+ * solves for the shift that best closes the pairs' gaps along the old
+ * surface's normals. Along a flat face nothing can be told (the face
+ * slides on itself), and the small damping term keeps the prediction
+ * there: a plain point-to-point ICP reads the face's visible end moving
+ * with the robot's view as the shape moving. Returns 0 with (*mx, *my), or
+ * -1 when too few returns pair up (the view changed too much to tell). */
+static int match(const robot_tracker *tr, const robot_track_state *t, const detection *d,
+                 double gx, double gy, double *mx, double *my)
+{
+    double nx[ROBOT_TRACK_POINTS], ny[ROBOT_TRACK_POINTS];
+    double tx = gx, ty = gy, gate = 0.3;
+    int it, i, q, used = 0, n = t->n_pts;
+    if (n < 3 || d->np < 3)
+        return -1;
+    for (q = 0; q < n; q++) {
+        int a = q > 0 ? q - 1 : q, b = q + 1 < n ? q + 1 : q;
+        double ux = t->ptx[b] - t->ptx[a], uy = t->pty[b] - t->pty[a], ul = hypot(ux, uy);
+        nx[q] = ul > 1e-9 ? -uy / ul : 0;
+        ny[q] = ul > 1e-9 ? ux / ul : 0;
+    }
+    for (it = 0; it < 5; it++) {
+        double a11 = 0, a12 = 0, a22 = 0, b1 = 0, b2 = 0, lam, det;
+        used = 0;
+        for (i = 0; i < d->np; i++) {
+            int bb = tr->det_pts[d->p0 + i], bq = -1;
+            double best = INFINITY, ex = 0, ey = 0, r;
+            for (q = 0; q < n; q++) {
+                double fx = tr->px[bb] - (t->ptx[q] + tx), fy = tr->py[bb] - (t->pty[q] + ty);
+                double e = fx * fx + fy * fy;
+                if (e < best) {
+                    best = e;
+                    bq = q;
+                    ex = fx;
+                    ey = fy;
+                }
+            }
+            if (bq < 0 || best >= gate * gate)
+                continue;
+            r = ex * nx[bq] + ey * ny[bq];
+            a11 += nx[bq] * nx[bq];
+            a12 += nx[bq] * ny[bq];
+            a22 += ny[bq] * ny[bq];
+            b1 += nx[bq] * r;
+            b2 += ny[bq] * r;
+            used++;
+        }
+        if (used < 3)
+            return -1;
+        lam = 1e-3 * used;
+        a11 += lam;
+        a22 += lam;
+        det = a11 * a22 - a12 * a12;
+        if (!(det > 0))
+            return -1;
+        tx += (a22 * b1 - a12 * b2) / det;
+        ty += (a11 * b2 - a12 * b1) / det;
+        gate = 0.2;
+    }
+    /* A match of a few returns out of many is a guess, not a measurement. */
+    if (used * 3 < d->np)
+        return -1;
+    *mx = tx;
+    *my = ty;
+    return 0;
+}
+
 int robot_tracker_update(robot_tracker *tr, const robot_scan *s)
 {
     const robot_tracker_config *k = &tr->cfg;
     detection det[MAX_DETECTIONS];
-    int *idx = tr->idx;
+    int *idx = tr->idx, n_det_pts = 0;
     int n = s ? s->n : 0, nd = 0, i, start, wrap, j;
     double step;
 
@@ -264,8 +388,13 @@ int robot_tracker_update(robot_tracker *tr, const robot_scan *s)
             if (flush && k_in > 0) {
                 if (k_in >= 2 && nd < MAX_DETECTIONS) {
                     detect(tr, idx, k_in, s->x, s->y, &det[nd]);
-                    if (det[nd].r <= k->max_radius)
+                    if (det[nd].r <= k->max_radius) {
+                        det[nd].p0 = n_det_pts;
+                        det[nd].np = k_in;
+                        memcpy(tr->det_pts + n_det_pts, idx, (size_t)k_in * sizeof *idx);
+                        n_det_pts += k_in;
                         nd++;
+                    }
                 }
                 k_in = 0;
             }
@@ -313,7 +442,7 @@ int robot_tracker_update(robot_tracker *tr, const robot_scan *s)
     /* 4. Filter updates for the matched tracks. */
     for (j = 0; j < nd; j++) {
         robot_track_state *t;
-        double dt, sm, S, k0, k1, pp, pv, vv, ex, ey;
+        double dt, sm, S, k0, k1, pp, pv, vv, ex, ey, zx, zy, r;
         if (det[j].track < 0)
             continue;
         t = &tr->tracks[det[j].track];
@@ -322,16 +451,30 @@ int robot_tracker_update(robot_tracker *tr, const robot_scan *s)
         pv = t->p_pv;
         vv = t->p_vv;
         propagate(k->accel_noise, dt, &pp, &pv, &vv);
+        zx = det[j].x;
+        zy = det[j].y;
+        sm = det[j].sigma;
+        if (!det[j].fitted && det[j].informative && !t->rigid) {
+            t->rigid = 1;
+            t->bx0 = t->by0 = INFINITY;
+            t->bx1 = t->by1 = -INFINITY;
+        }
+        if (t->rigid) {
+            double mx, my;
+            if (match(tr, t, &det[j], t->vx * dt, t->vy * dt, &mx, &my) == 0) {
+                /* Where the reference point went with the returns. */
+                zx = t->x + mx;
+                zy = t->y + my;
+                sm = 0.03 + 2 * k->range_noise;
+            }
+        }
         t->x += t->vx * dt;
         t->y += t->vy * dt;
-        /* The centre of a partly seen shape moves with the view: the
-         * bigger the shape, the less its centre is known. */
-        sm = 0.03 + 0.05 * det[j].r;
         S = pp + sm * sm;
         k0 = pp / S;
         k1 = pv / S;
-        ex = det[j].x - t->x;
-        ey = det[j].y - t->y;
+        ex = zx - t->x;
+        ey = zy - t->y;
         t->x += k0 * ex;
         t->y += k0 * ey;
         t->vx += k1 * ex;
@@ -339,7 +482,16 @@ int robot_tracker_update(robot_tracker *tr, const robot_scan *s)
         t->p_pp = (1 - k0) * pp;
         t->p_pv = (1 - k0) * pv;
         t->p_vv = vv - k1 * pv;
-        t->radius = det[j].r > t->radius ? det[j].r : t->radius + 0.1 * (det[j].r - t->radius);
+        /* A disc's extent follows its fits; a rigid shape's grows to
+         * cover every face it has been seen with (the faces out of view are
+         * still there). */
+        if (t->rigid) {
+            grow_box(tr, t, &det[j]);
+        } else {
+            r = extent(tr, &det[j], t->x, t->y);
+            t->radius = r > t->radius ? r : t->radius + 0.1 * (r - t->radius);
+        }
+        keep_points(tr, t, &det[j]);
         t->t_update = s->t;
         t->hits++;
     }
@@ -376,6 +528,12 @@ int robot_tracker_update(robot_tracker *tr, const robot_scan *s)
         t->radius = det[j].r;
         t->t_update = t->t_first = s->t;
         t->hits = 1;
+        t->rigid = !det[j].fitted && det[j].informative;
+        t->bx0 = t->by0 = INFINITY;
+        t->bx1 = t->by1 = -INFINITY;
+        if (t->rigid)
+            grow_box(tr, t, &det[j]);
+        keep_points(tr, t, &det[j]);
         tr->tracks_made++;
     }
     return nd;

@@ -15,8 +15,13 @@
  *  4. detections are associated with the tracks, nearest first, within a
  *     gate that grows with the track's uncertainty;
  *  5. each track is a constant-velocity Kalman filter (position and velocity
- *     per axis, white-acceleration process noise large enough for a mover
- *     that turns a corner); unmatched detections start tentative tracks,
+ *     per axis, white-acceleration process noise for a mover that turns a
+ *     corner). A disc's measurement is its fitted centre. A shape without
+ *     a fit (a polygon's faces) is measured by how far its returns moved:
+ *     a translation-only ICP of this sweep's returns onto the last one's
+ *     (its centre estimate would wander as the robot drives round it and
+ *     sees other faces, which reads as motion); its extent is the largest
+ *     it has been seen to have. Unmatched detections start tentative tracks,
  *     confirmed at their second sighting; a track not seen for lost_s is
  *     dropped.
  * No identity or velocity comes from the world: a track's id is the
@@ -32,6 +37,8 @@
 
 #define ROBOT_TRACKER_MAX_TRACKS 64
 #define ROBOT_TRACKER_MAX_BEAMS 4096
+/// Returns a track keeps of its last sighting (evenly thinned).
+#define ROBOT_TRACK_POINTS 48
 
 /// The robot's map knowledge, as a ray: the fraction (0..1) of the way from
 /// (x0, y0) to (x1, y1) at which the first static shape is met, 1 when the
@@ -64,6 +71,12 @@ typedef struct robot_track_state {
     double t_update;        ///< time of the state (the last sighting)
     double t_first;
     int hits;
+    int rigid;              ///< 1 once its motion comes from matching returns (a
+                            ///< shape without a circle fit), 0 while circle fits serve
+    double bx0, by0, bx1, by1; ///< a rigid shape's extent: the box, relative to (x, y),
+                            ///< round every return it has been seen with
+    int n_pts;              ///< returns of its last sighting (world frame), for matching
+    float ptx[ROBOT_TRACK_POINTS], pty[ROBOT_TRACK_POINTS];
 } robot_track_state;
 
 /// A track as the safety rule takes it: predicted to a time, with its
@@ -102,6 +115,7 @@ typedef struct robot_tracker {
     /* per-sweep scratch, kept here so nothing large lives on the stack */
     unsigned char kind[ROBOT_TRACKER_MAX_BEAMS];    ///< 0 none, 1 static, 2 other
     double px[ROBOT_TRACKER_MAX_BEAMS], py[ROBOT_TRACKER_MAX_BEAMS];
+    int det_pts[ROBOT_TRACKER_MAX_BEAMS];           ///< every detection's beams, in order
     int idx[ROBOT_TRACKER_MAX_BEAMS];               ///< one cluster's beams
 } robot_tracker;
 

@@ -38,6 +38,7 @@
 #include <gadpp_host/scenario.h>
 
 #include "gadpp_path_t.h"
+#include "gadpp_tracks_t.h"
 #include "sim.h"
 
 /* Offered this long after the header's send time: what delivery takes. */
@@ -45,6 +46,7 @@
 
 typedef struct replay_path {
     double t;
+    int tracks;             /* 1: a tracks_t (GADPP_TRACKS), 0: a path_t */
     int len;
     unsigned char *bytes;
 } replay_path;
@@ -54,7 +56,9 @@ static const char *const hazard_name[] = { "none", "static", "moving", "escape",
 static void usage(FILE *f)
 {
     fprintf(f, "usage: gadpp-robot-replay --scenario FILE --log RUN.lcmlog [--from T --to T]\n"
-               "                          [--path-timeout S] [--key FILE]\n");
+               "                          [--path-timeout S] [--key FILE] [--safety MODE] [--seed N]\n"
+               "  --safety both|onboard|network|off|oracle (default both), --seed N: the lidar\n"
+               "  noise's seed, as gadpp-robot --seed (the launcher passes the run's seed)\n");
 }
 
 static int by_time(const void *a, const void *b)
@@ -63,7 +67,8 @@ static int by_time(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
-/* The log's path messages, in send order. Returns how many, -1 on error. */
+/* The log's path and tracks messages, in send order. Returns how many, -1
+ * on error. */
 static int load_paths(const char *path, replay_path **out, long *bad)
 {
     lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
@@ -76,26 +81,41 @@ static int load_paths(const char *path, replay_path **out, long *bad)
     }
     while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
         gadpp_path_t m;
-        if (strcmp(ev->channel, GADPP_CHAN_PATH) || ev->datalen < 0 ||
+        gadpp_tracks_t tm;
+        int is_tracks = !strcmp(ev->channel, GADPP_CHAN_TRACKS);
+        int64_t utime;
+        if (is_tracks) {
+            if (ev->datalen < 0 ||
+                !gadpp_msg_wire_ok(GADPP_MSG_TRACKS, ev->data, (size_t)ev->datalen) ||
+                gadpp_tracks_t_decode(ev->data, 0, ev->datalen, &tm) < 0) {
+                (*bad)++;
+                lcm_eventlog_free_event(ev);
+                continue;
+            }
+            utime = tm.hdr.utime;
+            gadpp_tracks_t_decode_cleanup(&tm);
+        } else if (strcmp(ev->channel, GADPP_CHAN_PATH) || ev->datalen < 0 ||
             !gadpp_msg_wire_ok(GADPP_MSG_PATH, ev->data, (size_t)ev->datalen) ||
             gadpp_path_t_decode(ev->data, 0, ev->datalen, &m) < 0) {
             *bad += !strcmp(ev->channel, GADPP_CHAN_PATH);
             lcm_eventlog_free_event(ev);
             continue;
+        } else {
+            utime = m.hdr.utime;
+            gadpp_path_t_decode_cleanup(&m);
         }
         if (n == cap) {
             replay_path *g = realloc(v, sizeof *v * (size_t)(cap = cap ? 2 * cap : 64));
             if (!g) {
-                gadpp_path_t_decode_cleanup(&m);
                 lcm_eventlog_free_event(ev);
                 break;
             }
             v = g;
         }
-        v[n].t = (double)m.hdr.utime / 1e6 + REPLAY_DELIVERY_S;
+        v[n].t = (double)utime / 1e6 + REPLAY_DELIVERY_S;
+        v[n].tracks = is_tracks;
         v[n].len = ev->datalen;
         v[n].bytes = malloc((size_t)ev->datalen);
-        gadpp_path_t_decode_cleanup(&m);
         if (!v[n].bytes) {
             lcm_eventlog_free_event(ev);
             break;
@@ -116,7 +136,8 @@ int main(int argc, char **argv)
     static robot_sim m;
     static gadpp_auth_key key;
     const char *scn_path = NULL, *log_path = NULL, *key_path = NULL;
-    double from = -1, to = -1, timeout = 0;
+    double from = -1, to = -1, timeout = 0, seed = 1;
+    robot_safety_source source = ROBOT_SAFETY_BOTH;
     replay_path *ps = NULL;
     robot_sim_options o;
     long bad = 0;
@@ -147,6 +168,15 @@ int main(int argc, char **argv)
         } else if (!strcmp(op, "--to")) {
             if (gadpp_cli_number("gadpp-robot-replay", op, a, 0, 1e9, &to))
                 return 2;
+        } else if (!strcmp(op, "--safety")) {
+            if (robot_safety_source_parse(a, &source) < 0) {
+                fprintf(stderr, "gadpp-robot-replay: --safety \"%s\": expected both, onboard, "
+                        "network, off or oracle\n", a);
+                return 2;
+            }
+        } else if (!strcmp(op, "--seed")) {
+            if (gadpp_cli_number("gadpp-robot-replay", op, a, 0, 4e9, &seed))
+                return 2;
         } else if (!strcmp(op, "--path-timeout")) {
             if (gadpp_cli_number("gadpp-robot-replay", op, a, 0, 1e6, &timeout))
                 return 2;
@@ -171,6 +201,9 @@ int main(int argc, char **argv)
     }
     memset(&o, 0, sizeof o);
     o.path_timeout = timeout;
+    o.source = source;
+    /* As gadpp-robot seeds it, so that the replay sees the same sweeps. */
+    o.lidar_seed = 0x9e3779b97f4a7c15ull ^ (uint64_t)seed;
     key_path = gadpp_keyfile_path(key_path);
     if (key_path) {
         if (gadpp_keyfile_load(key_path, &key, err, sizeof err) < 0) {
@@ -193,7 +226,10 @@ int main(int argc, char **argv)
     while (!m.done) {
         double t = robot_world_time(m.world);
         while (next < np && ps[next].t <= t) {
-            robot_sim_offer_bytes(&m, ps[next].bytes, (size_t)ps[next].len);
+            if (ps[next].tracks)
+                robot_sim_offer_tracks(&m, ps[next].bytes, (size_t)ps[next].len);
+            else
+                robot_sim_offer_bytes(&m, ps[next].bytes, (size_t)ps[next].len);
             next++;
         }
         robot_sim_step(&m);
@@ -201,9 +237,19 @@ int main(int argc, char **argv)
             robot_pose p = robot_world_pose(m.world);
             double v, w;
             robot_world_velocity(m.world, &v, &w);
-            printf("t=%.2f (%.3f, %.3f) heading %.3f v %.2f safety %s status %s collisions %d\n", t,
-                   p.x, p.y, p.heading, v, hazard_name[m.hazard], robot_sim_status_name(m.status),
-                   robot_world_collisions(m.world));
+            printf("t=%.2f (%.3f, %.3f) heading %.3f v %.2f safety %s status %s collisions %d "
+                   "gap %.2f\n", t, p.x, p.y, p.heading, v, hazard_name[m.hazard],
+                   robot_sim_status_name(m.status), robot_world_collisions(m.world),
+                   m.safety.min_gap);
+            for (int k = 0; k < m.n_hazards; k++) {
+                const robot_track *h = &m.hazards[k];
+                double d = hypot(h->x - p.x, h->y - p.y);
+                if (d < 8)
+                    printf("    %s %d at %.2f m: (%.2f, %.2f) v (%.2f, %.2f) r %.2f sigma %.2f "
+                           "vsigma %.2f age %.2f\n", h->source == ROBOT_TRACK_NETWORK ? "net" :
+                           h->source == ROBOT_TRACK_ORACLE ? "truth" : "lidar", h->id, d, h->x,
+                           h->y, h->vx, h->vy, h->radius, h->pos_sigma, h->vel_sigma, h->age);
+            }
         }
     }
     printf("gadpp-robot-replay: %s at t=%.2f s: %s; %d collision(s)", robot_sim_status_name(m.status),
