@@ -149,7 +149,8 @@ int robot_scan_from_bytes(const void *buf, size_t len, robot_scan *out, float *r
         gadpp_scan_t_decode_cleanup(&sc);
         return -1;
     }
-    memcpy(ranges, sc.ranges, (size_t)sc.n_ranges * sizeof *ranges);
+    if (sc.n_ranges > 0) /* an empty array decodes to NULL */
+        memcpy(ranges, sc.ranges, (size_t)sc.n_ranges * sizeof *ranges);
     out->t = (double)sc.sense_utime / 1e6;
     out->x = sc.x;
     out->y = sc.y;

@@ -48,7 +48,7 @@ FZ_MSG_OBJS := $(call fz_objs,$(MSGS_SRCS))
 FZ_HOST_OBJS := $(call fz_objs,$(HOST_SRCS))
 FZ_FW_OBJS := $(call fz_objs,$(FW_SRCS))
 FZ_BS_OBJS := $(call fz_objs,$(BS_SRCS))
-FZ_ROBOT_OBJS := $(call fz_objs,robot/path_accept.c robot/controller.c)
+FZ_ROBOT_OBJS := $(call fz_objs,robot/path_accept.c robot/controller.c robot/seq_window.c)
 FZ_LINK = $(FZ_CC) $(FZ_SAN) -fsanitize=fuzzer -o $@ $^
 
 FZ_DECODE_TARGETS := $(patsubst %,decode_%,$(MSGS_TYPES))
@@ -69,6 +69,10 @@ $(FUZZ_DIR)/fuzz_bs_node: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_bs_node.o $(FZ_BS_OBJS
 	$(FZ_LINK) $(LCM_LIBS) -lccd -lm
 $(FUZZ_DIR)/fuzz_robot_accept: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_robot_accept.o $(FZ_ROBOT_OBJS) $(FZ_HOST_OBJS) $(FZ_LIB_OBJS) $(FZ_MSG_OBJS)
 	$(FZ_LINK) $(LCM_LIBS) -lm
+# The robot's senses: lidar sweeps into the tracker, the base station's tracks.
+FZ_SENSING_OBJS := $(call fz_objs,robot/tracker.c robot/sensing_msgs.c robot/seq_window.c)
+$(FUZZ_DIR)/fuzz_robot_sensing: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_robot_sensing.o $(FZ_SENSING_OBJS) $(FZ_HOST_OBJS) $(FZ_LIB_OBJS) $(FZ_MSG_OBJS)
+	$(FZ_LINK) $(LCM_LIBS) -lm
 
 # The wire pre-check against the decoders (fuzz_msg_wire.c): it links the
 # malloc-recording copy of the generated code, as the decode targets do.
@@ -76,7 +80,7 @@ $(FUZZ_DIR)/fuzz_msg_wire: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_msg_wire.o \
                            $(FUZZ_DIR)/obj/host/src/msg_wire.o $(FZ_DEC_OBJS)
 	$(FZ_LINK) $(LCM_LIBS)
 
-FZ_MSG_TARGETS := $(FZ_DECODE_TARGETS) msg_wire fw_node fw_frame bs_node robot_accept
+FZ_MSG_TARGETS := $(FZ_DECODE_TARGETS) msg_wire fw_node fw_frame bs_node robot_accept robot_sensing
 FZ_MSG_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_MSG_TARGETS))
 # host.mk builds these three; the short run covers them too.
 FZ_LOADER_TARGETS := map scenario json

@@ -6,6 +6,7 @@
  * the handlers instead of at the type-hash check.
  */
 #include <errno.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,7 +25,10 @@
 #include "gadpp_path_t.h"
 #include "gadpp_report_t.h"
 #include "gadpp_robot_state_t.h"
+#include "gadpp_scan_t.h"
 #include "gadpp_track_event_t.h"
+#include "gadpp_track_t.h"
+#include "gadpp_tracks_t.h"
 
 static const char *root;
 static uint8_t ep[1 << 16];
@@ -323,6 +327,89 @@ static void bs_seeds(void)
     save("bs_node", "boot-flap", ep, ep_len);
 }
 
+/* A 90-beam sweep from (5, 5) at time t with a disc of radius 1 at (cx, 5)
+ * (and the wall x = 20 of the sensing target's map beyond). */
+static int enc_scan(uint8_t *b, int cap, int64_t seq, double t, double cx)
+{
+    static float r[90];
+    gadpp_scan_t m;
+    int i;
+    memset(&m, 0, sizeof m);
+    hdr(&m.hdr, 2001, seq);
+    m.sense_utime = (int64_t)(t * 1e6);
+    m.x = 5;
+    m.y = 5;
+    m.angle_step = (float)(2 * 3.14159265358979 / 90);
+    m.angle_min = (float)(-3.14159265358979 + 0.5 * m.angle_step);
+    m.range_max = 12;
+    for (i = 0; i < 90; i++) {
+        double a = m.angle_min + i * m.angle_step, c = cos(a);
+        double fx = 5 - cx, bq = fx * c, q = fx * fx - 1, d = bq * bq - q;
+        r[i] = d >= 0 && -bq - sqrt(d) > 0 ? (float)(-bq - sqrt(d)) : c > 0 ? (float)(15 / c) : 0;
+        if (r[i] > 12)
+            r[i] = 0;
+    }
+    m.n_ranges = 90;
+    m.ranges = r;
+    return gadpp_scan_t_encode(b, 0, cap, &m);
+}
+
+static int enc_tracks(uint8_t *b, int cap, int64_t seq, double x)
+{
+    gadpp_tracks_t m;
+    gadpp_track_t t[2];
+    memset(&m, 0, sizeof m);
+    memset(t, 0, sizeof t);
+    hdr(&m.hdr, 1000, seq);
+    t[0].id = 1;
+    t[0].x = x;
+    t[0].y = 5;
+    t[0].vx = 1;
+    t[0].radius = 1;
+    t[0].pos_sigma = 0.2;
+    t[0].vel_sigma = 0.3;
+    t[0].utime = 1000000;
+    t[1] = t[0];
+    t[1].id = 2;
+    t[1].y = 9;
+    m.n_tracks = 2;
+    m.tracks = t;
+    return gadpp_tracks_t_encode(b, 0, cap, &m);
+}
+
+static void sensing_seeds(void)
+{
+    static uint8_t b[8192];
+    uint8_t tick = 1;
+    int n, i;
+    n = enc_scan(b, sizeof b, 1, 1.0, 9);
+    save("decode_scan", "disc", b, (size_t)n);
+    n = enc_tracks(b, sizeof b, 1, 9);
+    save("decode_tracks", "two", b, (size_t)n);
+    {
+        gadpp_track_t t;
+        memset(&t, 0, sizeof t);
+        t.x = 3;
+        t.radius = 0.5;
+        n = gadpp_track_t_encode(b, 0, sizeof b, &t);
+        save("decode_track", "one", b, (size_t)n);
+    }
+    /* A disc approaching over ten sweeps, the network's picture between. */
+    ep_len = 0;
+    for (i = 0; i < 10; i++) {
+        n = enc_scan(b, sizeof b, i + 1, 1.0 + 0.1 * i, 10 - 0.1 * i);
+        rec(0, b, (size_t)n);
+        if (i % 3 == 0) {
+            n = enc_tracks(b, sizeof b, i + 1, 10 - 0.1 * i);
+            rec(1, b, (size_t)n);
+        }
+        rec(2, &tick, 1);
+    }
+    n = enc_tracks(b, sizeof b, 2, 9);
+    rec(1, b, (size_t)n);   /* a replay */
+    save("robot_sensing", "approach", ep, ep_len);
+}
+
 static void robot_seeds(void)
 {
     static uint8_t b[8192];
@@ -364,5 +451,6 @@ int main(int argc, char **argv)
     fw_seeds();
     bs_seeds();
     robot_seeds();
+    sensing_seeds();
     return 0;
 }
