@@ -340,9 +340,27 @@ static void gather_hazards(robot_sim *m)
     }
     if (m->source == ROBOT_SAFETY_BOTH || m->source == ROBOT_SAFETY_ONBOARD)
         n = robot_tracker_tracks(&m->tracker, now, m->hazards, ROBOT_SIM_MAX_HAZARDS);
-    if (m->source == ROBOT_SAFETY_BOTH || m->source == ROBOT_SAFETY_NETWORK)
-        n += robot_net_tracks_at(&m->net, now, ROBOT_SIM_NET_MAX_AGE, m->hazards + n,
-                                 ROBOT_SIM_MAX_HAZARDS - n);
+    if (m->source == ROBOT_SAFETY_BOTH || m->source == ROBOT_SAFETY_NETWORK) {
+        /* The network's picture is older and coarser than what the lidar
+         * sees now: where a lidar track stands for the same mover, the
+         * network's copy adds nothing but its larger uncertainty. It is
+         * kept for movers the lidar does not see (out of range, behind
+         * something), which is what the network is for. */
+        int own = n, k, j;
+        k = robot_net_tracks_at(&m->net, now, ROBOT_SIM_NET_MAX_AGE, m->hazards + n,
+                                ROBOT_SIM_MAX_HAZARDS - n);
+        for (i = 0; i < k; i++) {
+            const robot_track *g = &m->hazards[own + i];
+            int dup = 0;
+            for (j = 0; j < own && !dup; j++)
+                dup = hypot(g->x - m->hazards[j].x, g->y - m->hazards[j].y) <
+                      g->radius + m->hazards[j].radius + ROBOT_SIM_FUSE_GAP;
+            if (dup)
+                m->n_net_fused++;
+            else
+                m->hazards[n++] = *g;
+        }
+    }
     m->n_hazards = n;
 }
 
@@ -639,7 +657,7 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
     for (i = 0; i < ROBOT_TRACKS_N_VERDICTS; i++)
         fprintf(f, "%s\"%s\": %ld", i ? ", " : "", robot_tracks_verdict_name((robot_tracks_verdict)i),
                 m->net.counts[i]);
-    fprintf(f, "},\n");
+    fprintf(f, "},\n  \"network_tracks_fused\": %ld,\n", m->n_net_fused);
     fprintf(f, "  \"final_pose\": [%.3f, %.3f, %.4f],\n  \"goal\": [%.3f, %.3f],\n"
             "  \"goal_distance_m\": %.3f,\n", p.x, p.y, p.heading, m->scn->goal.x,
             m->scn->goal.y, gd);

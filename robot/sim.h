@@ -58,6 +58,9 @@
 
 /// A base-station track older than this (since its sighting) is dropped, s.
 #define ROBOT_SIM_NET_MAX_AGE 3.0
+/// A network track nearer than this (beyond both extents, metres) to a
+/// lidar track is the same mover, seen better by the lidar.
+#define ROBOT_SIM_FUSE_GAP 1.0
 /// Tracks the safety rule weighs at once (onboard and network together).
 #define ROBOT_SIM_MAX_HAZARDS 256
 
@@ -137,6 +140,7 @@ typedef struct robot_sim {
     robot_track hazards[ROBOT_SIM_MAX_HAZARDS];
     int n_hazards;
     long n_safe_stops;          ///< times the rule went from driving to holding for a mover
+    long n_net_fused;           ///< network tracks left out for a lidar track of the same mover
     /* the world's measurement, for reports only: never read by the control */
     double min_clearance;       ///< smallest true gap between the robot and a mover, metres
     double v_rev;               ///< reversing speed while backing off, m/s (<= 0)
