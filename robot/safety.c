@@ -127,10 +127,25 @@ static double widen(const robot_safety *s, const robot_track *m, double t)
     return s->cfg.spread * hypot(m->vx, m->vy) * since + m->vel_sigma * fmin(since, VEL_SIGMA_T);
 }
 
+/* Distance from (px, py) to the track's axis (a point for a disc, a
+ * segment for a capsule) when its centre is at (cx, cy). */
+static double axis_dist(const robot_track *m, double cx, double cy, double px, double py)
+{
+    double ux = px - cx, uy = py - cy, hh = m->hx * m->hx + m->hy * m->hy, f;
+    if (hh <= 0)
+        return hypot(ux, uy);
+    f = (ux * m->hx + uy * m->hy) / hh;
+    f = f < -1 ? -1 : f > 1 ? 1 : f;
+    return hypot(ux - f * m->hx, uy - f * m->hy);
+}
+
 /* Smallest gap (centre distance minus the clearance) between the robot
- * moving along `pr` and every track in sight, over [0, horizon] seconds. */
+ * moving along `pr` and every track in sight, over [0, horizon] seconds.
+ * nominal: each track where its velocity takes it, without the widening
+ * for turns and velocity uncertainty (what will happen unless the mover
+ * changes course, as opposed to what might). */
 static double profile_gap(const robot_safety *s, const robot_safety_input *in, const profile *pr,
-                          double horizon, double mult)
+                          double horizon, double mult, int nominal)
 {
     double c = cos(in->pose.heading), sn = sin(in->pose.heading), best = INFINITY;
     /* Farthest the profile gets from the start either way (a back-off goes
@@ -147,16 +162,16 @@ static double profile_gap(const robot_safety *s, const robot_safety_input *in, c
         clear = s->cfg.radius + m->radius + mult * s->cfg.margin + s->cfg.sigma_k * m->pos_sigma;
         /* Too far for either to close the distance within the horizon: the
          * gap only matters where it is small, so a lower bound will do. */
-        lb = hypot(m->x - in->pose.x, m->y - in->pose.y) - clear - reach - speed * horizon -
-             widen(s, m, horizon);
+        lb = axis_dist(m, m->x, m->y, in->pose.x, in->pose.y) - clear - reach - speed * horizon -
+             (nominal ? 0 : widen(s, m, horizon));
         if (lb > 0) {
             best = fmin(best, lb);
             continue;
         }
         for (t = 0; t <= horizon + 1e-9; t += PREDICT_STEP) {
             double d = profile_dist(pr, t);
-            double g = hypot(m->x + m->vx * t - (in->pose.x + c * d),
-                             m->y + m->vy * t - (in->pose.y + sn * d)) - clear - widen(s, m, t);
+            double g = axis_dist(m, m->x + m->vx * t, m->y + m->vy * t, in->pose.x + c * d,
+                                 in->pose.y + sn * d) - clear - (nominal ? 0 : widen(s, m, t));
             if (g < best)
                 best = g;
         }
@@ -172,18 +187,20 @@ static void sight(robot_safety *s, const robot_safety_input *in)
     for (i = 0; i < n; i++) {
         const robot_track *m = &in->tracks[i];
         double dx = m->x - in->pose.x, dy = m->y - in->pose.y, dl = hypot(dx, dy), nx, ny;
-        int side;
+        int side, end;
         s->visible[i] = 0;
-        if (dl < 1e-6 || dl < m->radius + s->cfg.radius) {
+        if (dl < 1e-6 || axis_dist(m, m->x, m->y, in->pose.x, in->pose.y) < m->radius + s->cfg.radius) {
             s->visible[i] = 1;
             continue;
         }
         nx = -dy / dl * m->radius;
         ny = dx / dl * m->radius;
-        for (side = -1; side <= 1 && !s->visible[i]; side++)
-            if (in->ray(in->ray_ctx, in->pose.x, in->pose.y, m->x + side * nx, m->y + side * ny) >=
-                1.0)
-                s->visible[i] = 1;
+        /* Each end of its axis (the centre of a disc), and to either side. */
+        for (end = -1; end <= 1 && !s->visible[i]; end += 2)
+            for (side = -1; side <= 1 && !s->visible[i]; side++)
+                if (in->ray(in->ray_ctx, in->pose.x, in->pose.y, m->x + end * m->hx + side * nx,
+                            m->y + end * m->hy + side * ny) >= 1.0)
+                    s->visible[i] = 1;
     }
 }
 
@@ -224,7 +241,7 @@ double robot_safety_cap(robot_safety *s, const robot_safety_input *in, robot_haz
     if (s->mode != MODE_FREE) {
         for (f = 0; f < 4; f++) {
             profile ctb = {resume_fracs[f] * vmax, REACT, -a, 0.0};
-            double g = profile_gap(s, in, &ctb, REACT + resume_fracs[f] * vmax / a + k->horizon, 1.5);
+            double g = profile_gap(s, in, &ctb, REACT + resume_fracs[f] * vmax / a + k->horizon, 1.5, 0);
             s->min_gap = fmin(s->min_gap, g);
             if (g < 0) {
                 go = 0;
@@ -234,7 +251,7 @@ double robot_safety_cap(robot_safety *s, const robot_safety_input *in, robot_haz
     } else {
         double v0 = fmax(v, 0.1 * vmax);
         profile ctb = {v0, REACT, -a, 0.0};
-        double g = profile_gap(s, in, &ctb, REACT + v0 / a + k->horizon, 1.0);
+        double g = profile_gap(s, in, &ctb, REACT + v0 / a + k->horizon, 1.0, 0);
         s->min_gap = g;
         go = g >= 0;
     }
@@ -243,7 +260,7 @@ double robot_safety_cap(robot_safety *s, const robot_safety_input *in, robot_haz
     } else {
         double horizon = vmax / a + k->horizon;
         profile brake = {v, 0.0, -a, 0.0};
-        double gb = profile_gap(s, in, &brake, horizon, 1.0);
+        double gb = profile_gap(s, in, &brake, horizon, 1.0, 0);
         if (gb >= 0) {
             s->mode = MODE_HOLD;
         } else {
@@ -253,17 +270,27 @@ double robot_safety_cap(robot_safety *s, const robot_safety_input *in, robot_haz
                                                     2.0 + k->margin);
             double vrev = fmin(0.5 * vmax, sqrt(2 * a * fmax(0.0, behind - k->margin)));
             profile escape = {v, 0.0, a, vmax}, back = {v, 0.0, -a, -vrev};
-            double g[4];
-            int best = MODE_HOLD;
-            g[MODE_FREE] = -INFINITY;
+            profile *pr[4] = {NULL, &brake, &escape, &back};
+            double g[4], nom[4];
+            int best = MODE_HOLD, mo;
+            g[MODE_FREE] = nom[MODE_FREE] = -INFINITY;
             g[MODE_HOLD] = gb;
-            g[MODE_ESCAPE] = profile_gap(s, in, &escape, horizon, 1.0);
-            g[MODE_BACKOFF] = vrev > 0.05 ? profile_gap(s, in, &back, horizon, 1.0) : -INFINITY;
-            if (g[MODE_ESCAPE] > g[best])
-                best = MODE_ESCAPE;
-            if (g[MODE_BACKOFF] > g[best])
-                best = MODE_BACKOFF;
-            if (s->mode == MODE_FREE || g[best] > g[s->mode] + SWITCH_GAIN)
+            g[MODE_ESCAPE] = profile_gap(s, in, &escape, horizon, 1.0, 0);
+            g[MODE_BACKOFF] = vrev > 0.05 ? profile_gap(s, in, &back, horizon, 1.0, 0) : -INFINITY;
+            /* A manoeuvre that meets a track where it is going (a mover
+             * holding its course, or one standing still) is worse than any
+             * that meets one only if it turns: the widened gap alone would
+             * send the robot into a face right ahead to avoid a mover that
+             * might turn towards it. */
+            for (mo = MODE_HOLD; mo <= MODE_BACKOFF; mo++)
+                nom[mo] = g[mo] == -INFINITY ? -INFINITY
+                                             : fmin(0.0, profile_gap(s, in, pr[mo], horizon, 1.0, 1));
+            for (mo = MODE_ESCAPE; mo <= MODE_BACKOFF; mo++)
+                if (nom[mo] > nom[best] || (nom[mo] == nom[best] && g[mo] > g[best]))
+                    best = mo;
+            /* A manoeuvre under way is kept unless another is clearly better. */
+            if (s->mode == MODE_FREE || nom[best] > nom[s->mode] ||
+                (nom[best] == nom[s->mode] && g[best] > g[s->mode] + SWITCH_GAIN))
                 s->mode = best;
             s->v_back = vrev;
         }

@@ -96,14 +96,17 @@ void robot_track_predict(const robot_tracker_config *cfg, const robot_track_stat
     out->source = ROBOT_TRACK_ONBOARD;
     out->x = s->x + s->vx * dt;
     out->y = s->y + s->vy * dt;
-    if (s->rigid && s->bx1 >= s->bx0) {
-        /* The box's centre, which moves with the track's point. */
-        out->x += 0.5 * (s->bx0 + s->bx1);
-        out->y += 0.5 * (s->by0 + s->by1);
+    out->hx = out->hy = 0;
+    if (s->rigid) {
+        /* The shape as last seen, moved along the filter's velocity. */
+        out->x = s->cap_x + s->vx * dt;
+        out->y = s->cap_y + s->vy * dt;
+        out->hx = s->cap_hx;
+        out->hy = s->cap_hy;
     }
     out->vx = s->vx;
     out->vy = s->vy;
-    out->radius = s->radius;
+    out->radius = s->rigid ? s->cap_r : s->radius;
     out->pos_sigma = sqrt(pp > 0 ? pp : 0);
     out->vel_sigma = sqrt(vv > 0 ? vv : 0);
     out->age = dt;
@@ -115,6 +118,7 @@ typedef struct detection {
     int fitted;         /* the centre is a circle fit's */
     int informative;    /* enough returns that a failed fit says "not a disc" */
     int p0, np;         /* its beams: det_pts[p0 .. p0 + np - 1] */
+    double cx, cy, hx, hy, cr;  /* the capsule round its returns (a fitted disc: h = 0) */
     int track;          /* associated track index, -1 none */
 } detection;
 
@@ -197,6 +201,37 @@ static void detect(const robot_tracker *tr, const int *idx, int k, double sx, do
     d->sigma = fitted ? 0.02 + 0.02 * r : 0.05 + 0.1 * r;
     d->fitted = fitted;
     d->informative = k >= 5;
+    if (fitted) {
+        d->cx = cx;
+        d->cy = cy;
+        d->hx = d->hy = 0;
+        d->cr = r + 2 * tr->cfg.range_noise;
+    } else {
+        /* The principal axis of the returns; the capsule spans their
+         * projections on it and covers their distance from it. */
+        double sxx = 0, sxy = 0, syy = 0, th, ax, ay, lo = INFINITY, hi = -INFINITY, w = 0;
+        for (i = 0; i < k; i++) {
+            double u = px[idx[i]] - mx, v = py[idx[i]] - my;
+            sxx += u * u;
+            sxy += u * v;
+            syy += v * v;
+        }
+        th = 0.5 * atan2(2 * sxy, sxx - syy);
+        ax = cos(th);
+        ay = sin(th);
+        for (i = 0; i < k; i++) {
+            double u = px[idx[i]] - mx, v = py[idx[i]] - my, a = u * ax + v * ay;
+            double e = fabs(-u * ay + v * ax);
+            lo = fmin(lo, a);
+            hi = fmax(hi, a);
+            w = fmax(w, e);
+        }
+        d->cx = mx + ax * 0.5 * (lo + hi);
+        d->cy = my + ay * 0.5 * (lo + hi);
+        d->hx = ax * 0.5 * (hi - lo);
+        d->hy = ay * 0.5 * (hi - lo);
+        d->cr = w + 2 * tr->cfg.range_noise;
+    }
     d->x = cx;
     d->y = cy;
     d->r = r + 2 * tr->cfg.range_noise;
@@ -218,21 +253,14 @@ static void keep_points(const robot_tracker *tr, robot_track_state *t, const det
     t->n_pts = n;
 }
 
-/* A rigid track's box grows round the detection's returns, relative to
- * the track's point; the track's disc is the box's circumscribed circle. */
-static void grow_box(const robot_tracker *tr, robot_track_state *t, const detection *d)
+/* A rigid track's shape is the capsule of its latest sighting. */
+static void set_capsule(robot_track_state *t, const detection *d)
 {
-    int i;
-    for (i = 0; i < d->np; i++) {
-        int b = tr->det_pts[d->p0 + i];
-        double u = tr->px[b] - t->x, v = tr->py[b] - t->y;
-        t->bx0 = fmin(t->bx0, u);
-        t->bx1 = fmax(t->bx1, u);
-        t->by0 = fmin(t->by0, v);
-        t->by1 = fmax(t->by1, v);
-    }
-    if (t->bx1 >= t->bx0)
-        t->radius = 0.5 * hypot(t->bx1 - t->bx0, t->by1 - t->by0) + 2 * tr->cfg.range_noise;
+    t->cap_x = d->cx;
+    t->cap_y = d->cy;
+    t->cap_hx = d->hx;
+    t->cap_hy = d->hy;
+    t->cap_r = d->cr;
 }
 
 /* The largest distance from (cx, cy) to the detection's returns, plus the
@@ -301,9 +329,14 @@ static int match(const robot_tracker *tr, const robot_track_state *t, const dete
         }
         if (used < 3)
             return -1;
+        /* The damping pulls the total shift towards none: along a flat
+         * face (no information) the shape is taken to stand still, not to
+         * keep sliding as predicted, which would feed its own velocity. */
         lam = 1e-3 * used;
         a11 += lam;
         a22 += lam;
+        b1 -= lam * tx;
+        b2 -= lam * ty;
         det = a11 * a22 - a12 * a12;
         if (!(det > 0))
             return -1;
@@ -423,8 +456,15 @@ int robot_tracker_update(robot_tracker *tr, const robot_scan *s)
                     double d, g;
                     if (det[j].track >= 0)
                         continue;
-                    d = hypot(det[j].x - pred[i].x, det[j].y - pred[i].y);
-                    g = k->gate + 3 * pred[i].pos_sigma + 0.5 * fmax(pred[i].radius, det[j].r);
+                    /* Like with like: a rigid track is a capsule now, and so
+                     * is every detection. */
+                    if (tr->tracks[i].rigid)
+                        d = hypot(det[j].cx - pred[i].x, det[j].cy - pred[i].y);
+                    else
+                        d = hypot(det[j].x - pred[i].x, det[j].y - pred[i].y);
+                    g = k->gate + 3 * pred[i].pos_sigma +
+                        0.5 * fmax(pred[i].radius + hypot(pred[i].hx, pred[i].hy),
+                                   det[j].cr + hypot(det[j].hx, det[j].hy));
                     if (d <= g && d < best) {
                         best = d;
                         bi = i;
@@ -454,11 +494,8 @@ int robot_tracker_update(robot_tracker *tr, const robot_scan *s)
         zx = det[j].x;
         zy = det[j].y;
         sm = det[j].sigma;
-        if (!det[j].fitted && det[j].informative && !t->rigid) {
+        if (!det[j].fitted && det[j].informative && !t->rigid)
             t->rigid = 1;
-            t->bx0 = t->by0 = INFINITY;
-            t->bx1 = t->by1 = -INFINITY;
-        }
         if (t->rigid) {
             double mx, my;
             if (match(tr, t, &det[j], t->vx * dt, t->vy * dt, &mx, &my) == 0) {
@@ -482,11 +519,20 @@ int robot_tracker_update(robot_tracker *tr, const robot_scan *s)
         t->p_pp = (1 - k0) * pp;
         t->p_pv = (1 - k0) * pv;
         t->p_vv = vv - k1 * pv;
+        {
+            /* No mover is that fast: a jump of the centre estimate (two
+             * shapes in one cluster, a view that changed) is not speed. */
+            double sp = hypot(t->vx, t->vy), lim = 1.5 * k->max_speed;
+            if (sp > lim) {
+                t->vx *= lim / sp;
+                t->vy *= lim / sp;
+            }
+        }
         /* A disc's extent follows its fits; a rigid shape's grows to
          * cover every face it has been seen with (the faces out of view are
          * still there). */
         if (t->rigid) {
-            grow_box(tr, t, &det[j]);
+            set_capsule(t, &det[j]);
         } else {
             r = extent(tr, &det[j], t->x, t->y);
             t->radius = r > t->radius ? r : t->radius + 0.1 * (r - t->radius);
@@ -529,10 +575,7 @@ int robot_tracker_update(robot_tracker *tr, const robot_scan *s)
         t->t_update = t->t_first = s->t;
         t->hits = 1;
         t->rigid = !det[j].fitted && det[j].informative;
-        t->bx0 = t->by0 = INFINITY;
-        t->bx1 = t->by1 = -INFINITY;
-        if (t->rigid)
-            grow_box(tr, t, &det[j]);
+        set_capsule(t, &det[j]);
         keep_points(tr, t, &det[j]);
         tr->tracks_made++;
     }

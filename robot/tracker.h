@@ -20,8 +20,11 @@
  *     a fit (a polygon's faces) is measured by how far its returns moved:
  *     a translation-only ICP of this sweep's returns onto the last one's
  *     (its centre estimate would wander as the robot drives round it and
- *     sees other faces, which reads as motion); its extent is the largest
- *     it has been seen to have. Unmatched detections start tentative tracks,
+ *     sees other faces, which reads as motion); its shape is a capsule round
+ *     the returns of its last sighting (the principal axis of the returns,
+ *     grown to cover every one), moved along the velocity since, so a long
+ *     face is not blown up into a disc that bulges metres in front of it.
+ *     Unmatched detections start tentative tracks,
  *     confirmed at their second sighting; a track not seen for lost_s is
  *     dropped.
  * No identity or velocity comes from the world: a track's id is the
@@ -56,7 +59,7 @@ typedef struct robot_tracker_config {
     int bridge_beams;       ///< dropped beams a cluster may bridge [2]
     double accel_noise;     ///< white-acceleration spectral density, m^2/s^3 [0.3]
     double max_speed;       ///< what an unseen velocity may be, m/s: a new track's
-                            ///< 1-sigma velocity [2.0]
+                            ///< 1-sigma velocity; no track is faster than 1.5x it [2.0]
     double gate;            ///< association gate: metres plus 3 sigma of position [1.0]
     double lost_s;          ///< a track unseen this long is dropped [1.0]
     double max_radius;      ///< detections wider than this are not movers [6.0]
@@ -73,18 +76,22 @@ typedef struct robot_track_state {
     int hits;
     int rigid;              ///< 1 once its motion comes from matching returns (a
                             ///< shape without a circle fit), 0 while circle fits serve
-    double bx0, by0, bx1, by1; ///< a rigid shape's extent: the box, relative to (x, y),
-                            ///< round every return it has been seen with
+    double cap_x, cap_y;    ///< a rigid shape as last seen: a capsule round its returns,
+    double cap_hx, cap_hy;  ///< centre, half-axis and radius (the faces in view now: the
+    double cap_r;           ///< ones out of view are behind them)
     int n_pts;              ///< returns of its last sighting (world frame), for matching
     float ptx[ROBOT_TRACK_POINTS], pty[ROBOT_TRACK_POINTS];
 } robot_track_state;
 
 /// A track as the safety rule takes it: predicted to a time, with its
-/// uncertainty. Shared with the base station's tracks (tracks_t).
+/// uncertainty. Its shape is a capsule: the segment from (x, y) - (hx, hy)
+/// to (x, y) + (hx, hy), grown by radius; a disc has hx = hy = 0. Shared
+/// with the base station's tracks (tracks_t) and the oracle's (discs).
 typedef struct robot_track {
     int id;
     int source;             ///< ROBOT_TRACK_ONBOARD, _NETWORK or _ORACLE
     double x, y;            ///< centre at t (predicted), metres
+    double hx, hy;          ///< half-axis of the capsule, metres (0: a disc)
     double vx, vy;          ///< m/s
     double radius;          ///< extent, metres
     double pos_sigma;       ///< 1-sigma position at t, metres

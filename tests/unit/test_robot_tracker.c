@@ -199,7 +199,8 @@ static void test_moving_disc_is_tracked(void **state)
 
 /* A square standing still while the robot drives past it: its centre
  * estimate would wander with the view; matched returns keep its velocity
- * near zero and its extent covers the square. */
+ * near zero, and its capsule covers the face in view (a disc round the
+ * whole square would bulge a metre in front of that face). */
 static void test_still_square_seen_from_a_moving_robot(void **state)
 {
     static robot_tracker tr;
@@ -221,13 +222,19 @@ static void test_still_square_seen_from_a_moving_robot(void **state)
     print_message("square: (%.3f, %.3f) v (%.3f, %.3f) r %.3f, largest speed %.3f\n", out[0].x,
                   out[0].y, out[0].vx, out[0].vy, out[0].radius, vmax);
     assert_true(vmax < 0.3);
-    /* the disc covers the square's four corners */
+    /* The face the robot (at y = 4) sees, y = 6.5 from x = 8.5 to 11.5:
+     * points along it lie within the capsule (to its sweep's spacing), the
+     * square's far side does not bloat it. */
     {
-        int cx, cy;
-        for (cx = -1; cx <= 1; cx += 2)
-            for (cy = -1; cy <= 1; cy += 2)
-                assert_true(hypot(mv.x + cx * mv.r - out[0].x, mv.y + cy * mv.r - out[0].y) <=
-                            out[0].radius + 0.05);
+        double fx;
+        for (fx = 8.7; fx <= 11.31; fx += 0.3) {
+            double ux = fx - out[0].x, uy = mv.y - mv.r - out[0].y;
+            double hh = out[0].hx * out[0].hx + out[0].hy * out[0].hy;
+            double f = hh > 0 ? (ux * out[0].hx + uy * out[0].hy) / hh : 0;
+            f = f < -1 ? -1 : f > 1 ? 1 : f;
+            assert_true(hypot(ux - f * out[0].hx, uy - f * out[0].hy) <= out[0].radius + 0.1);
+        }
+        assert_true(out[0].radius < 0.5);
     }
 }
 

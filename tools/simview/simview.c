@@ -209,6 +209,10 @@ int main(int argc, char **argv)
         printf("run: path %.2f m (%.1f grid cells of %g m), smoothness %.4g /m, driven %.2f m; "
                "plan %.1f ms median, first %.1f ms\n", st.path_length_m, st.path_grid_length, cell,
                st.smoothness, st.driven_m, st.plan_ms.median, st.plan_ms_first);
+        if (ext.have_robot && ext.safety[0])
+            printf("run: safety rule on %s%s, smallest robot-mover gap %.2f m\n", ext.safety,
+                   ext.safety_oracle ? " (REFERENCE: the world's truth, not the robot's senses)" : "",
+                   ext.min_clearance_m);
         if (ext.have_bs)
             printf("run: alert -> path %.0f ms median, %.0f ms p95 (wall; %d samples); "
                    "%ld planner runs, %ld failed\n", ext.latency_sim_ms.median / speedup,

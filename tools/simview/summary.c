@@ -76,6 +76,12 @@ void sv_external_load(sv_external *x, const char *bs_json, const char *robot_jso
             x->distance_m = num(j, "distance_m", 0);
             copy_str(x->status, sizeof x->status, j, "status");
             copy_str(x->reason, sizeof x->reason, j, "reason");
+            copy_str(x->safety, sizeof x->safety, j, "safety");
+            {
+                const gadpp_json *o = gadpp_json_get(j, "safety_reference_oracle");
+                x->safety_oracle = o && o->type == GADPP_JSON_BOOL && o->boolean;
+            }
+            x->min_clearance_m = num(j, "min_clearance_m", -1);
         } else {
             snprintf(warn + used, warnlen - used, "robot summary: %s",
                      j ? "not a JSON object" : err);
@@ -201,6 +207,10 @@ int sv_summary_write(FILE *f, const sv_meta *m, const sv_run *r, const sv_stats 
     }
     fprintf(f, "  \"arrived\": %s,\n  \"collisions\": %d,\n", s->arrived ? "true" : "false",
             s->collisions > x->collisions ? s->collisions : x->collisions);
+    fprintf(f, "  \"safety\": ");
+    jstr(f, x->safety[0] ? x->safety : "unknown");
+    fprintf(f, ",\n  \"safety_reference_oracle\": %s,\n  \"min_clearance_m\": %.3f,\n",
+            x->safety_oracle ? "true" : "false", x->have_robot ? x->min_clearance_m : -1.0);
     fprintf(f, "  \"robot_status\": ");
     jstr(f, x->have_robot ? x->status : status_name(s->final_status));
     fprintf(f, ",\n  \"robot_reason\": ");

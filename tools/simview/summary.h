@@ -28,6 +28,9 @@ typedef struct sv_external {
     double time_s, distance_m;
     char status[32];
     char reason[160];
+    char safety[16];            ///< where its safety rule's movers came from ("" unknown)
+    int safety_oracle;          ///< 1: the reference mode that reads the world's truth
+    double min_clearance_m;     ///< the world's smallest robot-mover gap, < 0 unknown
 } sv_external;
 
 /// Reads the two summaries (either path may be NULL). A path that is given

@@ -82,3 +82,15 @@ valgrind-sim: $(FAULT_DEPS)
 # scenario passes (`make faults`) and the soak has had no collision
 # (tools/soak/README.md has the figures).
 TEST_STEPS += test-faults test-soak-smoke
+
+# The safety ablation (tools/ablation/ablation-run): the soak seeds and the
+# fast scenarios under every source of the safety rule's movers. Long:
+# ABLATION_SEEDS=1..10 for a first look.
+ABLATION_SEEDS ?= 1..100
+ABLATION_FAST_SEEDS ?= 1..5
+.PHONY: ablation ablation-run
+ablation: deps
+	@$(MAKE) --no-print-directory ablation-run
+ablation-run: $(FAULT_DEPS)
+	@tools/ablation/ablation-run --seeds $(ABLATION_SEEDS) --fast-seeds $(ABLATION_FAST_SEEDS) \
+	    --speedup $(SOAK_SPEEDUP) --out $(BUILD)/ablation
