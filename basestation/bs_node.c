@@ -583,29 +583,30 @@ static void on_heartbeat_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
     bs_node_on_heartbeat(c->n, rb->data, (int)rb->data_size);
 }
 
-/* Encodes, signs when there is a key, publishes. */
-static int lcm_publish_tracks(void *ctx, const gadpp_tracks_t *msg)
+/* Signs an encoded message (encoded: the encoder's result, n bytes
+ * expected) when there is a key, publishes it, frees it. */
+static int publish_signed(run_ctx *c, const char *channel, uint8_t *buf, int n, int encoded)
 {
-    run_ctx *c = ctx;
-    int n = gadpp_tracks_t_encoded_size(msg), rc = -1;
-    uint8_t *buf = n > 0 ? malloc((size_t)n) : NULL;
-    if (buf && gadpp_tracks_t_encode(buf, 0, n, msg) == n &&
-        (!c->n->cfg.key || gadpp_auth_sign(c->n->cfg.key, buf, (size_t)n) == 0))
-        rc = lcm_publish(c->lcm, GADPP_CHAN_TRACKS, buf, (unsigned)n) == 0 ? 0 : -1;
+    int rc = -1;
+    if (buf && encoded == n && (!c->n->cfg.key || gadpp_auth_sign(c->n->cfg.key, buf, (size_t)n) == 0))
+        rc = lcm_publish(c->lcm, channel, buf, (unsigned)n) == 0 ? 0 : -1;
     free(buf);
     return rc;
 }
 
+static int lcm_publish_tracks(void *ctx, const gadpp_tracks_t *msg)
+{
+    int n = gadpp_tracks_t_encoded_size(msg);
+    uint8_t *buf = n > 0 ? malloc((size_t)n) : NULL;
+    return publish_signed(ctx, GADPP_CHAN_TRACKS, buf, n,
+                          buf ? gadpp_tracks_t_encode(buf, 0, n, msg) : -1);
+}
+
 static int lcm_publish_path(void *ctx, const gadpp_path_t *msg)
 {
-    run_ctx *c = ctx;
-    int n = gadpp_path_t_encoded_size(msg), rc = -1;
+    int n = gadpp_path_t_encoded_size(msg);
     uint8_t *buf = n > 0 ? malloc((size_t)n) : NULL;
-    if (buf && gadpp_path_t_encode(buf, 0, n, msg) == n &&
-        (!c->n->cfg.key || gadpp_auth_sign(c->n->cfg.key, buf, (size_t)n) == 0))
-        rc = lcm_publish(c->lcm, GADPP_CHAN_PATH, buf, (unsigned)n) == 0 ? 0 : -1;
-    free(buf);
-    return rc;
+    return publish_signed(ctx, GADPP_CHAN_PATH, buf, n, buf ? gadpp_path_t_encode(buf, 0, n, msg) : -1);
 }
 
 int bs_node_run(bs_node *n, const char *url, const gadpp_simclock *clock, double duration_s,
