@@ -10,6 +10,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "gadpp_tracks_t.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -421,6 +423,74 @@ static void test_refresh_resends_the_plan_in_use(void **state)
     bs_node_free(&N);
 }
 
+/* The world model's movers go to the robot: after every change at once,
+ * else every BS_TRACKS_PERIOD_S, as sighted (the robot predicts them), on
+ * the sender's one seq sequence shared with the paths. */
+static gadpp_tracks_t TS[8];
+static int NT;
+
+static int capture_tracks(void *ctx, const gadpp_tracks_t *msg)
+{
+    static uint8_t w[1 << 16];
+    int n = gadpp_tracks_t_encode(w, 0, sizeof w, msg);
+    (void)ctx;
+    assert_true(n > 0);
+    if (NT < 8) {
+        assert_int_equal(gadpp_tracks_t_decode(w, 0, n, &TS[NT]), n);
+        NT++;
+    }
+    return 0;
+}
+
+static void test_tracks_go_to_the_robot(void **state)
+{
+    gadpp_robot_state_t r;
+    fx_alert f;
+    int len, i;
+    (void)state;
+    init_node();
+    N.publish_tracks = capture_tracks;
+    NP = NT = 0;
+    fx_robot(&r, 1, 2, 2, 0);
+    r.goal_x = 18;
+    r.goal_y = 2;
+    r.radius = 0.4;
+    len = encode_robot(&r);
+    assert_int_equal(bs_node_on_robot(&N, buf, len, 1 * S), 0);
+    bs_node_step(&N, 1 * S);
+    assert_int_equal(NT, 1);            /* the first: nothing tracked yet */
+    assert_int_equal(TS[0].n_tracks, 0);
+    fx_alert_init(&f, 5, 0, 1, 2 * S);
+    fx_disc(&f, GADPP_TRACK_EVENT_T_APPEARED, 1, 6, 16, 0.8, 1.0, 0, 2 * S);
+    len = encode_alert(&f.a);
+    assert_int_equal(bs_node_on_alert(&N, buf, len, 2 * S + 100000, 0), 0);
+    bs_node_step(&N, 2 * S + 200000);
+    assert_int_equal(NT, 2);            /* at once, for the change */
+    assert_int_equal(TS[1].n_tracks, 1);
+    assert_int_equal(TS[1].hdr.sender, 1000); /* GADPP_SENDER_BASESTATION */
+    /* as sighted at 2 s, not predicted to the step */
+    assert_true(fabs(TS[1].tracks[0].x - 6) < 1e-6 && fabs(TS[1].tracks[0].y - 16) < 1e-6);
+    assert_true(fabs(TS[1].tracks[0].vx - 1.0) < 1e-6);
+    assert_true(TS[1].tracks[0].utime == 2 * S);
+    assert_true(TS[1].tracks[0].radius >= 0.8);
+    assert_true(TS[1].tracks[0].pos_sigma > 0 && TS[1].tracks[0].vel_sigma > 0);
+    bs_node_step(&N, 2 * S + 400000);
+    assert_int_equal(NT, 2);            /* no change, within the period */
+    bs_node_step(&N, 2 * S + 800000);
+    assert_int_equal(NT, 3);            /* the period */
+    /* One seq sequence for everything the station sends. */
+    for (i = 1; i < NT; i++)
+        assert_true(TS[i].hdr.seq > TS[i - 1].hdr.seq);
+    for (i = 0; i < NP; i++)
+        for (int k = 0; k < NT; k++)
+            assert_true(P[i]->hdr.seq != TS[k].hdr.seq);
+    assert_int_equal(N.stats.tracks_sent, 3);
+    for (i = 0; i < NT; i++)
+        gadpp_tracks_t_decode_cleanup(&TS[i]);
+    drop_paths();
+    bs_node_free(&N);
+}
+
 static void test_refresh_period_checked(void **state)
 {
     bs_node_config c;
@@ -484,6 +554,7 @@ int main(void)
         cmocka_unit_test(test_periodic_keeps_equal_path_and_summary),
         cmocka_unit_test(test_refresh_resends_the_plan_in_use),
         cmocka_unit_test(test_refresh_period_checked),
+        cmocka_unit_test(test_tracks_go_to_the_robot),
         cmocka_unit_test(test_standing_robot_plans_heading_free),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
