@@ -179,6 +179,35 @@ static double profile_gap(const robot_safety *s, const robot_safety_input *in, c
     return best;
 }
 
+/* Free distance from the robot's disc along direction dir to the nearest
+ * track in sight as it is now (no prediction), capped at range: what the
+ * robot sees in its way, mover or not. Sampled every 5 cm. */
+static double tracks_free_along(const robot_safety *s, const robot_safety_input *in, double dir,
+                                double range)
+{
+    double c = cos(dir), sn = sin(dir), best = range;
+    int i, n = in->n_tracks < 256 ? in->n_tracks : 256;
+    for (i = 0; i < n; i++) {
+        const robot_track *m = &in->tracks[i];
+        double d, reach = s->cfg.radius + m->radius;
+        if (!s->visible[i])
+            continue;
+        if (axis_dist(m, m->x, m->y, in->pose.x, in->pose.y) - reach - hypot(m->hx, m->hy) > best)
+            continue;
+        for (d = 0; d < best; d += 0.05)
+            if (axis_dist(m, m->x, m->y, in->pose.x + c * d, in->pose.y + sn * d) < reach) {
+                /* Already touching: only motion away from it is free. */
+                if (d == 0 && axis_dist(m, m->x, m->y, in->pose.x + c * 0.05,
+                                        in->pose.y + sn * 0.05) >=
+                                  axis_dist(m, m->x, m->y, in->pose.x, in->pose.y))
+                    break;
+                best = d;
+                break;
+            }
+    }
+    return best;
+}
+
 /* A track behind a wall is no threat yet: it counts once any of three sight
  * lines (to its centre and to either side of it) is clear of the map. */
 static void sight(robot_safety *s, const robot_safety_input *in)
@@ -297,11 +326,27 @@ double robot_safety_cap(robot_safety *s, const robot_safety_input *in, robot_haz
         if (s->mode == MODE_ESCAPE) {
             h = ROBOT_HAZARD_ESCAPE;
         } else if (s->mode == MODE_BACKOFF) {
-            cap = -s->v_back;
+            /* Not back into something either. */
+            double behind = tracks_free_along(s, in, in->pose.heading + ROBOT_PI, 2.0 + k->margin);
+            double vb = fmin(s->v_back, sqrt(2 * a * fmax(0.0, behind - k->margin)));
+            cap = -vb;
             h = ROBOT_HAZARD_BACKOFF;
         } else {
             cap = 0;
             h = ROBOT_HAZARD_MOVING;
+        }
+    }
+    /* Whatever the manoeuvre, never drive into a track in the way as it
+     * stands now: a face that appeared ahead, a mover parked across the
+     * path. The static rule's stopping distance, against what the robot
+     * sees rather than what the map says. */
+    if (cap > 0) {
+        double ahead = tracks_free_along(s, in, in->pose.heading, d_stop_max + 2 * k->margin);
+        double cap_t = sqrt(2 * a * fmax(0.0, ahead - k->margin));
+        if (cap_t < cap) {
+            cap = cap_t;
+            if (h == ROBOT_HAZARD_NONE)
+                h = ROBOT_HAZARD_MOVING;
         }
     }
     if (why)

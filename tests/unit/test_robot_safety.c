@@ -199,6 +199,25 @@ static void test_head_on_manoeuvres(void **state)
     assert_true(h == ROBOT_HAZARD_BACKOFF || h == ROBOT_HAZARD_ESCAPE);
 }
 
+/* Whatever else it decides, the robot does not drive into what stands in
+ * its way now: a face that appeared 1.5 m ahead caps the speed to stop
+ * short of it, and touching it, only backing away is free. */
+static void test_never_into_what_stands_ahead(void **state)
+{
+    robot_hazard h;
+    robot_track t = disc(1.5, 0, 0, 0, 0.05);
+    double c;
+    (void)state;
+    t.hy = 2.0;
+    rule(2.0);
+    c = cap(0, 0, 0, 2.0, &t, 1, &h);
+    assert_true(c <= sqrt(2 * 1.0 * fmax(0.0, 1.5 - 0.3 - 0.05 - 0.25)) + 0.05);
+    assert_true(h != ROBOT_HAZARD_NONE);
+    rule(2.0);
+    c = cap(1.16, 0, 0, 0.0, &t, 1, &h); /* touching */
+    assert_true(c <= 0.0);
+}
+
 static void test_off_and_config(void **state)
 {
     robot_hazard h;
@@ -232,6 +251,7 @@ int main(void)
         cmocka_unit_test(test_capsule_is_a_face),
         cmocka_unit_test(test_no_escape_into_a_standing_face),
         cmocka_unit_test(test_head_on_manoeuvres),
+        cmocka_unit_test(test_never_into_what_stands_ahead),
         cmocka_unit_test(test_off_and_config),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
