@@ -25,8 +25,8 @@ endif
 
 FZ_CC := clang
 FZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
-FZ_CFLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g $(FZ_SAN) $(REAL_DEF) \
-             -Ilib/include -Ihost/include -Ifirmware/include -Ibasestation -Irobot -Itests/fuzz -I$(GEN)
+FZ_CFLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g $(FZ_SAN) $(REAL_DEF) -DGADPP_HOST_VERSION='"$(GADPP_VERSION)"' \
+             -Ilib/include -I$(CONFIG_HOST) -Ihost/include -Ifirmware/include -Ibasestation -Irobot -Itests/fuzz -I$(GEN)
 
 $(FUZZ_DIR)/obj/%.o: %.c | $(MSGS_STAMP)
 	@mkdir -p $(@D)
@@ -83,7 +83,7 @@ $(FUZZ_DIR)/fuzz_msg_wire: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_msg_wire.o \
 FZ_MSG_TARGETS := $(FZ_DECODE_TARGETS) msg_wire fw_node fw_frame bs_node robot_accept robot_sensing
 FZ_MSG_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_MSG_TARGETS))
 # host.mk builds these three; the short run covers them too.
-FZ_LOADER_TARGETS := map scenario json
+FZ_LOADER_TARGETS := map scenario json pgm
 FZ_LOADER_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_LOADER_TARGETS))
 
 # Seeds: valid encoded messages and episodes, written by a host program.
@@ -110,7 +110,7 @@ FUZZ_STEPS += fuzz-msgs
 # channel of a live run (tests/sim/reliability_inject.sh).
 INJECT_BIN := $(BIN)/gadpp-inject
 $(BUILD)/host/tests/fuzz/inject.o: | $(MSGS_STAMP)
-$(INJECT_BIN): $(BUILD)/host/tests/fuzz/inject.o $(LIB_HOST) $(MSGS_LIB)
+$(INJECT_BIN): $(BUILD)/host/tests/fuzz/inject.o $(HOSTLIB) $(LIB_HOST) $(MSGS_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ $(LCM_LIBS) -lm
 ALL_TARGETS += $(INJECT_BIN)
