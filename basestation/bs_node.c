@@ -184,8 +184,10 @@ int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us)
     n->robot_rx_us = now_us;
     n->stats.robot_states++;
     /* After a restart the robot may follow a plan issued by the previous
-     * run with an id above ours: stay above it. */
-    if (s.plan_id >= n->next_plan_id)
+     * run with an id above ours: stay above it (an id at the very top of
+     * the range is none this station could have issued, and must not wrap
+     * the next one round: found by fuzz_bs_node). */
+    if (s.plan_id >= n->next_plan_id && s.plan_id < INT64_MAX)
         n->next_plan_id = s.plan_id + 1;
     gadpp_robot_state_t_decode_cleanup(&s);
     return 0;
