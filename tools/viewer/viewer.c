@@ -20,16 +20,25 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include <gadpp_host/cli.h>
 #include <gadpp_host/json.h>
 #include <gadpp_host/scenario.h>
 
 #include "viewlog.h"
 #include "viewpage.h"
 
-static void usage(FILE *f)
-{
-    fprintf(f, "usage: gadpp-viewer RUN_DIR [--scenario FILE] [--log FILE] [--out FILE] [--quiet]\n");
-}
+static const char help[] =
+    "gadpp-viewer - one self-contained HTML page that replays a run from its LCM log\n"
+    "usage: gadpp-viewer RUN_DIR [--scenario FILE] [--log FILE] [--out FILE] [--quiet]\n"
+    "  RUN_DIR           the run's folder (gadpp-sim --out): run.lcmlog, summary.json\n"
+    "  --scenario FILE   the scenario [the summary's scenario_file]\n"
+    "  --log FILE        the log [RUN_DIR/run.lcmlog]\n"
+    "  --out FILE        the page [RUN_DIR/run.html]\n"
+    "  --quiet           no report on stdout\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--scenario", 1}, {"--log", 1}, {"--out", 1},
+                                     {"--quiet", 0},    {NULL, 0}};
 
 /* RUN_DIR/name into buf; 0, or -1 when it does not fit. */
 static int join(char *buf, size_t cap, const char *dir, const char *name)
@@ -61,7 +70,9 @@ int main(int argc, char **argv)
     char err[512], problem[4200] = "";
     char *sum_text = NULL;
     size_t sum_len = 0;
-    int quiet = 0, rc = 2, have_scn = 0;
+    int quiet = 0, rc = 2, have_scn = 0, r;
+    const char *o, *v;
+    gadpp_cli cli;
     gadpp_scenario scn;
     gadpp_json *sum = NULL;
     vw_run run;
@@ -70,38 +81,22 @@ int main(int argc, char **argv)
     FILE *f;
 
     vw_run_init(&run);
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i];
-        if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
-            usage(stdout);
-            return 0;
-        }
-        if (!strcmp(o, "--quiet")) {
+    gadpp_cli_begin(&cli, "gadpp-viewer", help, opts, 1, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &o, &v)) > 0) {
+        if (!strcmp(o, "--quiet"))
             quiet = 1;
-        } else if (!strcmp(o, "--scenario") || !strcmp(o, "--log") || !strcmp(o, "--out")) {
-            if (i + 1 >= argc) {
-                fprintf(stderr, "gadpp-viewer: %s needs a value\n", o);
-                return 2;
-            }
-            if (!strcmp(o, "--scenario")) scn_path = argv[++i];
-            else if (!strcmp(o, "--log")) log_arg = argv[++i];
-            else out_arg = argv[++i];
-        } else if (o[0] == '-') {
-            fprintf(stderr, "gadpp-viewer: unknown option %s\n", o);
-            usage(stderr);
-            return 2;
-        } else if (!dir) {
-            dir = o;
-        } else {
-            fprintf(stderr, "gadpp-viewer: one RUN_DIR only ('%s' and '%s')\n", dir, o);
-            return 2;
-        }
+        else if (!strcmp(o, "--scenario"))
+            scn_path = v;
+        else if (!strcmp(o, "--log"))
+            log_arg = v;
+        else if (!strcmp(o, "--out"))
+            out_arg = v;
     }
-    if (!dir) {
-        fprintf(stderr, "gadpp-viewer: RUN_DIR is required\n");
-        usage(stderr);
-        return 2;
-    }
+    if (r < 0)
+        return cli.status;
+    if (cli.operand >= argc)
+        return gadpp_cli_usage(&cli, "RUN_DIR is required");
+    dir = argv[cli.operand];
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
         fprintf(stderr, "gadpp-viewer: %s: not a directory\n", dir);
         return 2;
