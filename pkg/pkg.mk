@@ -37,11 +37,11 @@ $(LIB_SO): $(patsubst %.c,$(BUILD)/pic/%.o,$(LIB_SRCS))
 ALL_TARGETS += $(LIB_SO)
 
 # The tools a user runs (the test actors of tests/ and tools/soak stay in
-# build/bin). gadpp-simview and gadpp-simmon are left out until their
-# options go through gadpp_host/opts.h like the others'.
+# build/bin).
 INSTALL_TOOLS := gadpp-plan gadpp-mapconv gadpp-render gadpp-bench-plan gadpp-keygen \
                  gadpp-bs-replay gadpp-robot-replay gadpp-basestation gadpp-node gadpp-field \
-                 gadpp-fw-uartdump gadpp-fw-keypage gadpp-robot
+                 gadpp-fw-uartdump gadpp-fw-keypage gadpp-robot gadpp-simview gadpp-simmon \
+                 gadpp-viewer
 
 # Man pages from each tool's --help (help2man): the help text is the one
 # source, so the page cannot drift from the program. The first line of

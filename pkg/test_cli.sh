@@ -8,10 +8,9 @@
 # and every installed tool (TOOLS) has a man page naming it.
 set -u
 bin=$1 man=$2 version=$3 tools=$4
-# Not yet on gadpp_cli: their mains belong to other work (robot/main.c is
-# being rewritten; tools/simview/ has its own owner). Listed, so that a new
-# binary cannot slip through unchecked.
-pending="gadpp-simview gadpp-simmon"
+# Binaries not yet on gadpp_cli, listed so that a new one cannot slip
+# through unchecked (none now: every binary is).
+pending=""
 t=$(mktemp -d); trap 'rm -rf "$t"' EXIT
 fail=0 n=0
 ko() { echo "  FAIL $1: $2"; fail=1; }

@@ -101,6 +101,21 @@ static void on_any(const lcm_recv_buf_t *rb, const char *chan, void *user)
     fflush(stdout);
 }
 
+static const char help[] =
+    "gadpp-simmon - watches a running simulation on the bus: a line every few seconds, and a\n"
+    "               record of its paths, states and alerts\n"
+    "usage: gadpp-simmon [--lcm-url URL] [--every S] [--prefix TEXT] [--record FILE]\n"
+    "                    [--key FILE] [--silent]\n"
+    "  --every S       seconds between status lines [5]\n"
+    "  --record FILE   keep every datagram heard there (an LCM log)\n"
+    "  --key FILE      deployment key: messages without its MAC are no part of the run\n"
+    "  --silent        record only\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {{"--lcm-url", 1}, {"--record", 1}, {"--key", 1},
+                                     {"--prefix", 1},  {"--every", 1},  {"--silent", 0},
+                                     {NULL, 0}};
+
 int main(int argc, char **argv)
 {
     static mon m;
@@ -108,47 +123,30 @@ int main(int argc, char **argv)
     static gadpp_auth_key key;
     lcm_subscription_t *subs[3];
     lcm_t *lcm;
-    int rc = 0;
+    int rc = 0, r;
+    const char *o, *a;
+    gadpp_cli cli;
 
     m.every = 5;
     m.prefix = "sim";
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *a = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            printf("usage: gadpp-simmon [--lcm-url URL] [--every S] [--prefix TEXT] "
-                   "[--record FILE] [--key FILE] [--silent]\n");
-            return 0;
-        }
-        if (!strcmp(o, "--silent")) {
+    gadpp_cli_begin(&cli, "gadpp-simmon", help, opts, 0, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &o, &a)) > 0) {
+        if (!strcmp(o, "--silent"))
             m.silent = 1;
-            continue;
-        }
-        if (!a) {
-            fprintf(stderr, "gadpp-simmon: %s needs a value\n", o);
-            return 2;
-        }
-        i++;
-        if (!strcmp(o, "--lcm-url")) {
+        else if (!strcmp(o, "--lcm-url"))
             url = a;
-        } else if (!strcmp(o, "--record")) {
+        else if (!strcmp(o, "--record"))
             record = a;
-        } else if (!strcmp(o, "--key")) {
+        else if (!strcmp(o, "--key"))
             key_path = a;
-        } else if (!strcmp(o, "--prefix")) {
+        else if (!strcmp(o, "--prefix"))
             m.prefix = a;
-        } else if (!strcmp(o, "--every")) {
-            char *end;
-            errno = 0;
-            m.every = strtod(a, &end);
-            if (end == a || *end || errno || !(m.every >= 0.1 && m.every <= 3600)) {
-                fprintf(stderr, "gadpp-simmon: --every \"%s\": expected seconds in [0.1, 3600]\n", a);
-                return 2;
-            }
-        } else {
-            fprintf(stderr, "gadpp-simmon: unknown option %s\n", o);
+        else if (!strcmp(o, "--every") &&
+                 gadpp_cli_number("gadpp-simmon", o, a, 0.1, 3600, &m.every))
             return 2;
-        }
     }
+    if (r < 0)
+        return cli.status;
     sv_run_init(&m.run);
     /* With the deployment key the monitor believes what the processes
      * would (runlog.h); the record keeps every datagram as heard. */

@@ -31,6 +31,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
 #include <gadpp_host/scenario.h>
 
@@ -38,27 +39,30 @@
 #include "runsvg.h"
 #include "summary.h"
 
-static void usage(FILE *f)
-{
-    fprintf(f, "usage: gadpp-simview --log FILE --scenario FILE [--backup-log FILE] [--svg OUT.svg]\n"
-               "         [--summary OUT.json]\n"
-               "         [--bs-summary F] [--robot-summary F] [--seed N] [--speedup K] [--hosts N]\n"
-               "         [--grid-cell M] [--max-latency-ms MS] [--max-latency-p95-ms MS]\n"
-               "         [--min-replans N] [--min-alerts N] [--max-reaction-p95-s S]\n"
-               "         [--max-reaction-unresolved N] [--key FILE]\n"
-               "         [--quiet]\n");
-}
+static const char help[] =
+    "gadpp-simview - judges and draws one whole run from its LCM log\n"
+    "usage: gadpp-simview --log FILE --scenario FILE [--backup-log FILE] [--svg OUT.svg]\n"
+    "         [--summary OUT.json]\n"
+    "         [--bs-summary F] [--robot-summary F] [--seed N] [--speedup K] [--hosts N]\n"
+    "         [--grid-cell M] [--max-latency-ms MS] [--max-latency-p95-ms MS]\n"
+    "         [--min-replans N] [--min-alerts N] [--max-reaction-p95-s S]\n"
+    "         [--max-reaction-unresolved N] [--key FILE]\n"
+    "         [--quiet]\n"
+    "  (docs/summary.md: what summary.json holds; gadpp-sim runs this tool)\n"
+    "  --help, --version\n";
+
+static const gadpp_cli_opt opts[] = {
+    {"--log", 1},           {"--scenario", 1},      {"--backup-log", 1},
+    {"--key", 1},           {"--svg", 1},           {"--summary", 1},
+    {"--bs-summary", 1},    {"--robot-summary", 1}, {"--seed", 1},
+    {"--speedup", 1},       {"--hosts", 1},         {"--grid-cell", 1},
+    {"--max-latency-ms", 1}, {"--max-latency-p95-ms", 1}, {"--min-replans", 1},
+    {"--max-reaction-p95-s", 1}, {"--max-reaction-unresolved", 1}, {"--min-alerts", 1},
+    {"--quiet", 0},         {NULL, 0}};
 
 static int parse_num(const char *opt, const char *s, double lo, double hi, double *out)
 {
-    char *end;
-    errno = 0;
-    *out = strtod(s, &end);
-    if (end == s || *end || errno || !isfinite(*out) || *out < lo || *out > hi) {
-        fprintf(stderr, "gadpp-simview: %s \"%s\": expected a number in [%g, %g]\n", opt, s, lo, hi);
-        return -1;
-    }
-    return 0;
+    return gadpp_cli_number("gadpp-simview", opt, s, lo, hi, out);
 }
 
 int main(int argc, char **argv)
@@ -67,7 +71,9 @@ int main(int argc, char **argv)
                *robot = NULL, *backup = NULL, *key_path = NULL;
     static gadpp_auth_key key;
     double seed = 0, speedup = 1, hosts = 1, cell = 1, v;
-    int quiet = 0, rc = 2, n_why = 0, have_scn = 0, replans_given = 0;
+    int quiet = 0, rc = 2, n_why = 0, have_scn = 0, replans_given = 0, r;
+    const char *o, *a;
+    gadpp_cli cli;
     sv_limits lim;
     sv_run run;
     sv_stats st;
@@ -82,22 +88,12 @@ int main(int argc, char **argv)
     memset(&ext, 0, sizeof ext);
     memset(&extra, 0, sizeof extra);
     sv_run_init(&run);
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *a = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            usage(stdout);
-            return 0;
-        }
+    gadpp_cli_begin(&cli, "gadpp-simview", help, opts, 0, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &o, &a)) > 0) {
         if (!strcmp(o, "--quiet")) {
             quiet = 1;
             continue;
         }
-        if (!a) {
-            fprintf(stderr, "gadpp-simview: %s needs a value\n", o);
-            usage(stderr);
-            return 2;
-        }
-        i++;
         if (!strcmp(o, "--log")) log_path = a;
         else if (!strcmp(o, "--scenario")) scn_path = a;
         else if (!strcmp(o, "--backup-log")) backup = a;
@@ -129,17 +125,12 @@ int main(int argc, char **argv)
         } else if (!strcmp(o, "--min-alerts")) {
             if (parse_num(o, a, -1, 1e9, &v)) return 2;
             lim.min_alerts = (int)v;
-        } else {
-            fprintf(stderr, "gadpp-simview: unknown option %s\n", o);
-            usage(stderr);
-            return 2;
         }
     }
-    if (!log_path || !scn_path) {
-        fprintf(stderr, "gadpp-simview: --log and --scenario are required\n");
-        usage(stderr);
-        return 2;
-    }
+    if (r < 0)
+        return cli.status;
+    if (!log_path || !scn_path)
+        return gadpp_cli_usage(&cli, "--log and --scenario are required");
     if (gadpp_scenario_load(scn_path, &scn, err, sizeof err) != 0) {
         fprintf(stderr, "gadpp-simview: %s\n", err);
         return 2;
