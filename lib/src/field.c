@@ -661,3 +661,230 @@ int gadpp_field_curve_free(const gadpp_field *f, const gadpp_curve *c, gadpp_rea
     }
     return 1;
 }
+
+/* ---- exact clearance of points and segments ----
+ *
+ * Design note (issue 12). A disc robot of radius r fits wherever the exact
+ * Euclidean distance from its centre to the blocked set (the union of the
+ * closed squares of blocked cells, and everything outside the grid) is at
+ * least r. Two ways to know that distance were weighed: an exact distance
+ * transform with sub-cell refinement, and exact geometry near the query.
+ * The transform costs 4 bytes per cell plus its scratch (40 KB more on the
+ * 100 m base-station field, which does not fit the M4's 64 KB) and still has
+ * to be refined between samples; the geometry needs no memory at all, is
+ * exact at every point rather than at samples, and costs only the cells
+ * within the radius of the query. So the queries here are exact geometry:
+ * every blocked square within `limit` of the point or segment is visited
+ * and its distance computed in closed form; the planner keeps a one-byte
+ * per-cell summary (which cells are far from everything) to skip the
+ * exact work where nothing is near.
+ *
+ * Distance from a segment to a square: 0 when they meet, otherwise the
+ * least of the distances from the segment's ends to the square and from the
+ * square's four corners to the segment (two disjoint convex polygons are
+ * nearest at a vertex of one of them). All in grid units and in squared
+ * form, so there is no square root in the loop. Rounding of the squared
+ * distances is a few ulps of the coordinates' magnitude; callers that need
+ * a one-sided answer add the slack gadpp_field_clearance_slack documents.
+ */
+
+/* Squared distance from (px, py) to the square [x0, x0+1] x [y0, y0+1]. */
+static gadpp_real pt_box2(gadpp_real px, gadpp_real py, gadpp_real x0, gadpp_real y0)
+{
+    gadpp_real dx = GADPP_REAL(0.0), dy = GADPP_REAL(0.0);
+    if (px < x0)
+        dx = x0 - px;
+    else if (px > x0 + GADPP_REAL(1.0))
+        dx = px - (x0 + GADPP_REAL(1.0));
+    if (py < y0)
+        dy = y0 - py;
+    else if (py > y0 + GADPP_REAL(1.0))
+        dy = py - (y0 + GADPP_REAL(1.0));
+    return dx * dx + dy * dy;
+}
+
+/* Squared distance from (px, py) to the segment s (grid units). */
+static gadpp_real pt_seg2(const seg *s, gadpp_real px, gadpp_real py)
+{
+    gadpp_real ux = s->bx - s->ax, uy = s->by - s->ay, l2 = ux * ux + uy * uy;
+    gadpp_real wx = px - s->ax, wy = py - s->ay, t = GADPP_REAL(0.0), qx, qy;
+    if (l2 > GADPP_REAL(0.0)) {
+        t = (wx * ux + wy * uy) / l2;
+        t = t < GADPP_REAL(0.0) ? GADPP_REAL(0.0) : (t > GADPP_REAL(1.0) ? GADPP_REAL(1.0) : t);
+    }
+    qx = wx - t * ux;
+    qy = wy - t * uy;
+    return qx * qx + qy * qy;
+}
+
+/* 1 when segment s meets the closed square at (x0, y0) (Liang-Barsky). */
+static int seg_meets_box(const seg *s, gadpp_real x0, gadpp_real y0)
+{
+    gadpp_real t0 = GADPP_REAL(0.0), t1 = GADPP_REAL(1.0);
+    gadpp_real d[2], lo[2], hi[2], a[2];
+    int k;
+    d[0] = s->bx - s->ax;
+    d[1] = s->by - s->ay;
+    a[0] = s->ax;
+    a[1] = s->ay;
+    lo[0] = x0;
+    lo[1] = y0;
+    hi[0] = x0 + GADPP_REAL(1.0);
+    hi[1] = y0 + GADPP_REAL(1.0);
+    for (k = 0; k < 2; k++) {
+        if (d[k] == GADPP_REAL(0.0)) {
+            if (a[k] < lo[k] || a[k] > hi[k])
+                return 0;
+        } else {
+            gadpp_real ta = (lo[k] - a[k]) / d[k], tb = (hi[k] - a[k]) / d[k];
+            if (ta > tb) {
+                gadpp_real t = ta;
+                ta = tb;
+                tb = t;
+            }
+            if (ta > t0)
+                t0 = ta;
+            if (tb < t1)
+                t1 = tb;
+            if (t0 > t1)
+                return 0;
+        }
+    }
+    return 1;
+}
+
+static gadpp_real seg_box2(const seg *s, int ix, int iy)
+{
+    gadpp_real x0 = (gadpp_real)ix, y0 = (gadpp_real)iy, m;
+    if (seg_meets_box(s, x0, y0))
+        return GADPP_REAL(0.0);
+    m = gadpp_minr(pt_box2(s->ax, s->ay, x0, y0), pt_box2(s->bx, s->by, x0, y0));
+    m = gadpp_minr(m, pt_seg2(s, x0, y0));
+    m = gadpp_minr(m, pt_seg2(s, x0 + GADPP_REAL(1.0), y0));
+    m = gadpp_minr(m, pt_seg2(s, x0, y0 + GADPP_REAL(1.0)));
+    m = gadpp_minr(m, pt_seg2(s, x0 + GADPP_REAL(1.0), y0 + GADPP_REAL(1.0)));
+    return m;
+}
+
+/* Distance (grid units, >= 0) from a grid point to the outside of the grid:
+ * the grid is convex, so along a segment the least is at an end. */
+static gadpp_real edge_gap(const gadpp_field *f, gadpp_real u, gadpp_real v)
+{
+    gadpp_real m = gadpp_minr(gadpp_minr(u, v),
+                              gadpp_minr((gadpp_real)f->width - u, (gadpp_real)f->height - v));
+    return m > GADPP_REAL(0.0) ? m : GADPP_REAL(0.0);
+}
+
+/*
+ * Least distance (grid units) from segment s to the blocked squares within
+ * `lim` of it, or lim when none is nearer; stops early once the least is
+ * below `stop` (a caller testing against a threshold needs no more). The
+ * band of cells within lim of the segment is walked along its major axis:
+ * for each column (row) the segment's extent over that column widened by
+ * lim, so the work is the band's area, not the bounding box's.
+ */
+static gadpp_real seg_clear_grid(const gadpp_field *f, const seg *s, uint8_t mask, gadpp_real lim,
+                                 gadpp_real stop)
+{
+    gadpp_real best = gadpp_minr(lim, gadpp_minr(edge_gap(f, s->ax, s->ay), edge_gap(f, s->bx, s->by)));
+    gadpp_real best2, stop2 = stop * stop;
+    int steep = gadpp_fabs(s->by - s->ay) > gadpp_fabs(s->bx - s->ax);
+    gadpp_real a0 = steep ? s->ay : s->ax, a1 = steep ? s->by : s->bx;
+    gadpp_real b0 = steep ? s->ax : s->ay, b1 = steep ? s->bx : s->by;
+    int nmaj = steep ? f->height : f->width, nmin = steep ? f->width : f->height;
+    int i, i0, i1;
+    if (best < stop)
+        return best;
+    best2 = best * best;
+    if (a0 > a1) {
+        gadpp_real t = a0;
+        a0 = a1;
+        a1 = t;
+        t = b0;
+        b0 = b1;
+        b1 = t;
+    }
+    i0 = imax(0, ifloor(a0 - lim));
+    i1 = imin(nmaj - 1, ifloor(a1 + lim));
+    for (i = i0; i <= i1; i++) {
+        /* The segment's minor extent over major range [i - lim, i + 1 + lim]. */
+        gadpp_real lo_a = gadpp_maxr(a0, (gadpp_real)i - lim);
+        gadpp_real hi_a = gadpp_minr(a1, (gadpp_real)i + GADPP_REAL(1.0) + lim);
+        gadpp_real m0, m1, da = a1 - a0;
+        int j, j0, j1;
+        if (lo_a > hi_a) {
+            /* Beyond the ends: the nearest end point bounds the column. */
+            lo_a = hi_a = (gadpp_real)i < a0 ? a0 : a1;
+        }
+        if (da > GADPP_REAL(0.0)) {
+            m0 = b0 + (b1 - b0) * ((lo_a - a0) / da);
+            m1 = b0 + (b1 - b0) * ((hi_a - a0) / da);
+        } else {
+            m0 = b0;
+            m1 = b1;
+        }
+        if (m0 > m1) {
+            gadpp_real t = m0;
+            m0 = m1;
+            m1 = t;
+        }
+        j0 = imax(0, ifloor(m0 - lim - s->eps));
+        j1 = imin(nmin - 1, ifloor(m1 + lim + s->eps));
+        for (j = j0; j <= j1; j++) {
+            int ix = steep ? j : i, iy = steep ? i : j;
+            gadpp_real d2;
+            if (!(f->cells[(size_t)iy * (size_t)f->width + (size_t)ix] & mask))
+                continue;
+            d2 = seg_box2(s, ix, iy);
+            if (d2 < best2) {
+                best2 = d2;
+                if (best2 < stop2)
+                    return gadpp_sqrt(best2);
+            }
+        }
+    }
+    return gadpp_minr(gadpp_sqrt(best2), best);
+}
+
+gadpp_real gadpp_field_clearance_slack(const gadpp_field *f, gadpp_vec2 a, gadpp_vec2 b)
+{
+    seg s = to_grid(f, a, b);
+    return s.eps * f->resolution;
+}
+
+gadpp_real gadpp_field_segment_clearance(const gadpp_field *f, gadpp_vec2 a, gadpp_vec2 b,
+                                         uint8_t mask, gadpp_real limit)
+{
+    seg s;
+    gadpp_real lim;
+    if (!gadpp_vec2_finite(a) || !gadpp_vec2_finite(b) || !gadpp_isfinite(limit)
+        || limit < GADPP_REAL(0.0))
+        return (gadpp_real)GADPP_ERR_INVAL;
+    s = to_grid(f, a, b);
+    /* Beyond the grid's diagonal the outside is always nearer. */
+    lim = gadpp_minr(limit / f->resolution, (gadpp_real)(f->width + f->height));
+    return seg_clear_grid(f, &s, mask, lim, GADPP_REAL(0.0)) * f->resolution;
+}
+
+gadpp_real gadpp_field_point_clearance(const gadpp_field *f, gadpp_vec2 p, uint8_t mask,
+                                       gadpp_real limit)
+{
+    return gadpp_field_segment_clearance(f, p, p, mask, limit);
+}
+
+int gadpp_field_segment_clear(const gadpp_field *f, gadpp_vec2 a, gadpp_vec2 b, uint8_t mask,
+                              gadpp_real radius)
+{
+    seg s;
+    gadpp_real need, lim;
+    if (!gadpp_vec2_finite(a) || !gadpp_vec2_finite(b) || !gadpp_isfinite(radius)
+        || radius < GADPP_REAL(0.0))
+        return 0;
+    s = to_grid(f, a, b);
+    /* The rounding slack makes the answer one-sided: "clear" means clear. */
+    need = radius / f->resolution + s.eps;
+    lim = gadpp_minr(need, (gadpp_real)(f->width + f->height));
+    if (need > lim)
+        return 0;
+    return seg_clear_grid(f, &s, mask, lim, need) >= need;
+}

@@ -1270,6 +1270,148 @@ static void test_piece_errors(void **state)
     assert_int_equal(gadpp_field_piece_free(&f, p, 1, GADPP_REAL(0.01), 1), GADPP_ERR_INVAL);
 }
 
+
+/* ---- exact clearance (issue 12) ---- */
+
+/* Brute force, in double: distance from (px, py) (grid units) to every
+ * blocked square and to the outside, by the closed-form point-to-box
+ * distance; the independent yardstick for the segment queries. */
+static double brute_point(const gadpp_field *f, uint8_t mask, double px, double py)
+{
+    double best = fmin(fmin(px, py), fmin(f->width - px, f->height - py));
+    int x, y;
+    if (best <= 0)
+        return 0;
+    for (y = 0; y < f->height; y++)
+        for (x = 0; x < f->width; x++) {
+            double dx = 0, dy = 0;
+            if (!(f->cells[y * f->width + x] & mask))
+                continue;
+            if (px < x) dx = x - px; else if (px > x + 1) dx = px - (x + 1);
+            if (py < y) dy = y - py; else if (py > y + 1) dy = py - (y + 1);
+            best = fmin(best, sqrt(dx * dx + dy * dy));
+        }
+    return best;
+}
+
+/* The segment's clearance sampled at k + 1 points: at least the truth, and
+ * at most half the sample spacing above it (distance is 1-Lipschitz). */
+static double brute_segment(const gadpp_field *f, uint8_t mask, double ax, double ay, double bx,
+                            double by, int k)
+{
+    double best = INFINITY;
+    int i;
+    for (i = 0; i <= k; i++) {
+        double t = (double)i / k;
+        best = fmin(best, brute_point(f, mask, ax + t * (bx - ax), ay + t * (by - ay)));
+    }
+    return best;
+}
+
+/* Random fields, random segments of every length and direction (points
+ * too), some ending on grid lines: the exact clearance agrees with brute
+ * force to within the sampling bound, and the threshold test agrees with
+ * it except inside the rounding slack. */
+static void test_exact_clearance_brute(void **state)
+{
+    gadpp_field f;
+    gadpp_rng r;
+    int t, i, w = 23, h = 17, near = 0, far = 0;
+    double res = 0.25;
+    (void)state;
+    assert_int_equal(gadpp_field_init(&f, cells, MAXC, w, h, (gadpp_real)res, V(1.0, -2.0)), 0);
+    gadpp_rng_seed(&r, 12);
+    for (t = 0; t < 400; t++) {
+        double ax, ay, bx, by, len, got, want, lim, rad;
+        gadpp_vec2 a, b;
+        int k;
+        if (t % 40 == 0) {
+            gadpp_field_clear(&f, 0xff);
+            for (i = 0; i < w * h; i++)
+                if (gadpp_rng_next(&r) % 100u < 8u)
+                    f.cells[i] = GADPP_CELL_STATIC;
+        }
+        ax = 0.5 + (w - 1.0) * gadpp_rng_uniform(&r);
+        ay = 0.5 + (h - 1.0) * gadpp_rng_uniform(&r);
+        len = t % 7 == 0 ? 0.0 : (t % 3 == 0 ? 8.0 : 1.5) * gadpp_rng_uniform(&r);
+        {
+            double ang = 2 * PI * gadpp_rng_uniform(&r);
+            bx = fmin(fmax(ax + len * cos(ang), 0.1), w - 0.1);
+            by = fmin(fmax(ay + len * sin(ang), 0.1), h - 0.1);
+        }
+        if (t % 5 == 0) {   /* an end on a grid line */
+            ax = floor(ax);
+            by = floor(by);
+        }
+        a = V(1.0 + ax * res, -2.0 + ay * res);
+        b = V(1.0 + bx * res, -2.0 + by * res);
+        /* The sampled yardstick in grid units of the float points. */
+        ax = ((double)a.x - 1.0) / res;
+        ay = ((double)a.y + 2.0) / res;
+        bx = ((double)b.x - 1.0) / res;
+        by = ((double)b.y + 2.0) / res;
+        len = hypot(bx - ax, by - ay);
+        k = 1 + (int)(len * 400);
+        want = brute_segment(&f, GADPP_CELL_OBSTACLE, ax, ay, bx, by, k) * res;
+        lim = 3.0 * res;
+        got = (double)gadpp_field_segment_clearance(&f, a, b, GADPP_CELL_OBSTACLE, (gadpp_real)lim);
+        assert_true(got >= 0);
+        want = fmin(want, lim);
+        assert_true(got <= want + 1e-5);
+        assert_true(got >= want - 0.5 * res * len / k - 1e-5 - 1e-3 * res);
+        /* Threshold test: one-sided, and exact outside the slack. */
+        rad = (0.2 + 0.6 * gadpp_rng_uniform(&r)) * res;
+        if (gadpp_field_segment_clear(&f, a, b, GADPP_CELL_OBSTACLE, (gadpp_real)rad))
+            assert_true(got >= rad);
+        else
+            assert_true(got < rad + 2e-3 * res);
+        near += got < res;
+        far += got >= res;
+        if (len == 0)
+            assert_true(fabs((double)gadpp_field_point_clearance(&f, a, GADPP_CELL_OBSTACLE, (gadpp_real)lim)
+                             - got) <= 1e-6);
+    }
+    assert_true(near > 50 && far > 50);
+}
+
+/* Known values: a point 0.5 cells from a wall (a MovingAI start next to
+ * the border), a corner seen diagonally, a segment through a one-cell
+ * gap; and the cases the cell-touch test could not tell apart. */
+static void test_exact_clearance_known(void **state)
+{
+    gadpp_field f;
+    (void)state;
+    assert_int_equal(gadpp_field_init(&f, cells, MAXC, 10, 10, 1.0f, V(0, 0)), 0);
+    assert_int_equal(gadpp_field_set(&f, 4, 4, GADPP_CELL_STATIC), 0);
+    /* Next to the grid edge: 0.5 exactly. */
+    assert_true(fabs((double)gadpp_field_point_clearance(&f, V(0.5, 7.5), GADPP_CELL_OBSTACLE, 9) - 0.5) < 1e-6);
+    /* Diagonal to the corner (4, 4) from (3.5, 3.5): sqrt(0.5). */
+    assert_true(fabs((double)gadpp_field_point_clearance(&f, V(3.5, 3.5), GADPP_CELL_OBSTACLE, 9)
+                     - sqrt(0.5)) < 1e-6);
+    /* A radius of 0.25 fits beside the wall (the old inflation refused any
+     * cell next to a blocked one), 0.5 just does, 0.51 does not. */
+    assert_int_equal(gadpp_field_segment_clear(&f, V(0.5, 7.5), V(0.5, 7.5), GADPP_CELL_OBSTACLE, 0.25f), 1);
+    assert_int_equal(gadpp_field_segment_clear(&f, V(0.5, 7.5), V(0.5, 7.5), GADPP_CELL_OBSTACLE, 0.499f), 1);
+    assert_int_equal(gadpp_field_segment_clear(&f, V(0.5, 7.5), V(0.5, 7.5), GADPP_CELL_OBSTACLE, 0.51f), 0);
+    /* A segment passing the block at 0.3 above its top edge. */
+    assert_true(fabs((double)gadpp_field_segment_clearance(&f, V(2, 5.3f), V(7, 5.3f),
+                                                            GADPP_CELL_OBSTACLE, 9) - 0.3) < 1e-5);
+    /* Through the block, touching its corner, and at radius 0. */
+    assert_true(gadpp_field_segment_clearance(&f, V(2, 2), V(7, 7), GADPP_CELL_OBSTACLE, 9) == 0);
+    assert_int_equal(gadpp_field_segment_clear(&f, V(3, 5), V(5, 3), GADPP_CELL_OBSTACLE, 0), 0);
+    assert_int_equal(gadpp_field_segment_clear(&f, V(3, 4.99f), V(5, 2.99f), GADPP_CELL_OBSTACLE, 0), 1);
+    /* A gap of one cell between two blocks: a disc of radius 0.49 passes
+     * straight through it, 0.51 does not. */
+    assert_int_equal(gadpp_field_set(&f, 4, 6, GADPP_CELL_STATIC), 0);
+    assert_int_equal(gadpp_field_segment_clear(&f, V(4.5, 1), V(4.5, 5.5), GADPP_CELL_OBSTACLE, 0.49f), 0);
+    assert_int_equal(gadpp_field_segment_clear(&f, V(1, 5.5), V(8, 5.5), GADPP_CELL_OBSTACLE, 0.49f), 1);
+    assert_int_equal(gadpp_field_segment_clear(&f, V(1, 5.5), V(8, 5.5), GADPP_CELL_OBSTACLE, 0.51f), 0);
+    /* Errors: a negative limit or a NaN point. */
+    assert_true(gadpp_field_segment_clearance(&f, V(1, 1), V(2, 2), GADPP_CELL_OBSTACLE, -1) < 0);
+    assert_true(gadpp_field_point_clearance(&f, V(NAN, 1), GADPP_CELL_OBSTACLE, 1) < 0);
+    assert_int_equal(gadpp_field_segment_clear(&f, V(1, 1), V(2, 2), GADPP_CELL_OBSTACLE, -1), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1304,6 +1446,8 @@ int main(void)
         cmocka_unit_test(test_piece_first_point),
         cmocka_unit_test(test_piece_errors),
         cmocka_unit_test(test_segment_throughput),
+        cmocka_unit_test(test_exact_clearance_brute),
+        cmocka_unit_test(test_exact_clearance_known),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }

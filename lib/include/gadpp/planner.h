@@ -38,6 +38,14 @@
 #endif
 #endif
 
+/// Clearance contract of a valid plan, for a robot of radius r (r = 0
+/// included): the curve keeps at least r + GADPP_PLAN_TOL_CELLS cells from
+/// every obstacle square and the grid's edge, by the exact Euclidean
+/// distance, so any flattening of it at a tolerance of at most this many
+/// cells (gadpp_curve_flatten) keeps r. Straight parts and positions are
+/// judged exactly; curved parts with 2 x this of margin (planner.c).
+#define GADPP_PLAN_TOL_CELLS GADPP_REAL(0.004)
+
 typedef enum gadpp_mode {
     GADPP_MODE_DEFAULT = 0,
     GADPP_MODE_PAPER = 1
