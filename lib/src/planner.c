@@ -114,6 +114,10 @@
 #define B_CENTRE 2u    /* centre nearer than r to an obstacle: no gene, no A* node */
 #define B_NEAR 4u      /* some point of the cell may be nearer than r + 2 tol */
 #define B_NEAR_COARSE 8u /* the same for r + 2 tol + the quick pass's tolerance */
+#define B_LL 16u       /* the cell's lower-left corner is nearer than r */
+#define B_BM 32u       /* the midpoint of its lower edge is nearer than r */
+#define B_LM 64u       /* the midpoint of its left edge is nearer than r */
+#define B_OFFCENTRE 128u /* centre nearer than r, a point on its boundary is not: a node there */
 #define CORNER_GAP GADPP_REAL(0.15)     /* route corners: gap to the blocked cell, in cells */
 #define SNAP_REACH 2                    /* route corners: search radius, cells */
 #define SNAP_TRIES 16                   /* route corners: sight tests per waypoint */
@@ -397,6 +401,34 @@ static int cell_blocked(const plan_ctx *c, int32_t cell)
 static gadpp_vec2 cell_centre(const plan_ctx *c, int32_t cell)
 {
     return gadpp_field_cell_center(&c->grid, (int)(cell % c->width), (int)(cell / c->width));
+}
+
+/* 1 when half-lattice point (hx, hy) (half cells from the origin; both
+ * never odd: those are centres) keeps the radius, by the copy's bits. */
+static int half_point_clear(const plan_ctx *c, int hx, int hy)
+{
+    int x = hx >> 1, y = hy >> 1;
+    uint8_t bit = (hx & 1) ? B_BM : (hy & 1) ? B_LM : B_LL;
+    if (x < 0 || y < 0 || x >= c->width || y >= c->height)
+        return 0;
+    return !(c->grid.cells[(int32_t)y * c->width + x] & bit);
+}
+
+/* The point a cell stands for as a gene and as a node of the guide: its
+ * centre, or for a cell whose centre is nearer than r to an obstacle but
+ * that is still a node (B_OFFCENTRE, see mark_clearance), the first of its
+ * edge midpoints and then corners that keeps r. */
+static gadpp_vec2 cell_rep(const plan_ctx *c, int32_t cell)
+{
+    static const signed char off[8][2] = { { 1, 0 }, { 1, 2 }, { 0, 1 }, { 2, 1 },
+                                           { 0, 0 }, { 2, 0 }, { 0, 2 }, { 2, 2 } };
+    int x = (int)(cell % c->width), y = (int)(cell / c->width), k;
+    if (c->grid.cells[cell] & B_OFFCENTRE)
+        for (k = 0; k < 8; k++)
+            if (half_point_clear(c, 2 * x + off[k][0], 2 * y + off[k][1]))
+                return gadpp_v2(c->grid.origin.x + (gadpp_real)(2 * x + off[k][0]) * GADPP_REAL(0.5) * c->res,
+                                c->grid.origin.y + (gadpp_real)(2 * y + off[k][1]) * GADPP_REAL(0.5) * c->res);
+    return cell_centre(c, cell);
 }
 
 /* Row-major cell of a point, or -1 outside the grid. */
@@ -849,11 +881,11 @@ static int build_route(plan_ctx *c, void *scratch, size_t scratch_len)
     prev = gc;
     cur = gadpp_astar_parent(&a, gc);
     while (cur >= 0) {
-        gadpp_vec2 p = cur == sc ? c->start : cell_centre(c, cur);
+        gadpp_vec2 p = cur == sc ? c->start : cell_rep(c, cur);
         if (!seg_ok(c, anchor, p)) {
             if (c->n_route + 1 >= c->route_cap)
                 return GADPP_ERR_NOPATH; /* more turns than a chromosome can hold */
-            anchor = cell_centre(c, prev);
+            anchor = cell_rep(c, prev);
             c->route[c->n_route++] = anchor;
         }
         prev = cur;
@@ -908,10 +940,10 @@ static gadpp_real cell_point(plan_ctx *c, int32_t cell, gadpp_vec2 *p)
     if (e->tag != cell && e->tag != -2 - cell) {
         int32_t at = route_waypoint_in(c, cell);
         e->tag = at >= 0 ? -2 - cell : cell;
-        e->key = at >= 0 ? c->route_s[at] : route_project(c, cell_centre(c, cell));
+        e->key = at >= 0 ? c->route_s[at] : route_project(c, cell_rep(c, cell));
     }
     if (e->tag == cell) {
-        *p = cell_centre(c, cell);
+        *p = cell_rep(c, cell);
         return e->key;
     }
     /* A waypoint's key is its route_s, which increases along the route:
@@ -962,7 +994,7 @@ static int decode(plan_ctx *c, const gadpp_chrom *q)
     off = m;
     for (i = 0; i < q->n; i++) {
         int32_t cell = q->genes[i];
-        gadpp_vec2 p = cell_centre(c, cell);
+        gadpp_vec2 p = cell_rep(c, cell);
         gadpp_real k = c->cfg.mode == GADPP_MODE_PAPER ? GADPP_REAL(0.0) : cell_point(c, cell, &p);
         /* Insertion sort: stable (equal keys stay in cell order), so the
          * order depends on the genes only. */
@@ -1176,13 +1208,13 @@ static int add_spaced(plan_ctx *c, gadpp_chrom *q, gadpp_vec2 p)
     int i;
     if (cell < 0 || cell_blocked(c, cell) || gadpp_chrom_has(q, cell) || q->n >= q->cap)
         return 0;
-    cp = cell_centre(c, cell);
+    cp = cell_rep(c, cell);
     if (c->cfg.mode == GADPP_MODE_PAPER
         && (gadpp_v2_dot(gadpp_v2_sub(cp, c->start), gadpp_v2_sub(cp, c->start)) < c->spacing2
             || gadpp_v2_dot(gadpp_v2_sub(cp, c->goal), gadpp_v2_sub(cp, c->goal)) < c->spacing2))
         return 0;
     for (i = 0; i < q->n; i++) {
-        gadpp_vec2 d = gadpp_v2_sub(cp, cell_centre(c, q->genes[i]));
+        gadpp_vec2 d = gadpp_v2_sub(cp, cell_rep(c, q->genes[i]));
         if (gadpp_v2_dot(d, d) < c->spacing2)
             return 0;
     }
@@ -1301,7 +1333,7 @@ static void seed_paper(plan_ctx *c, const gadpp_plan_result *prev)
             mid = gadpp_v2_lerp(c->start, c->goal, GADPP_REAL(0.5));
         } else {
             int32_t cell = random_free_cell(c);
-            mid = cell >= 0 ? cell_centre(c, cell) : gadpp_v2_lerp(c->start, c->goal, GADPP_REAL(0.5));
+            mid = cell >= 0 ? cell_rep(c, cell) : gadpp_v2_lerp(c->start, c->goal, GADPP_REAL(0.5));
         }
         add_quadratic(c, q, c->start, mid, c->goal, k, 1);
     }
@@ -1564,10 +1596,27 @@ static void run_ga(plan_ctx *c, int *generations)
  * one of those), within the largest threshold. The grid's outside is an
  * obstacle too: x + 1/2 cells from the centre of column x. Uses no scratch.
  */
+/* Distance from coordinate p to the unit interval [a, a + 1]. */
+static gadpp_real gap1(gadpp_real p, gadpp_real a)
+{
+    return p < a ? a - p : (p > a + GADPP_REAL(1.0) ? p - a - GADPP_REAL(1.0) : GADPP_REAL(0.0));
+}
+
+static int half_clear_at(const uint8_t *cells, int w, int h, int hx, int hy)
+{
+    int x = hx >> 1, y = hy >> 1;
+    uint8_t bit = (hx & 1) ? B_BM : (hy & 1) ? B_LM : B_LL;
+    if (x < 0 || y < 0 || x >= w || y >= h)
+        return 0;
+    return !(cells[y * w + x] & bit);
+}
+
 static void mark_clearance(uint8_t *cells, int w, int h, gadpp_real t_centre, gadpp_real t_near,
                            gadpp_real t_coarse)
 {
     int k = (int)t_coarse + 2, x, y, dx, dy;
+    /* Below half a cell every free centre keeps r: no boundary points needed. */
+    int half = t_centre > GADPP_REAL(0.5);
     gadpp_real c2 = t_centre * t_centre, n2 = t_near * t_near, q2 = t_coarse * t_coarse;
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++) {
@@ -1602,6 +1651,18 @@ static void mark_clearance(uint8_t *cells, int w, int h, gadpp_real t_centre, ga
                         *cell |= B_NEAR;
                     if (d2 < c2)
                         *cell |= B_CENTRE;
+                    if (half) {
+                        /* The cell's own boundary points, in half cells. */
+                        gadpp_real lx = gap1((gadpp_real)nx, (gadpp_real)x), ly = gap1((gadpp_real)ny, (gadpp_real)y);
+                        gadpp_real mx = gap1((gadpp_real)nx + GADPP_REAL(0.5), (gadpp_real)x);
+                        gadpp_real my = gap1((gadpp_real)ny + GADPP_REAL(0.5), (gadpp_real)y);
+                        if (lx * lx + ly * ly < c2)
+                            *cell |= B_LL;
+                        if (mx * mx + ly * ly < c2)
+                            *cell |= B_BM;
+                        if (lx * lx + my * my < c2)
+                            *cell |= B_LM;
+                    }
                 }
             }
         }
@@ -1617,6 +1678,39 @@ static void mark_clearance(uint8_t *cells, int w, int h, gadpp_real t_centre, ga
                 *cell |= B_NEAR;
             if (d < t_centre)
                 *cell |= B_CENTRE;
+        }
+    if (!half)
+        return;
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            gadpp_real ex = gadpp_minr((gadpp_real)x, (gadpp_real)(w - x));
+            gadpp_real ey = gadpp_minr((gadpp_real)y, (gadpp_real)(h - y));
+            gadpp_real mx = gadpp_minr((gadpp_real)x + GADPP_REAL(0.5), (gadpp_real)(w - x) - GADPP_REAL(0.5));
+            gadpp_real my = gadpp_minr((gadpp_real)y + GADPP_REAL(0.5), (gadpp_real)(h - y) - GADPP_REAL(0.5));
+            uint8_t *cell = &cells[y * w + x];
+            if (gadpp_minr(ex, ey) < t_centre)
+                *cell |= B_LL;
+            if (gadpp_minr(mx, ey) < t_centre)
+                *cell |= B_BM;
+            if (gadpp_minr(ex, my) < t_centre)
+                *cell |= B_LM;
+        }
+    /* A cell whose centre is too near but one of its edge midpoints or
+     * corners is not stays a node, standing for that point (cell_rep): a
+     * doorway whose free middle runs along a cell edge is open. */
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            static const signed char off[8][2] = { { 1, 0 }, { 1, 2 }, { 0, 1 }, { 2, 1 },
+                                                   { 0, 0 }, { 2, 0 }, { 0, 2 }, { 2, 2 } };
+            uint8_t *cell = &cells[y * w + x];
+            int j;
+            if ((*cell & (B_OBST | B_CENTRE)) != B_CENTRE)
+                continue;
+            for (j = 0; j < 8; j++)
+                if (half_clear_at(cells, w, h, 2 * x + off[j][0], 2 * y + off[j][1])) {
+                    *cell = (uint8_t)((*cell & ~B_CENTRE) | B_OFFCENTRE);
+                    break;
+                }
         }
 }
 
