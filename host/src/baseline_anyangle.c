@@ -82,6 +82,14 @@ static bl_item heap_pop(bl_heap *h)
 
 /* ---- common checks ---- */
 
+static gadpp_vec2 gadpp_v2_diff(gadpp_vec2 a, gadpp_vec2 b)
+{
+    gadpp_vec2 d;
+    d.x = a.x - b.x;
+    d.y = a.y - b.y;
+    return d;
+}
+
 static double dist(gadpp_vec2 a, gadpp_vec2 b)
 {
     double dx = (double)a.x - (double)b.x, dy = (double)a.y - (double)b.y;
@@ -342,6 +350,7 @@ typedef struct vis_ctx {
     int8_t *bx, *by;            /* direction from a corner to its blocked cell */
     double slack;               /* rounding of start and goal, cells */
     double radius;              /* disc radius (map units); 0: the point search */
+    double tangent_sin;         /* disc: sin of half a polygon step, plus slack */
     double reach_off;           /* how far a node lies from its corner, map units */
     int bw, bh;                 /* buckets */
     int *bstart;                /* CSR: corners of bucket b are bnode[bstart[b]..bstart[b+1]) */
@@ -520,6 +529,23 @@ static int wraps(const vis_ctx *v, int p, int u, int w)
     return out_side > -e_out && turn >= -e_turn;
 }
 
+/* The disc's search: a taut path bends at a polygon vertex p of corner v
+ * only along a supporting line of that convex polygon, whose direction d
+ * makes an angle within half the polygon's exterior angle of the tangent,
+ * i.e. |d . (p - v)| <= sin(step / 2) |d| |p - v| (a little slack for
+ * rounding). Start and goal bend freely. */
+static int disc_tangent(const gadpp_field *f, const vis_ctx *v, int node, gadpp_vec2 d)
+{
+    double nx, ny, dot, lim;
+    if (node < 2 || v->radius <= 0)
+        return 1;
+    nx = (double)v->at[node].x - ((double)f->origin.x + v->lx[node] * f->resolution);
+    ny = (double)v->at[node].y - ((double)f->origin.y + v->ly[node] * f->resolution);
+    dot = (double)d.x * nx + (double)d.y * ny;
+    lim = v->tangent_sin * hypot((double)d.x, (double)d.y) * hypot(nx, ny);
+    return fabs(dot) <= lim;
+}
+
 /* Distance from p to the interval [lo, hi]. */
 static double gap(double p, double lo, double hi)
 {
@@ -591,7 +617,7 @@ static int vis_search(const gadpp_field *f, uint8_t mask, const vis_ctx *v, doub
         pu = v->at[u];
         /* The goal first: it needs no tangency at its end. */
         if (tangent_at(v, u, v->lx[1] - v->lx[u], v->ly[1] - v->ly[u]) &&
-            wraps(v, parent[u], u, 1)) {
+            wraps(v, parent[u], u, 1) && disc_tangent(f, v, u, gadpp_v2_diff(goal, pu))) {
             double gn = g[u] + dist(pu, goal);
             if (gn < g[1]) {
                 out->los_checks++;
@@ -634,7 +660,9 @@ static int vis_search(const gadpp_field *f, uint8_t mask, const vis_ctx *v, doub
                     dx = v->lx[wn] - v->lx[u];
                     dy = v->ly[wn] - v->ly[u];
                     if (!tangent_at(v, u, dx, dy) || !tangent_at(v, wn, dx, dy) ||
-                        !wraps(v, parent[u], u, wn))
+                        !wraps(v, parent[u], u, wn) ||
+                        !disc_tangent(f, v, u, gadpp_v2_diff(pw, pu)) ||
+                        !disc_tangent(f, v, wn, gadpp_v2_diff(pw, pu)))
                         continue;
                     out->los_checks++;
                     if (!vis_los(v, f, mask, pu, pw))
@@ -726,10 +754,12 @@ int gadpp_baseline_visibility(const gadpp_field *f, uint8_t mask, gadpp_vec2 sta
  * away from that cell. A shortest path is straight segments tangent to
  * those arcs and pieces of the arcs. Each arc is replaced by its
  * circumscribed polygon (DISC_ARC_STEPS sides, vertices r / cos(d/2) from
- * v, plus the two tangent points at the arc's ends), pushed out by
- * DISC_PAD so that a segment tangent to the arc passes the exact test. The
- * visibility graph of those vertices, searched like the point robot's
- * (without the corner tests, which assume a point), gives a path that is
+ * v; its end sides lie on the offset edges, so the arc's end points are
+ * no bends and need no nodes), pushed out by DISC_PAD so that a segment
+ * tangent to the arc passes the exact test. The visibility graph of those
+ * vertices, searched like the point robot's (the point's corner tests
+ * replaced by disc_tangent: a bend only along a supporting line of the
+ * polygon), gives a path that is
  * free by the exact clearance and at most slightly longer than the
  * optimum: the polygon's sides exceed the arc by tan(d/2)/(d/2) - 1 (0.5%
  * for 8 sides on a quarter circle) on the arcs, and each vertex the path
@@ -779,7 +809,7 @@ static int disc_build(const gadpp_field *f, uint8_t mask, double radius, gadpp_v
 {
     int w = f->width, h = f->height, x, y, cap = 64, b, k, rc;
     double res = f->resolution, d = BL_HALF_PI / DISC_ARC_STEPS;
-    double rpoly = radius / cos(d / 2) + DISC_PAD * res, rend = radius + DISC_PAD * res;
+    double rpoly = radius / cos(d / 2) + DISC_PAD * res;
     memset(v, 0, sizeof *v);
     v->at = malloc((size_t)cap * sizeof *v->at);
     v->exact = malloc((size_t)cap * sizeof *v->exact);
@@ -790,6 +820,7 @@ static int disc_build(const gadpp_field *f, uint8_t mask, double radius, gadpp_v
     if (!v->at || !v->exact || !v->lx || !v->ly || !v->bx || !v->by)
         return GADPP_ERR_NOSPC;
     v->radius = radius;
+    v->tangent_sin = sin(d / 2) + 1e-3;
     v->reach_off = rpoly + res;
     v->lx[0] = ((double)start.x - f->origin.x) / res;
     v->ly[0] = ((double)start.y - f->origin.y) / res;
@@ -819,19 +850,9 @@ static int disc_build(const gadpp_field *f, uint8_t mask, double radius, gadpp_v
             sy = (which & 2) ? -1 : 1;
             cx = (double)f->origin.x + x * res;
             cy = (double)f->origin.y + y * res;
-            for (k = 0; k <= DISC_ARC_STEPS + 1; k++) {
-                double ang, rr;
+            for (k = 1; k <= DISC_ARC_STEPS; k++) {
+                double ang = (k - 0.5) * d, rr = rpoly;
                 gadpp_vec2 p;
-                if (k == 0) {
-                    ang = 0;
-                    rr = rend;
-                } else if (k == DISC_ARC_STEPS + 1) {
-                    ang = BL_HALF_PI;
-                    rr = rend;
-                } else {
-                    ang = (k - 0.5) * d;
-                    rr = rpoly;
-                }
                 /* Angle from the direction (sx, 0) towards (0, sy). */
                 p.x = (gadpp_real)(cx + sx * rr * cos(ang));
                 p.y = (gadpp_real)(cy + sy * rr * sin(ang));

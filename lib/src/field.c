@@ -778,13 +778,16 @@ static gadpp_real edge_gap(const gadpp_field *f, gadpp_real u, gadpp_real v)
 /*
  * Least distance (grid units) from segment s to the blocked squares within
  * `lim` of it, or lim when none is nearer; stops early once the least is
- * below `stop` (a caller testing against a threshold needs no more). The
+ * below `stop` (a caller testing against a threshold needs no more) and
+ * then sets *below. The verdict is decided on the squared distances (and
+ * on the edge gap itself), never on a square root that might round up to
+ * the threshold. The
  * band of cells within lim of the segment is walked along its major axis:
  * for each column (row) the segment's extent over that column widened by
  * lim, so the work is the band's area, not the bounding box's.
  */
 static gadpp_real seg_clear_grid(const gadpp_field *f, const seg *s, uint8_t mask, gadpp_real lim,
-                                 gadpp_real stop)
+                                 gadpp_real stop, int *below)
 {
     gadpp_real best = gadpp_minr(lim, gadpp_minr(edge_gap(f, s->ax, s->ay), edge_gap(f, s->bx, s->by)));
     gadpp_real best2, stop2 = stop * stop;
@@ -793,8 +796,11 @@ static gadpp_real seg_clear_grid(const gadpp_field *f, const seg *s, uint8_t mas
     gadpp_real b0 = steep ? s->ax : s->ay, b1 = steep ? s->bx : s->by;
     int nmaj = steep ? f->height : f->width, nmin = steep ? f->width : f->height;
     int i, i0, i1;
-    if (best < stop)
+    *below = 0;
+    if (best < stop) {
+        *below = 1;
         return best;
+    }
     best2 = best * best;
     if (a0 > a1) {
         gadpp_real t = a0;
@@ -838,8 +844,10 @@ static gadpp_real seg_clear_grid(const gadpp_field *f, const seg *s, uint8_t mas
             d2 = seg_box2(s, ix, iy);
             if (d2 < best2) {
                 best2 = d2;
-                if (best2 < stop2)
+                if (best2 < stop2) {
+                    *below = 1;
                     return gadpp_sqrt(best2);
+                }
             }
         }
     }
@@ -863,7 +871,10 @@ gadpp_real gadpp_field_segment_clearance(const gadpp_field *f, gadpp_vec2 a, gad
     s = to_grid(f, a, b);
     /* Beyond the grid's diagonal the outside is always nearer. */
     lim = gadpp_minr(limit / f->resolution, (gadpp_real)(f->width + f->height));
-    return seg_clear_grid(f, &s, mask, lim, GADPP_REAL(0.0)) * f->resolution;
+    {
+        int below;
+        return seg_clear_grid(f, &s, mask, lim, GADPP_REAL(0.0), &below) * f->resolution;
+    }
 }
 
 gadpp_real gadpp_field_point_clearance(const gadpp_field *f, gadpp_vec2 p, uint8_t mask,
@@ -877,6 +888,7 @@ int gadpp_field_segment_clear(const gadpp_field *f, gadpp_vec2 a, gadpp_vec2 b, 
 {
     seg s;
     gadpp_real need, lim;
+    int below;
     if (!gadpp_vec2_finite(a) || !gadpp_vec2_finite(b) || !gadpp_isfinite(radius)
         || radius < GADPP_REAL(0.0))
         return 0;
@@ -886,5 +898,6 @@ int gadpp_field_segment_clear(const gadpp_field *f, gadpp_vec2 a, gadpp_vec2 b, 
     lim = gadpp_minr(need, (gadpp_real)(f->width + f->height));
     if (need > lim)
         return 0;
-    return seg_clear_grid(f, &s, mask, lim, need) >= need;
+    (void)seg_clear_grid(f, &s, mask, lim, need, &below);
+    return !below;
 }
