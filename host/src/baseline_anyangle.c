@@ -924,9 +924,9 @@ int gadpp_baseline_disc(const gadpp_field *f, uint8_t mask, double radius, gadpp
  * the free space; an edge joins 8-neighbours. The widest way (the path
  * whose least clearance is largest, Dijkstra with max-min keys) says how
  * big a disc can get from start to goal. Node clearances are exact, capped
- * at radius + 2h; an edge whose ends both keep radius + h (its length is
- * at most h sqrt 2, so every point keeps radius) gets that lower bound,
- * any other its exact clearance. So the search's answer is >= radius
+ * at radius + 2h; an edge gets the lower bound min(ends) - length / 2 when
+ * that keeps the radius (every point lies within half the length of an
+ * end), any other its exact clearance. So the search's answer is >= radius
  * exactly when a lattice path keeps radius: a witness. And every free way
  * of clearance c has a lattice path within h sqrt 2 / 2 + h/2 of it, so c
  * <= widest + 1.21 h: below that the query is impossible. Between, the
@@ -1038,9 +1038,10 @@ int gadpp_baseline_disc_feasible(const gadpp_field *f, uint8_t mask, double radi
                     clr[wi] = (float)lat_clear(f, mask, pw, cap);
                 cu = (size_t)u == n ? out->start_clearance
                                     : (double)clr[(size_t)uy * lw + ux];
-                if (fmin(cu, (double)clr[wi]) >= radius + h * (reach == 1 ? 1 : 3))
-                    e = fmin(cu, (double)clr[wi]) - h * (reach == 1 ? 1 : 3);
-                else
+                /* Every point of the edge lies within half its length of
+                 * an end (clearance is 1-Lipschitz). */
+                e = fmin(cu, (double)clr[wi]) - 0.5 * dist(pu, pw);
+                if (!(e >= radius + 2e-3 * f->resolution))
                     e = (double)gadpp_field_segment_clearance(f, pu, pw, mask, (gadpp_real)cap);
                 c = fmin(vu, e);
                 if (c > val[wi]) {
