@@ -1014,7 +1014,7 @@ int gadpp_baseline_disc_feasible(const gadpp_field *f, uint8_t mask, double radi
         if (fabs((double)goal.x - pu.x) <= 2 * h && fabs((double)goal.y - pu.y) <= 2 * h && !done[n + 1]) {
             double e = (double)gadpp_field_segment_clearance(f, pu, goal, mask, (gadpp_real)cap);
             double c = fmin(vu, e);
-            if (c > val[n + 1]) {
+            if (c > val[n + 1] && c > 0) {
                 val[n + 1] = c;
                 rc = heap_push(&heap, -c, (int32_t)(n + 1));
             }
@@ -1044,18 +1044,22 @@ int gadpp_baseline_disc_feasible(const gadpp_field *f, uint8_t mask, double radi
                 if (!(e >= radius + 2e-3 * f->resolution))
                     e = (double)gadpp_field_segment_clearance(f, pu, pw, mask, (gadpp_real)cap);
                 c = fmin(vu, e);
-                if (c > val[wi]) {
+                /* A way that touches an obstacle is no way, even for a point. */
+                if (c > val[wi] && c > 0) {
                     val[wi] = c;
                     rc = heap_push(&heap, -c, (int32_t)wi);
                 }
             }
     }
     if (rc == 0) {
-        if (!done[n + 1])
-            out->widest = 0;   /* not connected at all */
         /* "Keeps the radius" as the planner's exact test means it: with
          * the rounding slack on top (a way exactly r wide is a tie). */
-        if (out->widest >= radius + 1e-3 * f->resolution)
+        if (!done[n + 1]) {
+            /* Not connected at all: no disc, not even a point, gets there. */
+            out->widest = 0;
+            out->verdict = GADPP_DISC_IMPOSSIBLE;
+            out->why = GADPP_DISC_NO_GAP;
+        } else if (out->widest >= radius + 1e-3 * f->resolution)
             out->verdict = GADPP_DISC_FEASIBLE;
         else if (out->widest + 1.21 * h < radius) {
             out->verdict = GADPP_DISC_IMPOSSIBLE;
