@@ -9,10 +9,12 @@
  * three sub-processes, in this order: 'Obstacles' (every control point on a
  * free cell), 'Distance threshold' (every pair of control points, start and
  * goal included, at least r apart) and 'Valid path' (the curve, flattened
- * within a tolerance of 5% of a cell (2% with radius 0, where no
- * inflation covers the tolerance; with a radius, as much as the cell
- * inflation leaves room for, see flatten_tol), touches no blocked cell of the field
- * inflated by the robot radius plus that tolerance). Fitness is f = 1/D, D
+ * within GADPP_PLAN_TOL_CELLS = 0.4% of a cell, keeps the robot radius plus
+ * two tolerances from every obstacle square by the exact Euclidean
+ * distance: see "Collision tests" below; no cell is inflated, so a disc
+ * fits wherever its exact clearance is at least its radius). The guide's
+ * nodes and genes are the cells with a point that keeps the radius (the
+ * centre, or an edge midpoint or corner: cell_rep). Fitness is f = 1/D, D
  * the arc length (equation 4-5). A generation begins with reproduction (the
  * best chromosome is copied unchanged), then pairs q_a != q_b are drawn by
  * the roulette wheel (equations 6-7), crossed at one point with probability
@@ -97,9 +99,10 @@
  *         piece and projection caches (default mode)   40 bytes per entry,
  *           piece_cache entries, or [0]: what the A* region leaves, 256..4096
  *   plus 64 bytes of alignment slack. For 100 x 100 cells, P = 32, default
- *   mode: 38216 bytes for radius 0, 48216 with a radius (test_planner.c
- *   prints them); on the Cortex-M4F the plan's stack adds about 3.7 KB
- *   (make bench-mcu measures it).
+ *   mode: 48216 bytes for every radius, 0 included (test_planner.c prints
+ *   it); on the Cortex-M4F the plan's stack adds about 3.7 KB (make
+ *   bench-mcu measures it: 51.6 KB in all, 63.7 KB with the field's cells
+ *   and the result struct).
  */
 #include <gadpp/planner.h>
 #include <gadpp/astar.h>
