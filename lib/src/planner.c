@@ -468,10 +468,14 @@ static int seg_ok_r(const plan_ctx *c, gadpp_vec2 a, gadpp_vec2 b, gadpp_real r,
     return gadpp_field_segment_clear(&c->grid, a, b, B_OBST, r);
 }
 
-/* A straight segment (a == b: a position) that the disc may travel. */
+/* A straight segment that the disc may travel: it keeps r + 2 tol like a
+ * chord, since the route's segments become the path's straight pieces (a
+ * route passing a corner at exactly r would leave the GA no valid piece
+ * along it). a == b: a position, which keeps r exactly. */
 static int seg_ok(const plan_ctx *c, gadpp_vec2 a, gadpp_vec2 b)
 {
-    return seg_ok_r(c, a, b, c->cfg.robot_radius, B_NEAR);
+    gadpp_real r = (a.x == b.x && a.y == b.y) ? c->cfg.robot_radius : c->r_chord;
+    return seg_ok_r(c, a, b, r, B_NEAR);
 }
 
 typedef struct chord_check {
