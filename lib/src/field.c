@@ -14,6 +14,13 @@
  * or corner therefore always counts, whatever the rounding did; the price is
  * that a segment passing within eps (about 4e-4 cells on a 200-cell grid in
  * float) of a blocked square is also called blocked.
+ *
+ * Exact clearance (issue 12). How near a disc may come is decided by the
+ * exact Euclidean distance to the blocked squares, computed in closed form
+ * near each query (gadpp_field_segment_clearance and friends), not by an
+ * inflated grid or a sampled distance transform: the design note above
+ * "exact clearance of points and segments" below gives the reasons (no
+ * memory, exact everywhere, cost only where something is near).
  */
 #include <gadpp/field.h>
 #include <gadpp/error.h>

@@ -180,7 +180,7 @@ int gadpp_field_segment_clear(const gadpp_field *f, gadpp_vec2 a, gadpp_vec2 b, 
                               gadpp_real radius);
 
 /// The rounding slack (metres) of the clearance queries for a-b: a few
-/// float ulps of the grid coordinates' magnitude (about 3e-5 cells on a
+/// float ulps of the grid coordinates' magnitude (16 float ulps: about 1e-3 cells on a
 /// 512-cell grid in float), far below 1% of a cell.
 gadpp_real gadpp_field_clearance_slack(const gadpp_field *f, gadpp_vec2 a, gadpp_vec2 b);
 
