@@ -111,6 +111,7 @@
 
 #define TOL_FRAC GADPP_PLAN_TOL_CELLS  /* flattening tolerance of the exact piece test, in cells */
 #define COARSE_FRAC GADPP_REAL(0.25)    /* flattening tolerance of the quick pass, in cells */
+#define MID_FRAC GADPP_REAL(0.05)       /* the middle pass (piece_ok), in cells */
 #define HALF_DIAG GADPP_REAL(0.70710684) /* > 1/sqrt(2): a cell's points lie this near its centre */
 /* Bits of the planner's copy of the field (see mark_clearance). */
 #define B_OBST 1u      /* an obstacle cell (cfg->obstacle_mask) */
@@ -482,12 +483,14 @@ typedef struct chord_check {
     const plan_ctx *c;
     gadpp_vec2 prev;
     int have_prev;
+    gadpp_real need;      /* clearance every chord must keep */
+    uint8_t near;         /* cells whose every point keeps it are without this bit */
 } chord_check;
 
 static int chord_sink(void *ctx, gadpp_vec2 p)
 {
     chord_check *cc = (chord_check *)ctx;
-    if (cc->have_prev && !seg_ok_r(cc->c, cc->prev, p, cc->c->r_chord, B_NEAR))
+    if (cc->have_prev && !seg_ok_r(cc->c, cc->prev, p, cc->need, cc->near))
         return 1;
     cc->prev = p;
     cc->have_prev = 1;
@@ -505,9 +508,24 @@ static int piece_ok(const plan_ctx *c, const gadpp_vec2 *p, int n)
     rc = gadpp_field_piece_free(&c->grid, p, n, COARSE_FRAC * c->res, B_NEAR_COARSE | B_OBST);
     if (rc != 0)
         return rc;
+    /* The middle pass: chords at MID_FRAC keeping r + tol + MID_FRAC put
+     * the curve at r + tol as well (only an acceptance: a piece it cannot
+     * accept goes on to the fine pass, so nothing is refused here). Cells
+     * without B_NEAR_COARSE keep more than that at every point. */
     cc.c = c;
     cc.prev = p[0];
     cc.have_prev = 0;
+    cc.need = c->cfg.robot_radius + c->tol + MID_FRAC * c->res;
+    cc.near = B_NEAR_COARSE;
+    rc = gadpp_bezier_flatten(p, n, MID_FRAC * c->res, 1, chord_sink, &cc);
+    if (rc < 0)
+        return rc;
+    if (rc == 0)
+        return 1;
+    cc.prev = p[0];
+    cc.have_prev = 0;
+    cc.need = c->r_chord;
+    cc.near = B_NEAR;
     rc = gadpp_bezier_flatten(p, n, c->tol, 1, chord_sink, &cc);
     if (rc < 0)
         return rc;
