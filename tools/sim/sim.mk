@@ -31,8 +31,12 @@ tables-run: $(SIM_DEPS)
 
 test-system-paper50: $(SIM_DEPS)
 	@timeout 110 tests/sim/system_paper50.sh
+# The outer timeouts stay above the launcher's own limit for the robot (the
+# scenario's duration / speed-up + 20 s) plus setup and judging: paper-100
+# may take 240 s at speed-up 2, so 140 s wall, and a run that arrives late
+# but in time must be judged, not killed (it was, at 110 s).
 test-system-paper100: $(SIM_DEPS)
-	@timeout 110 tests/sim/system_paper100.sh
+	@timeout 180 tests/sim/system_paper100.sh
 test-system-three-hosts: $(SIM_DEPS)
 	@timeout 110 tests/sim/system_three_hosts.sh
 # paper-tables' counting on made-up runs (no processes, no network).
