@@ -117,14 +117,31 @@ static double profile_dist(const profile *p, double t)
  * filtered velocity keeps some uncertainty forever. */
 #define VEL_SIGMA_T 1.0
 
+/* A track's velocity as the rule uses it: none when the estimate cannot be
+ * told from standing still (under twice its own sigma). A parked mover or
+ * a wall-like shape keeps a filtered velocity of a few tenths of a m/s of
+ * noise forever; taken at its word, with the widening for turns on top,
+ * it kept a robot waiting beside a still block for 100 s. The velocity's
+ * sigma still widens the track (widen). */
+static void velocity(const robot_track *m, double *vx, double *vy)
+{
+    if (hypot(m->vx, m->vy) < 2 * m->vel_sigma) {
+        *vx = *vy = 0;
+    } else {
+        *vx = m->vx;
+        *vy = m->vy;
+    }
+}
+
 /* The clearance around a track, `t` seconds into the prediction, beyond
  * its extent: a mover may turn or reverse where the straight extrapolation
  * cannot see it (spread x its speed per second since it was last seen),
  * and its velocity is only known to vel_sigma. */
 static double widen(const robot_safety *s, const robot_track *m, double t)
 {
-    double since = m->age + t;
-    return s->cfg.spread * hypot(m->vx, m->vy) * since + m->vel_sigma * fmin(since, VEL_SIGMA_T);
+    double since = m->age + t, vx, vy;
+    velocity(m, &vx, &vy);
+    return s->cfg.spread * hypot(vx, vy) * since + m->vel_sigma * fmin(since, VEL_SIGMA_T);
 }
 
 /* Distance from (px, py) to the track's axis (a point for a disc, a
@@ -155,10 +172,11 @@ static double profile_gap(const robot_safety *s, const robot_safety_input *in, c
     int i, n = in->n_tracks < 256 ? in->n_tracks : 256;
     for (i = 0; i < n; i++) {
         const robot_track *m = &in->tracks[i];
-        double speed, clear, lb, t;
+        double speed, clear, lb, t, vx, vy;
         if (!s->visible[i])
             continue;
-        speed = hypot(m->vx, m->vy);
+        velocity(m, &vx, &vy);
+        speed = hypot(vx, vy);
         clear = s->cfg.radius + m->radius + mult * s->cfg.margin + s->cfg.sigma_k * m->pos_sigma;
         /* Too far for either to close the distance within the horizon: the
          * gap only matters where it is small, so a lower bound will do. */
@@ -170,7 +188,7 @@ static double profile_gap(const robot_safety *s, const robot_safety_input *in, c
         }
         for (t = 0; t <= horizon + 1e-9; t += PREDICT_STEP) {
             double d = profile_dist(pr, t);
-            double g = axis_dist(m, m->x + m->vx * t, m->y + m->vy * t, in->pose.x + c * d,
+            double g = axis_dist(m, m->x + vx * t, m->y + vy * t, in->pose.x + c * d,
                                  in->pose.y + sn * d) - clear - (nominal ? 0 : widen(s, m, t));
             if (g < best)
                 best = g;

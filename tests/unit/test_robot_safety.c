@@ -150,6 +150,26 @@ static void test_uncertainty_widens(void **state)
     assert_int_equal(h, ROBOT_HAZARD_MOVING);
 }
 
+/* A velocity the track cannot tell from standing still (under twice its
+ * sigma) is none: a parked block whose filter reads 0.45 m/s of noise does
+ * not keep the robot from passing 2 m beside it; the same track moving at
+ * 1.5 m/s towards the route does. */
+static void test_insignificant_velocity_is_none(void **state)
+{
+    robot_hazard h;
+    robot_track t = disc(5.0, 2.6, 0.3, -0.34, 0.3);
+    (void)state;
+    t.vel_sigma = 0.3;
+    rule(2.0);
+    cap(0, 0, 0, 2.0, &t, 1, &h);
+    assert_int_equal(h, ROBOT_HAZARD_NONE);
+    t.vx = 0;
+    t.vy = -1.5;
+    rule(2.0);
+    cap(0, 0, 0, 2.0, &t, 1, &h);
+    assert_true(h != ROBOT_HAZARD_NONE);
+}
+
 /* A capsule (a long face) beside the route is as far as its face, not as
  * near as a disc round it would be. */
 static void test_capsule_is_a_face(void **state)
@@ -248,6 +268,7 @@ int main(void)
         cmocka_unit_test(test_crossing_mover_holds_then_goes),
         cmocka_unit_test(test_out_of_sight),
         cmocka_unit_test(test_uncertainty_widens),
+        cmocka_unit_test(test_insignificant_velocity_is_none),
         cmocka_unit_test(test_capsule_is_a_face),
         cmocka_unit_test(test_no_escape_into_a_standing_face),
         cmocka_unit_test(test_head_on_manoeuvres),
