@@ -316,7 +316,7 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, double speed, gadpp_vec2 goal
 {
     int heading_free = fabs(speed) < BS_TURN_IN_PLACE_SPEED;
     bs_exact_timing tm;
-    double R = p->cfg.robot_radius, extra, factor, margin;
+    double R = p->cfg.robot_radius, extra, factor;
     int rc = GADPP_ERR_NOPATH;
     if (n_obs > BS_WORLD_MAX_TRACKS)
         n_obs = BS_WORLD_MAX_TRACKS;
@@ -334,14 +334,9 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, double speed, gadpp_vec2 goal
      * refused gets more inflation (a cell of margin, half again the
      * motion); no path at all gets less motion margin (the exact check
      * still holds it to the obstacles' sweeps); a blocked start loses the
-     * clearance margin (the robot stands closer than that to something).
-     * No path twice running loses the margin too, in the planner and in the
-     * exact check: the planner now keeps the radius exactly (issue 12), so
-     * a doorway with less than the margin to spare is open to the robot,
-     * as a last resort rather than the first choice. */
+     * clearance margin (the robot stands closer than that to something). */
     extra = p->cfg.clear_margin;
     factor = 1.0;
-    margin = p->cfg.clear_margin;
     for (int attempt = 0; attempt < p->cfg.max_attempts; attempt++) {
         gadpp_planner_config c = p->pcfg;
         const bs_obstacle *use = obs;
@@ -359,8 +354,6 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, double speed, gadpp_vec2 goal
                 extra = 0;
             } else {
                 factor *= 0.5;
-                if (attempt >= 2)
-                    extra = margin = 0;
             }
         }
         /* The last attempt does without the patrol regions (a guess about
@@ -429,7 +422,7 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, double speed, gadpp_vec2 goal
         if (ok) {
             tm.offset_m = s;
             ok = bs_exact_check_timed(p->exact, use, n_use, out->x, out->y, n, far,
-                                      R + out->tol + margin, &tm, &out->hit) == 0;
+                                      R + out->tol + p->cfg.clear_margin, &tm, &out->hit) == 0;
         }
         if (ok) {
             p->n_plans++;

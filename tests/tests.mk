@@ -24,9 +24,3 @@ UNIT_TESTS += $(UNIT_BINS)
 
 # Fuzzing: message decoders, handlers and loaders (test-fuzz-short, fuzz-msgs).
 -include tests/fuzz/fuzz.mk
-
-# Issue 12: the robot through a doorway 1.5 diameters wide (tests/sim/doorway.sh).
-.PHONY: test-doorway
-test-doorway: $(SIM_DEPS) $(BIN)/gadpp-plan
-	@timeout 120 tests/sim/doorway.sh
-TEST_STEPS += test-doorway

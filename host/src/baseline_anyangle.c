@@ -82,14 +82,6 @@ static bl_item heap_pop(bl_heap *h)
 
 /* ---- common checks ---- */
 
-static gadpp_vec2 gadpp_v2_diff(gadpp_vec2 a, gadpp_vec2 b)
-{
-    gadpp_vec2 d;
-    d.x = a.x - b.x;
-    d.y = a.y - b.y;
-    return d;
-}
-
 static double dist(gadpp_vec2 a, gadpp_vec2 b)
 {
     double dx = (double)a.x - (double)b.x, dy = (double)a.y - (double)b.y;
@@ -349,22 +341,10 @@ typedef struct vis_ctx {
                                    see exact collinearity */
     int8_t *bx, *by;            /* direction from a corner to its blocked cell */
     double slack;               /* rounding of start and goal, cells */
-    double radius;              /* disc radius (map units); 0: the point search */
-    double tangent_sin;         /* disc: sin of half a polygon step, plus slack */
-    double reach_off;           /* how far a node lies from its corner, map units */
     int bw, bh;                 /* buckets */
     int *bstart;                /* CSR: corners of bucket b are bnode[bstart[b]..bstart[b+1]) */
     int32_t *bnode;
 } vis_ctx;
-
-/* Line of sight: the point robot's supercover query, or the disc's exact
- * clearance (gadpp_field_segment_clear). */
-static int vis_los(const vis_ctx *v, const gadpp_field *f, uint8_t mask, gadpp_vec2 a, gadpp_vec2 b)
-{
-    if (v->radius > 0)
-        return gadpp_field_segment_clear(f, a, b, mask, (gadpp_real)v->radius);
-    return gadpp_field_segment_free(f, a, b, mask);
-}
 
 static gadpp_vec2 vis_pos(const void *vctx, int32_t i)
 {
@@ -410,7 +390,6 @@ static int vis_build(const gadpp_field *f, uint8_t mask, gadpp_vec2 start, gadpp
     v->at[1] = v->exact[1] = goal;
     v->bx[0] = v->by[0] = v->bx[1] = v->by[1] = 0;
     v->n = 2;
-    v->reach_off = off;
     /* Vertex (x, y) is the corner shared by cells (x-1..x, y-1..y). Those on
      * the grid's edge have outside (blocked) cells on two sides: never convex. */
     for (y = 1; y < h; y++) {
@@ -498,7 +477,7 @@ static int vis_build(const gadpp_field *f, uint8_t mask, gadpp_vec2 start, gadpp
  * blocked cell: a taut path can only touch a corner tangentially. */
 static int tangent_at(const vis_ctx *v, int c, double dx, double dy)
 {
-    return c < 2 || v->radius > 0 || dx * dy * v->bx[c] * v->by[c] <= 2 * v->slack * (fabs(dx) + fabs(dy));
+    return c < 2 || dx * dy * v->bx[c] * v->by[c] <= 2 * v->slack * (fabs(dx) + fabs(dy));
 }
 
 /* From parent p through corner u on to node w, a taut path keeps u's
@@ -508,7 +487,7 @@ static int tangent_at(const vis_ctx *v, int c, double dx, double dy)
 static int wraps(const vis_ctx *v, int p, int u, int w)
 {
     double ax, ay, ox, oy, in_side, out_side, turn, e_in, e_out, e_turn;
-    if (u < 2 || p < 0 || v->radius > 0)
+    if (u < 2 || p < 0)
         return 1;
     ax = v->lx[u] - v->lx[p];
     ay = v->ly[u] - v->ly[p];
@@ -529,23 +508,6 @@ static int wraps(const vis_ctx *v, int p, int u, int w)
     return out_side > -e_out && turn >= -e_turn;
 }
 
-/* The disc's search: a taut path bends at a polygon vertex p of corner v
- * only along a supporting line of that convex polygon, whose direction d
- * makes an angle within half the polygon's exterior angle of the tangent,
- * i.e. |d . (p - v)| <= sin(step / 2) |d| |p - v| (a little slack for
- * rounding). Start and goal bend freely. */
-static int disc_tangent(const gadpp_field *f, const vis_ctx *v, int node, gadpp_vec2 d)
-{
-    double nx, ny, dot, lim;
-    if (node < 2 || v->radius <= 0)
-        return 1;
-    nx = (double)v->at[node].x - ((double)f->origin.x + v->lx[node] * f->resolution);
-    ny = (double)v->at[node].y - ((double)f->origin.y + v->ly[node] * f->resolution);
-    dot = (double)d.x * nx + (double)d.y * ny;
-    lim = v->tangent_sin * hypot((double)d.x, (double)d.y) * hypot(nx, ny);
-    return fabs(dot) <= lim;
-}
-
 /* Distance from p to the interval [lo, hi]. */
 static double gap(double p, double lo, double hi)
 {
@@ -558,11 +520,12 @@ static double gap(double p, double lo, double hi)
 static double box_reach(const gadpp_field *f, const vis_ctx *v, int bx, int by, gadpp_vec2 u,
                         gadpp_vec2 goal)
 {
-    double res = f->resolution, off = v->reach_off;
+    double res = f->resolution, off = VIS_OFFSET * res;
     double x0 = f->origin.x + (double)bx * VIS_BUCKET * res - off;
     double x1 = f->origin.x + ((double)bx * VIS_BUCKET + VIS_BUCKET - 1) * res + off;
     double y0 = f->origin.y + (double)by * VIS_BUCKET * res - off;
     double y1 = f->origin.y + ((double)by * VIS_BUCKET + VIS_BUCKET - 1) * res + off;
+    (void)v;
     return hypot(gap(u.x, x0, x1), gap(u.y, y0, y1)) + hypot(gap(goal.x, x0, x1), gap(goal.y, y0, y1));
 }
 
@@ -617,11 +580,11 @@ static int vis_search(const gadpp_field *f, uint8_t mask, const vis_ctx *v, doub
         pu = v->at[u];
         /* The goal first: it needs no tangency at its end. */
         if (tangent_at(v, u, v->lx[1] - v->lx[u], v->ly[1] - v->ly[u]) &&
-            wraps(v, parent[u], u, 1) && disc_tangent(f, v, u, gadpp_v2_diff(goal, pu))) {
+            wraps(v, parent[u], u, 1)) {
             double gn = g[u] + dist(pu, goal);
             if (gn < g[1]) {
                 out->los_checks++;
-                if (vis_los(v, f, mask, pu, goal)) {
+                if (gadpp_field_segment_free(f, pu, goal, mask)) {
                     g[1] = gn;
                     parent[1] = u;
                     rc = heap_push(&heap, gn, 1);
@@ -660,12 +623,10 @@ static int vis_search(const gadpp_field *f, uint8_t mask, const vis_ctx *v, doub
                     dx = v->lx[wn] - v->lx[u];
                     dy = v->ly[wn] - v->ly[u];
                     if (!tangent_at(v, u, dx, dy) || !tangent_at(v, wn, dx, dy) ||
-                        !wraps(v, parent[u], u, wn) ||
-                        !disc_tangent(f, v, u, gadpp_v2_diff(pw, pu)) ||
-                        !disc_tangent(f, v, wn, gadpp_v2_diff(pw, pu)))
+                        !wraps(v, parent[u], u, wn))
                         continue;
                     out->los_checks++;
-                    if (!vis_los(v, f, mask, pu, pw))
+                    if (!gadpp_field_segment_free(f, pu, pw, mask))
                         continue;
                     g[wn] = gn;
                     parent[wn] = u;
@@ -742,336 +703,5 @@ int gadpp_baseline_visibility(const gadpp_field *f, uint8_t mask, gadpp_vec2 sta
         rc = vis_full(f, mask, &v, bound_of(f, upper_bound), out);
     vis_free(&v);
     keep_failed(out, rc);
-    return rc;
-}
-
-/* ---- the disc: tangent graph round the grown corners ----
- *
- * For a disc of radius r the free space is the plane minus the obstacle
- * squares grown by r. Its boundary is straight offset edges and, at every
- * convex corner v of the squares (a vertex with exactly one blocked cell
- * of four), a quarter circle of radius r round v in the quadrant facing
- * away from that cell. A shortest path is straight segments tangent to
- * those arcs and pieces of the arcs. Each arc is replaced by its
- * circumscribed polygon (DISC_ARC_STEPS sides, vertices r / cos(d/2) from
- * v; its end sides lie on the offset edges, so the arc's end points are
- * no bends and need no nodes), pushed out by DISC_PAD so that a segment
- * tangent to the arc passes the exact test. The visibility graph of those
- * vertices, searched like the point robot's (the point's corner tests
- * replaced by disc_tangent: a bend only along a supporting line of the
- * polygon), gives a path that is
- * free by the exact clearance and at most slightly longer than the
- * optimum: the polygon's sides exceed the arc by tan(d/2)/(d/2) - 1 (0.5%
- * for 8 sides on a quarter circle) on the arcs, and each vertex the path
- * touches lies at most r (1/cos(d/2) - 1) + pad (0.5% of r) outside the
- * circle. So the reference is an upper bound on the disc's optimum, above
- * it by less than 0.5% of the length that wraps corners plus ~1% of r per
- * corner: for the short arcs of r <= a cell, well below 0.1% of a path.
- */
-#define DISC_ARC_STEPS 8
-#define BL_HALF_PI 1.57079632679489661923
-#define DISC_PAD 2e-3   /* cells */
-
-static int vis_add(vis_ctx *v, int *cap, gadpp_vec2 at, double lx, double ly)
-{
-    if (v->n == *cap) {
-        void *p;
-        *cap *= 2;
-        if (!(p = realloc(v->at, (size_t)*cap * sizeof *v->at)))
-            return GADPP_ERR_NOSPC;
-        v->at = p;
-        if (!(p = realloc(v->exact, (size_t)*cap * sizeof *v->exact)))
-            return GADPP_ERR_NOSPC;
-        v->exact = p;
-        if (!(p = realloc(v->lx, (size_t)*cap * sizeof *v->lx)))
-            return GADPP_ERR_NOSPC;
-        v->lx = p;
-        if (!(p = realloc(v->ly, (size_t)*cap * sizeof *v->ly)))
-            return GADPP_ERR_NOSPC;
-        v->ly = p;
-        if (!(p = realloc(v->bx, (size_t)*cap)))
-            return GADPP_ERR_NOSPC;
-        v->bx = p;
-        if (!(p = realloc(v->by, (size_t)*cap)))
-            return GADPP_ERR_NOSPC;
-        v->by = p;
-    }
-    v->at[v->n] = v->exact[v->n] = at;
-    v->lx[v->n] = lx;
-    v->ly[v->n] = ly;
-    v->bx[v->n] = v->by[v->n] = 0;
-    v->n++;
-    return 0;
-}
-
-static int disc_build(const gadpp_field *f, uint8_t mask, double radius, gadpp_vec2 start,
-                      gadpp_vec2 goal, vis_ctx *v)
-{
-    int w = f->width, h = f->height, x, y, cap = 64, b, k, rc;
-    double res = f->resolution, d = BL_HALF_PI / DISC_ARC_STEPS;
-    double rpoly = radius / cos(d / 2) + DISC_PAD * res;
-    memset(v, 0, sizeof *v);
-    v->at = malloc((size_t)cap * sizeof *v->at);
-    v->exact = malloc((size_t)cap * sizeof *v->exact);
-    v->lx = malloc((size_t)cap * sizeof *v->lx);
-    v->ly = malloc((size_t)cap * sizeof *v->ly);
-    v->bx = malloc((size_t)cap);
-    v->by = malloc((size_t)cap);
-    if (!v->at || !v->exact || !v->lx || !v->ly || !v->bx || !v->by)
-        return GADPP_ERR_NOSPC;
-    v->radius = radius;
-    v->tangent_sin = sin(d / 2) + 1e-3;
-    v->reach_off = rpoly + res;
-    v->lx[0] = ((double)start.x - f->origin.x) / res;
-    v->ly[0] = ((double)start.y - f->origin.y) / res;
-    v->lx[1] = ((double)goal.x - f->origin.x) / res;
-    v->ly[1] = ((double)goal.y - f->origin.y) / res;
-    v->at[0] = v->exact[0] = start;
-    v->at[1] = v->exact[1] = goal;
-    v->bx[0] = v->by[0] = v->bx[1] = v->by[1] = 0;
-    v->n = 2;
-    for (y = 1; y < h; y++) {
-        for (x = 1; x < w; x++) {
-            int q[4], nb = 0, which = -1;
-            double sx, sy, cx, cy;
-            q[0] = blocked(f, x - 1, y - 1, mask);
-            q[1] = blocked(f, x, y - 1, mask);
-            q[2] = blocked(f, x - 1, y, mask);
-            q[3] = blocked(f, x, y, mask);
-            for (k = 0; k < 4; k++)
-                if (q[k]) {
-                    nb++;
-                    which = k;
-                }
-            if (nb != 1)
-                continue;
-            /* The arc faces away from the blocked cell: directions (sx, sy). */
-            sx = (which & 1) ? -1 : 1;
-            sy = (which & 2) ? -1 : 1;
-            cx = (double)f->origin.x + x * res;
-            cy = (double)f->origin.y + y * res;
-            for (k = 1; k <= DISC_ARC_STEPS; k++) {
-                double ang = (k - 0.5) * d, rr = rpoly;
-                gadpp_vec2 p;
-                /* Angle from the direction (sx, 0) towards (0, sy). */
-                p.x = (gadpp_real)(cx + sx * rr * cos(ang));
-                p.y = (gadpp_real)(cy + sy * rr * sin(ang));
-                if (gadpp_field_segment_clear(f, p, p, mask, (gadpp_real)radius) != 1)
-                    continue;
-                rc = vis_add(v, &cap, p, x, y);
-                if (rc < 0)
-                    return rc;
-            }
-        }
-    }
-    v->bw = (w + VIS_BUCKET) / VIS_BUCKET;
-    v->bh = (h + VIS_BUCKET) / VIS_BUCKET;
-    v->bstart = calloc((size_t)v->bw * v->bh + 1, sizeof *v->bstart);
-    v->bnode = malloc((size_t)v->n * sizeof *v->bnode);
-    if (!v->bstart || !v->bnode)
-        return GADPP_ERR_NOSPC;
-    for (b = 2; b < v->n; b++) {
-        int cx = (int)v->lx[b], cy = (int)v->ly[b];
-        v->bstart[(cy / VIS_BUCKET) * v->bw + cx / VIS_BUCKET + 1]++;
-    }
-    for (b = 0; b < v->bw * v->bh; b++)
-        v->bstart[b + 1] += v->bstart[b];
-    {
-        int *fill = malloc((size_t)v->bw * v->bh * sizeof *fill);
-        if (!fill)
-            return GADPP_ERR_NOSPC;
-        memcpy(fill, v->bstart, (size_t)v->bw * v->bh * sizeof *fill);
-        for (b = 2; b < v->n; b++) {
-            int cx = (int)v->lx[b], cy = (int)v->ly[b];
-            v->bnode[fill[(cy / VIS_BUCKET) * v->bw + cx / VIS_BUCKET]++] = b;
-        }
-        free(fill);
-    }
-    return 0;
-}
-
-int gadpp_baseline_disc(const gadpp_field *f, uint8_t mask, double radius, gadpp_vec2 start,
-                        gadpp_vec2 goal, double upper_bound, gadpp_baseline_path *out)
-{
-    vis_ctx v;
-    int si, gi, rc;
-    double bound;
-    if (!out)
-        return GADPP_ERR_INVAL;
-    memset(out, 0, sizeof *out);
-    if (!(radius >= 0) || !isfinite(radius))
-        return GADPP_ERR_INVAL;
-    if (radius == 0)
-        return gadpp_baseline_visibility(f, mask, start, goal, upper_bound, out);
-    rc = check_ends(f, mask, start, goal, &si, &gi);
-    if (rc < 0)
-        return rc;
-    if (!gadpp_field_segment_clear(f, start, start, mask, (gadpp_real)radius) ||
-        !gadpp_field_segment_clear(f, goal, goal, mask, (gadpp_real)radius))
-        return GADPP_ERR_BLOCKED;
-    rc = disc_build(f, mask, radius, start, goal, &v);
-    bound = (upper_bound > 0 && isfinite(upper_bound)) ? upper_bound * (1 + 1e-6) : HUGE_VAL;
-    if (rc == 0)
-        rc = vis_full(f, mask, &v, bound, out);
-    vis_free(&v);
-    keep_failed(out, rc);
-    return rc;
-}
-
-/* ---- feasibility: the widest way on a fine lattice ----
- *
- * Lattice points every res/k (k = 4, or 2 on grids above 2^20 cells) in
- * the free space; an edge joins 8-neighbours. The widest way (the path
- * whose least clearance is largest, Dijkstra with max-min keys) says how
- * big a disc can get from start to goal. Node clearances are exact, capped
- * at radius + 2h; an edge gets the lower bound min(ends) - length / 2 when
- * that keeps the radius (every point lies within half the length of an
- * end), any other its exact clearance. So the search's answer is >= radius
- * exactly when a lattice path keeps radius: a witness. And every free way
- * of clearance c has a lattice path within h sqrt 2 / 2 + h/2 of it, so c
- * <= widest + 1.21 h: below that the query is impossible. Between, the
- * lattice cannot tell (reported as undecided).
- */
-static double lat_clear(const gadpp_field *f, uint8_t mask, gadpp_vec2 p, double cap)
-{
-    double c = (double)gadpp_field_point_clearance(f, p, mask, (gadpp_real)cap);
-    return c < 0 ? 0 : c;
-}
-
-int gadpp_baseline_disc_feasible(const gadpp_field *f, uint8_t mask, double radius,
-                                 gadpp_vec2 start, gadpp_vec2 goal, gadpp_disc_verdict *out)
-{
-    int k, lw, lh, si, gi, rc = 0;
-    double h, cap, *val = NULL;
-    float *clr = NULL;
-    uint8_t *done = NULL;
-    bl_heap heap = {NULL, 0, 0};
-    size_t n, i;
-    if (!out || !f || !f->cells || !(radius >= 0) || !isfinite(radius))
-        return GADPP_ERR_INVAL;
-    memset(out, 0, sizeof *out);
-    rc = check_ends(f, mask, start, goal, &si, &gi);
-    if (rc == GADPP_ERR_INVAL || rc == GADPP_ERR_RANGE)
-        return rc;
-    out->start_clearance = lat_clear(f, mask, start, radius + 1e9);
-    out->goal_clearance = lat_clear(f, mask, goal, radius + 1e9);
-    out->start_clearance = fmin(out->start_clearance, (double)(f->width + f->height) * f->resolution);
-    out->goal_clearance = fmin(out->goal_clearance, (double)(f->width + f->height) * f->resolution);
-    k = (double)f->width * f->height > 1048576.0 ? 2 : 4;
-    h = f->resolution / k;
-    out->spacing = h;
-    cap = radius + 2 * h;
-    if (!gadpp_field_segment_clear(f, start, start, mask, (gadpp_real)radius) ||
-        !gadpp_field_segment_clear(f, goal, goal, mask, (gadpp_real)radius)) {
-        out->verdict = GADPP_DISC_IMPOSSIBLE;
-        out->why = GADPP_DISC_END_TOO_NEAR;
-        return 0;
-    }
-    lw = f->width * k + 1;
-    lh = f->height * k + 1;
-    n = (size_t)lw * lh;
-    clr = malloc(n * sizeof *clr);
-    val = malloc((n + 2) * sizeof *val);
-    done = calloc(n + 2, 1);
-    if (!clr || !val || !done) {
-        rc = GADPP_ERR_NOSPC;
-        goto out;
-    }
-    for (i = 0; i < n; i++)
-        clr[i] = -1;   /* not computed */
-    for (i = 0; i < n + 2; i++)
-        val[i] = -1;
-    /* Node n is the start, n + 1 the goal; the start's edges go to the
-     * lattice points of its own cell and its neighbours' (2h reach). */
-    val[n] = out->start_clearance;
-    rc = heap_push(&heap, -val[n], (int32_t)n);
-    while (rc == 0 && heap.n > 0) {
-        bl_item it = heap_pop(&heap);
-        int32_t u = it.node;
-        double vu = -it.key;
-        gadpp_vec2 pu;
-        int ux, uy, dx, dy, reach;
-        if (done[u])
-            continue;
-        done[u] = 1;
-        if ((size_t)u == n + 1) {
-            out->widest = vu;
-            break;
-        }
-        if ((size_t)u == n) {
-            pu = start;
-            ux = (int)floor(((double)start.x - f->origin.x) / h);
-            uy = (int)floor(((double)start.y - f->origin.y) / h);
-            reach = 2;
-        } else {
-            ux = (int)((size_t)u % (size_t)lw);
-            uy = (int)((size_t)u / (size_t)lw);
-            pu.x = (gadpp_real)((double)f->origin.x + ux * h);
-            pu.y = (gadpp_real)((double)f->origin.y + uy * h);
-            reach = 1;
-        }
-        /* The goal, when it is near. */
-        if (fabs((double)goal.x - pu.x) <= 2 * h && fabs((double)goal.y - pu.y) <= 2 * h && !done[n + 1]) {
-            double e = (double)gadpp_field_segment_clearance(f, pu, goal, mask, (gadpp_real)cap);
-            double c = fmin(vu, e);
-            if (c > val[n + 1] && c > 0) {
-                val[n + 1] = c;
-                rc = heap_push(&heap, -c, (int32_t)(n + 1));
-            }
-        }
-        for (dy = -reach; dy <= reach && rc == 0; dy++)
-            for (dx = -reach; dx <= reach && rc == 0; dx++) {
-                int wx = ux + dx, wy = uy + dy;
-                size_t wi;
-                gadpp_vec2 pw;
-                double e, c, cu;
-                if ((size_t)u != n && dx == 0 && dy == 0)
-                    continue;
-                if (wx < 0 || wy < 0 || wx >= lw || wy >= lh)
-                    continue;
-                wi = (size_t)wy * lw + wx;
-                if (done[wi])
-                    continue;
-                pw.x = (gadpp_real)((double)f->origin.x + wx * h);
-                pw.y = (gadpp_real)((double)f->origin.y + wy * h);
-                if (clr[wi] < 0)
-                    clr[wi] = (float)lat_clear(f, mask, pw, cap);
-                cu = (size_t)u == n ? out->start_clearance
-                                    : (double)clr[(size_t)uy * lw + ux];
-                /* Every point of the edge lies within half its length of
-                 * an end (clearance is 1-Lipschitz). */
-                e = fmin(cu, (double)clr[wi]) - 0.5 * dist(pu, pw);
-                if (!(e >= radius + 2e-3 * f->resolution))
-                    e = (double)gadpp_field_segment_clearance(f, pu, pw, mask, (gadpp_real)cap);
-                c = fmin(vu, e);
-                /* A way that touches an obstacle is no way, even for a point. */
-                if (c > val[wi] && c > 0) {
-                    val[wi] = c;
-                    rc = heap_push(&heap, -c, (int32_t)wi);
-                }
-            }
-    }
-    if (rc == 0) {
-        /* "Keeps the radius" as the planner's exact test means it: with
-         * the rounding slack on top (a way exactly r wide is a tie). */
-        if (!done[n + 1]) {
-            /* Not connected at all: no disc, not even a point, gets there. */
-            out->widest = 0;
-            out->verdict = GADPP_DISC_IMPOSSIBLE;
-            out->why = GADPP_DISC_NO_GAP;
-        } else if (out->widest >= radius + 1e-3 * f->resolution)
-            out->verdict = GADPP_DISC_FEASIBLE;
-        else if (out->widest + 1.21 * h < radius) {
-            out->verdict = GADPP_DISC_IMPOSSIBLE;
-            out->why = GADPP_DISC_NO_GAP;
-        } else {
-            out->verdict = GADPP_DISC_UNDECIDED;
-        }
-    }
-out:
-    free(clr);
-    free(val);
-    free(done);
-    free(heap.a);
     return rc;
 }

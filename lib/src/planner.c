@@ -9,12 +9,10 @@
  * three sub-processes, in this order: 'Obstacles' (every control point on a
  * free cell), 'Distance threshold' (every pair of control points, start and
  * goal included, at least r apart) and 'Valid path' (the curve, flattened
- * within GADPP_PLAN_TOL_CELLS = 0.4% of a cell, keeps the robot radius plus
- * two tolerances from every obstacle square by the exact Euclidean
- * distance: see "Collision tests" below; no cell is inflated, so a disc
- * fits wherever its exact clearance is at least its radius). The guide's
- * nodes and genes are the cells with a point that keeps the radius (the
- * centre, or an edge midpoint or corner: cell_rep). Fitness is f = 1/D, D
+ * within a tolerance of 5% of a cell (2% with radius 0, where no
+ * inflation covers the tolerance; with a radius, as much as the cell
+ * inflation leaves room for, see flatten_tol), touches no blocked cell of the field
+ * inflated by the robot radius plus that tolerance). Fitness is f = 1/D, D
  * the arc length (equation 4-5). A generation begins with reproduction (the
  * best chromosome is copied unchanged), then pairs q_a != q_b are drawn by
  * the roulette wheel (equations 6-7), crossed at one point with probability
@@ -89,7 +87,7 @@
  * ---- Workspace (gadpp_planner_workspace_size), N = width*height cells,
  *      P = population, K = max_control_points, all regions 8-aligned ----
  *   context struct                                        sizeof(plan_ctx)
- *   copy of the field with its clearance bits (mark_clearance)     N bytes
+ *   inflated copy of the field (only when robot_radius > 0)       N bytes
  *   guide route, (2K+2) waypoints              (2K+2) * (8 + 4) bytes (float)
  *   then one region used twice, first by the guide A* and then by the GA:
  *     A* (default mode):  3N (4N above ~14500 cells) + 8 * open_list_max
@@ -99,10 +97,9 @@
  *         piece and projection caches (default mode)   40 bytes per entry,
  *           piece_cache entries, or [0]: what the A* region leaves, 256..4096
  *   plus 64 bytes of alignment slack. For 100 x 100 cells, P = 32, default
- *   mode: 48216 bytes for every radius, 0 included (test_planner.c prints
- *   it); on the Cortex-M4F the plan's stack adds about 3.7 KB (make
- *   bench-mcu measures it: 51.6 KB in all, 63.7 KB with the field's cells
- *   and the result struct).
+ *   mode: 38216 bytes for radius 0, 48216 with a radius (test_planner.c
+ *   prints them); on the Cortex-M4F the plan's stack adds about 3.7 KB
+ *   (make bench-mcu measures it).
  */
 #include <gadpp/planner.h>
 #include "planner_ga.h"
@@ -110,19 +107,8 @@
 #include <gadpp/error.h>
 #include "util.h"
 
-#define TOL_FRAC GADPP_PLAN_TOL_CELLS  /* flattening tolerance of the exact piece test, in cells */
-#define COARSE_FRAC GADPP_REAL(0.25)    /* flattening tolerance of the quick pass, in cells */
-#define MID_FRAC GADPP_REAL(0.05)       /* the middle pass (piece_ok), in cells */
-#define HALF_DIAG GADPP_REAL(0.70710684) /* > 1/sqrt(2): a cell's points lie this near its centre */
-/* Bits of the planner's copy of the field (see mark_clearance). */
-#define B_OBST 1u      /* an obstacle cell (cfg->obstacle_mask) */
-#define B_CENTRE 2u    /* centre nearer than r to an obstacle: no gene, no A* node */
-#define B_NEAR 4u      /* some point of the cell may be nearer than r + 2 tol */
-#define B_NEAR_COARSE 8u /* the same for r + 2 tol + the quick pass's tolerance */
-#define B_LL 16u       /* the cell's lower-left corner is nearer than r */
-#define B_BM 32u       /* the midpoint of its lower edge is nearer than r */
-#define B_LM 64u       /* the midpoint of its left edge is nearer than r */
-#define B_OFFCENTRE 128u /* centre nearer than r, a point on its boundary is not: a node there */
+#define TOL_FRAC GADPP_REAL(0.05)       /* flattening tolerance, in cells */
+#define TOL_FRAC0 GADPP_REAL(0.02)      /* the same with radius 0 */
 #define CORNER_GAP GADPP_REAL(0.15)     /* route corners: gap to the blocked cell, in cells */
 #define SNAP_REACH 2                    /* route corners: search radius, cells */
 #define SNAP_TRIES 16                   /* route corners: sight tests per waypoint */
@@ -168,7 +154,6 @@ typedef struct plan_ctx {
     gadpp_field grid;              /* what collisions are checked against */
     uint8_t mask;
     gadpp_real res, tol, spacing, spacing2;
-    gadpp_real r_chord;            /* robot radius + 2 tol: what a chord of a piece keeps */
     gadpp_real step;               /* design length of seeds and mutation: max(r, 2 cells) */
     int width, height;
     gadpp_vec2 start, goal;
@@ -353,7 +338,8 @@ size_t gadpp_planner_workspace_size(const gadpp_planner_config *cfg, int width, 
     resolve_size(&c, width, height);
     n = (size_t)width * (size_t)height;
     total = align8(sizeof(plan_ctx));
-    total += align8(n);   /* the copy with its clearance bits, for every radius */
+    if (c.robot_radius > GADPP_REAL(0.0))
+        total += align8(n);
     total += align8(route_cap_of(&c) * sizeof(gadpp_vec2)) + align8(route_cap_of(&c) * sizeof(gadpp_real));
     ga = ga_bytes(&c, astar_bytes_of(&c, width, height));
     shared = astar_bytes_of(&c, width, height);
@@ -408,34 +394,6 @@ static gadpp_vec2 cell_centre(const plan_ctx *c, int32_t cell)
     return gadpp_field_cell_center(&c->grid, (int)(cell % c->width), (int)(cell / c->width));
 }
 
-/* 1 when half-lattice point (hx, hy) (half cells from the origin; both
- * never odd: those are centres) keeps the radius, by the copy's bits. */
-static int half_point_clear(const plan_ctx *c, int hx, int hy)
-{
-    int x = hx >> 1, y = hy >> 1;
-    uint8_t bit = (hx & 1) ? B_BM : (hy & 1) ? B_LM : B_LL;
-    if (x < 0 || y < 0 || x >= c->width || y >= c->height)
-        return 0;
-    return !(c->grid.cells[(int32_t)y * c->width + x] & bit);
-}
-
-/* The point a cell stands for as a gene and as a node of the guide: its
- * centre, or for a cell whose centre is nearer than r to an obstacle but
- * that is still a node (B_OFFCENTRE, see mark_clearance), the first of its
- * edge midpoints and then corners that keeps r. */
-static gadpp_vec2 cell_rep(const plan_ctx *c, int32_t cell)
-{
-    static const signed char off[8][2] = { { 1, 0 }, { 1, 2 }, { 0, 1 }, { 2, 1 },
-                                           { 0, 0 }, { 2, 0 }, { 0, 2 }, { 2, 2 } };
-    int x = (int)(cell % c->width), y = (int)(cell / c->width), k;
-    if (c->grid.cells[cell] & B_OFFCENTRE)
-        for (k = 0; k < 8; k++)
-            if (half_point_clear(c, 2 * x + off[k][0], 2 * y + off[k][1]))
-                return gadpp_v2(c->grid.origin.x + (gadpp_real)(2 * x + off[k][0]) * GADPP_REAL(0.5) * c->res,
-                                c->grid.origin.y + (gadpp_real)(2 * y + off[k][1]) * GADPP_REAL(0.5) * c->res);
-    return cell_centre(c, cell);
-}
-
 /* Row-major cell of a point, or -1 outside the grid. */
 static int32_t cell_at(const plan_ctx *c, gadpp_vec2 p)
 {
@@ -448,89 +406,16 @@ static int32_t cell_at(const plan_ctx *c, gadpp_vec2 p)
 /* ------------------------------------------------------------------ */
 /* collision of one piece                                              */
 
-/*
- * Collision tests, all against the exact geometry (field.c, "exact
- * clearance"): a disc of radius r fits at p when the Euclidean distance
- * from p to the obstacle squares (and the grid's outside) is >= r.
- *
- * Straight segments (route, corners, sight) must keep r. A curve piece is
- * flattened at tol (TOL_FRAC of a cell) and every chord must keep r + 2 tol:
- * the curve lies within tol of its chords (Hausdorff, bezier.h), so it keeps
- * r + tol, and any flattening of it at tol or finer (GADPP_PLAN_TOL_CELLS)
- * keeps r. That is 2 tol = 0.8% of a cell of conservatism on curved pieces,
- * none on straight ones or on positions. The copy's bits (mark_clearance)
- * let most chords skip the exact work: one whose cells are all without
- * B_NEAR keeps r + 2 tol whatever is in them; a piece whose coarse
- * flattening touches no B_NEAR_COARSE cell needs no fine flattening.
- */
-static int seg_ok_r(const plan_ctx *c, gadpp_vec2 a, gadpp_vec2 b, gadpp_real r, uint8_t near)
+/* 1 free, 0 collides, negative error: the field's piece test (flatten,
+ * test each chord as it comes, stop at the first blocked one). A lone
+ * point, or a chord of length zero, tests the point's cells directly: the
+ * same verdict for finite points, and (as before the field had the piece
+ * test) 0 rather than an error for an infinite one. */
+static int piece_free(const gadpp_field *f, uint8_t mask, const gadpp_vec2 *p, int n, gadpp_real tol)
 {
-    if (gadpp_field_segment_free(&c->grid, a, b, (uint8_t)(near | B_OBST)))
-        return 1;
-    return gadpp_field_segment_clear(&c->grid, a, b, B_OBST, r);
-}
-
-/* A straight segment that the disc may travel: it keeps r + 2 tol like a
- * chord, since the route's segments become the path's straight pieces (a
- * route passing a corner at exactly r would leave the GA no valid piece
- * along it). a == b: a position, which keeps r exactly. */
-static int seg_ok(const plan_ctx *c, gadpp_vec2 a, gadpp_vec2 b)
-{
-    gadpp_real r = (a.x == b.x && a.y == b.y) ? c->cfg.robot_radius : c->r_chord;
-    return seg_ok_r(c, a, b, r, B_NEAR);
-}
-
-typedef struct chord_check {
-    const plan_ctx *c;
-    gadpp_vec2 prev;
-    int have_prev;
-    gadpp_real need;      /* clearance every chord must keep */
-    uint8_t near;         /* cells whose every point keeps it are without this bit */
-} chord_check;
-
-static int chord_sink(void *ctx, gadpp_vec2 p)
-{
-    chord_check *cc = (chord_check *)ctx;
-    if (cc->have_prev && !seg_ok_r(cc->c, cc->prev, p, cc->need, cc->near))
-        return 1;
-    cc->prev = p;
-    cc->have_prev = 1;
-    return 0;
-}
-
-/* 1 free, 0 collides, negative error. A lone point, or a chord of length
- * zero, is a position. */
-static int piece_ok(const plan_ctx *c, const gadpp_vec2 *p, int n)
-{
-    chord_check cc;
-    int rc;
     if (n == 1 || (n == 2 && p[0].x == p[1].x && p[0].y == p[1].y))
-        return gadpp_vec2_finite(p[0]) && seg_ok(c, p[0], p[0]);
-    rc = gadpp_field_piece_free(&c->grid, p, n, COARSE_FRAC * c->res, B_NEAR_COARSE | B_OBST);
-    if (rc != 0)
-        return rc;
-    /* The middle pass: chords at MID_FRAC keeping r + tol + MID_FRAC put
-     * the curve at r + tol as well (only an acceptance: a piece it cannot
-     * accept goes on to the fine pass, so nothing is refused here). Cells
-     * without B_NEAR_COARSE keep more than that at every point. */
-    cc.c = c;
-    cc.prev = p[0];
-    cc.have_prev = 0;
-    cc.need = c->cfg.robot_radius + c->tol + MID_FRAC * c->res;
-    cc.near = B_NEAR_COARSE;
-    rc = gadpp_bezier_flatten(p, n, MID_FRAC * c->res, 1, chord_sink, &cc);
-    if (rc < 0)
-        return rc;
-    if (rc == 0)
-        return 1;
-    cc.prev = p[0];
-    cc.have_prev = 0;
-    cc.need = c->r_chord;
-    cc.near = B_NEAR;
-    rc = gadpp_bezier_flatten(p, n, c->tol, 1, chord_sink, &cc);
-    if (rc < 0)
-        return rc;
-    return rc == 0;
+        return gadpp_field_segment_free(f, p[0], p[0], mask);
+    return gadpp_field_piece_free(f, p, n, tol, mask);
 }
 
 static gadpp_real piece_kappa(const gadpp_vec2 *p, int n)
@@ -599,44 +484,6 @@ static int cells_spaced(const plan_ctx *c, const gadpp_chrom *q)
     return 1;
 }
 
-typedef struct exact_check {
-    const gadpp_field *f;
-    uint8_t mask;
-    gadpp_real need;
-    gadpp_vec2 prev;
-    int have_prev;
-} exact_check;
-
-static int exact_sink(void *ctx, gadpp_vec2 p)
-{
-    exact_check *e = (exact_check *)ctx;
-    if (e->have_prev && !gadpp_field_segment_clear(e->f, e->prev, p, e->mask, e->need))
-        return 1;
-    e->prev = p;
-    e->have_prev = 1;
-    return 0;
-}
-
-/* The planner's piece test without its copy: every chord at tol keeps
- * radius + 2 tol by the exact check alone. */
-static int validate_piece(const gadpp_field *f, uint8_t mask, const gadpp_vec2 *p, int n,
-                          gadpp_real tol, gadpp_real radius)
-{
-    exact_check e;
-    int rc;
-    if (n == 1 || (n == 2 && p[0].x == p[1].x && p[0].y == p[1].y))
-        return gadpp_vec2_finite(p[0]) && gadpp_field_segment_clear(f, p[0], p[0], mask, radius);
-    e.f = f;
-    e.mask = mask;
-    e.need = radius + GADPP_REAL(2.0) * tol;
-    e.prev = p[0];
-    e.have_prev = 0;
-    rc = gadpp_bezier_flatten(p, n, tol, 1, exact_sink, &e);
-    if (rc < 0)
-        return rc;
-    return rc == 0;
-}
-
 int gadpp_plan_validate(const gadpp_planner_config *cfg, const gadpp_field *field,
                         const gadpp_curve *curve, const gadpp_vec2 *points, int n_points)
 {
@@ -666,7 +513,7 @@ int gadpp_plan_validate(const gadpp_planner_config *cfg, const gadpp_field *fiel
     tol = TOL_FRAC * field->resolution;
     for (i = 0; i < pieces; i++) {
         const gadpp_vec2 *p = curve->ctrl + i * curve->degree;
-        rc = validate_piece(field, mask, p, curve->degree + 1, tol, c.robot_radius);
+        rc = piece_free(field, mask, p, curve->degree + 1, tol);
         if (rc < 0)
             return GADPP_ERR_INVAL;
         if (rc == 0)
@@ -722,48 +569,29 @@ static gadpp_vec2 route_point(const plan_ctx *c, gadpp_real s, gadpp_vec2 *dir)
     }
 }
 
-/* An obstacle cell, or outside the grid. */
-static int obstacle_at(const plan_ctx *c, int x, int y)
+static int blocked_at(const plan_ctx *c, int x, int y)
 {
     return x < 0 || y < 0 || x >= c->width || y >= c->height
-           || (c->grid.cells[(int32_t)y * c->width + x] & B_OBST);
+           || cell_blocked(c, (int32_t)y * c->width + x);
 }
 
-enum { NC = (2 * SNAP_REACH + 1) * (2 * SNAP_REACH + 1) * 4 };
-
-/* Corner points (see snap_corners) near cell (ix, iy), at most NC; returns
- * how many were written to p. A corner point lies on the diagonal of an
- * obstacle cell's corner, r + CORNER_GAP * sqrt 2 cells from that vertex
- * (for r = 0: CORNER_GAP inside the free cell on each axis), so a disc
- * there keeps r + the gap from the corner. The corners looked at are those
- * of the free cells within SNAP_REACH plus the radius of the cell, so that
- * a large robot still finds the corners it turns round; the point must be
- * usable as a gene (its cell not B_CENTRE) and clear by the exact test. */
+/* Corner points (see snap_corners) of the free cells within SNAP_REACH of
+ * cell (ix, iy); returns how many were written to p. */
 static int corner_points(const plan_ctx *c, int ix, int iy, gadpp_vec2 *p)
 {
-    gadpp_real half = GADPP_REAL(0.5) * c->res;
-    gadpp_real off = (c->cfg.robot_radius * HALF_DIAG + CORNER_GAP * c->res);
-    int reach = SNAP_REACH + (int)(c->cfg.robot_radius / c->res + GADPP_REAL(0.999));
+    gadpp_real half = GADPP_REAL(0.5) * c->res, gap = CORNER_GAP * c->res;
     int n = 0, x, y, sx, sy;
-    for (y = iy - reach; y <= iy + reach; y++)
-        for (x = ix - reach; x <= ix + reach; x++) {
+    for (y = iy - SNAP_REACH; y <= iy + SNAP_REACH; y++)
+        for (x = ix - SNAP_REACH; x <= ix + SNAP_REACH; x++) {
             gadpp_vec2 m;
-            if (obstacle_at(c, x, y))
+            if (blocked_at(c, x, y))
                 continue;
             m = cell_centre(c, (int32_t)y * c->width + x);
             for (sy = -1; sy <= 1; sy += 2)
-                for (sx = -1; sx <= 1; sx += 2) {
-                    gadpp_vec2 q;
-                    int32_t qc;
-                    if (!(obstacle_at(c, x + sx, y) || obstacle_at(c, x, y + sy)
-                          || obstacle_at(c, x + sx, y + sy)))
-                        continue;
-                    q = gadpp_v2(m.x + (gadpp_real)sx * (half - off), m.y + (gadpp_real)sy * (half - off));
-                    qc = cell_at(c, q);
-                    if (n >= NC || qc < 0 || cell_blocked(c, qc))
-                        continue;
-                    p[n++] = q;
-                }
+                for (sx = -1; sx <= 1; sx += 2)
+                    if (blocked_at(c, x + sx, y) || blocked_at(c, x, y + sy) || blocked_at(c, x + sx, y + sy))
+                        p[n++] = gadpp_v2(m.x + (gadpp_real)sx * (half - gap),
+                                          m.y + (gadpp_real)sy * (half - gap));
         }
     return n;
 }
@@ -775,14 +603,15 @@ static int corner_points(const plan_ctx *c, int ix, int iy, gadpp_vec2 *p)
  * the caller checked the room). */
 static int split_corner(plan_ctx *c, int i, int ix, int iy)
 {
+    enum { NC = (2 * SNAP_REACH + 1) * (2 * SNAP_REACH + 1) * 4 };
     gadpp_vec2 p[NC], prev = c->route[i - 1], next = c->route[i + 1];
     unsigned char from_prev[NC], to_next[NC];
     gadpp_real here = gadpp_v2_dist(prev, c->route[i]) + gadpp_v2_dist(c->route[i], next);
     gadpp_real limit = GADPP_REAL(0.0);
     int n = corner_points(c, ix, iy, p), a, b, t, k;
     for (k = 0; k < n; k++) {
-        from_prev[k] = (unsigned char)seg_ok(c, prev, p[k]);
-        to_next[k] = (unsigned char)seg_ok(c, p[k], next);
+        from_prev[k] = (unsigned char)gadpp_field_segment_free(&c->grid, prev, p[k], c->mask);
+        to_next[k] = (unsigned char)gadpp_field_segment_free(&c->grid, p[k], next, c->mask);
     }
     /* Pairs in order of length, each tested for sight between a and b. */
     for (t = 0; t < SNAP_TRIES; t++) {
@@ -808,7 +637,7 @@ static int split_corner(plan_ctx *c, int i, int ix, int iy)
         }
         if (ba < 0)
             return 0;
-        if (seg_ok(c, p[ba], p[bb])) {
+        if (gadpp_field_segment_free(&c->grid, p[ba], p[bb], c->mask)) {
             for (k = c->n_route; k > i + 1; k--)
                 c->route[k] = c->route[k - 1];
             c->route[i] = p[ba];
@@ -833,6 +662,7 @@ static int split_corner(plan_ctx *c, int i, int ix, int iy)
  * the SNAP_TRIES shortest candidates are tested for sight. */
 static void snap_corners(plan_ctx *c)
 {
+    enum { NC = (2 * SNAP_REACH + 1) * (2 * SNAP_REACH + 1) * 4 };
     int i;
     for (i = 1; i + 1 < c->n_route; i++) {
         gadpp_vec2 prev = c->route[i - 1], next = c->route[i + 1], w = c->route[i], cand[NC];
@@ -859,8 +689,8 @@ static void snap_corners(plan_ctx *c)
                     bk = k;
             /* Two waypoints in one cell could not both be genes. */
             if (cell_at(c, cand[bk]) != cell_at(c, prev) && cell_at(c, cand[bk]) != cell_at(c, next)
-                && seg_ok(c, prev, cand[bk])
-                && seg_ok(c, cand[bk], next)) {
+                && gadpp_field_segment_free(&c->grid, prev, cand[bk], c->mask)
+                && gadpp_field_segment_free(&c->grid, cand[bk], next, c->mask)) {
                 c->route[i] = cand[bk];
                 break;
             }
@@ -881,7 +711,7 @@ static void pull_route(plan_ctx *c)
 {
     int i, n = 1;
     for (i = 1; i + 1 < c->n_route; i++)
-        if (!seg_ok(c, c->route[n - 1], c->route[i + 1]))
+        if (!gadpp_field_segment_free(&c->grid, c->route[n - 1], c->route[i + 1], c->mask))
             c->route[n++] = c->route[i];
     c->route[n++] = c->route[c->n_route - 1];
     c->n_route = n;
@@ -907,11 +737,11 @@ static int build_route(plan_ctx *c, void *scratch, size_t scratch_len)
     prev = gc;
     cur = gadpp_astar_parent(&a, gc);
     while (cur >= 0) {
-        gadpp_vec2 p = cur == sc ? c->start : cell_rep(c, cur);
-        if (!seg_ok(c, anchor, p)) {
+        gadpp_vec2 p = cur == sc ? c->start : cell_centre(c, cur);
+        if (!gadpp_field_segment_free(&c->grid, anchor, p, c->mask)) {
             if (c->n_route + 1 >= c->route_cap)
                 return GADPP_ERR_NOPATH; /* more turns than a chromosome can hold */
-            anchor = cell_rep(c, prev);
+            anchor = cell_centre(c, prev);
             c->route[c->n_route++] = anchor;
         }
         prev = cur;
@@ -966,10 +796,10 @@ static gadpp_real cell_point(plan_ctx *c, int32_t cell, gadpp_vec2 *p)
     if (e->tag != cell && e->tag != -2 - cell) {
         int32_t at = route_waypoint_in(c, cell);
         e->tag = at >= 0 ? -2 - cell : cell;
-        e->key = at >= 0 ? c->route_s[at] : route_project(c, cell_rep(c, cell));
+        e->key = at >= 0 ? c->route_s[at] : route_project(c, cell_centre(c, cell));
     }
     if (e->tag == cell) {
-        *p = cell_rep(c, cell);
+        *p = cell_centre(c, cell);
         return e->key;
     }
     /* A waypoint's key is its route_s, which increases along the route:
@@ -1020,7 +850,7 @@ static int decode(plan_ctx *c, const gadpp_chrom *q)
     off = m;
     for (i = 0; i < q->n; i++) {
         int32_t cell = q->genes[i];
-        gadpp_vec2 p = cell_rep(c, cell);
+        gadpp_vec2 p = cell_centre(c, cell);
         gadpp_real k = c->cfg.mode == GADPP_MODE_PAPER ? GADPP_REAL(0.0) : cell_point(c, cell, &p);
         /* Insertion sort: stable (equal keys stay in cell order), so the
          * order depends on the genes only. */
@@ -1110,7 +940,7 @@ static const piece_entry *piece_get(plan_ctx *c, int i, int m, piece_entry *loca
     for (li = 0; li < N_LAMBDA; li++) {
         gadpp_vec2 b[4];
         piece_ctrl(c, i, m, li, b);
-        if (piece_ok(c, b, 4) == 1) {
+        if (piece_free(&c->grid, c->mask, b, 4, c->tol) == 1) {
             e->state = 2 + li;
             e->length = gadpp_bezier_length(b, 4, GA_LENGTH_TOL);
             if (c->cfg.max_curvature > GADPP_REAL(0.0))
@@ -1172,7 +1002,7 @@ static void evaluate(plan_ctx *c, const gadpp_chrom *q, eval_result *r, gadpp_pl
         return;
     }
     if (c->cfg.mode == GADPP_MODE_PAPER) {
-        int rc = piece_ok(c, c->pts, m);
+        int rc = piece_free(&c->grid, c->mask, c->pts, m, c->tol);
         if (rc != 1) {
             r->status = GADPP_INVALID_PATH;
             return;
@@ -1234,13 +1064,13 @@ static int add_spaced(plan_ctx *c, gadpp_chrom *q, gadpp_vec2 p)
     int i;
     if (cell < 0 || cell_blocked(c, cell) || gadpp_chrom_has(q, cell) || q->n >= q->cap)
         return 0;
-    cp = cell_rep(c, cell);
+    cp = cell_centre(c, cell);
     if (c->cfg.mode == GADPP_MODE_PAPER
         && (gadpp_v2_dot(gadpp_v2_sub(cp, c->start), gadpp_v2_sub(cp, c->start)) < c->spacing2
             || gadpp_v2_dot(gadpp_v2_sub(cp, c->goal), gadpp_v2_sub(cp, c->goal)) < c->spacing2))
         return 0;
     for (i = 0; i < q->n; i++) {
-        gadpp_vec2 d = gadpp_v2_sub(cp, cell_rep(c, q->genes[i]));
+        gadpp_vec2 d = gadpp_v2_sub(cp, cell_centre(c, q->genes[i]));
         if (gadpp_v2_dot(d, d) < c->spacing2)
             return 0;
     }
@@ -1359,7 +1189,7 @@ static void seed_paper(plan_ctx *c, const gadpp_plan_result *prev)
             mid = gadpp_v2_lerp(c->start, c->goal, GADPP_REAL(0.5));
         } else {
             int32_t cell = random_free_cell(c);
-            mid = cell >= 0 ? cell_rep(c, cell) : gadpp_v2_lerp(c->start, c->goal, GADPP_REAL(0.5));
+            mid = cell >= 0 ? cell_centre(c, cell) : gadpp_v2_lerp(c->start, c->goal, GADPP_REAL(0.5));
         }
         add_quadratic(c, q, c->start, mid, c->goal, k, 1);
     }
@@ -1418,7 +1248,7 @@ static void seed_default(plan_ctx *c, const gadpp_plan_result *prev)
         /* A lead-in point along the heading lets the first piece leave
          * along it and turn in a short piece rather than a long bulge. */
         gadpp_vec2 lead = gadpp_v2_add(c->start, gadpp_v2_scale(c->head, GADPP_REAL(1.5) * c->step));
-        if (seg_ok(c, c->start, lead))
+        if (gadpp_field_segment_free(&c->grid, c->start, lead, c->mask))
             for (i = 1; i < P && i < 3; i++)
                 (void)add_spaced(c, &c->pop[i], lead);
     }
@@ -1610,49 +1440,25 @@ static void run_ga(plan_ctx *c, int *generations)
 /* ------------------------------------------------------------------ */
 /* set-up and the public entry points                                  */
 
-/*
- * Fills the copy's clearance bits from its B_OBST bits. For every free cell
- * the exact distance from its centre to the nearest obstacle square is
- * compared with three thresholds (in cells): below t_centre gives B_CENTRE,
- * below t_near B_NEAR, below t_coarse B_NEAR_COARSE. From a centre the
- * distance to the square of a cell dx, dy cells away is exactly
- * sqrt(ax^2 + ay^2) with a = |d| - 1/2 (0 for d = 0): halves, exact in
- * float, so the bits are exact. Only obstacle cells with a free neighbour
- * are stamped (the nearest obstacle point of a free point always lies on
- * one of those), within the largest threshold. The grid's outside is an
- * obstacle too: x + 1/2 cells from the centre of column x. Uses no scratch.
- */
-/* Distance from coordinate p to the unit interval [a, a + 1]. */
-static gadpp_real gap1(gadpp_real p, gadpp_real a)
+/* Marks (bit 0x02) every cell whose square lies closer than rr to a blocked
+ * square (bit 0x01) or to the grid's edge, so that a point anywhere in an
+ * unmarked cell is at least rr from every obstacle. Only blocked cells with
+ * a free neighbour are stamped: the nearest blocked square to any point is
+ * always one of those. Uses no scratch memory. */
+static void inflate_copy(uint8_t *cells, int w, int h, gadpp_real rr_cells)
 {
-    return p < a ? a - p : (p > a + GADPP_REAL(1.0) ? p - a - GADPP_REAL(1.0) : GADPP_REAL(0.0));
-}
-
-static int half_clear_at(const uint8_t *cells, int w, int h, int hx, int hy)
-{
-    int x = hx >> 1, y = hy >> 1;
-    uint8_t bit = (hx & 1) ? B_BM : (hy & 1) ? B_LM : B_LL;
-    if (x < 0 || y < 0 || x >= w || y >= h)
-        return 0;
-    return !(cells[y * w + x] & bit);
-}
-
-static void mark_clearance(uint8_t *cells, int w, int h, gadpp_real t_centre, gadpp_real t_near,
-                           gadpp_real t_coarse)
-{
-    int k = (int)t_coarse + 2, x, y, dx, dy;
-    /* Below half a cell every free centre keeps r: no boundary points needed. */
-    int half = t_centre > GADPP_REAL(0.5);
-    gadpp_real c2 = t_centre * t_centre, n2 = t_near * t_near, q2 = t_coarse * t_coarse;
+    int k = (int)rr_cells + 2, x, y, dx, dy;
+    gadpp_real r2 = rr_cells * rr_cells;
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++) {
-            int border = 0;
-            if (!(cells[y * w + x] & B_OBST))
+            int border;
+            if (!(cells[y * w + x] & 1u))
                 continue;
+            border = 0;
             for (dy = -1; dy <= 1 && !border; dy++)
                 for (dx = -1; dx <= 1; dx++) {
                     int nx = x + dx, ny = y + dy;
-                    if (nx >= 0 && ny >= 0 && nx < w && ny < h && !(cells[ny * w + nx] & B_OBST)) {
+                    if (nx >= 0 && ny >= 0 && nx < w && ny < h && !(cells[ny * w + nx] & 1u)) {
                         border = 1;
                         break;
                     }
@@ -1660,84 +1466,59 @@ static void mark_clearance(uint8_t *cells, int w, int h, gadpp_real t_centre, ga
             if (!border)
                 continue;
             for (dy = -k; dy <= k; dy++) {
-                int ny = y + dy;
-                gadpp_real ay = dy == 0 ? GADPP_REAL(0.0) : (gadpp_real)(dy < 0 ? -dy : dy) - GADPP_REAL(0.5);
+                int ny = y + dy, gy = (dy < 0 ? -dy : dy) - 1;
                 if (ny < 0 || ny >= h)
                     continue;
+                if (gy < 0)
+                    gy = 0;
                 for (dx = -k; dx <= k; dx++) {
-                    int nx = x + dx;
-                    gadpp_real ax = dx == 0 ? GADPP_REAL(0.0) : (gadpp_real)(dx < 0 ? -dx : dx) - GADPP_REAL(0.5);
-                    gadpp_real d2 = ax * ax + ay * ay;
-                    uint8_t *cell;
-                    if (nx < 0 || nx >= w || d2 >= q2)
+                    int nx = x + dx, gx = (dx < 0 ? -dx : dx) - 1;
+                    if (nx < 0 || nx >= w)
                         continue;
-                    cell = &cells[ny * w + nx];
-                    *cell |= B_NEAR_COARSE;
-                    if (d2 < n2)
-                        *cell |= B_NEAR;
-                    if (d2 < c2)
-                        *cell |= B_CENTRE;
-                    if (half) {
-                        /* The cell's own boundary points, in half cells. */
-                        gadpp_real lx = gap1((gadpp_real)nx, (gadpp_real)x), ly = gap1((gadpp_real)ny, (gadpp_real)y);
-                        gadpp_real mx = gap1((gadpp_real)nx + GADPP_REAL(0.5), (gadpp_real)x);
-                        gadpp_real my = gap1((gadpp_real)ny + GADPP_REAL(0.5), (gadpp_real)y);
-                        if (lx * lx + ly * ly < c2)
-                            *cell |= B_LL;
-                        if (mx * mx + ly * ly < c2)
-                            *cell |= B_BM;
-                        if (lx * lx + my * my < c2)
-                            *cell |= B_LM;
-                    }
+                    if (gx < 0)
+                        gx = 0;
+                    if ((gadpp_real)(gx * gx + gy * gy) < r2)
+                        cells[ny * w + nx] |= 2u;
                 }
             }
         }
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++) {
-            int gx = x < w - 1 - x ? x : w - 1 - x, gy = y < h - 1 - y ? y : h - 1 - y;
-            gadpp_real d = (gadpp_real)(gx < gy ? gx : gy) + GADPP_REAL(0.5);
-            uint8_t *cell = &cells[y * w + x];
-            if (d >= t_coarse)
-                continue;
-            *cell |= B_NEAR_COARSE;
-            if (d < t_near)
-                *cell |= B_NEAR;
-            if (d < t_centre)
-                *cell |= B_CENTRE;
+    /* The outside of the grid is an obstacle too: gap to it is x cells.
+     * Only the band of cells nearer than rr_cells to an edge is visited. */
+    for (y = 0; y < h; y++) {
+        int gy = y < h - 1 - y ? y : h - 1 - y;
+        if ((gadpp_real)gy < rr_cells) {
+            for (x = 0; x < w; x++)
+                cells[y * w + x] |= 2u;
+            continue;
         }
-    if (!half)
-        return;
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++) {
-            gadpp_real ex = gadpp_minr((gadpp_real)x, (gadpp_real)(w - x));
-            gadpp_real ey = gadpp_minr((gadpp_real)y, (gadpp_real)(h - y));
-            gadpp_real mx = gadpp_minr((gadpp_real)x + GADPP_REAL(0.5), (gadpp_real)(w - x) - GADPP_REAL(0.5));
-            gadpp_real my = gadpp_minr((gadpp_real)y + GADPP_REAL(0.5), (gadpp_real)(h - y) - GADPP_REAL(0.5));
-            uint8_t *cell = &cells[y * w + x];
-            if (gadpp_minr(ex, ey) < t_centre)
-                *cell |= B_LL;
-            if (gadpp_minr(mx, ey) < t_centre)
-                *cell |= B_BM;
-            if (gadpp_minr(ex, my) < t_centre)
-                *cell |= B_LM;
+        for (x = 0; x < w && (gadpp_real)x < rr_cells; x++)
+            cells[y * w + x] |= 2u;
+        for (x = w - 1; x >= 0 && (gadpp_real)(w - 1 - x) < rr_cells; x--)
+            cells[y * w + x] |= 2u;
+    }
+}
+
+/* The flattening tolerance, in cells, that the inflation by rr_cells
+ * (inflate_copy) covers for a robot of radius_cells. A cell stays unmarked
+ * only when every blocked square is at least sqrt(gx^2 + gy^2) cells away,
+ * gx and gy whole numbers with gx^2 + gy^2 >= rr^2; the least such value,
+ * m, bounds every unmarked cell's distance, so a chord through unmarked
+ * cells within sqrt(m) - radius of the curve keeps the curve clear. That
+ * is often several times the nominal tolerance (0.5 cells for 0.3 m on
+ * 0.2 m cells against 0.05), and a piece then flattens into fewer chords.
+ * Never below TOL_FRAC, at most one cell; 0.999 absorbs rounding. */
+static gadpp_real flatten_tol(gadpp_real radius_cells, gadpp_real rr_cells)
+{
+    gadpp_real r2 = rr_cells * rr_cells, t;
+    int lim = (int)rr_cells + 2, gx, gy, m = -1;
+    for (gx = 0; gx <= lim; gx++)
+        for (gy = gx; gy <= lim; gy++) {
+            int v = gx * gx + gy * gy;
+            if ((gadpp_real)v >= r2 && (m < 0 || v < m))
+                m = v;
         }
-    /* A cell whose centre is too near but one of its edge midpoints or
-     * corners is not stays a node, standing for that point (cell_rep): a
-     * doorway whose free middle runs along a cell edge is open. */
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++) {
-            static const signed char off[8][2] = { { 1, 0 }, { 1, 2 }, { 0, 1 }, { 2, 1 },
-                                                   { 0, 0 }, { 2, 0 }, { 0, 2 }, { 2, 2 } };
-            uint8_t *cell = &cells[y * w + x];
-            int j;
-            if ((*cell & (B_OBST | B_CENTRE)) != B_CENTRE)
-                continue;
-            for (j = 0; j < 8; j++)
-                if (half_clear_at(cells, w, h, 2 * x + off[j][0], 2 * y + off[j][1])) {
-                    *cell = (uint8_t)((*cell & ~B_CENTRE) | B_OFFCENTRE);
-                    break;
-                }
-        }
+    t = (gadpp_sqrt((gadpp_real)m) - radius_cells) * GADPP_REAL(0.999);
+    return t < TOL_FRAC ? TOL_FRAC : (t > GADPP_REAL(1.0) ? GADPP_REAL(1.0) : t);
 }
 
 typedef struct carve {
@@ -1787,8 +1568,10 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
     c->width = field->width;
     c->height = field->height;
     c->res = field->resolution;
-    c->tol = TOL_FRAC * c->res;
-    c->r_chord = c->cfg.robot_radius + GADPP_REAL(2.0) * c->tol;
+    /* With a radius the inflation adds the tolerance, so a chord within tol
+     * of the curve is safe; without one nothing covers it, and paths through
+     * snapped corners pass that close to blocked cells. */
+    c->tol = (c->cfg.robot_radius > GADPP_REAL(0.0) ? TOL_FRAC : TOL_FRAC0) * c->res;
     c->spacing = c->cfg.min_spacing > GADPP_REAL(0.0) ? c->cfg.min_spacing
                  : default_spacing(c->cfg.mode, c->res);
     c->spacing2 = c->spacing * c->spacing;
@@ -1805,19 +1588,16 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
     P = (size_t)c->cfg.population;
 
     c->grid = *field;
-    {
-        /* The thresholds carry 1e-3 cells more than the geometry needs (the
-         * exact tests add their own rounding slack; this keeps the bits on
-         * the safe side of it). B_NEAR: a chord through cells without it
-         * keeps r_chord from every point of them. */
+    if (c->cfg.robot_radius > GADPP_REAL(0.0)) {
         uint8_t *copy = (uint8_t *)take(&cv, n);
-        gadpp_real rc_cells = c->cfg.robot_radius / c->res, slack = GADPP_REAL(1e-3);
-        gadpp_real near = c->r_chord / c->res + HALF_DIAG + slack;
         for (i = 0; i < n; i++)
-            copy[i] = (field->cells[i] & c->cfg.obstacle_mask) ? B_OBST : 0u;
-        mark_clearance(copy, c->width, c->height, rc_cells + slack, near, near + COARSE_FRAC);
+            copy[i] = (field->cells[i] & c->cfg.obstacle_mask) ? 1u : 0u;
+        inflate_copy(copy, c->width, c->height, (c->cfg.robot_radius + c->tol) / c->res);
+        c->tol = flatten_tol(c->cfg.robot_radius / c->res, (c->cfg.robot_radius + c->tol) / c->res) * c->res;
         c->grid.cells = copy;
-        c->mask = B_OBST | B_CENTRE;
+        c->mask = 3u;
+    } else {
+        c->mask = c->cfg.obstacle_mask;
     }
     c->route_cap = (int)route_cap_of(&c->cfg);
     c->route = (gadpp_vec2 *)take(&cv, (size_t)c->route_cap * sizeof(gadpp_vec2));
@@ -1829,13 +1609,8 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
         if (gadpp_field_cell_of(&c->grid, start, &sx, &sy) != 0
             || gadpp_field_cell_of(&c->grid, goal, &gx, &gy) != 0)
             return GADPP_ERR_RANGE;
-        /* The ends are judged by the exact test at the points themselves;
-         * a cell whose centre is too near stays a valid place to start
-         * from or end in (the guide's search begins and ends there). */
-        if (!seg_ok(c, start, start) || !seg_ok(c, goal, goal))
+        if (cell_blocked(c, (int32_t)sy * c->width + sx) || cell_blocked(c, (int32_t)gy * c->width + gx))
             return GADPP_ERR_BLOCKED;
-        c->grid.cells[(size_t)sy * (size_t)c->width + (size_t)sx] &= (uint8_t)~B_CENTRE;
-        c->grid.cells[(size_t)gy * (size_t)c->width + (size_t)gx] &= (uint8_t)~B_CENTRE;
     }
     if (c->cfg.mode == GADPP_MODE_DEFAULT) {
         rc = build_route(c, shared, (size_t)(cv.end - shared));
@@ -1883,21 +1658,6 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
     return 0;
 }
 
-/* The final check: every piece of the curve handed back, tested again by
- * the exact piece test without the cache (so no cached verdict is
- * trusted), and every control point that is a joint a clear position. */
-static int final_check(const plan_ctx *c, const gadpp_plan_result *out)
-{
-    gadpp_curve cv = gadpp_plan_curve(out);
-    int pieces = gadpp_curve_pieces(&cv), k;
-    if (pieces < 0)
-        return 0;
-    for (k = 0; k < pieces; k++)
-        if (piece_ok(c, out->ctrl + k * out->degree, out->degree + 1) != 1)
-            return 0;
-    return 1;
-}
-
 static int finish(plan_ctx *c, gadpp_plan_result *out, int generations)
 {
     eval_result r;
@@ -1910,8 +1670,6 @@ static int finish(plan_ctx *c, gadpp_plan_result *out, int generations)
         gadpp_real l = gadpp_curve_length(&cv, GA_LENGTH_TOL);
         out->length = l > GADPP_REAL(0.0) ? l : GADPP_REAL(0.0);
     }
-    if (r.status == GADPP_VALID && !final_check(c, out))
-        r.status = GADPP_INVALID_PATH;
     out->fitness = r.fitness;
     out->generations = generations;
     out->evaluations = c->evals;

@@ -69,12 +69,10 @@ enum gadpp_invalid {
 /// The paper's three validation sub-processes (and the curvature limit) for
 /// a curve whose chosen control points are points[0..n_points-1]: each must
 /// lie on a cell without a cfg->obstacle_mask bit, every pair must be at
-/// least cfg->min_spacing apart, and the curve, flattened at
-/// GADPP_PLAN_TOL_CELLS of a cell, must keep cfg->robot_radius plus twice
-/// that tolerance, chord by chord, from every square of a cell with a
-/// cfg->obstacle_mask or GADPP_CELL_INFLATED bit and from the grid's edge,
-/// by the exact clearance (gadpp_field_segment_clear): so a curve called
-/// valid keeps the radius plus one tolerance. Returns a gadpp_invalid value,
+/// least cfg->min_spacing apart, and the curve, flattened at a tolerance of
+/// 5% of a cell, must touch no cell with a cfg->obstacle_mask or
+/// GADPP_CELL_INFLATED bit (pass a field inflated by the robot radius plus
+/// that tolerance when the radius matters). Returns a gadpp_invalid value,
 /// or GADPP_ERR_INVAL for a bad config or a malformed curve. Reentrant.
 int gadpp_plan_validate(const gadpp_planner_config *cfg, const gadpp_field *field,
                         const gadpp_curve *curve, const gadpp_vec2 *points, int n_points);

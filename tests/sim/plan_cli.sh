@@ -86,11 +86,8 @@ assert j["min_clearance"] >= 0.2 - 0.1 / 64 - 1e-6, "clearance below the radius"
 assert j["generations"] > 0 and j["evaluations"] > 0 and j["time_ms"] >= 0
 assert j["smoothness"] >= 0 and j["max_curvature"] >= 0 and j["grid_length"] > 0
 # Density: every point of the curve lies within the tolerance of the polyline
-# (1% of the radius 0.2, or the planner's GADPP_PLAN_TOL_CELLS = 0.004 of a
-# 0.1 cell when finer, so the polyline keeps the radius). Cubic pieces share
-# their joints.
-assert j["clearance"] >= 0.2, "exact clearance of the polyline below the radius"
-d, tol = j["degree"], min(0.01 * 0.2, 0.004 * 0.1)
+# (1% of the radius 0.2). Cubic pieces share their joints.
+d, tol = j["degree"], 0.01 * 0.2
 assert abs(j["path_tolerance"] - tol) < 1e-9
 assert (len(C) - 1) % d == 0
 def seg_dist(p, a, b):

@@ -313,63 +313,6 @@ static void test_astar_movingai(void **state)
     assert_true(checked > 150);
 }
 
-
-/* The disc's reference by hand: a wall x in [10, 11], y in [0, 15] on a
- * 20 x 20 grid, start (5, 5), goal (15, 5), radius 0.5. The shortest path
- * for the disc runs tangent to the circle of radius 0.5 round the corner
- * (10, 15), along the wall's top at y = 15.5, round (11, 15) and down:
- * on each side the tangent length plus r times the turn, plus 1. The
- * reference must be free by the exact clearance and at most its stated
- * excess (0.5% of the arcs, about 1% of r per corner) above that. */
-static void test_disc_by_hand(void **state)
-{
-    gadpp_field f;
-    gadpp_baseline_path p;
-    gadpp_disc_verdict v;
-    double r = 0.5, D1, D2, want;
-    int y, i;
-    (void)state;
-    memset(g_cells, 0, sizeof g_cells);
-    assert_int_equal(gadpp_field_init(&f, g_cells, sizeof g_cells, 20, 20, 1.0f, v2(0, 0)), 0);
-    for (y = 0; y < 15; y++)
-        gadpp_field_set(&f, 10, y, GADPP_CELL_STATIC);
-    /* Start 5 left of the wall's left face, goal 4 right of its right. */
-    D1 = sqrt(5.0 * 5.0 + 10.0 * 10.0);
-    D2 = sqrt(4.0 * 4.0 + 10.0 * 10.0);
-    want = sqrt(D1 * D1 - r * r) + r * (atan2(10.0, 5.0) + asin(r / D1)) + 1 +
-           sqrt(D2 * D2 - r * r) + r * (atan2(10.0, 4.0) + asin(r / D2));
-    assert_int_equal(gadpp_baseline_disc(&f, GADPP_CELL_OBSTACLE, r, v2(5, 5), v2(15, 5), 0, &p), 0);
-    printf("    disc r = 0.5 round a wall: reference %.5f, by hand %.5f\n", p.length, want);
-    assert_true(p.length >= want - 1e-6);
-    assert_true(p.length <= want + 0.02);
-    for (i = 1; i < p.n; i++)
-        assert_int_equal(gadpp_field_segment_clear(&f, p.pts[i - 1], p.pts[i], GADPP_CELL_OBSTACLE, (gadpp_real)r), 1);
-    gadpp_baseline_path_free(&p);
-    /* Radius 0 is the point robot's optimum. */
-    assert_int_equal(gadpp_baseline_disc(&f, GADPP_CELL_OBSTACLE, 0, v2(5, 5), v2(15, 5), 0, &p), 0);
-    assert_true(fabs(p.length - sqrt(125.0) - sqrt(116.0) - 1) < 1e-4);
-    gadpp_baseline_path_free(&p);
-    /* Feasibility: open above the wall for r = 0.5, r = 2.4 (the gap to the
-     * grid's top is 5); not feasible at 2.6, impossible at 2.9 (no gap
-     * wide enough: beyond the lattice's 1.21 h of doubt) and at 5.5 (the
-     * start is 5 from the grid's edge). */
-    assert_int_equal(gadpp_baseline_disc_feasible(&f, GADPP_CELL_OBSTACLE, 0.5, v2(5, 5), v2(15, 5), &v), 0);
-    assert_int_equal(v.verdict, GADPP_DISC_FEASIBLE);
-    assert_int_equal(gadpp_baseline_disc_feasible(&f, GADPP_CELL_OBSTACLE, 2.4, v2(5, 5), v2(15, 5), &v), 0);
-    assert_int_equal(v.verdict, GADPP_DISC_FEASIBLE);
-    assert_int_equal(gadpp_baseline_disc_feasible(&f, GADPP_CELL_OBSTACLE, 2.6, v2(5, 5), v2(15, 5), &v), 0);
-    assert_true(v.verdict != GADPP_DISC_FEASIBLE);
-    assert_int_equal(gadpp_baseline_disc_feasible(&f, GADPP_CELL_OBSTACLE, 2.9, v2(5, 5), v2(15, 5), &v), 0);
-    assert_int_equal(v.verdict, GADPP_DISC_IMPOSSIBLE);
-    assert_int_equal(v.why, GADPP_DISC_NO_GAP);
-    assert_true(v.widest <= 2.5 + 1e-6 && v.widest + 1.21 * v.spacing >= 2.5);
-    assert_int_equal(gadpp_baseline_disc_feasible(&f, GADPP_CELL_OBSTACLE, 5.5, v2(5, 5), v2(15, 5), &v), 0);
-    assert_int_equal(v.verdict, GADPP_DISC_IMPOSSIBLE);
-    assert_int_equal(v.why, GADPP_DISC_END_TOO_NEAR);
-    assert_true(fabs(v.start_clearance - 5) < 1e-5);
-    assert_int_equal(gadpp_baseline_disc(&f, GADPP_CELL_OBSTACLE, 5.5, v2(5, 5), v2(15, 5), 0, &p), GADPP_ERR_BLOCKED);
-}
-
 static void test_errors(void **state)
 {
     gadpp_field f = make_field(10, 10, 1, 0, 0);
@@ -417,7 +360,6 @@ int main(void)
         cmocka_unit_test(test_wall_by_hand),
         cmocka_unit_test(test_random_grids),
         cmocka_unit_test(test_astar_movingai),
-        cmocka_unit_test(test_disc_by_hand),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;

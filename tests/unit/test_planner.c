@@ -184,13 +184,6 @@ static void check_path(const gadpp_plan_result *r, const gadpp_field *f, float r
     if (radius > 0)
         assert_true(gadpp_metric_min_clearance(&c, f, GADPP_CELL_OBSTACLE, 1.0f) >= radius * 0.999f);
     assert_true(fabsf(r->length - gadpp_metric_length(&c)) <= 1e-3f * r->length);
-    /* The contract (planner.h): a flattening at GADPP_PLAN_TOL_CELLS keeps
-     * the radius by the exact clearance, chord by chord (radius 0: no
-     * chord touches a blocked square, no corner is clipped). */
-    n = gadpp_curve_flatten_to(&c, GADPP_PLAN_TOL_CELLS * f->resolution, pts, 200000);
-    assert_true(n >= 2);
-    for (i = 1; i < n; i++)
-        assert_int_equal(gadpp_field_segment_clear(f, pts[i - 1], pts[i], GADPP_CELL_OBSTACLE, radius), 1);
     if (r->degree == 3) {
         for (i = 3; i + 1 < r->n_ctrl; i += 3) {
             gadpp_vec2 a = r->ctrl[i - 1], j = r->ctrl[i], b = r->ctrl[i + 1];
@@ -270,11 +263,13 @@ static void test_errors(void **state)
     c.population = 1;
     assert_int_equal(gadpp_plan(&c, &f, s, g, ws, need, &result), GADPP_ERR_INVAL);
     gadpp_planner_default_config(&c, GADPP_MODE_DEFAULT);
-    /* The exact clearance refuses a start 0.2 m from the wall for a 0.3 m
-     * robot; every radius needs the same workspace (the copy with its
-     * clearance bits is always there). */
+    /* Radius inflation blocks a start 0.2 m from the wall. */
     c.robot_radius = 0.3f;
-    assert_int_equal(gadpp_planner_workspace_size(&c, SIDE, SIDE), need);
+    assert_int_equal(gadpp_plan(&c, &f, v2(11.8f, 10), g, ws, need, &result), GADPP_ERR_NOSPC);
+    free(ws);
+    need = gadpp_planner_workspace_size(&c, SIDE, SIDE);
+    ws = malloc(need);
+    assert_non_null(ws);
     assert_int_equal(gadpp_plan(&c, &f, v2(11.8f, 10), g, ws, need, &result), GADPP_ERR_BLOCKED);
     /* Goal sealed off: no route, and the result says so. */
     rect(&f, 16, 9, 18, 9.2f);
@@ -443,84 +438,81 @@ static void test_validation(void **state)
     assert_int_equal(gadpp_plan_validate(&c, &f, &cv, pts, 3), GADPP_ERR_INVAL);
 }
 
-/* Brute force in double: the least distance from points 1e-3 cells apart
- * along the fine flattening (1e-4 cells) of the curve to the squares of
- * the cells with `mask` bits and to the grid's outside, point by point over
- * every cell. It overstates the truth by at most 6e-4 cells. */
-static double brute_point_clearance(const gadpp_field *f, uint8_t mask, double px, double py)
+/* The planner's test of a piece as it was before it called the field's
+ * (gadpp_field_piece_free), kept verbatim as the oracle: flatten, test
+ * each chord, the first point only as the start of the first chord; a lone
+ * point or a chord of length zero tests the point. */
+typedef struct old_seg_sink {
+    const gadpp_field *f;
+    uint8_t mask;
+    gadpp_vec2 prev;
+    int have_prev;
+} old_seg_sink;
+
+static int old_seg_check(void *ctx, gadpp_vec2 p)
 {
-    double best = fmax(0, fmin(fmin(px, py), fmin(f->width - px, f->height - py)));
-    int x, y;
-    for (y = 0; y < f->height; y++)
-        for (x = 0; x < f->width; x++) {
-            double dx = 0, dy = 0;
-            if (!(f->cells[y * f->width + x] & mask))
-                continue;
-            if (px < x) dx = x - px; else if (px > x + 1) dx = px - (x + 1);
-            if (py < y) dy = y - py; else if (py > y + 1) dy = py - (y + 1);
-            best = fmin(best, sqrt(dx * dx + dy * dy));
-        }
-    return best;
+    old_seg_sink *s = (old_seg_sink *)ctx;
+    if (s->have_prev && !gadpp_field_segment_free(s->f, s->prev, p, s->mask))
+        return 1;
+    s->prev = p;
+    s->have_prev = 1;
+    return 0;
 }
 
-static double brute_curve_clearance(const gadpp_field *f, uint8_t mask, const gadpp_curve *cv)
+static int old_piece_free(const gadpp_field *f, uint8_t mask, const gadpp_vec2 *p, int n, gadpp_real tol)
 {
-    static gadpp_vec2 pts[1 << 15];
-    double best = INFINITY, res = f->resolution;
-    int n = gadpp_curve_flatten_to(cv, (gadpp_real)(1e-4 * res), pts, 1 << 15), i, k, m;
-    assert_true(n > 0);
-    for (i = 0; i < n; i++) {
-        double ax = ((double)pts[i].x - f->origin.x) / res, ay = ((double)pts[i].y - f->origin.y) / res;
-        double bx = ax, by = ay;
-        if (i + 1 < n) {
-            bx = ((double)pts[i + 1].x - f->origin.x) / res;
-            by = ((double)pts[i + 1].y - f->origin.y) / res;
-        }
-        m = 1 + (int)(hypot(bx - ax, by - ay) * 1000);
-        for (k = 0; k < m; k++) {
-            double t = (double)k / m;
-            best = fmin(best, brute_point_clearance(f, mask, ax + t * (bx - ax), ay + t * (by - ay)));
-        }
-    }
-    return best * res;
+    old_seg_sink s;
+    int rc;
+    s.f = f;
+    s.mask = mask;
+    s.have_prev = 0;
+    s.prev = p[0];
+    if (n == 1 || (n == 2 && p[0].x == p[1].x && p[0].y == p[1].y))
+        return gadpp_field_segment_free(f, p[0], p[0], mask);
+    rc = gadpp_bezier_flatten(p, n, tol, 1, old_seg_check, &s);
+    if (rc < 0)
+        return rc;
+    return rc == 0;
 }
 
-/* 'Valid path' is the exact clearance test: on random fields (static,
- * dynamic, inflated and user cells) and random curves (composite cubics,
- * single curves up to degree 63, degree 1 with zero-length chords, some
- * starting on grid lines), at radius 0 and 0.07 m: a curve called valid
- * keeps the radius plus one tolerance by brute force, and one called
- * blocked comes within the radius plus three tolerances (the chords keep
- * r + 2 tol, the curve lies within tol of them), so the test is neither
- * unsafe nor more than 1% of a cell conservative. The old cell-touch test
- * called curves valid that clipped corners and refused curves a whole cell
- * clear of everything at radius 0.07; both happen here. */
+static int old_verdict(const gadpp_field *f, const gadpp_curve *cv)
+{
+    int k, pieces = (cv->n_ctrl - 1) / cv->degree;
+    for (k = 0; k < pieces; k++)
+        if (old_piece_free(f, GADPP_CELL_OBSTACLE | GADPP_CELL_INFLATED, cv->ctrl + k * cv->degree,
+                           cv->degree + 1, GADPP_REAL(0.05) * f->resolution) != 1)
+            return GADPP_INVALID_PATH;
+    return GADPP_VALID;
+}
+
+/* 'Valid path' gives the old verdict on every curve: composite cubics,
+ * single curves of every degree (paper mode's), pieces of degree 1 with
+ * zero-length chords, on a field with static, dynamic and inflated cells,
+ * some curves starting on grid lines and corners, and one starting 1.8e-5
+ * cells off a blocked square's corner (blocked for the point test alone,
+ * free for the chord: the old planner said free). */
 static void test_validation_path_unchanged(void **state)
 {
-    static uint8_t vcells[30 * 25];
     gadpp_planner_config c;
     gadpp_field f;
     gadpp_rng r;
     static gadpp_vec2 q[GADPP_BEZIER_MAX_POINTS * 3];
     gadpp_curve cv;
     int t, i, nvalid = 0, nblocked = 0;
-    const double tol = 0.004 * RES;
     (void)state;
-    assert_int_equal(gadpp_field_init(&f, vcells, sizeof vcells, 30, 25, RES, v2(-1.0f, 0.5f)), 0);
+    assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, 60, 50, RES, v2(-1.0f, 0.5f)), 0);
     gadpp_rng_seed(&r, 2024);
-    for (i = 0; i < 30 * 25; i++) {
+    for (i = 0; i < 60 * 50; i++) {
         uint32_t u = gadpp_rng_next(&r) % 100u;
         f.cells[i] = u < 3 ? GADPP_CELL_STATIC : u < 5 ? GADPP_CELL_DYNAMIC
                    : u < 7 ? GADPP_CELL_INFLATED : u < 8 ? GADPP_CELL_USER : 0;
     }
     gadpp_planner_default_config(&c, GADPP_MODE_DEFAULT);
     cv.ctrl = q;
-    for (t = 0; t < 400; t++) {
-        int kind = t % 3, n, got;
-        float x = -1.0f + 3.0f * gadpp_rng_uniform(&r), y = 0.5f + 2.5f * gadpp_rng_uniform(&r);
-        float w = (t % 4 == 0) ? 1.0f : 0.3f;
-        double brute, rad = (t % 2) ? 0.07 : 0.0;
-        c.robot_radius = (gadpp_real)rad;
+    for (t = 0; t < 1500; t++) {
+        int kind = t % 3, n, got, want;
+        float x = -1.0f + 6.0f * gadpp_rng_uniform(&r), y = 0.5f + 5.0f * gadpp_rng_uniform(&r);
+        float w = (t % 4 == 0) ? 2.0f : 0.4f;
         if (kind == 0) {
             cv.degree = 3;
             cv.n_ctrl = 3 * (1 + t % 4) + 1;
@@ -541,18 +533,24 @@ static void test_validation_path_unchanged(void **state)
             q[0] = v2(-1.0f + RES * floorf((q[0].x + 1.0f) / RES), (t % 10) ? q[0].y
                       : 0.5f + RES * floorf((q[0].y - 0.5f) / RES));
         got = gadpp_plan_validate(&c, &f, &cv, NULL, 0);
-        brute = brute_curve_clearance(&f, GADPP_CELL_OBSTACLE | GADPP_CELL_INFLATED, &cv);
-        if (got == GADPP_VALID) {
-            assert_true(brute >= rad + tol - 1e-5);  /* brute overstates by < 6e-5 m */
-            nvalid++;
-        } else {
-            assert_int_equal(got, GADPP_INVALID_PATH);
-            assert_true(brute < rad + 3 * tol + 1e-3 * RES);
-            nblocked++;
-        }
+        want = old_verdict(&f, &cv);
+        assert_int_equal(got, want);
+        nvalid += got == GADPP_VALID;
+        nblocked += got == GADPP_INVALID_PATH;
     }
-    assert_true(nvalid > 40 && nblocked > 40);
-    printf("    'valid path' exact on %d valid and %d blocked curves\n", nvalid, nblocked);
+    assert_true(nvalid > 150 && nblocked > 150);
+    /* Off a blocked corner, moving away: the cell (10, 10) of this field
+     * spans x in [0.0, 0.1], y in [1.5, 1.6]. */
+    gadpp_field_clear(&f, 0xff);
+    assert_int_equal(gadpp_field_set(&f, 10, 10, GADPP_CELL_STATIC), 0);
+    q[0] = v2(-1.8e-6f, 1.5f - 1.8e-6f);
+    q[1] = v2(0.1f, 1.4f);
+    cv.n_ctrl = 2;
+    cv.degree = 1;
+    assert_int_equal(gadpp_field_segment_free(&f, q[0], q[0], GADPP_CELL_OBSTACLE), 0);
+    assert_int_equal(old_verdict(&f, &cv), GADPP_VALID);
+    assert_int_equal(gadpp_plan_validate(&c, &f, &cv, NULL, 0), GADPP_VALID);
+    printf("    'valid path' as before on %d valid and %d blocked curves\n", nvalid, nblocked);
 }
 
 /* ---- both modes ---- */
@@ -842,82 +840,6 @@ static void test_corner_hugging(void **state)
     assert_true(result.length < 1.025 * opt);
 }
 
-
-/* Issue 12: the disc at its exact clearance. A field of 1 m cells like a
- * MovingAI map: a corridor one cell wide along the border (the start is a
- * cell centre 0.5 from two walls), then a doorway 1.5 diameters wide in a
- * wall that closes the room. The old planner refused the start for any
- * radius (every cell next to a wall was inflated) and closed the doorway;
- * now radius 0.25 plans through both, 0.49 through the corridor, and each
- * path keeps its radius by the exact check of its polyline. */
-static void test_exact_disc(void **state)
-{
-    gadpp_planner_config c;
-    gadpp_field f;
-    int x, y, k;
-    static const float radii[] = { 0.0f, 0.25f, 0.4f };
-    (void)state;
-    memset(cells, 0, sizeof cells);
-    assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, 30, 20, 1.0f, v2(0, 0)), 0);
-    /* Corridor y = 1 (cells), walls at y = 0 (the border) and y = 2 from x = 0 to 20. */
-    for (x = 0; x < 21; x++) {
-        gadpp_field_set(&f, x, 0, GADPP_CELL_STATIC);
-        gadpp_field_set(&f, x, 2, GADPP_CELL_STATIC);
-    }
-    /* A wall at x = 25 with a doorway of 1.2 cells... cells are whole, so
-     * the doorway is one cell (y = 10): 1.0 wide = 2 diameters of 0.25, and
-     * 1.25 diameters of 0.4. */
-    for (y = 0; y < 20; y++)
-        if (y != 10)
-            gadpp_field_set(&f, 25, y, GADPP_CELL_STATIC);
-    gadpp_planner_default_config(&c, GADPP_MODE_DEFAULT);
-    for (k = 0; k < 3; k++) {
-        c.robot_radius = radii[k];
-        assert_int_equal(plan(&c, &f, v2(0.5f, 1.5f), v2(28.5f, 10.5f), &result), 0);
-        check_path(&result, &f, radii[k]);
-        printf("    radius %.2f: length %.3f through a corridor 1 wide and a door 1 wide\n",
-               (double)radii[k], (double)result.length);
-    }
-    /* A disc wider than the door is refused by the guide as no route, and
-     * a start nearer than the radius to a wall as blocked. */
-    c.robot_radius = 0.51f;
-    assert_int_equal(plan(&c, &f, v2(22.5f, 5.5f), v2(28.5f, 10.5f), &result), GADPP_ERR_NOPATH);
-    assert_int_equal(plan(&c, &f, v2(0.5f, 1.5f), v2(28.5f, 10.5f), &result), GADPP_ERR_BLOCKED);
-}
-
-/* Radius 0 round many corners: a field of random blocks, 40 queries; no
- * chord of any returned polyline touches a blocked square (the old cell
- * test let curves through snapped corners clip them by a few mm). */
-static void test_point_no_clipping(void **state)
-{
-    gadpp_planner_config c;
-    gadpp_field f;
-    gadpp_rng r;
-    int i, found = 0;
-    (void)state;
-    memset(cells, 0, sizeof cells);
-    assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, 40, 40, 1.0f, v2(0, 0)), 0);
-    gadpp_rng_seed(&r, 99);
-    for (i = 0; i < 40 * 40; i++)
-        if (gadpp_rng_next(&r) % 100u < 22u)
-            cells[i] = GADPP_CELL_STATIC;
-    gadpp_planner_default_config(&c, GADPP_MODE_DEFAULT);
-    for (i = 0; i < 40; i++) {
-        int a = (int)gadpp_rng_below(&r, 1600), b = (int)gadpp_rng_below(&r, 1600);
-        gadpp_vec2 s = v2((float)(a % 40) + 0.5f, (float)(a / 40) + 0.5f);
-        gadpp_vec2 g = v2((float)(b % 40) + 0.5f, (float)(b / 40) + 0.5f);
-        if (cells[a] || cells[b])
-            continue;
-        c.seed = (uint32_t)i;
-        if (plan(&c, &f, s, g, &result) == 0) {
-            check_path(&result, &f, 0.0f);
-            found++;
-        }
-    }
-    printf("    radius 0: %d paths among random blocks, none touching a block\n", found);
-    assert_true(found >= 15);
-}
-
 /* The microcontroller case: 100 x 100 cells, P = 32. */
 static void test_workspace_size(void **state)
 {
@@ -957,8 +879,6 @@ int main(void)
         cmocka_unit_test(test_degenerate),
         cmocka_unit_test(test_movingai_maze),
         cmocka_unit_test(test_corner_hugging),
-        cmocka_unit_test(test_exact_disc),
-        cmocka_unit_test(test_point_no_clipping),
         cmocka_unit_test(test_workspace_size),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;

@@ -4,7 +4,7 @@
  * their optima, scaling with field size and obstacle count, warm replans.
  *
  *   gadpp-bench-plan maps     --out DIR [--radius R] [--seeds N] MAP...
- *   gadpp-bench-plan movingai --out DIR [--every K] [--seed S] [--radius R] MAP...
+ *   gadpp-bench-plan movingai --out DIR [--every K] [--seed S] MAP...
  *   gadpp-bench-plan scaling  --out DIR [--seeds N]
  *   gadpp-bench-plan replan   --out DIR [--map FILE] [--trials N]
  *
@@ -228,23 +228,11 @@ static double blen(const base_run *r)
     return r->rc == 0 ? r->p.length : NAN;
 }
 
-/* A path is collision-free when its polyline (the one gadpp-plan hands
- * back) keeps the radius by the exact clearance, segment by segment. */
+/* Paths collide when the clearance metric, which may understate by
+ * resolution/64, is below the radius by more than that. */
 static int clear_of(const pj_result *r, double radius, double res)
 {
-    (void)res;
-    return r->path_clearance >= radius;
-}
-
-/* The disc's exact reference (gadpp_baseline_disc), pruned by a known free
- * path's length when there is one (a bound below the optimum is detected
- * and dropped there). */
-static void run_disc(const gadpp_field *f, double radius, gadpp_vec2 s, gadpp_vec2 g, double ub,
-                     base_run *r)
-{
-    double t0 = pj_now_ms();
-    r->rc = gadpp_baseline_disc(f, GADPP_CELL_OBSTACLE, radius, s, g, isfinite(ub) ? ub * 1.01 : 0, &r->p);
-    r->ms = pj_now_ms() - t0;
+    return r->min_clearance >= radius - res / 64;
 }
 
 static void csv_plan_row(FILE *fp, const char *part, const char *map, int row, const char *mode,
@@ -439,7 +427,6 @@ typedef struct map_stats {
     int id;                       /* paper's Table 1 id - 1, or -1 */
     double res;
     base_run a0, t0, v0, ar, tr;  /* baselines at radius 0 and at the design radius */
-    base_run vr;                  /* the disc's reference at the design radius */
     /* [mode][radius index]: 0 default, 1 paper; 0 design radius, 1 radius 0 */
     sample len[2][2], glen[2][2], smooth[2][2], ms[2][2], cpu[2][2], ratio[2][2], evals[2][2];
     int ok[2][2], clear[2][2], runs[2][2];
@@ -452,15 +439,13 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
     int m, mode, ri, seed, total = 2 * 2 * seeds * nmaps, done = 0, i, order[MAX_MAPS], no = 0;
     const char *mode_name[2] = {"default", "paper"};
     double radii[2] = {radius, 0};
-    sample all_ms_r, all_cpu_r, all_ratio, all_worst, all_ratio_r, all_ms_0;
+    sample all_ms_r, all_cpu_r, all_ratio, all_worst;
     int def_ok = 0, def_runs = 0, def_clear = 0, def_ok_r = 0;
 
     memset(&all_ms_r, 0, sizeof all_ms_r);
     memset(&all_cpu_r, 0, sizeof all_cpu_r);
     memset(&all_ratio, 0, sizeof all_ratio);
     memset(&all_worst, 0, sizeof all_worst);
-    memset(&all_ratio_r, 0, sizeof all_ratio_r);
-    memset(&all_ms_0, 0, sizeof all_ms_0);
     if (nmaps > MAX_MAPS)
         die("at most %d maps", MAX_MAPS);
     fputs(CSV_HEADER, csv);
@@ -502,10 +487,6 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
         csv_base_row(csv, "maps", s->name, 0, "visibility", 0, &s->v0, blen(&s->v0));
         csv_base_row(csv, "maps", s->name, 0, "astar", radius, &s->ar, NAN);
         csv_base_row(csv, "maps", s->name, 0, "theta", radius, &s->tr, NAN);
-        run_disc(&pm.field, radius, start, goal, NAN, &s->vr);
-        csv_base_row(csv, "maps", s->name, 0, "disc_optimum", radius, &s->vr, blen(&s->vr));
-        fprintf(stderr, "[maps] %s: disc optimum at r=%g: %s (%.0f ms)\n", s->name, radius,
-                num(blen(&s->vr), 3), s->vr.ms);
         fprintf(stderr, "[maps] %s: optimum %s (%.0f ms), A* %s, Theta* %s\n", s->name,
                 num(blen(&s->v0), 3), s->v0.ms, num(blen(&s->a0), 3), num(blen(&s->t0), 3));
         for (ri = 0; ri < 2; ri++) {
@@ -530,11 +511,9 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
                         s->clear[mode][ri] += clear_of(&r, radii[ri], s->res);
                         if (ri == 1 && s->v0.rc == 0)
                             s_add(&s->ratio[mode][ri], r.length / s->v0.p.length);
-                        if (ri == 0 && s->vr.rc == 0)
-                            s_add(&s->ratio[mode][ri], r.length / s->vr.p.length);
                     }
                     csv_plan_row(csv, "maps", s->name, 0, mode_name[mode], radii[ri],
-                                 (unsigned)seed, &r, ok, s->res, ri == 1 ? blen(&s->v0) : blen(&s->vr));
+                                 (unsigned)seed, &r, ok, s->res, ri == 1 ? blen(&s->v0) : NAN);
                     if (ompl_log_add(g_ompl, s->name, radii[ri], mode_name[mode], (unsigned)seed, &r,
                                      ok, ok && clear_of(&r, radii[ri], s->res), s->res) < 0)
                         die("--ompl-log: out of memory");
@@ -578,13 +557,10 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
                 "and radius (%d runs per cell of the tables below). Raw runs: `maps.csv`.\n\n",
             seeds, seeds);
     fprintf(md, "### Part A: robot radius %g m (the radius the maps are designed for)\n\n", radius);
-    fprintf(md, "Every path is checked collision-free for a disc of radius %g m: the polyline "
-                "gadpp-plan returns must keep the radius by the exact clearance to the "
-                "rasterised obstacle cells, segment by segment (gadpp_field_segment_clearance). "
-                "A* and Theta* search the grid inflated by the radius (gadpp_field_inflate). The "
-                "disc optimum is gadpp_baseline_disc: the tangent graph of the obstacle squares "
-                "grown by the radius (an upper bound on the true optimum, above it by well under "
-                "0.1%% here; baseline.h).\n\n", radius);
+    fprintf(md, "Every path is checked collision-free for a disc of radius %g m: the clearance "
+                "metric (gadpp_metric_min_clearance, to the rasterised obstacle cells) must be at "
+                "least the radius, less its documented understatement of resolution/64. A* and "
+                "Theta* search the grid inflated by the radius (gadpp_field_inflate).\n\n", radius);
     fprintf(md, "**Table 2 (path length).** Ours in metres (mean over successful runs); the "
                 "paper's in its own grid-length units (+1 per straight, +1.5 per diagonal step, "
                 "cell size not stated), so compare rankings, not numbers. \"grid length\" is our "
@@ -608,9 +584,6 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
     ROW("paper mode, m", num(s_mean(&s->len[1][0]), 2));
     ROW("A* (inflated), m", num(blen(&s->ar), 2));
     ROW("Theta* (inflated), m", num(blen(&s->tr), 2));
-    ROW("disc optimum, m", num(blen(&s->vr), 2));
-    ROW("default mode / disc optimum, mean", num(s_mean(&s->ratio[0][0]), 4));
-    ROW("default mode / disc optimum, worst", num(s_max(&s->ratio[0][0]), 4));
     {
         int k;
         for (k = 0; k < 4; k++) {
@@ -751,10 +724,6 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
         }
         for (i = 0; i < s->ratio[0][1].n; i++)
             s_add(&all_ratio, s->ratio[0][1].v[i]);
-        for (i = 0; i < s->ratio[0][0].n; i++)
-            s_add(&all_ratio_r, s->ratio[0][0].v[i]);
-        for (i = 0; i < s->cpu[0][1].n; i++)
-            s_add(&all_ms_0, s->cpu[0][1].v[i]);
     }
     tg = open_out(out, "maps.targets.md");
     target(tg, def_ok == def_runs, "ten maps, default mode: %d / %d plans found (radius %g and 0; target 100%%)",
@@ -769,17 +738,7 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
     target(tg, s_median(&all_ms_r) <= 20, "ten maps, default mode, radius %g: median plan %s ms wall "
            "(target <= 20 ms; max %s ms); CPU time median %s ms", radius, num(s_median(&all_ms_r), 1),
            num(s_max(&all_ms_r), 1), num(s_median(&all_cpu_r), 1));
-    target(tg, s_mean(&all_ratio_r) <= 1.03, "ten maps, default mode, radius %g: mean length / disc optimum %s (target <= 1.03)",
-           radius, num(s_mean(&all_ratio_r), 4));
-    target(tg, s_max(&all_ratio_r) <= 1.08, "ten maps, default mode, radius %g: worst length / disc optimum %s (target <= 1.08)",
-           radius, num(s_max(&all_ratio_r), 4));
-    target(tg, s_median(&all_cpu_r) <= 2 * s_median(&all_ms_0), "ten maps, default mode: median CPU time "
-           "at radius %g %s ms, %s x the point robot's %s ms (target <= 2 x)", radius,
-           num(s_median(&all_cpu_r), 1), num(s_median(&all_cpu_r) / s_median(&all_ms_0), 2),
-           num(s_median(&all_ms_0), 1));
     close_out(tg, "maps.targets.md");
-    s_free(&all_ratio_r);
-    s_free(&all_ms_0);
     for (m = 0; m < nmaps; m++) {
         int a, b;
         for (a = 0; a < 2; a++)
@@ -797,7 +756,6 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
         gadpp_baseline_path_free(&st[m].v0.p);
         gadpp_baseline_path_free(&st[m].ar.p);
         gadpp_baseline_path_free(&st[m].tr.p);
-        gadpp_baseline_path_free(&st[m].vr.p);
     }
     s_free(&all_ms_r);
     s_free(&all_cpu_r);
@@ -808,84 +766,11 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
 
 /* ---- part 2: MovingAI scenarios ---- */
 
-/* The disc part of one MovingAI row: feasibility, the plan at the radius,
- * the disc's reference. Sums go to the map's and the run's totals. */
-typedef struct disc_tally {
-    int rows, feasible, end_near, no_gap, undecided, found, refused, clear, found_impossible;
-    sample ratio, cpu, cpu0;
-} disc_tally;
-
-static void disc_row(FILE *csv, const char *name, int row, const pj_map *pm, gadpp_vec2 s,
-                     gadpp_vec2 g, double radius, unsigned seed, double cpu0, disc_tally *t,
-                     disc_tally *all)
-{
-    gadpp_disc_verdict dv;
-    gadpp_planner_config cfg;
-    pj_result r;
-    base_run d;
-    char err[1024];
-    int ok, k;
-    disc_tally *ts[2];
-    ts[0] = t;
-    ts[1] = all;
-    memset(&d, 0, sizeof d);
-    if (gadpp_baseline_disc_feasible(&pm->field, GADPP_CELL_OBSTACLE, radius, s, g, &dv) < 0)
-        die("%s row %d: feasibility test failed", name, row);
-    plan_cfg(&cfg, GADPP_MODE_DEFAULT, seed, radius);
-    ok = pj_plan(pm, &cfg, s, g, &r, err, sizeof err) == 0;
-    if (dv.verdict == GADPP_DISC_FEASIBLE)
-        run_disc(&pm->field, radius, s, g, ok ? r.length : NAN, &d);
-    for (k = 0; k < 2; k++) {
-        disc_tally *x = ts[k];
-        x->rows++;
-        if (dv.verdict == GADPP_DISC_FEASIBLE) {
-            x->feasible++;
-            if (ok) {
-                x->found++;
-                x->clear += clear_of(&r, radius, 1);
-                s_add(&x->cpu, r.cpu_ms);
-                s_add(&x->cpu0, cpu0);
-                if (d.rc == 0)
-                    s_add(&x->ratio, r.length / d.p.length);
-            } else {
-                x->refused++;
-            }
-        } else if (dv.verdict == GADPP_DISC_IMPOSSIBLE) {
-            x->end_near += dv.why == GADPP_DISC_END_TOO_NEAR;
-            x->no_gap += dv.why == GADPP_DISC_NO_GAP;
-            x->found_impossible += ok;
-        } else {
-            x->undecided++;
-        }
-    }
-    csv_base_row(csv, "movingai", name, row, "disc_optimum", radius, &d, blen(&d));
-    csv_plan_row(csv, "movingai", name, row, "default", radius, seed, &r, ok, 1, blen(&d));
-    fprintf(stderr, "[movingai] %-18s row %4d r=%g: %s, disc optimum %s, default %s (%s)\n", name, row,
-            radius, dv.verdict == GADPP_DISC_FEASIBLE ? "feasible" : dv.verdict == GADPP_DISC_IMPOSSIBLE
-            ? (dv.why == GADPP_DISC_END_TOO_NEAR ? "impossible (end too near)" : "impossible (no gap)")
-            : "undecided", num(blen(&d), 2), ok ? num(r.length, 2) : "FAIL", ok ? "" : err);
-    pj_result_free(&r);
-    gadpp_baseline_path_free(&d.p);
-}
-
-static void disc_free(disc_tally *t)
-{
-    s_free(&t->ratio);
-    s_free(&t->cpu);
-    s_free(&t->cpu0);
-}
-
-static int part_movingai(const char *out, int every, unsigned seed, double radius, int nmaps,
-                         char **maps)
+static int part_movingai(const char *out, int every, unsigned seed, int nmaps, char **maps)
 {
     FILE *csv = open_out(out, "movingai.csv"), *md = open_out(out, "movingai.md"), *tg;
     int m, fails_total = 0, rows_total = 0, big_fail = 0;
-    sample big_ms, big_cpu, all_ratio, all_cpu0;
-    disc_tally dall, dmap[MAX_MAPS];
-    char dnames[MAX_MAPS][64];
-    memset(&dall, 0, sizeof dall);
-    memset(dmap, 0, sizeof dmap);
-    memset(&all_cpu0, 0, sizeof all_cpu0);
+    sample big_ms, big_cpu, all_ratio;
     char *notes = NULL;
     size_t notes_len = 0;
     memset(&big_ms, 0, sizeof big_ms);
@@ -973,9 +858,6 @@ static int part_movingai(const char *out, int every, unsigned seed, double radiu
             csv_base_row(csv, "movingai", name, i, "visibility", 0, &v, blen(&v));
             csv_plan_row(csv, "movingai", name, i, "default", 0, seed, &r, ok, 1, blen(&v));
             csv_plan_row(csv, "movingai", name, i, "paper", 0, seed, &rp, pok, 1, blen(&v));
-            s_add(&all_cpu0, r.cpu_ms);
-            if (radius > 0)
-                disc_row(csv, name, i, &pm, s, g, radius, seed, r.cpu_ms, &dmap[m], &dall);
             fprintf(stderr, "[movingai] %-18s row %4d: optimum %s (.scen octile %.2f, A* %s), "
                     "default %s %.1f ms, paper %s\n", name, i, num(blen(&v), 2), e->optimal,
                     num(blen(&a), 2), ok ? num(r.length, 2) : "FAIL", r.time_ms, pok ? "ok" : "fail");
@@ -990,7 +872,6 @@ static int part_movingai(const char *out, int every, unsigned seed, double radiu
                 num(s_mean(&ratio), 4), num(s_max(&ratio), 4), num(s_median(&ms), 1),
                 num(s_quant(&ms, 0.95), 1), num(s_max(&ms), 1), num(s_median(&cpu), 1), pfound, n,
                 num(s_mean(&tr), 4), num(s_mean(&ar), 4), num(s_median(&vms), 1));
-        snprintf(dnames[m], sizeof dnames[m], "%s", name);
         if (rows[0])
             fprintf(stderr, "[movingai] %s: default mode failed on rows %s\n", name, rows);
         if (rows[0]) {
@@ -1018,32 +899,6 @@ static int part_movingai(const char *out, int every, unsigned seed, double radiu
         fputs(notes, md);
     free(notes);
     fputc('\n', md);
-    if (radius > 0) {
-        fprintf(md, "### The same rows for a disc of radius %g (cells), beside the point robot\n\n", radius);
-        fprintf(md, "Each row is first decided by gadpp_baseline_disc_feasible (exact at the ends, "
-                    "a widest-way search on a lattice of quarter cells between them): feasible "
-                    "(a witness path keeps the radius), impossible (an end nearer than the radius "
-                    "to a wall, or no gap wide enough), or undecided (the widest way is within "
-                    "the lattice's resolution of the radius). Length ratios are to the disc's "
-                    "reference (gadpp_baseline_disc, the tangent graph of the grown corners: an "
-                    "upper bound on the optimum, above it by well under 0.1%%). Times are the "
-                    "planning thread's CPU time on the same rows (feasible and found), radius "
-                    "%g against radius 0. Collision-free: the returned polyline keeps the "
-                    "radius by the exact clearance.\n\n", radius);
-        fprintf(md, "| map | rows | feasible | impossible: end too near / no gap | undecided | "
-                    "found (of feasible) | collision-free | length / disc optimum, mean (worst) | "
-                    "median CPU ms, r = %g / r = 0 | paths on impossible rows |\n"
-                    "|---|---|---|---|---|---|---|---|---|---|\n", radius);
-        for (m = 0; m <= nmaps; m++) {
-            disc_tally *t = m < nmaps ? &dmap[m] : &dall;
-            fprintf(md, "| %s | %d | %d | %d / %d | %d | %d / %d | %d | %s (%s) | %s / %s | %d |\n",
-                    m < nmaps ? dnames[m] : "**all**", t->rows, t->feasible, t->end_near, t->no_gap,
-                    t->undecided, t->found, t->feasible, t->clear, num(s_mean(&t->ratio), 4),
-                    num(s_max(&t->ratio), 4), num(s_median(&t->cpu), 2), num(s_median(&t->cpu0), 2),
-                    t->found_impossible);
-        }
-        fputc('\n', md);
-    }
     close_out(md, "movingai.md");
     close_out(csv, "movingai.csv");
     tg = open_out(out, "movingai.targets.md");
@@ -1057,25 +912,7 @@ static int part_movingai(const char *out, int every, unsigned seed, double radiu
            "MovingAI 512 x 512 maps, default mode: median plan %s ms wall over %d rows, %d without a path "
            "(target <= 100 ms, all found); CPU time median %s ms", num(s_median(&big_ms), 1), big_ms.n,
            big_fail, num(s_median(&big_cpu), 1));
-    if (radius > 0) {
-        target(tg, dall.found == dall.feasible && dall.clear == dall.found && dall.found_impossible == 0,
-               "MovingAI sample, radius %g: %d / %d feasible rows planned, %d collision-free by the exact "
-               "check (target 100%%; %d impossible rows reported as such, %d undecided)", radius,
-               dall.found, dall.feasible, dall.clear, dall.end_near + dall.no_gap, dall.undecided);
-        target(tg, s_mean(&dall.ratio) <= 1.03, "MovingAI sample, radius %g: mean length / disc optimum "
-               "%s (target <= 1.03)", radius, num(s_mean(&dall.ratio), 4));
-        target(tg, s_max(&dall.ratio) <= 1.08, "MovingAI sample, radius %g: worst length / disc optimum "
-               "%s (target <= 1.08)", radius, num(s_max(&dall.ratio), 4));
-        target(tg, s_median(&dall.cpu) <= 2 * s_median(&dall.cpu0), "MovingAI sample, radius %g: median "
-               "CPU time %s ms, %s x the point robot's %s ms on the same rows (target <= 2 x)", radius,
-               num(s_median(&dall.cpu), 2), num(s_median(&dall.cpu) / s_median(&dall.cpu0), 2),
-               num(s_median(&dall.cpu0), 2));
-    }
     close_out(tg, "movingai.targets.md");
-    for (m = 0; m < nmaps; m++)
-        disc_free(&dmap[m]);
-    disc_free(&dall);
-    s_free(&all_cpu0);
     s_free(&big_ms);
     s_free(&big_cpu);
     s_free(&all_ratio);
@@ -1386,7 +1223,6 @@ int main(int argc, char **argv)
 {
     const char *part, *out = NULL, *map = "maps/scenarios/field-100.map";
     double radius = 0.3;
-    int radius_given = 0;
     int seeds = 0, every = 50, trials = 60, i, nfiles = 0;
     unsigned seed = 1;
     char *files[MAX_MAPS];
@@ -1403,7 +1239,6 @@ int main(int argc, char **argv)
         if (!strcmp(a, "--out"))
             out = v;
         else if (!strcmp(a, "--radius")) {
-            radius_given = 1;
             if (gadpp_cli_number(PROG, a, v, 0, 1e6, &radius) < 0)
                 return 2;
         } else if (!strcmp(a, "--seeds"))
@@ -1445,7 +1280,7 @@ int main(int argc, char **argv)
     if (!strcmp(part, "movingai")) {
         if (!nfiles)
             die("movingai: no map files");
-        return part_movingai(out, every, seed, radius_given ? radius : 0, nfiles, files);
+        return part_movingai(out, every, seed, nfiles, files);
     }
     if (!strcmp(part, "scaling"))
         return part_scaling(out, seeds);

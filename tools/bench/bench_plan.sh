@@ -21,8 +21,6 @@ maps/square_spiral.map maps/Jari_huge.map"
 MOVINGAI="maps/movingai/arena.map maps/movingai/den011d.map \
 maps/movingai/random512-10-0.map maps/movingai/maze512-4-0.map"
 RADIUS=0.3
-# MovingAI cells are 1 unit: a disc of a quarter cell (issue 12), beside the point.
-MOVINGAI_RADIUS=0.25
 SEEDS=10
 EVERY=50
 
@@ -42,7 +40,7 @@ step() {
 # shellcheck disable=SC2086
 step maps maps --out "$OUT" --radius $RADIUS --seeds $SEEDS $TEN_MAPS
 # shellcheck disable=SC2086
-step movingai movingai --out "$OUT" --every $EVERY --seed 1 --radius $MOVINGAI_RADIUS $MOVINGAI
+step movingai movingai --out "$OUT" --every $EVERY --seed 1 $MOVINGAI
 step scaling scaling --out "$OUT" --seeds 3
 step replan replan --out "$OUT" --map maps/scenarios/field-100.map --trials 100
 

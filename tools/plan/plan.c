@@ -172,7 +172,6 @@ static void print_json(const char *map_path, const char *mode, unsigned long see
     printf(",\"mode\":\"%s\",\"seed\":%lu,\"radius\":%.9g", mode, seed, radius);
     printf(",\"length\":%.9g,\"grid_length\":%.9g,\"smoothness\":%.9g,\"max_curvature\":%.9g",
            r->length, r->grid_length, r->smoothness, r->max_curvature);
-    printf(",\"clearance\":%.9g", r->path_clearance);
     printf(",\"min_clearance\":%.9g,\"time_ms\":%.6g,\"cpu_ms\":%.6g,\"generations\":%d,"
            "\"evaluations\":%ld", r->min_clearance, r->time_ms, r->cpu_ms, r->plan.generations,
            r->plan.evaluations);
@@ -351,7 +350,6 @@ int main(int argc, char **argv)
         printf("length %.4f, grid length %.1f cells, smoothness %.4g, max curvature %.4g, "
                "min clearance %.4f\n", res.length, res.grid_length, res.smoothness,
                res.max_curvature, res.min_clearance);
-        printf("exact clearance of the path %.4f (radius %g)\n", res.path_clearance, radius);
         printf("%d control points (degree %d), %d generations, %ld evaluations, %.2f ms\n",
                res.plan.n_ctrl, res.plan.degree, res.plan.generations, res.plan.evaluations,
                res.time_ms);

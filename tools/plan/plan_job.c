@@ -6,7 +6,6 @@
 
 #include <gadpp/error.h>
 #include <gadpp/metrics.h>
-#include <gadpp_host/baseline.h>
 
 #include <math.h>
 #include <stdarg.h>
@@ -105,67 +104,6 @@ static int sink_push(void *ctx, gadpp_vec2 p)
     return 0;
 }
 
-/* The exact clearance of a polyline: the least over its segments. */
-static double path_clearance(const gadpp_field *f, const gadpp_vec2 *p, int n, double horizon)
-{
-    double best = horizon;
-    int i;
-    for (i = 0; i < n; i++) {
-        double c = (double)gadpp_field_segment_clearance(f, p[i], p[i + 1 < n ? i + 1 : i],
-                                                         GADPP_CELL_OBSTACLE, (gadpp_real)best);
-        if (c < best)
-            best = c < 0 ? 0 : c;
-    }
-    return best;
-}
-
-/* A refused query, told apart from an impossible one: the exact clearance
- * of the ends, then the feasibility test of the baselines (a widest-way
- * search for the disc). Always returns -1 with err set. */
-static int explain_failure(const pj_map *pm, const gadpp_planner_config *c, gadpp_vec2 start,
-                           gadpp_vec2 goal, pj_result *out, char *err, size_t errlen)
-{
-    const gadpp_field *f = &pm->field;
-    double r = (double)c->robot_radius;
-    gadpp_disc_verdict v;
-    int rc = gadpp_baseline_disc_feasible(f, c->obstacle_mask ? c->obstacle_mask : GADPP_CELL_OBSTACLE,
-                                          r, start, goal, &v);
-    if (rc < 0)
-        return fail(err, errlen, "%s (and the feasibility test failed: %s)",
-                    out->rc == GADPP_ERR_BLOCKED ? "start or goal too near an obstacle" : "no path",
-                    gadpp_strerror(rc));
-    if (v.verdict == GADPP_DISC_IMPOSSIBLE && v.why == GADPP_DISC_END_TOO_NEAR) {
-        int s_bad = !gadpp_field_segment_clear(f, start, start, GADPP_CELL_OBSTACLE, c->robot_radius);
-        gadpp_vec2 p = s_bad ? start : goal;
-        double cl = s_bad ? v.start_clearance : v.goal_clearance;
-        if (cl >= r)
-            return fail(err, errlen, "infeasible: the %s (%g, %g) lies %.4g from the nearest "
-                        "obstacle, exactly the robot radius %g: no room left for rounding",
-                        s_bad ? "start" : "goal", (double)p.x, (double)p.y, cl, r);
-        return fail(err, errlen, "infeasible: the %s (%g, %g) lies %.4g from the nearest obstacle, "
-                    "%.4g nearer than the robot radius %g", s_bad ? "start" : "goal", (double)p.x,
-                    (double)p.y, cl, r - cl, r);
-    }
-    if (v.verdict == GADPP_DISC_IMPOSSIBLE) {
-        if (v.widest <= 0)
-            return fail(err, errlen, "no path, infeasible: no way leads from start to goal at all "
-                        "(the goal is enclosed)");
-        return fail(err, errlen, "no path, infeasible: no gap wide enough; the widest way from start "
-                    "to goal narrows to a gap of about %.4g (clearance %.4g, to within %.2g), a disc "
-                    "of radius %g needs %g", 2 * v.widest, v.widest, 1.21 * v.spacing, r, 2 * r);
-    }
-    if (out->rc == GADPP_ERR_BLOCKED)
-        return fail(err, errlen, "start or goal refused by the planner although both keep the "
-                    "radius %g (clearances %.4g and %.4g)", r, v.start_clearance, v.goal_clearance);
-    if (v.verdict == GADPP_DISC_UNDECIDED)
-        return fail(err, errlen, "no path found (%d generations, %ld evaluations); the widest way "
-                    "keeps %.4g, within %.2g of the radius %g: at best a squeeze",
-                    out->plan.generations, out->plan.evaluations, v.widest, 1.21 * v.spacing, r);
-    return fail(err, errlen, "no path found by the planner (%d generations, %ld evaluations) "
-                "although the query is feasible: a disc of radius %g fits along a way that keeps "
-                "%.4g", out->plan.generations, out->plan.evaluations, r, v.widest);
-}
-
 int pj_plan(const pj_map *pm, const gadpp_planner_config *cfg, gadpp_vec2 start,
             gadpp_vec2 goal, pj_result *out, char *err, size_t errlen)
 {
@@ -202,8 +140,12 @@ int pj_plan(const pj_map *pm, const gadpp_planner_config *cfg, gadpp_vec2 start,
     out->cpu_ms = pj_cpu_ms() - c0;
     free(ws);
     out->rc = rc;
-    if (rc == GADPP_ERR_BLOCKED || rc == GADPP_ERR_NOPATH)
-        return explain_failure(pm, &c, start, goal, out, err, errlen);
+    if (rc == GADPP_ERR_BLOCKED)
+        return fail(err, errlen, "start or goal lies within the robot radius %g of an obstacle",
+                    (double)c.robot_radius);
+    if (rc == GADPP_ERR_NOPATH)
+        return fail(err, errlen, "no path found (%d generations, %ld evaluations)",
+                    out->plan.generations, out->plan.evaluations);
     if (rc < 0)
         return fail(err, errlen, "planner failed: %s", gadpp_strerror(rc));
 
@@ -215,11 +157,7 @@ int pj_plan(const pj_map *pm, const gadpp_planner_config *cfg, gadpp_vec2 start,
     horizon = (f->width > f->height ? f->width : f->height) * (double)f->resolution;
     out->min_clearance = gadpp_metric_min_clearance(&curve, f, GADPP_CELL_OBSTACLE,
                                                     (gadpp_real)horizon);
-    /* The planner's contract (planner.h): a flattening at most
-     * GADPP_PLAN_TOL_CELLS fine keeps the radius. */
     out->path_tol = 0.01 * (c.robot_radius > 0 ? (double)c.robot_radius : (double)f->resolution);
-    if (out->path_tol > (double)GADPP_PLAN_TOL_CELLS * f->resolution)
-        out->path_tol = (double)GADPP_PLAN_TOL_CELLS * f->resolution;
     rc = gadpp_curve_flatten(&curve, (gadpp_real)out->path_tol, sink_push, &sb);
     if (rc != 0) {
         free(sb.pts);
@@ -229,7 +167,6 @@ int pj_plan(const pj_map *pm, const gadpp_planner_config *cfg, gadpp_vec2 start,
     }
     out->path = sb.pts;
     out->n_path = sb.n;
-    out->path_clearance = path_clearance(f, sb.pts, sb.n, horizon);
     if (out->length < 0 || out->grid_length < 0 || out->smoothness < 0 ||
         out->max_curvature < 0 || out->min_clearance < 0)
         return fail(err, errlen, "a path measure failed (malformed curve)");

@@ -43,7 +43,6 @@ typedef struct pj_result {
     double smoothness;          ///< gadpp_metric_smoothness, integral of kappa^2 ds
     double max_curvature;       ///< gadpp_metric_max_curvature
     double min_clearance;       ///< gadpp_metric_min_clearance to static cells
-    double path_clearance;      ///< exact clearance of the polyline `path` (segment by segment)
     gadpp_vec2 *path;           ///< dense polyline of the curve (malloc), start first
     int n_path;
     double path_tol;            ///< chord-to-curve tolerance the polyline keeps
@@ -52,10 +51,6 @@ typedef struct pj_result {
 /// Plans from start to goal with `cfg` (defaults resolved by the planner)
 /// and measures the result. The polyline keeps every chord within 1% of the
 /// robot radius of the curve, or 1% of a cell when the radius is 0.
-/// The polyline is at most GADPP_PLAN_TOL_CELLS fine, so it keeps the radius
-/// (planner.h). A failure is explained: an end nearer than the radius (by
-/// how much), no gap wide enough (how wide the widest is), or a feasible
-/// query the planner refused (gadpp_baseline_disc_feasible decides).
 /// Returns 0 when a plan was found; -1 with err set otherwise (out->rc says
 /// why: a gadpp error code, or 0 with out of memory); out is always safe to
 /// pass to pj_result_free afterwards.

@@ -77,51 +77,6 @@ int gadpp_baseline_theta(const gadpp_field *f, uint8_t mask, gadpp_vec2 start, g
 int gadpp_baseline_visibility(const gadpp_field *f, uint8_t mask, gadpp_vec2 start,
                               gadpp_vec2 goal, double upper_bound, gadpp_baseline_path *out);
 
-/// The shortest path for a disc of `radius` map units (radius 0: exactly
-/// gadpp_baseline_visibility): the tangent graph of the obstacle squares
-/// grown by the radius, with each corner's quarter-circle arc replaced by
-/// its circumscribed polygon (baseline_anyangle.c gives the bound), so pts
-/// is free by the exact clearance (every segment passes
-/// gadpp_field_segment_clear at the radius) and length is at most ~0.5% of
-/// the arc lengths plus ~1% of the radius per corner above the optimum.
-/// upper_bound as gadpp_baseline_visibility (a known free path's length for
-/// this disc; <= 0 for none). Returns as gadpp_baseline_astar, BLOCKED also
-/// when start or goal lies nearer than the radius to an obstacle.
-int gadpp_baseline_disc(const gadpp_field *f, uint8_t mask, double radius, gadpp_vec2 start,
-                        gadpp_vec2 goal, double upper_bound, gadpp_baseline_path *out);
-
-enum gadpp_disc_answer {
-    GADPP_DISC_FEASIBLE = 1,    ///< a path keeping the radius exists (a witness was found)
-    GADPP_DISC_IMPOSSIBLE = 2,  ///< no path can keep the radius (`why` says what stops it)
-    GADPP_DISC_UNDECIDED = 3    ///< the widest way is within the lattice's resolution of the radius
-};
-
-enum gadpp_disc_why {
-    GADPP_DISC_END_TOO_NEAR = 1, ///< start or goal is nearer than the radius to an obstacle
-    GADPP_DISC_NO_GAP = 2        ///< every way from start to goal narrows below the diameter
-};
-
-/// What gadpp_baseline_disc_feasible found out.
-typedef struct gadpp_disc_verdict {
-    int verdict;                ///< enum gadpp_disc_answer
-    int why;                    ///< enum gadpp_disc_why when IMPOSSIBLE, else 0
-    double start_clearance;     ///< exact clearance of the start, map units
-    double goal_clearance;      ///< exact clearance of the goal
-    double widest;              ///< least clearance along the widest lattice way (a lower
-                                ///< bound of the best way's), capped at radius + 2 spacing
-    double spacing;             ///< lattice spacing h; the best way's clearance is below
-                                ///< widest + 1.21 h
-} gadpp_disc_verdict;
-
-/// Can a disc of `radius` get from start to goal among the squares of cells
-/// with `mask` bits (and the grid's outside)? Exact at the ends; between
-/// them a widest-way search on a lattice of spacing resolution/4 (/2 above
-/// 2^20 cells), with exact clearances of every point and edge near the
-/// radius (the proof is in baseline_anyangle.c). Fills *out and returns 0,
-/// or GADPP_ERR_INVAL / GADPP_ERR_RANGE / GADPP_ERR_NOSPC.
-int gadpp_baseline_disc_feasible(const gadpp_field *f, uint8_t mask, double radius,
-                                 gadpp_vec2 start, gadpp_vec2 goal, gadpp_disc_verdict *out);
-
 #ifdef __cplusplus
 }
 #endif

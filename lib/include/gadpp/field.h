@@ -157,37 +157,6 @@ int gadpp_field_curve_free(const gadpp_field *f, const gadpp_curve *c, gadpp_rea
 int gadpp_field_piece_free(const gadpp_field *f, const gadpp_vec2 *p, int n, gadpp_real tol,
                            uint8_t mask);
 
-/* ---- exact clearance (field.c's design note says why exact geometry) ---- */
-
-/// Exact Euclidean distance in metres from the closed segment a-b to the
-/// blocked set: the closed squares of the cells with a `mask` bit and
-/// everything outside the grid. Capped at `limit` (>= 0): only squares
-/// within limit are visited, so the cost is the area of the band of that
-/// width round the segment. 0 when the segment meets a blocked square or
-/// leaves the grid. Exact up to float rounding (gadpp_field_clearance_slack).
-/// Returns (gadpp_real)GADPP_ERR_INVAL (negative) for a non-finite point or
-/// a negative or non-finite limit. a == b is the point's clearance.
-gadpp_real gadpp_field_segment_clearance(const gadpp_field *f, gadpp_vec2 a, gadpp_vec2 b,
-                                         uint8_t mask, gadpp_real limit);
-
-/// gadpp_field_segment_clearance of the point p (a degenerate segment).
-gadpp_real gadpp_field_point_clearance(const gadpp_field *f, gadpp_vec2 p, uint8_t mask,
-                                       gadpp_real limit);
-
-/// 1 when a disc of `radius` metres swept along a-b stays clear of the
-/// blocked set (see gadpp_field_segment_clearance), i.e. the exact clearance
-/// is at least radius plus the rounding slack, else 0 (also for NaN input or
-/// a negative radius). One-sided: 1 is never said of a segment nearer than
-/// radius. radius 0 is the point robot: the segment must not touch a blocked
-/// square. Stops at the first square that is too near.
-int gadpp_field_segment_clear(const gadpp_field *f, gadpp_vec2 a, gadpp_vec2 b, uint8_t mask,
-                              gadpp_real radius);
-
-/// The rounding slack (metres) of the clearance queries for a-b: a few
-/// float ulps of the grid coordinates' magnitude (16 float ulps: about 1e-3 cells on a
-/// 512-cell grid in float), far below 1% of a cell.
-gadpp_real gadpp_field_clearance_slack(const gadpp_field *f, gadpp_vec2 a, gadpp_vec2 b);
-
 #ifdef __cplusplus
 }
 #endif

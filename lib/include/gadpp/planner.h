@@ -36,14 +36,6 @@ extern "C" {
 /// plus 4; it is 8 bytes per point (float), and 2048 hold a route with ~680
 /// turns (a 512 x 512 maze).
 
-/// Clearance contract of a valid plan, for a robot of radius r (r = 0
-/// included): the curve keeps at least r + GADPP_PLAN_TOL_CELLS cells from
-/// every obstacle square and the grid's edge, by the exact Euclidean
-/// distance, so any flattening of it at a tolerance of at most this many
-/// cells (gadpp_curve_flatten) keeps r. Straight parts and positions are
-/// judged exactly; curved parts with 2 x this of margin (planner.c).
-#define GADPP_PLAN_TOL_CELLS GADPP_REAL(0.004)
-
 typedef enum gadpp_mode {
     GADPP_MODE_DEFAULT = 0,
     GADPP_MODE_PAPER = 1
@@ -59,7 +51,7 @@ typedef struct gadpp_planner_config {
     gadpp_real mutation;       ///< beta, mutation probability per chromosome [paper 0.1, default 0.6]
     gadpp_real min_spacing;    ///< r, minimum distance between control points, metres [paper 2 cells, default 1 cell]
     uint32_t seed;             ///< random seed (0 is a valid seed)
-    gadpp_real robot_radius;   ///< metres; the path keeps this exact clearance (GADPP_PLAN_TOL_CELLS) [0]
+    gadpp_real robot_radius;   ///< metres; obstacles are inflated by this [0]
     gadpp_real max_curvature;  ///< 1/m; 0 = unlimited [0]
     /// Selected cells per chromosome: paper mode [8], at most 61; default
     /// mode at most (GADPP_PLAN_MAX_CTRL-1)/3 - 1 (84 or 681), [0 = 84 on
