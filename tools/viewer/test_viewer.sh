@@ -41,10 +41,12 @@ browse() {
         --enable-logging=stderr --v=0 --window-size=$SIZE "$@" "$url" 2> "$PROFILE/stderr"
 }
 # The page writes nothing to the console when all is well: any console
-# line (error, warning, an uncaught exception) fails.
+# line of the page (error, warning, an uncaught exception) fails. Lines of
+# Chromium's own pages (source chrome://..., e.g. "Slow network is detected"
+# from its built-in UI when the machine is loaded) are not the page's.
 console_clean() {
     local what=$1 lines
-    lines=$(grep ':CONSOLE' "$PROFILE/stderr")
+    lines=$(grep ':CONSOLE' "$PROFILE/stderr" | grep -v 'source: chrome://')
     [ -z "$lines" ] || bad "$what: console output: $(echo "$lines" | head -n 3)"
 }
 # dom URL: <body>'s data-* of the page after load, as name=value lines.
