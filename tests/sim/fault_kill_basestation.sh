@@ -24,6 +24,15 @@ FAULT_REACT_P95_S=11
 # in two other runs. With so few samples the median is a tail sample, so it
 # gets the p95's bound.
 FAULT_LAT_MEDIAN_MS=1000
+# The p95 of those few samples is their largest, and for the same reason
+# it is a plan refused right after the restart: the restarted station's
+# first picture holds tracks from before the outage until the heads'
+# snapshots replace them (6 s track expiry), and a plan meeting one is
+# refused and retried. One run with the robot on its own senses (which
+# holds and backs off nearer the movers, where plans are refused more
+# often) measured 1600 ms. Bound: the healthy 1000 ms plus one track
+# expiry in wall time, as fault_loss.sh allows for the same stale tracks.
+FAULT_LAT_P95_MS=$(awk -v k="${FAULT_SPEEDUP_ARG:-3}" 'BEGIN{printf "%d", 1000 + 6000 / k}')
 fault_start fault_kill_basestation --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
     --speedup "${FAULT_SPEEDUP_ARG:-3}" --timeout 120
 fault_wait_sim 10
