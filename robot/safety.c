@@ -332,20 +332,12 @@ double robot_safety_cap(robot_safety *s, const robot_safety_input *in, robot_haz
             for (mo = MODE_HOLD; mo <= MODE_BACKOFF; mo++)
                 nom[mo] = g[mo] == -INFINITY ? -INFINITY
                                              : fmin(0.0, profile_gap(s, in, pr[mo], horizon, 1.0, 1));
-            /* Holding stays first among the manoeuvres that meet nothing on
-             * anyone's course: a dash or a back-off is for a mover that
-             * will reach the robot where it stands, not for one that only
-             * might turn towards it (the rule runs again next step, and
-             * sees the turn when it comes). Dashing on that "might" had the
-             * robot drive its stale path at full speed for 4 s through a
-             * base station's outage. */
             for (mo = MODE_ESCAPE; mo <= MODE_BACKOFF; mo++)
-                if (nom[mo] > nom[best] || (nom[mo] == nom[best] && nom[best] < 0 && g[mo] > g[best]))
+                if (nom[mo] > nom[best] || (nom[mo] == nom[best] && g[mo] > g[best]))
                     best = mo;
             /* A manoeuvre under way is kept unless another is clearly better. */
             if (s->mode == MODE_FREE || nom[best] > nom[s->mode] ||
-                (nom[best] == nom[s->mode] &&
-                 (nom[best] == 0 ? best == MODE_HOLD : g[best] > g[s->mode] + SWITCH_GAIN)))
+                (nom[best] == nom[s->mode] && g[best] > g[s->mode] + SWITCH_GAIN))
                 s->mode = best;
             s->v_back = vrev;
         }
