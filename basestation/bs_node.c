@@ -358,6 +358,19 @@ static int decide_and_plan(bs_node *n, int64_t now_us)
         n->trigger_recv_wall_us = n->change_recv_wall_us;
     }
     n->change_pending = 0;
+    /* An alert whose replan failed (nothing publishable) stays latched
+     * while the path in use is blocked or threatened: its clock runs on
+     * through the retries. Once the path in use is clear again (the mover
+     * went by), that path is the answer, as when the hysteresis keeps it:
+     * the latch is dropped and counted, so that a later path for another
+     * reason is not timed from this alert. */
+    if (n->trigger_latched && n->have_path && n->replan.status == BS_PATH_CLEAR &&
+        !is_alert_reason(why)) {
+        n->trigger_latched = 0;
+        n->stats.latency_outlived++;
+        LOG(n, "alert of %.3f s answered by the path in use (clear again)",
+            (double)n->trigger_alert_utime / 1e6);
+    }
     if (why == BS_REPLAN_NONE)
         return 0;
     status = n->have_path ? n->replan.status : BS_PATH_NONE;
@@ -403,13 +416,15 @@ static int decide_and_plan(bs_node *n, int64_t now_us)
         return 0;
     n->stats.published++;
     if (n->trigger_latched) {
+        double ms = (double)(now_us - n->trigger_alert_utime) / 1000.0;
         if (n->stats.n_latency < BS_NODE_MAX_SAMPLES) {
-            n->stats.latency_ms[n->stats.n_latency] = (double)(now_us - n->trigger_alert_utime) / 1000.0;
+            n->stats.latency_ms[n->stats.n_latency] = ms;
             n->stats.latency_recv_ms[n->stats.n_latency] =
                 (double)(gadpp_wall_us() - n->trigger_recv_wall_us) / 1000.0;
             n->stats.n_latency++;
         }
         n->trigger_latched = 0;
+        LOG(n, "alert of %.3f s -> path: %.1f ms (sim)", (double)n->trigger_alert_utime / 1e6, ms);
     }
     memcpy(&n->cur, &n->out, sizeof n->cur);
     n->have_path = 1;
@@ -473,6 +488,7 @@ int bs_node_write_summary(const bs_node *n, FILE *f)
             s->planner_runs, s->published, s->refreshed);
     fprintf(f, "  \"rejected_hysteresis\": %ld,\n  \"plan_failed\": %ld,\n", s->rejected_hysteresis,
             s->plan_failed);
+    fprintf(f, "  \"latency_outlived\": %ld,\n", s->latency_outlived);
     fprintf(f, "  \"exact_rejected_attempts\": %ld,\n  \"publish_errors\": %ld,\n", s->exact_rejected,
             s->publish_errors);
     fprintf(f, "  \"robot_stale_steps\": %ld,\n  \"heading_free_plans\": %ld,\n",

@@ -83,6 +83,7 @@ typedef struct bs_stats {
     long robot_states;
     long heartbeats;
     long robot_stale_steps;     ///< decisions skipped: no robot state for BS_ROBOT_STALE_S
+    long latency_outlived;      ///< latched alerts whose replan failed, answered by the path in use once clear
 } bs_stats;
 
 typedef struct bs_node {

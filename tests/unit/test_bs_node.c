@@ -474,6 +474,62 @@ static void test_standing_robot_plans_heading_free(void **state)
     }
 }
 
+/* The latency clock of an alert whose replan failed. A mover seals the
+ * way over the wall (no plan exists: the clock runs); it then moves off
+ * the path, which is clear again, so the path in use is the answer and
+ * the latch is dropped (counted as outlived, no sample). A later alert
+ * that blocks the path is timed from its own stamp, not the first one's. */
+static void test_failed_replan_latch_outlived(void **state)
+{
+    fx_alert f;
+    bs_obstacle disc;
+    int len;
+    (void)state;
+    init_node();
+    NP = 0;
+    robot_at(1, 1 * S, 0);
+    assert_int_equal(bs_node_step(&N, 1 * S), 1);
+    assert_int_equal(NP, 1);
+
+    fx_alert_init(&f, 5, 0, 1, 2 * S);
+    fx_disc(&f, GADPP_TRACK_EVENT_T_APPEARED, 1, 10, 16.5, 4.5, 0, 0, 2 * S);
+    len = encode_alert(&f.a);
+    assert_int_equal(bs_node_on_alert(&N, buf, len, 2 * S, 0), 0);
+    robot_at(2, 2 * S, 0);
+    assert_int_equal(bs_node_step(&N, 2 * S), 0);
+    assert_int_equal(N.stats.plan_failed, 1);
+    assert_int_equal(N.stats.published, 1);     /* only the plan in use went out again */
+    assert_int_equal(N.stats.n_latency, 0);
+
+    /* Four seconds on, the mover has gone to the far corner. */
+    fx_alert_init(&f, 5, 0, 2, 6 * S);
+    fx_disc(&f, GADPP_TRACK_EVENT_T_MOVED, 1, 2, 18.5, 1.0, 0, 0, 6 * S);
+    len = encode_alert(&f.a);
+    assert_int_equal(bs_node_on_alert(&N, buf, len, 6 * S, 0), 0);
+    robot_at(3, 6 * S, 0);
+    bs_node_step(&N, 6 * S);
+    assert_int_equal(N.stats.latency_outlived, 1);
+    assert_int_equal(N.stats.n_latency, 0);
+
+    /* A new mover on the path: timed from 7 s, published at 7.1 s. */
+    fx_alert_init(&f, 5, 0, 3, 7 * S);
+    fx_disc(&f, GADPP_TRACK_EVENT_T_APPEARED, 2, 10, 13.5, 1.0, 0, 0, 7 * S);
+    len = encode_alert(&f.a);
+    assert_int_equal(bs_node_on_alert(&N, buf, len, 7 * S, 0), 0);
+    robot_at(4, 7 * S, 0);
+    assert_int_equal(bs_node_step(&N, 7 * S + 100000), 1);
+    assert_int_equal(N.stats.n_latency, 1);
+    assert_true(fabs(N.stats.latency_ms[0] - 100.0) < 1e-6);
+    memset(&disc, 0, sizeof disc);
+    disc.shape.kind = BS_SHAPE_DISC;
+    disc.shape.x = 10;
+    disc.shape.y = 13.5;
+    disc.shape.radius = 1.0;
+    assert_path_clear(P[NP - 1], &disc, 1);
+    drop_paths();
+    bs_node_free(&N);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -485,6 +541,7 @@ int main(void)
         cmocka_unit_test(test_refresh_resends_the_plan_in_use),
         cmocka_unit_test(test_refresh_period_checked),
         cmocka_unit_test(test_standing_robot_plans_heading_free),
+        cmocka_unit_test(test_failed_replan_latch_outlived),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }
