@@ -9,9 +9,8 @@
 set -u
 bin=$1 man=$2 version=$3 tools=$4
 # Binaries not yet on gadpp_cli, listed so that a new one cannot slip
-# through unchecked: gadpp-robot's main is rewritten on the robot's own
-# senses (issue 11), which moves it onto gadpp_cli.
-pending="gadpp-robot"
+# through unchecked (none now: every binary is).
+pending=""
 t=$(mktemp -d); trap 'rm -rf "$t"' EXIT
 fail=0 n=0
 ko() { echo "  FAIL $1: $2"; fail=1; }

@@ -157,25 +157,36 @@ static robot_path_verdict offer_straight(app *a, const gadpp_scenario *s)
     return v;
 }
 
-static void usage(FILE *f)
-{
-    fprintf(f, "usage: gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]\n"
-               "                   [--speedup K] [--epoch-us US] [--safety-off] [--quiet]\n"
-               "                   [--straight] [--free-run] [--safety-margin M] [--safety-spread V]\n"
-               "                   [--key FILE] [--path-timeout S]\n");
-}
+static const char help[] =
+    "gadpp-robot - the robot and the world it drives in (Box2D), one process on the LCM bus\n"
+    "usage: gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]\n"
+    "                   [--speedup K] [--epoch-us US] [--safety-off] [--quiet]\n"
+    "                   [--straight] [--free-run] [--safety-margin M] [--safety-spread V]\n"
+    "                   [--key FILE] [--path-timeout S]\n"
+    "Follows the paths of GADPP_PATH, publishes GADPP_ROBOT_STATE (20 Hz) and\n"
+    "GADPP_TRUTH (the sensing rate). Ends on arrival, the scenario's duration or\n"
+    "SIGINT/SIGTERM; exits 0 only when it arrived without a collision.\n"
+    "  --scenario FILE     the scenario: map, robot, scripted obstacles\n"
+    "  --lcm-url URL       the bus [$LCM_DEFAULT_URL, else ttl=0 multicast]\n"
+    "  --summary OUT.json  write the run's summary there at the end\n"
+    "  --speedup K, --epoch-us US  the shared clock [$GADPP_SPEEDUP, $GADPP_EPOCH_US]\n"
+    "  --safety-off        no safety rule (the rule reads the movers' true bodies,\n"
+    "                      a reference until the robot senses them itself: robot/README.md)\n"
+    "  --safety-margin M   metres kept free beyond the stopping distance [0.25]\n"
+    "  --safety-spread V   predicted clearance growth, times a mover's speed per second [1]\n"
+    "  --straight          a straight path from start to goal before any base station speaks\n"
+    "  --free-run          step as fast as possible instead of following the clock\n"
+    "  --path-timeout S    hold after S s without a fresh path [2.5; 0: never]\n"
+    "  --key FILE          deployment key [$GADPP_KEY_FILE]\n"
+    "  --quiet             no log lines\n"
+    "  --help, --version\n";
 
-static int parse_double(const char *opt, const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    *out = strtod(s, &end);
-    if (end == s || *end || errno || !isfinite(*out)) {
-        fprintf(stderr, "gadpp-robot: %s \"%s\": not a number\n", opt, s);
-        return -1;
-    }
-    return 0;
-}
+static const gadpp_cli_opt opts[] = {
+    {"--scenario", 1},      {"--lcm-url", 1},       {"--summary", 1},     {"--key", 1},
+    {"--speedup", 1},       {"--safety-margin", 1}, {"--safety-spread", 1},
+    {"--path-timeout", 1},  {"--epoch-us", 1},
+    {"--safety-off", 0},    {"--quiet", 0},         {"--straight", 0},    {"--free-run", 0},
+    {NULL, 0}};
 
 int main(int argc, char **argv)
 {
@@ -183,7 +194,9 @@ int main(int argc, char **argv)
     const char *scn_path = NULL, *url = NULL, *summary = NULL, *key_path = NULL;
     static gadpp_auth_key key;
     double speedup = 0, epoch = -1, margin = 0, spread = 0, path_timeout = -1;
-    int safety_off = 0, straight = 0, free_run = 0, i, rc = 1;
+    int safety_off = 0, straight = 0, free_run = 0, i, rc = 1, r;
+    const char *o, *v;
+    gadpp_cli cli;
     char err[512];
     gadpp_scenario scn;
     gadpp_simclock clk;
@@ -194,13 +207,9 @@ int main(int argc, char **argv)
     double dt, sense;
     FILE *f;
 
-    for (i = 1; i < argc; i++) {
-        const char *o = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            usage(stdout);
-            return 0;
-        } else if (!strcmp(o, "--safety-off")) {
+    gadpp_cli_begin(&cli, "gadpp-robot", help, opts, 0, argc, argv);
+    while ((r = gadpp_cli_next(&cli, &o, &v)) > 0) {
+        if (!strcmp(o, "--safety-off")) {
             safety_off = 1;
         } else if (!strcmp(o, "--quiet")) {
             a.quiet = 1;
@@ -208,57 +217,37 @@ int main(int argc, char **argv)
             straight = 1;
         } else if (!strcmp(o, "--free-run")) {
             free_run = 1;
-        } else if (!v) {
-            fprintf(stderr, "gadpp-robot: %s needs a value\n", o);
-            usage(stderr);
-            return 2;
         } else if (!strcmp(o, "--scenario")) {
-            scn_path = argv[++i];
+            scn_path = v;
         } else if (!strcmp(o, "--lcm-url")) {
-            url = argv[++i];
+            url = v;
         } else if (!strcmp(o, "--summary")) {
-            summary = argv[++i];
+            summary = v;
         } else if (!strcmp(o, "--key")) {
-            key_path = argv[++i];
+            key_path = v;
         } else if (!strcmp(o, "--speedup")) {
-            if (parse_double(o, argv[++i], &speedup) < 0 || speedup < 1e-3 || speedup > 1e4) {
-                fprintf(stderr, "gadpp-robot: --speedup must be in [0.001, 10000]\n");
+            if (gadpp_cli_number("gadpp-robot", o, v, 1e-3, 1e4, &speedup))
                 return 2;
-            }
         } else if (!strcmp(o, "--safety-margin")) {
-            if (parse_double(o, argv[++i], &margin) < 0 || margin <= 0) {
-                fprintf(stderr, "gadpp-robot: --safety-margin must be positive metres\n");
+            if (gadpp_cli_number("gadpp-robot", o, v, 1e-6, 100, &margin))
                 return 2;
-            }
         } else if (!strcmp(o, "--safety-spread")) {
-            if (parse_double(o, argv[++i], &spread) < 0 || spread < 0) {
-                fprintf(stderr, "gadpp-robot: --safety-spread must be >= 0 (a share of the mover's speed)\n");
+            if (gadpp_cli_number("gadpp-robot", o, v, 0, 100, &spread))
                 return 2;
-            }
             if (spread == 0)
                 spread = -1; /* the world's "none" */
         } else if (!strcmp(o, "--path-timeout")) {
-            if (parse_double(o, argv[++i], &path_timeout) < 0 || path_timeout < 0 ||
-                path_timeout > 1e6) {
-                fprintf(stderr, "gadpp-robot: --path-timeout must be >= 0 seconds (0: none)\n");
+            if (gadpp_cli_number("gadpp-robot", o, v, 0, 1e6, &path_timeout))
                 return 2;
-            }
         } else if (!strcmp(o, "--epoch-us")) {
-            if (parse_double(o, argv[++i], &epoch) < 0 || epoch < 0) {
-                fprintf(stderr, "gadpp-robot: --epoch-us must be wall-clock microseconds\n");
+            if (gadpp_cli_number("gadpp-robot", o, v, 0, 9e18, &epoch))
                 return 2;
-            }
-        } else {
-            fprintf(stderr, "gadpp-robot: unknown option %s\n", o);
-            usage(stderr);
-            return 2;
         }
     }
-    if (!scn_path) {
-        fprintf(stderr, "gadpp-robot: --scenario FILE is required\n");
-        usage(stderr);
-        return 2;
-    }
+    if (r < 0)
+        return cli.status;
+    if (!scn_path)
+        return gadpp_cli_usage(&cli, "--scenario FILE is required");
     if (gadpp_simclock_from_env(&clk, err, (int)sizeof err) < 0) {
         fprintf(stderr, "gadpp-robot: %s\n", err);
         return 2;
