@@ -398,6 +398,16 @@ static int decide_and_plan(bs_node *n, int64_t now_us)
             LOG(n, "replan %s: no publishable plan (%s, %d attempts)", bs_replan_reason_name(why),
                 gadpp_strerror(rc), n->out.attempts);
         }
+        /* What a failed plan started from, to replay it offline. */
+        for (int k = 0; k < n_obs; k++) {
+            double d = hypot(obs[k].shape.x - n->robot.x, obs[k].shape.y - n->robot.y);
+            if (d < obs[k].shape.radius + obs[k].pad + 3.0)
+                LOG(n, "  robot (%.3f, %.3f) v %.2f; obstacle %d uid %u %s r %.3f at (%.3f, %.3f) "
+                       "v (%.2f, %.2f) pad %.3f, %.3f m from the robot", n->robot.x, n->robot.y,
+                    n->robot.v, k, (unsigned)obs[k].uid,
+                    obs[k].shape.kind == BS_SHAPE_DISC ? "disc" : "polygon", obs[k].shape.radius,
+                    obs[k].shape.x, obs[k].shape.y, obs[k].vx, obs[k].vy, obs[k].pad, d);
+        }
         return 0;
     }
     if (!bs_replan_accept(&n->replan, status, remaining, n->out.length)) {

@@ -227,11 +227,27 @@ static int fill_swept(gadpp_field *f, const bs_obstacle *o, double scale, double
     }
 }
 
+/* Clears the alerted obstacles' cells whose centres lie within `radius` of
+ * (x, y); the map's own cells stay. */
+static void carve_dynamic(gadpp_field *f, double x, double y, double radius)
+{
+    double res = f->resolution;
+    int x0 = (int)floor((x - radius - f->origin.x) / res), x1 = (int)floor((x + radius - f->origin.x) / res);
+    int y0 = (int)floor((y - radius - f->origin.y) / res), y1 = (int)floor((y + radius - f->origin.y) / res);
+    for (int iy = y0 < 0 ? 0 : y0; iy <= y1 && iy < f->height; iy++)
+        for (int ix = x0 < 0 ? 0 : x0; ix <= x1 && ix < f->width; ix++) {
+            gadpp_vec2 c = gadpp_field_cell_center(f, ix, iy);
+            if (hypot(c.x - x, c.y - y) <= radius)
+                f->cells[(size_t)iy * (size_t)f->width + (size_t)ix] &= (uint8_t)~GADPP_CELL_DYNAMIC;
+        }
+}
+
 int bs_planner_draw(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_obstacle *obs,
                     int n_obs, double motion_factor, double extra_m)
 {
     size_t n = (size_t)p->field.width * (size_t)p->field.height;
     double R = p->cfg.robot_radius, v_robot = p->cfg.robot_speed, res = p->field.resolution;
+    int carve = 0;
     memcpy(p->field.cells, p->static_field.cells, n);
     for (int k = 0; k < n_obs; k++) {
         const bs_obstacle *o = &obs[k];
@@ -240,7 +256,7 @@ int bs_planner_draw(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_ob
         /* Time for the robot to reach it and pass it, at top speed. */
         double t = (fmax(dist - ext - R, 0) + 2 * (ext + R)) / v_robot;
         double ux = v > 1e-9 ? o->vx / v : 1, uy = v > 1e-9 ? o->vy / v : 0;
-        double sweep, g0, scale, start_room;
+        double sweep, g0, start_room;
         int rc;
         if (t > p->cfg.horizon_s)
             t = p->cfg.horizon_s;
@@ -273,24 +289,29 @@ int bs_planner_draw(bs_planner *p, gadpp_pose pose, gadpp_vec2 goal, const bs_ob
 #undef BS_SWEEP_CLEAR
         }
         /* An obstacle the robot is already close to (it held while the
-         * obstacle came near) would put the start inside the planner's
-         * inflation even unswept: the grid then shows it shrunk about its
-         * centre, just enough for the start cell to be free, so that the GA
-         * can find a way out. The exact check still holds every path to the
-         * true shape, so a way out that grazes it is refused. */
-        scale = 1;
+         * obstacle came near, or it was reported next to the robot) would
+         * put the start inside the planner's inflation even unswept. It is
+         * drawn whole all the same, and the start freed below. (Drawn
+         * shrunk about its centre instead, the GA's way out went round the
+         * shrunk copy, and the exact check, which holds every path to the
+         * true shape, refused it at every attempt: in fault_kill_basestation
+         * the robot met obstacle 4 reappearing beside it and got no path for
+         * up to 5.7 s.) */
         start_room = dist - R - extra_m - 2 * res;
         if (sweep <= 0 && o->shape.radius + g0 > start_room) {
-            g0 = 0;
-            scale = start_room > 0 ? start_room / o->shape.radius : 0;
-            p->n_shrunk++;
+            carve = 1;
+            p->n_carved++;
         }
-        if (scale <= 0)
-            continue;
-        rc = fill_swept(&p->field, o, scale, ux, uy, sweep, g0 + BS_SWEEP_SPREAD * sweep);
+        rc = fill_swept(&p->field, o, 1.0, ux, uy, sweep, g0 + BS_SWEEP_SPREAD * sweep);
         if (rc < 0)
             return rc;
     }
+    /* Then only a small disc about the start is freed of them: just wide
+     * enough that the planner's inflation (R + extra and a twentieth of a
+     * cell) leaves the start cell free, so that every way out leads away
+     * from the obstacle and none goes round a shrunk copy of it. */
+    if (carve)
+        carve_dynamic(&p->field, pose.p.x, pose.p.y, R + extra_m + 2 * res);
     return 0;
 }
 

@@ -96,7 +96,7 @@ typedef struct bs_planner {
     int have_prev;
     uint32_t n_plans;
     long n_exact_fail;          ///< attempts the exact check rejected
-    long n_shrunk;              ///< obstacles drawn shrunk to free the robot's start
+    long n_carved;              ///< obstacles the robot's start had to be carved out of
     long n_heading_free;        ///< plan requests made heading-free (robot standing)
     bs_obstacle filtered[BS_WORLD_MAX_TRACKS];  ///< the obstacles without patrol regions
 } bs_planner;

@@ -530,6 +530,45 @@ static void test_failed_replan_latch_outlived(void **state)
     bs_node_free(&N);
 }
 
+/* A square reported right next to the robot (its side 0.1 m beyond the
+ * robot's radius): the grid cannot draw it whole, or the start would be
+ * inside it. Shrunk about its centre (as it was drawn before), the GA's
+ * way out cut through the square as it is and the exact check refused
+ * every attempt. Drawn whole with only a small disc about the start
+ * carved out, the way out leads away from it and the path goes round the
+ * square as it is (checked exactly at the robot's radius). */
+static void test_way_out_past_an_obstacle_next_to_the_robot(void **state)
+{
+    static const double sx[4] = { -1, 1, 1, -1 }, sy[4] = { -1, -1, 1, 1 };
+    fx_alert f;
+    bs_obstacle sq;
+    int len;
+    (void)state;
+    init_node();
+    NP = 0;
+    fx_alert_init(&f, 5, 0, 1, 1 * S);
+    fx_square(&f, GADPP_TRACK_EVENT_T_APPEARED, 1, 2, 4.0, 1.5, 1 * S);
+    len = encode_alert(&f.a);
+    assert_int_equal(bs_node_on_alert(&N, buf, len, 1 * S, 0), 0);
+    robot_at(1, 1 * S, 0);
+    assert_int_equal(bs_node_step(&N, 1 * S), 1);
+    assert_true(N.planner.n_carved >= 1);
+    assert_int_equal(N.stats.plan_failed, 0);
+    memset(&sq, 0, sizeof sq);
+    sq.shape.kind = BS_SHAPE_POLYGON;
+    sq.shape.x = 2;
+    sq.shape.y = 4.0;
+    sq.shape.radius = 1.5 * 1.41421356237;
+    sq.shape.n = 4;
+    for (int i = 0; i < 4; i++) {
+        sq.shape.px[i] = 1.5 * sx[i];
+        sq.shape.py[i] = 1.5 * sy[i];
+    }
+    assert_path_clear(P[NP - 1], &sq, 1);
+    drop_paths();
+    bs_node_free(&N);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -542,6 +581,7 @@ int main(void)
         cmocka_unit_test(test_refresh_period_checked),
         cmocka_unit_test(test_standing_robot_plans_heading_free),
         cmocka_unit_test(test_failed_replan_latch_outlived),
+        cmocka_unit_test(test_way_out_past_an_obstacle_next_to_the_robot),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }
