@@ -38,6 +38,8 @@ static const char help[] =
     "--refresh simulation seconds (0.5; 0 turns it off) while the robot is heard.\n"
     "  --scenario FILE   the scenario (map, goal, robot, sensor nodes)\n"
     "  --map FILE        a map instead (native, MovingAI, .tri or ROS .yaml), with --goal and --radius\n"
+    "  --patrol-window S a mover seen turning back within S s is planned round with the\n"
+    "                    region it patrols [20; 0: off]\n"
     "  --help, --version\n"
     "exit status: 0 ran, 1 failed, 2 bad arguments\n";
 
@@ -133,7 +135,7 @@ int main(int argc, char **argv)
             else if (!strcmp(a, "--max-motion"))
                 max_motion = num;
             else if (!strcmp(a, "--patrol-window"))
-                patrol = num;
+                patrol = num > 0 ? num : -1; /* 0 on the command line: off */
             else if (!strcmp(a, "--seed"))
                 seed = (unsigned long)num;
             else if (!strcmp(a, "--refresh")) {

@@ -68,9 +68,8 @@ typedef struct bs_world_config {
     /// from an earlier one within this many seconds) is expected to keep
     /// going back and forth, so the region it swept lately (the convex hull
     /// of its recent centres, grown by its extent) is reported as one more,
-    /// still obstacle. 0 or negative: off [off]. Off by default: on
-    /// paper-100 it found the patrols, but late, with the robot already
-    /// inside one, and plans failed more often (basestation/README.md).
+    /// still obstacle. 0 or negative: off [off here; the base station
+    /// turns it on, BS_PATROL_WINDOW_S, basestation/README.md says why].
     double patrol_window_s;
 } bs_world_config;
 
