@@ -858,6 +858,33 @@ double profile_gap(const robot_world *w, const Profile &pr, double horizon, doub
     return best;
 }
 
+// The gap along `pr` that is opened or lost: the smallest over (0, horizon]
+// into *deepest and the one at the horizon into *end, for a robot that
+// starts inside some mover's clearance already.
+void profile_opening(const robot_world *w, const Profile &pr, double horizon, double *deepest,
+                     double *end)
+{
+    double c = std::cos(w->heading), s = std::sin(w->heading);
+    b2Vec2 p = w->robot->GetPosition();
+    *deepest = INFINITY;
+    *end = INFINITY;
+    for (double t = kPredictStep; t <= horizon + 1e-9; t += kPredictStep) {
+        double d = profile_dist(pr, t), g = INFINITY;
+        for (size_t mi = 0; mi < w->movers.size(); mi++) {
+            const Mover &m = w->movers[mi];
+            if (!m.body->IsEnabled() || !w->visible[mi])
+                continue;
+            b2Vec2 o = m.body->GetPosition();
+            double clear = w->cfg.radius + m.o->radius + w->cfg.safety_margin;
+            double spread = w->cfg.safety_spread * std::hypot(m.vx, m.vy);
+            g = std::fmin(g, std::hypot(o.x + m.vx * t - (p.x + c * d), o.y + m.vy * t - (p.y + s * d)) -
+                                 clear - spread * t);
+        }
+        *deepest = std::fmin(*deepest, g);
+        *end = g;
+    }
+}
+
 double robot_world_speed_cap(robot_world *w, robot_hazard *why)
 {
     const robot_world_config &k = w->cfg;
@@ -958,6 +985,28 @@ double robot_world_speed_cap(robot_world *w, robot_hazard *why)
             if (w->mode == MODE_FREE || g[best] > g[w->mode] + kSwitchGain)
                 w->mode = best;
             w->v_back = vrev;
+            // Already inside a mover's clearance (stopped a few centimetres
+            // into the margin of one standing still, or found closer than
+            // that): every manoeuvre's smallest gap is the one it starts
+            // with, the ranking ties, and holding won for good (paper-100:
+            // 175 s beside obstacle 7 until the run's end). Then the way that
+            // never goes deeper and opens the gap most is taken, whatever is
+            // under way.
+            Profile still{0.0, 0.0, 0.0, 0.0};
+            double now_deep, g_now;
+            profile_opening(w, still, kPredictStep, &now_deep, &g_now);
+            if (g_now < 0) {
+                double deep_e, end_e, deep_k = -INFINITY, end_k = -INFINITY;
+                profile_opening(w, escape, horizon, &deep_e, &end_e);
+                if (vrev > 0.05)
+                    profile_opening(w, back, horizon, &deep_k, &end_k);
+                bool ok_e = deep_e >= g_now - 0.02 && end_e > g_now + 0.1;
+                bool ok_k = deep_k >= g_now - 0.02 && end_k > g_now + 0.1;
+                if (ok_e && (!ok_k || end_e >= end_k))
+                    w->mode = MODE_ESCAPE;
+                else if (ok_k)
+                    w->mode = MODE_BACKOFF;
+            }
         }
         if (w->mode == MODE_ESCAPE) {
             h = ROBOT_HAZARD_ESCAPE;

@@ -555,6 +555,38 @@ static void test_safety_backs_off_from_head_on(void **state)
     assert_true(c_brake >= 1);
 }
 
+/* A robot that stands 0.15 m inside the safety margin of a disc that
+ * stands still (it stopped a few centimetres late, or the disc appeared
+ * beside it), with a path that leads along the disc and away. Every
+ * manoeuvre starts with the same negative gap; the rule used to tie them,
+ * hold, and never move again (paper-100: 175 s beside obstacle 7). It must
+ * get out without touching the disc and arrive. */
+static void test_safety_gets_out_of_a_margin(void **state)
+{
+    gadpp_scenario s;
+    robot_sim m;
+    char err[300];
+    gadpp_scn_obstacle ob;
+    gadpp_scn_waypoint w[1] = {{0, 10, 10}};
+    double px[3] = {10, 12.5, 18}, py[3] = {8.6, 8.4, 4};
+    int arrived;
+    (void)state;
+    scn_open(&s, 20, 20, 10, 8.6, 18, 4);
+    s.duration = 40;
+    circle_obstacle(&ob, 1, 1.0, GADPP_SCN_ONCE, w, 1, NULL, 0);
+    s.obstacles = &ob;
+    s.n_obstacles = 1;
+    assert_int_equal(robot_sim_init(&m, &s, NULL, err, sizeof err), 0);
+    assert_int_equal(offer(&m, 1, 1, px, py, 3), ROBOT_PATH_OK);
+    run_until_done(&m, 40, NULL);
+    arrived = m.status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED;
+    print_message("out of a margin: arrived %d, %d collision(s), held %.1f s\n", arrived,
+                  robot_world_collisions(m.world), m.hold_s);
+    assert_true(arrived);
+    assert_int_equal(robot_world_collisions(m.world), 0);
+    robot_sim_free(&m);
+}
+
 /* A mover passing in the next corridor, 1.6 m away across a wall: out of
  * sight, so the robot drives on; the same mover in the open makes it hold
  * (the prediction's clearance grows with its age). */
@@ -934,6 +966,7 @@ int main(void)
         cmocka_unit_test(test_safety_stops_for_crossing_obstacle),
         cmocka_unit_test(test_safety_drives_out_of_the_way),
         cmocka_unit_test(test_safety_backs_off_from_head_on),
+        cmocka_unit_test(test_safety_gets_out_of_a_margin),
         cmocka_unit_test(test_mover_behind_a_wall_is_no_threat),
         cmocka_unit_test(test_polygons_and_rays),
         cmocka_unit_test(test_grid_cells_merged),
