@@ -71,7 +71,7 @@ int bs_node_init(bs_node *n, const bs_node_config *cfg, bs_publish_fn publish, v
     {
         bs_world_config wc;
         bs_world_default_config(&wc);
-        wc.patrol_window_s = cfg->patrol_window_s == 0 ? BS_PATROL_WINDOW_S : cfg->patrol_window_s;
+        wc.patrol_window_s = cfg->patrol_window_s;
         if (bs_world_init(&n->world, &wc) != 0) {
             snprintf(err, errlen, "base station: bad patrol window %g", cfg->patrol_window_s);
             return -1;

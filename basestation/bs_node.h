@@ -43,12 +43,6 @@
 #define BS_NODE_MAX_SAMPLES 4096
 #endif
 
-/// How far back a track's turns make it a patrol (world.h): a loop of
-/// paper-50 takes 24 s, a bounce of paper-100 19 s; the region is the hull
-/// of the sightings the track keeps (BS_WORLD_HIST), so a longer window
-/// changes little.
-#define BS_PATROL_WINDOW_S 20.0
-
 typedef struct bs_node_config {
     const gadpp_map *map;       ///< the static map (required, not owned)
     double goal_x, goal_y;      ///< the robot's task
@@ -61,7 +55,7 @@ typedef struct bs_node_config {
     double resolution;          ///< planner cell [the map's]
     double horizon_s;           ///< obstacle-motion horizon [8]
     double max_motion_m;        ///< obstacle-motion distance cap [5]
-    double patrol_window_s;     ///< patrol regions (world.h), seconds; negative: off [BS_PATROL_WINDOW_S]
+    double patrol_window_s;     ///< patrol regions (world.h), seconds; 0 or negative: off [off]
     double refresh_s;           ///< re-send period of the plan in use [BS_PATH_REFRESH_S]; < 0: never
     FILE *log;                  ///< one line per event; NULL = quiet
     /// Deployment key (not owned): received messages must carry a valid MAC

@@ -39,7 +39,7 @@ static const char help[] =
     "  --scenario FILE   the scenario (map, goal, robot, sensor nodes)\n"
     "  --map FILE        a map instead (native, MovingAI, .tri or ROS .yaml), with --goal and --radius\n"
     "  --patrol-window S a mover seen turning back within S s is planned round with the\n"
-    "                    region it patrols [20; 0: off]\n"
+    "                    region it patrols [off]\n"
     "  --help, --version\n"
     "exit status: 0 ran, 1 failed, 2 bad arguments\n";
 
@@ -135,7 +135,7 @@ int main(int argc, char **argv)
             else if (!strcmp(a, "--max-motion"))
                 max_motion = num;
             else if (!strcmp(a, "--patrol-window"))
-                patrol = num > 0 ? num : -1; /* 0 on the command line: off */
+                patrol = num;
             else if (!strcmp(a, "--seed"))
                 seed = (unsigned long)num;
             else if (!strcmp(a, "--refresh")) {

@@ -68,8 +68,8 @@ typedef struct bs_world_config {
     /// from an earlier one within this many seconds) is expected to keep
     /// going back and forth, so the region it swept lately (the convex hull
     /// of its recent centres, grown by its extent) is reported as one more,
-    /// still obstacle. 0 or negative: off [off here; the base station
-    /// turns it on, BS_PATROL_WINDOW_S, basestation/README.md says why].
+    /// still obstacle. 0 or negative: off [off: basestation/README.md has
+    /// the measurements on and off].
     double patrol_window_s;
 } bs_world_config;
 
