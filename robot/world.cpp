@@ -817,9 +817,21 @@ double profile_dist(const Profile &p, double t)
     return d + p.v0 * t_ramp + 0.5 * p.acc * t_ramp * t_ramp + p.v_end * (tau - t_ramp);
 }
 
-// Smallest gap (centre distance minus the clearance) between the robot
-// moving along `pr` and every present mover extrapolated at its scripted
-// velocity, over [0, horizon] seconds.
+// The gap (centre distance minus the clearance) between the robot at (x, y)
+// and mover m extrapolated t seconds at its scripted velocity. The
+// clearance grows with the prediction's age, in proportion to the mover's
+// speed: a mover may turn or reverse (a scripted bounce does) where the
+// straight extrapolation cannot see it; one standing still is taken to stay.
+double mover_gap(const robot_world *w, const Mover &m, double t, double x, double y, double mult)
+{
+    b2Vec2 o = m.body->GetPosition();
+    double clear = w->cfg.radius + m.o->radius + mult * w->cfg.safety_margin;
+    double spread = w->cfg.safety_spread * std::hypot(m.vx, m.vy);
+    return std::hypot(o.x + m.vx * t - x, o.y + m.vy * t - y) - clear - spread * t;
+}
+
+// Smallest gap between the robot moving along `pr` and every present mover
+// in sight, over [0, horizon] seconds.
 double profile_gap(const robot_world *w, const Profile &pr, double horizon, double mult)
 {
     double c = std::cos(w->heading), s = std::sin(w->heading);
@@ -845,14 +857,7 @@ double profile_gap(const robot_world *w, const Profile &pr, double horizon, doub
         }
         for (double t = 0; t <= horizon + 1e-9; t += kPredictStep) {
             double d = profile_dist(pr, t);
-            // The clearance grows with the prediction's age, in proportion
-            // to the mover's speed: a mover may turn or reverse (a scripted
-            // bounce does) where the straight extrapolation cannot see it;
-            // one standing still is taken to stay.
-            double g = std::hypot(o.x + m.vx * t - (p.x + c * d), o.y + m.vy * t - (p.y + s * d)) -
-                       clear - spread * t;
-            if (g < best)
-                best = g;
+            best = std::fmin(best, mover_gap(w, m, t, p.x + c * d, p.y + s * d, mult));
         }
     }
     return best;
@@ -870,16 +875,9 @@ void profile_opening(const robot_world *w, const Profile &pr, double horizon, do
     *end = INFINITY;
     for (double t = kPredictStep; t <= horizon + 1e-9; t += kPredictStep) {
         double d = profile_dist(pr, t), g = INFINITY;
-        for (size_t mi = 0; mi < w->movers.size(); mi++) {
-            const Mover &m = w->movers[mi];
-            if (!m.body->IsEnabled() || !w->visible[mi])
-                continue;
-            b2Vec2 o = m.body->GetPosition();
-            double clear = w->cfg.radius + m.o->radius + w->cfg.safety_margin;
-            double spread = w->cfg.safety_spread * std::hypot(m.vx, m.vy);
-            g = std::fmin(g, std::hypot(o.x + m.vx * t - (p.x + c * d), o.y + m.vy * t - (p.y + s * d)) -
-                                 clear - spread * t);
-        }
+        for (size_t mi = 0; mi < w->movers.size(); mi++)
+            if (w->movers[mi].body->IsEnabled() && w->visible[mi])
+                g = std::fmin(g, mover_gap(w, w->movers[mi], t, p.x + c * d, p.y + s * d, 1.0));
         *deepest = std::fmin(*deepest, g);
         *end = g;
     }
