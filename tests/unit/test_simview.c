@@ -28,28 +28,13 @@
 #include "runlog.h"
 #include "runsvg.h"
 #include "summary.h"
+#include "test_tmpdir.h"
 
 static char err[512];
-static char tmpdir[64];
-
 static int setup_dir(void **state)
 {
     (void)state;
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/test_simview.XXXXXX");
-    return mkdtemp(tmpdir) ? 0 : -1;
-}
-
-static int remove_dir(void **state)
-{
-    char cmd[128];
-    (void)state;
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
-}
-
-static void tmp_path(char *out, size_t cap, const char *name)
-{
-    snprintf(out, cap, "%s/%s", tmpdir, name);
+    return tmpdir_make("test_simview");
 }
 
 /* ---- message builders ---- */
@@ -1048,5 +1033,5 @@ int main(void)
         cmocka_unit_test(test_summary_json),
         cmocka_unit_test(test_picture),
     };
-    return cmocka_run_group_tests(tests, setup_dir, remove_dir) ? 1 : 0;
+    return cmocka_run_group_tests(tests, setup_dir, tmpdir_remove) ? 1 : 0;
 }

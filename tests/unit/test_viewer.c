@@ -32,28 +32,13 @@
 
 #include "viewlog.h"
 #include "viewpage.h"
+#include "test_tmpdir.h"
 
 static char err[512];
-static char tmpdir[64];
-
 static int setup_dir(void **state)
 {
     (void)state;
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/test_viewer.XXXXXX");
-    return mkdtemp(tmpdir) ? 0 : -1;
-}
-
-static int remove_dir(void **state)
-{
-    char cmd[128];
-    (void)state;
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
-}
-
-static void tmp_path(char *out, size_t cap, const char *name)
-{
-    snprintf(out, cap, "%s/%s", tmpdir, name);
+    return tmpdir_make("test_viewer");
 }
 
 /* ---- messages ---- */
@@ -657,5 +642,5 @@ int main(void)
         cmocka_unit_test(test_json_string),
         cmocka_unit_test(test_page),
     };
-    return cmocka_run_group_tests(tests, setup_dir, remove_dir);
+    return cmocka_run_group_tests(tests, setup_dir, tmpdir_remove);
 }
