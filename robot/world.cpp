@@ -962,10 +962,13 @@ double robot_world_speed_cap(robot_world *w, robot_hazard *why)
         if (gb >= 0) {
             w->mode = MODE_HOLD;
         } else {
-            // Backing off: up to half speed, no further than the free space
-            // behind allows (less the margin).
-            double behind = free_along(w, w->heading + ROBOT_PI, 2.0 + k.safety_margin);
-            double vrev = std::fmin(0.5 * vmax,
+            // Backing off: as fast as the free space behind allows (less the
+            // margin), up to full speed. A mover that keeps coming at 0.75 x
+            // the robot's speed runs down a robot that reverses at half speed
+            // (test_safety_outruns_a_chasing_mover); the rays behind are
+            // cast again at every step, so the reverse slows as a wall nears.
+            double behind = free_along(w, w->heading + ROBOT_PI, d_stop_max + 2 * k.safety_margin);
+            double vrev = std::fmin(vmax,
                                     std::sqrt(2 * a * std::fmax(0.0, behind - k.safety_margin)));
             Profile escape{v, 0.0, a, vmax}, back{v, 0.0, -a, -vrev};
             double g[4];

@@ -500,9 +500,9 @@ static void test_safety_drives_out_of_the_way(void **state)
 }
 
 /* A disc coming head-on at a robot that has stopped for it: staying put or
- * driving on into it both end in contact; the rule backs off (reverse at up
- * to half speed) until the disc has stopped and braking is safe again. A
- * robot that only ever brakes is hit. */
+ * driving on into it both end in contact; the rule backs off (in reverse, as
+ * fast as the space behind allows) until the disc has stopped and braking
+ * is safe again. A robot that only ever brakes is hit. */
 static int backoff_run(int brake_only, int *saw_backoff, double *x_end, double *x_max)
 {
     gadpp_scenario s;
@@ -553,6 +553,44 @@ static void test_safety_backs_off_from_head_on(void **state)
     assert_int_equal(c_rule, 0);
     assert_true(x_rule < m_rule - 0.3); /* it went backwards */
     assert_true(c_brake >= 1);
+}
+
+/* A disc coming head-on at 0.75 x the robot's speed (the fastest mover the
+ * robot is specified for) and not stopping for 18 m: backing off at half
+ * speed, the robot is run down from behind; it must reverse faster than
+ * the disc comes while the space behind it is free, and be untouched. The
+ * path ahead goes through the disc's track, so driving on is no way out. */
+static void test_safety_outruns_a_chasing_mover(void **state)
+{
+    gadpp_scenario s;
+    robot_sim m;
+    char err[300];
+    gadpp_scn_obstacle ob;
+    gadpp_scn_waypoint w[2] = {{0, 46, 10}, {12, 28, 10}}; /* 1.5 m/s west for 12 s */
+    double px[2] = {40, 58}, py[2] = {10, 10}, x_min = 1e9, gap_min = 1e9;
+    int i, backed = 0;
+    (void)state;
+    scn_open(&s, 60, 20, 40, 10, 58, 10);
+    circle_obstacle(&ob, 1, 0.5, GADPP_SCN_ONCE, w, 2, NULL, 0);
+    s.obstacles = &ob;
+    s.n_obstacles = 1;
+    assert_int_equal(robot_sim_init(&m, &s, NULL, err, sizeof err), 0);
+    assert_int_equal(offer(&m, 1, 1, px, py, 2), ROBOT_PATH_OK);
+    for (i = 0; i < 14 * 60; i++) {
+        robot_world_obstacle o;
+        robot_pose p = robot_world_pose(m.world);
+        robot_sim_step(&m);
+        backed |= m.hazard == ROBOT_HAZARD_BACKOFF;
+        x_min = fmin(x_min, p.x);
+        assert_int_equal(robot_world_get_obstacle(m.world, 0, &o), 0);
+        gap_min = fmin(gap_min, hypot(o.x - p.x, o.y - p.y) - o.radius - s.robot_radius);
+    }
+    print_message("chased: %d collision(s), backed off to x %.2f, smallest gap %.2f m\n",
+                  robot_world_collisions(m.world), x_min, gap_min);
+    assert_true(backed);
+    assert_int_equal(robot_world_collisions(m.world), 0);
+    assert_true(gap_min > 0.1);
+    robot_sim_free(&m);
 }
 
 /* A robot that stands 0.15 m inside the safety margin of a disc that
@@ -966,6 +1004,7 @@ int main(void)
         cmocka_unit_test(test_safety_stops_for_crossing_obstacle),
         cmocka_unit_test(test_safety_drives_out_of_the_way),
         cmocka_unit_test(test_safety_backs_off_from_head_on),
+        cmocka_unit_test(test_safety_outruns_a_chasing_mover),
         cmocka_unit_test(test_safety_gets_out_of_a_margin),
         cmocka_unit_test(test_mover_behind_a_wall_is_no_threat),
         cmocka_unit_test(test_polygons_and_rays),
