@@ -112,6 +112,18 @@ bench-mcu: lib-m4-size vectors-m4-size test-qemu $(VEC_SU)
 	@cat $(VEC_SU) | sort -t$$'\t' -k2 -n -r | head -n 6 | \
 	  awk -F'\t' '{ n = split($$1, a, ":"); printf "  %6d  %s (%s)\n", $$2, a[n], a[1] }'
 
+# Where the instructions of the measured plans go, per function: the
+# Cortex-M4F run traced by QEMU (some minutes: every executed block goes
+# through a FIFO) and the host vectors under callgrind. By hand, not in
+# make bench; docs/profile.md is a copy of its output.
+.PHONY: profile-mcu
+profile-mcu: $(VEC_M4) $(VEC_HOST)
+	@mkdir -p $(VEC_OUT)
+	@QEMU_M4_TIMEOUT=1800 $(VEC_DIR)/profile_m4.sh $(VEC_M4) $(VEC_OUT)/profile-m4.md
+	@$(VEC_DIR)/profile_host.sh $(VEC_HOST) $(VEC_OUT)/profile-host.md
+	@cat $(VEC_OUT)/profile-m4.md $(VEC_OUT)/profile-host.md > $(VEC_OUT)/profile.md
+	@echo "profile-mcu: $(VEC_OUT)/profile.md"
+
 TEST_STEPS += test-qemu
 BENCH_STEPS += bench-mcu
 CROSS_TARGETS += vectors-m4-size
