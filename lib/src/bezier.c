@@ -13,6 +13,7 @@
 #include <stdint.h>
 #include <gadpp/bezier.h>
 #include "util.h"
+#include "bezier_flat.h"
 
 #define MAXP GADPP_BEZIER_MAX_POINTS
 #define INVAL_REAL ((gadpp_real)GADPP_ERR_INVAL)
@@ -273,6 +274,12 @@ static void replay(const gadpp_vec2 *p, int n, const int *sdepth, int below, int
 int gadpp_bezier_flatten(const gadpp_vec2 *p, int n, gadpp_real tol,
                          int emit_first, gadpp_point_sink sink, void *ctx)
 {
+    return gadpp_bezier_flatten_pruned(p, n, tol, emit_first, sink, 0, ctx);
+}
+
+int gadpp_bezier_flatten_pruned(const gadpp_vec2 *p, int n, gadpp_real tol, int emit_first,
+                                gadpp_point_sink sink, gadpp_subcurve_skip skip, void *ctx)
+{
     gadpp_vec2 pool[FLAT_POOL];
     int sdepth[FLAT_DEPTH];
     gadpp_vec2 *cur = pool, *pool_end;
@@ -302,8 +309,11 @@ int gadpp_bezier_flatten(const gadpp_vec2 *p, int n, gadpp_real tol,
     pool_end = pool + slots * n;
     gadpp_memcpy(cur, p, (size_t)n * sizeof cur[0]);
     for (;;) {
-        if (depth >= FLAT_DEPTH || polygon_flat(cur, n, tol2)) {
-            if ((rc = sink(ctx, cur[n - 1])) != 0)
+        int leaf = depth >= FLAT_DEPTH || polygon_flat(cur, n, tol2);
+        /* A subcurve the caller skips is done as a leaf is, without its
+         * points: the walk and its pending halves stay as they were. */
+        if (leaf || (skip && skip(ctx, cur, n))) {
+            if (leaf && (rc = sink(ctx, cur[n - 1])) != 0)
                 return rc;
             if (top == 0)
                 return 0;

@@ -18,6 +18,7 @@
 #include <gadpp/field.h>
 #include <gadpp/error.h>
 #include "util.h"
+#include "bezier_flat.h"
 
 /* Grid coordinates beyond this magnitude are rejected: beyond 2^24 a float
  * cannot tell neighbouring cells apart, and int conversions stay safe. */
@@ -623,6 +624,50 @@ static int curve_sink(void *ctx, gadpp_vec2 p)
     return 0;
 }
 
+/* A subcurve whose bounding box, widened as a segment's walk widens it,
+ * lies inside the grid and covers no blocked cell has only free chords:
+ * each chord's end points lie in the box (bezier_flat.h), its own slack is
+ * at most the box's (to_grid's eps grows with the coordinates), and the
+ * walk visits no cell outside [iceil(min - eps) - 1, ifloor(max + eps)] on
+ * either axis. So skipping it changes no verdict, it only saves the
+ * subdivision and the walks below it. Boxes of more than SKIP_CELLS cells
+ * are split instead: their scan would cost more than the walks it saves,
+ * and a big box is rarely free. */
+#define SKIP_CELLS 128
+
+static int curve_skip(void *ctx, const gadpp_vec2 *p, int n)
+{
+    curve_check *cc = (curve_check *)ctx;
+    const gadpp_field *f = cc->f;
+    gadpp_vec2 lo = p[0], hi = p[0];
+    seg s;
+    int i, x0, x1, y0, y1, x, y;
+    for (i = 1; i < n; i++) {
+        lo.x = gadpp_minr(lo.x, p[i].x);
+        lo.y = gadpp_minr(lo.y, p[i].y);
+        hi.x = gadpp_maxr(hi.x, p[i].x);
+        hi.y = gadpp_maxr(hi.y, p[i].y);
+    }
+    s = to_grid(f, lo, hi);
+    if (!seg_inside(f, &s))
+        return 0;
+    x0 = iceil(s.ax - s.eps) - 1;
+    x1 = ifloor(s.bx + s.eps);
+    y0 = iceil(s.ay - s.eps) - 1;
+    y1 = ifloor(s.by + s.eps);
+    if ((x1 - x0 + 1) * (y1 - y0 + 1) > SKIP_CELLS)
+        return 0;
+    for (y = y0; y <= y1; y++) {
+        const uint8_t *row = f->cells + (size_t)y * (size_t)f->width;
+        for (x = x0; x <= x1; x++)
+            if (row[x] & cc->mask)
+                return 0;
+    }
+    cc->prev = p[n - 1];
+    cc->have_prev = 1;
+    return 1;
+}
+
 int gadpp_field_piece_free(const gadpp_field *f, const gadpp_vec2 *p, int n, gadpp_real tol,
                            uint8_t mask)
 {
@@ -637,7 +682,7 @@ int gadpp_field_piece_free(const gadpp_field *f, const gadpp_vec2 *p, int n, gad
     cc.prev = gadpp_v2(GADPP_REAL(0.0), GADPP_REAL(0.0));
     cc.have_prev = 0;
     cc.mask = mask;
-    rc = gadpp_bezier_flatten(p, n, tol, 1, curve_sink, &cc);
+    rc = gadpp_bezier_flatten_pruned(p, n, tol, 1, curve_sink, curve_skip, &cc);
     if (rc < 0)
         return rc;
     return rc == 0;
