@@ -914,6 +914,74 @@ static void piece_ctrl(const plan_ctx *c, int i, int m, int li, gadpp_vec2 *b)
     b[3] = c->pts[i + 1];
 }
 
+/* Arc length of a cubic piece to rel_tol: adaptive 5-point Gauss-Legendre
+ * of the speed |B'(t)|, B'(t)/3 = A t^2 + B t + C, each interval accepted
+ * when its two halves agree with it. gadpp_bezier_length does the same for
+ * any degree, but through the generic hodograph and from four starting
+ * intervals: three quarters of a plan's instructions went there. A planner
+ * piece is smooth (its handles point along the chord), so one interval
+ * and its halves are nearly always enough; a near-cusp is split further,
+ * at most LEN_DEPTH times. Fitness only: the result's length is this too. */
+#define LEN_DEPTH 12
+
+static gadpp_real cubic_speed(const gadpp_vec2 *abc, gadpp_real t)
+{
+    gadpp_real x = (abc[0].x * t + abc[1].x) * t + abc[2].x;
+    gadpp_real y = (abc[0].y * t + abc[1].y) * t + abc[2].y;
+    return gadpp_sqrt(x * x + y * y);
+}
+
+static gadpp_real cubic_gauss5(const gadpp_vec2 *abc, gadpp_real a, gadpp_real b)
+{
+    static const gadpp_real x[5] = {
+        GADPP_REAL(-0.9061798459386640), GADPP_REAL(-0.5384693101056831), GADPP_REAL(0.0),
+        GADPP_REAL(0.5384693101056831), GADPP_REAL(0.9061798459386640)
+    };
+    static const gadpp_real w[5] = {
+        GADPP_REAL(0.2369268850561891), GADPP_REAL(0.4786286704993665), GADPP_REAL(0.5688888888888889),
+        GADPP_REAL(0.4786286704993665), GADPP_REAL(0.2369268850561891)
+    };
+    gadpp_real c = GADPP_REAL(0.5) * (a + b), h = GADPP_REAL(0.5) * (b - a), sum = GADPP_REAL(0.0);
+    int i;
+    for (i = 0; i < 5; i++)
+        sum += w[i] * cubic_speed(abc, c + h * x[i]);
+    return sum * h;
+}
+
+static gadpp_real cubic_length(const gadpp_vec2 *b, gadpp_real rel_tol)
+{
+    struct { gadpp_real a, b, whole; int depth; } st[LEN_DEPTH + 2];
+    gadpp_vec2 abc[3], d0 = gadpp_v2_sub(b[1], b[0]), d1 = gadpp_v2_sub(b[2], b[1]);
+    gadpp_vec2 d2 = gadpp_v2_sub(b[3], b[2]);
+    gadpp_real sum = GADPP_REAL(0.0);
+    int top = 0;
+    abc[0] = gadpp_v2_add(gadpp_v2_sub(d0, gadpp_v2_scale(d1, GADPP_REAL(2.0))), d2);
+    abc[1] = gadpp_v2_scale(gadpp_v2_sub(d1, d0), GADPP_REAL(2.0));
+    abc[2] = d0;
+    st[0].a = GADPP_REAL(0.0);
+    st[0].b = GADPP_REAL(1.0);
+    st[0].whole = cubic_gauss5(abc, GADPP_REAL(0.0), GADPP_REAL(1.0));
+    st[0].depth = 0;
+    top = 1;
+    while (top > 0) {
+        gadpp_real lo = st[top - 1].a, hi = st[top - 1].b, whole = st[top - 1].whole;
+        gadpp_real m = GADPP_REAL(0.5) * (lo + hi), l, r;
+        int depth = st[top - 1].depth;
+        top--;
+        l = cubic_gauss5(abc, lo, m);
+        r = cubic_gauss5(abc, m, hi);
+        if (gadpp_fabs(l + r - whole) <= rel_tol * (l + r) || depth >= LEN_DEPTH) {
+            sum += l + r;
+        } else {
+            st[top].a = m; st[top].b = hi; st[top].whole = r; st[top].depth = depth + 1;
+            top++;
+            st[top].a = lo; st[top].b = m; st[top].whole = l; st[top].depth = depth + 1;
+            top++;
+        }
+    }
+    return GADPP_REAL(3.0) * sum;
+}
+
 static const piece_entry *piece_get(plan_ctx *c, int i, int m, piece_entry *local)
 {
     int32_t k0 = i > 0 ? c->pid[i - 1] : ID_NONE, k1 = c->pid[i], k2 = c->pid[i + 1];
@@ -942,7 +1010,7 @@ static const piece_entry *piece_get(plan_ctx *c, int i, int m, piece_entry *loca
         piece_ctrl(c, i, m, li, b);
         if (piece_free(&c->grid, c->mask, b, 4, c->tol) == 1) {
             e->state = 2 + li;
-            e->length = gadpp_bezier_length(b, 4, GA_LENGTH_TOL);
+            e->length = cubic_length(b, GA_LENGTH_TOL);
             if (c->cfg.max_curvature > GADPP_REAL(0.0))
                 e->kappa = piece_kappa(b, 4);
             break;
