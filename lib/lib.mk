@@ -35,7 +35,13 @@ ARM_CFLAGS := $(ARM_ARCH) $(CORE_WARN) -Os -g -ffunction-sections -fdata-section
 # whenever one machine fuses and the other does not. -std=c99 already
 # implies this in GCC, -std=gnu99 and clang do not: say it outright.
 # -fno-fast-math for the same reason should anyone add -Ofast to OPT.
-LIB_FPFLAGS := -ffp-contract=off -fno-fast-math
+#
+# -fno-math-errno: sqrt of a negative number need not set errno (the core
+# never reads errno), so GCC emits the FPU's square root inline (vsqrt.f32
+# on the M4F, sqrtss on x86-64) instead of calling newlib's sqrtf and
+# __ieee754_sqrtf: 5 % of a plan's instructions on the M4F went there.
+# Both are IEEE square roots, correctly rounded: the same bits as before.
+LIB_FPFLAGS := -ffp-contract=off -fno-fast-math -fno-math-errno
 
 # More specific than the generic host rules in the top Makefile, so these win.
 $(BUILD)/host/lib/%.o: lib/%.c
