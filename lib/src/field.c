@@ -641,6 +641,7 @@ static int curve_skip(void *ctx, const gadpp_vec2 *p, int n)
     const gadpp_field *f = cc->f;
     gadpp_vec2 lo = p[0], hi = p[0];
     seg s;
+    uint32_t m4;
     int i, x0, x1, y0, y1, x, y;
     for (i = 1; i < n; i++) {
         lo.x = gadpp_minr(lo.x, p[i].x);
@@ -657,10 +658,19 @@ static int curve_skip(void *ctx, const gadpp_vec2 *p, int n)
     y1 = ifloor(s.by + s.eps);
     if ((x1 - x0 + 1) * (y1 - y0 + 1) > SKIP_CELLS)
         return 0;
+    /* Four cells a load: the mask in every byte of a word (memcpy, since
+     * a row need not be aligned; it compiles to one load). */
+    m4 = (uint32_t)cc->mask * 0x01010101u;
     for (y = y0; y <= y1; y++) {
-        const uint8_t *row = f->cells + (size_t)y * (size_t)f->width;
-        for (x = x0; x <= x1; x++)
-            if (row[x] & cc->mask)
+        const uint8_t *q = f->cells + (size_t)y * (size_t)f->width + x0;
+        for (x = x0; x + 3 <= x1; x += 4, q += 4) {
+            uint32_t w;
+            gadpp_memcpy(&w, q, sizeof w);
+            if (w & m4)
+                return 0;
+        }
+        for (; x <= x1; x++, q++)
+            if (*q & cc->mask)
                 return 0;
     }
     cc->prev = p[n - 1];
