@@ -245,7 +245,7 @@ int gadpp_astar_search(gadpp_astar *a, int sx, int sy, int gx, int gy,
 
     while (a->heap_len > 0) {
         uint32_t fc, c = heap_pop(a, &fc), g;
-        int cx, cy, d;
+        int cx, cy, d, nb[8];
         uint32_t n = node_get(a, c);
         if (n & closed_bit(a))
             continue;
@@ -258,13 +258,32 @@ int gadpp_astar_search(gadpp_astar *a, int sx, int sy, int gx, int gy,
         a->expanded++;
         if ((int)c == a->goal)
             break;
+        /* The eight neighbours' blocked flags, read once: the diagonals'
+         * corner test needs the straight ones again. Away from the edge
+         * no bounds test is needed. */
+        if (cx > 0 && cy > 0 && cx < w - 1 && cy < f->height - 1) {
+            const uint8_t *cp = f->cells + c;
+            nb[0] = (cp[1] & a->mask) != 0;
+            nb[1] = (cp[w] & a->mask) != 0;
+            nb[2] = (cp[-1] & a->mask) != 0;
+            nb[3] = (cp[-w] & a->mask) != 0;
+            nb[4] = (cp[w + 1] & a->mask) != 0;
+            nb[5] = (cp[w - 1] & a->mask) != 0;
+            nb[6] = (cp[-w - 1] & a->mask) != 0;
+            nb[7] = (cp[-w + 1] & a->mask) != 0;
+        } else {
+            for (d = 0; d < 8; d++)
+                nb[d] = blocked(a, cx + DX[d], cy + DY[d]);
+        }
         for (d = 0; d < 8; d++) {
             int nx = cx + DX[d], ny = cy + DY[d];
             uint32_t ng, nc, old;
-            if (blocked(a, nx, ny))
+            if (nb[d])
                 continue;
-            if (d >= 4 && (blocked(a, cx + DX[d], cy) || blocked(a, cx, cy + DY[d])))
-                continue; /* no corner cutting */
+            /* No corner cutting: the straight neighbours (DX, 0) and
+             * (0, DY) of a diagonal are 0 or 2 and 1 or 3. */
+            if (d >= 4 && (nb[DX[d] > 0 ? 0 : 2] || nb[DY[d] > 0 ? 1 : 3]))
+                continue;
             nc = (uint32_t)(ny * w + nx);
             old = node_get(a, nc);
             if (old != unseen(a) && (old & closed_bit(a)))
