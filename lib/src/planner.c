@@ -135,7 +135,7 @@ typedef struct piece_entry {
     gadpp_real length;
     gadpp_real kappa;
     int32_t state;        /* 0 empty, 1 collides, 2 + lambda index: free */
-    int32_t pad;
+    uint32_t used;        /* plan_ctx.tick when last looked up */
 } piece_entry;
 
 typedef struct proj_entry {
@@ -179,6 +179,7 @@ typedef struct plan_ctx {
     piece_entry *cache;
     proj_entry *proj;
     int cache_n;
+    uint32_t tick;                 /* piece lookups so far (the cache's clock) */
     gadpp_rng rng;
     long evals;
 } plan_ctx;
@@ -989,14 +990,27 @@ static const piece_entry *piece_get(plan_ctx *c, int i, int m, piece_entry *loca
     piece_entry *e = local;
     int li;
     if (c->cache_n > 0) {
-        uint32_t h = (uint32_t)k0 * 0x9e3779b1u;
+        /* Two-way sets (a lone last entry is a set of one), the least
+         * recently used way replaced: a generation's pool holds more
+         * pieces than there are entries, and with one way two pieces of
+         * the same chromosome can keep evicting each other. */
+        uint32_t h = (uint32_t)k0 * 0x9e3779b1u, sets = (uint32_t)(c->cache_n + 1) / 2u, w, ways;
         h = (h ^ (uint32_t)k1) * 0x85ebca77u;
         h = (h ^ (uint32_t)k2) * 0xc2b2ae3du;
         h = (h ^ (uint32_t)k3) * 0x27d4eb2fu;
         h ^= h >> 15;
-        e = &c->cache[h % (uint32_t)c->cache_n];
-        if (e->state != 0 && e->key[0] == k0 && e->key[1] == k1 && e->key[2] == k2 && e->key[3] == k3)
-            return e;
+        e = &c->cache[2u * (h % sets)];
+        ways = e + 1 < c->cache + c->cache_n ? 2u : 1u;
+        c->tick++;
+        for (w = 0; w < ways; w++)
+            if (e[w].state != 0 && e[w].key[0] == k0 && e[w].key[1] == k1 && e[w].key[2] == k2
+                && e[w].key[3] == k3) {
+                e[w].used = c->tick;
+                return &e[w];
+            }
+        if (ways == 2u && (e[0].state == 0 ? 0 : e[1].state == 0 ? 1 : e[1].used < e[0].used))
+            e++;
+        e->used = c->tick;
     }
     e->key[0] = k0;
     e->key[1] = k1;
