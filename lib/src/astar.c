@@ -107,13 +107,14 @@ int gadpp_astar_init(gadpp_astar *a, const gadpp_field *field, uint8_t mask,
     return 0;
 }
 
-/* Heap order: smaller f first, then larger g. */
-static int heap_less(const gadpp_astar *a, const uint32_t *e1, const uint32_t *e2)
+/* Heap order: smaller f first, then larger g. The f test is spelled out
+ * at each use (HEAP_LESS), so that only ties pay for a call: GCC's -Os
+ * keeps heap_less out of line, and most comparisons are decided by f. */
+static int heap_tie_less(const gadpp_astar *a, const uint32_t *e1, const uint32_t *e2)
 {
-    if (e1[0] != e2[0])
-        return e1[0] < e2[0];
     return node_cost(a, node_get(a, e1[1])) > node_cost(a, node_get(a, e2[1]));
 }
+#define HEAP_LESS(a, e1, e2) ((e1)[0] != (e2)[0] ? (e1)[0] < (e2)[0] : heap_tie_less(a, e1, e2))
 
 static void heap_swap(uint32_t *h, int i, int j)
 {
@@ -129,7 +130,7 @@ static void sift_up(gadpp_astar *a, int i)
     uint32_t *h = a->heap;
     while (i > 0) {
         int parent = (i - 1) / 2;
-        if (!heap_less(a, h + 2 * i, h + 2 * parent))
+        if (!HEAP_LESS(a, h + 2 * i, h + 2 * parent))
             break;
         heap_swap(h, i, parent);
         i = parent;
@@ -142,9 +143,9 @@ static void sift_down(gadpp_astar *a, int i)
     int n = a->heap_len;
     for (;;) {
         int l = 2 * i + 1, r = l + 1, m = i;
-        if (l < n && heap_less(a, h + 2 * l, h + 2 * m))
+        if (l < n && HEAP_LESS(a, h + 2 * l, h + 2 * m))
             m = l;
-        if (r < n && heap_less(a, h + 2 * r, h + 2 * m))
+        if (r < n && HEAP_LESS(a, h + 2 * r, h + 2 * m))
             m = r;
         if (m == i)
             break;

@@ -633,7 +633,7 @@ static int curve_sink(void *ctx, gadpp_vec2 p)
  * subdivision and the walks below it. Boxes of more than SKIP_CELLS cells
  * are split instead: their scan would cost more than the walks it saves,
  * and a big box is rarely free. */
-#define SKIP_CELLS 128
+#define SKIP_CELLS 256
 
 static int curve_skip(void *ctx, const gadpp_vec2 *p, int n)
 {
