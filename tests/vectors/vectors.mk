@@ -107,7 +107,7 @@ $(VEC_OUT)/su/%.su: lib/src/%.c
 	  -c $< -o $(VEC_OUT)/su/$*.o
 
 bench-mcu: lib-m4-size vectors-m4-size test-qemu $(VEC_SU)
-	@$(VEC_DIR)/bench_mcu.sh $(ARM_SIZE) $(LIB_M4) $(VEC_OUT)/m4.txt
+	@$(VEC_DIR)/bench_mcu.sh $(ARM_SIZE) $(LIB_M4) $(VEC_OUT)/m4.txt $(VEC_DIR)/bench_mcu_before.txt
 	@echo "largest stack frames of the core on Cortex-M4F (bytes, -fstack-usage):"
 	@cat $(VEC_SU) | sort -t$$'\t' -k2 -n -r | head -n 6 | \
 	  awk -F'\t' '{ n = split($$1, a, ":"); printf "  %6d  %s (%s)\n", $$2, a[n], a[1] }'
