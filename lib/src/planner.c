@@ -81,8 +81,12 @@
  *      route segment, cells jittered by one cell); a replan adds the cells of
  *      the previous path that still lie ahead.
  *   6. Pieces are cached by the four cells that determine them (Q_i-1..Q_i+2):
- *      a child shares most pieces with its parents. The cache only saves
- *      work, every entry is a pure function of its key.
+ *      a child shares most pieces with its parents. The cache (two-way
+ *      sets, least recently used way replaced) only saves work, every entry
+ *      is a pure function of its key. A piece's length is adaptive
+ *      Gauss-Legendre on its own speed polynomial (cubic_length), and the
+ *      field's piece test skips subcurves whose box is free: where a plan's
+ *      instructions go is in docs/profile.md (make profile-mcu).
  *
  * ---- Workspace (gadpp_planner_workspace_size), N = width*height cells,
  *      P = population, K = max_control_points, all regions 8-aligned ----
