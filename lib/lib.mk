@@ -50,9 +50,13 @@ $(BUILD)/host/lib/%.o: lib/%.c
 $(BUILD)/san/lib/%.o: lib/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CORE_WARN) -O1 -g $(SAN) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include -I$(CONFIG_HOST) $(DEPFLAGS) -c $< -o $@
+# The guide A* is built at -O2 on the M4F: -Os keeps its node and heap
+# helpers out of line, and at -O2 a plan on the 100 m field takes 1.9 M
+# fewer instructions (a tenth) for 0.9 KB more flash (make bench-mcu).
+LIB_M4_O2 := lib/src/astar.c
 $(BUILD)/cortex-m4/lib/%.o: lib/%.c
 	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include $(DEPFLAGS) -c $< -o $@
+	$(ARM_CC) $(ARM_CFLAGS) $(if $(filter $<,$(LIB_M4_O2)),-O2) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include $(DEPFLAGS) -c $< -o $@
 
 $(LIB_HOST): $(patsubst %.c,$(BUILD)/host/%.o,$(LIB_SRCS))
 	@mkdir -p $(@D); rm -f $@; ar rcs $@ $^

@@ -103,7 +103,7 @@ vectors-m4-size: $(VEC_M4)
 VEC_SU := $(patsubst lib/src/%.c,$(VEC_OUT)/su/%.su,$(LIB_SRCS))
 $(VEC_OUT)/su/%.su: lib/src/%.c
 	@mkdir -p $(@D)
-	@$(ARM_CC) $(ARM_CFLAGS) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include -fstack-usage \
+	@$(ARM_CC) $(ARM_CFLAGS) $(if $(filter $<,$(LIB_M4_O2)),-O2) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include -fstack-usage \
 	  -c $< -o $(VEC_OUT)/su/$*.o
 
 bench-mcu: lib-m4-size vectors-m4-size test-qemu $(VEC_SU)
