@@ -207,7 +207,11 @@ void gadpp_planner_default_config(gadpp_planner_config *cfg, gadpp_mode mode)
     /* Default mode: 0 = by field size, see resolve_size. */
     cfg->max_control_points = mode == GADPP_MODE_PAPER ? 8 : 0;
     cfg->max_evaluations = 0;
-    cfg->stall_generations = 20;
+    /* Default mode: 14 rather than 20, since the guided pool rarely gains
+     * after 14 flat generations: on the bench maps the lengths were 0.03 %
+     * longer on average (the worst run 0.8 %), on MovingAI 0.01 % (0.25 %),
+     * for 45 % fewer instructions on the 100 m field (issue 14). */
+    cfg->stall_generations = mode == GADPP_MODE_PAPER ? 20 : 14;
     cfg->obstacle_mask = GADPP_CELL_OBSTACLE;
     cfg->open_list_max = 0;
     cfg->piece_cache = 0;   /* sized to the room the guide A* leaves, see cache_entries */
