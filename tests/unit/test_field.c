@@ -1206,6 +1206,44 @@ static void test_piece_is_polyline_of_flattening(void **state)
     assert_true(nfree > 200 && nblocked > 200);
 }
 
+/* The piece test skips a subcurve whose box covers no blocked cell: on
+ * sparse fields, where most boxes are free and many border a blocked cell
+ * within the slack, the verdicts must still be exactly those of the
+ * flattening's polyline. Cubics like the planner's, end points often on
+ * grid lines, one to twenty cells long. */
+static void test_piece_skip_agrees(void **state)
+{
+    static const double density[] = { 0.003, 0.01, 0.03 };
+    gadpp_rng r;
+    gadpp_vec2 p[4];
+    int d, t, i, nfree = 0, nblocked = 0;
+    (void)state;
+    gadpp_rng_seed(&r, 1414);
+    for (d = 0; d < 3; d++) {
+        gadpp_field f = make(40, 30);
+        random_fill(&f, &r, density[d]);
+        for (t = 0; t < 1500; t++) {
+            int m = 0, got, want;
+            double len = urand(&r, 1, 20), x = urand(&r, 0.5, 39.5), y = urand(&r, 0.5, 29.5);
+            double ux = urand(&r, -1, 1), uy = urand(&r, -1, 1), side = urand(&r, -0.3, 0.3);
+            p[0] = V(x, y);
+            p[3] = V(x + ux * len, y + uy * len);
+            p[1] = V(x + ux * len / 3 - uy * side * len, y + uy * len / 3 + ux * side * len);
+            p[2] = V(x + 2 * ux * len / 3 + uy * side * len, y + 2 * uy * len / 3 - ux * side * len);
+            if (t % 3 == 0)
+                for (i = 0; i < 4; i += 3)
+                    p[i] = V(floor((double)p[i].x + 0.5), floor((double)p[i].y));
+            got = gadpp_field_piece_free(&f, p, 4, GADPP_REAL(0.02), GADPP_CELL_OBSTACLE);
+            assert_int_equal(gadpp_bezier_flatten(p, 4, GADPP_REAL(0.02), 1, flat_put, &m), 0);
+            want = gadpp_field_polyline_free(&f, flat_buf, m, GADPP_CELL_OBSTACLE);
+            assert_int_equal(got, want);
+            nfree += got;
+            nblocked += !got;
+        }
+    }
+    assert_true(nfree > 500 && nblocked > 500);
+}
+
 /* The first point counts as the start of the first chord, not on its own:
  * a piece leaving a blocked square's corner diagonally, 84 EPS off it in x
  * and y (1e-5 cells in float; 119 EPS from the square, more than the
@@ -1301,6 +1339,7 @@ int main(void)
         cmocka_unit_test(test_curve_random),
         cmocka_unit_test(test_curve_errors),
         cmocka_unit_test(test_piece_is_polyline_of_flattening),
+        cmocka_unit_test(test_piece_skip_agrees),
         cmocka_unit_test(test_piece_first_point),
         cmocka_unit_test(test_piece_errors),
         cmocka_unit_test(test_segment_throughput),
