@@ -1798,10 +1798,13 @@ static int plan_common(const gadpp_planner_config *cfg, const gadpp_field *field
         seed_paper(c, previous);
     else
         seed_default(c, previous);
-    if (has_heading && previous && c->cfg.stall_generations > 10)
+    if (has_heading && previous && c->cfg.stall_generations > 7)
         /* A warm-started replan begins next to its optimum: half the stall
-         * patience (at least 10) is enough to confirm it. */
-        c->cfg.stall_generations = c->cfg.stall_generations / 2 > 10 ? c->cfg.stall_generations / 2 : 10;
+         * patience (at least 7) is enough to confirm it. 7 rather than 10
+         * (issue 14): over make replan-trials' 40 replans the paths were
+         * 0.02 % longer on average, the worst 0.7 %, for 28 % fewer
+         * evaluations. */
+        c->cfg.stall_generations = c->cfg.stall_generations / 2 > 7 ? c->cfg.stall_generations / 2 : 7;
     run_ga(c, &gens);
     return finish(c, out, gens);
 }

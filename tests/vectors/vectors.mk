@@ -112,6 +112,16 @@ bench-mcu: lib-m4-size vectors-m4-size test-qemu $(VEC_SU)
 	@cat $(VEC_SU) | sort -t$$'\t' -k2 -n -r | head -n 6 | \
 	  awk -F'\t' '{ n = split($$1, a, ":"); printf "  %6d  %s (%s)\n", $$2, a[n], a[1] }'
 
+# 40 warm replans on the 100 m field, their lengths (replan_trials.c): run
+# at two commits to see what a change to the replan costs in length.
+VEC_TRIALS := $(BUILD)/host/replan-trials
+$(VEC_TRIALS): $(VEC_DIR)/replan_trials.c $(VEC_DIR)/vectors.c $(VEC_DIR)/measure_none.c $(VEC_HAVE) $(LIB_HOST)
+	@mkdir -p $(@D)
+	$(CC) $(VEC_HOST_CFLAGS) $(VEC_DEFS) -o $@ $(VEC_DIR)/replan_trials.c $(VEC_DIR)/measure_none.c $(LIB_HOST) -lm
+.PHONY: replan-trials
+replan-trials: $(VEC_TRIALS)
+	@$(VEC_TRIALS) > /dev/null
+
 # Where the instructions of the measured plans go, per function: the
 # Cortex-M4F run traced by QEMU (some minutes: every executed block goes
 # through a FIFO) and the host vectors under callgrind. By hand, not in

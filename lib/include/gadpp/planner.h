@@ -60,7 +60,7 @@ typedef struct gadpp_planner_config {
     long max_evaluations;      ///< fitness evaluations at most; 0 = unlimited
     /// Stop after this many generations without a gain of more than 0.1%
     /// in fitness [paper 20, default 14; a warm-started replan uses half,
-    /// at least 10].
+    /// at least 7].
     int stall_generations;
     uint8_t obstacle_mask;     ///< cell bits that block [GADPP_CELL_OBSTACLE]
     /// Optional: polled once per generation; return non-zero to stop early
