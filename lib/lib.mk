@@ -35,7 +35,13 @@ ARM_CFLAGS := $(ARM_ARCH) $(CORE_WARN) -Os -g -ffunction-sections -fdata-section
 # whenever one machine fuses and the other does not. -std=c99 already
 # implies this in GCC, -std=gnu99 and clang do not: say it outright.
 # -fno-fast-math for the same reason should anyone add -Ofast to OPT.
-LIB_FPFLAGS := -ffp-contract=off -fno-fast-math
+#
+# -fno-math-errno: sqrt of a negative number need not set errno (the core
+# never reads errno), so GCC emits the FPU's square root inline (vsqrt.f32
+# on the M4F, sqrtss on x86-64) instead of calling newlib's sqrtf and
+# __ieee754_sqrtf: 5 % of a plan's instructions on the M4F went there.
+# Both are IEEE square roots, correctly rounded: the same bits as before.
+LIB_FPFLAGS := -ffp-contract=off -fno-fast-math -fno-math-errno
 
 # More specific than the generic host rules in the top Makefile, so these win.
 $(BUILD)/host/lib/%.o: lib/%.c
@@ -44,9 +50,13 @@ $(BUILD)/host/lib/%.o: lib/%.c
 $(BUILD)/san/lib/%.o: lib/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CORE_WARN) -O1 -g $(SAN) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include -I$(CONFIG_HOST) $(DEPFLAGS) -c $< -o $@
+# The guide A* is built at -O2 on the M4F: -Os keeps its node and heap
+# helpers out of line, and at -O2 a plan on the 100 m field takes 1.9 M
+# fewer instructions (a tenth) for 0.9 KB more flash (make bench-mcu).
+LIB_M4_O2 := lib/src/astar.c
 $(BUILD)/cortex-m4/lib/%.o: lib/%.c
 	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include $(DEPFLAGS) -c $< -o $@
+	$(ARM_CC) $(ARM_CFLAGS) $(if $(filter $<,$(LIB_M4_O2)),-O2) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include $(DEPFLAGS) -c $< -o $@
 
 $(LIB_HOST): $(patsubst %.c,$(BUILD)/host/%.o,$(LIB_SRCS))
 	@mkdir -p $(@D); rm -f $@; ar rcs $@ $^

@@ -107,13 +107,14 @@ int gadpp_astar_init(gadpp_astar *a, const gadpp_field *field, uint8_t mask,
     return 0;
 }
 
-/* Heap order: smaller f first, then larger g. */
-static int heap_less(const gadpp_astar *a, const uint32_t *e1, const uint32_t *e2)
+/* Heap order: smaller f first, then larger g. The f test is spelled out
+ * at each use (HEAP_LESS), so that only ties pay for a call: GCC's -Os
+ * keeps heap_less out of line, and most comparisons are decided by f. */
+static int heap_tie_less(const gadpp_astar *a, const uint32_t *e1, const uint32_t *e2)
 {
-    if (e1[0] != e2[0])
-        return e1[0] < e2[0];
     return node_cost(a, node_get(a, e1[1])) > node_cost(a, node_get(a, e2[1]));
 }
+#define HEAP_LESS(a, e1, e2) ((e1)[0] != (e2)[0] ? (e1)[0] < (e2)[0] : heap_tie_less(a, e1, e2))
 
 static void heap_swap(uint32_t *h, int i, int j)
 {
@@ -129,7 +130,7 @@ static void sift_up(gadpp_astar *a, int i)
     uint32_t *h = a->heap;
     while (i > 0) {
         int parent = (i - 1) / 2;
-        if (!heap_less(a, h + 2 * i, h + 2 * parent))
+        if (!HEAP_LESS(a, h + 2 * i, h + 2 * parent))
             break;
         heap_swap(h, i, parent);
         i = parent;
@@ -142,9 +143,9 @@ static void sift_down(gadpp_astar *a, int i)
     int n = a->heap_len;
     for (;;) {
         int l = 2 * i + 1, r = l + 1, m = i;
-        if (l < n && heap_less(a, h + 2 * l, h + 2 * m))
+        if (l < n && HEAP_LESS(a, h + 2 * l, h + 2 * m))
             m = l;
-        if (r < n && heap_less(a, h + 2 * r, h + 2 * m))
+        if (r < n && HEAP_LESS(a, h + 2 * r, h + 2 * m))
             m = r;
         if (m == i)
             break;
@@ -245,7 +246,7 @@ int gadpp_astar_search(gadpp_astar *a, int sx, int sy, int gx, int gy,
 
     while (a->heap_len > 0) {
         uint32_t fc, c = heap_pop(a, &fc), g;
-        int cx, cy, d;
+        int cx, cy, d, nb[8];
         uint32_t n = node_get(a, c);
         if (n & closed_bit(a))
             continue;
@@ -258,13 +259,32 @@ int gadpp_astar_search(gadpp_astar *a, int sx, int sy, int gx, int gy,
         a->expanded++;
         if ((int)c == a->goal)
             break;
+        /* The eight neighbours' blocked flags, read once: the diagonals'
+         * corner test needs the straight ones again. Away from the edge
+         * no bounds test is needed. */
+        if (cx > 0 && cy > 0 && cx < w - 1 && cy < f->height - 1) {
+            const uint8_t *cp = f->cells + c;
+            nb[0] = (cp[1] & a->mask) != 0;
+            nb[1] = (cp[w] & a->mask) != 0;
+            nb[2] = (cp[-1] & a->mask) != 0;
+            nb[3] = (cp[-w] & a->mask) != 0;
+            nb[4] = (cp[w + 1] & a->mask) != 0;
+            nb[5] = (cp[w - 1] & a->mask) != 0;
+            nb[6] = (cp[-w - 1] & a->mask) != 0;
+            nb[7] = (cp[-w + 1] & a->mask) != 0;
+        } else {
+            for (d = 0; d < 8; d++)
+                nb[d] = blocked(a, cx + DX[d], cy + DY[d]);
+        }
         for (d = 0; d < 8; d++) {
             int nx = cx + DX[d], ny = cy + DY[d];
             uint32_t ng, nc, old;
-            if (blocked(a, nx, ny))
+            if (nb[d])
                 continue;
-            if (d >= 4 && (blocked(a, cx + DX[d], cy) || blocked(a, cx, cy + DY[d])))
-                continue; /* no corner cutting */
+            /* No corner cutting: the straight neighbours (DX, 0) and
+             * (0, DY) of a diagonal are 0 or 2 and 1 or 3. */
+            if (d >= 4 && (nb[DX[d] > 0 ? 0 : 2] || nb[DY[d] > 0 ? 1 : 3]))
+                continue;
             nc = (uint32_t)(ny * w + nx);
             old = node_get(a, nc);
             if (old != unseen(a) && (old & closed_bit(a)))

@@ -81,8 +81,12 @@
  *      route segment, cells jittered by one cell); a replan adds the cells of
  *      the previous path that still lie ahead.
  *   6. Pieces are cached by the four cells that determine them (Q_i-1..Q_i+2):
- *      a child shares most pieces with its parents. The cache only saves
- *      work, every entry is a pure function of its key.
+ *      a child shares most pieces with its parents. The cache (two-way
+ *      sets, least recently used way replaced) only saves work, every entry
+ *      is a pure function of its key. A piece's length is adaptive
+ *      Gauss-Legendre on its own speed polynomial (cubic_length), and the
+ *      field's piece test skips subcurves whose box is free: where a plan's
+ *      instructions go is in docs/profile.md (make profile-mcu).
  *
  * ---- Workspace (gadpp_planner_workspace_size), N = width*height cells,
  *      P = population, K = max_control_points, all regions 8-aligned ----
@@ -135,7 +139,7 @@ typedef struct piece_entry {
     gadpp_real length;
     gadpp_real kappa;
     int32_t state;        /* 0 empty, 1 collides, 2 + lambda index: free */
-    int32_t pad;
+    uint32_t used;        /* plan_ctx.tick when last looked up */
 } piece_entry;
 
 typedef struct proj_entry {
@@ -179,6 +183,7 @@ typedef struct plan_ctx {
     piece_entry *cache;
     proj_entry *proj;
     int cache_n;
+    uint32_t tick;                 /* piece lookups so far (the cache's clock) */
     gadpp_rng rng;
     long evals;
 } plan_ctx;
@@ -202,7 +207,11 @@ void gadpp_planner_default_config(gadpp_planner_config *cfg, gadpp_mode mode)
     /* Default mode: 0 = by field size, see resolve_size. */
     cfg->max_control_points = mode == GADPP_MODE_PAPER ? 8 : 0;
     cfg->max_evaluations = 0;
-    cfg->stall_generations = 20;
+    /* Default mode: 14 rather than 20, since the guided pool rarely gains
+     * after 14 flat generations: on the bench maps the lengths were 0.03 %
+     * longer on average (the worst run 0.8 %), on MovingAI 0.01 % (0.25 %),
+     * for 45 % fewer instructions on the 100 m field (issue 14). */
+    cfg->stall_generations = mode == GADPP_MODE_PAPER ? 20 : 14;
     cfg->obstacle_mask = GADPP_CELL_OBSTACLE;
     cfg->open_list_max = 0;
     cfg->piece_cache = 0;   /* sized to the room the guide A* leaves, see cache_entries */
@@ -914,6 +923,74 @@ static void piece_ctrl(const plan_ctx *c, int i, int m, int li, gadpp_vec2 *b)
     b[3] = c->pts[i + 1];
 }
 
+/* Arc length of a cubic piece to rel_tol: adaptive 5-point Gauss-Legendre
+ * of the speed |B'(t)|, B'(t)/3 = A t^2 + B t + C, each interval accepted
+ * when its two halves agree with it. gadpp_bezier_length does the same for
+ * any degree, but through the generic hodograph and from four starting
+ * intervals: three quarters of a plan's instructions went there. A planner
+ * piece is smooth (its handles point along the chord), so one interval
+ * and its halves are nearly always enough; a near-cusp is split further,
+ * at most LEN_DEPTH times. Fitness only: the result's length is this too. */
+#define LEN_DEPTH 12
+
+static gadpp_real cubic_speed(const gadpp_vec2 *abc, gadpp_real t)
+{
+    gadpp_real x = (abc[0].x * t + abc[1].x) * t + abc[2].x;
+    gadpp_real y = (abc[0].y * t + abc[1].y) * t + abc[2].y;
+    return gadpp_sqrt(x * x + y * y);
+}
+
+static gadpp_real cubic_gauss5(const gadpp_vec2 *abc, gadpp_real a, gadpp_real b)
+{
+    static const gadpp_real x[5] = {
+        GADPP_REAL(-0.9061798459386640), GADPP_REAL(-0.5384693101056831), GADPP_REAL(0.0),
+        GADPP_REAL(0.5384693101056831), GADPP_REAL(0.9061798459386640)
+    };
+    static const gadpp_real w[5] = {
+        GADPP_REAL(0.2369268850561891), GADPP_REAL(0.4786286704993665), GADPP_REAL(0.5688888888888889),
+        GADPP_REAL(0.4786286704993665), GADPP_REAL(0.2369268850561891)
+    };
+    gadpp_real c = GADPP_REAL(0.5) * (a + b), h = GADPP_REAL(0.5) * (b - a), sum = GADPP_REAL(0.0);
+    int i;
+    for (i = 0; i < 5; i++)
+        sum += w[i] * cubic_speed(abc, c + h * x[i]);
+    return sum * h;
+}
+
+static gadpp_real cubic_length(const gadpp_vec2 *b, gadpp_real rel_tol)
+{
+    struct { gadpp_real a, b, whole; int depth; } st[LEN_DEPTH + 2];
+    gadpp_vec2 abc[3], d0 = gadpp_v2_sub(b[1], b[0]), d1 = gadpp_v2_sub(b[2], b[1]);
+    gadpp_vec2 d2 = gadpp_v2_sub(b[3], b[2]);
+    gadpp_real sum = GADPP_REAL(0.0);
+    int top = 0;
+    abc[0] = gadpp_v2_add(gadpp_v2_sub(d0, gadpp_v2_scale(d1, GADPP_REAL(2.0))), d2);
+    abc[1] = gadpp_v2_scale(gadpp_v2_sub(d1, d0), GADPP_REAL(2.0));
+    abc[2] = d0;
+    st[0].a = GADPP_REAL(0.0);
+    st[0].b = GADPP_REAL(1.0);
+    st[0].whole = cubic_gauss5(abc, GADPP_REAL(0.0), GADPP_REAL(1.0));
+    st[0].depth = 0;
+    top = 1;
+    while (top > 0) {
+        gadpp_real lo = st[top - 1].a, hi = st[top - 1].b, whole = st[top - 1].whole;
+        gadpp_real m = GADPP_REAL(0.5) * (lo + hi), l, r;
+        int depth = st[top - 1].depth;
+        top--;
+        l = cubic_gauss5(abc, lo, m);
+        r = cubic_gauss5(abc, m, hi);
+        if (gadpp_fabs(l + r - whole) <= rel_tol * (l + r) || depth >= LEN_DEPTH) {
+            sum += l + r;
+        } else {
+            st[top].a = m; st[top].b = hi; st[top].whole = r; st[top].depth = depth + 1;
+            top++;
+            st[top].a = lo; st[top].b = m; st[top].whole = l; st[top].depth = depth + 1;
+            top++;
+        }
+    }
+    return GADPP_REAL(3.0) * sum;
+}
+
 static const piece_entry *piece_get(plan_ctx *c, int i, int m, piece_entry *local)
 {
     int32_t k0 = i > 0 ? c->pid[i - 1] : ID_NONE, k1 = c->pid[i], k2 = c->pid[i + 1];
@@ -921,14 +998,27 @@ static const piece_entry *piece_get(plan_ctx *c, int i, int m, piece_entry *loca
     piece_entry *e = local;
     int li;
     if (c->cache_n > 0) {
-        uint32_t h = (uint32_t)k0 * 0x9e3779b1u;
+        /* Two-way sets (a lone last entry is a set of one), the least
+         * recently used way replaced: a generation's pool holds more
+         * pieces than there are entries, and with one way two pieces of
+         * the same chromosome can keep evicting each other. */
+        uint32_t h = (uint32_t)k0 * 0x9e3779b1u, sets = (uint32_t)(c->cache_n + 1) / 2u, w, ways;
         h = (h ^ (uint32_t)k1) * 0x85ebca77u;
         h = (h ^ (uint32_t)k2) * 0xc2b2ae3du;
         h = (h ^ (uint32_t)k3) * 0x27d4eb2fu;
         h ^= h >> 15;
-        e = &c->cache[h % (uint32_t)c->cache_n];
-        if (e->state != 0 && e->key[0] == k0 && e->key[1] == k1 && e->key[2] == k2 && e->key[3] == k3)
-            return e;
+        e = &c->cache[2u * (h % sets)];
+        ways = e + 1 < c->cache + c->cache_n ? 2u : 1u;
+        c->tick++;
+        for (w = 0; w < ways; w++)
+            if (e[w].state != 0 && e[w].key[0] == k0 && e[w].key[1] == k1 && e[w].key[2] == k2
+                && e[w].key[3] == k3) {
+                e[w].used = c->tick;
+                return &e[w];
+            }
+        if (ways == 2u && (e[0].state == 0 ? 0 : e[1].state == 0 ? 1 : e[1].used < e[0].used))
+            e++;
+        e->used = c->tick;
     }
     e->key[0] = k0;
     e->key[1] = k1;
@@ -942,7 +1032,7 @@ static const piece_entry *piece_get(plan_ctx *c, int i, int m, piece_entry *loca
         piece_ctrl(c, i, m, li, b);
         if (piece_free(&c->grid, c->mask, b, 4, c->tol) == 1) {
             e->state = 2 + li;
-            e->length = gadpp_bezier_length(b, 4, GA_LENGTH_TOL);
+            e->length = cubic_length(b, GA_LENGTH_TOL);
             if (c->cfg.max_curvature > GADPP_REAL(0.0))
                 e->kappa = piece_kappa(b, 4);
             break;
@@ -1708,10 +1798,13 @@ static int plan_common(const gadpp_planner_config *cfg, const gadpp_field *field
         seed_paper(c, previous);
     else
         seed_default(c, previous);
-    if (has_heading && previous && c->cfg.stall_generations > 10)
+    if (has_heading && previous && c->cfg.stall_generations > 7)
         /* A warm-started replan begins next to its optimum: half the stall
-         * patience (at least 10) is enough to confirm it. */
-        c->cfg.stall_generations = c->cfg.stall_generations / 2 > 10 ? c->cfg.stall_generations / 2 : 10;
+         * patience (at least 7) is enough to confirm it. 7 rather than 10
+         * (issue 14): over make replan-trials' 40 replans the paths were
+         * 0.02 % longer on average, the worst 0.7 %, for 28 % fewer
+         * evaluations. */
+        c->cfg.stall_generations = c->cfg.stall_generations / 2 > 7 ? c->cfg.stall_generations / 2 : 7;
     run_ga(c, &gens);
     return finish(c, out, gens);
 }

@@ -103,14 +103,36 @@ vectors-m4-size: $(VEC_M4)
 VEC_SU := $(patsubst lib/src/%.c,$(VEC_OUT)/su/%.su,$(LIB_SRCS))
 $(VEC_OUT)/su/%.su: lib/src/%.c
 	@mkdir -p $(@D)
-	@$(ARM_CC) $(ARM_CFLAGS) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include -fstack-usage \
+	@$(ARM_CC) $(ARM_CFLAGS) $(if $(filter $<,$(LIB_M4_O2)),-O2) $(LIB_FPFLAGS) $(REAL_DEF) -Ilib/include -fstack-usage \
 	  -c $< -o $(VEC_OUT)/su/$*.o
 
 bench-mcu: lib-m4-size vectors-m4-size test-qemu $(VEC_SU)
-	@$(VEC_DIR)/bench_mcu.sh $(ARM_SIZE) $(LIB_M4) $(VEC_OUT)/m4.txt
+	@$(VEC_DIR)/bench_mcu.sh $(ARM_SIZE) $(LIB_M4) $(VEC_OUT)/m4.txt $(VEC_DIR)/bench_mcu_before.txt
 	@echo "largest stack frames of the core on Cortex-M4F (bytes, -fstack-usage):"
 	@cat $(VEC_SU) | sort -t$$'\t' -k2 -n -r | head -n 6 | \
 	  awk -F'\t' '{ n = split($$1, a, ":"); printf "  %6d  %s (%s)\n", $$2, a[n], a[1] }'
+
+# 40 warm replans on the 100 m field, their lengths (replan_trials.c): run
+# at two commits to see what a change to the replan costs in length.
+VEC_TRIALS := $(BUILD)/host/replan-trials
+$(VEC_TRIALS): $(VEC_DIR)/replan_trials.c $(VEC_DIR)/vectors.c $(VEC_DIR)/measure_none.c $(VEC_HAVE) $(LIB_HOST)
+	@mkdir -p $(@D)
+	$(CC) $(VEC_HOST_CFLAGS) $(VEC_DEFS) -o $@ $(VEC_DIR)/replan_trials.c $(VEC_DIR)/measure_none.c $(LIB_HOST) -lm
+.PHONY: replan-trials
+replan-trials: $(VEC_TRIALS)
+	@$(VEC_TRIALS) > /dev/null
+
+# Where the instructions of the measured plans go, per function: the
+# Cortex-M4F run traced by QEMU (some minutes: every executed block goes
+# through a FIFO) and the host vectors under callgrind. By hand, not in
+# make bench; docs/profile.md is a copy of its output.
+.PHONY: profile-mcu
+profile-mcu: $(VEC_M4) $(VEC_HOST)
+	@mkdir -p $(VEC_OUT)
+	@QEMU_M4_TIMEOUT=1800 $(VEC_DIR)/profile_m4.sh $(VEC_M4) $(VEC_OUT)/profile-m4.md
+	@$(VEC_DIR)/profile_host.sh $(VEC_HOST) $(VEC_OUT)/profile-host.md
+	@cat $(VEC_OUT)/profile-m4.md $(VEC_OUT)/profile-host.md > $(VEC_OUT)/profile.md
+	@echo "profile-mcu: $(VEC_OUT)/profile.md"
 
 TEST_STEPS += test-qemu
 BENCH_STEPS += bench-mcu
