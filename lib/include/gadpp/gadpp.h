@@ -12,6 +12,7 @@
 #include "metrics.h"
 #include "astar.h"
 #include "auth.h"
+#include "kdf.h"
 #include "planner.h"
 #include "version.h"
 
