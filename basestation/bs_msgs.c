@@ -20,7 +20,7 @@
 enum { BS_KIND_ALERT = 0, BS_KIND_HEARTBEAT = 1, BS_KIND_ROBOT = 2 };
 
 static const char *const drop_names[BS_DROP_COUNT] = {
-    "none", "malformed", "version", "sender", "stale", "nonfinite", "outside", "invalid", "auth"
+    "none", "malformed", "version", "sender", "stale", "nonfinite", "outside", "invalid", "auth", "cluster"
 };
 
 const char *bs_drop_name(bs_drop_reason r)
@@ -47,6 +47,8 @@ int bs_msgs_init(bs_msgs *m, const bs_msgs_config *cfg)
         !isfinite(cfg->max_y) || !(cfg->max_x > cfg->min_x) || !(cfg->max_y > cfg->min_y) ||
         !(cfg->max_radius >= 0) || !(cfg->max_speed >= 0))
         return -1;
+    for (int i = 0; i <= GADPP_SENDER_NODE_MAX; i++)
+        m->node_cluster[i] = -1;
     m->cfg = *cfg;
     if (m->cfg.max_radius == 0)
         m->cfg.max_radius = 20;
@@ -64,6 +66,21 @@ int bs_msgs_add_node(bs_msgs *m, int id)
     m->known_node[id] = 1;
     m->any_node_known = 1;
     return 0;
+}
+
+int bs_msgs_add_node_cluster(bs_msgs *m, int id, int cluster)
+{
+    if (cluster < 0 || bs_msgs_add_node(m, id) != 0)
+        return -1;
+    m->node_cluster[id] = cluster;
+    return 0;
+}
+
+/* 1 when node `id` may speak for `cluster`. */
+static int own_cluster(const bs_msgs *m, int32_t id, int32_t cluster)
+{
+    return id < 1 || id > GADPP_SENDER_NODE_MAX || m->node_cluster[id] < 0 ||
+           m->node_cluster[id] == cluster;
 }
 
 long bs_msgs_total_dropped(const bs_msgs *m)
@@ -232,6 +249,9 @@ bs_drop_reason bs_msgs_check_alert(bs_msgs *m, const gadpp_alert_t *a)
     if (a->cluster_id < 0 || a->head_term < 0 || (a->snapshot != 0 && a->snapshot != 1))
         return drop(m, BS_DROP_INVALID, "alert from %d: cluster %d, term %lld, snapshot %d", s,
                     (int)a->cluster_id, (long long)a->head_term, (int)a->snapshot);
+    if (!own_cluster(m, a->hdr.sender, a->cluster_id))
+        return drop(m, BS_DROP_CLUSTER, "alert from %d for cluster %d: its cluster is %d", s,
+                    (int)a->cluster_id, (int)m->node_cluster[s]);
     if (a->n_events < 0 || a->n_events > BS_MSGS_MAX_EVENTS)
         return drop(m, BS_DROP_INVALID, "alert from %d: %d events (0..%d)", s, (int)a->n_events,
                     BS_MSGS_MAX_EVENTS);
@@ -305,6 +325,9 @@ bs_drop_reason bs_msgs_check_heartbeat(bs_msgs *m, const gadpp_heartbeat_t *h)
         h->cluster_id < 0 || h->head_term < 0 || !node_known(m, h->head_id))
         return drop(m, BS_DROP_INVALID, "heartbeat from %d: role %d, cluster %d, head %d", s,
                     (int)h->role, (int)h->cluster_id, (int)h->head_id);
+    if (!own_cluster(m, h->hdr.sender, h->cluster_id))
+        return drop(m, BS_DROP_CLUSTER, "heartbeat from %d for cluster %d: its cluster is %d", s,
+                    (int)h->cluster_id, (int)m->node_cluster[s]);
     if ((r = check_seq(m, &h->hdr, BS_KIND_HEARTBEAT, "heartbeat")))
         return r;
     return commit_seq(m, &h->hdr, BS_KIND_HEARTBEAT);

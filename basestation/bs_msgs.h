@@ -8,6 +8,14 @@
  * the static capacities. A message that fails is dropped whole and counted
  * by reason; nothing of it is used.
  *
+ * Clusters (issue 20, SECURITY.md): when the scenario says which cluster
+ * each node belongs to (bs_msgs_add_node_cluster), a node's alerts and
+ * heartbeats are accepted only for its own cluster ("cluster" drops), so a
+ * captured node or head, which holds only its own keys, cannot speak for
+ * another cluster even with a valid MAC. (The term rule, a cluster's alerts
+ * taken from its newest head only, is the world model's: world.h,
+ * stale_term.)
+ *
  * Plain C, no heap; not reentrant per bs_msgs object (one per process).
  */
 #ifndef BS_MSGS_H
@@ -43,7 +51,8 @@ typedef enum bs_drop_reason {
     BS_DROP_NONFINITE,      ///< NaN or infinity in a number
     BS_DROP_OUTSIDE,        ///< a position outside the field
     BS_DROP_INVALID,        ///< a count, shape, kind, radius or speed out of range
-    BS_DROP_AUTH,           ///< MAC does not verify under the deployment key (gadpp/auth.h)
+    BS_DROP_AUTH,           ///< MAC does not verify under the sender's key (gadpp/kdf.h)
+    BS_DROP_CLUSTER,        ///< a node speaking for a cluster not its own
     BS_DROP_COUNT
 } bs_drop_reason;
 
@@ -72,6 +81,7 @@ typedef struct bs_msgs {
     /// Node ids of the scenario; a node sender outside this set is unknown.
     /// Indexed by id (1..999): 1 when known.
     uint8_t known_node[1000];
+    int32_t node_cluster[1000];  ///< the node's cluster, -1: not known (any accepted)
     int any_node_known;     ///< 0: the scenario lists no nodes; then any 1..999 is accepted
     bs_sender_track senders[BS_MSGS_MAX_SENDERS];
     int n_senders;
@@ -86,6 +96,10 @@ int bs_msgs_init(bs_msgs *m, const bs_msgs_config *cfg);
 
 /// Declares node `id` (1..999) a member of the scenario. Returns 0 or -1.
 int bs_msgs_add_node(bs_msgs *m, int id);
+
+/// The same, and that it belongs to `cluster` (>= 0): its alerts and
+/// heartbeats must say that cluster. Returns 0 or -1.
+int bs_msgs_add_node_cluster(bs_msgs *m, int id, int cluster);
 
 /// Checks an alert. On acceptance the sender's seq is recorded (so the same
 /// message arriving twice is a stale duplicate). Returns BS_DROP_NONE or

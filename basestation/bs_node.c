@@ -64,7 +64,9 @@ int bs_node_init(bs_node *n, const bs_node_config *cfg, bs_publish_fn publish, v
         return -1;
     }
     for (int i = 0; i < cfg->n_nodes; i++)
-        if (bs_msgs_add_node(&n->msgs, cfg->node_ids[i]) != 0) {
+        if ((cfg->node_clusters
+                 ? bs_msgs_add_node_cluster(&n->msgs, cfg->node_ids[i], cfg->node_clusters[i])
+                 : bs_msgs_add_node(&n->msgs, cfg->node_ids[i])) != 0) {
             snprintf(err, errlen, "base station: node id %d outside 1..999", cfg->node_ids[i]);
             return -1;
         }
@@ -121,7 +123,7 @@ void bs_node_free(bs_node *n)
  * forged seq must not advance the replay window). */
 static int authentic(bs_node *n, const void *data, int len, const char *channel)
 {
-    if (!n->cfg.key || gadpp_auth_verify(n->cfg.key, data, (size_t)len) == 0)
+    if (!n->cfg.keys || gadpp_keyring_verify(n->cfg.keys, channel, data, (size_t)len) == 0)
         return 1;
     bs_msgs_count_auth(&n->msgs, channel, len);
     LOG(n, "drop %s", n->msgs.last_error);
@@ -494,6 +496,8 @@ int bs_node_write_summary(const bs_node *n, FILE *f)
 {
     const bs_stats *s = &n->stats;
     fprintf(f, "{\n");
+    /* first, so that no reader can miss a run that trusted anyone */
+    fprintf(f, "  \"authenticated\": %s,\n", n->cfg.keys ? "true" : "false");
     fprintf(f, "  \"replans\": %ld,\n  \"published\": %ld,\n  \"refreshed\": %ld,\n",
             s->planner_runs, s->published, s->refreshed);
     fprintf(f, "  \"rejected_hysteresis\": %ld,\n  \"plan_failed\": %ld,\n", s->rejected_hysteresis,
@@ -563,7 +567,7 @@ static int lcm_publish_path(void *ctx, const gadpp_path_t *msg)
     int n = gadpp_path_t_encoded_size(msg), rc = -1;
     uint8_t *buf = n > 0 ? malloc((size_t)n) : NULL;
     if (buf && gadpp_path_t_encode(buf, 0, n, msg) == n &&
-        (!c->n->cfg.key || gadpp_auth_sign(c->n->cfg.key, buf, (size_t)n) == 0))
+        (!c->n->cfg.keys || gadpp_keyring_sign(c->n->cfg.keys, GADPP_CHAN_PATH, buf, (size_t)n) == 0))
         rc = lcm_publish(c->lcm, GADPP_CHAN_PATH, buf, (unsigned)n) == 0 ? 0 : -1;
     free(buf);
     return rc;

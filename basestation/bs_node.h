@@ -15,6 +15,7 @@
 #include <stdio.h>
 
 #include <gadpp/auth.h>
+#include <gadpp_host/keyring.h>
 #include <gadpp_host/map.h>
 #include <gadpp_host/simclock.h>
 
@@ -49,6 +50,7 @@ typedef struct bs_node_config {
     double robot_radius;        ///< metres, > 0
     double robot_speed;         ///< m/s, > 0
     const int *node_ids;        ///< scenario nodes (alert senders); NULL = any 1..999
+    const int *node_clusters;   ///< their clusters, parallel to node_ids; NULL = not checked
     int n_nodes;
     uint32_t seed;
     long max_evaluations;       ///< per plan [bs_plan default]
@@ -58,9 +60,11 @@ typedef struct bs_node_config {
     double patrol_window_s;     ///< patrol regions (world.h), seconds; 0 or negative: off [off]
     double refresh_s;           ///< re-send period of the plan in use [BS_PATH_REFRESH_S]; < 0: never
     FILE *log;                  ///< one line per event; NULL = quiet
-    /// Deployment key (not owned): received messages must carry a valid MAC
-    /// (else dropped as "auth"), published paths are signed. NULL: neither.
-    const gadpp_auth_key *key;
+    /// The base station's keys (not owned; gadpp_host/keyring.h, made from
+    /// the master): a received message must carry a valid MAC under its
+    /// sender's key (else dropped as "auth"), published paths are signed
+    /// under K_path. NULL: neither (--insecure).
+    gadpp_keyring *keys;
 } bs_node_config;
 
 /// Where a path goes: LCM in the process, a capture in tests.

@@ -11,6 +11,7 @@
 
 #include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
+#include <gadpp_host/keyring.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
 
@@ -29,12 +30,15 @@ static const char help[] =
     "usage: gadpp-basestation (--scenario FILE | --map FILE --goal X,Y --radius R)\n"
     "         [--speed V] [--lcm-url URL] [--summary OUT.json] [--duration S]\n"
     "         [--seed N] [--evals N] [--resolution M] [--horizon S] [--max-motion M]\n"
-    "         [--patrol-window S] [--quiet] [--key FILE] [--refresh S]\n"
+    "         [--patrol-window S] [--quiet] [--key FILE | --insecure] [--refresh S]\n"
     "Subscribes to GADPP_ALERT, GADPP_HEARTBEAT and GADPP_ROBOT_STATE, replans with\n"
     "GADPP and publishes GADPP_PATH. Stops on SIGINT/SIGTERM or after --duration\n"
     "seconds and writes the JSON summary. Time comes from GADPP_EPOCH_US/GADPP_SPEEDUP.\n"
-    "With a deployment key (--key FILE, else $GADPP_KEY_FILE) received messages must\n"
-    "carry a valid MAC and paths are signed. The plan in use is re-sent every\n"
+    "Keys: the deployment's master key (--key FILE, else $GADPP_KEY_DIR/master.key;\n"
+    "gadpp-keygen): every received message must carry a valid MAC under its sender's\n"
+    "key, alerts and heartbeats only for the node's own cluster, and paths are signed.\n"
+    "Without a key the base station refuses to run unless given --insecure.\n"
+    "The plan in use is re-sent every\n"
     "--refresh simulation seconds (0.5; 0 turns it off) while the robot is heard.\n"
     "  --scenario FILE   the scenario (map, goal, robot, sensor nodes)\n"
     "  --map FILE        a map instead (native, MovingAI, .tri or ROS .yaml), with --goal and --radius\n"
@@ -43,7 +47,7 @@ static const char help[] =
     "  --help, --version\n"
     "exit status: 0 ran, 1 failed, 2 bad arguments\n";
 
-static const gadpp_cli_opt opts[] = {{"--scenario", 1}, {"--map", 1}, {"--lcm-url", 1}, {"--summary", 1}, {"--key", 1}, {"--goal", 1}, {"--radius", 1}, {"--speed", 1}, {"--duration", 1}, {"--resolution", 1}, {"--horizon", 1}, {"--seed", 1}, {"--max-motion", 1}, {"--patrol-window", 1}, {"--evals", 1}, {"--refresh", 1}, {"--quiet", 0}, {NULL, 0}};
+static const gadpp_cli_opt opts[] = {{"--scenario", 1}, {"--map", 1}, {"--lcm-url", 1}, {"--summary", 1}, {"--key", 1}, {"--goal", 1}, {"--radius", 1}, {"--speed", 1}, {"--duration", 1}, {"--resolution", 1}, {"--horizon", 1}, {"--seed", 1}, {"--max-motion", 1}, {"--patrol-window", 1}, {"--evals", 1}, {"--refresh", 1}, {"--quiet", 0}, {"--insecure", 0}, {NULL, 0}};
 
 static int parse_double(const char *opt, const char *s, double *out)
 {
@@ -77,7 +81,10 @@ bad:
 int main(int argc, char **argv)
 {
     const char *scn_path = NULL, *map_path = NULL, *url = NULL, *summary = NULL, *key_path = NULL;
-    static gadpp_auth_key key;
+    static gadpp_keyring keys;
+    static int clusters[1000];
+    char key_buf[4200];
+    int insecure = 0;
     double goal_x = NAN, goal_y = NAN, radius = 0, speed = 0, duration = 0, resolution = 0,
            horizon = 0, max_motion = 0, patrol = 0, refresh = 0, num;
     long evals = 0;
@@ -97,6 +104,10 @@ int main(int argc, char **argv)
     while ((r = gadpp_cli_next(&cli, &a, &v)) > 0) {
         if (!strcmp(a, "--quiet")) {
             quiet = 1;
+            continue;
+        }
+        if (!strcmp(a, "--insecure")) {
+            insecure = 1;
             continue;
         }
         if (!strcmp(a, "--scenario"))
@@ -165,9 +176,12 @@ int main(int argc, char **argv)
         cfg.goal_y = scn.goal.y;
         cfg.robot_radius = scn.robot_radius;
         cfg.robot_speed = scn.robot_speed;
-        for (int i = 0; i < scn.n_nodes && i < 1000; i++)
+        for (int i = 0; i < scn.n_nodes && i < 1000; i++) {
             ids[i] = scn.nodes[i].id;
+            clusters[i] = scn.nodes[i].cluster;
+        }
         cfg.node_ids = ids;
+        cfg.node_clusters = clusters;
         cfg.n_nodes = scn.n_nodes;
     } else {
         if (gadpp_map_load(map_path, &map, err, sizeof err) != 0) {
@@ -201,13 +215,28 @@ int main(int argc, char **argv)
     cfg.max_motion_m = max_motion;
     cfg.patrol_window_s = patrol;
     cfg.log = quiet ? NULL : stderr;
-    key_path = gadpp_keyfile_path(key_path);
+    if (key_path && insecure) {
+        rc = gadpp_cli_usage(&cli, "--key and --insecure exclude each other");
+        goto out;
+    }
+    key_path = insecure ? NULL : gadpp_keyfile_path(key_path, GADPP_KEY_NAME_MASTER, key_buf,
+                                                    sizeof key_buf);
+    if (gadpp_keyfile_require("gadpp-basestation", key_path, insecure) != 0) {
+        rc = 2;
+        goto out;
+    }
     if (key_path) {
-        if (gadpp_keyfile_load(key_path, &key, err, sizeof err) != 0) {
+        if (gadpp_keyring_load(&keys, key_path, err, sizeof err) != 0) {
             fprintf(stderr, "gadpp-basestation: %s\n", err);
             goto out;
         }
-        cfg.key = &key;
+        if (!keys.has_master) {
+            fprintf(stderr, "gadpp-basestation: %s: not a master key file (the base station "
+                    "derives every link's key from the master: gadpp-keygen OUT)\n", key_path);
+            gadpp_keyring_free(&keys);
+            goto out;
+        }
+        cfg.keys = &keys;
     }
     if (isnan(cfg.goal_x) || !(cfg.robot_radius > 0)) {
         fprintf(stderr, "gadpp-basestation: --map needs --goal X,Y (or a map goal) and --radius R\n");
@@ -239,6 +268,7 @@ int main(int argc, char **argv)
     }
     bs_node_free(&node);
 out:
+    gadpp_keyring_free(&keys);
     if (have_scn)
         gadpp_scenario_free(&scn);
     else

@@ -4,7 +4,7 @@
  *   gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]
  *               [--speedup K] [--epoch-us US] [--safety-off] [--quiet]
  *               [--straight] [--free-run] [--safety-margin M] [--safety-spread V]
- *               [--key FILE] [--path-timeout S]
+ *               [--key FILE | --insecure] [--path-timeout S]
  *
  * Steps the world at a fixed 60 Hz of simulation time, paced to the shared
  * clock (simclock.h: GADPP_EPOCH_US / GADPP_SPEEDUP, or the flags), takes
@@ -23,9 +23,11 @@
  * seconds (default ROBOT_PATH_TIMEOUT_S; 0 turns it off, and --straight,
  * which has no base station behind it, starts with it off).
  *
- * With a deployment key (--key FILE, else $GADPP_KEY_FILE) a path must carry
- * the base station's MAC (else it is refused as "auth") and the robot's
- * states are signed.
+ * Keys: the robot's key file (--key FILE, else $GADPP_KEY_DIR/robot.key;
+ * gadpp-keygen --robot) holds K_path, which only it and the base station
+ * hold (gadpp/kdf.h): a path must carry the base station's MAC under it
+ * (else it is refused as "auth") and the robot's states are signed. Without
+ * a key file the robot refuses to run unless given --insecure.
  */
 #include <errno.h>
 #include <math.h>
@@ -162,7 +164,7 @@ static const char help[] =
     "usage: gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]\n"
     "                   [--speedup K] [--epoch-us US] [--safety-off] [--quiet]\n"
     "                   [--straight] [--free-run] [--safety-margin M] [--safety-spread V]\n"
-    "                   [--key FILE] [--path-timeout S]\n"
+    "                   [--key FILE | --insecure] [--path-timeout S]\n"
     "Follows the paths of GADPP_PATH, publishes GADPP_ROBOT_STATE (20 Hz) and\n"
     "GADPP_TRUTH (the sensing rate). Ends on arrival, the scenario's duration or\n"
     "SIGINT/SIGTERM; exits 0 only when it arrived without a collision.\n"
@@ -177,7 +179,8 @@ static const char help[] =
     "  --straight          a straight path from start to goal before any base station speaks\n"
     "  --free-run          step as fast as possible instead of following the clock\n"
     "  --path-timeout S    hold after S s without a fresh path [2.5; 0: never]\n"
-    "  --key FILE          deployment key [$GADPP_KEY_FILE]\n"
+    "  --key FILE          the robot's key file (gadpp-keygen --robot) [$GADPP_KEY_DIR/robot.key]\n"
+    "  --insecure          run without keys: paths unchecked, states unsigned\n"
     "  --quiet             no log lines\n"
     "  --help, --version\n";
 
@@ -186,13 +189,15 @@ static const gadpp_cli_opt opts[] = {
     {"--speedup", 1},       {"--safety-margin", 1}, {"--safety-spread", 1},
     {"--path-timeout", 1},  {"--epoch-us", 1},
     {"--safety-off", 0},    {"--quiet", 0},         {"--straight", 0},    {"--free-run", 0},
-    {NULL, 0}};
+    {"--insecure", 0},      {NULL, 0}};
 
 int main(int argc, char **argv)
 {
     static app a; /* large (truth buffers): static, not on the stack */
     const char *scn_path = NULL, *url = NULL, *summary = NULL, *key_path = NULL;
     static gadpp_auth_key key;
+    char key_buf[4200];
+    int insecure = 0;
     double speedup = 0, epoch = -1, margin = 0, spread = 0, path_timeout = -1;
     int safety_off = 0, straight = 0, free_run = 0, i, rc = 1, r;
     const char *o, *v;
@@ -217,6 +222,8 @@ int main(int argc, char **argv)
             straight = 1;
         } else if (!strcmp(o, "--free-run")) {
             free_run = 1;
+        } else if (!strcmp(o, "--insecure")) {
+            insecure = 1;
         } else if (!strcmp(o, "--scenario")) {
             scn_path = v;
         } else if (!strcmp(o, "--lcm-url")) {
@@ -248,6 +255,12 @@ int main(int argc, char **argv)
         return cli.status;
     if (!scn_path)
         return gadpp_cli_usage(&cli, "--scenario FILE is required");
+    if (key_path && insecure)
+        return gadpp_cli_usage(&cli, "--key and --insecure exclude each other");
+    key_path = insecure ? NULL : gadpp_keyfile_path(key_path, GADPP_KEY_NAME_ROBOT, key_buf,
+                                                    sizeof key_buf);
+    if (gadpp_keyfile_require("gadpp-robot", key_path, insecure) != 0)
+        return 2;
     if (gadpp_simclock_from_env(&clk, err, (int)sizeof err) < 0) {
         fprintf(stderr, "gadpp-robot: %s\n", err);
         return 2;
@@ -262,13 +275,24 @@ int main(int argc, char **argv)
     }
 
     memset(&opt, 0, sizeof opt);
-    key_path = gadpp_keyfile_path(key_path);
     if (key_path) {
-        if (gadpp_keyfile_load(key_path, &key, err, sizeof err) < 0) {
+        gadpp_keyset ks;
+        const uint8_t *k;
+        if (gadpp_keyset_load(key_path, &ks, err, sizeof err) < 0) {
             fprintf(stderr, "gadpp-robot: %s\n", err);
             gadpp_scenario_free(&scn);
             return 2;
         }
+        k = gadpp_keyset_find(&ks, GADPP_KEY_PATH, 0);
+        if (!k || gadpp_keyset_find(&ks, GADPP_KEY_MASTER, 0) ||
+            gadpp_auth_key_init(&key, k, GADPP_AUTH_KEY_LEN) != 0) {
+            fprintf(stderr, "gadpp-robot: %s: not the robot's key file (gadpp-keygen --master M "
+                    "--robot OUT): the robot holds the path key, never the master\n", key_path);
+            gadpp_keyset_wipe(&ks);
+            gadpp_scenario_free(&scn);
+            return 2;
+        }
+        gadpp_keyset_wipe(&ks);
         a.key = &key;
         opt.accept.key = &key;
     }

@@ -5,8 +5,11 @@
  *
  *   gadpp-field --scenario FILE [--lcm-url URL] [--speedup K] [--epoch-us US]
  *               [--duration S] [--pidfile FILE] [--stats-dir DIR] [--state-dir DIR]
- *               [--node PATH] [--seed S]
+ *               [--node PATH] [--seed S] [--insecure]
  *
+ * Keys: each node finds its own key file in $GADPP_KEY_DIR (node-ID.key,
+ * gadpp-keygen --deploy), which it inherits; without that folder the field
+ * refuses to start unless told --insecure, which it passes to every node.
  * The nodes inherit GADPP_EPOCH_US / GADPP_SPEEDUP from it (one epoch for
  * the whole field). --pidfile gets one "id pid cluster" line per node, so a
  * test can kill a chosen one. A node that dies is reported and not
@@ -94,7 +97,7 @@ static const char help[] =
     "gadpp-field - starts one gadpp-node per node line of a scenario, on one clock\n"
     "usage: gadpp-field --scenario FILE [--lcm-url URL] [--speedup K] [--epoch-us US]\n"
     "                   [--duration S] [--pidfile FILE] [--stats-dir DIR] [--state-dir DIR]\n"
-    "                   [--node PATH] [--seed S]\n"
+    "                   [--node PATH] [--seed S] [--insecure]\n"
     "  --scenario FILE   the field (node lines or a sensors grid)\n"
     "  --speedup K, --epoch-us US   the shared simulation clock\n"
     "  --duration S      stop every node after S seconds [run until SIGINT/SIGTERM]\n"
@@ -102,9 +105,10 @@ static const char help[] =
     "  --stats-dir DIR, --state-dir DIR   per-node counters and persistent config\n"
     "  --node PATH       the gadpp-node binary [the one beside this one]\n"
     "  --seed S          passed to every node\n"
+    "  --insecure        nodes run without keys (else each takes $GADPP_KEY_DIR/node-ID.key)\n"
     "  --help, --version\n";
 
-static const gadpp_cli_opt opts[] = {{"--scenario", 1}, {"--lcm-url", 1}, {"--pidfile", 1}, {"--stats-dir", 1}, {"--node", 1}, {"--state-dir", 1}, {"--seed", 1}, {"--speedup", 1}, {"--duration", 1}, {"--epoch-us", 1}, {NULL, 0}};
+static const gadpp_cli_opt opts[] = {{"--scenario", 1}, {"--lcm-url", 1}, {"--pidfile", 1}, {"--stats-dir", 1}, {"--node", 1}, {"--state-dir", 1}, {"--seed", 1}, {"--speedup", 1}, {"--duration", 1}, {"--epoch-us", 1}, {"--insecure", 0}, {NULL, 0}};
 
 int main(int argc, char **argv)
 {
@@ -116,8 +120,8 @@ int main(int argc, char **argv)
     gadpp_scenario s;
     struct sigaction sa;
     child *kids;
-    int i, n, r;
-    const char *a, *v;
+    int i, n, r, insecure = 0;
+    const char *a, *v, *keydir;
     gadpp_cli cli;
     int64_t t_end = 0;
 
@@ -131,6 +135,7 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--node")) node = v;
         else if (!strcmp(a, "--state-dir")) statedir = v;
         else if (!strcmp(a, "--seed")) seed = v;
+        else if (!strcmp(a, "--insecure")) insecure = 1;
         else if (!strcmp(a, "--speedup")) {
             speedup = strtod(v, &end);
             if (end == v || *end || !(speedup >= 1e-3 && speedup <= 1e4)) {
@@ -155,6 +160,12 @@ int main(int argc, char **argv)
         return cli.status;
     if (!scn) {
         fprintf(stderr, "gadpp-field: --scenario FILE is required\n");
+        return 2;
+    }
+    keydir = getenv("GADPP_KEY_DIR");
+    if (!insecure && (!keydir || !keydir[0])) {
+        fprintf(stderr, "gadpp-field: no keys: set GADPP_KEY_DIR to the folder of gadpp-keygen "
+                "--deploy, or run with --insecure\n");
         return 2;
     }
     if (gadpp_scenario_load(scn, &s, err, sizeof err) < 0) {
@@ -225,6 +236,7 @@ int main(int argc, char **argv)
             snprintf(state, sizeof state, "%s/node-%d.cfg", statedir, nd->id);
             av[k++] = "--state"; av[k++] = state;
         }
+        if (insecure) av[k++] = "--insecure";
         av[k] = NULL;
         kids[i].id = nd->id;
         kids[i].cluster = nd->cluster;

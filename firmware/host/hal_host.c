@@ -48,12 +48,6 @@ static void on_frame(const lcm_recv_buf_t *rb, const char *channel, void *user)
         h->queue_full++;
         return;
     }
-    /* Authentication before the queue: a forged frame costs no slot. */
-    if (h->key && rb->data_size >= GADPP_AUTH_MIN_MSG && rb->data_size <= FW_RADIO_MTU &&
-        gadpp_auth_verify(h->key, rb->data, rb->data_size) != 0) {
-        h->auth_failed++;
-        return;
-    }
     f = &h->queue[(h->head + h->count++) % FW_HOST_QUEUE];
     f->chan = strcmp(channel, GADPP_CHAN_REPORT) == 0 ? FW_CHAN_REPORT : FW_CHAN_HEARTBEAT;
     if (rb->data_size > FW_RADIO_MTU) {
@@ -109,14 +103,6 @@ static int host_send(void *ctx, fw_chan chan, const uint8_t *buf, size_t len)
     const char *name = chan_name(chan);
     if (!name)
         return GADPP_ERR_INVAL;
-    if (h->key) {
-        if (len > sizeof h->tx)
-            return GADPP_ERR_NOSPC;
-        memcpy(h->tx, buf, len);
-        if (gadpp_auth_sign(h->key, h->tx, len) != 0)
-            return GADPP_ERR_INVAL;
-        buf = h->tx;
-    }
     return lcm_publish(h->lcm, name, buf, (unsigned int)len) < 0 ? GADPP_ERR_INVAL : 0;
 }
 

@@ -13,12 +13,8 @@
  *    file, the block (and so boot_count) survives restarts, like flash.
  *    Without one, boot_count starts from the wall clock in milliseconds, so
  *    every process start is still a new boot to the peers.
- *  - authentication: with a deployment key (fw_host.key, gadpp/auth.h)
- *    every frame sent is signed, and a received frame whose MAC fails is
- *    dropped and counted (auth_failed) before the firmware sees it; a
- *    frame too short to hold a header is left to the firmware's decoder,
- *    which counts it as malformed. The radio module of a board would do
- *    the same in its link layer; the firmware logic does not change.
+ *  - authentication: none here. The firmware logic signs and checks
+ *    (fw/node.h), so that the host and the board run the same rules.
  * Not thread-safe; one instance per process (the stop flag is global,
  * set from SIGINT/SIGTERM by fw_host_install_signals).
  */
@@ -29,7 +25,6 @@
 #include <lcm/lcm.h>
 #include <fw/hal.h>
 #include <fw/node.h>
-#include <gadpp/auth.h>
 #include <gadpp_host/simclock.h>
 
 #define FW_HOST_QUEUE 512           ///< frames waiting for the firmware
@@ -53,9 +48,6 @@ typedef struct fw_host {
     fw_obstacle truth[FW_HOST_TRUTH_MAX];
     int64_t truth_utime;
     uint32_t truth_msgs, truth_malformed, queue_full;
-    const gadpp_auth_key *key;      ///< NULL: unauthenticated (set after fw_host_open)
-    uint32_t auth_failed;           ///< received frames dropped: MAC does not verify
-    uint8_t tx[FW_RADIO_MTU];       ///< signed copy of the frame being sent
 } fw_host;
 
 /// Opens LCM at `url` (NULL: GADPP_LCM_URL_DEFAULT), subscribes with

@@ -3,15 +3,18 @@
  *
  *   gadpp-node --id N --x X --y Y --cluster C [--lcm-url URL] [--scenario FILE]
  *              [--seed S] [--state FILE] [--stats FILE] [--epoch-us US] [--speedup K]
- *              [--key FILE]
+ *              [--key FILE | --insecure]
  *
  * The scenario, when given, supplies the sensing range, period, noise,
  * detection probability and heartbeat period (maps/FORMAT.md). The clock is
  * the shared simulation clock: --epoch-us/--speedup, else GADPP_EPOCH_US /
  * GADPP_SPEEDUP. Runs until SIGINT or SIGTERM, then prints its counters (to
- * stderr, and as key=value lines to --stats FILE). With a deployment key
- * (--key FILE, else $GADPP_KEY_FILE; gadpp_host/keyfile.h) every message is
- * signed and every received one must carry a valid MAC.
+ * stderr, and as key=value lines to --stats FILE). Its key file (--key
+ * FILE, else $GADPP_KEY_DIR/node-N.key; gadpp_host/keyfile.h) holds the
+ * node's own key and its cluster's, and must name this node and cluster;
+ * the firmware signs what it sends and checks what its cluster sends
+ * (fw/node.h). Without a key file the node refuses to run unless told
+ * --insecure, which its counters then say (insecure=1).
  */
 #include <errno.h>
 #include <stdio.h>
@@ -25,13 +28,12 @@
 #include "hal_host.h"
 
 static fw_node node; /* static, as on the board: about 40 KB */
-static gadpp_auth_key key;
 
 static const char help[] =
     "gadpp-node - one sensor node (or cluster head) of the field, on LCM\n"
     "usage: gadpp-node --id N --x X --y Y --cluster C [--lcm-url URL] [--scenario FILE]\n"
     "                  [--seed S] [--state FILE] [--stats FILE] [--epoch-us US] [--speedup K]\n"
-    "                  [--key FILE]\n"
+    "                  [--key FILE | --insecure]\n"
     "  --id N            node id, 1..999\n"
     "  --x X, --y Y      position, metres\n"
     "  --cluster C       cluster id (the head is the cluster's node with the head role)\n"
@@ -39,10 +41,11 @@ static const char help[] =
     "  --state FILE      persistent config (\"flash\": boot_count)\n"
     "  --stats FILE      counters written at exit\n"
     "  --epoch-us US, --speedup K   the shared simulation clock\n"
-    "  --key FILE        deployment key: sign and verify messages\n"
+    "  --key FILE        the node's key file (gadpp-keygen --node) [$GADPP_KEY_DIR/node-N.key]\n"
+    "  --insecure        run without keys: nothing signed, nothing checked\n"
     "  --help, --version\n";
 
-static const gadpp_cli_opt opts[] = {{"--id", 1}, {"--cluster", 1}, {"--x", 1}, {"--y", 1}, {"--seed", 1}, {"--epoch-us", 1}, {"--speedup", 1}, {"--lcm-url", 1}, {"--scenario", 1}, {"--state", 1}, {"--stats", 1}, {"--key", 1}, {NULL, 0}};
+static const gadpp_cli_opt opts[] = {{"--id", 1}, {"--cluster", 1}, {"--x", 1}, {"--y", 1}, {"--seed", 1}, {"--epoch-us", 1}, {"--speedup", 1}, {"--lcm-url", 1}, {"--scenario", 1}, {"--state", 1}, {"--stats", 1}, {"--key", 1}, {"--insecure", 0}, {NULL, 0}};
 
 static int parse_long(const char *opt, const char *s, long lo, long hi, long *out)
 {
@@ -80,14 +83,14 @@ static void print_stats(FILE *f, const fw_node *n, const fw_host *h, const char 
             "rx_malformed=%u%srx_bad_version=%u%srx_invalid=%u%srx_replayed=%u%srx_stale=%u%s"
             "rx_oversize=%u%speers_full=%u%stx_ok=%u%stx_errors=%u%sreports=%u%sdetections=%u%s"
             "alerts=%u%ssnapshots=%u%sevents=%u%stakeovers=%u%sstepdowns=%u%s"
-            "truth_msgs=%u%struth_malformed=%u%squeue_full=%u%sauth_failed=%u\n",
+            "truth_msgs=%u%struth_malformed=%u%squeue_full=%u%sauth_failed=%u%sinsecure=%d\n",
             n->me.id, sep, n->me.cluster, sep, (int)n->state, sep, n->head_id, sep,
             (long long)n->head_term, sep, s->rx_ok, sep, s->rx_foreign, sep, s->rx_malformed, sep,
             s->rx_bad_version, sep, s->rx_invalid, sep, s->rx_replayed, sep, s->rx_stale, sep,
             s->rx_oversize, sep, s->peers_full, sep, s->tx_ok, sep, s->tx_errors, sep, s->reports,
             sep, s->detections, sep, s->alerts, sep, s->snapshots, sep, s->events, sep,
             s->takeovers, sep, s->stepdowns, sep, h->truth_msgs, sep, h->truth_malformed, sep,
-            h->queue_full, sep, h->auth_failed);
+            h->queue_full, sep, s->rx_auth_failed, sep, !n->keyed);
 }
 
 int main(int argc, char **argv)
@@ -98,8 +101,10 @@ int main(int argc, char **argv)
     fw_hal hal;
     gadpp_simclock clock;
     const char *url = NULL, *scn_path = NULL, *state = NULL, *stats = NULL, *key_path = NULL;
-    char err[512];
-    int have = 0, rc, r;
+    char err[512], key_buf[4200], key_name[32];
+    int have = 0, rc, r, insecure = 0;
+    gadpp_keyset keys;
+    const uint8_t *k_node = NULL, *k_cluster = NULL;
     const char *a, *val;
     gadpp_cli cli;
     long v;
@@ -151,6 +156,8 @@ int main(int argc, char **argv)
             stats = val;
         } else if (!strcmp(a, "--key")) {
             key_path = val;
+        } else if (!strcmp(a, "--insecure")) {
+            insecure = 1;
         }
     }
     if (r < 0)
@@ -170,20 +177,44 @@ int main(int argc, char **argv)
         cfg.hb_period_us = (int64_t)(s.heartbeat_period * 1e6 + 0.5);
         gadpp_scenario_free(&s);
     }
-    key_path = gadpp_keyfile_path(key_path);
-    if (key_path && gadpp_keyfile_load(key_path, &key, err, sizeof err) < 0) {
-        fprintf(stderr, "gadpp-node %d: %s\n", id.id, err);
+    if (key_path && insecure)
+        return gadpp_cli_usage(&cli, "--key and --insecure exclude each other");
+    snprintf(key_name, sizeof key_name, GADPP_KEY_NAME_NODE, (int)id.id);
+    key_path = insecure ? NULL : gadpp_keyfile_path(key_path, key_name, key_buf, sizeof key_buf);
+    if (gadpp_keyfile_require("gadpp-node", key_path, insecure) != 0)
         return 2;
+    memset(&keys, 0, sizeof keys);
+    if (key_path) {
+        if (gadpp_keyset_load(key_path, &keys, err, sizeof err) < 0) {
+            fprintf(stderr, "gadpp-node %d: %s\n", id.id, err);
+            return 2;
+        }
+        k_node = gadpp_keyset_find(&keys, GADPP_KEY_NODE, id.id);
+        k_cluster = gadpp_keyset_find(&keys, GADPP_KEY_CLUSTER, id.cluster);
+        if (!k_node || !k_cluster || gadpp_keyset_find(&keys, GADPP_KEY_MASTER, 0)) {
+            fprintf(stderr, "gadpp-node %d: %s: not this node's key file (needs the keys of node %d "
+                    "and cluster %d, and no master key: gadpp-keygen --node %d --cluster %d)\n",
+                    id.id, key_path, id.id, id.cluster, id.id, id.cluster);
+            gadpp_keyset_wipe(&keys);
+            return 2;
+        }
     }
     if (fw_host_open(&host, url, &id, &cfg, &clock, state, &hal, err, sizeof err) < 0) {
         fprintf(stderr, "gadpp-node %d: %s\n", id.id, err);
         return 1;
     }
-    host.key = key_path ? &key : NULL;
     fw_host_install_signals();
     if ((rc = fw_node_init(&node, &hal)) < 0) {
         fprintf(stderr, "gadpp-node %d: init failed (%d): check the sensing and heartbeat "
                 "values (pdetect in (0,1], noise >= 0, periods > 0)\n", id.id, rc);
+        gadpp_keyset_wipe(&keys);
+        fw_host_close(&host);
+        return 2;
+    }
+    rc = fw_node_set_keys(&node, k_node, k_cluster);
+    gadpp_keyset_wipe(&keys);
+    if (rc < 0) {
+        fprintf(stderr, "gadpp-node %d: the keys were rejected\n", id.id);
         fw_host_close(&host);
         return 2;
     }

@@ -37,6 +37,8 @@
 #include <gadpp/auth.h>
 #include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
+#include <gadpp_host/keyring.h>
+#include <gadpp_host/channels.h>
 #include <gadpp_host/msg_wire.h>
 #include "gadpp_alert_t.h"
 
@@ -60,7 +62,7 @@ static void put_f32(uint8_t *p, float v)
 
 /* Encodes the peer's heartbeat number seq, signs it under k (mac zero when
  * k is NULL), flips one bit when asked, frames it into fr. */
-static int peer_heartbeat(uint8_t *fr, size_t cap, int64_t seq, const gadpp_auth_key *k, int flip)
+static int peer_heartbeat(uint8_t *fr, size_t cap, int64_t seq, gadpp_keyring *k, int flip)
 {
     static uint8_t msg[FW_RADIO_MTU];
     fw_wire_hdr h = {7, 0, 1000, 77};
@@ -68,14 +70,14 @@ static int peer_heartbeat(uint8_t *fr, size_t cap, int64_t seq, const gadpp_auth
     h.seq = seq;
     h.utime = 1000 * seq;
     n = fw_wire_encode_heartbeat(msg, sizeof msg, &h, 0, GADPP_HEARTBEAT_T_ROLE_MEMBER, 0, 7.5f, 2.5f, 0);
-    if (n <= HB_X_LAST_BYTE || (k && gadpp_auth_sign(k, msg, (size_t)n) != 0))
+    if (n <= HB_X_LAST_BYTE || (k && gadpp_keyring_sign(k, GADPP_CHAN_HEARTBEAT, msg, (size_t)n) != 0))
         return -1;
     if (flip)
         msg[HB_X_LAST_BYTE] ^= 0x01;
     return fw_frame_encode(fr, cap, FW_CHAN_HEARTBEAT, msg, (size_t)n);
 }
 
-static int feed(const char *path, const gadpp_auth_key *key, const gadpp_auth_key *other)
+static int feed(const char *path, gadpp_keyring *key, gadpp_keyring *other)
 {
     static uint8_t msg[FW_RADIO_MTU], fr[FW_RADIO_MTU + FW_FRAME_OVERHEAD];
     static const float obs[2][3] = {{4.0f, 3.0f, 0.5f}, {1.0f, 5.0f, 0.3f}};
@@ -121,10 +123,10 @@ fail:
     return 2;
 }
 
-static int load_key(const char *path, gadpp_auth_key *k)
+static int load_key(const char *path, gadpp_keyring *k)
 {
-    char err[512];
-    if (gadpp_keyfile_load(path, k, err, sizeof err) != 0) {
+    char err[600];
+    if (gadpp_keyring_load(k, path, err, sizeof err) != 0) {
         fprintf(stderr, "gadpp-fw-uartdump: %s\n", err);
         return -1;
     }
@@ -143,7 +145,13 @@ static int mac_is_zero(const uint8_t *msg, size_t len)
     return 1;
 }
 
-static gadpp_auth_key key, other_key;
+static gadpp_keyring key, other_key;
+
+static const char *chan_name(int tag)
+{
+    return tag == FW_CHAN_REPORT ? GADPP_CHAN_REPORT
+           : tag == FW_CHAN_HEARTBEAT ? GADPP_CHAN_HEARTBEAT : GADPP_CHAN_ALERT;
+}
 
 static const char help[] =
     "gadpp-fw-uartdump - decodes (or feeds) the Cortex-M4F node's UART frames\n"
@@ -153,7 +161,8 @@ static const char help[] =
     "                       the expectations below (exit 1 when one fails)\n"
     "  --expect-head        the node must have reported as a cluster head\n"
     "  --expect-appeared N  at least N obstacle-appeared alerts\n"
-    "  --key KEYFILE        frames must carry a valid MAC under this key\n"
+    "  --key KEYFILE        frames must carry a valid MAC under this node key file's keys\n"
+    "                       (alerts: the node's key; reports, heartbeats: the cluster's)\n"
     "  --expect-unsigned    frames must carry no MAC\n"
     "  --feed FIFO          write the test's input frames to FIFO (a peer's heartbeat, a\n"
     "                       replay, a bad CRC, ...), signed when --key and --other-key are given\n"
@@ -221,7 +230,7 @@ int main(int argc, char **argv)
         if (dec.tag == FW_CHAN_REPORT || dec.tag == FW_CHAN_HEARTBEAT || dec.tag == FW_CHAN_ALERT) {
             /* the bytes exactly as received, before decoding, as hal_host.c */
             if (key_path) {
-                if (gadpp_auth_verify(&key, dec.buf, dec.len) == 0)
+                if (gadpp_keyring_verify(&key, chan_name(dec.tag), dec.buf, dec.len) == 0)
                     mac_ok++;
                 else
                     mac_bad++;

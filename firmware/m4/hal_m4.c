@@ -1,12 +1,11 @@
 /*
  * hal_m4.c - the Cortex-M4F HAL: CMSDK UART radio, SysTick clock, flash-page
- * config, message authentication under the key page's key (see hal_m4.h).
+ * config, the key page's keys handed to the node logic (see hal_m4.h).
  */
 #include "hal_m4.h"
 
 #include <string.h>
 #include <fw/frame.h>
-#include <gadpp/auth.h>
 #include <gadpp/error.h>
 #include "keypage.h"
 #include "port.h"
@@ -51,9 +50,8 @@ static struct {
     int n_seen;
     fw_obstacle seen[FW_M4_SENSE_MAX];
     int64_t run_us;
-    int keyed;              /* 1: sign and verify under key */
-    gadpp_auth_key key;
-    uint32_t auth_failed;   /* received frames dropped: MAC does not verify */
+    int key_status;         /* fw_m4_keypage_status, or FW_M4_KEYS_FOREIGN */
+    fw_m4_keys keys;        /* raw, until fw_m4_take_keys hands them over */
 } M;
 
 static void uart_put(uint8_t b)
@@ -69,30 +67,12 @@ static int64_t m4_now(void *ctx)
     return (int64_t)(gadpp_port_ticks() / TICKS_PER_US);
 }
 
-/* Signs the message of the frame just encoded into M.tx, in place, and
- * renews the frame's CRC: frame.h puts the payload at byte 4 and its CRC-16
- * over bytes 1..4+len, little-endian, right after it. Signing inside the
- * frame spares a second FW_RADIO_MTU buffer. The bytes covered are those
- * hal_host.c signs: the whole encoded message, mac taken as zero. */
-static int sign_frame(size_t len)
-{
-    uint16_t crc;
-    if (gadpp_auth_sign(&M.key, M.tx + 4, len) != 0)
-        return GADPP_ERR_INVAL; /* shorter than a header, as on the host */
-    crc = fw_crc16(0xFFFF, M.tx + 1, len + 3);
-    M.tx[4 + len] = (uint8_t)(crc & 0xff);
-    M.tx[5 + len] = (uint8_t)(crc >> 8);
-    return 0;
-}
-
 static int m4_send(void *ctx, fw_chan chan, const uint8_t *buf, size_t len)
 {
     int n = fw_frame_encode(M.tx, sizeof M.tx, (uint8_t)chan, buf, len), i;
     (void)ctx;
     if (n < 0)
         return n;
-    if (M.keyed && sign_frame(len) != 0)
-        return GADPP_ERR_INVAL;
     for (i = 0; i < n; i++)
         uart_put(M.tx[i]);
     return 0;
@@ -134,13 +114,6 @@ static int m4_recv(void *ctx, fw_chan *chan, uint8_t *buf, size_t cap, int64_t d
                 continue;
             if (M.rx.tag == FW_FRAME_TAG_SENSE) {
                 take_sense_frame(&M.rx);
-                continue;
-            }
-            /* As hal_host.c: a frame too short for a header goes on to the
-             * firmware's decoder, which counts it as malformed. */
-            if (M.keyed && M.rx.len >= GADPP_AUTH_MIN_MSG &&
-                gadpp_auth_verify(&M.key, M.rx.buf, M.rx.len) != 0) {
-                M.auth_failed++;
                 continue;
             }
             if (M.rx.len > cap)
@@ -226,26 +199,23 @@ static void wipe(void *p, size_t n)
         *b++ = 0;
 }
 
-/* The key page's key, prepared for HMAC. The raw bytes leave RAM at once;
- * the prepared states stand for the key too, and live only in M.key. */
-static int load_key(void)
+/* The key page's keys, kept raw in M.keys until the node takes them. A
+ * page for another node (or cluster) counts as no key: signing under
+ * another identity would only get this node's messages refused. */
+static void load_keys(void)
 {
     const volatile uint8_t *page = (const volatile uint8_t *)FW_M4_KEY_ADDR;
-    uint8_t rec[FW_M4_KEY_RECORD], key[GADPP_AUTH_KEY_LEN];
+    uint8_t rec[FW_M4_KEY_RECORD];
     unsigned i;
-    int st;
     for (i = 0; i < sizeof rec; i++)
         rec[i] = page[i];
-    st = fw_m4_keypage_decode(rec, key);
-    if (st == FW_M4_KEYPAGE_KEY)
-        st = gadpp_auth_key_init(&M.key, key, sizeof key) == 0 ? FW_M4_KEYPAGE_KEY
-                                                                 : FW_M4_KEYPAGE_CORRUPT;
+    M.key_status = fw_m4_keypage_decode(rec, &M.keys);
     wipe(rec, sizeof rec);
-    wipe(key, sizeof key);
-    M.keyed = st == FW_M4_KEYPAGE_KEY;
-    if (!M.keyed)
-        wipe(&M.key, sizeof M.key);
-    return st < 0 ? GADPP_ERR_INVAL : 0;
+    if (M.key_status == FW_M4_KEYPAGE_KEY &&
+        (M.keys.node_id != (uint32_t)FW_M4_ID || M.keys.cluster != (uint32_t)FW_M4_CLUSTER))
+        M.key_status = FW_M4_KEYS_FOREIGN;
+    if (M.key_status != FW_M4_KEYPAGE_KEY)
+        wipe(&M.keys, sizeof M.keys);
 }
 
 int fw_m4_hal_init(fw_hal *hal, int64_t run_us)
@@ -253,9 +223,9 @@ int fw_m4_hal_init(fw_hal *hal, int64_t run_us)
     fw_frame_reset(&M.rx);
     M.n_seen = 0;
     M.run_us = run_us;
-    M.auth_failed = 0;
-    wipe(&M.key, sizeof M.key);
-    if (load_key() < 0)
+    wipe(&M.keys, sizeof M.keys);
+    load_keys();
+    if (M.key_status != FW_M4_KEYPAGE_KEY && M.key_status != FW_M4_KEYPAGE_INSECURE)
         return GADPP_ERR_INVAL;
     UART_BAUDDIV = 16; /* the smallest divider the CMSDK UART accepts */
     UART_CTRL = UART_CTRL_TXEN | UART_CTRL_RXEN;
@@ -279,8 +249,17 @@ void fw_m4_frame_stats(uint32_t *crc_errors, uint32_t *oversize, uint32_t *junk)
     *junk = M.rx.junk_bytes;
 }
 
-int fw_m4_auth_stats(uint32_t *auth_failed)
+int fw_m4_key_status(void)
 {
-    *auth_failed = M.auth_failed;
-    return M.keyed;
+    return M.key_status;
+}
+
+int fw_m4_take_keys(fw_node *n)
+{
+    int rc;
+    if (M.key_status != FW_M4_KEYPAGE_KEY)
+        return fw_node_set_keys(n, NULL, NULL);
+    rc = fw_node_set_keys(n, M.keys.node, M.keys.cluster_key);
+    wipe(&M.keys, sizeof M.keys);
+    return rc;
 }

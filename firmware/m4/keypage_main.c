@@ -1,18 +1,22 @@
 /*
- * keypage_main.c - gadpp-fw-keypage: provisions a sensor node's deployment
- * key into a flash page image for the Cortex-M4F port (keypage.h).
+ * keypage_main.c - gadpp-fw-keypage: provisions a sensor node's keys into a
+ * flash page image for the Cortex-M4F port (keypage.h).
  *
  *   gadpp-fw-keypage --key FILE OUT   writes OUT: a FW_M4_KEY_PAGE-byte
  *                                     image, erased (0xFF) but for the key
  *                                     record, mode 0600; OUT must not exist
+ *   gadpp-fw-keypage --insecure OUT   the same with the insecure record: the
+ *                                     board runs without keys, and says so
  *   gadpp-fw-keypage --addr           prints the page's address, for
  *                                     QEMU's -device loader,addr=... or a
  *                                     flash programmer
  *
- * FILE is a key file from gadpp-keygen, checked by the same rules as the
- * host processes' --key (gadpp_host/keyfile.h). The image holds the key in
- * clear, as the flash page will: it gets the key file's protection, and
- * whoever programs boards should delete it afterwards.
+ * FILE is the node's key file from gadpp-keygen --node ID --cluster C,
+ * checked by the same rules as gadpp-node's (gadpp_host/keyfile.h): its
+ * node key and cluster key go into the page, and a master key file is
+ * refused (a board must never hold it). The image holds the keys in clear,
+ * as the flash page will: it gets the key file's protection, and whoever
+ * programs boards should delete it afterwards.
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -21,42 +25,44 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <gadpp/kdf.h>
 #include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
 #include "keypage.h"
 
-static void wipe(void *p, size_t n)
+/* The node's keys of a node key file into *k. */
+static int read_keys(const char *path, fw_m4_keys *k)
 {
-    volatile unsigned char *b = p;
-    while (n--)
-        *b++ = 0;
-}
-
-/* Reads the raw key of a file gadpp_keyfile_load has accepted into k, and
- * checks that the bytes are that key (the file could change in between). */
-static int read_key(const char *path, const gadpp_auth_key *k, uint8_t key[GADPP_AUTH_KEY_LEN])
-{
-    static const uint8_t probe[] = "gadpp-fw-keypage probe";
-    uint8_t a[GADPP_SHA256_LEN], b[GADPP_SHA256_LEN];
-    gadpp_auth_key again;
-    FILE *f = fopen(path, "rb");
-    int ok;
-    if (!f) {
-        fprintf(stderr, "gadpp-fw-keypage: %s: cannot open key file: %s\n", path, strerror(errno));
+    gadpp_keyset ks;
+    char err[600];
+    int i, rc = -1;
+    const uint8_t *node = NULL, *cluster = NULL;
+    if (gadpp_keyset_load(path, &ks, err, sizeof err) != 0) {
+        fprintf(stderr, "gadpp-fw-keypage: %s\n", err);
         return -1;
     }
-    ok = fread(key, 1, GADPP_AUTH_KEY_LEN, f) == GADPP_AUTH_KEY_LEN;
-    fclose(f);
-    ok = ok && gadpp_auth_key_init(&again, key, GADPP_AUTH_KEY_LEN) == 0 &&
-         gadpp_hmac_sha256(k, probe, sizeof probe, a) == 0 &&
-         gadpp_hmac_sha256(&again, probe, sizeof probe, b) == 0 && !memcmp(a, b, sizeof a);
-    wipe(&again, sizeof again);
-    if (!ok)
-        fprintf(stderr, "gadpp-fw-keypage: %s: key file changed while being read\n", path);
-    return ok ? 0 : -1;
+    for (i = 0; i < ks.n; i++) {
+        if (ks.rec[i].kind == GADPP_KEY_NODE) {
+            node = ks.rec[i].key;
+            k->node_id = (uint32_t)ks.rec[i].id;
+        } else if (ks.rec[i].kind == GADPP_KEY_CLUSTER) {
+            cluster = ks.rec[i].key;
+            k->cluster = (uint32_t)ks.rec[i].id;
+        }
+    }
+    if (gadpp_keyset_find(&ks, GADPP_KEY_MASTER, 0) || !node || !cluster) {
+        fprintf(stderr, "gadpp-fw-keypage: %s: not a node key file (gadpp-keygen --node ID "
+                "--cluster C): a board holds its own node and cluster keys, never the master\n", path);
+    } else {
+        memcpy(k->node, node, GADPP_AUTH_KEY_LEN);
+        memcpy(k->cluster_key, cluster, GADPP_AUTH_KEY_LEN);
+        rc = 0;
+    }
+    gadpp_keyset_wipe(&ks);
+    return rc;
 }
 
-static int write_page(const char *out, const uint8_t key[GADPP_AUTH_KEY_LEN])
+static int write_page(const char *out, const fw_m4_keys *key)
 {
     static uint8_t page[FW_M4_KEY_PAGE];
     int fd, rc = -1;
@@ -82,27 +88,26 @@ static int write_page(const char *out, const uint8_t key[GADPP_AUTH_KEY_LEN])
     }
     rc = 0;
 done:
-    wipe(page, sizeof page);
+    gadpp_wipe(page, sizeof page);
     return rc;
 }
 
 static const char help[] =
-    "gadpp-fw-keypage - writes the sensor node's key page image from a key file\n"
-    "usage: gadpp-fw-keypage --key FILE OUT | --addr\n"
-    "  --key FILE   the gadpp-keygen key file\n"
+    "gadpp-fw-keypage - writes the sensor node's key page image from its key file\n"
+    "usage: gadpp-fw-keypage --key FILE OUT | --insecure OUT | --addr\n"
+    "  --key FILE   the node's key file (gadpp-keygen --master M --node ID --cluster C)\n"
+    "  --insecure   the page that lets the board run without keys (it says so at boot)\n"
     "  OUT          the key page image to write (mode 0600; OUT must not exist), for QEMU's\n"
     "               -device loader or a flash programmer\n"
     "  --addr       print the key page's flash address instead\n"
     "  --help, --version\n";
 
-static const gadpp_cli_opt opts[] = {{"--key", 1}, {"--addr", 0}, {NULL, 0}};
+static const gadpp_cli_opt opts[] = {{"--key", 1}, {"--insecure", 0}, {"--addr", 0}, {NULL, 0}};
 
 int main(int argc, char **argv)
 {
-    gadpp_auth_key k;
-    uint8_t key[GADPP_AUTH_KEY_LEN];
-    char err[512];
-    int rc = 1, r, addr = 0;
+    fw_m4_keys k;
+    int rc = 1, r, addr = 0, insecure = 0;
     const char *key_path = NULL, *out = NULL, *a, *v;
     gadpp_cli cli;
 
@@ -110,27 +115,27 @@ int main(int argc, char **argv)
     while ((r = gadpp_cli_next(&cli, &a, &v)) > 0) {
         if (!strcmp(a, "--key"))
             key_path = v;
+        else if (!strcmp(a, "--insecure"))
+            insecure = 1;
         else
             addr = 1;
     }
     if (r < 0)
         return cli.status;
     if (addr) {
-        if (key_path || argc > cli.operand)
+        if (key_path || insecure || argc > cli.operand)
             return gadpp_cli_usage(&cli, "--addr takes nothing else");
         printf("0x%08lx\n", (unsigned long)FW_M4_KEY_ADDR);
         return 0;
     }
-    if (!key_path || argc == cli.operand)
-        return gadpp_cli_usage(&cli, "needs --key FILE and OUT");
+    if (!key_path == !insecure || argc == cli.operand)
+        return gadpp_cli_usage(&cli, "needs --key FILE or --insecure, and OUT");
     out = argv[cli.operand];
-    if (gadpp_keyfile_load(key_path, &k, err, sizeof err) != 0) {
-        fprintf(stderr, "gadpp-fw-keypage: %s\n", err);
-        return 1;
-    }
-    if (read_key(key_path, &k, key) == 0 && write_page(out, key) == 0)
+    memset(&k, 0, sizeof k);
+    if (insecure)
+        rc = write_page(out, NULL) == 0 ? 0 : 1;
+    else if (read_keys(key_path, &k) == 0 && write_page(out, &k) == 0)
         rc = 0;
-    wipe(key, sizeof key);
-    wipe(&k, sizeof k);
+    gadpp_wipe(&k, sizeof k);
     return rc;
 }

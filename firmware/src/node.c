@@ -125,8 +125,29 @@ static void next_hdr(fw_node *n, fw_wire_hdr *h)
     h->boot_id = n->boot_id;
 }
 
+int fw_node_set_keys(fw_node *n, const uint8_t *node_key, const uint8_t *cluster_key)
+{
+    if (!n || (!node_key) != (!cluster_key))
+        return GADPP_ERR_INVAL;
+    fw_memset(&n->key_node, 0, sizeof n->key_node);
+    fw_memset(&n->key_cluster, 0, sizeof n->key_cluster);
+    n->keyed = 0;
+    if (!node_key)
+        return GADPP_OK;
+    if (gadpp_auth_key_init(&n->key_node, node_key, GADPP_AUTH_KEY_LEN) != 0 ||
+        gadpp_auth_key_init(&n->key_cluster, cluster_key, GADPP_AUTH_KEY_LEN) != 0)
+        return GADPP_ERR_INVAL;
+    n->keyed = 1;
+    return GADPP_OK;
+}
+
 static void transmit(fw_node *n, fw_chan chan, int len)
 {
+    /* Signed in n->tx, where the encoder left the mac field zero. */
+    if (len >= 0 && n->keyed &&
+        gadpp_auth_sign(chan == FW_CHAN_ALERT ? &n->key_node : &n->key_cluster, n->tx,
+                        (size_t)len) != 0)
+        len = -1;
     if (len < 0 || n->hal.radio_send(n->hal.ctx, chan, n->tx, (size_t)len) < 0)
         n->stats.tx_errors++;
     else
@@ -409,6 +430,11 @@ int fw_node_on_message(fw_node *n, fw_chan chan, const uint8_t *buf, size_t len)
     if (cluster != n->me.cluster) {
         n->stats.rx_foreign++;
         return GADPP_OK;
+    }
+    /* Before the peer record: a forged seq must not move the replay window. */
+    if (n->keyed && gadpp_auth_verify(&n->key_cluster, buf, len) != 0) {
+        n->stats.rx_auth_failed++;
+        return GADPP_ERR_AUTH;
     }
     if (!(p = peer_slot(n, h->sender, t))) {
         n->stats.peers_full++;

@@ -9,13 +9,31 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-const char *gadpp_keyfile_path(const char *arg)
+const char *gadpp_keyfile_path(const char *arg, const char *name, char *buf, size_t cap)
 {
-    const char *env;
+    const char *dir;
+    int n;
     if (arg)
         return arg;
-    env = getenv(GADPP_KEY_FILE_ENV);
-    return env && env[0] ? env : NULL;
+    dir = getenv(GADPP_KEY_DIR_ENV);
+    if (!dir || !dir[0] || !name || !buf)
+        return NULL;
+    n = snprintf(buf, cap, "%s/%s", dir, name);
+    return n > 0 && (size_t)n < cap ? buf : NULL;
+}
+
+int gadpp_keyfile_require(const char *prog, const char *path, int insecure)
+{
+    if (path)
+        return 0;
+    if (!insecure) {
+        fprintf(stderr, "%s: no key file: give --key FILE, set " GADPP_KEY_DIR_ENV
+                " (gadpp-keygen --deploy writes one), or run with --insecure\n", prog);
+        return -1;
+    }
+    fprintf(stderr, "%s: INSECURE: running without keys, messages are neither signed nor checked\n",
+            prog);
+    return 0;
 }
 
 /* Reads up to n bytes, retrying short reads; returns the count or -1. */
@@ -35,14 +53,15 @@ static ssize_t read_full(int fd, unsigned char *buf, size_t n)
     return (ssize_t)got;
 }
 
-int gadpp_keyfile_load(const char *path, gadpp_auth_key *k, char *err, size_t errlen)
+/* Opens and reads a secret file into buf[0..cap): a regular file that only
+ * its owner may read. Returns the byte count (cap means "cap or more"), or
+ * -1 with err. The caller wipes buf. */
+static ssize_t read_secret(const char *path, unsigned char *buf, size_t cap, char *err, size_t errlen)
 {
-    /* One byte more than a key, so that a longer file shows as too long. */
-    unsigned char buf[GADPP_AUTH_KEY_LEN + 1];
     struct stat st;
-    ssize_t n;
-    int fd, rc = -1;
-    if (!path || !k) {
+    ssize_t n = -1;
+    int fd;
+    if (!path) {
         snprintf(err, errlen, "key file: no path given");
         return -1;
     }
@@ -53,22 +72,31 @@ int gadpp_keyfile_load(const char *path, gadpp_auth_key *k, char *err, size_t er
     }
     if (fstat(fd, &st) != 0) {
         snprintf(err, errlen, "%s: cannot stat key file: %s", path, strerror(errno));
-        goto cleanup;
-    }
-    if (!S_ISREG(st.st_mode)) {
+    } else if (!S_ISREG(st.st_mode)) {
         snprintf(err, errlen, "%s: key file is not a regular file", path);
-        goto cleanup;
-    }
-    if (st.st_mode & (S_IRWXG | S_IRWXO)) {
+    } else if (st.st_mode & (S_IRWXG | S_IRWXO)) {
         snprintf(err, errlen, "%s: key file mode %03o lets group or others in; chmod 600 it",
                  path, (unsigned)(st.st_mode & 0777));
-        goto cleanup;
-    }
-    n = read_full(fd, buf, sizeof buf);
-    if (n < 0) {
+    } else if ((n = read_full(fd, buf, cap)) < 0) {
         snprintf(err, errlen, "%s: cannot read key file: %s", path, strerror(errno));
-        goto cleanup;
     }
+    close(fd);
+    return n;
+}
+
+int gadpp_keyfile_load(const char *path, gadpp_auth_key *k, char *err, size_t errlen)
+{
+    /* One byte more than a key, so that a longer file shows as too long. */
+    unsigned char buf[GADPP_AUTH_KEY_LEN + 1];
+    ssize_t n;
+    int rc = -1;
+    if (!k) {
+        snprintf(err, errlen, "key file: no key to load into");
+        return -1;
+    }
+    n = read_secret(path, buf, sizeof buf, err, errlen);
+    if (n < 0)
+        goto cleanup;
     if (n != GADPP_AUTH_KEY_LEN) {
         snprintf(err, errlen, "%s: key file holds %s%d bytes, a key is exactly %d", path,
                  n > GADPP_AUTH_KEY_LEN ? "more than " : "", (int)(n > GADPP_AUTH_KEY_LEN ? GADPP_AUTH_KEY_LEN : n),
@@ -81,14 +109,7 @@ int gadpp_keyfile_load(const char *path, gadpp_auth_key *k, char *err, size_t er
     }
     rc = 0;
 cleanup:
-    /* volatile: a plain memset of a dying buffer may be optimised away. */
-    {
-        volatile unsigned char *p = buf;
-        size_t i;
-        for (i = 0; i < sizeof buf; i++)
-            p[i] = 0;
-    }
-    close(fd);
+    gadpp_wipe(buf, sizeof buf);
     return rc;
 }
 
@@ -132,11 +153,134 @@ int gadpp_keyfile_create(const char *path, char *err, size_t errlen)
     }
     rc = 0;
 wipe:
-    {
-        volatile unsigned char *p = buf;
-        size_t i;
-        for (i = 0; i < sizeof buf; i++)
-            p[i] = 0;
-    }
+    gadpp_wipe(buf, sizeof buf);
     return rc;
+}
+
+#define KS_HEAD 12
+#define KS_REC (8 + GADPP_AUTH_KEY_LEN)
+
+void gadpp_keyset_wipe(gadpp_keyset *ks)
+{
+    if (ks)
+        gadpp_wipe(ks, sizeof *ks);
+}
+
+static int kind_ok(unsigned k)
+{
+    return k >= GADPP_KEY_MASTER && k <= GADPP_KEY_CLUSTER;
+}
+
+int gadpp_keyset_load(const char *path, gadpp_keyset *ks, char *err, size_t errlen)
+{
+    unsigned char buf[KS_HEAD + GADPP_KEYSET_MAX * KS_REC + 1];
+    ssize_t n;
+    int i, rc = -1, count;
+    if (!ks) {
+        snprintf(err, errlen, "key file: no key set to load into");
+        return -1;
+    }
+    memset(ks, 0, sizeof *ks);
+    n = read_secret(path, buf, sizeof buf, err, errlen);
+    if (n < 0)
+        goto cleanup;
+    if (n == GADPP_AUTH_KEY_LEN) {
+        ks->n = 1;
+        ks->rec[0].kind = GADPP_KEY_MASTER;
+        memcpy(ks->rec[0].key, buf, GADPP_AUTH_KEY_LEN);
+        rc = 0;
+        goto cleanup;
+    }
+    if (n < KS_HEAD || memcmp(buf, GADPP_KEYSET_MAGIC, 8) != 0) {
+        snprintf(err, errlen, "%s: neither a master key (%d bytes) nor a role key file (%s)", path,
+                 GADPP_AUTH_KEY_LEN, GADPP_KEYSET_MAGIC);
+        goto cleanup;
+    }
+    count = buf[9];
+    if (buf[8] != 1) {
+        snprintf(err, errlen, "%s: key file version %u, this build reads version 1", path, buf[8]);
+        goto cleanup;
+    }
+    if (count < 1 || count > GADPP_KEYSET_MAX || n != KS_HEAD + count * KS_REC) {
+        snprintf(err, errlen, "%s: key file says %d keys in %ld bytes, expected 1..%d keys of %d bytes "
+                 "after a %d-byte head", path, count, (long)n, GADPP_KEYSET_MAX, KS_REC, KS_HEAD);
+        goto cleanup;
+    }
+    for (i = 0; i < count; i++) {
+        const unsigned char *r = buf + KS_HEAD + i * KS_REC;
+        uint32_t id = (uint32_t)r[4] << 24 | (uint32_t)r[5] << 16 | (uint32_t)r[6] << 8 | r[7];
+        if (!kind_ok(r[0]) || id > 0x7fffffffu) {
+            snprintf(err, errlen, "%s: key record %d: unknown kind %u or id %lu", path, i + 1, r[0],
+                     (unsigned long)id);
+            goto cleanup;
+        }
+        ks->rec[i].kind = (gadpp_key_kind)r[0];
+        ks->rec[i].id = (int32_t)id;
+        memcpy(ks->rec[i].key, r + 8, GADPP_AUTH_KEY_LEN);
+    }
+    ks->n = count;
+    rc = 0;
+cleanup:
+    gadpp_wipe(buf, sizeof buf);
+    if (rc != 0)
+        gadpp_keyset_wipe(ks);
+    return rc;
+}
+
+int gadpp_keyset_write(const char *path, const gadpp_keyset *ks, char *err, size_t errlen)
+{
+    unsigned char buf[KS_HEAD + GADPP_KEYSET_MAX * KS_REC];
+    size_t len;
+    int i, fd, rc = -1;
+    if (!path || !ks || ks->n < 1 || ks->n > GADPP_KEYSET_MAX) {
+        snprintf(err, errlen, "%s: no keys to write", path ? path : "key file");
+        return -1;
+    }
+    memset(buf, 0, sizeof buf);
+    memcpy(buf, GADPP_KEYSET_MAGIC, 8);
+    buf[8] = 1;
+    buf[9] = (unsigned char)ks->n;
+    for (i = 0; i < ks->n; i++) {
+        unsigned char *r = buf + KS_HEAD + i * KS_REC;
+        uint32_t id = (uint32_t)ks->rec[i].id;
+        r[0] = (unsigned char)ks->rec[i].kind;
+        r[4] = (unsigned char)(id >> 24);
+        r[5] = (unsigned char)(id >> 16);
+        r[6] = (unsigned char)(id >> 8);
+        r[7] = (unsigned char)id;
+        memcpy(r + 8, ks->rec[i].key, GADPP_AUTH_KEY_LEN);
+    }
+    len = KS_HEAD + (size_t)ks->n * KS_REC;
+    fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0600);
+    if (fd < 0) {
+        snprintf(err, errlen, "%s: cannot create key file: %s", path, strerror(errno));
+        goto wipe;
+    }
+    if (fchmod(fd, 0600) != 0 || write(fd, buf, len) != (ssize_t)len || fsync(fd) != 0) {
+        snprintf(err, errlen, "%s: cannot write key file: %s", path, strerror(errno));
+        close(fd);
+        unlink(path);
+        goto wipe;
+    }
+    if (close(fd) != 0) {
+        snprintf(err, errlen, "%s: cannot write key file: %s", path, strerror(errno));
+        unlink(path);
+        goto wipe;
+    }
+    rc = 0;
+wipe:
+    gadpp_wipe(buf, sizeof buf);
+    return rc;
+}
+
+const uint8_t *gadpp_keyset_find(const gadpp_keyset *ks, gadpp_key_kind kind, int32_t id)
+{
+    int i;
+    if (!ks)
+        return NULL;
+    for (i = 0; i < ks->n; i++)
+        if (ks->rec[i].kind == kind &&
+            (kind == GADPP_KEY_MASTER || kind == GADPP_KEY_PATH || ks->rec[i].id == id))
+            return ks->rec[i].key;
+    return NULL;
 }

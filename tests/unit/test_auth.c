@@ -15,6 +15,7 @@
 
 #include <gadpp/auth.h>
 #include <gadpp_host/keyfile.h>
+#include <gadpp_host/keyring.h>
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -373,14 +374,24 @@ static void test_keyfile(void **state)
     assert_int_equal(gadpp_keyfile_create(bad, err, sizeof err), -1);
     assert_non_null(strstr(err, bad));
 
-    /* --key wins over the environment; an empty variable means none. */
-    assert_int_equal(setenv(GADPP_KEY_FILE_ENV, path, 1), 0);
-    assert_string_equal(gadpp_keyfile_path(NULL), path);
-    assert_string_equal(gadpp_keyfile_path("x.key"), "x.key");
-    assert_int_equal(setenv(GADPP_KEY_FILE_ENV, "", 1), 0);
-    assert_null(gadpp_keyfile_path(NULL));
-    assert_int_equal(unsetenv(GADPP_KEY_FILE_ENV), 0);
-    assert_null(gadpp_keyfile_path(NULL));
+    /* --key wins over the key folder; an empty variable means none. */
+    {
+        char buf[256], want[300];
+        assert_int_equal(setenv(GADPP_KEY_DIR_ENV, dir, 1), 0);
+        snprintf(want, sizeof want, "%s/robot.key", dir);
+        assert_string_equal(gadpp_keyfile_path(NULL, GADPP_KEY_NAME_ROBOT, buf, sizeof buf), want);
+        assert_string_equal(gadpp_keyfile_path("x.key", GADPP_KEY_NAME_ROBOT, buf, sizeof buf), "x.key");
+        /* too long for the buffer: none, not a truncated path */
+        assert_null(gadpp_keyfile_path(NULL, GADPP_KEY_NAME_ROBOT, buf, 8));
+        assert_int_equal(setenv(GADPP_KEY_DIR_ENV, "", 1), 0);
+        assert_null(gadpp_keyfile_path(NULL, GADPP_KEY_NAME_ROBOT, buf, sizeof buf));
+        assert_int_equal(unsetenv(GADPP_KEY_DIR_ENV), 0);
+        assert_null(gadpp_keyfile_path(NULL, GADPP_KEY_NAME_ROBOT, buf, sizeof buf));
+        /* no key and no --insecure: refused; --insecure: allowed */
+        assert_int_equal(gadpp_keyfile_require("test", NULL, 0), -1);
+        assert_int_equal(gadpp_keyfile_require("test", NULL, 1), 0);
+        assert_int_equal(gadpp_keyfile_require("test", path, 0), 0);
+    }
 
     unlink(path);
     assert_int_equal(rmdir(dir), 0);
@@ -484,7 +495,8 @@ static int no_publish(void *ctx, const gadpp_path_t *p)
     return 0;
 }
 
-static int alert_bytes(uint8_t *buf, int cap, int64_t seq, const gadpp_auth_key *k)
+static int alert_from(uint8_t *buf, int cap, int64_t seq, int32_t sender, int32_t cluster,
+                      const gadpp_auth_key *k)
 {
     gadpp_alert_t a;
     gadpp_track_event_t ev;
@@ -492,12 +504,12 @@ static int alert_bytes(uint8_t *buf, int cap, int64_t seq, const gadpp_auth_key 
     memset(&a, 0, sizeof a);
     memset(&ev, 0, sizeof ev);
     a.hdr.version = GADPP_HEADER_T_VERSION;
-    a.hdr.sender = 5;
+    a.hdr.sender = sender;
     a.hdr.seq = seq;
     a.hdr.utime = seq * 1000;
     a.hdr.boot_id = 3;
-    a.cluster_id = 1;
-    a.head_id = 5;
+    a.cluster_id = cluster;
+    a.head_id = sender;
     a.head_term = 1;
     a.n_events = 1;
     a.events = &ev;
@@ -513,14 +525,44 @@ static int alert_bytes(uint8_t *buf, int cap, int64_t seq, const gadpp_auth_key 
     return n;
 }
 
+static int alert_bytes(uint8_t *buf, int cap, int64_t seq, const gadpp_auth_key *k)
+{
+    return alert_from(buf, cap, seq, 5, 1, k);
+}
+
+/* The base station's keyring: from a master, as gadpp-basestation loads it. */
+static gadpp_keyring BSKEYS;
+
+static void master_keyring(gadpp_keyring *kr)
+{
+    gadpp_keyset ks;
+    char err[200];
+    int i;
+    memset(&ks, 0, sizeof ks);
+    ks.n = 1;
+    ks.rec[0].kind = GADPP_KEY_MASTER;
+    for (i = 0; i < GADPP_AUTH_KEY_LEN; i++)
+        ks.rec[0].key[i] = (uint8_t)(200 - i);
+    assert_int_equal(gadpp_keyring_init(kr, &ks, err, sizeof err), 0);
+}
+
 static void test_basestation_refuses_forged_alerts(void **state)
 {
+    static const int ids[] = {5, 6}, clusters[] = {1, 2};
     bs_node_config c;
     char err[256];
     uint8_t b[2048];
+    const gadpp_auth_key *k5, *k6, *kpath;
     int n;
     (void)state;
     keys();
+    master_keyring(&BSKEYS);
+    k5 = gadpp_keyring_key(&BSKEYS, GADPP_KEY_NODE, 5);
+    k6 = gadpp_keyring_key(&BSKEYS, GADPP_KEY_NODE, 6);
+    kpath = gadpp_keyring_key(&BSKEYS, GADPP_KEY_PATH, 0);
+    assert_non_null(k5);
+    assert_non_null(k6);
+    assert_non_null(kpath);
     memset(&BSMAP, 0, sizeof BSMAP);
     snprintf(BSMAP.name, sizeof BSMAP.name, "auth-test");
     BSMAP.width = BSMAP.height = 20;
@@ -531,7 +573,10 @@ static void test_basestation_refuses_forged_alerts(void **state)
     c.robot_radius = 0.4;
     c.robot_speed = 1;
     c.max_evaluations = 100;
-    c.key = &deploy;
+    c.node_ids = ids;
+    c.node_clusters = clusters;
+    c.n_nodes = 2;
+    c.keys = &BSKEYS;
     assert_int_equal(bs_node_init(&BS, &c, no_publish, NULL, err, sizeof err), 0);
     n = alert_bytes(b, sizeof b, 1, NULL);
     assert_int_equal(bs_node_on_alert(&BS, b, n, 1000, 1000), 1);
@@ -539,17 +584,35 @@ static void test_basestation_refuses_forged_alerts(void **state)
     assert_int_equal(bs_node_on_alert(&BS, b, n, 1000, 1000), 1);
     assert_int_equal(BS.msgs.dropped[BS_DROP_AUTH], 2);
     assert_string_equal(bs_drop_name(BS_DROP_AUTH), "auth");
-    n = alert_bytes(b, sizeof b, 3, &deploy);
+    /* A captured node 6 signs an alert in node 5's name with its own key,
+     * and one with the path key it does not hold: both fail as auth. */
+    n = alert_bytes(b, sizeof b, 2, k6);
+    assert_int_equal(bs_node_on_alert(&BS, b, n, 1000, 1000), 1);
+    n = alert_bytes(b, sizeof b, 2, kpath);
+    assert_int_equal(bs_node_on_alert(&BS, b, n, 1000, 1000), 1);
+    assert_int_equal(BS.msgs.dropped[BS_DROP_AUTH], 4);
+    /* Node 6, genuinely signed, alerting for cluster 1 (node 5's): dropped
+     * as "cluster", though its MAC is good. */
+    n = alert_from(b, sizeof b, 1, 6, 1, k6);
+    assert_int_equal(bs_node_on_alert(&BS, b, n, 1000, 1000), 1);
+    assert_int_equal(BS.msgs.dropped[BS_DROP_CLUSTER], 1);
+    assert_string_equal(bs_drop_name(BS_DROP_CLUSTER), "cluster");
+    /* ... and for its own cluster 2: taken. */
+    n = alert_from(b, sizeof b, 2, 6, 2, k6);
     assert_int_equal(bs_node_on_alert(&BS, b, n, 1000, 1000), 0);
     assert_int_equal(BS.stats.alerts_applied, 1);
+    n = alert_bytes(b, sizeof b, 3, k5);
+    assert_int_equal(bs_node_on_alert(&BS, b, n, 1000, 1000), 0);
+    assert_int_equal(BS.stats.alerts_applied, 2);
     /* The same genuine alert again: stale, not auth. */
     assert_int_equal(bs_node_on_alert(&BS, b, n, 1000, 1000), 1);
     assert_int_equal(BS.msgs.dropped[BS_DROP_STALE], 1);
     /* Cut short: malformed, before any MAC is computed. */
     assert_int_equal(bs_node_on_alert(&BS, b, n - 3, 1000, 1000), 1);
     assert_int_equal(BS.msgs.dropped[BS_DROP_MALFORMED], 1);
-    assert_int_equal(BS.msgs.dropped[BS_DROP_AUTH], 2);
+    assert_int_equal(BS.msgs.dropped[BS_DROP_AUTH], 4);
     bs_node_free(&BS);
+    gadpp_keyring_free(&BSKEYS);
 }
 
 int main(void)

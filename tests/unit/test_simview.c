@@ -198,14 +198,22 @@ static void test_refreshes_are_one_plan(void **state)
  * the network) is left out and counted; ground truth needs none. */
 static void test_key_leaves_out_forgeries(void **state)
 {
-    static const uint8_t secret[32] = { 1, 2, 3, 4, 5, 6, 7, 8, 9 };
+    static gadpp_keyring kr;
+    gadpp_keyset ks;
     gadpp_auth_key key;
+    char err[200];
     sv_run r;
     int len;
     (void)state;
-    assert_int_equal(gadpp_auth_key_init(&key, secret, sizeof secret), 0);
+    /* the recorder holds the master; robot states are under K_path */
+    memset(&ks, 0, sizeof ks);
+    ks.n = 1;
+    ks.rec[0].kind = GADPP_KEY_MASTER;
+    ks.rec[0].key[0] = 1;
+    assert_int_equal(gadpp_keyring_init(&kr, &ks, err, sizeof err), 0);
+    key = *gadpp_keyring_key(&kr, GADPP_KEY_PATH, 0);
     sv_run_init(&r);
-    r.key = &key;
+    r.keys = &kr;
     len = enc_state(1.0, 2, 3, 1, 0, 1);
     assert_int_equal(gadpp_auth_sign(&key, buf, (size_t)len), 0);
     add(&r, GADPP_CHAN_ROBOT_STATE, len, 100);
@@ -221,6 +229,7 @@ static void test_key_leaves_out_forgeries(void **state)
     assert_int_equal(r.n_paths, 0);
     assert_int_equal(r.n_unauthentic, 3);
     sv_run_free(&r);
+    gadpp_keyring_free(&kr);
 }
 
 static void test_stats_not_arrived(void **state)

@@ -34,6 +34,7 @@
 #include <gadpp_host/channels.h>
 #include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
+#include <gadpp_host/keyring.h>
 #include <gadpp_host/msg_wire.h>
 #include <gadpp_host/scenario.h>
 
@@ -122,7 +123,8 @@ int main(int argc, char **argv)
 {
     static gadpp_scenario scn;
     static robot_sim m;
-    static gadpp_auth_key key;
+    static gadpp_keyring keys;
+    char key_buf[4200];
     const char *scn_path = NULL, *log_path = NULL, *key_path = NULL;
     double from = -1, to = -1, timeout = 0;
     replay_path *ps = NULL;
@@ -167,13 +169,17 @@ int main(int argc, char **argv)
     }
     memset(&o, 0, sizeof o);
     o.path_timeout = timeout;
-    key_path = gadpp_keyfile_path(key_path);
+    key_path = gadpp_keyfile_path(key_path, GADPP_KEY_NAME_MASTER, key_buf, sizeof key_buf);
     if (key_path) {
-        if (gadpp_keyfile_load(key_path, &key, err, sizeof err) < 0) {
+        if (gadpp_keyring_load(&keys, key_path, err, sizeof err) < 0) {
             fprintf(stderr, "gadpp-robot-replay: %s\n", err);
             goto out_scn;
         }
-        o.accept.key = &key;
+        if (!(o.accept.key = gadpp_keyring_key(&keys, GADPP_KEY_PATH, 0))) {
+            fprintf(stderr, "gadpp-robot-replay: %s: holds no path key (give the master or the "
+                    "robot's key file)\n", key_path);
+            goto out_scn;
+        }
     }
     if ((np = load_paths(log_path, &ps, &bad)) < 0)
         goto out_scn;

@@ -256,12 +256,11 @@ int sv_run_add(sv_run *r, const char *channel, const void *data, int len, int64_
     if (log_us > r->last_us)
         r->last_us = log_us;
     r->n_events++;
-    /* With the deployment key, what the processes themselves would refuse
-     * is no part of the run (an injected robot state would otherwise
+    /* With the deployment's keys, what the processes themselves would
+     * refuse is no part of the run (an injected robot state would otherwise
      * become the robot's position and collision count). Ground truth is
-     * the world's own feed and carries no MAC. */
-    if (r->key && strcmp(channel, GADPP_CHAN_TRUTH) && !strncmp(channel, "GADPP_", 6) &&
-        gadpp_auth_verify(r->key, data, (size_t)len) != 0) {
+     * the world's own feed and carries no MAC (keyring.h). */
+    if (r->keys && gadpp_keyring_verify(r->keys, channel, data, (size_t)len) != 0) {
         r->n_unauthentic++;
         return 0;
     }

@@ -20,6 +20,7 @@
 #include <stdio.h>
 
 #include <gadpp/auth.h>
+#include <gadpp_host/keyring.h>
 
 /// One robot_state_t.
 typedef struct sv_pose {
@@ -84,10 +85,12 @@ typedef struct sv_run {
     long n_reports, n_heartbeats, n_truths;
     long n_undecodable;     ///< GADPP_* events that did not decode
     long n_other;           ///< events on channels that are not GADPP's
-    /// Deployment key (not owned), set by the caller after sv_run_init:
-    /// GADPP_* events but ground truth must carry its MAC, else they are
-    /// counted here and left out. NULL: every event is believed.
-    const gadpp_auth_key *key;
+    /// The deployment's keys (not owned; a keyring made from the master,
+    /// gadpp_host/keyring.h), set by the caller after sv_run_init: every
+    /// GADPP_* event on a channel that carries MACs must verify under its
+    /// sender's key, else it is counted here and left out. NULL: every
+    /// event is believed.
+    gadpp_keyring *keys;
     long n_unauthentic;
     int n_paths_merged;     ///< paths taken from a second log (sv_run_merge)
     int n_poses_merged;     ///< robot states taken from a second log

@@ -7,7 +7,7 @@
  *   gadpp-simmon [--lcm-url URL] [--every S] [--prefix TEXT] [--record FILE] [--key FILE]
  *                [--silent]
  *
- * With a deployment key (--key FILE, else $GADPP_KEY_FILE) a message
+ * With the deployment's master key (--key FILE, else $GADPP_KEY_DIR/master.key) a message
  * without a valid MAC is not part of the run it shows.
  * Runs until SIGINT/SIGTERM. Decodes through runlog.c, the same code that
  * reads the log afterwards, so the live figures and the summary agree.
@@ -32,6 +32,7 @@
 #include <gadpp_host/channels.h>
 #include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
+#include <gadpp_host/keyring.h>
 #include <gadpp_host/simclock.h>
 
 #include "gadpp_robot_state_t.h"
@@ -120,7 +121,8 @@ int main(int argc, char **argv)
 {
     static mon m;
     const char *url = NULL, *record = NULL, *key_path = NULL;
-    static gadpp_auth_key key;
+    static gadpp_keyring keys;
+    char key_buf[4200];
     lcm_subscription_t *subs[3];
     lcm_t *lcm;
     int rc = 0, r;
@@ -150,14 +152,16 @@ int main(int argc, char **argv)
     sv_run_init(&m.run);
     /* With the deployment key the monitor believes what the processes
      * would (runlog.h); the record keeps every datagram as heard. */
-    key_path = gadpp_keyfile_path(key_path);
+    key_path = gadpp_keyfile_path(key_path, GADPP_KEY_NAME_MASTER, key_buf, sizeof key_buf);
     if (key_path) {
         char err[256];
-        if (gadpp_keyfile_load(key_path, &key, err, sizeof err) < 0) {
+        if (gadpp_keyring_load(&keys, key_path, err, sizeof err) < 0 ||
+            (!keys.has_master && snprintf(err, sizeof err, "%s: not a master key file (the run's "
+                                          "record needs every link's key)", key_path) > 0)) {
             fprintf(stderr, "gadpp-simmon: %s\n", err);
             return 2;
         }
-        m.run.key = &key;
+        m.run.keys = &keys;
     }
     if (!url && !getenv("LCM_DEFAULT_URL"))
         url = GADPP_LCM_URL_DEFAULT;

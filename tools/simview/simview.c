@@ -9,7 +9,7 @@
  *                 [--min-replans N] [--min-alerts N] [--max-reaction-p95-s S]
  *                 [--max-reaction-unresolved N] [--key FILE] [--quiet]
  *
- * With a deployment key (--key FILE, else $GADPP_KEY_FILE) only messages
+ * With the deployment's master key (--key FILE, else $GADPP_KEY_DIR/master.key) only messages
  * that carry a valid MAC count as the run (runlog.h): what the processes
  * refused, forgeries injected on the network among them, is left out.
  * --backup-log is a second record of the run (gadpp-simmon --record): paths
@@ -33,6 +33,7 @@
 
 #include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
+#include <gadpp_host/keyring.h>
 #include <gadpp_host/scenario.h>
 
 #include "runlog.h"
@@ -69,7 +70,8 @@ int main(int argc, char **argv)
 {
     const char *log_path = NULL, *scn_path = NULL, *svg = NULL, *out = NULL, *bs = NULL,
                *robot = NULL, *backup = NULL, *key_path = NULL;
-    static gadpp_auth_key key;
+    static gadpp_keyring keys;
+    char key_buf[4200];
     double seed = 0, speedup = 1, hosts = 1, cell = 1, v;
     int quiet = 0, rc = 2, n_why = 0, have_scn = 0, replans_given = 0, r;
     const char *o, *a;
@@ -144,13 +146,15 @@ int main(int argc, char **argv)
             dynamic |= scn.obstacles[i].n_waypoints > 1 || scn.obstacles[i].n_hidden > 0;
         lim.min_replans = dynamic ? 1 : -1;
     }
-    key_path = gadpp_keyfile_path(key_path);
+    key_path = gadpp_keyfile_path(key_path, GADPP_KEY_NAME_MASTER, key_buf, sizeof key_buf);
     if (key_path) {
-        if (gadpp_keyfile_load(key_path, &key, err, sizeof err) < 0) {
+        if (gadpp_keyring_load(&keys, key_path, err, sizeof err) < 0 ||
+            (!keys.has_master && snprintf(err, sizeof err, "%s: not a master key file (the run's "
+                                          "record needs every link's key)", key_path) > 0)) {
             fprintf(stderr, "gadpp-simview: %s\n", err);
             goto done;
         }
-        run.key = &key;
+        run.keys = &keys;
     }
     if (sv_run_load(&run, log_path, err, sizeof err) != 0) {
         fprintf(stderr, "gadpp-simview: %s\n", err);
@@ -159,7 +163,7 @@ int main(int argc, char **argv)
     if (backup) {
         sv_run second;
         sv_run_init(&second);
-        second.key = run.key;
+        second.keys = run.keys;
         /* A missing second record is not fatal: the first is the log. */
         if (sv_run_load(&second, backup, err, sizeof err) != 0)
             fprintf(stderr, "gadpp-simview: backup log: %s\n", err);

@@ -33,6 +33,17 @@
  * silent): re-provision it with a boot_count above its old one. Everything
  * refused is counted in fw_stats, never fatal.
  *
+ * Authentication (gadpp/kdf.h has the key scheme and why) is the node
+ * logic's, not the HAL's, so every HAL (LCM on the host, the UART radio of
+ * the board) gets it alike: with keys set (fw_node_set_keys) every message
+ * sent carries its MAC (gadpp/auth.h) under the node's own key (alerts,
+ * which only the base station reads) or its cluster's key (reports and
+ * heartbeats, which the cluster reads), and a report or heartbeat of its
+ * own cluster whose MAC does not verify under the cluster key is dropped
+ * and counted (rx_auth_failed) before anything in it is believed, its
+ * seq included. Other clusters' traffic is under keys this node does not
+ * hold; it is ignored (rx_foreign) as before, unchecked.
+ *
  * Memory: fw_node holds every buffer (26.5 KB on the Cortex-M4F with the
  * default capacities); declare it static. Single-threaded; distinct instances are independent.
  */
@@ -40,6 +51,7 @@
 #define FW_NODE_H
 
 #include <stdint.h>
+#include <gadpp/auth.h>
 #include <gadpp/rng.h>
 #include "hal.h"
 #include "track.h"
@@ -73,6 +85,7 @@ typedef struct fw_stats {
     uint32_t rx_oversize;       ///< dropped by the HAL: longer than the buffer
     uint32_t rx_errors;         ///< radio receive errors
     uint32_t peers_full;        ///< dropped: no room to remember a new sender
+    uint32_t rx_auth_failed;    ///< dropped: own cluster's, MAC does not verify
     uint32_t tx_ok, tx_errors;
     uint32_t reports, detections;
     uint32_t alerts, snapshots, events;
@@ -103,6 +116,9 @@ typedef struct fw_node {
     fw_peer peers[FW_PEERS_MAX];
     fw_tracker tracker;
     fw_stats stats;
+    int keyed;                  ///< 1 after fw_node_set_keys with keys
+    gadpp_auth_key key_node;    ///< K_node: signs this node's alerts
+    gadpp_auth_key key_cluster; ///< K_cluster: signs and checks reports, heartbeats
     fw_obstacle seen[FW_SENSE_MAX];
     gadpp_detection_t dets[FW_DET_MAX];
     gadpp_detection_t rx_dets[FW_DET_MAX];
@@ -126,6 +142,12 @@ int fw_config_check(const fw_config *cfg);
 /// defaults, bumps and saves boot_count, and enters LISTEN. Copies *hal.
 /// Returns 0, GADPP_ERR_INVAL (bad identity or config), or the HAL's error.
 int fw_node_init(fw_node *n, const fw_hal *hal);
+
+/// Sets the node's keys (raw, GADPP_AUTH_KEY_LEN bytes each; the caller
+/// may wipe them afterwards), or with both NULL turns authentication off.
+/// Call after fw_node_init (which clears them) and before the first step.
+/// Returns 0, or GADPP_ERR_INVAL (only one of the two given, a NULL node).
+int fw_node_set_keys(fw_node *n, const uint8_t *node_key, const uint8_t *cluster_key);
 
 /// Handles one received message. Returns 0 when accepted or ignored, else
 /// the (negative) reason it was dropped; it is counted either way.
