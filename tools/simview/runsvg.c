@@ -228,6 +228,17 @@ static void legend(gadpp_svg *s, const gadpp_scenario *scn, const sv_stats *st)
     gadpp_svg_label(s, x, y - 3 * dy, "sensor nodes by cluster, heads ringed", "#1b9e77", 11);
 }
 
+/* A run recorded without the deployment's keys says so across the top:
+ * nothing in it was authenticated, and anyone may have steered the robot. */
+static void insecure_banner(gadpp_svg *s, const gadpp_scenario *scn)
+{
+    const gadpp_map *m = &scn->map;
+    double y = m->y_down ? m->origin_y + 0.96 * m->height : m->origin_y + 0.04 * m->height;
+    gadpp_svg_label(s, m->origin_x + 0.03 * m->width, y,
+                    "INSECURE: unauthenticated run (no keys), any sender was believed",
+                    "#d7191c", 15);
+}
+
 int sv_draw_run(const char *path, const gadpp_scenario *scn, const sv_run *r, const sv_stats *st,
                 double px_wide, char *err, size_t errlen)
 {
@@ -240,5 +251,7 @@ int sv_draw_run(const char *path, const gadpp_scenario *scn, const sv_run *r, co
     draw_paths(&s, r);
     draw_robot(&s, r);
     legend(&s, scn, st);
+    if (!r->keys)
+        insecure_banner(&s, scn);
     return gadpp_svg_end(&s, err, errlen);
 }

@@ -18,7 +18,8 @@
 /// control points as dots), the trajectory the robot drove (red rings
 /// where its collision count rose, orange where it held still for over
 /// 3 s), and a legend
-/// with the figures in `st`. Returns 0, or -1 with err set (unwritable
+/// with the figures in `st`; a run read without keys (r->keys NULL) gets
+/// an "INSECURE" banner. Returns 0, or -1 with err set (unwritable
 /// file). Allocates only inside the call; reentrant.
 int sv_draw_run(const char *path, const gadpp_scenario *scn, const sv_run *r, const sv_stats *st,
                 double px_wide, char *err, size_t errlen);

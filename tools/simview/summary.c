@@ -75,6 +75,13 @@ void sv_external_free(sv_external *x)
     x->traj_n = 0;
 }
 
+/* A boolean member: 1, 0, or -1 when absent. */
+static int flag(const gadpp_json *o, const char *key)
+{
+    const gadpp_json *v = o ? gadpp_json_get(o, key) : NULL;
+    return v && v->type == GADPP_JSON_BOOL ? v->boolean != 0 : -1;
+}
+
 void sv_external_load(sv_external *x, const char *bs_json, const char *robot_json, char *warn,
                       size_t warnlen)
 {
@@ -83,6 +90,7 @@ void sv_external_load(sv_external *x, const char *bs_json, const char *robot_jso
     size_t used = 0;
 
     memset(x, 0, sizeof *x);
+    x->bs_authenticated = x->robot_authenticated = -1;
     if (warnlen)
         warn[0] = '\0';
     if (bs_json) {
@@ -93,6 +101,9 @@ void sv_external_load(sv_external *x, const char *bs_json, const char *robot_jso
             x->plan_failed = (long)num(j, "plan_failed", 0);
             x->published = (long)num(j, "published", 0);
             x->alerts_applied = (long)num(msgs, "alerts", 0);
+            x->bs_authenticated = flag(j, "authenticated");
+            x->bs_dropped_auth = (long)num(gadpp_json_get(msgs, "dropped_by"), "auth", 0);
+            x->bs_dropped_cluster = (long)num(gadpp_json_get(msgs, "dropped_by"), "cluster", 0);
             x->latency_sim_ms = dist(j, "latency_ms");
             x->bs_plan_ms = dist(j, "plan_ms");
         } else {
@@ -108,6 +119,8 @@ void sv_external_load(sv_external *x, const char *bs_json, const char *robot_jso
             x->have_robot = 1;
             x->arrived = a && a->type == GADPP_JSON_BOOL && a->boolean;
             x->collisions = (int)num(j, "collisions", 0);
+            x->robot_authenticated = flag(j, "authenticated");
+            x->robot_rejected_auth = (long)num(gadpp_json_get(j, "rejected_by"), "auth", 0);
             x->time_s = num(j, "time_s", 0);
             x->distance_m = num(j, "distance_m", 0);
             copy_str(x->status, sizeof x->status, j, "status");
@@ -280,6 +293,13 @@ int sv_summary_write(FILE *f, const sv_meta *m, const sv_run *r, const sv_stats 
     jstr(f, m->scenario_file);
     fprintf(f, ",\n  \"seed\": %ld,\n  \"speedup\": %g,\n  \"hosts\": %d,\n", m->seed, m->speedup,
             m->hosts);
+    /* Authenticated only when the record was read under the keys and
+     * every process that said so ran with its own (issue 20). */
+    fprintf(f, "  \"authenticated\": %s,\n",
+            r->keys && x->bs_authenticated != 0 && x->robot_authenticated != 0 ? "true" : "false");
+    fprintf(f, "  \"auth_dropped\": {\"recorder\": %ld, \"basestation_auth\": %ld, "
+               "\"basestation_cluster\": %ld, \"robot_auth\": %ld},\n",
+            r->n_unauthentic, x->bs_dropped_auth, x->bs_dropped_cluster, x->robot_rejected_auth);
     fprintf(f, "  \"passed\": %s,\n  \"failures\": [", n_why ? "false" : "true");
     for (int i = 0; i < n_why; i++) {
         fputs(i ? ", " : "", f);

@@ -37,6 +37,10 @@ typedef struct sv_external {
      *  ...; owned, free with sv_external_free), traj_n points. */
     double *traj;
     int traj_n;
+    /** Authentication as the processes report it: 1 on, 0 off, -1 not said
+     *  (an older summary); and what they dropped for it. */
+    int bs_authenticated, robot_authenticated;
+    long bs_dropped_auth, bs_dropped_cluster, robot_rejected_auth;
 } sv_external;
 
 /// Reads the two summaries (either path may be NULL). A path that is given
