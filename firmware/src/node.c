@@ -423,18 +423,20 @@ int fw_node_on_message(fw_node *n, fw_chan chan, const uint8_t *buf, size_t len)
     }
     if (st != FW_WIRE_OK)
         return dropped(n, st);
-    if (h->sender == n->me.id) {
-        n->stats.rx_self++;
-        return GADPP_OK;
-    }
     if (cluster != n->me.cluster) {
         n->stats.rx_foreign++;
         return GADPP_OK;
     }
-    /* Before the peer record: a forged seq must not move the replay window. */
+    /* Before the peer record: a forged seq must not move the replay window.
+     * And before the self check, so that a forgery in this node's own name
+     * is counted as one, not taken for its own message looped back. */
     if (n->keyed && gadpp_auth_verify(&n->key_cluster, buf, len) != 0) {
         n->stats.rx_auth_failed++;
         return GADPP_ERR_AUTH;
+    }
+    if (h->sender == n->me.id) {
+        n->stats.rx_self++;
+        return GADPP_OK;
     }
     if (!(p = peer_slot(n, h->sender, t))) {
         n->stats.peers_full++;

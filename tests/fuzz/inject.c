@@ -19,8 +19,9 @@
  *   gadpp-inject [--lcm-url URL] [--duration S] [--rate HZ] [--seed N]
  *                [--replay-age S] [--spoof CH,CH,...] [--summary FILE]
  *
- * The summary has one line per channel and kind, "CHANNEL KIND COUNT", and
- * "captured CHANNEL COUNT" for what it heard. Exit 0, or 2 on bad usage.
+ * The summary has one line per channel and kind, "CHANNEL KIND COUNT",
+ * "CHANNEL spoofed_cluster_C COUNT" for the spoofed reports and heartbeats
+ * of cluster C, and "captured CHANNEL COUNT" for what it heard. Exit 0, or 2 on bad usage.
  */
 #include <lcm/lcm.h>
 #include <signal.h>
@@ -45,6 +46,9 @@
 #define RING 64
 #define MSG_MAX 65536
 #define SENT_RING 256
+#define SPOOF_CLUSTERS 64
+/* report_t's and heartbeat_t's cluster_id (gadpp_host/keyring.h) */
+#define CLUSTER_OFFSET 58
 
 enum { K_MALFORMED, K_TRUNCATED, K_REPLAYED, K_SPOOFED, N_KIND };
 static const char *const kind_name[N_KIND] = { "malformed", "truncated", "replayed", "spoofed" };
@@ -64,6 +68,7 @@ typedef struct channel {
     int head;               /* next slot of the ring */
     captured ring[RING];
     long sent[N_KIND];
+    long spoofed_cluster[SPOOF_CLUSTERS];   /* REPORT, HEARTBEAT: spoofs by cluster_id */
     int next_kind;
     uint64_t sent_fp[SENT_RING];    /* fingerprints of what we sent last */
     int sent_head;
@@ -237,6 +242,16 @@ static int inject_one(lcm_t *lcm, channel *c, int kind, double replay_age)
          * all a spoof touches, so the body still parses. */
         add_be64(out + 14, 1000);
         add_be64(out + 22, 1);
+        /* Only a node of the same cluster can check a report's or a
+         * heartbeat's MAC (the cluster key); the others ignore it as
+         * foreign. So the test needs the spoofs per cluster. */
+        if ((!strcmp(c->name, GADPP_CHAN_REPORT) || !strcmp(c->name, GADPP_CHAN_HEARTBEAT)) &&
+            len >= CLUSTER_OFFSET + 4) {
+            uint32_t cl = (uint32_t)out[CLUSTER_OFFSET] << 24 | (uint32_t)out[CLUSTER_OFFSET + 1] << 16 |
+                          (uint32_t)out[CLUSTER_OFFSET + 2] << 8 | out[CLUSTER_OFFSET + 3];
+            if (cl < SPOOF_CLUSTERS)
+                c->spoofed_cluster[cl]++;
+        }
         break;
     }
     /* Noted before publishing: the loopback copy may arrive at once. */
@@ -356,6 +371,9 @@ int main(int argc, char **argv)
         fprintf(f, "captured %s %ld\n", chans[i].name, chans[i].captured);
         for (k = 0; k < N_KIND; k++)
             fprintf(f, "%s %s %ld\n", chans[i].name, kind_name[k], chans[i].sent[k]);
+        for (k = 0; k < SPOOF_CLUSTERS; k++)
+            if (chans[i].spoofed_cluster[k])
+                fprintf(f, "%s spoofed_cluster_%d %ld\n", chans[i].name, k, chans[i].spoofed_cluster[k]);
     }
     if (f != stdout)
         fclose(f);

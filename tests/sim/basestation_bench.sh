@@ -38,7 +38,8 @@ printf '0.0 robot %s %s %s\n0.2 follow %s\n' "$SX" "$SY" "$HEADING" "$SPEED" > "
 export GADPP_EPOCH_US=$(( $(date +%s%6N) + 1000000 ))
 export GADPP_SPEEDUP="${GADPP_SPEEDUP:-2}"
 
-"$BIN/gadpp-basestation" --scenario "$SCN" --lcm-url "$URL" --summary "$OUT/summary.json" \
+# --insecure on purpose: the scripted heads do not sign (a bench of planning)
+"$BIN/gadpp-basestation" --insecure --scenario "$SCN" --lcm-url "$URL" --summary "$OUT/summary.json" \
     > "$OUT/bs.log" 2>&1 &
 BS=$!; PIDS+=("$BS")
 sleep 0.5

@@ -8,6 +8,9 @@
 # the core's field queries). Midway the base station is killed and started
 # again: it must rebuild its world from the heads' snapshots and keep its
 # plan ids increasing. Under 60 s; every process it starts is killed on exit.
+# The scripted heads and robot do not sign, so the base station runs
+# --insecure on purpose: its MAC checks are tested in tests/unit/test_auth.c
+# and under attack in reliability_inject.sh and attack_captured_node.sh.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -96,7 +99,7 @@ export GADPP_SPEEDUP=1
     --radius 0.4 --duration 28 --min-paths 3 --expect-based 4:1 --expect-based 1:1 \
     --out "$OUT/check.json" --lcm-url "$URL" > "$OUT/check.log" 2>&1 &
 CHECK=$!; PIDS+=("$CHECK")
-"$BIN/gadpp-basestation" --scenario "$OUT/field.scn" --lcm-url "$URL" \
+"$BIN/gadpp-basestation" --insecure --scenario "$OUT/field.scn" --lcm-url "$URL" \
     --summary "$OUT/bs1.json" > "$OUT/bs1.log" 2>&1 &
 BS=$!; PIDS+=("$BS")
 sleep 0.5
@@ -108,7 +111,7 @@ SCRIPT=$!; PIDS+=("$SCRIPT")
 sleep 11
 kill -TERM "$BS"
 wait "$BS" || { echo "basestation_lcm: first base station exited with $?"; cat "$OUT/bs1.log"; exit 1; }
-"$BIN/gadpp-basestation" --scenario "$OUT/field.scn" --lcm-url "$URL" \
+"$BIN/gadpp-basestation" --insecure --scenario "$OUT/field.scn" --lcm-url "$URL" \
     --summary "$OUT/bs2.json" > "$OUT/bs2.log" 2>&1 &
 BS=$!; PIDS+=("$BS")
 

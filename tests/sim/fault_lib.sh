@@ -43,7 +43,7 @@ FAULT_LAT_MEDIAN_MS=100
 FAULT_LAT_P95_MS=1000
 FAULT_REACT_P95_S=2
 FAULT_REACT_UNRESOLVED=0
-FAULT_EPOCH= FAULT_SPEEDUP=
+FAULT_EPOCH= FAULT_SPEEDUP= FAULT_KEY_DIR=
 
 fault_cleanup() {
     local p
@@ -123,6 +123,8 @@ fault_start() {
     FAULT_EPOCH=$(tr '\0' '\n' < "/proc/$bs/environ" | sed -n 's/^GADPP_EPOCH_US=//p')
     FAULT_SPEEDUP=$(tr '\0' '\n' < "/proc/$bs/environ" | sed -n 's/^GADPP_SPEEDUP=//p')
     [ -n "$FAULT_EPOCH" ] && [ -n "$FAULT_SPEEDUP" ] || sim_die "no shared clock in the environment"
+    # the run's key set (gadpp-sim provisions one; empty under --insecure)
+    FAULT_KEY_DIR=$(tr '\0' '\n' < "/proc/$bs/environ" | sed -n 's/^GADPP_KEY_DIR=//p')
     fault_say "gadpp-sim pid $FAULT_SIM, speed-up $FAULT_SPEEDUP, outputs in $FAULT_OUT"
 }
 
@@ -192,7 +194,7 @@ fault_kill_basestation() {
 # clock (a new boot_id: the robot resets its sequence tracking for it).
 fault_restart_basestation() {
     nsenter -t "$FAULT_SIM" -n -- env GADPP_EPOCH_US="$FAULT_EPOCH" GADPP_SPEEDUP="$FAULT_SPEEDUP" \
-        "${FAULT_BS_CMD[@]}" > "$FAULT_OUT.bs-restart.log" 2>&1 &
+        GADPP_KEY_DIR="${FAULT_KEY_DIR:-}" "${FAULT_BS_CMD[@]}" > "$FAULT_OUT.bs-restart.log" 2>&1 &
     FAULT_BS2=$!
     RECOVER_AT=$(fault_sim_now)
     fault_say "base station restarted (pid $FAULT_BS2) at t = $RECOVER_AT s"

@@ -30,6 +30,7 @@ sim_traps
 VG=(valgrind --leak-check=full --error-exitcode=3 --num-callers=30
     --suppressions="$SIM_ROOT/tools/soak/valgrind.supp")
 export GADPP_SPEEDUP=$SPEED
+sim_keys "$SCN" "$OUT/keys"   # authenticated, as gadpp-sim runs (the MAC code under valgrind too)
 # valgrind needs seconds to start a process: t = 0 well after that.
 export GADPP_EPOCH_US=$(( $(date +%s%6N) + 8000000 ))
 echo "valgrind-sim: speed-up $SPEED, outputs in $OUT"

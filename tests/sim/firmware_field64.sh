@@ -25,6 +25,7 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
+sim_keys "$SCN" "$OUT/keys"   # the 64 nodes sign and check, as deployed
 export GADPP_EPOCH_US=$(( $(date +%s%6N) + 700000 )) GADPP_SPEEDUP=${1:-0.5}
 timeout 90 build/bin/gadpp-fw-check --scenario $SCN --lcm-url "$URL" 2> "$OUT/check.log" & C=$!; PIDS+=($C)
 timeout 90 build/bin/gadpp-field --scenario $SCN --lcm-url "$URL" --stats-dir "$OUT/stats" \

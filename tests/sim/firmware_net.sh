@@ -33,6 +33,10 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
+# Authenticated, as a deployment runs: the injected garbage and replays must
+# be refused by the same rules with the MACs checked.
+sim_keys "$SCN" "$OUT/keys"
+
 # t = 0 half a second from now, so every process is up before it
 export GADPP_EPOCH_US=$(( $(date +%s%6N) + 500000 ))
 export GADPP_SPEEDUP=1

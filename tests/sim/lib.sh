@@ -6,6 +6,7 @@
 #   sim_test_netns 60 "$0" "$@"              into a private namespace (first line)
 #   sim_track PID; sim_traps                 stop what the script started, on exit
 #   system_run NAME [gadpp-sim options...]   run, check, print the wall time
+#   sim_keys SCENARIO DIR                    a fresh key set, exported as GADPP_KEY_DIR
 
 SIM_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 # shellcheck source=tools/sim/simlib.sh
@@ -24,6 +25,16 @@ sim_test_netns() {
     fi
     ip link set lo up && ip route add 224.0.0.0/4 dev lo ||
         sim_die "no namespace network (lo up, 224.0.0.0/4 on lo)"
+}
+
+# sim_keys SCENARIO DIR: a fresh deployment's key files for SCENARIO in DIR
+# (removed first; gadpp-keygen --deploy), exported as GADPP_KEY_DIR so that
+# every process the test starts finds its own. Tests run authenticated, as
+# gadpp-sim does; one that runs without keys on purpose says --insecure.
+sim_keys() {
+    rm -rf "$2"
+    "$SIM_ROOT/build/bin/gadpp-keygen" --deploy "$1" "$2" || sim_die "gadpp-keygen --deploy $1 failed"
+    export GADPP_KEY_DIR=$2
 }
 
 # sim_track PID...: processes started by the script itself, stopped with

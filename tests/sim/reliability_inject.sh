@@ -3,9 +3,9 @@
 # unchanged, while gadpp-inject (tests/fuzz/inject.c) sits on the run's
 # private network and publishes malformed, truncated, replayed and spoofed
 # messages on every channel (RELIABILITY_RATE a second, 60 by default).
-# Every process gets a fresh deployment key (gadpp-keygen) through
-# GADPP_KEY_FILE. The receivers must refuse and count all of it, and the
-# robot must still reach the goal without a collision:
+# gadpp-sim gives every process its own keys from a fresh key set (it runs
+# authenticated by default). The receivers must refuse and count all of it,
+# and the robot must still reach the goal without a collision:
 #  - spoofs (a genuine message with seq and utime raised: it parses and
 #    looks newer, but its MAC no longer matches) count as "auth";
 #  - replays (genuine, valid MAC) count as replays / stale;
@@ -41,10 +41,6 @@ for b in gadpp-inject gadpp-keygen; do
     [ -x "$FBIN/$b" ] || sim_die "$FBIN/$b is missing: run 'make' first"
 done
 mkdir -p "$SIM_ROOT/build/sim"
-KEY=$SIM_ROOT/build/sim/$NAME.key
-rm -f "$KEY"
-"$FBIN/gadpp-keygen" "$KEY" || sim_die "gadpp-keygen failed"
-export GADPP_KEY_FILE=$KEY
 
 # The healthy bounds (fault_lib.sh): the injected messages must not slow
 # the base station down. With 20 % loss the reaction may take 1.5 s more,
@@ -59,7 +55,7 @@ fault_start $NAME --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 \
 nsenter -t "$FAULT_SIM" -n -- "$FBIN/gadpp-inject" --lcm-url "$URL" --duration 600 --rate "$RATE" \
     --seed 5 --spoof "$SPOOF" --summary "$OUT.inject" > "$OUT.inject.log" 2>&1 &
 INJ=$!
-fault_say "gadpp-inject (pid $INJ) at $RATE messages/s, key $KEY, loss $LOSS"
+fault_say "gadpp-inject (pid $INJ) at $RATE messages/s, keys in $FAULT_KEY_DIR, loss $LOSS"
 # The injection ends with the robot's run, while every receiver still
 # listens (gadpp-sim stops them next): then all it sent was heard.
 robot=
@@ -125,15 +121,18 @@ atleast "base station: malformed, truncated and spoofed refused" \
     "$(( $(sent malformed $BSCH) + $(sent truncated $BSCH) + $(sent spoofed $BSCH) ))"
 }
 
-# Every sensor node hears all of GADPP_REPORT and GADPP_HEARTBEAT, and GADPP_TRUTH.
+# Every sensor node hears all of GADPP_REPORT and GADPP_HEARTBEAT, and
+# GADPP_TRUTH; it checks the MACs of its own cluster's (the cluster key) and
+# ignores the others' as foreign, so its spoofs to refuse are its cluster's.
 nodes=0 bad=""
 for s in "$OUT"/nodes/node-*.stats; do
     [ -f "$s" ] || continue
     nodes=$((nodes + 1))
     v() { local x; x=$(sed -n "s/^$1=//p" "$s"); echo "${x:-0}"; }
+    own=$(sent "spoofed_cluster_$(v cluster)" REPORT HEARTBEAT)
     refused=$(( $(v auth_failed) + $(v rx_malformed) ))
-    want=$(( $(sent malformed REPORT HEARTBEAT) + $(sent truncated REPORT HEARTBEAT) + $(sent spoofed REPORT HEARTBEAT) ))
-    awk "BEGIN{exit !($refused >= $f * $want && $(v auth_failed) >= $f * $(sent spoofed REPORT HEARTBEAT) &&
+    want=$(( $(sent malformed REPORT HEARTBEAT) + $(sent truncated REPORT HEARTBEAT) + own ))
+    awk "BEGIN{exit !($refused >= $f * $want && $(v auth_failed) >= $f * $own && $own > 0 &&
                       $(v truth_malformed) >= $f * $(( $(sent malformed TRUTH) + $(sent truncated TRUTH) )))}" ||
         bad="$bad $(basename "$s" .stats) (auth $(v auth_failed), malformed $(v rx_malformed), truth $(v truth_malformed))"
 done

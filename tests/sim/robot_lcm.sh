@@ -14,6 +14,9 @@
 # itself is tested in tests/unit/test_robot_world.c.
 # The robot must arrive with no collision, the summary must say all of the
 # above, and lcm-logger must have seen robot_state_t and ground_truth_t.
+# gadpp-path-send does not sign, so the robot runs --insecure on purpose:
+# its path MAC check is tested in tests/unit/test_auth.c and under attack
+# in reliability_inject.sh and attack_captured_node.sh.
 # Then a robot that never gets a path is stopped with SIGTERM: it must
 # still write its summary (status stopped) and exit non-zero.
 #
@@ -69,7 +72,7 @@ EOF
 
 lcm-logger -f --flush-interval=100 "$OUT/run.lcmlog" > "$OUT/logger.out" 2>&1 &
 pids+=($!)
-"$BIN/gadpp-robot" --scenario "$OUT/run.scn" --summary "$OUT/summary.json" \
+"$BIN/gadpp-robot" --insecure --scenario "$OUT/run.scn" --summary "$OUT/summary.json" \
     --speedup 4 --path-timeout 0 --lcm-url "$URL" > "$OUT/robot.out" 2>&1 &
 robot=$!
 pids+=($robot)
@@ -88,7 +91,7 @@ cleanup
 pids=()
 
 # SIGTERM while waiting for a path.
-"$BIN/gadpp-robot" --scenario "$OUT/run.scn" --summary "$OUT/sigterm.json" \
+"$BIN/gadpp-robot" --insecure --scenario "$OUT/run.scn" --summary "$OUT/sigterm.json" \
     --speedup 4 --lcm-url "$URL" > "$OUT/robot-sigterm.out" 2>&1 &
 robot=$!
 pids+=($robot)

@@ -10,6 +10,7 @@
 
 #include "fake_hal.h"
 #include <fw/wire.h>
+#include <gadpp/kdf.h>
 
 #define MS 1000
 #define SEC 1000000
@@ -432,6 +433,82 @@ static void test_bad_input_dropped_and_counted(void **state)
     fake_net_free(&NET);
 }
 
+
+/* With keys (fw_node_set_keys), the node logic signs what it sends under
+ * the cluster key (reports, heartbeats) and refuses its cluster's messages
+ * without a valid MAC under it, before anything in them is believed: a
+ * forged seq does not move the replay window, and a forgery in the node's
+ * own name counts as one. Another cluster's traffic stays unchecked. */
+static void test_keys_sign_and_check(void **state)
+{
+    fw_config c = fake_config();
+    fake_node *n;
+    fw_node *fw;
+    static uint8_t buf[FW_RADIO_MTU];
+    uint8_t master[GADPP_AUTH_KEY_LEN], kn[GADPP_AUTH_KEY_LEN], kc[GADPP_AUTH_KEY_LEN],
+        kc1[GADPP_AUTH_KEY_LEN];
+    gadpp_auth_key cluster0, cluster1, node2;
+    int len, i;
+    int64_t t;
+    (void)state;
+    for (i = 0; i < GADPP_AUTH_KEY_LEN; i++)
+        master[i] = (uint8_t)(i * 7 + 1);
+    assert_int_equal(gadpp_kdf_derive(master, GADPP_KEY_NODE, 2, kn), 0);
+    assert_int_equal(gadpp_kdf_derive(master, GADPP_KEY_CLUSTER, 0, kc), 0);
+    assert_int_equal(gadpp_kdf_derive(master, GADPP_KEY_CLUSTER, 1, kc1), 0);
+    assert_int_equal(gadpp_auth_key_init(&cluster0, kc, sizeof kc), 0);
+    assert_int_equal(gadpp_auth_key_init(&cluster1, kc1, sizeof kc1), 0);
+    assert_int_equal(gadpp_auth_key_init(&node2, kn, sizeof kn), 0);
+    fake_net_init(&NET);
+    n = fake_add(&NET, 2, 0, 0, 0, &c, NULL);
+    fw = &n->fw;
+    assert_int_equal(fw_node_set_keys(fw, kn, NULL), GADPP_ERR_INVAL);
+    assert_int_equal(fw_node_set_keys(fw, kn, kc), 0);
+    assert_int_equal(fw->keyed, 1);
+    t = fw->window_us;
+
+    /* unsigned, and signed under another cluster's key: refused */
+    len = make_report(buf, 8, 1000, t, 77, 0, 1.0);
+    assert_int_equal(fw_node_on_message(fw, FW_CHAN_REPORT, buf, (size_t)len), GADPP_ERR_AUTH);
+    assert_int_equal(gadpp_auth_sign(&cluster1, buf, (size_t)len), 0);
+    assert_int_equal(fw_node_on_message(fw, FW_CHAN_REPORT, buf, (size_t)len), GADPP_ERR_AUTH);
+    assert_int_equal(fw->stats.rx_auth_failed, 2);
+    /* the forged seq 1000 did not move node 8's window: its seq 10 passes */
+    len = make_report(buf, 8, 10, t, 77, 0, 1.0);
+    assert_int_equal(gadpp_auth_sign(&cluster0, buf, (size_t)len), 0);
+    assert_int_equal(fw_node_on_message(fw, FW_CHAN_REPORT, buf, (size_t)len), 0);
+    assert_int_equal(fw->stats.rx_ok, 1);
+    /* one bit flipped after signing */
+    len = make_report(buf, 8, 11, t, 77, 0, 1.0);
+    assert_int_equal(gadpp_auth_sign(&cluster0, buf, (size_t)len), 0);
+    buf[len - 1] ^= 1;
+    assert_int_equal(fw_node_on_message(fw, FW_CHAN_REPORT, buf, (size_t)len), GADPP_ERR_AUTH);
+    /* a forgery in the node's own name: an auth failure, not a loopback */
+    len = make_report(buf, 2, 5, t, fw->boot_id, 0, 1.0);
+    assert_int_equal(fw_node_on_message(fw, FW_CHAN_REPORT, buf, (size_t)len), GADPP_ERR_AUTH);
+    assert_int_equal(fw->stats.rx_auth_failed, 4);
+    assert_int_equal(fw->stats.rx_self, 0);
+    /* another cluster's, unsigned: foreign, not checked */
+    len = make_report(buf, 9, 1, t, 78, 5, 1.0);
+    assert_int_equal(fw_node_on_message(fw, FW_CHAN_REPORT, buf, (size_t)len), 0);
+    assert_int_equal(fw->stats.rx_foreign, 1);
+    assert_int_equal(fw->stats.rx_auth_failed, 4);
+    assert_int_equal(fw->tracker.n_window, 1);
+
+    /* what it sends verifies under the cluster key, not its node key */
+    fake_run(&NET, 2 * SEC, 10000);
+    assert_true(NET.n_reports > 0);
+    for (i = 0; i < NET.n_reports; i++) {
+        assert_int_equal(gadpp_auth_verify(&cluster0, NET.reports[i].buf, (size_t)NET.reports[i].len), 0);
+        assert_int_equal(gadpp_auth_verify(&node2, NET.reports[i].buf, (size_t)NET.reports[i].len),
+                         GADPP_ERR_AUTH);
+    }
+    /* keys off again: nothing checked */
+    assert_int_equal(fw_node_set_keys(fw, NULL, NULL), 0);
+    assert_int_equal(fw->keyed, 0);
+    fake_net_free(&NET);
+}
+
 /* A stale report (an instant already flushed) is counted and not merged. */
 static void test_stale_report(void **state)
 {
@@ -496,6 +573,7 @@ int main(void)
         cmocka_unit_test(test_bad_input_dropped_and_counted),
         cmocka_unit_test(test_stale_report),
         cmocka_unit_test(test_garbage_storm_harmless),
+        cmocka_unit_test(test_keys_sign_and_check),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }
