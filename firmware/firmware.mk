@@ -47,7 +47,7 @@ ALL_TARGETS += $(FW_LIB) $(BIN)/gadpp-node $(BIN)/gadpp-field $(BIN)/gadpp-fw-ua
 TEST_LIBS += $(FW_LIB_SAN)
 
 .PHONY: test-firmware-net
-test-firmware-net: $(BIN)/gadpp-node $(BIN)/gadpp-field $(BIN)/gadpp-truth-script $(BIN)/gadpp-fw-check
+test-firmware-net: $(BIN)/gadpp-node $(BIN)/gadpp-field $(BIN)/gadpp-truth-script $(BIN)/gadpp-fw-check $(BIN)/gadpp-keygen
 	timeout 60 tests/sim/firmware_net.sh
 TEST_STEPS += test-firmware-net
 

@@ -14,7 +14,7 @@ SPEEDUP ?= 1
 TABLES_SPEEDUP ?= 6
 TABLES_SEEDS ?= 10
 SIM_DEPS := $(BIN)/gadpp-bs-replay $(BIN)/gadpp-robot-replay $(BIN)/gadpp-node $(BIN)/gadpp-field $(BIN)/gadpp-basestation $(BIN)/gadpp-robot \
-            $(BIN)/gadpp-simview $(BIN)/gadpp-simmon $(BIN)/gadpp-viewer
+            $(BIN)/gadpp-simview $(BIN)/gadpp-simmon $(BIN)/gadpp-viewer $(BIN)/gadpp-keygen
 
 .PHONY: sim sim-run tables tables-run test-system-paper50 test-system-paper100 \
         test-system-three-hosts test-system-verdict test-tables-count
