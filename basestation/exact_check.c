@@ -3,6 +3,8 @@
  */
 #include "exact_check.h"
 
+#include <gadpp_host/polygon.h>
+
 #include <ccd/ccd.h>
 #include <math.h>
 #include <stdio.h>
@@ -83,11 +85,6 @@ static int gjk_hit(const exact_obj *a, const exact_obj *b)
 
 /* ---- convex decomposition --------------------------------------------- */
 
-static double cross3(double ax, double ay, double bx, double by, double cx, double cy)
-{
-    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
-}
-
 static int add_part(bs_exact_map *m, int *cap, const bs_shape *s, int source)
 {
     bs_exact_part *p;
@@ -144,105 +141,44 @@ static void shape_polygon(bs_shape *s, const double *x, const double *y, int n)
     s->radius = r;
 }
 
-static int segments_cross(const gadpp_map_point *a, const gadpp_map_point *b,
-                          const gadpp_map_point *c, const gadpp_map_point *d)
+/* Cuts a polygon into triangles (gadpp_host/polygon.h: the same ones the
+ * robot's world makes) and adds each as a part. Returns 0, -1 when the
+ * polygon is not simple (*where says why) or -2 out of memory. */
+static int triangulate(bs_exact_map *m, int *cap, const gadpp_map_polygon *poly, int source,
+                       gadpp_polygon_where *where)
 {
-    double d1 = cross3(a->x, a->y, b->x, b->y, c->x, c->y);
-    double d2 = cross3(a->x, a->y, b->x, b->y, d->x, d->y);
-    double d3 = cross3(c->x, c->y, d->x, d->y, a->x, a->y);
-    double d4 = cross3(c->x, c->y, d->x, d->y, b->x, b->y);
-    return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
-}
-
-/* Ear clipping would happily cut a self-intersecting polygon into
- * triangles that miss part of it, so simplicity is checked first: no two
- * non-adjacent edges cross (O(n^2), done once per map). */
-static int polygon_simple(const gadpp_map_polygon *poly)
-{
-    int n = poly->n;
-    for (int i = 0; i < n; i++)
-        for (int j = i + 2; j < n; j++) {
-            if (i == 0 && j == n - 1)
-                continue;
-            if (segments_cross(&poly->pts[i], &poly->pts[(i + 1) % n], &poly->pts[j],
-                               &poly->pts[(j + 1) % n]))
-                return 0;
-        }
-    return 1;
-}
-
-/* Ear clipping: a simple polygon of n vertices (either winding) becomes
- * n - 2 triangles or fewer (collinear vertices are dropped). Returns 0, or
- * -1 when no ear can be found (the polygon is not simple). */
-static int triangulate(bs_exact_map *m, int *cap, const gadpp_map_polygon *poly, int source)
-{
-    int n = poly->n, left, *idx, guard = 0, rc = 0;
-    double area = 0;
-    if (!polygon_simple(poly))
+    int n = poly->n, made, rc = 0;
+    int *idx = NULL, *tri = NULL;
+    if (!gadpp_polygon_check(poly->pts, n, where))
         return -1;
     idx = malloc(sizeof *idx * (size_t)n);
-    if (!idx)
-        return -2;
-    for (int i = 0; i < n; i++) {
-        const gadpp_map_point *a = &poly->pts[i], *b = &poly->pts[(i + 1) % n];
-        area += a->x * b->y - b->x * a->y;
+    tri = malloc(sizeof *tri * 3 * (size_t)(n - 2));
+    if (!idx || !tri) {
+        rc = -2;
+        goto done;
     }
-    for (int i = 0; i < n; i++)
-        idx[i] = area >= 0 ? i : n - 1 - i;   /* counter-clockwise order */
-    left = n;
-    while (left > 3) {
-        int found = 0;
-        for (int i = 0; i < left && !found; i++) {
-            int ia = idx[(i + left - 1) % left], ib = idx[i], ic = idx[(i + 1) % left];
-            const gadpp_map_point *a = &poly->pts[ia], *b = &poly->pts[ib], *c = &poly->pts[ic];
-            double cr = cross3(a->x, a->y, b->x, b->y, c->x, c->y);
-            int ear = 1;
-            if (cr < 0)
-                continue;                      /* reflex vertex */
-            if (cr > 0) {
-                for (int j = 0; j < left && ear; j++) {
-                    const gadpp_map_point *p = &poly->pts[idx[j]];
-                    if (idx[j] == ia || idx[j] == ib || idx[j] == ic)
-                        continue;
-                    if (cross3(a->x, a->y, b->x, b->y, p->x, p->y) >= 0 &&
-                        cross3(b->x, b->y, c->x, c->y, p->x, p->y) >= 0 &&
-                        cross3(c->x, c->y, a->x, a->y, p->x, p->y) >= 0)
-                        ear = 0;
-                }
-                if (ear) {
-                    double tx[3] = { a->x, b->x, c->x }, ty[3] = { a->y, b->y, c->y };
-                    bs_shape s;
-                    shape_polygon(&s, tx, ty, 3);
-                    if (add_part(m, cap, &s, source)) {
-                        rc = -2;
-                        goto done;
-                    }
-                }
-            }
-            if (ear) {
-                /* Clip b (a collinear b is clipped without a triangle). */
-                memmove(&idx[i], &idx[i + 1], sizeof *idx * (size_t)(left - i - 1));
-                left--;
-                found = 1;
-            }
+    made = gadpp_polygon_triangulate(poly->pts, n, idx, tri);
+    if (made < 0) {
+        where->fault = GADPP_POLYGON_SIMPLE;   /* passed the check, yet no ear */
+        rc = -1;
+        goto done;
+    }
+    for (int t = 0; t < made; t++) {
+        double tx[3], ty[3];
+        bs_shape s;
+        for (int k = 0; k < 3; k++) {
+            tx[k] = poly->pts[tri[3 * t + k]].x;
+            ty[k] = poly->pts[tri[3 * t + k]].y;
         }
-        if (!found || ++guard > 4 * n) {
-            rc = -1;
+        shape_polygon(&s, tx, ty, 3);
+        if (add_part(m, cap, &s, source)) {
+            rc = -2;
             goto done;
-        }
-    }
-    {
-        const gadpp_map_point *a = &poly->pts[idx[0]], *b = &poly->pts[idx[1]], *c = &poly->pts[idx[2]];
-        if (cross3(a->x, a->y, b->x, b->y, c->x, c->y) > 0) {
-            double tx[3] = { a->x, b->x, c->x }, ty[3] = { a->y, b->y, c->y };
-            bs_shape s;
-            shape_polygon(&s, tx, ty, 3);
-            if (add_part(m, cap, &s, source))
-                rc = -2;
         }
     }
 done:
     free(idx);
+    free(tri);
     return rc;
 }
 
@@ -314,14 +250,19 @@ int bs_exact_map_build(bs_exact_map *m, const gadpp_map *map, char *err, size_t 
     m->max_x = map->origin_x + map->width;
     m->max_y = map->origin_y + map->height;
     for (int k = 0; k < map->n_polygons; k++) {
+        gadpp_polygon_where where;
         int rc;
         if (map->polygons[k].n < 3) {
             snprintf(err, errlen, "exact check: polygon %d has %d vertices", k, map->polygons[k].n);
             goto fail;
         }
-        rc = triangulate(m, &cap, &map->polygons[k], k);
+        rc = triangulate(m, &cap, &map->polygons[k], k, &where);
         if (rc == -1) {
-            snprintf(err, errlen, "exact check: polygon %d is not simple (no ear to clip)", k);
+            if (where.fault == GADPP_POLYGON_SIMPLE)
+                snprintf(err, errlen, "exact check: polygon %d is not simple (no ear to clip)", k);
+            else
+                snprintf(err, errlen, "exact check: polygon %d is not simple: %s (edges %d and %d)", k,
+                         gadpp_polygon_fault_str(where.fault), where.edge_a, where.edge_b);
             goto fail;
         }
         if (rc < 0)

@@ -1,6 +1,7 @@
 # host/ - host-side support shared by tools and processes: file loaders
-# (maps, scenarios), SVG and JSON output, the simulation clock. Uses libc
-# and the heap freely; the core never depends on it.
+# (maps, scenarios), polygon geometry (polygon.c: no heap, no I/O), SVG and
+# JSON output, the simulation clock. Uses libc and the heap freely; the core
+# never depends on it.
 
 HOST_SRCS := $(sort $(wildcard host/src/*.c))
 HOSTLIB := $(BUILD)/host/libgadpp_host.a

@@ -14,6 +14,8 @@
 #include <new>
 #include <vector>
 
+#include <gadpp_host/polygon.h>
+
 #include "world.h"
 
 namespace {
@@ -134,73 +136,34 @@ bool convex_ccw(const std::vector<Vec> &p)
     return true;
 }
 
-bool in_triangle(Vec p, Vec a, Vec b, Vec c)
+std::vector<gadpp_map_point> map_points(const std::vector<Vec> &p)
 {
-    return cross(a, b, p) >= 0 && cross(b, c, p) >= 0 && cross(c, a, p) >= 0;
+    std::vector<gadpp_map_point> q(p.size());
+    for (size_t i = 0; i < p.size(); i++)
+        q[i] = {p[i].x, p[i].y};
+    return q;
 }
 
-// Proper crossing of segments ab and cd (touching at an end does not count).
-bool segments_cross(Vec a, Vec b, Vec c, Vec d)
-{
-    double d1 = cross(a, b, c), d2 = cross(a, b, d), d3 = cross(c, d, a), d4 = cross(c, d, b);
-    return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
-}
-
-// No two non-adjacent edges cross. O(n^2), fine for map polygons.
+// The map loader's and the base station's definition (gadpp_host/polygon.h).
 bool is_simple(const std::vector<Vec> &p)
 {
-    size_t n = p.size();
-    for (size_t i = 0; i < n; i++)
-        for (size_t j = i + 2; j < n; j++) {
-            if (i == 0 && j == n - 1)
-                continue; // adjacent through the closing edge
-            if (segments_cross(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]))
-                return false;
-        }
-    return true;
+    std::vector<gadpp_map_point> q = map_points(p);
+    return gadpp_polygon_check(q.data(), (int)q.size(), nullptr) != 0;
 }
 
-// Ear clipping of a simple ccw polygon into triangles. Returns false when
-// no ear can be found (the polygon crosses itself).
-bool triangulate(std::vector<Vec> p, std::vector<std::vector<Vec>> &out)
+// Ear clipping of a simple polygon into ccw triangles: the same triangles
+// the base station's exact check makes. Returns false when no ear can be
+// found (the polygon crosses itself).
+bool triangulate(const std::vector<Vec> &p, std::vector<std::vector<Vec>> &out)
 {
-    while (p.size() > 3) {
-        size_t n = p.size();
-        bool cut = false;
-        for (size_t i = 0; i < n && !cut; i++) {
-            Vec a = p[(i + n - 1) % n], b = p[i], c = p[(i + 1) % n];
-            if (cross(a, b, c) <= 0)
-                continue; // reflex or collinear corner: not an ear
-            bool empty = true;
-            for (size_t j = 0; j < n && empty; j++) {
-                if (j == i || j == (i + 1) % n || j == (i + n - 1) % n)
-                    continue;
-                if (in_triangle(p[j], a, b, c))
-                    empty = false;
-            }
-            if (!empty)
-                continue;
-            out.push_back({a, b, c});
-            p.erase(p.begin() + (long)i);
-            cut = true;
-        }
-        if (!cut) {
-            // Only collinear corners left is fine (drop one); otherwise the
-            // polygon is not simple.
-            bool dropped = false;
-            for (size_t i = 0; i < n; i++) {
-                if (std::fabs(cross(p[(i + n - 1) % n], p[i], p[(i + 1) % n])) < 1e-12) {
-                    p.erase(p.begin() + (long)i);
-                    dropped = true;
-                    break;
-                }
-            }
-            if (!dropped)
-                return false;
-        }
-    }
-    if (p.size() == 3)
-        out.push_back(p);
+    std::vector<gadpp_map_point> q = map_points(p);
+    std::vector<int> work(q.size());
+    std::vector<int> tri(q.size() >= 3 ? 3 * (q.size() - 2) : 0);
+    int made = gadpp_polygon_triangulate(q.data(), (int)q.size(), work.data(), tri.data());
+    if (made < 0)
+        return false;
+    for (size_t t = 0; t < (size_t)made; t++)
+        out.push_back({p[(size_t)tri[3 * t]], p[(size_t)tri[3 * t + 1]], p[(size_t)tri[3 * t + 2]]});
     return true;
 }
 

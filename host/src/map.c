@@ -7,6 +7,7 @@
  * a failure leaves the caller's struct empty and owning nothing.
  */
 #include <gadpp_host/map.h>
+#include <gadpp_host/polygon.h>
 #include "map_ros.h"
 #include "text.h"
 
@@ -76,18 +77,6 @@ void gadpp_map_free(gadpp_map *m)
     free(m->circles);
     free(m->grid);
     memset(m, 0, sizeof *m);
-}
-
-/* Twice the signed area; 0 for a degenerate polygon. */
-static double poly_area2(const gadpp_map_point *p, int n)
-{
-    double a = 0;
-    int i;
-    for (i = 0; i < n; i++) {
-        const gadpp_map_point *q = &p[(i + 1) % n];
-        a += p[i].x * q->y - q->x * p[i].y;
-    }
-    return a;
 }
 
 /* Parses tokens [first, first+2k) as k points. Returns 0, or -1 with the
@@ -299,6 +288,7 @@ static int parse_native(const char *name, const char *buf, size_t len, gadpp_map
                 goto fail;
             }
         } else if (!strcmp(k, "polygon")) {
+            gadpp_polygon_where where;
             int nv = (L.ntok - 1) / 2, i;
             if ((L.ntok - 1) % 2) {
                 gadpp_host_err(err, errlen, name, L.lineno, "polygon: odd number of coordinates (%d); expected X Y pairs",
@@ -328,7 +318,21 @@ static int parse_native(const char *name, const char *buf, size_t len, gadpp_map
                     goto fail;
                 }
             }
-            if (fabs(poly_area2(pts, nv)) < 1e-12) {
+            if (!gadpp_polygon_check(pts, nv, &where)) {
+                /* Ear clipping (base station, robot) needs a simple polygon
+                 * (checked before the area: a bow tie's lobes cancel out);
+                 * the edges are named by their vertices, counted from 1. */
+                if (where.edge_b >= 0)
+                    gadpp_host_err(err, errlen, name, L.lineno,
+                                   "polygon is not simple: %s (vertices %d-%d and %d-%d)",
+                                   gadpp_polygon_fault_str(where.fault), where.edge_a + 1,
+                                   (where.edge_a + 1) % nv + 1, where.edge_b + 1, (where.edge_b + 1) % nv + 1);
+                else
+                    gadpp_host_err(err, errlen, name, L.lineno, "polygon is not simple: %s (vertex %d)",
+                                   gadpp_polygon_fault_str(where.fault), where.edge_a + 1);
+                goto fail;
+            }
+            if (fabs(gadpp_polygon_area2(pts, nv)) < 1e-12) {
                 gadpp_host_err(err, errlen, name, L.lineno, "polygon has zero area (collinear vertices)");
                 goto fail;
             }
@@ -545,7 +549,7 @@ static int parse_tri(const char *name, const char *buf, size_t len, gadpp_map *m
         }
         if (parse_points(&L, 0, t, 3, name, "triangle", err, errlen))
             goto fail;
-        if (fabs(poly_area2(t, 3)) < 1e-12) {
+        if (fabs(gadpp_polygon_area2(t, 3)) < 1e-12) {
             gadpp_host_err(err, errlen, name, L.lineno, "degenerate triangle (zero area)");
             goto fail;
         }

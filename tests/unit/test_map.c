@@ -91,6 +91,12 @@ static void test_native_errors(void **state)
     expect_native_error("gadpp-map 1\nname a\nsize 3 4\npolygon 0 0 1 1 2\n", "t.map:4:", "odd number");
     expect_native_error("gadpp-map 1\nname a\nsize 3 4\npolygon 0 0 1 1 2 2\n", "t.map:4:", "zero area");
     expect_native_error("gadpp-map 1\nname a\nsize 3 4\npolygon 0 0 0 0 2 2\n", "t.map:4:", "repeats");
+    /* Non-simple outlines: ear clipping would cut them into triangles that
+     * miss part of them, so the loader names the offending edges. */
+    expect_native_error("gadpp-map 1\nname a\nsize 3 4\n\npolygon 0 0 2 2 2 0 0 2\n", "t.map:5:",
+                        "not simple: two edges cross (vertices 1-2 and 3-4)");
+    expect_native_error("gadpp-map 1\nname a\nsize 9 9\npolygon 0 0 2 0 2 2 4 2 4 4 2 4 2 2 0 2\n", "t.map:4:",
+                        "not simple: two non-adjacent edges touch (vertices 2-3 and 6-7)");
     expect_native_error("gadpp-map 1\nname a\nsize 3 4\ncircle 1 1 -1\n", "t.map:4:", "radius");
     expect_native_error("gadpp-map 1\nname a\nsize 3 4\nrect 2 0 1 1\n", "t.map:4:", "X0 < X1");
     expect_native_error("gadpp-map 1\nname a\nsize 3 4\nresolution 0\n", "t.map:4:", "positive");
@@ -106,6 +112,19 @@ static void test_native_errors(void **state)
         assert_int_equal(gadpp_map_parse("t.map", bin, sizeof bin - 1, GADPP_MAP_NATIVE, &m, err, sizeof err), -1);
         assert_non_null(strstr(err, "t.map:2: NUL byte"));
     }
+}
+
+/* Collinear vertices are allowed and kept as written (polygon.h). */
+static void test_native_collinear_vertices(void **state)
+{
+    gadpp_map m;
+    const char *text = "gadpp-map 1\nname a\nsize 3 3\npolygon 0 0 1 0 2 0 2 2 0 2\n";
+    (void)state;
+    assert_int_equal(native(text, &m), 0);
+    assert_int_equal(m.n_polygons, 1);
+    assert_int_equal(m.polygons[0].n, 5);
+    assert_true(m.polygons[0].pts[1].x == 1 && m.polygons[0].pts[1].y == 0);
+    gadpp_map_free(&m);
 }
 
 static void test_load_file_errors(void **state)
@@ -558,6 +577,7 @@ int main(void)
         cmocka_unit_test(test_native_valid_file),
         cmocka_unit_test(test_native_defaults_and_comments),
         cmocka_unit_test(test_native_errors),
+        cmocka_unit_test(test_native_collinear_vertices),
         cmocka_unit_test(test_load_file_errors),
         cmocka_unit_test(test_movingai),
         cmocka_unit_test(test_movingai_errors),
