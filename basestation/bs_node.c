@@ -12,6 +12,7 @@
 #include <gadpp/error.h>
 #include <gadpp_host/channels.h>
 #include <gadpp_host/msg_wire.h>
+#include <gadpp_host/stats.h>
 
 #include "gadpp_alert_t.h"
 #include "gadpp_heartbeat_t.h"
@@ -466,27 +467,21 @@ int bs_node_step(bs_node *n, int64_t now_us)
 
 /* ---- summary ----------------------------------------------------------- */
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
 static void write_dist(FILE *f, const char *name, const double *v, int n, int last)
 {
     double s[BS_NODE_MAX_SAMPLES], sum = 0;
     memcpy(s, v, sizeof s[0] * (size_t)n);
-    qsort(s, (size_t)n, sizeof s[0], cmp_double);
+    gadpp_stats_sort(s, n);
     for (int i = 0; i < n; i++)
         sum += s[i];
     if (n == 0) {
         fprintf(f, "  \"%s\": {\"n\": 0}%s\n", name, last ? "" : ",");
         return;
     }
-    /* Nearest-rank percentiles: a value that was actually measured. */
+    /* Nearest-rank percentiles (gadpp_host/stats.h): a value that was actually measured. */
     fprintf(f,
             "  \"%s\": {\"n\": %d, \"median\": %.3f, \"p95\": %.3f, \"max\": %.3f, \"mean\": %.3f}%s\n",
-            name, n, s[(int)ceil(0.5 * n) - 1], s[(int)ceil(0.95 * n) - 1], s[n - 1], sum / n,
+            name, n, gadpp_stats_median(s, n), gadpp_stats_rank(s, n, 0.95), s[n - 1], sum / n,
             last ? "" : ",");
 }
 

@@ -24,6 +24,7 @@
 #include <gadpp_host/cli.h>
 #include <gadpp_host/baseline.h>
 #include <gadpp_host/map.h>
+#include <gadpp_host/stats.h>
 #include <gadpp_host/svg.h>
 
 #include <errno.h>
@@ -94,12 +95,6 @@ static void s_add(sample *s, double x)
     s->v[s->n++] = x;
 }
 
-static int cmp_d(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
 static double s_mean(const sample *s)
 {
     double t = 0;
@@ -109,38 +104,25 @@ static double s_mean(const sample *s)
     return s->n ? t / s->n : NAN;
 }
 
-/* Quantile q in [0,1] by the nearest-rank rule (p95 of 20 values is the 19th). */
+/* Quantile q in [0,1] by the nearest-rank rule (gadpp_host/stats.h: p95 of
+ * 20 values is the 19th, the median of an even count the lower middle one). */
 static double s_quant(const sample *s, double q)
 {
     double *c;
     double r;
-    int k;
     if (!s->n)
         return NAN;
     c = xmalloc((size_t)s->n * sizeof *c);
     memcpy(c, s->v, (size_t)s->n * sizeof *c);
-    qsort(c, (size_t)s->n, sizeof *c, cmp_d);
-    k = (int)ceil(q * s->n) - 1;
-    if (k < 0)
-        k = 0;
-    if (k >= s->n)
-        k = s->n - 1;
-    r = c[k];
+    gadpp_stats_sort(c, s->n);
+    r = gadpp_stats_rank(c, s->n, q);
     free(c);
     return r;
 }
 
 static double s_median(const sample *s)
 {
-    double *c, r;
-    if (!s->n)
-        return NAN;
-    c = xmalloc((size_t)s->n * sizeof *c);
-    memcpy(c, s->v, (size_t)s->n * sizeof *c);
-    qsort(c, (size_t)s->n, sizeof *c, cmp_d);
-    r = s->n % 2 ? c[s->n / 2] : 0.5 * (c[s->n / 2 - 1] + c[s->n / 2]);
-    free(c);
-    return r;
+    return s_quant(s, 0.5);
 }
 
 static double s_max(const sample *s)

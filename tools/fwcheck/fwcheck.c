@@ -46,6 +46,7 @@
 #include <gadpp_host/msg_wire.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
+#include <gadpp_host/stats.h>
 #include "gadpp_alert_t.h"
 #include "gadpp_heartbeat_t.h"
 
@@ -211,20 +212,11 @@ static void check(int ok, const char *fmt, ...)
     fputc('\n', stderr);
 }
 
-static int cmp_d(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
+/* Sorts v in place; nearest rank (gadpp_host/stats.h). */
 static double pct(double *v, int n, double p)
 {
-    int i;
-    if (!n)
-        return NAN;
-    qsort(v, (size_t)n, sizeof *v, cmp_d);
-    i = (int)ceil(p * n) - 1;
-    return v[i < 0 ? 0 : i];
+    gadpp_stats_sort(v, n);
+    return gadpp_stats_rank(v, n, p);
 }
 
 typedef struct track_map {

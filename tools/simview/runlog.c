@@ -16,6 +16,7 @@
 #include <gadpp/metrics.h>
 #include <gadpp_host/channels.h>
 #include <gadpp_host/msg_wire.h>
+#include <gadpp_host/stats.h>
 
 #include "gadpp_alert_t.h"
 #include "gadpp_ground_truth_t.h"
@@ -390,26 +391,20 @@ oom:
     return -1;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
 sv_dist sv_dist_of(double *v, int n)
 {
     sv_dist d;
     memset(&d, 0, sizeof d);
     if (n <= 0)
         return d;
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    gadpp_stats_sort(v, n);
     d.n = n;
     for (int i = 0; i < n; i++)
         d.sum += v[i];
     d.mean = d.sum / n;
-    /* Nearest rank: always a value that was measured. */
-    d.median = v[(int)ceil(0.5 * n) - 1];
-    d.p95 = v[(int)ceil(0.95 * n) - 1];
+    /* Nearest rank (gadpp_host/stats.h): always a value that was measured. */
+    d.median = gadpp_stats_median(v, n);
+    d.p95 = gadpp_stats_rank(v, n, 0.95);
     d.max = v[n - 1];
     return d;
 }
@@ -748,7 +743,7 @@ int sv_reaction_of(const sv_run *r, double robot_radius, const int *movers, int 
     /* The truth times in order; a track's samples are in the order of its
      * messages, which one publisher sends in time order. */
     memcpy(times, r->truth_t, sizeof *times * (size_t)r->n_truth_t);
-    qsort(times, (size_t)r->n_truth_t, sizeof *times, cmp_double);
+    gadpp_stats_sort(times, r->n_truth_t);
 
     for (int j = 0; j < r->n_truth_t; j++) {
         double t = times[j];
