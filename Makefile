@@ -68,6 +68,8 @@ $(BUILD)/san/%.o: %.cpp
 	@mkdir -p $(@D)
 	$(CXX) -std=c++17 -Wall -Wextra -Werror -O1 -g $(SAN) $(REAL_DEF) $(INCLUDES) $(EXTRA_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
+# First: the dependency check (scripts/check_deps.py) leads TEST_STEPS.
+-include scripts/scripts.mk
 include msgs/msgs.mk
 include lib/lib.mk
 include host/host.mk
