@@ -119,30 +119,32 @@ static void test_concave_and_winding(void **state)
     bs_exact_map_free(&em);
 }
 
+/* 1 when a disc of radius r at (x, y) touches the static map. */
+static int disc_hits(bs_exact_map *em, double x, double y, double r)
+{
+    return bs_exact_check_polyline(em, NULL, 0, &x, &y, 1, 0, r, NULL);
+}
+
 /* Collinear vertices (host/include/gadpp_host/polygon.h): kept, and cut
- * into no flat part; the same L as above with a vertex in the middle of two
- * sides checks the same. A polygon touching itself is refused by name. */
+ * into no flat part: the L of test_concave_and_winding, counter-clockwise,
+ * with a vertex in the middle of two sides. A polygon touching itself is
+ * refused by name. */
 static void test_collinear_vertices(void **state)
 {
-    gadpp_map_point L[8] = { { 0, 0 }, { 0, 2 }, { 0, 4 }, { 2, 4 }, { 2, 2 }, { 4, 2 }, { 4, 1 }, { 4, 0 } };
+    gadpp_map_point L[8] = { { 0, 0 }, { 4, 0 }, { 4, 1 }, { 4, 2 }, { 2, 2 }, { 2, 4 }, { 0, 4 }, { 0, 2 } };
     gadpp_map_point kiss[8] = { { 0, 0 }, { 2, 0 }, { 2, 2 }, { 4, 2 }, { 4, 4 }, { 2, 4 }, { 2, 2 }, { 0, 2 } };
     gadpp_map m;
     gadpp_map_polygon poly;
     bs_exact_map em;
-    double x[1], y[1];
     (void)state;
     one_polygon_map(&m, &poly, L, 8, 10);
     m.origin_x = m.origin_y = -1;
     assert_int_equal(bs_exact_map_build(&em, &m, err, sizeof err), 0);
-    x[0] = 3.2; y[0] = 3.2;                                /* in the notch, 1.2 from the L */
-    assert_int_equal(bs_exact_check_polyline(&em, NULL, 0, x, y, 1, 0, 1.0, NULL), 0);
-    assert_int_equal(bs_exact_check_polyline(&em, NULL, 0, x, y, 1, 0, 1.3, NULL), 1);
-    x[0] = 0.1; y[0] = 2;                                  /* by the collinear vertex */
-    assert_int_equal(bs_exact_check_polyline(&em, NULL, 0, x, y, 1, 0, 0.01, NULL), 1);
-    x[0] = 3.9; y[0] = 1;
-    assert_int_equal(bs_exact_check_polyline(&em, NULL, 0, x, y, 1, 0, 0.01, NULL), 1);
-    x[0] = 4.2; y[0] = 1;                                  /* just outside that side */
-    assert_int_equal(bs_exact_check_polyline(&em, NULL, 0, x, y, 1, 0, 0.1, NULL), 0);
+    assert_int_equal(disc_hits(&em, 3.2, 3.2, 1.0), 0);   /* in the notch, 1.2 from the L */
+    assert_int_equal(disc_hits(&em, 3.2, 3.2, 1.3), 1);
+    assert_int_equal(disc_hits(&em, 0.1, 2, 0.01), 1);    /* by a collinear vertex */
+    assert_int_equal(disc_hits(&em, 3.9, 1, 0.01), 1);    /* by the other */
+    assert_int_equal(disc_hits(&em, 4.2, 1, 0.1), 0);     /* just outside that side */
     bs_exact_map_free(&em);
     one_polygon_map(&m, &poly, kiss, 8, 10);
     assert_int_equal(bs_exact_map_build(&em, &m, err, sizeof err), -1);
