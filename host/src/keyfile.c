@@ -113,10 +113,36 @@ cleanup:
     return rc;
 }
 
+/* Writes buf[0..len) to a new file at `path`, mode 0600, durably; on any
+ * failure nothing is left behind. O_EXCL: a deployment's key is never
+ * overwritten by accident. Returns 0, or -1 with err saying "path: why". */
+static int write_secret(const char *path, const unsigned char *buf, size_t len, char *err,
+                        size_t errlen)
+{
+    int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0600);
+    if (fd < 0) {
+        snprintf(err, errlen, "%s: cannot create key file: %s", path, strerror(errno));
+        return -1;
+    }
+    /* The umask could only have narrowed 0600; make it exactly 0600. */
+    if (fchmod(fd, 0600) != 0 || write(fd, buf, len) != (ssize_t)len || fsync(fd) != 0) {
+        snprintf(err, errlen, "%s: cannot write key file: %s", path, strerror(errno));
+        close(fd);
+        unlink(path);
+        return -1;
+    }
+    if (close(fd) != 0) {
+        snprintf(err, errlen, "%s: cannot write key file: %s", path, strerror(errno));
+        unlink(path);
+        return -1;
+    }
+    return 0;
+}
+
 int gadpp_keyfile_create(const char *path, char *err, size_t errlen)
 {
     unsigned char buf[GADPP_AUTH_KEY_LEN];
-    int rnd, fd, rc = -1;
+    int rnd, rc;
     ssize_t n;
     if (!path) {
         snprintf(err, errlen, "key file: no path given");
@@ -133,26 +159,7 @@ int gadpp_keyfile_create(const char *path, char *err, size_t errlen)
         snprintf(err, errlen, "/dev/urandom: short read");
         return -1;
     }
-    /* O_EXCL: never overwrite a deployment's key by accident. */
-    fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0600);
-    if (fd < 0) {
-        snprintf(err, errlen, "%s: cannot create key file: %s", path, strerror(errno));
-        goto wipe;
-    }
-    /* The umask could only have narrowed 0600; make it exactly 0600. */
-    if (fchmod(fd, 0600) != 0 || write(fd, buf, sizeof buf) != (ssize_t)sizeof buf || fsync(fd) != 0) {
-        snprintf(err, errlen, "%s: cannot write key file: %s", path, strerror(errno));
-        close(fd);
-        unlink(path);
-        goto wipe;
-    }
-    if (close(fd) != 0) {
-        snprintf(err, errlen, "%s: cannot write key file: %s", path, strerror(errno));
-        unlink(path);
-        goto wipe;
-    }
-    rc = 0;
-wipe:
+    rc = write_secret(path, buf, sizeof buf, err, errlen);
     gadpp_wipe(buf, sizeof buf);
     return rc;
 }
@@ -231,7 +238,7 @@ int gadpp_keyset_write(const char *path, const gadpp_keyset *ks, char *err, size
 {
     unsigned char buf[KS_HEAD + GADPP_KEYSET_MAX * KS_REC];
     size_t len;
-    int i, fd, rc = -1;
+    int i, rc;
     if (!path || !ks || ks->n < 1 || ks->n > GADPP_KEYSET_MAX) {
         snprintf(err, errlen, "%s: no keys to write", path ? path : "key file");
         return -1;
@@ -251,24 +258,7 @@ int gadpp_keyset_write(const char *path, const gadpp_keyset *ks, char *err, size
         memcpy(r + 8, ks->rec[i].key, GADPP_AUTH_KEY_LEN);
     }
     len = KS_HEAD + (size_t)ks->n * KS_REC;
-    fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0600);
-    if (fd < 0) {
-        snprintf(err, errlen, "%s: cannot create key file: %s", path, strerror(errno));
-        goto wipe;
-    }
-    if (fchmod(fd, 0600) != 0 || write(fd, buf, len) != (ssize_t)len || fsync(fd) != 0) {
-        snprintf(err, errlen, "%s: cannot write key file: %s", path, strerror(errno));
-        close(fd);
-        unlink(path);
-        goto wipe;
-    }
-    if (close(fd) != 0) {
-        snprintf(err, errlen, "%s: cannot write key file: %s", path, strerror(errno));
-        unlink(path);
-        goto wipe;
-    }
-    rc = 0;
-wipe:
+    rc = write_secret(path, buf, len, err, errlen);
     gadpp_wipe(buf, sizeof buf);
     return rc;
 }
