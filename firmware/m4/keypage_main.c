@@ -18,12 +18,8 @@
  * as the flash page will: it gets the key file's protection, and whoever
  * programs boards should delete it afterwards.
  */
-#include <errno.h>
-#include <fcntl.h>
 #include <stdio.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <gadpp/kdf.h>
 #include <gadpp_host/cli.h>
@@ -65,29 +61,13 @@ static int read_keys(const char *path, fw_m4_keys *k)
 static int write_page(const char *out, const fw_m4_keys *key)
 {
     static uint8_t page[FW_M4_KEY_PAGE];
-    int fd, rc = -1;
+    char err[512];
+    int rc;
     memset(page, 0xFF, sizeof page);
     fw_m4_keypage_encode(page, key);
-    /* O_EXCL, as gadpp-keygen: never overwrite a provisioned image. */
-    fd = open(out, O_WRONLY | O_CREAT | O_EXCL, 0600);
-    if (fd < 0) {
-        fprintf(stderr, "gadpp-fw-keypage: %s: cannot create: %s\n", out, strerror(errno));
-        goto done;
-    }
-    if (fchmod(fd, 0600) != 0 || write(fd, page, sizeof page) != (ssize_t)sizeof page ||
-        fsync(fd) != 0) {
-        fprintf(stderr, "gadpp-fw-keypage: %s: cannot write: %s\n", out, strerror(errno));
-        close(fd);
-        unlink(out);
-        goto done;
-    }
-    if (close(fd) != 0) {
-        fprintf(stderr, "gadpp-fw-keypage: %s: cannot write: %s\n", out, strerror(errno));
-        unlink(out);
-        goto done;
-    }
-    rc = 0;
-done:
+    rc = gadpp_keyfile_write_secret(out, page, sizeof page, err, sizeof err);
+    if (rc != 0)
+        fprintf(stderr, "gadpp-fw-keypage: %s\n", err);
     gadpp_wipe(page, sizeof page);
     return rc;
 }

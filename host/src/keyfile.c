@@ -113,11 +113,8 @@ cleanup:
     return rc;
 }
 
-/* Writes buf[0..len) to a new file at `path`, mode 0600, durably; on any
- * failure nothing is left behind. O_EXCL: a deployment's key is never
- * overwritten by accident. Returns 0, or -1 with err saying "path: why". */
-static int write_secret(const char *path, const unsigned char *buf, size_t len, char *err,
-                        size_t errlen)
+int gadpp_keyfile_write_secret(const char *path, const void *buf, size_t len, char *err,
+                               size_t errlen)
 {
     int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0600);
     if (fd < 0) {
@@ -159,7 +156,7 @@ int gadpp_keyfile_create(const char *path, char *err, size_t errlen)
         snprintf(err, errlen, "/dev/urandom: short read");
         return -1;
     }
-    rc = write_secret(path, buf, sizeof buf, err, errlen);
+    rc = gadpp_keyfile_write_secret(path, buf, sizeof buf, err, errlen);
     gadpp_wipe(buf, sizeof buf);
     return rc;
 }
@@ -258,7 +255,7 @@ int gadpp_keyset_write(const char *path, const gadpp_keyset *ks, char *err, size
         memcpy(r + 8, ks->rec[i].key, GADPP_AUTH_KEY_LEN);
     }
     len = KS_HEAD + (size_t)ks->n * KS_REC;
-    rc = write_secret(path, buf, len, err, errlen);
+    rc = gadpp_keyfile_write_secret(path, buf, len, err, errlen);
     gadpp_wipe(buf, sizeof buf);
     return rc;
 }

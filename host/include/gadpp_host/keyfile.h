@@ -92,6 +92,14 @@ int gadpp_keyfile_load(const char *path, gadpp_auth_key *k, char *err, size_t er
 /// partly written file is removed.
 int gadpp_keyfile_create(const char *path, char *err, size_t errlen);
 
+/// Writes buf[0..len) to a new file at `path` (which must not exist: a
+/// deployment's key is never overwritten by accident), mode exactly 0600,
+/// synced; on any failure nothing is left behind. For every secret this
+/// project writes: key files, key sets, the M4's key page image. Returns
+/// 0, or -1 with err saying "path: reason".
+int gadpp_keyfile_write_secret(const char *path, const void *buf, size_t len, char *err,
+                               size_t errlen);
+
 #ifdef __cplusplus
 }
 #endif
