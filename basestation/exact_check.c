@@ -401,8 +401,8 @@ int bs_exact_check_polyline(bs_exact_map *m, const bs_exact_dyn *dyn, int n_dyn,
         cap.px[1] = x[j];
         cap.py[1] = y[j];
         /* A bare segment needs a radius for the support to be well defined
-         * in every direction (RECIPES 3: MPR with r = 0); GJK is fine, the
-         * tiny floor costs nothing. */
+         * in every direction (libccd's MPR goes wrong on a capsule of
+         * r = 0); GJK is fine, the tiny floor costs nothing. */
         cap.r = radius > 1e-9 ? radius : 1e-9;
         if (m && capsule_vs_statics(m, &cap, lo_x, lo_y, hi_x, hi_y, &part)) {
             h.what = BS_EXACT_STATIC;

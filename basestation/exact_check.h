@@ -2,7 +2,8 @@
  * exact_check.h - the last word on a path before it is published: the
  * curve's flattening, as capsules of the robot's radius, against the exact
  * obstacle shapes with libccd (GJK on shapes extruded to z = +-1, because
- * flat shapes break libccd: RECIPES section 3).
+ * on flat z = 0 shapes libccd's MPR misses overlaps and its penetration
+ * depths are wrong; extruded prisms give exact answers).
  *
  *  - the static map: polygons split into convex parts (ear clipping: every
  *    simple polygon, either winding, concave included), discs, and the

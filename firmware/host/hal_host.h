@@ -51,7 +51,8 @@ typedef struct fw_host {
 } fw_host;
 
 /// Opens LCM at `url` (NULL: GADPP_LCM_URL_DEFAULT), subscribes with
-/// unbounded-enough queues (RECIPES 1.5) and fills the HAL. `cfg` is the
+/// unbounded-enough queues (LCM's default of 30 messages per subscription
+/// loses most of a burst on a loaded host) and fills the HAL. `cfg` is the
 /// config block to start from. Returns 0, or -1 with a message in err.
 int fw_host_open(fw_host *h, const char *url, const fw_identity *id, const fw_config *cfg,
                  const gadpp_simclock *clock, const char *state_path, fw_hal *hal,

@@ -25,7 +25,9 @@ extern "C" {
 #define GADPP_SENDER_WORLD 2001
 
 /// Default LCM URL for runs: multicast with ttl=0 (never leaves the host),
-/// with a receive buffer large enough for bursts (RECIPES 1.5).
+/// with a receive buffer large enough for bursts (with the kernel's default
+/// buffer, 3 000 to 5 000 of 10 000 back-to-back messages arrived on this
+/// machine even with unlimited subscription queues; with 4 MiB, all).
 #define GADPP_LCM_URL_DEFAULT "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
 
 #ifdef __cplusplus

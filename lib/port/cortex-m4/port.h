@@ -12,8 +12,9 @@
 #include <stdint.h>
 
 /// Instructions one SysTick tick stands for when QEMU runs with
-/// `-icount shift=0` (1 ns per instruction, SysTick at 25 MHz on mps2;
-/// calibrated in RECIPES 5.5). Without -icount SysTick follows the host's
+/// `-icount shift=0` (1 ns per instruction, SysTick at 25 MHz on mps2:
+/// a calibrated loop of 2 M instructions advanced SysTick by 50 000 ticks
+/// in every run). Without -icount SysTick follows the host's
 /// wall clock and the counts below are not instruction counts.
 #define GADPP_PORT_INSNS_PER_TICK 40u
 

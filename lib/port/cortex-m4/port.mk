@@ -28,7 +28,7 @@ PORT_M4_LDFLAGS = -T $(PORT_M4_LD) -nostartfiles --specs=rdimon.specs \
                   -Wl,--gc-sections -Wl,-Map=$@.map -lm
 QEMU_M4_TIMEOUT ?= 120
 # -icount shift=0: one instruction = 1 ns of virtual time, so SysTick counts
-# instructions (40 per tick on mps2, RECIPES 5.5) and every run is the same.
+# instructions (40 per tick on mps2: see port.h) and every run is the same.
 QEMU_M4 = timeout $(QEMU_M4_TIMEOUT) qemu-system-arm -M mps2-an386 -nographic -monitor none \
           -semihosting-config enable=on,target=native -icount shift=0 -kernel
 
