@@ -2,9 +2,9 @@
  * bs_node.h - the base station as a whole: incoming bytes are decoded and
  * validated (bs_msgs), alerts update the world model (world), every step
  * asks the replan decision (replan) whether to run GADPP (bs_plan), and an
- * accepted plan goes out as a path_t. The LCM wiring lives in bs_node_run;
- * everything else takes bytes and times, so it can be driven without a
- * network.
+ * accepted plan goes out as a path_t. Everything here takes bytes and
+ * times, so it can be driven without a network; the LCM wiring lives in
+ * bs_lcm.h.
  *
  * Host code. One bs_node per process (the planner's memory is static).
  */
@@ -153,11 +153,5 @@ int bs_node_step(bs_node *n, int64_t now_us);
 
 /// Writes the JSON summary. Returns 0 or -1.
 int bs_node_write_summary(const bs_node *n, FILE *f);
-
-/// The process: subscribes on `url` (NULL: GADPP_LCM_URL_DEFAULT) until
-/// *stop becomes non-zero or duration_s of wall time pass (0: no limit).
-/// Returns 0, or -1 when LCM cannot start (message in err).
-int bs_node_run(bs_node *n, const char *url, const gadpp_simclock *clock, double duration_s,
-                volatile int *stop, char *err, size_t errlen);
 
 #endif /* BS_NODE_H */

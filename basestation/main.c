@@ -15,7 +15,7 @@
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
 
-#include "bs_node.h"
+#include "bs_lcm.h"
 
 static volatile int g_stop;
 
@@ -252,7 +252,7 @@ int main(int argc, char **argv)
     }
     gadpp_cli_catch_stop(on_signal);
 
-    if (bs_node_run(&node, url, &clock, duration, &g_stop, err, sizeof err) != 0) {
+    if (bs_lcm_run(&node, url, &clock, duration, &g_stop, err, sizeof err) != 0) {
         fprintf(stderr, "gadpp-basestation: %s\n", err);
     } else {
         rc = 0;
