@@ -20,7 +20,8 @@
 enum { BS_KIND_ALERT = 0, BS_KIND_HEARTBEAT = 1, BS_KIND_ROBOT = 2 };
 
 static const char *const drop_names[BS_DROP_COUNT] = {
-    "none", "malformed", "version", "sender", "stale", "nonfinite", "outside", "invalid", "auth", "cluster"
+    "none", "malformed", "version", "sender", "stale", "nonfinite", "outside", "invalid", "auth", "cluster",
+    "rate"
 };
 
 const char *bs_drop_name(bs_drop_reason r)
@@ -56,6 +57,14 @@ int bs_msgs_init(bs_msgs *m, const bs_msgs_config *cfg)
         m->cfg.max_speed = 20;
     if (m->cfg.robot_sender == 0)
         m->cfg.robot_sender = GADPP_SENDER_ROBOT;
+    if (gadpp_ratelimit_init(&m->rate[BS_RATE_ALERT], m->rate_slots[BS_RATE_ALERT],
+                             BS_MSGS_RATE_SENDERS, BS_RATE_ALERT_PER_S, BS_RATE_ALERT_BURST) != 0 ||
+        gadpp_ratelimit_init(&m->rate[BS_RATE_HEARTBEAT], m->rate_slots[BS_RATE_HEARTBEAT],
+                             BS_MSGS_RATE_SENDERS, BS_RATE_HEARTBEAT_PER_S,
+                             BS_RATE_HEARTBEAT_BURST) != 0 ||
+        gadpp_ratelimit_init(&m->rate[BS_RATE_ROBOT], m->rate_slots[BS_RATE_ROBOT],
+                             BS_MSGS_RATE_SENDERS, BS_RATE_ROBOT_PER_S, BS_RATE_ROBOT_BURST) != 0)
+        return -1;
     return 0;
 }
 
@@ -99,6 +108,20 @@ int bs_msgs_alert_wire_ok(const void *buf, int len)
 void bs_msgs_count_malformed(bs_msgs *m, const char *channel, int len)
 {
     drop(m, BS_DROP_MALFORMED, "%s: %d bytes that do not decode", channel ? channel : "?", len);
+}
+
+int bs_msgs_within_rate(bs_msgs *m, bs_rate_channel channel, int32_t sender, int64_t now_us)
+{
+    static const char *const names[BS_RATE_N] = {GADPP_CHAN_ALERT, GADPP_CHAN_HEARTBEAT,
+                                                 GADPP_CHAN_ROBOT_STATE};
+    if ((int)channel < 0 || channel >= BS_RATE_N)
+        return 0;
+    if (gadpp_ratelimit_take(&m->rate[channel], sender, now_us))
+        return 1;
+    drop(m, BS_DROP_RATE, "%s: sender %d over its budget (%lld a second, burst %lld)",
+         names[channel], (int)sender, (long long)m->rate[channel].rate_per_s,
+         (long long)m->rate[channel].burst);
+    return 0;
 }
 
 void bs_msgs_count_auth(bs_msgs *m, const char *channel, int len)

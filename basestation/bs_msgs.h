@@ -16,6 +16,13 @@
  * taken from its newest head only, is the world model's: world.h,
  * stale_term.)
  *
+ * Floods (issue 20, SECURITY.md threat 5): before its MAC is checked, a
+ * message that decoded takes a token from its sender's budget on its
+ * channel (gadpp/ratelimit.h, bs_msgs_within_rate); over the budget it is
+ * dropped as "rate" without the MAC computation. The budgets are about ten
+ * times a sender's normal rate (alerts and heartbeats about 2 a second
+ * from a head, robot states 20), in simulation time.
+ *
  * Plain C, no heap; not reentrant per bs_msgs object (one per process).
  */
 #ifndef BS_MSGS_H
@@ -23,6 +30,8 @@
 
 #include <stddef.h>
 #include <stdint.h>
+
+#include <gadpp/ratelimit.h>
 
 #include "gadpp_alert_t.h"
 #include "gadpp_heartbeat_t.h"
@@ -41,6 +50,26 @@
 #define BS_MSGS_MAX_EVENTS 128
 #endif
 
+/// Senders with a budget of their own per channel (more share one).
+#ifndef BS_MSGS_RATE_SENDERS
+#define BS_MSGS_RATE_SENDERS 256
+#endif
+/// Budgets per sender, messages per second of simulation time and burst.
+#define BS_RATE_ALERT_PER_S 20
+#define BS_RATE_ALERT_BURST 40
+#define BS_RATE_HEARTBEAT_PER_S 20
+#define BS_RATE_HEARTBEAT_BURST 40
+#define BS_RATE_ROBOT_PER_S 100
+#define BS_RATE_ROBOT_BURST 100
+
+/// The channels with a budget.
+typedef enum bs_rate_channel {
+    BS_RATE_ALERT = 0,
+    BS_RATE_HEARTBEAT,
+    BS_RATE_ROBOT,
+    BS_RATE_N
+} bs_rate_channel;
+
 /// Why a message was dropped; BS_DROP_NONE means accepted.
 typedef enum bs_drop_reason {
     BS_DROP_NONE = 0,
@@ -53,6 +82,7 @@ typedef enum bs_drop_reason {
     BS_DROP_INVALID,        ///< a count, shape, kind, radius or speed out of range
     BS_DROP_AUTH,           ///< MAC does not verify under the sender's key (gadpp/kdf.h)
     BS_DROP_CLUSTER,        ///< a node speaking for a cluster not its own
+    BS_DROP_RATE,           ///< over its sender's budget on the channel (before the MAC)
     BS_DROP_COUNT
 } bs_drop_reason;
 
@@ -85,6 +115,8 @@ typedef struct bs_msgs {
     int any_node_known;     ///< 0: the scenario lists no nodes; then any 1..999 is accepted
     bs_sender_track senders[BS_MSGS_MAX_SENDERS];
     int n_senders;
+    gadpp_ratelimit rate[BS_RATE_N];
+    gadpp_rate_bucket rate_slots[BS_RATE_N][BS_MSGS_RATE_SENDERS];
     long dropped[BS_DROP_COUNT];
     long accepted;
     char last_error[160];   ///< what the last drop was about, for the log
@@ -124,6 +156,11 @@ void bs_msgs_count_malformed(bs_msgs *m, const char *channel, int len);
 /// Counts a message whose MAC did not verify (forged, altered, or signed
 /// under another key).
 void bs_msgs_count_auth(bs_msgs *m, const char *channel, int len);
+
+/// 1 when a message of `sender` on `channel` at simulation time now_us is
+/// within the sender's budget; 0 when not (counted as a "rate" drop). Call
+/// it once the message decoded, before its MAC is checked.
+int bs_msgs_within_rate(bs_msgs *m, bs_rate_channel channel, int32_t sender, int64_t now_us);
 
 /// Total drops over every reason.
 long bs_msgs_total_dropped(const bs_msgs *m);

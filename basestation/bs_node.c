@@ -131,6 +131,18 @@ static int authentic(bs_node *n, const void *data, int len, const char *channel)
     return 0;
 }
 
+/* Within the sender's budget on the channel (bs_msgs.h): asked once the
+ * message decoded and before its MAC, so that a flood costs no MACs. */
+static int within_rate(bs_node *n, bs_rate_channel ch, int32_t sender, int64_t now_us)
+{
+    if (bs_msgs_within_rate(&n->msgs, ch, sender, now_us))
+        return 1;
+    /* Counted, not each logged: the log would cost what the limit saves. */
+    if (n->msgs.dropped[BS_DROP_RATE] % 1000 == 1)
+        LOG(n, "drop rate (%ld so far): %s", n->msgs.dropped[BS_DROP_RATE], n->msgs.last_error);
+    return 0;
+}
+
 int bs_node_on_alert(bs_node *n, const void *data, int len, int64_t now_us, int64_t wall_us)
 {
     gadpp_alert_t a;
@@ -141,7 +153,8 @@ int bs_node_on_alert(bs_node *n, const void *data, int len, int64_t now_us, int6
         LOG(n, "drop %s", n->msgs.last_error);
         return 1;
     }
-    if (!authentic(n, data, len, GADPP_CHAN_ALERT)) {
+    if (!within_rate(n, BS_RATE_ALERT, a.hdr.sender, now_us) ||
+        !authentic(n, data, len, GADPP_CHAN_ALERT)) {
         gadpp_alert_t_decode_cleanup(&a);
         return 1;
     }
@@ -172,7 +185,8 @@ int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us)
         bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_ROBOT_STATE, len);
         return 1;
     }
-    if (!authentic(n, data, len, GADPP_CHAN_ROBOT_STATE)) {
+    if (!within_rate(n, BS_RATE_ROBOT, s.hdr.sender, now_us) ||
+        !authentic(n, data, len, GADPP_CHAN_ROBOT_STATE)) {
         gadpp_robot_state_t_decode_cleanup(&s);
         return 1;
     }
@@ -196,7 +210,7 @@ int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us)
     return 0;
 }
 
-int bs_node_on_heartbeat(bs_node *n, const void *data, int len)
+int bs_node_on_heartbeat(bs_node *n, const void *data, int len, int64_t now_us)
 {
     gadpp_heartbeat_t h;
     bs_drop_reason why;
@@ -205,7 +219,8 @@ int bs_node_on_heartbeat(bs_node *n, const void *data, int len)
         bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_HEARTBEAT, len);
         return 1;
     }
-    if (!authentic(n, data, len, GADPP_CHAN_HEARTBEAT)) {
+    if (!within_rate(n, BS_RATE_HEARTBEAT, h.hdr.sender, now_us) ||
+        !authentic(n, data, len, GADPP_CHAN_HEARTBEAT)) {
         gadpp_heartbeat_t_decode_cleanup(&h);
         return 1;
     }
@@ -552,7 +567,7 @@ static void on_heartbeat_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
 {
     run_ctx *c = u;
     (void)ch;
-    bs_node_on_heartbeat(c->n, rb->data, (int)rb->data_size);
+    bs_node_on_heartbeat(c->n, rb->data, (int)rb->data_size, gadpp_simclock_now_us(c->clock));
 }
 
 /* Encodes, signs when there is a key, publishes. */

@@ -142,7 +142,7 @@ void bs_node_free(bs_node *n);
 /// dropped (counted in n->msgs).
 int bs_node_on_alert(bs_node *n, const void *data, int len, int64_t now_us, int64_t wall_us);
 int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us);
-int bs_node_on_heartbeat(bs_node *n, const void *data, int len);
+int bs_node_on_heartbeat(bs_node *n, const void *data, int len, int64_t now_us);
 
 /// One decision at simulation time now_us: expire, decide, plan, publish;
 /// or, when nothing new was published, re-send the plan in use once

@@ -82,11 +82,22 @@ static void on_path(const lcm_recv_buf_t *rb, const char *chan, void *user)
     long refreshed = a->sim.n_refreshed;
     robot_path_verdict v = robot_sim_offer_bytes(&a->sim, rb->data, rb->data_size);
     (void)chan;
+    /* A flood's drops are counted, not each logged: the log would cost
+     * what the limit saves. The first and every 1000th say it. */
+    if (v == ROBOT_PATH_RATE && a->sim.acc.counts[ROBOT_PATH_RATE] % 1000 != 1)
+        return;
     if (!a->quiet && a->sim.n_refreshed == refreshed)
         fprintf(stderr, "gadpp-robot: t=%.2f path plan %lld: %s%s%s\n",
                 robot_world_time(a->sim.world), (long long)a->sim.acc.msg_plan,
                 robot_path_verdict_name(v), v == ROBOT_PATH_OK ? "" : ": ",
                 v == ROBOT_PATH_OK ? "" : a->sim.acc.reason);
+}
+
+/* The path budget's clock: the robot's own simulation time. */
+static int64_t sim_now_us(void *ctx)
+{
+    const app *a = ctx;
+    return (int64_t)llround(robot_world_time(a->sim.world) * 1e6);
 }
 
 static gadpp_header_t header(const app *a, int32_t sender, int64_t seq)
@@ -308,6 +319,7 @@ int main(int argc, char **argv)
         gadpp_scenario_free(&scn);
         return 2;
     }
+    robot_accept_set_clock(&a.sim.acc, sim_now_us, &a);
     if (!url && !getenv("LCM_DEFAULT_URL"))
         url = GADPP_LCM_URL_DEFAULT;
     a.lcm = lcm_create(url);

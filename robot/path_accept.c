@@ -22,7 +22,7 @@
 
 static const char *const verdict_names[ROBOT_PATH_N_VERDICTS] = {
     "ok", "decode", "version", "sender", "replay", "stale", "duplicate",
-    "shape", "nonfinite", "field", "far", "auth"
+    "shape", "nonfinite", "field", "far", "auth", "rate"
 };
 
 const char *robot_path_verdict_name(robot_path_verdict v)
@@ -67,7 +67,19 @@ int robot_accept_init(robot_accept *a, const robot_accept_config *cfg, char *err
         return -1;
     }
     a->plan_id = -1;
+    if (gadpp_ratelimit_init(&a->rate, a->rate_slots, ROBOT_PATH_RATE_SENDERS,
+                             ROBOT_PATH_RATE_PER_S, ROBOT_PATH_RATE_BURST) != 0) {
+        robot_accept_free(a);
+        snprintf(err, errlen, "path acceptance: bad rate limit");
+        return -1;
+    }
     return 0;
+}
+
+void robot_accept_set_clock(robot_accept *a, robot_clock_fn clock, void *ctx)
+{
+    a->clock = clock;
+    a->clock_ctx = ctx;
 }
 
 void robot_accept_free(robot_accept *a)
@@ -122,6 +134,14 @@ robot_path_verdict robot_accept_bytes(robot_accept *a, const void *buf, size_t l
     if (gadpp_path_t_decode(buf, 0, (int)len, &m) < 0) {
         gadpp_path_t_decode_cleanup(&m);
         return verdict(a, ROBOT_PATH_DECODE, "path_t does not decode (LCM decoder failed)");
+    }
+    /* Before the MAC: over budget costs no MAC computation. */
+    if (a->clock && !gadpp_ratelimit_take(&a->rate, m.hdr.sender, a->clock(a->clock_ctx))) {
+        a->msg_seq = m.hdr.seq;
+        a->msg_plan = m.plan_id;
+        gadpp_path_t_decode_cleanup(&m);
+        return verdict(a, ROBOT_PATH_RATE, "sender %d over its budget (%d a second, burst %d)",
+                       (int)m.hdr.sender, ROBOT_PATH_RATE_PER_S, ROBOT_PATH_RATE_BURST);
     }
     /* After the structure (garbage stays "decode"), before any rule: a
      * forged seq or boot_id must not move the replay window. */

@@ -5,6 +5,13 @@
  *  1. the bytes are a path_t: type hash, every count in range, exact length
  *     (checked before LCM's decoder runs, because that decoder mallocs the
  *     counts it reads and leaks on a truncated buffer);
+ *  1r. with a clock (robot_accept_set_clock), the sender's budget
+ *      (gadpp/ratelimit.h): over ROBOT_PATH_RATE_PER_S a second of the
+ *      clock (burst ROBOT_PATH_RATE_BURST), a path is dropped as "rate"
+ *      before its MAC is computed, so a flood costs no MACs (SECURITY.md,
+ *      threat 5). The base station sends about 2 a second (refreshes and
+ *      replans); the budget is many times that, so that a flood in its
+ *      name silences it only beyond the budget;
  *  1a. with a deployment key (cfg.key), the bytes carry the base station's
  *     MAC (gadpp/auth.h), checked before anything in them is believed;
  *  2. header.version is known and the sender is the base station;
@@ -34,6 +41,7 @@
 #include <stdint.h>
 
 #include <gadpp/auth.h>
+#include <gadpp/ratelimit.h>
 
 #include "gadpp_path_t.h"
 
@@ -50,6 +58,7 @@ typedef enum robot_path_verdict {
     ROBOT_PATH_FIELD,       ///< a point outside the field
     ROBOT_PATH_FAR,         ///< does not start near the robot
     ROBOT_PATH_AUTH,        ///< MAC does not verify under the deployment key
+    ROBOT_PATH_RATE,        ///< over its sender's budget (before the MAC)
     ROBOT_PATH_N_VERDICTS
 } robot_path_verdict;
 
@@ -68,10 +77,23 @@ typedef struct robot_accept_config {
 /// metres, or a negative value when it does not know that seq.
 typedef double (*robot_travel_fn)(void *ctx, int64_t seq);
 
+/// The sender's budget, paths a second of the accept clock, and burst.
+#define ROBOT_PATH_RATE_PER_S 50
+#define ROBOT_PATH_RATE_BURST 50
+/// Senders with a budget of their own (more share one).
+#define ROBOT_PATH_RATE_SENDERS 16
+
+/// The receiver's clock, microseconds.
+typedef int64_t (*robot_clock_fn)(void *ctx);
+
 typedef struct robot_accept {
     robot_accept_config cfg;
     robot_travel_fn travel;     ///< optional (NULL: the window is start_window)
     void *travel_ctx;
+    robot_clock_fn clock;       ///< optional (NULL: no rate limit)
+    void *clock_ctx;
+    gadpp_ratelimit rate;
+    gadpp_rate_bucket rate_slots[ROBOT_PATH_RATE_SENDERS];
     double window;              ///< the window the last accepted path was judged with, metres
     int have_boot;
     int64_t boot_id, last_seq, last_plan;
@@ -94,6 +116,10 @@ int robot_accept_init(robot_accept *a, const robot_accept_config *cfg, char *err
 
 /// Frees the buffers. NULL-safe.
 void robot_accept_free(robot_accept *a);
+
+/// Gives the receiver's clock (simulation microseconds), which turns the
+/// rate limit on.
+void robot_accept_set_clock(robot_accept *a, robot_clock_fn clock, void *ctx);
 
 /// Judges an encoded path_t of `len` bytes with the robot at (rx, ry).
 /// On ROBOT_PATH_OK the polyline is in a->x/y[0..n-1] and the plan in

@@ -94,7 +94,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         else if (sel == 1)
             rc = bs_node_on_robot(&N, r.data, (int)r.len, now);
         else
-            rc = bs_node_on_heartbeat(&N, r.data, (int)r.len);
+            rc = bs_node_on_heartbeat(&N, r.data, (int)r.len, now);
         FZ_CHECK(rc == 0 || rc == 1, "handler returned %d", rc);
         handled++;
         used += rc == 0;

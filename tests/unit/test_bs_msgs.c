@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <gadpp_host/channels.h>
 #include <gadpp_host/msg_wire.h>
 
 #include "../../basestation/bs_msgs.h"
@@ -246,6 +247,32 @@ static void test_malformed_and_names(void **state)
     assert_string_equal(bs_drop_name((bs_drop_reason)99), "unknown");
 }
 
+/* The budgets per channel and sender: a burst then "rate" drops counted
+ * with the channel and sender named; another sender and another channel
+ * keep their own budgets; simulation time refills at the rate. */
+static void test_rate_budgets(void **state)
+{
+    int i;
+    (void)state;
+    init_msgs(&M);
+    for (i = 0; i < BS_RATE_ALERT_BURST; i++)
+        assert_int_equal(bs_msgs_within_rate(&M, BS_RATE_ALERT, 5, 1000000), 1);
+    assert_int_equal(bs_msgs_within_rate(&M, BS_RATE_ALERT, 5, 1000000), 0);
+    assert_int_equal(M.dropped[BS_DROP_RATE], 1);
+    assert_non_null(strstr(M.last_error, "GADPP_ALERT"));
+    assert_non_null(strstr(M.last_error, "sender 5"));
+    assert_int_equal(bs_msgs_within_rate(&M, BS_RATE_ALERT, 6, 1000000), 1);
+    assert_int_equal(bs_msgs_within_rate(&M, BS_RATE_HEARTBEAT, 5, 1000000), 1);
+    assert_int_equal(bs_msgs_within_rate(&M, BS_RATE_ALERT, 5, 1000000 + 1000000 / BS_RATE_ALERT_PER_S), 1);
+    assert_int_equal(bs_msgs_within_rate(&M, BS_RATE_ALERT, 5, 1000000 + 1000000 / BS_RATE_ALERT_PER_S), 0);
+    for (i = 0; i < BS_RATE_ROBOT_BURST; i++)
+        assert_int_equal(bs_msgs_within_rate(&M, BS_RATE_ROBOT, GADPP_SENDER_ROBOT, 0), 1);
+    assert_int_equal(bs_msgs_within_rate(&M, BS_RATE_ROBOT, GADPP_SENDER_ROBOT, 0), 0);
+    assert_int_equal(bs_msgs_within_rate(&M, BS_RATE_N, 5, 0), 0);
+    assert_int_equal(M.dropped[BS_DROP_RATE], 3);
+    assert_string_equal(bs_drop_name(BS_DROP_RATE), "rate");
+}
+
 static void test_alert_wire_walk(void **state)
 {
     static uint8_t b[8192];
@@ -314,6 +341,7 @@ int main(void)
         cmocka_unit_test(test_malformed_and_names),
         cmocka_unit_test(test_any_node_when_scenario_lists_none),
         cmocka_unit_test(test_alert_wire_walk),
+        cmocka_unit_test(test_rate_budgets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }

@@ -228,7 +228,7 @@ static void test_bad_bytes_never_plan(void **state)
     assert_int_equal(N.msgs.dropped[BS_DROP_OUTSIDE], 1);
     assert_int_equal(bs_world_track_count(&N.world), 0);
     /* A heartbeat that does not decode, a robot outside the field. */
-    assert_int_equal(bs_node_on_heartbeat(&N, buf, 5), 1);
+    assert_int_equal(bs_node_on_heartbeat(&N, buf, 5, 1 * S), 1);
     fx_robot(&r, 1, 40, 2, 0);
     len = encode_robot(&r);
     assert_int_equal(bs_node_on_robot(&N, buf, len, 1 * S), 1);

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gadpp/auth.h>
 #include <gadpp_host/channels.h>
 
 #include "../../robot/path_accept.h"
@@ -254,6 +255,70 @@ static void test_control_points_only(void **state)
     robot_accept_free(a);
 }
 
+static int64_t g_now_us;
+static int64_t test_clock(void *ctx)
+{
+    (void)ctx;
+    return g_now_us;
+}
+
+/* With a clock, the base station's budget is spent before the MAC: a flood
+ * of forgeries at one instant takes the burst (each refused as auth), then
+ * even a validly signed path is dropped as rate with no MAC computed; once
+ * the clock has refilled a token the signed path is accepted. Without a
+ * clock nothing is limited. */
+static void test_rate_limit_before_mac(void **state)
+{
+    robot_accept *a;
+    robot_accept_config k;
+    gadpp_auth_key key, other;
+    uint8_t kb[GADPP_AUTH_KEY_LEN], ob[GADPP_AUTH_KEY_LEN];
+    gadpp_path_t m;
+    unsigned char *b;
+    size_t len;
+    char err[200];
+    int i;
+    (void)state;
+    memset(kb, 0x5a, sizeof kb);
+    memset(ob, 0x33, sizeof ob);
+    assert_int_equal(gadpp_auth_key_init(&key, kb, sizeof kb), 0);
+    assert_int_equal(gadpp_auth_key_init(&other, ob, sizeof ob), 0);
+    a = new_acc();
+    k = a->cfg;
+    robot_accept_free(a);
+    k.key = &key;
+    assert_int_equal(robot_accept_init(a, &k, err, sizeof err), 0);
+    robot_accept_set_clock(a, test_clock, NULL);
+    g_now_us = 1000000;
+    m = make(1, 1, 7);
+    b = encode(&m, &len);
+    assert_int_equal(gadpp_auth_sign(&other, b, len), 0);   /* forged: the wrong key */
+    for (i = 0; i < ROBOT_PATH_RATE_BURST; i++)
+        assert_int_equal(robot_accept_bytes(a, b, len, 1, 1), ROBOT_PATH_AUTH);
+    assert_int_equal(robot_accept_bytes(a, b, len, 1, 1), ROBOT_PATH_RATE);
+    free(b);
+    b = encode(&m, &len);
+    assert_int_equal(gadpp_auth_sign(&key, b, len), 0);     /* genuine */
+    assert_int_equal(robot_accept_bytes(a, b, len, 1, 1), ROBOT_PATH_RATE);
+    assert_non_null(strstr(a->reason, "budget"));
+    assert_int_equal(a->counts[ROBOT_PATH_RATE], 2);
+    assert_int_equal(a->counts[ROBOT_PATH_AUTH], ROBOT_PATH_RATE_BURST);
+    g_now_us += 1000000 / ROBOT_PATH_RATE_PER_S;
+    assert_int_equal(robot_accept_bytes(a, b, len, 1, 1), ROBOT_PATH_OK);
+    free(b);
+    assert_string_equal(robot_path_verdict_name(ROBOT_PATH_RATE), "rate");
+    robot_accept_free(a);
+
+    /* No clock: no limit. */
+    a = new_acc();
+    for (i = 0; i < 3 * ROBOT_PATH_RATE_BURST; i++) {
+        m = make(1 + i, 1 + i, 7);
+        assert_int_equal(offer(a, &m, 1, 1), ROBOT_PATH_OK);
+    }
+    assert_int_equal(a->counts[ROBOT_PATH_RATE], 0);
+    robot_accept_free(a);
+}
+
 static void test_names(void **state)
 {
     (void)state;
@@ -270,6 +335,7 @@ int main(void)
         cmocka_unit_test(test_header_rules),
         cmocka_unit_test(test_malformed),
         cmocka_unit_test(test_control_points_only),
+        cmocka_unit_test(test_rate_limit_before_mac),
         cmocka_unit_test(test_names),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
