@@ -266,7 +266,7 @@ int main(int argc, char **argv)
         } else if (!strcmp(a, "--target-node")) {
             if (gadpp_cli_long("gadpp-captured", a, v, 1, 999, &tn) < 0) return 2;
         } else if (!strcmp(a, "--rate")) {
-            if (gadpp_cli_number("gadpp-captured", a, v, 0.1, 1000, &rate) < 0) return 2;
+            if (gadpp_cli_number("gadpp-captured", a, v, 0.1, 20000, &rate) < 0) return 2;
         } else if (gadpp_cli_number("gadpp-captured", a, v, 0.1, 1e6, &duration) < 0) {
             return 2;
         }

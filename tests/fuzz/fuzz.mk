@@ -135,3 +135,10 @@ TEST_STEPS += test-reliability-inject test-reliability-loss
 test-attack-captured: $(CAPTURED_BIN) $(BIN)/gadpp-keygen
 	@timeout 300 tests/sim/attack_captured_node.sh
 TEST_STEPS += test-attack-captured
+
+# The flood of SECURITY.md: the same node's keys at 100x a sender's normal
+# rate per kind; the budgets drop it before the MAC, the robot arrives.
+.PHONY: test-attack-flood
+test-attack-flood: $(CAPTURED_BIN) $(BIN)/gadpp-keygen
+	@timeout 300 tests/sim/attack_flood.sh
+TEST_STEPS += test-attack-flood
