@@ -21,7 +21,7 @@ enum { BS_KIND_ALERT = 0, BS_KIND_HEARTBEAT = 1, BS_KIND_ROBOT = 2 };
 
 static const char *const drop_names[BS_DROP_COUNT] = {
     "none", "malformed", "version", "sender", "stale", "nonfinite", "outside", "invalid", "auth", "cluster",
-    "rate"
+    "rate", "clock"
 };
 
 const char *bs_drop_name(bs_drop_reason r)

@@ -83,6 +83,7 @@ typedef enum bs_drop_reason {
     BS_DROP_AUTH,           ///< MAC does not verify under the sender's key (gadpp/kdf.h)
     BS_DROP_CLUSTER,        ///< a node speaking for a cluster not its own
     BS_DROP_RATE,           ///< over its sender's budget on the channel (before the MAC)
+    BS_DROP_CLOCK,          ///< header utime outside the freshness window (bs_node.h)
     BS_DROP_COUNT
 } bs_drop_reason;
 

@@ -46,6 +46,11 @@ int bs_node_init(bs_node *n, const bs_node_config *cfg, bs_publish_fn publish, v
         snprintf(err, errlen, "base station: goal (%g, %g) outside the map", cfg->goal_x, cfg->goal_y);
         return -1;
     }
+    if (!(cfg->fresh_window_s >= 0)) {
+        snprintf(err, errlen, "base station: freshness window %g s, expected >= 0",
+                 cfg->fresh_window_s);
+        return -1;
+    }
     if (!(cfg->refresh_s <= 3600)) {
         snprintf(err, errlen, "base station: refresh period %g s, expected up to 3600 (0: default, "
                  "< 0: never)", cfg->refresh_s);
@@ -187,6 +192,16 @@ int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us)
     }
     if (!within_rate(n, BS_RATE_ROBOT, s.hdr.sender, now_us) ||
         !authentic(n, data, len, GADPP_CHAN_ROBOT_STATE)) {
+        gadpp_robot_state_t_decode_cleanup(&s);
+        return 1;
+    }
+    /* After the MAC (only then is utime the robot's), before the seq rules. */
+    if (n->cfg.fresh_window_s > 0 &&
+        !(fabs((double)s.hdr.utime - (double)now_us) <= n->cfg.fresh_window_s * 1e6)) {
+        n->msgs.dropped[BS_DROP_CLOCK]++;
+        LOG(n, "drop clock: %s: utime %.3f s from the station's clock (window %g s)",
+            GADPP_CHAN_ROBOT_STATE, ((double)s.hdr.utime - (double)now_us) / 1e6,
+            n->cfg.fresh_window_s);
         gadpp_robot_state_t_decode_cleanup(&s);
         return 1;
     }

@@ -65,7 +65,19 @@ typedef struct bs_node_config {
     /// sender's key (else dropped as "auth"), published paths are signed
     /// under K_path. NULL: neither (--insecure).
     gadpp_keyring *keys;
+    /// Robot states whose header utime is further than this from the
+    /// receiving time (both the shared simulation clock) are dropped as
+    /// "clock": a restarted station has no seq window for the robot, and
+    /// this keeps it from believing states recorded before it restarted
+    /// (SECURITY.md, threat 4). 0: no window (unit tests' own clocks);
+    /// gadpp-basestation uses BS_FRESH_WINDOW_S.
+    double fresh_window_s;
 } bs_node_config;
+
+/// gadpp-basestation's freshness window, seconds of simulation time either
+/// way (a loaded machine's delivery at speed-up 3; robot/path_accept.h's
+/// ROBOT_PATH_FRESH_S for the paths the other way).
+#define BS_FRESH_WINDOW_S 10.0
 
 /// Where a path goes: LCM in the process, a capture in tests.
 typedef int (*bs_publish_fn)(void *ctx, const gadpp_path_t *msg);

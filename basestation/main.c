@@ -212,6 +212,7 @@ int main(int argc, char **argv)
     cfg.resolution = resolution;
     cfg.horizon_s = horizon;
     cfg.refresh_s = refresh;
+    cfg.fresh_window_s = BS_FRESH_WINDOW_S;
     cfg.max_motion_m = max_motion;
     cfg.patrol_window_s = patrol;
     cfg.log = quiet ? NULL : stderr;

@@ -149,6 +149,7 @@ static robot_path_verdict offer_straight(app *a, const gadpp_scenario *s)
     memset(&m, 0, sizeof m);
     m.hdr.version = GADPP_HEADER_T_VERSION;
     m.hdr.sender = GADPP_SENDER_BASESTATION;
+    m.hdr.utime = sim_now_us(a);   /* the freshness window (path_accept.h) */
     x[0] = s->start.x;
     y[0] = s->start.y;
     x[1] = s->goal.x;
@@ -319,7 +320,9 @@ int main(int argc, char **argv)
         gadpp_scenario_free(&scn);
         return 2;
     }
-    robot_accept_set_clock(&a.sim.acc, sim_now_us, &a);
+    /* On the shared clock only: a free run's world time is its own. */
+    if (!free_run)
+        robot_accept_set_clock(&a.sim.acc, sim_now_us, &a);
     if (!url && !getenv("LCM_DEFAULT_URL"))
         url = GADPP_LCM_URL_DEFAULT;
     a.lcm = lcm_create(url);

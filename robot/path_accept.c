@@ -22,7 +22,7 @@
 
 static const char *const verdict_names[ROBOT_PATH_N_VERDICTS] = {
     "ok", "decode", "version", "sender", "replay", "stale", "duplicate",
-    "shape", "nonfinite", "field", "far", "auth", "rate"
+    "shape", "nonfinite", "field", "far", "auth", "rate", "clock"
 };
 
 const char *robot_path_verdict_name(robot_path_verdict v)
@@ -150,6 +150,18 @@ robot_path_verdict robot_accept_bytes(robot_accept *a, const void *buf, size_t l
         a->msg_plan = m.plan_id;
         gadpp_path_t_decode_cleanup(&m);
         return verdict(a, ROBOT_PATH_AUTH, "MAC does not verify under the deployment key");
+    }
+    if (a->clock) {
+        /* After the MAC: only then is utime the base station's. */
+        double off = ((double)m.hdr.utime - (double)a->clock(a->clock_ctx)) / 1e6;
+        if (!(fabs(off) <= ROBOT_PATH_FRESH_S)) {
+            a->msg_seq = m.hdr.seq;
+            a->msg_plan = m.plan_id;
+            gadpp_path_t_decode_cleanup(&m);
+            return verdict(a, ROBOT_PATH_CLOCK, "header.utime %.3f s from the robot's clock "
+                           "(window %g s): recorded earlier, or not on the shared clock",
+                           off, ROBOT_PATH_FRESH_S);
+        }
     }
     v = robot_accept_msg(a, &m, rx, ry);
     gadpp_path_t_decode_cleanup(&m);

@@ -14,6 +14,11 @@
  *      name silences it only beyond the budget;
  *  1a. with a deployment key (cfg.key), the bytes carry the base station's
  *     MAC (gadpp/auth.h), checked before anything in them is believed;
+ *  1f. with a clock, the header's utime (now authentic) within
+ *      ROBOT_PATH_FRESH_S of the clock, either way ("clock"): the base
+ *      station stamps its paths with the shared simulation clock, so a path
+ *      recorded before the robot restarted, which a restarted robot has no
+ *      seq window to refuse, is refused as old (SECURITY.md, threat 4);
  *  2. header.version is known and the sender is the base station;
  *  3. header.seq is newer than the last one from that sender's boot_id (a
  *     new boot_id resets seq and plan tracking: the base station restarted,
@@ -59,6 +64,7 @@ typedef enum robot_path_verdict {
     ROBOT_PATH_FAR,         ///< does not start near the robot
     ROBOT_PATH_AUTH,        ///< MAC does not verify under the deployment key
     ROBOT_PATH_RATE,        ///< over its sender's budget (before the MAC)
+    ROBOT_PATH_CLOCK,       ///< header.utime too far from the robot's clock (a recording)
     ROBOT_PATH_N_VERDICTS
 } robot_path_verdict;
 
@@ -80,6 +86,10 @@ typedef double (*robot_travel_fn)(void *ctx, int64_t seq);
 /// The sender's budget, paths a second of the accept clock, and burst.
 #define ROBOT_PATH_RATE_PER_S 50
 #define ROBOT_PATH_RATE_BURST 50
+/// The freshness window, seconds of simulation time either way: wide
+/// enough for a loaded machine's delivery at speed-up 3 (a second of wall
+/// time is 3 s), far below the time a restart takes to matter.
+#define ROBOT_PATH_FRESH_S 10.0
 /// Senders with a budget of their own (more share one).
 #define ROBOT_PATH_RATE_SENDERS 16
 
@@ -117,8 +127,8 @@ int robot_accept_init(robot_accept *a, const robot_accept_config *cfg, char *err
 /// Frees the buffers. NULL-safe.
 void robot_accept_free(robot_accept *a);
 
-/// Gives the receiver's clock (simulation microseconds), which turns the
-/// rate limit on.
+/// Gives the receiver's clock (simulation microseconds, the base station's
+/// clock), which turns the rate limit and the freshness window on.
 void robot_accept_set_clock(robot_accept *a, robot_clock_fn clock, void *ctx);
 
 /// Judges an encoded path_t of `len` bytes with the robot at (rx, ry).

@@ -8,7 +8,8 @@
 # and the robot must still reach the goal without a collision:
 #  - spoofs (a genuine message with seq and utime raised: it parses and
 #    looks newer, but its MAC no longer matches) count as "auth";
-#  - replays (genuine, valid MAC) count as replays / stale;
+#  - replays (genuine, valid MAC) count as replays / stale, or as "clock"
+#    when older than the freshness window;
 #  - malformed and truncated messages count as malformed ("decode"), or as
 #    "auth" when they happen to parse (random bytes behind a good type hash);
 #  - the robot follows no path the base station did not publish.
@@ -106,7 +107,10 @@ fault_check "the robot used only published paths ($(num "$R" paths_used) used, $
 
 # The robot: GADPP_PATH.
 atleast "robot: spoofed paths refused as auth" "$(count "$R" rejected_by auth)" "$(sent spoofed PATH)"
-atleast "robot: replayed paths refused as replays" "$(count "$R" rejected_by replay)" "$(sent replayed PATH)"
+# A replay older than the freshness window (path_accept.h, bs_node.h) is
+# refused as clock before the seq rules see it: a replay refused all the same.
+atleast "robot: replayed paths refused as replay or clock" \
+    "$(( $(count "$R" rejected_by replay) + $(count "$R" rejected_by clock) ))" "$(sent replayed PATH)"
 atleast "robot: malformed and truncated paths refused" "$(count "$R" rejected_by decode)" \
     "$(( $(sent malformed PATH) + $(sent truncated PATH) ))"
 
@@ -115,7 +119,8 @@ BSCH="ALERT ROBOT_STATE HEARTBEAT"
 # shellcheck disable=SC2086
 {
 atleast "base station: spoofs refused as auth" "$(count "$B" dropped_by auth)" "$(sent spoofed $BSCH)"
-atleast "base station: replays refused as stale" "$(count "$B" dropped_by stale)" "$(sent replayed $BSCH)"
+atleast "base station: replays refused as stale or clock" \
+    "$(( $(count "$B" dropped_by stale) + $(count "$B" dropped_by clock) ))" "$(sent replayed $BSCH)"
 atleast "base station: malformed, truncated and spoofed refused" \
     "$(( $(count "$B" dropped_by malformed) + $(count "$B" dropped_by auth) ))" \
     "$(( $(sent malformed $BSCH) + $(sent truncated $BSCH) + $(sent spoofed $BSCH) ))"

@@ -116,6 +116,62 @@ static void assert_path_clear(const gadpp_path_t *p, const bs_obstacle *obs, int
                                              0, 0.4 - 1e-3, NULL), 0);
 }
 
+/* Replay across a restart: a station that heard the robot's state at 1 s
+ * restarts (a new bs_node: no seq window for the robot) and, 20 s later,
+ * hears that state again, recorded: with the freshness window it is dropped
+ * as clock; a state stamped now is taken. Without the window (0) the
+ * recording would be believed: what the window is for. A negative window is
+ * a configuration error. */
+static void test_fresh_window_across_restart(void **state)
+{
+    bs_node_config c;
+    gadpp_robot_state_t r;
+    int len;
+    (void)state;
+    base_config(&c);
+    c.fresh_window_s = 10;
+    assert_int_equal(bs_node_init(&N, &c, capture, NULL, err, sizeof err), 0);
+    fx_robot(&r, 10, 2, 2, 0);                  /* utime 1 s */
+    r.goal_x = 18;
+    r.goal_y = 2;
+    len = encode_robot(&r);
+    assert_int_equal(bs_node_on_robot(&N, buf, len, 1 * S), 0);
+    bs_node_free(&N);
+
+    assert_int_equal(bs_node_init(&N, &c, capture, NULL, err, sizeof err), 0);
+    assert_int_equal(bs_node_on_robot(&N, buf, len, 21 * S), 1);
+    assert_int_equal(N.msgs.dropped[BS_DROP_CLOCK], 1);
+    assert_int_equal(N.have_robot, 0);
+    assert_string_equal(bs_drop_name(BS_DROP_CLOCK), "clock");
+    /* From the future beyond the window too. */
+    fx_robot(&r, 320, 2, 2, 0);                 /* utime 32 s */
+    r.goal_x = 18;
+    r.goal_y = 2;
+    len = encode_robot(&r);
+    assert_int_equal(bs_node_on_robot(&N, buf, len, 21 * S), 1);
+    assert_int_equal(N.msgs.dropped[BS_DROP_CLOCK], 2);
+    fx_robot(&r, 205, 2, 2, 0);                 /* utime 20.5 s: fresh */
+    r.goal_x = 18;
+    r.goal_y = 2;
+    len = encode_robot(&r);
+    assert_int_equal(bs_node_on_robot(&N, buf, len, 21 * S), 0);
+    assert_int_equal(N.have_robot, 1);
+    bs_node_free(&N);
+
+    c.fresh_window_s = 0;
+    assert_int_equal(bs_node_init(&N, &c, capture, NULL, err, sizeof err), 0);
+    fx_robot(&r, 10, 2, 2, 0);
+    r.goal_x = 18;
+    r.goal_y = 2;
+    len = encode_robot(&r);
+    assert_int_equal(bs_node_on_robot(&N, buf, len, 21 * S), 0);
+    bs_node_free(&N);
+
+    c.fresh_window_s = -1;
+    assert_int_equal(bs_node_init(&N, &c, capture, NULL, err, sizeof err), -1);
+    assert_non_null(strstr(err, "freshness"));
+}
+
 static void test_init_errors(void **state)
 {
     bs_node_config c;
@@ -573,6 +629,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_init_errors),
+        cmocka_unit_test(test_fresh_window_across_restart),
         cmocka_unit_test(test_plan_block_replan),
         cmocka_unit_test(test_bad_bytes_never_plan),
         cmocka_unit_test(test_restart_keeps_plan_ids_increasing),

@@ -319,6 +319,47 @@ static void test_rate_limit_before_mac(void **state)
     robot_accept_free(a);
 }
 
+/* Replay across a restart: a robot accepts a path stamped at 1 s; it
+ * restarts (a new robot_accept: no boot, no seq window) and at 21 s hears
+ * that path again, recorded: refused as clock, not followed. A path
+ * stamped within the window is accepted, one beyond it in the future is
+ * refused. Without a clock (no window) the recording would be followed. */
+static void test_fresh_window_across_restart(void **state)
+{
+    robot_accept *a;
+    gadpp_path_t m;
+    unsigned char *rec;
+    size_t len;
+    (void)state;
+    a = new_acc();
+    robot_accept_set_clock(a, test_clock, NULL);
+    g_now_us = 1000000;
+    m = make(1, 1, 7);
+    m.hdr.utime = 1000000;
+    rec = encode(&m, &len);
+    assert_int_equal(robot_accept_bytes(a, rec, len, 1, 1), ROBOT_PATH_OK);
+    robot_accept_free(a);
+
+    a = new_acc();
+    robot_accept_set_clock(a, test_clock, NULL);
+    g_now_us = 21000000;
+    assert_int_equal(robot_accept_bytes(a, rec, len, 1, 1), ROBOT_PATH_CLOCK);
+    assert_non_null(strstr(a->reason, "-20.000 s"));
+    m = make(2, 2, 7);
+    m.hdr.utime = 21000000 + (int64_t)(ROBOT_PATH_FRESH_S * 1e6) + 1;
+    assert_int_equal(offer(a, &m, 1, 1), ROBOT_PATH_CLOCK);
+    m.hdr.utime = 21000000 - (int64_t)(ROBOT_PATH_FRESH_S * 1e6) + 1;
+    assert_int_equal(offer(a, &m, 1, 1), ROBOT_PATH_OK);
+    assert_int_equal(a->counts[ROBOT_PATH_CLOCK], 2);
+    assert_string_equal(robot_path_verdict_name(ROBOT_PATH_CLOCK), "clock");
+    robot_accept_free(a);
+
+    a = new_acc();
+    assert_int_equal(robot_accept_bytes(a, rec, len, 1, 1), ROBOT_PATH_OK);
+    robot_accept_free(a);
+    free(rec);
+}
+
 static void test_names(void **state)
 {
     (void)state;
@@ -336,6 +377,7 @@ int main(void)
         cmocka_unit_test(test_malformed),
         cmocka_unit_test(test_control_points_only),
         cmocka_unit_test(test_rate_limit_before_mac),
+        cmocka_unit_test(test_fresh_window_across_restart),
         cmocka_unit_test(test_names),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
