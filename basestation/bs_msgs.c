@@ -21,7 +21,7 @@ enum { BS_KIND_ALERT = 0, BS_KIND_HEARTBEAT = 1, BS_KIND_ROBOT = 2 };
 
 static const char *const drop_names[BS_DROP_COUNT] = {
     "none", "malformed", "version", "sender", "stale", "nonfinite", "outside", "invalid", "auth", "cluster",
-    "rate", "clock"
+    "rate", "clock", "flood"
 };
 
 const char *bs_drop_name(bs_drop_reason r)
@@ -63,7 +63,14 @@ int bs_msgs_init(bs_msgs *m, const bs_msgs_config *cfg)
                              BS_MSGS_RATE_SENDERS, BS_RATE_HEARTBEAT_PER_S,
                              BS_RATE_HEARTBEAT_BURST) != 0 ||
         gadpp_ratelimit_init(&m->rate[BS_RATE_ROBOT], m->rate_slots[BS_RATE_ROBOT],
-                             BS_MSGS_RATE_SENDERS, BS_RATE_ROBOT_PER_S, BS_RATE_ROBOT_BURST) != 0)
+                             BS_MSGS_RATE_SENDERS, BS_RATE_ROBOT_PER_S, BS_RATE_ROBOT_BURST) != 0 ||
+        gadpp_ratelimit_init(&m->mac[BS_RATE_ALERT], m->mac_slots[BS_RATE_ALERT],
+                             BS_MSGS_RATE_SENDERS, BS_MAC_ALERT_PER_S, BS_MAC_ALERT_PER_S) != 0 ||
+        gadpp_ratelimit_init(&m->mac[BS_RATE_HEARTBEAT], m->mac_slots[BS_RATE_HEARTBEAT],
+                             BS_MSGS_RATE_SENDERS, BS_MAC_HEARTBEAT_PER_S,
+                             BS_MAC_HEARTBEAT_PER_S) != 0 ||
+        gadpp_ratelimit_init(&m->mac[BS_RATE_ROBOT], m->mac_slots[BS_RATE_ROBOT],
+                             BS_MSGS_RATE_SENDERS, BS_MAC_ROBOT_PER_S, BS_MAC_ROBOT_PER_S) != 0)
         return -1;
     return 0;
 }
@@ -110,18 +117,30 @@ void bs_msgs_count_malformed(bs_msgs *m, const char *channel, int len)
     drop(m, BS_DROP_MALFORMED, "%s: %d bytes that do not decode", channel ? channel : "?", len);
 }
 
-int bs_msgs_within_rate(bs_msgs *m, bs_rate_channel channel, int32_t sender, int64_t now_us)
+static const char *const rate_chan[BS_RATE_N] = {GADPP_CHAN_ALERT, GADPP_CHAN_HEARTBEAT,
+                                                  GADPP_CHAN_ROBOT_STATE};
+
+static int take(bs_msgs *m, gadpp_ratelimit *set, bs_drop_reason why, const char *budget,
+                bs_rate_channel channel, int32_t sender, int64_t now_us)
 {
-    static const char *const names[BS_RATE_N] = {GADPP_CHAN_ALERT, GADPP_CHAN_HEARTBEAT,
-                                                 GADPP_CHAN_ROBOT_STATE};
     if ((int)channel < 0 || channel >= BS_RATE_N)
         return 0;
-    if (gadpp_ratelimit_take(&m->rate[channel], sender, now_us))
+    if (gadpp_ratelimit_take(&set[channel], sender, now_us))
         return 1;
-    drop(m, BS_DROP_RATE, "%s: sender %d over its budget (%lld a second, burst %lld)",
-         names[channel], (int)sender, (long long)m->rate[channel].rate_per_s,
-         (long long)m->rate[channel].burst);
+    drop(m, why, "%s: sender %d over its %s budget (%lld a second, burst %lld)",
+         rate_chan[channel], (int)sender, budget, (long long)set[channel].rate_per_s,
+         (long long)set[channel].burst);
     return 0;
+}
+
+int bs_msgs_within_mac_budget(bs_msgs *m, bs_rate_channel channel, int32_t sender, int64_t now_us)
+{
+    return take(m, m->mac, BS_DROP_FLOOD, "MAC", channel, sender, now_us);
+}
+
+int bs_msgs_within_rate(bs_msgs *m, bs_rate_channel channel, int32_t sender, int64_t now_us)
+{
+    return take(m, m->rate, BS_DROP_RATE, "rate", channel, sender, now_us);
 }
 
 void bs_msgs_count_auth(bs_msgs *m, const char *channel, int len)

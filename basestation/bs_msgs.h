@@ -16,12 +16,19 @@
  * taken from its newest head only, is the world model's: world.h,
  * stale_term.)
  *
- * Floods (issue 20, SECURITY.md threat 5): before its MAC is checked, a
- * message that decoded takes a token from its sender's budget on its
- * channel (gadpp/ratelimit.h, bs_msgs_within_rate); over the budget it is
- * dropped as "rate" without the MAC computation. The budgets are about ten
- * times a sender's normal rate (alerts and heartbeats about 2 a second
- * from a head, robot states 20), in simulation time.
+ * Floods (issue 20, SECURITY.md threat 5), two budgets per sender and
+ * channel (gadpp/ratelimit.h), in simulation time:
+ *  - before the MAC, the MAC budget (bs_msgs_within_mac_budget): about 250
+ *    times the normal rate, so that a flood in a sender's name at 100x is
+ *    still checked message by message (a forgery cannot silence the
+ *    sender it names) while a larger one is dropped as "flood" without the
+ *    MAC computation (what a MAC budget costs: under 1 % of a core);
+ *  - after the MAC, the rate budget (bs_msgs_within_rate): about ten times
+ *    the normal rate (a head sends about 2 alerts and 2 heartbeats a
+ *    second, the robot 20 states); a sender over it, a captured node
+ *    flooding under its own key, is dropped as "rate" before anything of
+ *    its messages reaches the world model or the planner. Only it is
+ *    silenced, by its own flood.
  *
  * Plain C, no heap; not reentrant per bs_msgs object (one per process).
  */
@@ -54,13 +61,18 @@
 #ifndef BS_MSGS_RATE_SENDERS
 #define BS_MSGS_RATE_SENDERS 256
 #endif
-/// Budgets per sender, messages per second of simulation time and burst.
+/// Budgets per sender, messages per second of simulation time and burst:
+/// the rate budget (after the MAC)...
 #define BS_RATE_ALERT_PER_S 20
 #define BS_RATE_ALERT_BURST 40
 #define BS_RATE_HEARTBEAT_PER_S 20
 #define BS_RATE_HEARTBEAT_BURST 40
 #define BS_RATE_ROBOT_PER_S 100
 #define BS_RATE_ROBOT_BURST 100
+/// ... and the MAC budget (before it).
+#define BS_MAC_ALERT_PER_S 500
+#define BS_MAC_HEARTBEAT_PER_S 500
+#define BS_MAC_ROBOT_PER_S 5000
 
 /// The channels with a budget.
 typedef enum bs_rate_channel {
@@ -82,8 +94,9 @@ typedef enum bs_drop_reason {
     BS_DROP_INVALID,        ///< a count, shape, kind, radius or speed out of range
     BS_DROP_AUTH,           ///< MAC does not verify under the sender's key (gadpp/kdf.h)
     BS_DROP_CLUSTER,        ///< a node speaking for a cluster not its own
-    BS_DROP_RATE,           ///< over its sender's budget on the channel (before the MAC)
+    BS_DROP_RATE,           ///< an authentic sender over its rate budget on the channel
     BS_DROP_CLOCK,          ///< header utime outside the freshness window (bs_node.h)
+    BS_DROP_FLOOD,          ///< over the claimed sender's MAC budget (before the MAC)
     BS_DROP_COUNT
 } bs_drop_reason;
 
@@ -116,8 +129,10 @@ typedef struct bs_msgs {
     int any_node_known;     ///< 0: the scenario lists no nodes; then any 1..999 is accepted
     bs_sender_track senders[BS_MSGS_MAX_SENDERS];
     int n_senders;
-    gadpp_ratelimit rate[BS_RATE_N];
+    gadpp_ratelimit rate[BS_RATE_N];    ///< after the MAC
     gadpp_rate_bucket rate_slots[BS_RATE_N][BS_MSGS_RATE_SENDERS];
+    gadpp_ratelimit mac[BS_RATE_N];     ///< before the MAC
+    gadpp_rate_bucket mac_slots[BS_RATE_N][BS_MSGS_RATE_SENDERS];
     long dropped[BS_DROP_COUNT];
     long accepted;
     char last_error[160];   ///< what the last drop was about, for the log
@@ -158,9 +173,13 @@ void bs_msgs_count_malformed(bs_msgs *m, const char *channel, int len);
 /// under another key).
 void bs_msgs_count_auth(bs_msgs *m, const char *channel, int len);
 
-/// 1 when a message of `sender` on `channel` at simulation time now_us is
-/// within the sender's budget; 0 when not (counted as a "rate" drop). Call
-/// it once the message decoded, before its MAC is checked.
+/// 1 when a message claiming `sender` on `channel` at simulation time now_us
+/// is within that sender's MAC budget; 0 when not (a "flood" drop). Call it
+/// once the message decoded, before its MAC is checked.
+int bs_msgs_within_mac_budget(bs_msgs *m, bs_rate_channel channel, int32_t sender, int64_t now_us);
+
+/// 1 when an authentic message of `sender` is within its rate budget; 0
+/// when not (a "rate" drop). Call it after the MAC, before the other rules.
 int bs_msgs_within_rate(bs_msgs *m, bs_rate_channel channel, int32_t sender, int64_t now_us);
 
 /// Total drops over every reason.

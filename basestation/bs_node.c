@@ -136,15 +136,20 @@ static int authentic(bs_node *n, const void *data, int len, const char *channel)
     return 0;
 }
 
-/* Within the sender's budget on the channel (bs_msgs.h): asked once the
- * message decoded and before its MAC, so that a flood costs no MACs. */
-static int within_rate(bs_node *n, bs_rate_channel ch, int32_t sender, int64_t now_us)
+/* The two budgets of bs_msgs.h: the MAC budget of the claimed sender,
+ * asked once the message decoded and before its MAC, so that a flood
+ * beyond it costs no MACs; the rate budget of the authentic sender, after
+ * the MAC, before anything else. Counted, and logged only now and then:
+ * the log would cost what the limit saves. */
+static int within_budget(bs_node *n, int mac, bs_rate_channel ch, int32_t sender, int64_t now_us)
 {
-    if (bs_msgs_within_rate(&n->msgs, ch, sender, now_us))
+    bs_drop_reason why = mac ? BS_DROP_FLOOD : BS_DROP_RATE;
+    if (mac ? bs_msgs_within_mac_budget(&n->msgs, ch, sender, now_us)
+            : bs_msgs_within_rate(&n->msgs, ch, sender, now_us))
         return 1;
-    /* Counted, not each logged: the log would cost what the limit saves. */
-    if (n->msgs.dropped[BS_DROP_RATE] % 1000 == 1)
-        LOG(n, "drop rate (%ld so far): %s", n->msgs.dropped[BS_DROP_RATE], n->msgs.last_error);
+    if (n->msgs.dropped[why] % 1000 == 1)
+        LOG(n, "drop %s (%ld so far): %s", bs_drop_name(why), n->msgs.dropped[why],
+            n->msgs.last_error);
     return 0;
 }
 
@@ -158,8 +163,9 @@ int bs_node_on_alert(bs_node *n, const void *data, int len, int64_t now_us, int6
         LOG(n, "drop %s", n->msgs.last_error);
         return 1;
     }
-    if (!within_rate(n, BS_RATE_ALERT, a.hdr.sender, now_us) ||
-        !authentic(n, data, len, GADPP_CHAN_ALERT)) {
+    if (!within_budget(n, 1, BS_RATE_ALERT, a.hdr.sender, now_us) ||
+        !authentic(n, data, len, GADPP_CHAN_ALERT) ||
+        !within_budget(n, 0, BS_RATE_ALERT, a.hdr.sender, now_us)) {
         gadpp_alert_t_decode_cleanup(&a);
         return 1;
     }
@@ -190,8 +196,9 @@ int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us)
         bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_ROBOT_STATE, len);
         return 1;
     }
-    if (!within_rate(n, BS_RATE_ROBOT, s.hdr.sender, now_us) ||
-        !authentic(n, data, len, GADPP_CHAN_ROBOT_STATE)) {
+    if (!within_budget(n, 1, BS_RATE_ROBOT, s.hdr.sender, now_us) ||
+        !authentic(n, data, len, GADPP_CHAN_ROBOT_STATE) ||
+        !within_budget(n, 0, BS_RATE_ROBOT, s.hdr.sender, now_us)) {
         gadpp_robot_state_t_decode_cleanup(&s);
         return 1;
     }
@@ -234,8 +241,9 @@ int bs_node_on_heartbeat(bs_node *n, const void *data, int len, int64_t now_us)
         bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_HEARTBEAT, len);
         return 1;
     }
-    if (!within_rate(n, BS_RATE_HEARTBEAT, h.hdr.sender, now_us) ||
-        !authentic(n, data, len, GADPP_CHAN_HEARTBEAT)) {
+    if (!within_budget(n, 1, BS_RATE_HEARTBEAT, h.hdr.sender, now_us) ||
+        !authentic(n, data, len, GADPP_CHAN_HEARTBEAT) ||
+        !within_budget(n, 0, BS_RATE_HEARTBEAT, h.hdr.sender, now_us)) {
         gadpp_heartbeat_t_decode_cleanup(&h);
         return 1;
     }

@@ -84,7 +84,7 @@ static void on_path(const lcm_recv_buf_t *rb, const char *chan, void *user)
     (void)chan;
     /* A flood's drops are counted, not each logged: the log would cost
      * what the limit saves. The first and every 1000th say it. */
-    if (v == ROBOT_PATH_RATE && a->sim.acc.counts[ROBOT_PATH_RATE] % 1000 != 1)
+    if (v == ROBOT_PATH_FLOOD && a->sim.acc.counts[ROBOT_PATH_FLOOD] % 1000 != 1)
         return;
     if (!a->quiet && a->sim.n_refreshed == refreshed)
         fprintf(stderr, "gadpp-robot: t=%.2f path plan %lld: %s%s%s\n",

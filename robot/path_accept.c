@@ -22,7 +22,7 @@
 
 static const char *const verdict_names[ROBOT_PATH_N_VERDICTS] = {
     "ok", "decode", "version", "sender", "replay", "stale", "duplicate",
-    "shape", "nonfinite", "field", "far", "auth", "rate", "clock"
+    "shape", "nonfinite", "field", "far", "auth", "flood", "clock"
 };
 
 const char *robot_path_verdict_name(robot_path_verdict v)
@@ -68,7 +68,7 @@ int robot_accept_init(robot_accept *a, const robot_accept_config *cfg, char *err
     }
     a->plan_id = -1;
     if (gadpp_ratelimit_init(&a->rate, a->rate_slots, ROBOT_PATH_RATE_SENDERS,
-                             ROBOT_PATH_RATE_PER_S, ROBOT_PATH_RATE_BURST) != 0) {
+                             ROBOT_PATH_MAC_PER_S, ROBOT_PATH_MAC_PER_S) != 0) {
         robot_accept_free(a);
         snprintf(err, errlen, "path acceptance: bad rate limit");
         return -1;
@@ -140,8 +140,8 @@ robot_path_verdict robot_accept_bytes(robot_accept *a, const void *buf, size_t l
         a->msg_seq = m.hdr.seq;
         a->msg_plan = m.plan_id;
         gadpp_path_t_decode_cleanup(&m);
-        return verdict(a, ROBOT_PATH_RATE, "sender %d over its budget (%d a second, burst %d)",
-                       (int)m.hdr.sender, ROBOT_PATH_RATE_PER_S, ROBOT_PATH_RATE_BURST);
+        return verdict(a, ROBOT_PATH_FLOOD, "sender %d over its MAC budget (%d a second)",
+                       (int)m.hdr.sender, ROBOT_PATH_MAC_PER_S);
     }
     /* After the structure (garbage stays "decode"), before any rule: a
      * forged seq or boot_id must not move the replay window. */

@@ -5,13 +5,14 @@
  *  1. the bytes are a path_t: type hash, every count in range, exact length
  *     (checked before LCM's decoder runs, because that decoder mallocs the
  *     counts it reads and leaks on a truncated buffer);
- *  1r. with a clock (robot_accept_set_clock), the sender's budget
- *      (gadpp/ratelimit.h): over ROBOT_PATH_RATE_PER_S a second of the
- *      clock (burst ROBOT_PATH_RATE_BURST), a path is dropped as "rate"
- *      before its MAC is computed, so a flood costs no MACs (SECURITY.md,
- *      threat 5). The base station sends about 2 a second (refreshes and
- *      replans); the budget is many times that, so that a flood in its
- *      name silences it only beyond the budget;
+ *  1r. with a clock (robot_accept_set_clock), the sender's MAC budget
+ *      (gadpp/ratelimit.h): over ROBOT_PATH_MAC_PER_S a second of the
+ *      clock (as many in a burst), a path is dropped as "flood" before its
+ *      MAC is computed (SECURITY.md, threat 5). The base station sends
+ *      about 2 a second; the budget is 250 times that, so that a flood of
+ *      forgeries in its name at 100x is still checked one by one and
+ *      cannot silence it, while a larger flood costs no MACs beyond the
+ *      budget (500 MACs a second: well under 1 % of a core);
  *  1a. with a deployment key (cfg.key), the bytes carry the base station's
  *     MAC (gadpp/auth.h), checked before anything in them is believed;
  *  1f. with a clock, the header's utime (now authentic) within
@@ -63,7 +64,7 @@ typedef enum robot_path_verdict {
     ROBOT_PATH_FIELD,       ///< a point outside the field
     ROBOT_PATH_FAR,         ///< does not start near the robot
     ROBOT_PATH_AUTH,        ///< MAC does not verify under the deployment key
-    ROBOT_PATH_RATE,        ///< over its sender's budget (before the MAC)
+    ROBOT_PATH_FLOOD,       ///< over its sender's MAC budget (before the MAC)
     ROBOT_PATH_CLOCK,       ///< header.utime too far from the robot's clock (a recording)
     ROBOT_PATH_N_VERDICTS
 } robot_path_verdict;
@@ -83,9 +84,8 @@ typedef struct robot_accept_config {
 /// metres, or a negative value when it does not know that seq.
 typedef double (*robot_travel_fn)(void *ctx, int64_t seq);
 
-/// The sender's budget, paths a second of the accept clock, and burst.
-#define ROBOT_PATH_RATE_PER_S 50
-#define ROBOT_PATH_RATE_BURST 50
+/// The sender's MAC budget, paths a second of the accept clock (and burst).
+#define ROBOT_PATH_MAC_PER_S 500
 /// The freshness window, seconds of simulation time either way: wide
 /// enough for a loaded machine's delivery at speed-up 3 (a second of wall
 /// time is 3 s), far below the time a restart takes to matter.

@@ -10,17 +10,19 @@
 # of simulation time, so each kind goes at FLOOD_FACTOR x 2 x speed-up a
 # second of wall time, all five at five times that.
 #
-# The receivers' budgets (gadpp/ratelimit.h; bs_msgs.h, path_accept.h) must
-# hold: the flood is dropped as "rate" before any MAC is computed, the MACs
-# the receivers did compute for it stay within the budgets, and the robot
-# still reaches the goal with no contact, with the base station's alert ->
-# path latency and the reaction within the healthy bounds (fault_lib.sh).
-# The target cluster's nodes must follow no fake head (their own receive
-# queues, bounded, lose most of the flood: counted as queue_full, not
-# judged here).
+# The receivers' budgets (gadpp/ratelimit.h; bs_msgs.h, path_accept.h)
+# must hold: the MAC budgets (about 250x the normal rate) check every
+# forgery of a 100x flood one by one, so that none silences the sender it
+# names: every forged path is refused as auth and the robot follows the
+# base station's; the rate budget (about 10x, after the MAC) drops the
+# captured node's own validly signed flood as "rate" before the world
+# model sees it, so that what reached the cluster rule stays within that
+# budget. The robot must reach the goal with no contact, with the base
+# station's alert -> path latency and the reaction within the healthy
+# bounds (fault_lib.sh). The target cluster's nodes must follow no fake
+# head (their own receive queues, bounded, lose most of the flood: counted
+# as queue_full, not judged here).
 #
-#   FLOOD_FACTOR=100  times the normal rate per kind
-#   FLOOD_SPEEDUP=3   simulation speed-up
 set -u
 . "$(dirname "$0")/fault_lib.sh"
 SPEEDUP=${FLOOD_SPEEDUP:-3}
@@ -32,8 +34,7 @@ URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
 ATK=
 # The budgets of basestation/bs_msgs.h and robot/path_accept.h (a second of
 # simulation time, burst).
-BS_ALERT_PER_S=20 BS_ALERT_BURST=40 BS_HB_PER_S=20 BS_HB_BURST=40
-PATH_PER_S=50 PATH_BURST=50
+BS_ALERT_PER_S=20 BS_ALERT_BURST=40 BS_MAC_ALERT=500 BS_MAC_HB=500 PATH_MAC=500
 
 flood_cleanup() {
     if [ -n "$ATK" ]; then kill -TERM "$ATK" 2>/dev/null; wait "$ATK" 2>/dev/null; fi
@@ -43,12 +44,14 @@ trap flood_cleanup EXIT
 
 [ -x "$FBIN/gadpp-captured" ] || sim_die "$FBIN/gadpp-captured is missing: run 'make' first"
 for h in "BS_RATE_ALERT_PER_S $BS_ALERT_PER_S" "BS_RATE_ALERT_BURST $BS_ALERT_BURST" \
-         "BS_RATE_HEARTBEAT_PER_S $BS_HB_PER_S" "BS_RATE_HEARTBEAT_BURST $BS_HB_BURST"; do
+         "BS_MAC_ALERT_PER_S $BS_MAC_ALERT" "BS_MAC_HEARTBEAT_PER_S $BS_MAC_HB"; do
     grep -q "^#define $h\$" "$SIM_ROOT/basestation/bs_msgs.h" || sim_die "bs_msgs.h no longer says $h"
 done
-for h in "ROBOT_PATH_RATE_PER_S $PATH_PER_S" "ROBOT_PATH_RATE_BURST $PATH_BURST"; do
-    grep -q "^#define $h\$" "$SIM_ROOT/robot/path_accept.h" || sim_die "path_accept.h no longer says $h"
-done
+grep -q "^#define ROBOT_PATH_MAC_PER_S $PATH_MAC\$" "$SIM_ROOT/robot/path_accept.h" ||
+    sim_die "path_accept.h no longer says ROBOT_PATH_MAC_PER_S $PATH_MAC"
+# The flood per kind must fit the MAC budgets for the checks below to mean
+# what they say (a larger FLOOD_FACTOR is for runs by hand).
+FITS=$(awk -v f="$FACTOR" -v m="$PATH_MAC" 'BEGIN{print (f * 2 + 2 < m) ? 1 : 0}')
 mkdir -p "$SIM_ROOT/build/sim"
 fault_start $NAME --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 --speedup "$SPEEDUP"
 [ -n "$FAULT_KEY_DIR" ] || sim_die "gadpp-sim ran without keys: the attack needs an authenticated run"
@@ -97,24 +100,25 @@ fault_check "no collision (robot.json)" "$(num "$R" collisions)" = 0
 fault_check "the robot used only published paths ($(num "$R" paths_used) used, $(num "$B" published) published)" \
     "$(num "$R" paths_used)" -le "$(num "$B" published)"
 
-# The flood reached the receivers and most of it was dropped as rate: at
-# least half of what was sent (the budget admits about 1/FACTOR x 10 of it;
-# the rest of the half allows for datagrams lost under load).
-half() { fault_check "$1 ($2 >= 0.5 x $3)" awk: "$2 >= 0.5 * $3 && $3 > 0"; }
-half "robot: forged paths dropped as rate" "$(count "$R" rejected_by rate)" "$(sent path)"
-half "base station: the flood dropped as rate" "$(count "$B" dropped_by rate)" \
-    "$(( $(sent alert_cluster) + $(sent alert_node) + $(sent heartbeat) ))"
-# The MACs computed for the flood stay within the budgets over the run's
-# T seconds of simulation time: the forged paths the robot refused as auth
-# (the base station's own paths share the budget), the node's own alerts
-# refused as cluster (after their valid MAC), and the target node's alerts
-# and heartbeats refused as auth.
-fault_check "robot: MACs of forged paths $(count "$R" rejected_by auth) <= $PATH_BURST + $PATH_PER_S x $T" \
-    awk: "$(count "$R" rejected_by auth) <= $PATH_BURST + $PATH_PER_S * $T"
-fault_check "base station: MACs of the node's own alerts $(count "$B" dropped_by cluster) <= $BS_ALERT_BURST + $BS_ALERT_PER_S x $T" \
+atleast() { fault_check "$1 ($2 >= 0.7 x $3)" awk: "$2 >= 0.7 * $3 && $3 > 0"; }
+if [ "$FITS" = 1 ]; then
+    # Every forgery checked (the 0.7 allows for datagrams lost under load),
+    # none dropped unchecked.
+    atleast "robot: forged paths refused as auth" "$(count "$R" rejected_by auth)" "$(sent path)"
+    fault_check "robot: no path dropped unchecked (flood $(count "$R" rejected_by flood))" \
+        "$(count "$R" rejected_by flood)" = 0
+    atleast "base station: alerts and heartbeats in node $TGT's name refused as auth" \
+        "$(count "$B" dropped_by auth)" "$(( $(sent alert_node) + $(sent heartbeat) ))"
+    fault_check "base station: no message dropped unchecked (flood $(count "$B" dropped_by flood))" \
+        "$(count "$B" dropped_by flood)" = 0
+fi
+# The captured node's own valid alerts: over its rate budget dropped as
+# rate (at least half of them: the budget admits 1/10 of a 100x flood), and
+# what reached the cluster rule within the budget over the run's T seconds.
+fault_check "base station: node $CAP's own alerts dropped as rate ($(count "$B" dropped_by rate) >= 0.5 x $(sent alert_cluster))" \
+    awk: "$(count "$B" dropped_by rate) >= 0.5 * $(sent alert_cluster) && $(sent alert_cluster) > 0"
+fault_check "base station: node $CAP's alerts past the budget $(count "$B" dropped_by cluster) <= $BS_ALERT_BURST + $BS_ALERT_PER_S x $T" \
     awk: "$(count "$B" dropped_by cluster) <= $BS_ALERT_BURST + $BS_ALERT_PER_S * $T"
-fault_check "base station: MACs of the target's alerts and heartbeats $(count "$B" dropped_by auth) <= budgets x $T" \
-    awk: "$(count "$B" dropped_by auth) <= $BS_ALERT_BURST + $BS_HB_BURST + ($BS_ALERT_PER_S + $BS_HB_PER_S) * $T"
 
 nodes=0 bad=""
 for s in "$OUT"/nodes/node-*.stats; do

@@ -249,7 +249,9 @@ static void test_malformed_and_names(void **state)
 
 /* The budgets per channel and sender: a burst then "rate" drops counted
  * with the channel and sender named; another sender and another channel
- * keep their own budgets; simulation time refills at the rate. */
+ * keep their own budgets; simulation time refills at the rate. The MAC
+ * budget is its own, "flood", and holds a flood at 100x the normal rates
+ * (2 alerts or heartbeats, 20 robot states a second) without a drop. */
 static void test_rate_budgets(void **state)
 {
     int i;
@@ -271,6 +273,16 @@ static void test_rate_budgets(void **state)
     assert_int_equal(bs_msgs_within_rate(&M, BS_RATE_N, 5, 0), 0);
     assert_int_equal(M.dropped[BS_DROP_RATE], 3);
     assert_string_equal(bs_drop_name(BS_DROP_RATE), "rate");
+    /* The MAC budget is separate, far larger, and counted as flood. */
+    for (i = 0; i < BS_MAC_ALERT_PER_S; i++)
+        assert_int_equal(bs_msgs_within_mac_budget(&M, BS_RATE_ALERT, 5, 1000000), 1);
+    assert_int_equal(bs_msgs_within_mac_budget(&M, BS_RATE_ALERT, 5, 1000000), 0);
+    assert_int_equal(M.dropped[BS_DROP_FLOOD], 1);
+    assert_int_equal(M.dropped[BS_DROP_RATE], 3);
+    assert_non_null(strstr(M.last_error, "MAC budget"));
+    assert_true(BS_MAC_ALERT_PER_S >= 100 * 2 && BS_MAC_HEARTBEAT_PER_S >= 100 * 2 &&
+                BS_MAC_ROBOT_PER_S >= 100 * 20);
+    assert_string_equal(bs_drop_name(BS_DROP_FLOOD), "flood");
 }
 
 static void test_alert_wire_walk(void **state)

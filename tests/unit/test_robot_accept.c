@@ -264,7 +264,7 @@ static int64_t test_clock(void *ctx)
 
 /* With a clock, the base station's budget is spent before the MAC: a flood
  * of forgeries at one instant takes the burst (each refused as auth), then
- * even a validly signed path is dropped as rate with no MAC computed; once
+ * even a validly signed path is dropped as flood with no MAC computed; once
  * the clock has refilled a token the signed path is accepted. Without a
  * clock nothing is limited. */
 static void test_rate_limit_before_mac(void **state)
@@ -293,29 +293,29 @@ static void test_rate_limit_before_mac(void **state)
     m = make(1, 1, 7);
     b = encode(&m, &len);
     assert_int_equal(gadpp_auth_sign(&other, b, len), 0);   /* forged: the wrong key */
-    for (i = 0; i < ROBOT_PATH_RATE_BURST; i++)
+    for (i = 0; i < ROBOT_PATH_MAC_PER_S; i++)
         assert_int_equal(robot_accept_bytes(a, b, len, 1, 1), ROBOT_PATH_AUTH);
-    assert_int_equal(robot_accept_bytes(a, b, len, 1, 1), ROBOT_PATH_RATE);
+    assert_int_equal(robot_accept_bytes(a, b, len, 1, 1), ROBOT_PATH_FLOOD);
     free(b);
     b = encode(&m, &len);
     assert_int_equal(gadpp_auth_sign(&key, b, len), 0);     /* genuine */
-    assert_int_equal(robot_accept_bytes(a, b, len, 1, 1), ROBOT_PATH_RATE);
+    assert_int_equal(robot_accept_bytes(a, b, len, 1, 1), ROBOT_PATH_FLOOD);
     assert_non_null(strstr(a->reason, "budget"));
-    assert_int_equal(a->counts[ROBOT_PATH_RATE], 2);
-    assert_int_equal(a->counts[ROBOT_PATH_AUTH], ROBOT_PATH_RATE_BURST);
-    g_now_us += 1000000 / ROBOT_PATH_RATE_PER_S;
+    assert_int_equal(a->counts[ROBOT_PATH_FLOOD], 2);
+    assert_int_equal(a->counts[ROBOT_PATH_AUTH], ROBOT_PATH_MAC_PER_S);
+    g_now_us += 1000000 / ROBOT_PATH_MAC_PER_S;
     assert_int_equal(robot_accept_bytes(a, b, len, 1, 1), ROBOT_PATH_OK);
     free(b);
-    assert_string_equal(robot_path_verdict_name(ROBOT_PATH_RATE), "rate");
+    assert_string_equal(robot_path_verdict_name(ROBOT_PATH_FLOOD), "flood");
     robot_accept_free(a);
 
     /* No clock: no limit. */
     a = new_acc();
-    for (i = 0; i < 3 * ROBOT_PATH_RATE_BURST; i++) {
+    for (i = 0; i < 3 * ROBOT_PATH_MAC_PER_S; i++) {
         m = make(1 + i, 1 + i, 7);
         assert_int_equal(offer(a, &m, 1, 1), ROBOT_PATH_OK);
     }
-    assert_int_equal(a->counts[ROBOT_PATH_RATE], 0);
+    assert_int_equal(a->counts[ROBOT_PATH_FLOOD], 0);
     robot_accept_free(a);
 }
 
