@@ -22,7 +22,7 @@
  *    times the normal rate, so that a flood in a sender's name at 100x is
  *    still checked message by message (a forgery cannot silence the
  *    sender it names) while a larger one is dropped as "flood" without the
- *    MAC computation (what a MAC budget costs: under 1 % of a core);
+ *    MAC computation;
  *  - after the MAC, the rate budget (bs_msgs_within_rate): about ten times
  *    the normal rate (a head sends about 2 alerts and 2 heartbeats a
  *    second, the robot 20 states); a sender over it, a captured node

@@ -12,7 +12,7 @@
  *      about 2 a second; the budget is 250 times that, so that a flood of
  *      forgeries in its name at 100x is still checked one by one and
  *      cannot silence it, while a larger flood costs no MACs beyond the
- *      budget (500 MACs a second: well under 1 % of a core);
+ *      budget (500 MACs a second of simulation time at most);
  *  1a. with a deployment key (cfg.key), the bytes carry the base station's
  *     MAC (gadpp/auth.h), checked before anything in them is believed;
  *  1f. with a clock, the header's utime (now authentic) within

@@ -2,21 +2,19 @@
  * ratelimit.h - token buckets per sender, to bound what a flood costs a
  * receiver (SECURITY.md, threat 5).
  *
- * A receiver keeps one gadpp_ratelimit per channel and asks it, for every
- * message that decoded, before the MAC is checked: a message over its
- * sender's budget is dropped without the MAC computation, so a flood of
- * forgeries costs a table lookup each, and never the planner's or the
- * control loop's time. The budget is a token bucket: `burst` messages at
- * once, refilled at `rate_per_s`; receivers size both from the sender's
- * normal rate on that channel (a few times it), so genuine traffic never
- * meets the limit.
- *
- * Why before the MAC, although the sender id is not yet authentic: after
- * the MAC, a forgery flood would cost the full MAC each. The price is that
- * a flood in a sender's name also spends that sender's budget: beyond it,
- * the sender is silenced for the flood's duration, as a jammer on its
- * frequency would silence it. No sender can take another's budget, though,
- * and nothing a forgery does reaches a replay window.
+ * A receiver keeps gadpp_ratelimit objects per channel and asks them for
+ * every message that decoded. Two uses, two sizes:
+ *  - before the MAC is checked, a MAC budget per claimed sender: a message
+ *    over it is dropped without the MAC computation, so that a flood of
+ *    forgeries beyond it costs a table lookup each. Because the sender id
+ *    is not yet authentic, a flood in a sender's name spends that sender's
+ *    budget; sized far above the normal rate (250 times in the processes),
+ *    it takes a flood beyond that to silence the sender, as a jammer could;
+ *  - after the MAC, a rate budget per authentic sender, a few times its
+ *    normal rate: a sender flooding under its own key (a captured node) is
+ *    stopped there, before its messages reach anything, and silences only
+ *    itself.
+ * Nothing a forgery does reaches a replay window.
  *
  * The table is bounded (the caller's storage, no heap): senders beyond its
  * capacity share one overflow bucket, so an attacker cycling through sender
