@@ -57,7 +57,19 @@ fault_start $NAME --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 --
 [ -n "$FAULT_KEY_DIR" ] || sim_die "gadpp-sim ran without keys: the attack needs an authenticated run"
 
 for ((i = 0; i < 100; i++)); do [ -s "$OUT/nodes/pids" ] && break; sleep 0.05; done
-read -r CAP _ CAP_CL < "$OUT/nodes/pids" || sim_die "no node pidfile in $OUT/nodes"
+# The captured node: a member of the first node's cluster, not its head
+# (the lowest id heads), or FLOOD_NODE. A captured head's flood under its
+# own key also spends the budget of its genuine alerts, so that its
+# cluster's movers reach the base station late: its cluster's view is its
+# to withhold anyway (SECURITY.md, threat 2), but the reaction bound below
+# is then not the defence's to hold.
+[ -s "$OUT/nodes/pids" ] || sim_die "no node pidfile in $OUT/nodes"
+if [ -n "${FLOOD_NODE:-}" ]; then
+    read -r CAP _ CAP_CL < <(awk -v n="$FLOOD_NODE" '$1 == n {print; exit}' "$OUT/nodes/pids")
+else
+    read -r CAP _ CAP_CL < <(awk 'NR == 1 {c = $3; next} $3 == c {print; exit}' "$OUT/nodes/pids")
+fi
+[ -n "${CAP:-}" ] || sim_die "no such node to capture (FLOOD_NODE=${FLOOD_NODE:-})"
 read -r TGT _ TGT_CL < <(awk -v c="$CAP_CL" '$3 != c {print; exit}' "$OUT/nodes/pids")
 [ -n "${TGT:-}" ] || sim_die "the scenario has one cluster only"
 KEY=$OUT.captured.key
