@@ -40,7 +40,7 @@ static void on_heartbeat_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
 {
     run_ctx *c = u;
     (void)ch;
-    bs_node_on_heartbeat(c->n, rb->data, (int)rb->data_size);
+    bs_node_on_heartbeat(c->n, rb->data, (int)rb->data_size, gadpp_simclock_now_us(c->clock));
 }
 
 /* Encodes, signs when there is a key, publishes. */

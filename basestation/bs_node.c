@@ -45,6 +45,11 @@ int bs_node_init(bs_node *n, const bs_node_config *cfg, bs_publish_fn publish, v
         snprintf(err, errlen, "base station: goal (%g, %g) outside the map", cfg->goal_x, cfg->goal_y);
         return -1;
     }
+    if (!(cfg->fresh_window_s >= 0)) {
+        snprintf(err, errlen, "base station: freshness window %g s, expected >= 0",
+                 cfg->fresh_window_s);
+        return -1;
+    }
     if (!(cfg->refresh_s <= 3600)) {
         snprintf(err, errlen, "base station: refresh period %g s, expected up to 3600 (0: default, "
                  "< 0: never)", cfg->refresh_s);
@@ -130,6 +135,23 @@ static int authentic(bs_node *n, const void *data, int len, const char *channel)
     return 0;
 }
 
+/* The two budgets of bs_msgs.h: the MAC budget of the claimed sender,
+ * asked once the message decoded and before its MAC, so that a flood
+ * beyond it costs no MACs; the rate budget of the authentic sender, after
+ * the MAC, before anything else. Counted, and logged only now and then:
+ * the log would cost what the limit saves. */
+static int within_budget(bs_node *n, int mac, bs_rate_channel ch, int32_t sender, int64_t now_us)
+{
+    bs_drop_reason why = mac ? BS_DROP_FLOOD : BS_DROP_RATE;
+    if (mac ? bs_msgs_within_mac_budget(&n->msgs, ch, sender, now_us)
+            : bs_msgs_within_rate(&n->msgs, ch, sender, now_us))
+        return 1;
+    if (n->msgs.dropped[why] % 1000 == 1)
+        LOG(n, "drop %s (%ld so far): %s", bs_drop_name(why), n->msgs.dropped[why],
+            n->msgs.last_error);
+    return 0;
+}
+
 int bs_node_on_alert(bs_node *n, const void *data, int len, int64_t now_us, int64_t wall_us)
 {
     gadpp_alert_t a;
@@ -140,7 +162,9 @@ int bs_node_on_alert(bs_node *n, const void *data, int len, int64_t now_us, int6
         LOG(n, "drop %s", n->msgs.last_error);
         return 1;
     }
-    if (!authentic(n, data, len, GADPP_CHAN_ALERT)) {
+    if (!within_budget(n, 1, BS_RATE_ALERT, a.hdr.sender, now_us) ||
+        !authentic(n, data, len, GADPP_CHAN_ALERT) ||
+        !within_budget(n, 0, BS_RATE_ALERT, a.hdr.sender, now_us)) {
         gadpp_alert_t_decode_cleanup(&a);
         return 1;
     }
@@ -171,7 +195,19 @@ int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us)
         bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_ROBOT_STATE, len);
         return 1;
     }
-    if (!authentic(n, data, len, GADPP_CHAN_ROBOT_STATE)) {
+    if (!within_budget(n, 1, BS_RATE_ROBOT, s.hdr.sender, now_us) ||
+        !authentic(n, data, len, GADPP_CHAN_ROBOT_STATE) ||
+        !within_budget(n, 0, BS_RATE_ROBOT, s.hdr.sender, now_us)) {
+        gadpp_robot_state_t_decode_cleanup(&s);
+        return 1;
+    }
+    /* After the MAC (only then is utime the robot's), before the seq rules. */
+    if (n->cfg.fresh_window_s > 0 &&
+        !(fabs((double)s.hdr.utime - (double)now_us) <= n->cfg.fresh_window_s * 1e6)) {
+        n->msgs.dropped[BS_DROP_CLOCK]++;
+        LOG(n, "drop clock: %s: utime %.3f s from the station's clock (window %g s)",
+            GADPP_CHAN_ROBOT_STATE, ((double)s.hdr.utime - (double)now_us) / 1e6,
+            n->cfg.fresh_window_s);
         gadpp_robot_state_t_decode_cleanup(&s);
         return 1;
     }
@@ -195,7 +231,7 @@ int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us)
     return 0;
 }
 
-int bs_node_on_heartbeat(bs_node *n, const void *data, int len)
+int bs_node_on_heartbeat(bs_node *n, const void *data, int len, int64_t now_us)
 {
     gadpp_heartbeat_t h;
     bs_drop_reason why;
@@ -204,7 +240,9 @@ int bs_node_on_heartbeat(bs_node *n, const void *data, int len)
         bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_HEARTBEAT, len);
         return 1;
     }
-    if (!authentic(n, data, len, GADPP_CHAN_HEARTBEAT)) {
+    if (!within_budget(n, 1, BS_RATE_HEARTBEAT, h.hdr.sender, now_us) ||
+        !authentic(n, data, len, GADPP_CHAN_HEARTBEAT) ||
+        !within_budget(n, 0, BS_RATE_HEARTBEAT, h.hdr.sender, now_us)) {
         gadpp_heartbeat_t_decode_cleanup(&h);
         return 1;
     }

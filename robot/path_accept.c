@@ -22,7 +22,7 @@
 
 static const char *const verdict_names[ROBOT_PATH_N_VERDICTS] = {
     "ok", "decode", "version", "sender", "replay", "stale", "duplicate",
-    "shape", "nonfinite", "field", "far", "auth"
+    "shape", "nonfinite", "field", "far", "auth", "flood", "clock"
 };
 
 const char *robot_path_verdict_name(robot_path_verdict v)
@@ -67,7 +67,19 @@ int robot_accept_init(robot_accept *a, const robot_accept_config *cfg, char *err
         return -1;
     }
     a->plan_id = -1;
+    if (gadpp_ratelimit_init(&a->rate, a->rate_slots, ROBOT_PATH_RATE_SENDERS,
+                             ROBOT_PATH_MAC_PER_S, ROBOT_PATH_MAC_PER_S) != 0) {
+        robot_accept_free(a);
+        snprintf(err, errlen, "path acceptance: bad rate limit");
+        return -1;
+    }
     return 0;
+}
+
+void robot_accept_set_clock(robot_accept *a, robot_clock_fn clock, void *ctx)
+{
+    a->clock = clock;
+    a->clock_ctx = ctx;
 }
 
 void robot_accept_free(robot_accept *a)
@@ -123,6 +135,14 @@ robot_path_verdict robot_accept_bytes(robot_accept *a, const void *buf, size_t l
         gadpp_path_t_decode_cleanup(&m);
         return verdict(a, ROBOT_PATH_DECODE, "path_t does not decode (LCM decoder failed)");
     }
+    /* Before the MAC: over budget costs no MAC computation. */
+    if (a->clock && !gadpp_ratelimit_take(&a->rate, m.hdr.sender, a->clock(a->clock_ctx))) {
+        a->msg_seq = m.hdr.seq;
+        a->msg_plan = m.plan_id;
+        gadpp_path_t_decode_cleanup(&m);
+        return verdict(a, ROBOT_PATH_FLOOD, "sender %d over its MAC budget (%d a second)",
+                       (int)m.hdr.sender, ROBOT_PATH_MAC_PER_S);
+    }
     /* After the structure (garbage stays "decode"), before any rule: a
      * forged seq or boot_id must not move the replay window. */
     if (a->cfg.key && gadpp_auth_verify(a->cfg.key, buf, len) != 0) {
@@ -130,6 +150,18 @@ robot_path_verdict robot_accept_bytes(robot_accept *a, const void *buf, size_t l
         a->msg_plan = m.plan_id;
         gadpp_path_t_decode_cleanup(&m);
         return verdict(a, ROBOT_PATH_AUTH, "MAC does not verify under the deployment key");
+    }
+    if (a->clock) {
+        /* After the MAC: only then is utime the base station's. */
+        double off = ((double)m.hdr.utime - (double)a->clock(a->clock_ctx)) / 1e6;
+        if (!(fabs(off) <= ROBOT_PATH_FRESH_S)) {
+            a->msg_seq = m.hdr.seq;
+            a->msg_plan = m.plan_id;
+            gadpp_path_t_decode_cleanup(&m);
+            return verdict(a, ROBOT_PATH_CLOCK, "header.utime %.3f s from the robot's clock "
+                           "(window %g s): recorded earlier, or not on the shared clock",
+                           off, ROBOT_PATH_FRESH_S);
+        }
     }
     v = robot_accept_msg(a, &m, rx, ry);
     gadpp_path_t_decode_cleanup(&m);

@@ -5,8 +5,21 @@
  *  1. the bytes are a path_t: type hash, every count in range, exact length
  *     (checked before LCM's decoder runs, because that decoder mallocs the
  *     counts it reads and leaks on a truncated buffer);
+ *  1r. with a clock (robot_accept_set_clock), the sender's MAC budget
+ *      (gadpp/ratelimit.h): over ROBOT_PATH_MAC_PER_S a second of the
+ *      clock (as many in a burst), a path is dropped as "flood" before its
+ *      MAC is computed (SECURITY.md, threat 5). The base station sends
+ *      about 2 a second; the budget is 250 times that, so that a flood of
+ *      forgeries in its name at 100x is still checked one by one and
+ *      cannot silence it, while a larger flood costs no MACs beyond the
+ *      budget (500 MACs a second of simulation time at most);
  *  1a. with a deployment key (cfg.key), the bytes carry the base station's
  *     MAC (gadpp/auth.h), checked before anything in them is believed;
+ *  1f. with a clock, the header's utime (now authentic) within
+ *      ROBOT_PATH_FRESH_S of the clock, either way ("clock"): the base
+ *      station stamps its paths with the shared simulation clock, so a path
+ *      recorded before the robot restarted, which a restarted robot has no
+ *      seq window to refuse, is refused as old (SECURITY.md, threat 4);
  *  2. header.version is known and the sender is the base station;
  *  3. header.seq is newer than the last one from that sender's boot_id (a
  *     new boot_id resets seq and plan tracking: the base station restarted,
@@ -34,6 +47,7 @@
 #include <stdint.h>
 
 #include <gadpp/auth.h>
+#include <gadpp/ratelimit.h>
 
 #include "gadpp_path_t.h"
 
@@ -50,6 +64,8 @@ typedef enum robot_path_verdict {
     ROBOT_PATH_FIELD,       ///< a point outside the field
     ROBOT_PATH_FAR,         ///< does not start near the robot
     ROBOT_PATH_AUTH,        ///< MAC does not verify under the deployment key
+    ROBOT_PATH_FLOOD,       ///< over its sender's MAC budget (before the MAC)
+    ROBOT_PATH_CLOCK,       ///< header.utime too far from the robot's clock (a recording)
     ROBOT_PATH_N_VERDICTS
 } robot_path_verdict;
 
@@ -68,10 +84,26 @@ typedef struct robot_accept_config {
 /// metres, or a negative value when it does not know that seq.
 typedef double (*robot_travel_fn)(void *ctx, int64_t seq);
 
+/// The sender's MAC budget, paths a second of the accept clock (and burst).
+#define ROBOT_PATH_MAC_PER_S 500
+/// The freshness window, seconds of simulation time either way: wide
+/// enough for a loaded machine's delivery at speed-up 3 (a second of wall
+/// time is 3 s), far below the time a restart takes to matter.
+#define ROBOT_PATH_FRESH_S 10.0
+/// Senders with a budget of their own (more share one).
+#define ROBOT_PATH_RATE_SENDERS 16
+
+/// The receiver's clock, microseconds.
+typedef int64_t (*robot_clock_fn)(void *ctx);
+
 typedef struct robot_accept {
     robot_accept_config cfg;
     robot_travel_fn travel;     ///< optional (NULL: the window is start_window)
     void *travel_ctx;
+    robot_clock_fn clock;       ///< optional (NULL: no rate limit)
+    void *clock_ctx;
+    gadpp_ratelimit rate;
+    gadpp_rate_bucket rate_slots[ROBOT_PATH_RATE_SENDERS];
     double window;              ///< the window the last accepted path was judged with, metres
     int have_boot;
     int64_t boot_id, last_seq, last_plan;
@@ -94,6 +126,10 @@ int robot_accept_init(robot_accept *a, const robot_accept_config *cfg, char *err
 
 /// Frees the buffers. NULL-safe.
 void robot_accept_free(robot_accept *a);
+
+/// Gives the receiver's clock (simulation microseconds, the base station's
+/// clock), which turns the rate limit and the freshness window on.
+void robot_accept_set_clock(robot_accept *a, robot_clock_fn clock, void *ctx);
 
 /// Judges an encoded path_t of `len` bytes with the robot at (rx, ry).
 /// On ROBOT_PATH_OK the polyline is in a->x/y[0..n-1] and the plan in
