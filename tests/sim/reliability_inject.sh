@@ -129,18 +129,34 @@ atleast "base station: malformed, truncated and spoofed refused" \
 # Every sensor node hears all of GADPP_REPORT and GADPP_HEARTBEAT, and
 # GADPP_TRUTH; it checks the MACs of its own cluster's (the cluster key) and
 # ignores the others' as foreign, so its spoofs to refuse are its cluster's.
-nodes=0 bad=""
+# The injector copies whichever report or heartbeat it heard last, so a
+# cluster may get only a dozen spoofs in a run, and the impairment drops a
+# datagram for every receiver at once: a fraction of a dozen is noise (a
+# per-cluster bound failed 3 runs of 11 on a correct build). So each node
+# must refuse its malformed, truncated and own-cluster spoofed messages
+# together in proportion, and some spoof when it was sent five or more; the
+# spoofs' proportion is judged over the field, one count per cluster
+# (its nodes hear the same datagrams), as the check did before the cluster
+# keys.
+nodes=0 bad="" pooled_auth=0 pooled_own=0 seen_clusters=" "
 for s in "$OUT"/nodes/node-*.stats; do
     [ -f "$s" ] || continue
     nodes=$((nodes + 1))
     v() { local x; x=$(sed -n "s/^$1=//p" "$s"); echo "${x:-0}"; }
-    own=$(sent "spoofed_cluster_$(v cluster)" REPORT HEARTBEAT)
+    cl=$(v cluster)
+    own=$(sent "spoofed_cluster_$cl" REPORT HEARTBEAT)
     refused=$(( $(v auth_failed) + $(v rx_malformed) ))
     want=$(( $(sent malformed REPORT HEARTBEAT) + $(sent truncated REPORT HEARTBEAT) + own ))
-    awk "BEGIN{exit !($refused >= $f * $want && $(v auth_failed) >= $f * $own && $own > 0 &&
+    awk "BEGIN{exit !($refused >= $f * $want && ($own < 5 || $(v auth_failed) >= 1) &&
                       $(v truth_malformed) >= $f * $(( $(sent malformed TRUTH) + $(sent truncated TRUTH) )))}" ||
-        bad="$bad $(basename "$s" .stats) (auth $(v auth_failed), malformed $(v rx_malformed), truth $(v truth_malformed))"
+        bad="$bad $(basename "$s" .stats) (auth $(v auth_failed) of $own, malformed $(v rx_malformed), truth $(v truth_malformed))"
+    if [[ $seen_clusters != *" $cl "* ]]; then
+        seen_clusters="$seen_clusters$cl "
+        pooled_auth=$((pooled_auth + $(v auth_failed)))
+        pooled_own=$((pooled_own + own))
+    fi
 done
+atleast "nodes: spoofed reports and heartbeats refused as auth, one count per cluster" "$pooled_auth" "$pooled_own"
 fault_say "node 1: $(tr '\n' ' ' < "$OUT/nodes/node-1.stats" | grep -o 'rx_malformed=[0-9]*\|rx_replayed=[0-9]*\|truth_malformed=[0-9]*\|auth_failed=[0-9]*' | tr '\n' ' ')"
 fault_check "every node ($nodes) refused the forged, malformed and truncated reports, heartbeats and truths${bad:+:$bad}" \
     "$nodes" -gt 0 -a -z "$bad"
