@@ -43,32 +43,8 @@ for ((i = 0; i < 100; i++)); do [ -s "$OUT/nodes/pids" ] && break; sleep 0.05; d
 read -r CAP _ CAP_CL < "$OUT/nodes/pids" || sim_die "no node pidfile in $OUT/nodes"
 read -r TGT _ TGT_CL < <(awk -v c="$CAP_CL" '$3 != c {print; exit}' "$OUT/nodes/pids")
 [ -n "${TGT:-}" ] || sim_die "the scenario has one cluster only"
-KEY=$OUT.captured.key
-rm -f "$KEY"
-cp "$FAULT_KEY_DIR/node-$CAP.key" "$KEY" && chmod 600 "$KEY" || sim_die "cannot copy node $CAP's key file"
-nsenter -t "$FAULT_SIM" -n -- "$FBIN/gadpp-captured" --key "$KEY" --target-cluster "$TGT_CL" \
-    --target-node "$TGT" --lcm-url "$URL" --rate "$RATE" --duration 600 \
-    --summary "$OUT.captured" > "$OUT.captured.log" 2>&1 &
-ATK=$!
-fault_say "gadpp-captured (pid $ATK) holds node $CAP's keys (cluster $CAP_CL), forges for" \
-          "node $TGT of cluster $TGT_CL at $RATE a second"
-robot=
-for ((i = 0; i < 100; i++)); do robot=$(fault_child gadpp-robot) && break; sleep 0.1; done
-while [ -n "$robot" ] && kill -0 "$robot" 2>/dev/null; do sleep 0.1; done
-kill -TERM "$ATK" 2>/dev/null; wait "$ATK" 2>/dev/null; ATK=
-rm -f "$KEY"
-FAULT_ROBOT=$robot
-sleep 0.3
-fault_finish
-[ -s "$OUT.captured" ] || sim_die "gadpp-captured wrote no summary ($OUT.captured.log)"
-
-sent() { local v; v=$(awk -v k="$1" '$1 == k {print $2}' "$OUT.captured"); echo "${v:-0}"; }
-count() {   # count FILE OBJECT KEY: a number inside "OBJECT": {...}
-    local v
-    v=$(grep -o "\"$2\": {[^}]*}" "$1" 2>/dev/null | grep -o "\"$3\": [0-9]*" | grep -o '[0-9]*$')
-    echo "${v:-0}"
-}
-num() { local v; v=$(sim_json_num "$1" "$2" 2>/dev/null); echo "${v:-0}"; }
+fault_attack_captured "$CAP" "$TGT" "$TGT_CL" "$RATE" \
+    "holds node $CAP's keys (cluster $CAP_CL), forges for node $TGT of cluster $TGT_CL at $RATE a second"
 # What must have been counted, allowing for datagrams LCM or the kernel
 # lost under load (as reliability_inject.sh).
 f=0.7
@@ -82,19 +58,19 @@ fault_say "robot: $(grep -o '"paths_received": [0-9]*' "$R"), $(grep -o '"reject
 fault_check "the run was authenticated (summary.json)" \
     "$(sed -n 's/^  "authenticated": \(true\|false\),$/\1/p' "$OUT/summary.json")" = true
 fault_check "the robot reached the goal (robot.json)" "$(sed -n 's/^  "arrived": \(true\|false\),$/\1/p' "$R")" = true
-fault_check "no collision (robot.json)" "$(num "$R" collisions)" = 0
-fault_check "the robot used only published paths ($(num "$R" paths_used) used, $(num "$B" published) published)" \
-    "$(num "$R" paths_used)" -le "$(num "$B" published)"
-atleast "robot: forged paths refused as auth" "$(count "$R" rejected_by auth)" "$(sent path)"
+fault_check "no collision (robot.json)" "$(fault_num "$R" collisions)" = 0
+fault_check "the robot used only published paths ($(fault_num "$R" paths_used) used, $(fault_num "$B" published) published)" \
+    "$(fault_num "$R" paths_used)" -le "$(fault_num "$B" published)"
+atleast "robot: forged paths refused as auth" "$(fault_count "$R" rejected_by auth)" "$(captured_sent path)"
 atleast "base station: the node's own alerts for another cluster refused as cluster" \
-    "$(count "$B" dropped_by cluster)" "$(sent alert_cluster)"
+    "$(fault_count "$B" dropped_by cluster)" "$(captured_sent alert_cluster)"
 atleast "base station: alerts in another node's name refused as auth" \
-    "$(count "$B" dropped_by auth)" "$(sent alert_node)"
+    "$(fault_count "$B" dropped_by auth)" "$(captured_sent alert_node)"
 
 # The target cluster's nodes: every forged report and heartbeat refused, and
 # none follows the fake head (term 1000000).
 nodes=0 bad=""
-want=$(( $(sent report) + $(sent heartbeat) ))
+want=$(( $(captured_sent report) + $(captured_sent heartbeat) ))
 for s in "$OUT"/nodes/node-*.stats; do
     [ -f "$s" ] || continue
     v() { local x; x=$(sed -n "s/^$1=//p" "$s"); echo "${x:-0}"; }

@@ -203,6 +203,47 @@ fault_restart_basestation() {
 # fault_finish: waits for the robot, stops what this script started (the
 # restarted base station writes its summary on TERM, before gadpp-sim
 # reads it), then waits for gadpp-sim and loads its verdict.
+# fault_count FILE OBJECT KEY: the number at KEY inside "OBJECT": {...} of a
+# run's JSON summary, 0 when absent (the drop and rejection tables).
+fault_count() {
+    local v
+    v=$(grep -o "\"$2\": {[^}]*}" "$1" 2>/dev/null | grep -o "\"$3\": [0-9]*" | grep -o '[0-9]*$')
+    echo "${v:-0}"
+}
+
+# fault_num FILE KEY: a top-level number of a run's JSON summary, 0 when absent.
+fault_num() { local v; v=$(sim_json_num "$1" "$2" 2>/dev/null); echo "${v:-0}"; }
+
+# fault_attack_captured CAP TGT TGT_CL RATE WHAT...: gadpp-captured holds
+# node CAP's key file (copied 0600 beside the outputs, removed afterwards)
+# and forges, for node TGT of cluster TGT_CL, RATE messages a second until
+# the robot's process has ended; then the run is finished (fault_finish).
+# WHAT is said after its pid. It writes $OUT.captured (what it sent, by
+# kind: captured_sent). ATK holds its pid while it runs, for the caller's
+# EXIT trap; OUT, URL and FAULT_KEY_DIR are the caller's.
+fault_attack_captured() {
+    local cap=$1 tgt=$2 tgt_cl=$3 rate=$4 key=$OUT.captured.key robot= i
+    shift 4
+    rm -f "$key"
+    cp "$FAULT_KEY_DIR/node-$cap.key" "$key" && chmod 600 "$key" || sim_die "cannot copy node $cap's key file"
+    nsenter -t "$FAULT_SIM" -n -- "$FBIN/gadpp-captured" --key "$key" --target-cluster "$tgt_cl" \
+        --target-node "$tgt" --lcm-url "$URL" --rate "$rate" --duration 600 \
+        --summary "$OUT.captured" > "$OUT.captured.log" 2>&1 &
+    ATK=$!
+    fault_say "gadpp-captured (pid $ATK) $*"
+    for ((i = 0; i < 100; i++)); do robot=$(fault_child gadpp-robot) && break; sleep 0.1; done
+    while [ -n "$robot" ] && kill -0 "$robot" 2>/dev/null; do sleep 0.1; done
+    kill -TERM "$ATK" 2>/dev/null; wait "$ATK" 2>/dev/null; ATK=
+    rm -f "$key"
+    FAULT_ROBOT=$robot
+    sleep 0.3
+    fault_finish
+    [ -s "$OUT.captured" ] || sim_die "gadpp-captured wrote no summary ($OUT.captured.log)"
+}
+
+# captured_sent KIND: what gadpp-captured sent of KIND ($OUT.captured).
+captured_sent() { local v; v=$(awk -v k="$1" '$1 == k {print $2}' "$OUT.captured"); echo "${v:-0}"; }
+
 fault_finish() {
     local robot=${FAULT_ROBOT:-} i
     # The robot starts at t = 0, maybe after this is called: find it first,

@@ -79,12 +79,6 @@ sent() {    # sent KIND CHANNEL...: what gadpp-inject published
     done
     echo $n
 }
-count() {   # count FILE OBJECT KEY: a number inside "OBJECT": {...}
-    local v
-    v=$(grep -o "\"$2\": {[^}]*}" "$1" 2>/dev/null | grep -o "\"$3\": [0-9]*" | grep -o '[0-9]*$')
-    echo "${v:-0}"
-}
-num() { local v; v=$(sim_json_num "$1" "$2" 2>/dev/null); echo "${v:-0}"; }
 # What must have been counted, allowing for datagrams LCM or the kernel
 # lost under load (and the impairment's share).
 f=$(awk -v l="$LOSS" 'BEGIN{print 0.7 * (1 - l)}')
@@ -101,28 +95,28 @@ if [ "$LOSS" != 0 ]; then
     fault_check "the impairment dropped datagrams (${dr:-0} of ${pk:-0})" "${dr:-0}" -gt 0
 fi
 fault_check "the robot reached the goal (robot.json)" "$(sed -n 's/^  "arrived": \(true\|false\),$/\1/p' "$R")" = true
-fault_check "no collision (robot.json)" "$(num "$R" collisions)" = 0
-fault_check "the robot used only published paths ($(num "$R" paths_used) used, $(num "$B" published) published)" \
-    "$(num "$R" paths_used)" -le "$(num "$B" published)"
+fault_check "no collision (robot.json)" "$(fault_num "$R" collisions)" = 0
+fault_check "the robot used only published paths ($(fault_num "$R" paths_used) used, $(fault_num "$B" published) published)" \
+    "$(fault_num "$R" paths_used)" -le "$(fault_num "$B" published)"
 
 # The robot: GADPP_PATH.
-atleast "robot: spoofed paths refused as auth" "$(count "$R" rejected_by auth)" "$(sent spoofed PATH)"
+atleast "robot: spoofed paths refused as auth" "$(fault_count "$R" rejected_by auth)" "$(sent spoofed PATH)"
 # A replay older than the freshness window (path_accept.h, bs_node.h) is
 # refused as clock before the seq rules see it: a replay refused all the same.
 atleast "robot: replayed paths refused as replay or clock" \
-    "$(( $(count "$R" rejected_by replay) + $(count "$R" rejected_by clock) ))" "$(sent replayed PATH)"
-atleast "robot: malformed and truncated paths refused" "$(count "$R" rejected_by decode)" \
+    "$(( $(fault_count "$R" rejected_by replay) + $(fault_count "$R" rejected_by clock) ))" "$(sent replayed PATH)"
+atleast "robot: malformed and truncated paths refused" "$(fault_count "$R" rejected_by decode)" \
     "$(( $(sent malformed PATH) + $(sent truncated PATH) ))"
 
 # The base station: GADPP_ALERT, GADPP_ROBOT_STATE, GADPP_HEARTBEAT.
 BSCH="ALERT ROBOT_STATE HEARTBEAT"
 # shellcheck disable=SC2086
 {
-atleast "base station: spoofs refused as auth" "$(count "$B" dropped_by auth)" "$(sent spoofed $BSCH)"
+atleast "base station: spoofs refused as auth" "$(fault_count "$B" dropped_by auth)" "$(sent spoofed $BSCH)"
 atleast "base station: replays refused as stale or clock" \
-    "$(( $(count "$B" dropped_by stale) + $(count "$B" dropped_by clock) ))" "$(sent replayed $BSCH)"
+    "$(( $(fault_count "$B" dropped_by stale) + $(fault_count "$B" dropped_by clock) ))" "$(sent replayed $BSCH)"
 atleast "base station: malformed, truncated and spoofed refused" \
-    "$(( $(count "$B" dropped_by malformed) + $(count "$B" dropped_by auth) ))" \
+    "$(( $(fault_count "$B" dropped_by malformed) + $(fault_count "$B" dropped_by auth) ))" \
     "$(( $(sent malformed $BSCH) + $(sent truncated $BSCH) + $(sent spoofed $BSCH) ))"
 }
 
