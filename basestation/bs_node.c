@@ -157,6 +157,9 @@ int bs_node_on_alert(bs_node *n, const void *data, int len, int64_t now_us, int6
     gadpp_alert_t a;
     bs_drop_reason why;
     int changes;
+    if (!n->stats.alert_first_us)
+        n->stats.alert_first_us = now_us;
+    n->stats.alert_last_us = now_us;
     if (!bs_msgs_alert_wire_ok(data, len) || gadpp_alert_t_decode(data, 0, len, &a) < 0) {
         bs_msgs_count_malformed(&n->msgs, GADPP_CHAN_ALERT, len);
         LOG(n, "drop %s", n->msgs.last_error);
@@ -535,6 +538,7 @@ int bs_node_write_summary(const bs_node *n, FILE *f)
     fprintf(f, "  \"rejected_hysteresis\": %ld,\n  \"plan_failed\": %ld,\n", s->rejected_hysteresis,
             s->plan_failed);
     fprintf(f, "  \"latency_outlived\": %ld,\n", s->latency_outlived);
+    fprintf(f, "  \"alert_span_s\": %.3f,\n", (double)(s->alert_last_us - s->alert_first_us) / 1e6);
     fprintf(f, "  \"exact_rejected_attempts\": %ld,\n  \"publish_errors\": %ld,\n", s->exact_rejected,
             s->publish_errors);
     fprintf(f, "  \"robot_stale_steps\": %ld,\n  \"heading_free_plans\": %ld,\n",

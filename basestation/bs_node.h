@@ -100,6 +100,10 @@ typedef struct bs_stats {
     long heartbeats;
     long robot_stale_steps;     ///< decisions skipped: no robot state for BS_ROBOT_STALE_S
     long latency_outlived;      ///< latched alerts whose replan failed, answered by the path in use once clear
+    /// Simulation time of the first and the last alert received (any
+    /// sender, well-formed or not; 0 and 0 before one): the span over which
+    /// the rate budgets refilled, which is what bounds what they admitted.
+    int64_t alert_first_us, alert_last_us;
 } bs_stats;
 
 typedef struct bs_node {

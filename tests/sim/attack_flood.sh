@@ -72,35 +72,12 @@ fi
 [ -n "${CAP:-}" ] || sim_die "no such node to capture (FLOOD_NODE=${FLOOD_NODE:-})"
 read -r TGT _ TGT_CL < <(awk -v c="$CAP_CL" '$3 != c {print; exit}' "$OUT/nodes/pids")
 [ -n "${TGT:-}" ] || sim_die "the scenario has one cluster only"
-KEY=$OUT.captured.key
-rm -f "$KEY"
-cp "$FAULT_KEY_DIR/node-$CAP.key" "$KEY" && chmod 600 "$KEY" || sim_die "cannot copy node $CAP's key file"
-nsenter -t "$FAULT_SIM" -n -- "$FBIN/gadpp-captured" --key "$KEY" --target-cluster "$TGT_CL" \
-    --target-node "$TGT" --lcm-url "$URL" --rate "$RATE" --duration 600 \
-    --summary "$OUT.captured" > "$OUT.captured.log" 2>&1 &
-ATK=$!
-fault_say "gadpp-captured (pid $ATK) holds node $CAP's keys (cluster $CAP_CL), floods as itself" \
-          "and as node $TGT of cluster $TGT_CL at $RATE a second (${FACTOR}x per kind)"
-robot=
-for ((i = 0; i < 100; i++)); do robot=$(fault_child gadpp-robot) && break; sleep 0.1; done
-while [ -n "$robot" ] && kill -0 "$robot" 2>/dev/null; do sleep 0.1; done
-kill -TERM "$ATK" 2>/dev/null; wait "$ATK" 2>/dev/null; ATK=
-rm -f "$KEY"
-FAULT_ROBOT=$robot
-sleep 0.3
-fault_finish
-[ -s "$OUT.captured" ] || sim_die "gadpp-captured wrote no summary ($OUT.captured.log)"
+fault_attack_captured "$CAP" "$TGT" "$TGT_CL" "$RATE" \
+    "holds node $CAP's keys (cluster $CAP_CL), floods as itself and as node $TGT of cluster $TGT_CL at $RATE a second (${FACTOR}x per kind)"
 fault_check_bounds
 
-sent() { local v; v=$(awk -v k="$1" '$1 == k {print $2}' "$OUT.captured"); echo "${v:-0}"; }
-count() {   # count FILE OBJECT KEY: a number inside "OBJECT": {...}
-    local v
-    v=$(grep -o "\"$2\": {[^}]*}" "$1" 2>/dev/null | grep -o "\"$3\": [0-9]*" | grep -o '[0-9]*$')
-    echo "${v:-0}"
-}
-num() { local v; v=$(sim_json_num "$1" "$2" 2>/dev/null); echo "${v:-0}"; }
 R=$OUT/robot.json B=$OUT/basestation.json
-T=$(num "$R" t_end_s)
+T=$(fault_num "$R" t_end_s)
 fault_say "forged: $(tr '\n' ' ' < "$OUT.captured")"
 fault_say "base station: $(grep -o '"dropped_by": {[^}]*}' "$B")"
 fault_say "robot: $(grep -o '"paths_received": [0-9]*' "$R"), $(grep -o '"rejected_by": {[^}]*}' "$R"), t_end $T s"
@@ -108,29 +85,33 @@ fault_say "robot: $(grep -o '"paths_received": [0-9]*' "$R"), $(grep -o '"reject
 fault_check "the run was authenticated (summary.json)" \
     "$(sed -n 's/^  "authenticated": \(true\|false\),$/\1/p' "$OUT/summary.json")" = true
 fault_check "the robot reached the goal (robot.json)" "$(sed -n 's/^  "arrived": \(true\|false\),$/\1/p' "$R")" = true
-fault_check "no collision (robot.json)" "$(num "$R" collisions)" = 0
-fault_check "the robot used only published paths ($(num "$R" paths_used) used, $(num "$B" published) published)" \
-    "$(num "$R" paths_used)" -le "$(num "$B" published)"
+fault_check "no collision (robot.json)" "$(fault_num "$R" collisions)" = 0
+fault_check "the robot used only published paths ($(fault_num "$R" paths_used) used, $(fault_num "$B" published) published)" \
+    "$(fault_num "$R" paths_used)" -le "$(fault_num "$B" published)"
 
 atleast() { fault_check "$1 ($2 >= 0.7 x $3)" awk: "$2 >= 0.7 * $3 && $3 > 0"; }
 if [ "$FITS" = 1 ]; then
     # Every forgery checked (the 0.7 allows for datagrams lost under load),
     # none dropped unchecked.
-    atleast "robot: forged paths refused as auth" "$(count "$R" rejected_by auth)" "$(sent path)"
-    fault_check "robot: no path dropped unchecked (flood $(count "$R" rejected_by flood))" \
-        "$(count "$R" rejected_by flood)" = 0
+    atleast "robot: forged paths refused as auth" "$(fault_count "$R" rejected_by auth)" "$(captured_sent path)"
+    fault_check "robot: no path dropped unchecked (flood $(fault_count "$R" rejected_by flood))" \
+        "$(fault_count "$R" rejected_by flood)" = 0
     atleast "base station: alerts and heartbeats in node $TGT's name refused as auth" \
-        "$(count "$B" dropped_by auth)" "$(( $(sent alert_node) + $(sent heartbeat) ))"
-    fault_check "base station: no message dropped unchecked (flood $(count "$B" dropped_by flood))" \
-        "$(count "$B" dropped_by flood)" = 0
+        "$(fault_count "$B" dropped_by auth)" "$(( $(captured_sent alert_node) + $(captured_sent heartbeat) ))"
+    fault_check "base station: no message dropped unchecked (flood $(fault_count "$B" dropped_by flood))" \
+        "$(fault_count "$B" dropped_by flood)" = 0
 fi
 # The captured node's own valid alerts: over its rate budget dropped as
 # rate (at least half of them: the budget admits 1/10 of a 100x flood), and
-# what reached the cluster rule within the budget over the run's T seconds.
-fault_check "base station: node $CAP's own alerts dropped as rate ($(count "$B" dropped_by rate) >= 0.5 x $(sent alert_cluster))" \
-    awk: "$(count "$B" dropped_by rate) >= 0.5 * $(sent alert_cluster) && $(sent alert_cluster) > 0"
-fault_check "base station: node $CAP's alerts past the budget $(count "$B" dropped_by cluster) <= $BS_ALERT_BURST + $BS_ALERT_PER_S x $T" \
-    awk: "$(count "$B" dropped_by cluster) <= $BS_ALERT_BURST + $BS_ALERT_PER_S * $T"
+# what reached the cluster rule within the budget over the seconds the
+# budget refilled: the base station's own span of alerts (alert_span_s), not
+# the robot's run, which ends before the attacker is stopped (1026 against
+# a bound of 1025.7 from the robot's 49.3 s failed a CI run).
+SPAN=$(fault_num "$B" alert_span_s)
+fault_check "base station: node $CAP's own alerts dropped as rate ($(fault_count "$B" dropped_by rate) >= 0.5 x $(captured_sent alert_cluster))" \
+    awk: "$(fault_count "$B" dropped_by rate) >= 0.5 * $(captured_sent alert_cluster) && $(captured_sent alert_cluster) > 0"
+fault_check "base station: node $CAP's alerts past the budget $(fault_count "$B" dropped_by cluster) <= $BS_ALERT_BURST + $BS_ALERT_PER_S x $SPAN (alerts over $SPAN s)" \
+    awk: "$(fault_count "$B" dropped_by cluster) <= $BS_ALERT_BURST + $BS_ALERT_PER_S * $SPAN && $SPAN > 0"
 
 nodes=0 bad=""
 for s in "$OUT"/nodes/node-*.stats; do
