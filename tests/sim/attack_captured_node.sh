@@ -55,12 +55,8 @@ fault_say "forged: $(tr '\n' ' ' < "$OUT.captured")"
 fault_say "base station: $(grep -o '"dropped_by": {[^}]*}' "$B")"
 fault_say "robot: $(grep -o '"paths_received": [0-9]*' "$R"), $(grep -o '"rejected_by": {[^}]*}' "$R")"
 
-fault_check "the run was authenticated (summary.json)" \
-    "$(sed -n 's/^  "authenticated": \(true\|false\),$/\1/p' "$OUT/summary.json")" = true
-fault_check "the robot reached the goal (robot.json)" "$(sed -n 's/^  "arrived": \(true\|false\),$/\1/p' "$R")" = true
-fault_check "no collision (robot.json)" "$(fault_num "$R" collisions)" = 0
-fault_check "the robot used only published paths ($(fault_num "$R" paths_used) used, $(fault_num "$B" published) published)" \
-    "$(fault_num "$R" paths_used)" -le "$(fault_num "$B" published)"
+fault_check_authenticated
+fault_check_robot_outcome
 atleast "robot: forged paths refused as auth" "$(fault_count "$R" rejected_by auth)" "$(captured_sent path)"
 atleast "base station: the node's own alerts for another cluster refused as cluster" \
     "$(fault_count "$B" dropped_by cluster)" "$(captured_sent alert_cluster)"

@@ -82,12 +82,8 @@ fault_say "forged: $(tr '\n' ' ' < "$OUT.captured")"
 fault_say "base station: $(grep -o '"dropped_by": {[^}]*}' "$B")"
 fault_say "robot: $(grep -o '"paths_received": [0-9]*' "$R"), $(grep -o '"rejected_by": {[^}]*}' "$R"), t_end $T s"
 
-fault_check "the run was authenticated (summary.json)" \
-    "$(sed -n 's/^  "authenticated": \(true\|false\),$/\1/p' "$OUT/summary.json")" = true
-fault_check "the robot reached the goal (robot.json)" "$(sed -n 's/^  "arrived": \(true\|false\),$/\1/p' "$R")" = true
-fault_check "no collision (robot.json)" "$(fault_num "$R" collisions)" = 0
-fault_check "the robot used only published paths ($(fault_num "$R" paths_used) used, $(fault_num "$B" published) published)" \
-    "$(fault_num "$R" paths_used)" -le "$(fault_num "$B" published)"
+fault_check_authenticated
+fault_check_robot_outcome
 
 atleast() { fault_check "$1 ($2 >= 0.7 x $3)" awk: "$2 >= 0.7 * $3 && $3 > 0"; }
 if [ "$FITS" = 1 ]; then

@@ -241,6 +241,24 @@ fault_attack_captured() {
     [ -s "$OUT.captured" ] || sim_die "gadpp-captured wrote no summary ($OUT.captured.log)"
 }
 
+# fault_check_robot_outcome: what every attack and injection run must end
+# with, read from the robot's and the base station's own summaries
+# ($OUT/robot.json, basestation.json): the robot reached the goal, touched
+# nothing, and used only paths the base station published.
+fault_check_robot_outcome() {
+    local r=$OUT/robot.json b=$OUT/basestation.json
+    fault_check "the robot reached the goal (robot.json)" "$(sed -n 's/^  "arrived": \(true\|false\),$/\1/p' "$r")" = true
+    fault_check "no collision (robot.json)" "$(fault_num "$r" collisions)" = 0
+    fault_check "the robot used only published paths ($(fault_num "$r" paths_used) used, $(fault_num "$b" published) published)" \
+        "$(fault_num "$r" paths_used)" -le "$(fault_num "$b" published)"
+}
+
+# fault_check_authenticated: gadpp-sim ran with keys ($OUT/summary.json).
+fault_check_authenticated() {
+    fault_check "the run was authenticated (summary.json)" \
+        "$(sed -n 's/^  "authenticated": \(true\|false\),$/\1/p' "$OUT/summary.json")" = true
+}
+
 # captured_sent KIND: what gadpp-captured sent of KIND ($OUT.captured).
 captured_sent() { local v; v=$(awk -v k="$1" '$1 == k {print $2}' "$OUT.captured"); echo "${v:-0}"; }
 

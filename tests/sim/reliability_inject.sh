@@ -94,10 +94,7 @@ if [ "$LOSS" != 0 ]; then
     read -r pk dr < <(sed -n 's/.*packets \([0-9]*\), dropped \([0-9]*\) .*/\1 \2/p' "$FAULT_OUT.netem" | tail -n 1)
     fault_check "the impairment dropped datagrams (${dr:-0} of ${pk:-0})" "${dr:-0}" -gt 0
 fi
-fault_check "the robot reached the goal (robot.json)" "$(sed -n 's/^  "arrived": \(true\|false\),$/\1/p' "$R")" = true
-fault_check "no collision (robot.json)" "$(fault_num "$R" collisions)" = 0
-fault_check "the robot used only published paths ($(fault_num "$R" paths_used) used, $(fault_num "$B" published) published)" \
-    "$(fault_num "$R" paths_used)" -le "$(fault_num "$B" published)"
+fault_check_robot_outcome
 
 # The robot: GADPP_PATH.
 atleast "robot: spoofed paths refused as auth" "$(fault_count "$R" rejected_by auth)" "$(sent spoofed PATH)"
