@@ -15,7 +15,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <gadpp/error.h>
 #include <gadpp_host/channels.h>
@@ -25,6 +24,8 @@
 #include "gadpp_heartbeat_t.h"
 #include "gadpp_path_t.h"
 #include "gadpp_report_t.h"
+
+#include "test_tmpdir.h"
 
 static void master_set(gadpp_keyset *ks, uint8_t seed)
 {
@@ -59,15 +60,14 @@ static void write_bytes(const char *path, const void *b, size_t n, mode_t mode)
 
 static void test_role_file_round_trip_and_refusals(void **state)
 {
-    char dir[] = "/tmp/gadpp-test-keyring-XXXXXX", path[128], err[300];
+    char path[128], err[300];
     gadpp_keyset ms, ks, back;
     unsigned char raw[200];
     struct stat st;
     FILE *f;
     size_t n;
     (void)state;
-    assert_non_null(mkdtemp(dir));
-    snprintf(path, sizeof path, "%s/node-7.key", dir);
+    tmp_path(path, sizeof path, "node-7.key");
     master_set(&ms, 9);
     node_set(&ks, &ms, 7, 3);
     assert_int_equal(gadpp_keyset_write(path, &ks, err, sizeof err), 0);
@@ -91,7 +91,7 @@ static void test_role_file_round_trip_and_refusals(void **state)
     n = fread(raw, 1, sizeof raw, f);
     fclose(f);
     assert_int_equal(n, 92);
-    snprintf(path, sizeof path, "%s/bad.key", dir);
+    tmp_path(path, sizeof path, "bad.key");
     write_bytes(path, raw, n, 0644);
     assert_int_equal(gadpp_keyset_load(path, &back, err, sizeof err), -1);
     assert_non_null(strstr(err, "644"));
@@ -119,10 +119,6 @@ static void test_role_file_round_trip_and_refusals(void **state)
     assert_non_null(gadpp_keyset_find(&back, GADPP_KEY_MASTER, 0));
     gadpp_keyset_wipe(&back);
     assert_int_equal(back.n, 0);
-    unlink(path);
-    snprintf(path, sizeof path, "%s/node-7.key", dir);
-    unlink(path);
-    assert_int_equal(rmdir(dir), 0);
 }
 
 /* cluster_id is the int32 at GADPP_KEYRING_CLUSTER_OFFSET in both messages */
@@ -244,6 +240,12 @@ static void test_node_holds_only_its_own_keys(void **state)
     gadpp_keyring_free(&other);
 }
 
+static int setup_dir(void **state)
+{
+    (void)state;
+    return tmpdir_make("test_keyring");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -251,5 +253,5 @@ int main(void)
         cmocka_unit_test(test_cluster_offset_matches_encoder),
         cmocka_unit_test(test_node_holds_only_its_own_keys),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, setup_dir, tmpdir_remove);
 }
