@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstring>
 #include <new>
 #include <vector>
 
@@ -29,15 +30,6 @@ const double kMinArea = 1e-5;
 // A scripted obstacle faster than this between two steps is a jump (a
 // script's discontinuity), done by teleport rather than by velocity.
 const double kTeleportSpeed = 100.0;
-// Sampling step of the moving-obstacle prediction, seconds.
-const double kPredictStep = 0.05;
-// What the safety rule is doing about moving obstacles.
-enum { MODE_FREE = 0, MODE_HOLD = 1, MODE_ESCAPE = 2, MODE_BACKOFF = 3 };
-// Metres of gap a different manoeuvre must win by before the rule switches.
-const double kSwitchGain = 0.2;
-// Reaction time the safety rule allows itself before braking, seconds: it
-// runs every step, so this is slack for the prediction, not a latency.
-const double kReact = 0.25;
 
 Tag tag_of(b2Fixture *f) // non-const: GetUserData() has no const overload in 2.4.1
 {
@@ -212,9 +204,8 @@ struct robot_world {
     double distance = 0;
     int have_field = 0;
     double fx0 = 0, fy0 = 0, fx1 = 0, fy1 = 0;
-    int mode = 0;        // MODE_*: what the safety rule is doing about movers
-    std::vector<char> visible; // per mover: in sight of the robot this step
-    double v_back = 0;   // backing-off speed chosen, m/s
+    robot_safety safety{};          // the reference mode's rule state (robot_world_speed_cap)
+    std::vector<robot_track> truth; // its tracks, rebuilt every call
 };
 
 namespace {
@@ -280,39 +271,32 @@ robot_world *robot_world_create(const robot_world_config *cfg, char *err, size_t
     robot_world_config k = {};
     if (cfg)
         k = *cfg;
-    if (k.radius == 0)
-        k.radius = 0.3;
-    if (k.max_speed == 0)
-        k.max_speed = 1.0;
-    if (k.max_accel == 0)
-        k.max_accel = 1.0;
-    if (k.safety_margin == 0)
-        k.safety_margin = 0.25;
-    if (k.safety_horizon == 0)
-        k.safety_horizon = 1.0;
-    if (k.safety_spread == 0)
-        k.safety_spread = 1.0;
-    else if (k.safety_spread < 0)
-        k.safety_spread = 0; // explicitly none
-    if (!std::isfinite(k.safety_spread) || k.safety_spread > 100) {
-        set_err(err, errlen, "world config: safety_spread = %g, expected a finite value up to 100",
-                k.safety_spread);
+    // The safety fields' defaults and bounds are the rule's own (safety.h):
+    // it checks them, and the world takes them back filled in.
+    robot_safety rule;
+    robot_safety_config sc = {};
+    sc.radius = k.radius;
+    sc.max_speed = k.max_speed;
+    sc.max_accel = k.max_accel;
+    sc.margin = k.safety_margin;
+    sc.horizon = k.safety_horizon;
+    sc.spread = k.safety_spread;
+    char sub[200];
+    if (robot_safety_init(&rule, &sc, sub, sizeof sub) < 0) {
+        set_err(err, errlen, "world config: %s", sub);
         return nullptr;
     }
+    k.radius = rule.cfg.radius;
+    k.max_speed = rule.cfg.max_speed;
+    k.max_accel = rule.cfg.max_accel;
+    k.safety_margin = rule.cfg.margin;
+    k.safety_horizon = rule.cfg.horizon;
+    k.safety_spread = rule.cfg.spread; // 0: none
     if (k.dt == 0)
         k.dt = 1.0 / 60.0;
-    const struct {
-        const char *name;
-        double v, max;
-    } checks[] = {{"radius", k.radius, 100},         {"max_speed", k.max_speed, 100},
-                  {"max_accel", k.max_accel, 1000},  {"safety_margin", k.safety_margin, 100},
-                  {"safety_horizon", k.safety_horizon, 100}, {"dt", k.dt, 1}};
-    for (const auto &c : checks) {
-        if (!std::isfinite(c.v) || c.v <= 0 || c.v > c.max) {
-            set_err(err, errlen, "world config: %s = %g, expected 0 (default) or in (0, %g]",
-                    c.name, c.v, c.max);
-            return nullptr;
-        }
+    if (!std::isfinite(k.dt) || k.dt <= 0 || k.dt > 1) {
+        set_err(err, errlen, "world config: dt = %g, expected 0 (default) or in (0, 1]", k.dt);
+        return nullptr;
     }
     robot_world *w = new (std::nothrow) robot_world;
     if (!w) {
@@ -320,6 +304,7 @@ robot_world *robot_world_create(const robot_world_config *cfg, char *err, size_t
         return nullptr;
     }
     w->cfg = k;
+    w->safety = rule;
     w->world.SetContactListener(&w->contacts);
     b2BodyDef gd; // static
     w->ground = w->world.CreateBody(&gd);
@@ -761,230 +746,101 @@ double robot_world_free_ahead(const robot_world *w, double range)
     return free_along(w, w->heading, range);
 }
 
-// A speed profile along the current heading: speed v0 for t_coast seconds,
-// then accelerating at acc (negative: braking) until v_end, then steady.
-struct Profile {
-    double v0, t_coast, acc, v_end;
-};
-
-double profile_dist(const Profile &p, double t)
+// The safety rule's static geometry, answered from the Box2D world's static
+// fixtures only (safety.h): a mover is the tracks' business, never a body.
+static double free_along_cb(void *ctx, double dir, double range)
 {
-    if (t <= p.t_coast)
-        return p.v0 * t;
-    double d = p.v0 * p.t_coast, tau = t - p.t_coast;
-    double t_ramp = p.acc != 0 ? (p.v_end - p.v0) / p.acc : 0;
-    if (t_ramp < 0)
-        t_ramp = 0;
-    if (tau < t_ramp)
-        return d + p.v0 * tau + 0.5 * p.acc * tau * tau;
-    return d + p.v0 * t_ramp + 0.5 * p.acc * t_ramp * t_ramp + p.v_end * (tau - t_ramp);
+    return free_along(static_cast<const robot_world *>(ctx), dir, range);
 }
 
-// The gap (centre distance minus the clearance) between the robot at (x, y)
-// and mover m extrapolated t seconds at its scripted velocity. The
-// clearance grows with the prediction's age, in proportion to the mover's
-// speed: a mover may turn or reverse (a scripted bounce does) where the
-// straight extrapolation cannot see it; one standing still is taken to stay.
-double mover_gap(const robot_world *w, const Mover &m, double t, double x, double y, double mult)
+static int sight_cb(void *ctx, double x0, double y0, double x1, double y1)
 {
-    b2Vec2 o = m.body->GetPosition();
-    double clear = w->cfg.radius + m.o->radius + mult * w->cfg.safety_margin;
-    double spread = w->cfg.safety_spread * std::hypot(m.vx, m.vy);
-    return std::hypot(o.x + m.vx * t - x, o.y + m.vy * t - y) - clear - spread * t;
+    return robot_world_sight(static_cast<const robot_world *>(ctx), x0, y0, x1, y1);
 }
 
-// Smallest gap between the robot moving along `pr` and every present mover
-// in sight, over [0, horizon] seconds.
-double profile_gap(const robot_world *w, const Profile &pr, double horizon, double mult)
+double robot_world_free_along(const robot_world *w, double dir, double range)
 {
-    double c = std::cos(w->heading), s = std::sin(w->heading);
-    b2Vec2 p = w->robot->GetPosition();
-    double best = INFINITY;
-    // Farthest the profile gets from the start either way (a back-off goes
-    // forward while it brakes, then backwards).
-    double reach = std::fmax(std::fabs(profile_dist(pr, horizon)),
-                             pr.v0 * pr.t_coast + pr.v0 * pr.v0 / (2 * w->cfg.max_accel));
-    for (size_t mi = 0; mi < w->movers.size(); mi++) {
-        const Mover &m = w->movers[mi];
-        if (!m.body->IsEnabled() || !w->visible[mi])
+    return free_along(w, dir, range);
+}
+
+int robot_world_sight(const robot_world *w, double x0, double y0, double x1, double y1)
+{
+    RayClosest cb;
+    w->world.RayCast(&cb, b2Vec2((float)x0, (float)y0), b2Vec2((float)x1, (float)y1));
+    return cb.fraction >= 1.0f;
+}
+
+double robot_world_commanded_speed(const robot_world *w)
+{
+    return w->v_cmd;
+}
+
+void robot_world_safety_config(const robot_world *w, robot_safety_config *out)
+{
+    std::memset(out, 0, sizeof *out);
+    out->radius = w->cfg.radius;
+    out->max_speed = w->cfg.max_speed;
+    out->max_accel = w->cfg.max_accel;
+    out->margin = w->cfg.safety_margin;
+    out->horizon = w->cfg.safety_horizon;
+    // The world keeps 0 for "none" once its defaults are in; the rule's 0
+    // means its default.
+    out->spread = w->cfg.safety_spread > 0 ? w->cfg.safety_spread : -1.0;
+}
+
+int robot_world_truth_tracks(const robot_world *w, robot_track *out, int cap)
+{
+    int n = 0;
+    for (const Mover &m : w->movers) {
+        if (!m.body->IsEnabled())
             continue;
-        b2Vec2 o = m.body->GetPosition();
-        double clear = w->cfg.radius + m.o->radius + mult * w->cfg.safety_margin;
-        // Too far for either to close the distance within the horizon: the
-        // gap only matters where it is small, so a lower bound will do.
-        double speed = std::hypot(m.vx, m.vy), spread = w->cfg.safety_spread * speed;
-        double lb = std::hypot(o.x - p.x, o.y - p.y) - clear - reach - (speed + spread) * horizon;
-        if (lb > 0) {
-            best = std::fmin(best, lb);
-            continue;
+        if (n < cap) {
+            b2Vec2 o = m.body->GetPosition();
+            robot_track &t = out[n];
+            t.id = m.o->id;
+            t.source = ROBOT_TRACK_TRUTH;
+            t.x = o.x;
+            t.y = o.y;
+            t.vx = m.vx;
+            t.vy = m.vy;
+            t.radius = m.o->radius;
+            t.pos_sigma = 0;
+            t.vel_sigma = 0;
+            t.t = w->t;
         }
-        for (double t = 0; t <= horizon + 1e-9; t += kPredictStep) {
-            double d = profile_dist(pr, t);
-            best = std::fmin(best, mover_gap(w, m, t, p.x + c * d, p.y + s * d, mult));
-        }
+        n++;
     }
-    return best;
+    return n;
 }
 
-// The gap along `pr` that is opened or lost: the smallest over (0, horizon]
-// into *deepest and the one at the horizon into *end, for a robot that
-// starts inside some mover's clearance already.
-void profile_opening(const robot_world *w, const Profile &pr, double horizon, double *deepest,
-                     double *end)
+void robot_world_safety_input(robot_world *w, robot_safety_input *in)
 {
-    double c = std::cos(w->heading), s = std::sin(w->heading);
     b2Vec2 p = w->robot->GetPosition();
-    *deepest = INFINITY;
-    *end = INFINITY;
-    for (double t = kPredictStep; t <= horizon + 1e-9; t += kPredictStep) {
-        double d = profile_dist(pr, t), g = INFINITY;
-        for (size_t mi = 0; mi < w->movers.size(); mi++)
-            if (w->movers[mi].body->IsEnabled() && w->visible[mi])
-                g = std::fmin(g, mover_gap(w, w->movers[mi], t, p.x + c * d, p.y + s * d, 1.0));
-        *deepest = std::fmin(*deepest, g);
-        *end = g;
-    }
+    std::memset(in, 0, sizeof *in);
+    in->x = p.x;
+    in->y = p.y;
+    in->heading = w->heading;
+    in->v = w->v_cmd;
+    in->t = w->t;
+    in->free_along = free_along_cb;
+    in->sight = sight_cb;
+    in->ctx = w;
 }
 
 double robot_world_speed_cap(robot_world *w, robot_hazard *why)
 {
-    const robot_world_config &k = w->cfg;
-    robot_hazard h = ROBOT_HAZARD_NONE;
-    double cap = k.max_speed;
-    if (k.safety_off) {
-        w->mode = MODE_FREE;
+    if (w->cfg.safety_off) {
+        robot_safety_reset(&w->safety);
         if (why)
-            *why = h;
-        return cap;
+            *why = ROBOT_HAZARD_NONE;
+        return w->cfg.max_speed;
     }
-    // A mover behind a wall is no threat yet: scripted movers keep to their
-    // corridors (Box2D lets a kinematic body pass through static ones, the
-    // scenarios do not), and a robot cannot see through walls either. It
-    // counts once any of three sight lines (to its centre and to either
-    // side of it) is clear.
-    w->visible.assign(w->movers.size(), 0);
-    for (size_t mi = 0; mi < w->movers.size(); mi++) {
-        const Mover &m = w->movers[mi];
-        if (!m.body->IsEnabled())
-            continue;
-        b2Vec2 p = w->robot->GetPosition(), o = m.body->GetPosition();
-        double dx = o.x - p.x, dy = o.y - p.y, dl = std::hypot(dx, dy);
-        if (dl < 1e-6) {
-            w->visible[mi] = 1;
-            continue;
-        }
-        double nx = -dy / dl * m.o->radius, ny = dx / dl * m.o->radius;
-        for (int side = -1; side <= 1 && !w->visible[mi]; side++) {
-            RayClosest cb;
-            w->world.RayCast(&cb, p, b2Vec2((float)(o.x + side * nx), (float)(o.y + side * ny)));
-            if (cb.fraction >= 1.0f)
-                w->visible[mi] = 1;
-        }
-    }
-    // Static: brake so as to stop `margin` short of whatever is ahead.
-    double d_stop_max = k.max_speed * k.max_speed / (2 * k.max_accel);
-    double free = robot_world_free_ahead(w, d_stop_max + 2 * k.safety_margin);
-    double cap_s = std::sqrt(2 * k.max_accel * std::fmax(0.0, free - k.safety_margin));
-    if (cap_s < cap) {
-        cap = cap_s;
-        h = ROBOT_HAZARD_STATIC;
-    }
-    // Moving: the robot may go on if it could still stop safely after one
-    // more reaction time (kReact) at its speed: every mover predicted at its
-    // velocity stays clear of it over the stop time plus the horizon. If
-    // not, it brakes and holds. Only when braking cannot avoid the mover
-    // either (it is coming at the robot) does it take whichever of holding,
-    // driving on at full speed or backing off keeps the largest gap, with
-    // hysteresis (kSwitchGain) between them. Resuming after a stop
-    // asks for 1.5x the margin at every speed the robot will pass through on
-    // the way back to full speed (a faster robot can be past a crossing that
-    // a slower one meets), so a stop is not undone at the next step.
-    const double a = k.max_accel, vmax = k.max_speed;
-    const double v = std::fmax(w->v_cmd, 0.0);
-    static const double kResumeFracs[4] = {0.1, 0.25, 0.5, 1.0};
-    bool go = true;
-    if (w->mode != MODE_FREE) {
-        for (double f : kResumeFracs) {
-            Profile ctb{f * vmax, kReact, -a, 0.0};
-            if (profile_gap(w, ctb, kReact + f * vmax / a + k.safety_horizon, 1.5) < 0) {
-                go = false;
-                break;
-            }
-        }
-    } else {
-        double v0 = std::fmax(v, 0.1 * vmax);
-        Profile ctb{v0, kReact, -a, 0.0};
-        go = profile_gap(w, ctb, kReact + v0 / a + k.safety_horizon, 1.0) >= 0;
-    }
-    if (go) {
-        w->mode = MODE_FREE;
-    } else {
-        double horizon = vmax / a + k.safety_horizon;
-        Profile brake{v, 0.0, -a, 0.0};
-        double gb = profile_gap(w, brake, horizon, 1.0);
-        if (gb >= 0) {
-            w->mode = MODE_HOLD;
-        } else {
-            // Backing off: as fast as the free space behind allows (less the
-            // margin), up to full speed. A mover that keeps coming at 0.75 x
-            // the robot's speed runs down a robot that reverses at half speed
-            // (test_safety_outruns_a_chasing_mover); the rays behind are
-            // cast again at every step, so the reverse slows as a wall nears.
-            double behind = free_along(w, w->heading + ROBOT_PI, d_stop_max + 2 * k.safety_margin);
-            double vrev = std::fmin(vmax,
-                                    std::sqrt(2 * a * std::fmax(0.0, behind - k.safety_margin)));
-            Profile escape{v, 0.0, a, vmax}, back{v, 0.0, -a, -vrev};
-            double g[4];
-            g[MODE_FREE] = -INFINITY;
-            g[MODE_HOLD] = gb;
-            g[MODE_ESCAPE] = profile_gap(w, escape, horizon, 1.0);
-            g[MODE_BACKOFF] = vrev > 0.05 ? profile_gap(w, back, horizon, 1.0) : -INFINITY;
-            int best = MODE_HOLD;
-            if (g[MODE_ESCAPE] > g[best])
-                best = MODE_ESCAPE;
-            if (g[MODE_BACKOFF] > g[best])
-                best = MODE_BACKOFF;
-            // A manoeuvre under way is kept unless another is clearly better:
-            // flipping between them halfway is worse than either.
-            if (w->mode == MODE_FREE || g[best] > g[w->mode] + kSwitchGain)
-                w->mode = best;
-            w->v_back = vrev;
-            // Already inside a mover's clearance (stopped a few centimetres
-            // into the margin of one standing still, or found closer than
-            // that): every manoeuvre's smallest gap is the one it starts
-            // with, the ranking ties, and holding won for good (paper-100:
-            // 175 s beside obstacle 7 until the run's end). Then the way that
-            // never goes deeper and opens the gap most is taken, whatever is
-            // under way.
-            Profile still{0.0, 0.0, 0.0, 0.0};
-            double now_deep, g_now;
-            profile_opening(w, still, kPredictStep, &now_deep, &g_now);
-            if (g_now < 0) {
-                double deep_e, end_e, deep_k = -INFINITY, end_k = -INFINITY;
-                profile_opening(w, escape, horizon, &deep_e, &end_e);
-                if (vrev > 0.05)
-                    profile_opening(w, back, horizon, &deep_k, &end_k);
-                bool ok_e = deep_e >= g_now - 0.02 && end_e > g_now + 0.1;
-                bool ok_k = deep_k >= g_now - 0.02 && end_k > g_now + 0.1;
-                if (ok_e && (!ok_k || end_e >= end_k))
-                    w->mode = MODE_ESCAPE;
-                else if (ok_k)
-                    w->mode = MODE_BACKOFF;
-            }
-        }
-        if (w->mode == MODE_ESCAPE) {
-            h = ROBOT_HAZARD_ESCAPE;
-        } else if (w->mode == MODE_BACKOFF) {
-            cap = -w->v_back;
-            h = ROBOT_HAZARD_BACKOFF;
-        } else {
-            cap = 0;
-            h = ROBOT_HAZARD_MOVING;
-        }
-    }
-    if (why)
-        *why = h;
-    return cap;
+    w->truth.resize(w->movers.size());
+    robot_safety_input in;
+    robot_world_safety_input(w, &in);
+    in.n_tracks = robot_world_truth_tracks(w, w->truth.data(), (int)w->truth.size());
+    in.tracks = w->truth.data();
+    return robot_safety_cap(&w->safety, &in, why);
 }
 
 int robot_world_n_obstacles(const robot_world *w)

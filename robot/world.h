@@ -12,9 +12,10 @@
  *  - the robot, a dynamic disc driven by (v, omega): the world integrates
  *    the heading and sets the disc's velocity, contacts still deflect it;
  *  - a contact listener counting robot-obstacle contacts (collisions);
- *  - the safety rule: a speed cap from ray casts against static shapes and
- *    predicted approach of the kinematic ones within the stopping distance
- *    plus a margin.
+ *  - the static geometry the safety rule (robot/safety.h) asks about: free
+ *    distance along a direction and sight lines, against static shapes only;
+ *  - the movers' truth as exact tracks, for the labelled reference mode of
+ *    the safety rule (`--safety oracle`, robot_world_speed_cap) only.
  *
  * Units: metres, seconds, radians. Not thread-safe; one world per process
  * or test. The world keeps pointers to the scripted obstacles it was given
@@ -34,6 +35,8 @@ extern "C" {
 #include <gadpp_host/scenario.h>
 
 #include "controller.h"
+#include "safety.h"
+#include "track.h"
 
 typedef struct robot_world robot_world;
 
@@ -52,15 +55,6 @@ typedef struct robot_world_config {
     double dt;              ///< step, seconds [1/60]
     int no_walls;           ///< 1: no walls around the field (map loaders only)
 } robot_world_config;
-
-/// Why the safety rule capped the speed.
-typedef enum robot_hazard {
-    ROBOT_HAZARD_NONE = 0,
-    ROBOT_HAZARD_STATIC = 1,    ///< a wall or static obstacle within the stopping distance
-    ROBOT_HAZARD_MOVING = 2,    ///< a kinematic obstacle predicted to come too close: stop
-    ROBOT_HAZARD_ESCAPE = 3,    ///< one that would reach the robot even stopped: drive on, out of its way
-    ROBOT_HAZARD_BACKOFF = 4    ///< the same, but backing away keeps more room: reverse
-} robot_hazard;
 
 /// One collision (contact episode).
 typedef struct robot_world_collision {
@@ -139,19 +133,38 @@ int robot_world_body_count(const robot_world *w);
 /// The field: lower and upper corner. 0 before a map was added.
 int robot_world_field(const robot_world *w, double *x0, double *y0, double *x1, double *y1);
 
-/// The safety rule: the largest speed (m/s, 0..max_speed) the robot may
-/// command now, *why it is capped (NULL allowed). Static shapes: rays along
-/// the heading cap the speed so the robot stops safety_margin short. Movers
-/// in sight (not behind a static shape) are extrapolated at their velocity
-/// with a clearance growing by safety_spread * speed per second; the robot
-/// goes on only if it could still stop clear after 0.25 s more, else it
-/// holds (0), or, when even stopping would be hit, drives on at full speed
-/// (ROBOT_HAZARD_ESCAPE) or backs off: a negative value with
-/// ROBOT_HAZARD_BACKOFF means stop, then reverse at up to that speed.
-/// Stateful: after a stop it resumes only once the way is clear by 1.5x the
-/// margin at every speed up to max_speed, and a manoeuvre under way is kept
-/// unless another keeps 0.2 m more room. Not reentrant (one world).
+/// The safety rule in its reference mode (`--safety oracle`): robot/safety.h's
+/// rule given every present mover's true position and scripted velocity as
+/// exact tracks (robot_world_truth_tracks) and the world's static geometry,
+/// its state kept in the world. The largest speed (m/s) the robot may
+/// command now, *why it is capped (NULL allowed); see robot_safety_cap.
+/// With safety_off: max_speed, ROBOT_HAZARD_NONE. An oracle: a real robot
+/// has none of this; the robot process uses it only when told to.
 double robot_world_speed_cap(robot_world *w, robot_hazard *why);
+
+/// The movers' truth as tracks (source ROBOT_TRACK_TRUTH, sigmas 0, t the
+/// world's time), the present ones only, in the order they were added.
+/// Fills at most `cap` and returns how many are present (may exceed cap).
+int robot_world_truth_tracks(const robot_world *w, robot_track *out, int cap);
+
+/// The safety rule's configuration from the world's (radius, speed,
+/// acceleration, margin, horizon, spread; defaults filled in).
+void robot_world_safety_config(const robot_world *w, robot_safety_config *out);
+
+/// A safety input for the robot as it is now: its pose, heading, the speed
+/// last commanded and the world's time, and the world's static geometry as
+/// the callbacks (ctx = w). No tracks: the caller adds them.
+void robot_world_safety_input(robot_world *w, robot_safety_input *in);
+
+/// Static geometry only (movers and the robot are not in it): the free
+/// distance from the robot's disc along direction `dir` (radians), metres,
+/// capped at `range`, from five rays across the disc's width; and 1 when the
+/// segment (x0, y0)-(x1, y1) crosses no static shape, else 0.
+double robot_world_free_along(const robot_world *w, double dir, double range);
+int robot_world_sight(const robot_world *w, double x0, double y0, double x1, double y1);
+
+/// The speed (m/s) commanded at the last step (0 after set_robot).
+double robot_world_commanded_speed(const robot_world *w);
 
 /// Scripted obstacles: how many, and the state of the i-th (0-based).
 /// Returns 0, or -1 when i is out of range.
