@@ -2,7 +2,7 @@
  * main.c - gadpp-robot: the robot and its world as one process.
  *
  *   gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]
- *               [--speedup K] [--epoch-us US] [--safety-off] [--quiet]
+ *               [--speedup K] [--epoch-us US] [--safety MODE] [--quiet]
  *               [--straight] [--free-run] [--safety-margin M] [--safety-spread V]
  *               [--key FILE | --insecure] [--path-timeout S]
  *
@@ -22,6 +22,13 @@
  * plan in use re-sent by the base station) has come for S simulation
  * seconds (default ROBOT_PATH_TIMEOUT_S; 0 turns it off, and --straight,
  * which has no base station behind it, starts with it off).
+ *
+ * --safety MODE: which tracks the safety rule (safety.h) is given: off (no
+ * rule; --safety-off is the same), oracle (the world's true bodies, exact:
+ * a reference no real robot has, marked in the summary as "safety":
+ * "oracle"), net (the base station's tracks_t on GADPP_TRACKS), scan (the
+ * robot's own tracker), both (net and scan). Default: ROBOT_SAFETY_MODE_DEFAULT_IS
+ * (sim.h).
  *
  * Keys: the robot's key file (--key FILE, else $GADPP_KEY_DIR/robot.key;
  * gadpp-keygen --robot) holds K_path, which only it and the base station
@@ -91,6 +98,20 @@ static void on_path(const lcm_recv_buf_t *rb, const char *chan, void *user)
                 robot_world_time(a->sim.world), (long long)a->sim.acc.msg_plan,
                 robot_path_verdict_name(v), v == ROBOT_PATH_OK ? "" : ": ",
                 v == ROBOT_PATH_OK ? "" : a->sim.acc.reason);
+}
+
+static void on_tracks(const lcm_recv_buf_t *rb, const char *chan, void *user)
+{
+    app *a = user;
+    robot_tracks_verdict v = robot_sim_offer_tracks_bytes(&a->sim, rb->data, rb->data_size);
+    (void)chan;
+    /* Accepted ones come several times a second: only refusals are logged,
+     * and a flood's only the first and every 1000th. */
+    if (v == ROBOT_TRACKS_OK || a->quiet ||
+        (v == ROBOT_TRACKS_FLOOD && a->sim.tacc.counts[ROBOT_TRACKS_FLOOD] % 1000 != 1))
+        return;
+    fprintf(stderr, "gadpp-robot: t=%.2f tracks: %s: %s\n", robot_world_time(a->sim.world),
+            robot_tracks_verdict_name(v), a->sim.tacc.reason);
 }
 
 /* The path budget's clock: the robot's own simulation time. */
@@ -174,7 +195,7 @@ static robot_path_verdict offer_straight(app *a, const gadpp_scenario *s)
 static const char help[] =
     "gadpp-robot - the robot and the world it drives in (Box2D), one process on the LCM bus\n"
     "usage: gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]\n"
-    "                   [--speedup K] [--epoch-us US] [--safety-off] [--quiet]\n"
+    "                   [--speedup K] [--epoch-us US] [--safety MODE] [--quiet]\n"
     "                   [--straight] [--free-run] [--safety-margin M] [--safety-spread V]\n"
     "                   [--key FILE | --insecure] [--path-timeout S]\n"
     "Follows the paths of GADPP_PATH, publishes GADPP_ROBOT_STATE (20 Hz) and\n"
@@ -184,8 +205,11 @@ static const char help[] =
     "  --lcm-url URL       the bus [$LCM_DEFAULT_URL, else ttl=0 multicast]\n"
     "  --summary OUT.json  write the run's summary there at the end\n"
     "  --speedup K, --epoch-us US  the shared clock [$GADPP_SPEEDUP, $GADPP_EPOCH_US]\n"
-    "  --safety-off        no safety rule (the rule reads the movers' true bodies,\n"
-    "                      a reference until the robot senses them itself: robot/README.md)\n"
+    "  --safety MODE       the tracks the safety rule sees: off (no rule), oracle (the\n"
+    "                      world's true bodies: a reference, marked in the summary), net\n"
+    "                      (the base station's GADPP_TRACKS), scan (the robot's own\n"
+    "                      tracker), both (net and scan) [oracle]\n"
+    "  --safety-off        the same as --safety off\n"
     "  --safety-margin M   metres kept free beyond the stopping distance [0.25]\n"
     "  --safety-spread V   predicted clearance growth, times a mover's speed per second [1]\n"
     "  --straight          a straight path from start to goal before any base station speaks\n"
@@ -199,7 +223,7 @@ static const char help[] =
 static const gadpp_cli_opt opts[] = {
     {"--scenario", 1},      {"--lcm-url", 1},       {"--summary", 1},     {"--key", 1},
     {"--speedup", 1},       {"--safety-margin", 1}, {"--safety-spread", 1},
-    {"--path-timeout", 1},  {"--epoch-us", 1},
+    {"--path-timeout", 1},  {"--epoch-us", 1},      {"--safety", 1},
     {"--safety-off", 0},    {"--quiet", 0},         {"--straight", 0},    {"--free-run", 0},
     {"--insecure", 0},      {NULL, 0}};
 
@@ -211,6 +235,7 @@ int main(int argc, char **argv)
     char key_buf[4200];
     int insecure = 0;
     double speedup = 0, epoch = -1, margin = 0, spread = 0, path_timeout = -1;
+    robot_safety_mode safety = ROBOT_SAFETY_MODE_DEFAULT;
     int safety_off = 0, straight = 0, free_run = 0, i, rc = 1, r;
     const char *o, *v;
     gadpp_cli cli;
@@ -236,6 +261,12 @@ int main(int argc, char **argv)
             free_run = 1;
         } else if (!strcmp(o, "--insecure")) {
             insecure = 1;
+        } else if (!strcmp(o, "--safety")) {
+            if (robot_safety_mode_parse(v, &safety) < 0 || safety == ROBOT_SAFETY_MODE_DEFAULT) {
+                fprintf(stderr, "gadpp-robot: --safety %s: expected off, oracle, net, scan or "
+                        "both\n", v);
+                return 2;
+            }
         } else if (!strcmp(o, "--scenario")) {
             scn_path = v;
         } else if (!strcmp(o, "--lcm-url")) {
@@ -308,7 +339,10 @@ int main(int argc, char **argv)
         a.key = &key;
         opt.accept.key = &key;
     }
-    opt.world.safety_off = safety_off;
+    if (safety_off && safety != ROBOT_SAFETY_MODE_DEFAULT && safety != ROBOT_SAFETY_MODE_OFF)
+        return gadpp_cli_usage(&cli, "--safety-off and --safety %s exclude each other",
+                               robot_safety_mode_name(safety));
+    opt.safety = safety_off ? ROBOT_SAFETY_MODE_OFF : safety;
     opt.world.safety_margin = margin;
     opt.world.safety_spread = spread;
     opt.path_timeout = path_timeout >= 0 ? path_timeout : straight ? 0 : ROBOT_PATH_TIMEOUT_S;
@@ -322,7 +356,7 @@ int main(int argc, char **argv)
     }
     /* On the shared clock only: a free run's world time is its own. */
     if (!free_run)
-        robot_accept_set_clock(&a.sim.acc, sim_now_us, &a);
+        robot_sim_set_clock(&a.sim, sim_now_us, &a);
     if (!url && !getenv("LCM_DEFAULT_URL"))
         url = GADPP_LCM_URL_DEFAULT;
     a.lcm = lcm_create(url);
@@ -336,6 +370,11 @@ int main(int argc, char **argv)
     sub = lcm_subscribe(a.lcm, GADPP_CHAN_PATH, on_path, &a);
     if (!sub) {
         fprintf(stderr, "gadpp-robot: cannot subscribe to %s\n", GADPP_CHAN_PATH);
+        goto out;
+    }
+    /* The network's tracks, raw too (tracks_accept.h). */
+    if (!lcm_subscribe(a.lcm, GADPP_CHAN_TRACKS, on_tracks, &a)) {
+        fprintf(stderr, "gadpp-robot: cannot subscribe to %s\n", GADPP_CHAN_TRACKS);
         goto out;
     }
     a.boot_id = gadpp_wall_us() ^ ((int64_t)getpid() << 40);
@@ -352,9 +391,12 @@ int main(int argc, char **argv)
         truth_every = 1;
     if (!a.quiet)
         fprintf(stderr, "gadpp-robot: %s, start (%.2f, %.2f) goal (%.2f, %.2f), %d obstacles, "
-                "%d bodies, t0 %.2f s, speed-up %g\n", scn.name, scn.start.x, scn.start.y,
-                scn.goal.x, scn.goal.y, scn.n_obstacles, robot_world_body_count(a.sim.world),
-                opt.t0, clk.speedup);
+                "%d bodies, t0 %.2f s, speed-up %g, safety %s%s\n", scn.name, scn.start.x,
+                scn.start.y, scn.goal.x, scn.goal.y, scn.n_obstacles,
+                robot_world_body_count(a.sim.world), opt.t0, clk.speedup,
+                robot_safety_mode_name(a.sim.safety_mode),
+                a.sim.safety_mode == ROBOT_SAFETY_MODE_ORACLE
+                    ? " (REFERENCE: the world's true bodies)" : "");
     if (straight && offer_straight(&a, &scn) != ROBOT_PATH_OK) {
         fprintf(stderr, "gadpp-robot: the straight path was refused: %s\n", a.sim.acc.reason);
         goto out;

@@ -22,6 +22,30 @@ const char *robot_sim_status_name(int status)
     }
 }
 
+static const char *const safety_mode_names[ROBOT_SAFETY_N_MODES] = {
+    "default", "off", "oracle", "net", "scan", "both"
+};
+
+const char *robot_safety_mode_name(robot_safety_mode mode)
+{
+    if (mode == ROBOT_SAFETY_MODE_DEFAULT)
+        mode = ROBOT_SAFETY_MODE_DEFAULT_IS;
+    if ((int)mode < 0 || mode >= ROBOT_SAFETY_N_MODES)
+        return "unknown";
+    return safety_mode_names[mode];
+}
+
+int robot_safety_mode_parse(const char *name, robot_safety_mode *out)
+{
+    int i;
+    for (i = 0; i < ROBOT_SAFETY_N_MODES; i++)
+        if (name && !strcmp(name, safety_mode_names[i])) {
+            *out = (robot_safety_mode)i;
+            return 0;
+        }
+    return -1;
+}
+
 static void traj_add(robot_sim *m, double x, double y, int force)
 {
     if (m->traj_n > 0 && !force) {
@@ -103,6 +127,25 @@ int robot_sim_init(robot_sim *m, const gadpp_scenario *s, const robot_sim_option
         return -1;
     }
     m->path_timeout = opt.path_timeout;
+    m->safety_mode = opt.world.safety_off ? ROBOT_SAFETY_MODE_OFF : opt.safety;
+    if (m->safety_mode == ROBOT_SAFETY_MODE_DEFAULT)
+        m->safety_mode = ROBOT_SAFETY_MODE_DEFAULT_IS;
+    if ((int)m->safety_mode < 0 || m->safety_mode >= ROBOT_SAFETY_N_MODES) {
+        snprintf(err, errlen, "safety mode %d unknown (off, oracle, net, scan, both)",
+                 (int)opt.safety);
+        return -1;
+    }
+    {
+        robot_tracks_accept_config tk;
+        memset(&tk, 0, sizeof tk);
+        tk.field_x0 = opt.accept.field_x0;
+        tk.field_y0 = opt.accept.field_y0;
+        tk.field_x1 = opt.accept.field_x1;
+        tk.field_y1 = opt.accept.field_y1;
+        tk.key = opt.accept.key; /* K_path signs tracks as it signs paths */
+        if (robot_tracks_accept_init(&m->tacc, &tk, err, errlen) < 0)
+            return -1;
+    }
     if (robot_ctrl_init(&m->ctrl, &opt.ctrl, err, errlen) < 0)
         return -1;
     if (robot_accept_init(&m->acc, &opt.accept, err, errlen) < 0) {
@@ -119,12 +162,28 @@ int robot_sim_init(robot_sim *m, const gadpp_scenario *s, const robot_sim_option
         snprintf(err, errlen, "%s", sub);
         goto fail;
     }
+    {
+        robot_safety_config sc;
+        robot_world_safety_config(m->world, &sc);
+        sc.sigmas = opt.safety_sigmas;
+        if (robot_safety_init(&m->safety, &sc, err, errlen) < 0)
+            goto fail;
+    }
+    /* The oracle's tracks: one per scripted obstacle, whatever their number. */
+    m->truth_cap = s->n_obstacles > 0 ? s->n_obstacles : 1;
+    m->truth = malloc((size_t)m->truth_cap * sizeof *m->truth);
+    if (!m->truth) {
+        snprintf(err, errlen, "robot: out of memory");
+        goto fail;
+    }
     m->t0 = m->t_end = opt.t0;
     m->status = GADPP_ROBOT_STATE_T_STATUS_WAITING;
     p = robot_world_pose(m->world);
     traj_add(m, p.x, p.y, 1);
     return 0;
 fail:
+    free(m->truth);
+    m->truth = NULL;
     robot_world_destroy(m->world);
     m->world = NULL;
     robot_accept_free(&m->acc);
@@ -143,6 +202,91 @@ void robot_sim_free(robot_sim *m)
     free(m->traj);
     m->traj = NULL;
     m->traj_n = m->traj_cap = 0;
+    free(m->truth);
+    m->truth = NULL;
+}
+
+robot_tracks_verdict robot_sim_offer_tracks_bytes(robot_sim *m, const void *buf, size_t len)
+{
+    return robot_tracks_accept_bytes(&m->tacc, buf, len);
+}
+
+static int track_sane(const robot_track *t)
+{
+    return isfinite(t->x) && isfinite(t->y) && isfinite(t->vx) && isfinite(t->vy) &&
+           isfinite(t->radius) && t->radius >= 0 && isfinite(t->pos_sigma) &&
+           t->pos_sigma >= 0 && isfinite(t->vel_sigma) && t->vel_sigma >= 0 && isfinite(t->t);
+}
+
+int robot_sim_set_scan_tracks(robot_sim *m, const robot_track *t, int n)
+{
+    int i;
+    m->n_scan = 0;
+    m->n_scan_updates++;
+    for (i = 0; i < n; i++) {
+        if (m->n_scan >= ROBOT_TRACK_MAX || !track_sane(&t[i])) {
+            m->n_scan_refused++;
+            continue;
+        }
+        m->scan[m->n_scan] = t[i];
+        m->scan[m->n_scan].source |= ROBOT_TRACK_SCAN;
+        m->n_scan++;
+    }
+    return m->n_scan;
+}
+
+void robot_sim_set_clock(robot_sim *m, robot_clock_fn clock, void *ctx)
+{
+    robot_accept_set_clock(&m->acc, clock, ctx);
+    robot_tracks_accept_set_clock(&m->tacc, clock, ctx);
+}
+
+/* Appends the network's tracks still young enough to the rule's input. */
+static int add_net_tracks(const robot_sim *m, robot_track *out, int n, int cap, double now)
+{
+    int i;
+    for (i = 0; i < m->tacc.n_tracks && n < cap; i++)
+        if (now - m->tacc.tracks[i].t <= ROBOT_NET_TRACK_MAX_AGE_S)
+            out[n++] = m->tacc.tracks[i];
+    return n;
+}
+
+/* The safety rule on the tracks the mode gives it, from the robot's own
+ * pose and the world's static geometry. Only the oracle reads the bodies. */
+static double safety_cap(robot_sim *m)
+{
+    robot_safety_input in;
+    robot_track both[2 * ROBOT_TRACK_MAX];
+    int n = 0;
+    if (m->safety_mode == ROBOT_SAFETY_MODE_OFF) {
+        robot_safety_reset(&m->safety);
+        m->hazard = ROBOT_HAZARD_NONE;
+        return m->safety.cfg.max_speed;
+    }
+    robot_world_safety_input(m->world, &in);
+    switch (m->safety_mode) {
+    case ROBOT_SAFETY_MODE_NET:
+        n = add_net_tracks(m, both, 0, ROBOT_TRACK_MAX, in.t);
+        in.tracks = both;
+        break;
+    case ROBOT_SAFETY_MODE_SCAN:
+        n = m->n_scan;
+        in.tracks = m->scan;
+        break;
+    case ROBOT_SAFETY_MODE_BOTH:
+        memcpy(both, m->scan, (size_t)m->n_scan * sizeof *both);
+        n = add_net_tracks(m, both, m->n_scan, 2 * ROBOT_TRACK_MAX, in.t);
+        in.tracks = both;
+        break;
+    default: /* the reference mode */
+        n = robot_world_truth_tracks(m->world, m->truth, m->truth_cap);
+        in.tracks = m->truth;
+        break;
+    }
+    in.n_tracks = n;
+    if (n > m->tracks_max)
+        m->tracks_max = n;
+    return robot_safety_cap(&m->safety, &in, &m->hazard);
 }
 
 robot_path_verdict robot_sim_offer_bytes(robot_sim *m, const void *buf, size_t len)
@@ -195,7 +339,7 @@ void robot_sim_step(robot_sim *m)
 
     if (m->done)
         return;
-    cap = robot_world_speed_cap(m->world, &m->hazard);
+    cap = safety_cap(m);
     /* A stale path: hold, but let the safety rule still back off or dash
      * out of a mover's way (ESCAPE drives on along the path at full speed:
      * the last plan is still the best guess of where free space is). */
@@ -378,6 +522,9 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
                                               ? "true" : "false");
     fprintf(f, "  \"success\": %s,\n", robot_sim_success(m) ? "true" : "false");
     fprintf(f, "  \"authenticated\": %s,\n", m->acc.cfg.key ? "true" : "false");
+    /* Which tracks kept the robot safe: "oracle" is the world's truth, a
+     * reference no real robot has (robot/sim.h). */
+    fprintf(f, "  \"safety\": \"%s\",\n", robot_safety_mode_name(m->safety_mode));
     fprintf(f, "  \"status\": \"%s\",\n  \"reason\": ", robot_sim_status_name(m->status));
     json_str(f, m->reason);
     fprintf(f, ",\n  \"time_s\": %.3f,\n  \"t_start_s\": %.3f,\n  \"t_end_s\": %.3f,\n",
@@ -441,6 +588,20 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
     fprintf(f, "  \"path_timeout_s\": %.3f,\n  \"holding_stale_s\": %.3f,\n"
             "  \"stale_escape_s\": %.3f,\n  \"stale_episodes\": %ld,\n  \"paths_refreshed\": %ld,\n",
             m->path_timeout, m->hold_stale_s, m->stale_escape_s, m->n_stale, m->n_refreshed);
+    fprintf(f, "  \"tracks_received\": %ld,\n  \"tracks_accepted\": %ld,\n"
+            "  \"tracks_rejected\": %ld,\n  \"tracks_rejected_by\": {",
+            robot_tracks_accept_total(&m->tacc), m->tacc.counts[ROBOT_TRACKS_OK],
+            robot_tracks_accept_rejected(&m->tacc));
+    for (i = 1, first = 1; i < ROBOT_TRACKS_N_VERDICTS; i++) {
+        if (!m->tacc.counts[i])
+            continue;
+        fprintf(f, "%s\"%s\": %ld", first ? "" : ", ",
+                robot_tracks_verdict_name((robot_tracks_verdict)i), m->tacc.counts[i]);
+        first = 0;
+    }
+    fprintf(f, "},\n  \"scan_updates\": %ld,\n  \"scan_tracks_refused\": %ld,\n"
+            "  \"safety_tracks_max\": %d,\n", m->n_scan_updates, m->n_scan_refused,
+            m->tracks_max);
     fprintf(f, "  \"escape_s\": %.3f,\n  \"backoff_s\": %.3f,\n",
             (double)m->n_escape * robot_world_dt(m->world),
             (double)m->n_backoff * robot_world_dt(m->world));

@@ -33,6 +33,9 @@
 
 #include "controller.h"
 #include "path_accept.h"
+#include "safety.h"
+#include "track.h"
+#include "tracks_accept.h"
 #include "world.h"
 
 #define ROBOT_SIM_MAX_EVENTS 256
@@ -42,6 +45,29 @@
 #define ROBOT_PATH_TIMEOUT_S 2.5
 /// Published states remembered for based_on_robot_seq (12.8 s at 20 Hz).
 #define ROBOT_SIM_STATE_RING 256
+
+/// Which tracks the safety rule (safety.h) is given.
+typedef enum robot_safety_mode {
+    ROBOT_SAFETY_MODE_DEFAULT = 0,  ///< ROBOT_SAFETY_MODE_DEFAULT_IS
+    ROBOT_SAFETY_MODE_OFF,          ///< no rule: the cap is always max_speed
+    ROBOT_SAFETY_MODE_ORACLE,       ///< the world's true bodies (exact TRUTH tracks): a reference
+    ROBOT_SAFETY_MODE_NET,          ///< the base station's tracks_t only (NET)
+    ROBOT_SAFETY_MODE_SCAN,         ///< the robot's own tracker only (SCAN)
+    ROBOT_SAFETY_MODE_BOTH,         ///< NET and SCAN together
+    ROBOT_SAFETY_N_MODES
+} robot_safety_mode;
+
+/// What ROBOT_SAFETY_MODE_DEFAULT means. The oracle until the robot's own
+/// tracker is in (issue 11); then one line here makes it BOTH.
+#define ROBOT_SAFETY_MODE_DEFAULT_IS ROBOT_SAFETY_MODE_ORACLE
+
+/// Static lower-case name of a mode ("off", "oracle", "net", "scan",
+/// "both"; the default is named as what it means); never NULL.
+const char *robot_safety_mode_name(robot_safety_mode mode);
+
+/// Parses a mode name (those above; "default" too). Returns 0, or -1 for an
+/// unknown name (*out unchanged).
+int robot_safety_mode_parse(const char *name, robot_safety_mode *out);
 
 /// One path message and what became of it.
 typedef struct robot_path_event {
@@ -63,6 +89,12 @@ typedef struct robot_sim_options {
     /// the plan in use re-sent with a newer seq) before the robot holds
     /// [0: no limit, for a sender that sends each path once].
     double path_timeout;
+    /// Which tracks the safety rule sees [ROBOT_SAFETY_MODE_DEFAULT];
+    /// world.safety_off = 1 is the same as ROBOT_SAFETY_MODE_OFF.
+    robot_safety_mode safety;
+    /// How many of a track's sigmas the rule's clearance covers
+    /// (robot_safety_config.sigmas) [2; negative: none].
+    double safety_sigmas;
 } robot_sim_options;
 
 typedef struct robot_sim {
@@ -76,6 +108,16 @@ typedef struct robot_sim {
     char reason[200];           ///< why the run ended
     robot_cmd last_cmd;
     robot_hazard hazard;
+    robot_safety_mode safety_mode;  ///< never DEFAULT after init
+    robot_safety safety;        ///< the rule and its state between steps
+    robot_tracks_accept tacc;   ///< the network's tracks (GADPP_TRACKS)
+    robot_track scan[ROBOT_TRACK_MAX]; ///< the robot's own tracks (robot_sim_set_scan_tracks)
+    int n_scan;
+    long n_scan_updates;        ///< calls of robot_sim_set_scan_tracks
+    long n_scan_refused;        ///< scan tracks refused there (not finite, ...)
+    robot_track *truth;         ///< oracle mode's buffer, one per scripted obstacle
+    int truth_cap;
+    int tracks_max;             ///< most tracks the rule was given at one step
     double v_rev;               ///< reversing speed while backing off, m/s (<= 0)
     long n_escape, n_backoff;   ///< steps spent driving out of a mover's way, backing off
     /* measurements */
@@ -114,6 +156,22 @@ void robot_sim_free(robot_sim *m);
 /// Offers an encoded path_t (from GADPP_PATH); returns the verdict. An
 /// accepted path becomes the controller's path at once.
 robot_path_verdict robot_sim_offer_bytes(robot_sim *m, const void *buf, size_t len);
+
+/// Offers an encoded tracks_t (from GADPP_TRACKS); returns the verdict. An
+/// accepted message replaces the network's picture (tracks_accept.h), which
+/// the safety rule uses in modes NET and BOTH.
+robot_tracks_verdict robot_sim_offer_tracks_bytes(robot_sim *m, const void *buf, size_t len);
+
+/// The robot's own tracks (source ROBOT_TRACK_SCAN, from its range sensor:
+/// robot/tracker.c), replacing the previous ones; the safety rule uses them
+/// in modes SCAN and BOTH. At most ROBOT_TRACK_MAX are kept; a track with a
+/// non-finite field or a negative radius or sigma is refused and counted.
+/// Copied: `t` may go after the call. Returns how many were kept.
+int robot_sim_set_scan_tracks(robot_sim *m, const robot_track *t, int n);
+
+/// Sets both message clocks (paths and tracks): the freshness windows and
+/// the MAC budgets (path_accept.h, tracks_accept.h).
+void robot_sim_set_clock(robot_sim *m, robot_clock_fn clock, void *ctx);
 
 /// One fixed world step (safety rule, controller, physics, measurements).
 /// Does nothing once the run is done.
