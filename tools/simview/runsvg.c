@@ -239,8 +239,26 @@ static void insecure_banner(gadpp_svg *s, const gadpp_scenario *scn)
                     "#d7191c", 15);
 }
 
+/* A run whose safety rule was the oracle says so under the top edge: its
+ * safety came from the world's truth, not from anything the robot sensed. */
+static void oracle_banner(gadpp_svg *s, const gadpp_scenario *scn)
+{
+    const gadpp_map *m = &scn->map;
+    double y = m->y_down ? m->origin_y + 0.92 * m->height : m->origin_y + 0.08 * m->height;
+    gadpp_svg_label(s, m->origin_x + 0.03 * m->width, y,
+                    "REFERENCE: safety oracle (the robot's safety rule read the world's true bodies)",
+                    "#d7191c", 15);
+}
+
 int sv_draw_run(const char *path, const gadpp_scenario *scn, const sv_run *r, const sv_stats *st,
                 double px_wide, char *err, size_t errlen)
+{
+    return sv_draw_run_safety(path, scn, r, st, NULL, px_wide, err, errlen);
+}
+
+int sv_draw_run_safety(const char *path, const gadpp_scenario *scn, const sv_run *r,
+                       const sv_stats *st, const char *safety, double px_wide, char *err,
+                       size_t errlen)
 {
     gadpp_svg s;
     if (gadpp_svg_begin_map(&s, path, &scn->map, px_wide, err, errlen) != 0)
@@ -253,5 +271,7 @@ int sv_draw_run(const char *path, const gadpp_scenario *scn, const sv_run *r, co
     legend(&s, scn, st);
     if (!r->keys)
         insecure_banner(&s, scn);
+    if (safety && !strcmp(safety, "oracle"))
+        oracle_banner(&s, scn);
     return gadpp_svg_end(&s, err, errlen);
 }

@@ -24,4 +24,11 @@
 int sv_draw_run(const char *path, const gadpp_scenario *scn, const sv_run *r, const sv_stats *st,
                 double px_wide, char *err, size_t errlen);
 
+/// The same, and when `safety` is "oracle" (the robot's safety mode, from
+/// its summary) a "REFERENCE" banner: its safety rule read the world's true
+/// bodies. NULL or another mode: as sv_draw_run.
+int sv_draw_run_safety(const char *path, const gadpp_scenario *scn, const sv_run *r,
+                       const sv_stats *st, const char *safety, double px_wide, char *err,
+                       size_t errlen);
+
 #endif /* GADPP_SIMVIEW_RUNSVG_H */

@@ -208,7 +208,7 @@ int main(int argc, char **argv)
     }
     n_why = sv_check_reaction(&extra, &lim, n_why, why);
 
-    if (svg && sv_draw_run(svg, &scn, &run, &st, 900, err, sizeof err) != 0) {
+    if (svg && sv_draw_run_safety(svg, &scn, &run, &st, ext.safety, 900, err, sizeof err) != 0) {
         fprintf(stderr, "gadpp-simview: %s\n", err);
         goto done;
     }

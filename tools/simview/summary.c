@@ -125,6 +125,7 @@ void sv_external_load(sv_external *x, const char *bs_json, const char *robot_jso
             x->distance_m = num(j, "distance_m", 0);
             copy_str(x->status, sizeof x->status, j, "status");
             copy_str(x->reason, sizeof x->reason, j, "reason");
+            copy_str(x->safety, sizeof x->safety, j, "safety");
             x->first_path_s = num(j, "first_path_s", -1);
             x->have_first_path = x->first_path_s >= 0;
             load_traj(x, gadpp_json_get(j, "trajectory"), warn + used, warnlen - used);
@@ -297,6 +298,15 @@ int sv_summary_write(FILE *f, const sv_meta *m, const sv_run *r, const sv_stats 
      * every process that said so ran with its own (issue 20). */
     fprintf(f, "  \"authenticated\": %s,\n",
             r->keys && x->bs_authenticated != 0 && x->robot_authenticated != 0 ? "true" : "false");
+    /* "oracle": the robot's safety rule read the world's true bodies, a
+     * reference no real robot has (robot/sim.h); null: it did not say. */
+    if (x->safety[0]) {
+        fprintf(f, "  \"safety\": ");
+        jstr(f, x->safety);
+        fprintf(f, ",\n");
+    } else {
+        fprintf(f, "  \"safety\": null,\n");
+    }
     fprintf(f, "  \"auth_dropped\": {\"recorder\": %ld, \"basestation_auth\": %ld, "
                "\"basestation_cluster\": %ld, \"robot_auth\": %ld},\n",
             r->n_unauthentic, x->bs_dropped_auth, x->bs_dropped_cluster, x->robot_rejected_auth);

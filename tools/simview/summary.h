@@ -28,6 +28,9 @@ typedef struct sv_external {
     double time_s, distance_m;
     char status[32];
     char reason[160];
+    /** The robot's safety mode (robot.json "safety": off, oracle, net,
+     *  scan, both); "" when it did not say (an older summary). */
+    char safety[16];
     /** The robot's first accepted path, simulation seconds after its
      *  first state (robot.json first_path_s); have_first_path 0 when the
      *  robot accepted none or did not say. */
