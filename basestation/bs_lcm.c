@@ -15,6 +15,7 @@
 #include <gadpp_host/keyring.h>
 
 #include "gadpp_path_t.h"
+#include "gadpp_tracks_t.h"
 
 typedef struct run_ctx {
     bs_node *n;
@@ -56,6 +57,20 @@ static int lcm_publish_path(void *ctx, const gadpp_path_t *msg)
     return rc;
 }
 
+/* The same for the tracks: signed under K_path like a path (keyring.c). */
+static int lcm_publish_tracks(void *ctx, const gadpp_tracks_t *msg)
+{
+    run_ctx *c = ctx;
+    int n = gadpp_tracks_t_encoded_size(msg), rc = -1;
+    uint8_t *buf = n > 0 ? malloc((size_t)n) : NULL;
+    if (buf && gadpp_tracks_t_encode(buf, 0, n, msg) == n &&
+        (!c->n->cfg.keys ||
+         gadpp_keyring_sign(c->n->cfg.keys, GADPP_CHAN_TRACKS, buf, (size_t)n) == 0))
+        rc = lcm_publish(c->lcm, GADPP_CHAN_TRACKS, buf, (unsigned)n) == 0 ? 0 : -1;
+    free(buf);
+    return rc;
+}
+
 int bs_lcm_run(bs_node *n, const char *url, const gadpp_simclock *clock, double duration_s,
                volatile int *stop, char *err, size_t errlen)
 {
@@ -76,6 +91,10 @@ int bs_lcm_run(bs_node *n, const char *url, const gadpp_simclock *clock, double 
     if (!n->publish) {
         n->publish = lcm_publish_path;
         n->publish_ctx = &c;
+    }
+    if (!n->publish_tracks) {
+        n->publish_tracks = lcm_publish_tracks;
+        n->publish_tracks_ctx = &c;
     }
     subs[0] = lcm_subscribe(c.lcm, GADPP_CHAN_ALERT, on_alert_raw, &c);
     subs[1] = lcm_subscribe(c.lcm, GADPP_CHAN_ROBOT_STATE, on_robot_raw, &c);
@@ -109,5 +128,7 @@ int bs_lcm_run(bs_node *n, const char *url, const gadpp_simclock *clock, double 
     lcm_destroy(c.lcm);
     if (n->publish == lcm_publish_path)
         n->publish = NULL;
+    if (n->publish_tracks == lcm_publish_tracks)
+        n->publish_tracks = NULL;
     return 0;
 }

@@ -487,13 +487,95 @@ static int decide_and_plan(bs_node *n, int64_t now_us)
     return 1;
 }
 
+/* The world model's movers as the robot needs them: each live track at its
+ * last sighting (the robot extrapolates and widens it with age), from
+ * alerts only; patrol regions and merging are the planner's business. */
+static void publish_tracks(bs_node *n, int64_t now_us)
+{
+    static gadpp_track_t t[BS_WORLD_MAX_TRACKS];
+    double d2[BS_WORLD_MAX_TRACKS];
+    gadpp_tracks_t msg;
+    int k = 0;
+
+    for (int i = 0; i < BS_WORLD_MAX_TRACKS; i++) {
+        const bs_track *s = &n->world.tracks[i];
+        if (!s->used)
+            continue;
+        memset(&t[k], 0, sizeof t[k]);
+        t[k].id = (int32_t)s->uid;
+        t[k].x = s->shape.x;
+        t[k].y = s->shape.y;
+        t[k].vx = s->vx;
+        t[k].vy = s->vy;
+        t[k].radius = s->shape.radius;
+        t[k].pos_sigma = BS_TRACK_POS_SIGMA;
+        t[k].vel_sigma = BS_TRACK_VEL_SIGMA;
+        t[k].utime = s->last_seen_us;
+        d2[k] = n->have_robot ? (s->shape.x - n->robot.x) * (s->shape.x - n->robot.x) +
+                                    (s->shape.y - n->robot.y) * (s->shape.y - n->robot.y)
+                              : 0.0;
+        k++;
+    }
+    /* More than the robot keeps: the nearest to it first (selection). */
+    if (k > BS_TRACKS_MAX_SENT) {
+        for (int i = 0; i < BS_TRACKS_MAX_SENT; i++) {
+            int best = i;
+            for (int j = i + 1; j < k; j++)
+                if (d2[j] < d2[best])
+                    best = j;
+            if (best != i) {
+                gadpp_track_t tt = t[i];
+                double dd = d2[i];
+                t[i] = t[best];
+                d2[i] = d2[best];
+                t[best] = tt;
+                d2[best] = dd;
+            }
+        }
+        k = BS_TRACKS_MAX_SENT;
+    }
+    memset(&msg, 0, sizeof msg);
+    msg.hdr.version = GADPP_HEADER_T_VERSION;
+    msg.hdr.sender = GADPP_SENDER_BASESTATION;
+    msg.hdr.utime = now_us;
+    msg.hdr.boot_id = n->boot_id;
+    msg.hdr.seq = n->seq + 1; /* one seq per sender, paths and tracks alike */
+    msg.n_tracks = (int16_t)k;
+    msg.tracks = t;
+    if (n->publish_tracks(n->publish_tracks_ctx, &msg) != 0) {
+        n->stats.publish_errors++;
+        return;
+    }
+    n->seq++;
+    n->stats.tracks_published++;
+    n->tracks_last_us = now_us;
+    n->tracks_generation = n->world.generation;
+    n->tracks_sent_once = 1;
+}
+
+static void maybe_publish_tracks(bs_node *n, int64_t now_us)
+{
+    double since;
+    if (!n->publish_tracks)
+        return;
+    if (n->clock)
+        now_us = gadpp_simclock_now_us(n->clock);
+    since = (double)(now_us - n->tracks_last_us) / 1e6;
+    if (!n->tracks_sent_once || since >= BS_TRACKS_PERIOD_S ||
+        (n->world.generation != n->tracks_generation && since >= BS_TRACKS_MIN_S))
+        publish_tracks(n, now_us);
+}
+
 /* The plan in use is vouched for only while the robot is heard: without
  * its pose the station cannot replan, so it falls silent and the robot's
  * path goes stale (it holds) rather than driving on a plan nobody checks. */
 int bs_node_step(bs_node *n, int64_t now_us)
 {
     double period = n->cfg.refresh_s == 0 ? BS_PATH_REFRESH_S : n->cfg.refresh_s;
-    if (decide_and_plan(n, now_us))
+    int planned = decide_and_plan(n, now_us);
+    /* After the decision, which expired what had no news. */
+    maybe_publish_tracks(n, now_us);
+    if (planned)
         return 1;
     if (period < 0 || !n->have_path || !n->have_robot ||
         n->robot.status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED ||
@@ -535,6 +617,7 @@ int bs_node_write_summary(const bs_node *n, FILE *f)
     fprintf(f, "  \"authenticated\": %s,\n", n->cfg.keys ? "true" : "false");
     fprintf(f, "  \"replans\": %ld,\n  \"published\": %ld,\n  \"refreshed\": %ld,\n",
             s->planner_runs, s->published, s->refreshed);
+    fprintf(f, "  \"tracks_published\": %ld,\n", s->tracks_published);
     fprintf(f, "  \"rejected_hysteresis\": %ld,\n  \"plan_failed\": %ld,\n", s->rejected_hysteresis,
             s->plan_failed);
     fprintf(f, "  \"latency_outlived\": %ld,\n", s->latency_outlived);

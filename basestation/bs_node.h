@@ -25,6 +25,7 @@
 #include "replan.h"
 #include "world.h"
 #include "gadpp_path_t.h"
+#include "gadpp_tracks_t.h"
 
 /// A robot state older than this (simulation seconds) is no pose to plan
 /// from: the base station waits for the robot instead of planning blind.
@@ -39,6 +40,26 @@
 #ifndef BS_PATH_REFRESH_S
 #define BS_PATH_REFRESH_S 0.5
 #endif
+/// The world model's tracked movers go to the robot (tracks_t on
+/// GADPP_TRACKS, signed under K_path like paths) whenever the model changed,
+/// but not more often than BS_TRACKS_MIN_S, and at least every
+/// BS_TRACKS_PERIOD_S even when nothing changed (the robot ages what it has
+/// and must tell a silent station from a quiet field). Simulation seconds.
+#ifndef BS_TRACKS_MIN_S
+#define BS_TRACKS_MIN_S 0.1
+#endif
+#ifndef BS_TRACKS_PERIOD_S
+#define BS_TRACKS_PERIOD_S 1.0
+#endif
+/// Tracks in one tracks_t at most: the robot's own table (robot/track.h,
+/// ROBOT_TRACK_MAX). With more, the ones nearest the robot go.
+#define BS_TRACKS_MAX_SENT 64
+/// The uncertainty sent with each track: a sensor node's position noise
+/// (the scenarios' `sensing ... noise` is 0.1 m) and the head's velocity by
+/// differencing two such sightings half a second apart (0.1 * sqrt(2) / 0.5
+/// = 0.28 m/s), rounded up. 1-sigma, metres and m/s.
+#define BS_TRACK_POS_SIGMA 0.15
+#define BS_TRACK_VEL_SIGMA 0.3
 /// Samples kept for the summary's medians and percentiles.
 #ifndef BS_NODE_MAX_SAMPLES
 #define BS_NODE_MAX_SAMPLES 4096
@@ -81,6 +102,8 @@ typedef struct bs_node_config {
 
 /// Where a path goes: LCM in the process, a capture in tests.
 typedef int (*bs_publish_fn)(void *ctx, const gadpp_path_t *msg);
+/// Where the tracks go (the same; NULL: they are not sent).
+typedef int (*bs_publish_tracks_fn)(void *ctx, const gadpp_tracks_t *msg);
 
 typedef struct bs_stats {
     double latency_ms[BS_NODE_MAX_SAMPLES];      ///< alert header utime -> path publish (sim)
@@ -90,6 +113,7 @@ typedef struct bs_stats {
     int n_plan;
     long planner_runs;          ///< requests to the planner ("replans")
     long published;
+    long tracks_published;      ///< tracks_t messages sent to the robot
     long refreshed;             ///< re-sent copies of the plan in use
     long rejected_hysteresis;   ///< valid plans that did not beat the current one
     long plan_failed;           ///< requests that produced nothing publishable
@@ -143,6 +167,11 @@ typedef struct bs_node {
     bs_stats stats;
     bs_publish_fn publish;
     void *publish_ctx;
+    bs_publish_tracks_fn publish_tracks;    ///< set after init; NULL: no tracks_t
+    void *publish_tracks_ctx;
+    int64_t tracks_last_us;     ///< when tracks_t last went out (simulation)
+    uint64_t tracks_generation; ///< the world model's generation it showed
+    int tracks_sent_once;
     const gadpp_simclock *clock;    ///< time of publishing; NULL: the step's time
 } bs_node;
 
@@ -161,6 +190,8 @@ int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us);
 int bs_node_on_heartbeat(bs_node *n, const void *data, int len, int64_t now_us);
 
 /// One decision at simulation time now_us: expire, decide, plan, publish;
+/// then, with publish_tracks, the world model's tracks when they changed
+/// (at most every BS_TRACKS_MIN_S) or BS_TRACKS_PERIOD_S passed;
 /// or, when nothing new was published, re-send the plan in use once
 /// refresh_s has passed since it last went out (not once the robot has
 /// arrived or stopped). Returns 1 when a new path was published, 0
