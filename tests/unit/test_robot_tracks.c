@@ -1,0 +1,309 @@
+/* test_robot_tracks.c - which tracks_t messages (the base station's
+ * tracked movers on GADPP_TRACKS) the robot believes (robot/tracks_accept.c),
+ * and what the safety rule gets from them through the sim. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gadpp/auth.h>
+#include <gadpp_host/channels.h>
+
+#include "../../robot/tracks_accept.h"
+
+static gadpp_track_t g_t[80];
+static int64_t g_now_us;
+
+static int64_t now_us(void *ctx)
+{
+    (void)ctx;
+    return g_now_us;
+}
+
+/* n tracks around (5, 5), sighted at utime. */
+static gadpp_tracks_t make(int64_t seq, int64_t boot, int64_t utime, int n)
+{
+    gadpp_tracks_t m;
+    int i;
+    memset(&m, 0, sizeof m);
+    m.hdr.version = GADPP_HEADER_T_VERSION;
+    m.hdr.sender = GADPP_SENDER_BASESTATION;
+    m.hdr.seq = seq;
+    m.hdr.boot_id = boot;
+    m.hdr.utime = utime;
+    for (i = 0; i < n; i++) {
+        memset(&g_t[i], 0, sizeof g_t[i]);
+        g_t[i].id = 10 + i;
+        g_t[i].x = 5 + 0.1 * i;
+        g_t[i].y = 5;
+        g_t[i].vx = 0.5;
+        g_t[i].radius = 0.5;
+        g_t[i].pos_sigma = 0.15;
+        g_t[i].vel_sigma = 0.3;
+        g_t[i].utime = utime - 200000;
+    }
+    m.n_tracks = (int16_t)n;
+    m.tracks = g_t;
+    return m;
+}
+
+static unsigned char *encode(const gadpp_tracks_t *m, size_t *len, const gadpp_auth_key *key)
+{
+    int n = gadpp_tracks_t_encoded_size(m);
+    unsigned char *b = malloc((size_t)n);
+    assert_non_null(b);
+    assert_int_equal(gadpp_tracks_t_encode(b, 0, n, m), n);
+    if (key)
+        assert_int_equal(gadpp_auth_sign(key, b, (size_t)n), 0);
+    *len = (size_t)n;
+    return b;
+}
+
+static robot_tracks_verdict offer(robot_tracks_accept *a, const gadpp_tracks_t *m,
+                                  const gadpp_auth_key *key)
+{
+    size_t len;
+    unsigned char *b = encode(m, &len, key);
+    robot_tracks_verdict v = robot_tracks_accept_bytes(a, b, len);
+    free(b);
+    return v;
+}
+
+static gadpp_auth_key g_key, g_other;
+
+static void keys(void)
+{
+    uint8_t kb[GADPP_AUTH_KEY_LEN], ob[GADPP_AUTH_KEY_LEN];
+    memset(kb, 0x42, sizeof kb);
+    memset(ob, 0x17, sizeof ob);
+    assert_int_equal(gadpp_auth_key_init(&g_key, kb, sizeof kb), 0);
+    assert_int_equal(gadpp_auth_key_init(&g_other, ob, sizeof ob), 0);
+}
+
+static robot_tracks_accept *new_acc(const gadpp_auth_key *key)
+{
+    static robot_tracks_accept a;
+    robot_tracks_accept_config k;
+    char err[200];
+    memset(&k, 0, sizeof k);
+    k.field_x1 = 10;
+    k.field_y1 = 10;
+    k.key = key;
+    assert_int_equal(robot_tracks_accept_init(&a, &k, err, sizeof err), 0);
+    g_now_us = 20000000;
+    robot_tracks_accept_set_clock(&a, now_us, NULL);
+    return &a;
+}
+
+static void test_config_errors(void **state)
+{
+    robot_tracks_accept a;
+    robot_tracks_accept_config k;
+    char err[200];
+    (void)state;
+    memset(&k, 0, sizeof k);
+    assert_int_equal(robot_tracks_accept_init(&a, &k, err, sizeof err), -1);
+    assert_non_null(strstr(err, "field"));
+    k.field_x1 = NAN;
+    k.field_y1 = 10;
+    assert_int_equal(robot_tracks_accept_init(&a, &k, err, sizeof err), -1);
+}
+
+/* A signed, fresh message is accepted and becomes NET tracks in seconds. */
+static void test_valid_accepted(void **state)
+{
+    robot_tracks_accept *a;
+    gadpp_tracks_t m;
+    (void)state;
+    keys();
+    a = new_acc(&g_key);
+    m = make(1, 7, g_now_us, 3);
+    assert_int_equal(offer(a, &m, &g_key), ROBOT_TRACKS_OK);
+    assert_int_equal(a->n_tracks, 3);
+    assert_int_equal(a->tracks[2].id, 12);
+    assert_int_equal(a->tracks[0].source, ROBOT_TRACK_NET);
+    assert_true(fabs(a->tracks[1].x - 5.1) < 1e-12);
+    assert_true(a->tracks[0].vel_sigma == 0.3 && a->tracks[0].pos_sigma == 0.15);
+    assert_true(fabs(a->tracks[0].t - 19.8) < 1e-9);
+    assert_int_equal(a->counts[ROBOT_TRACKS_OK], 1);
+    assert_int_equal(robot_tracks_accept_rejected(a), 0);
+    /* an empty field is a picture too: it replaces the old one */
+    m = make(2, 7, g_now_us, 0);
+    assert_int_equal(offer(a, &m, &g_key), ROBOT_TRACKS_OK);
+    assert_int_equal(a->n_tracks, 0);
+}
+
+/* Unsigned, signed with another key, or altered after signing: refused as
+ * auth and counted; the picture and the replay window stay as they were
+ * (a forged seq far ahead does not silence the genuine sender). */
+static void test_forged_refused(void **state)
+{
+    robot_tracks_accept *a;
+    gadpp_tracks_t m;
+    size_t len;
+    unsigned char *b;
+    (void)state;
+    keys();
+    a = new_acc(&g_key);
+    m = make(1, 7, g_now_us, 2);
+    assert_int_equal(offer(a, &m, &g_key), ROBOT_TRACKS_OK);
+    m = make(1000, 7, g_now_us, 5);
+    assert_int_equal(offer(a, &m, NULL), ROBOT_TRACKS_AUTH);
+    assert_int_equal(offer(a, &m, &g_other), ROBOT_TRACKS_AUTH);
+    b = encode(&m, &len, &g_key);
+    b[len / 2] ^= 1; /* a bit flipped in a track after signing */
+    assert_int_equal(robot_tracks_accept_bytes(a, b, len), ROBOT_TRACKS_AUTH);
+    free(b);
+    assert_int_equal(a->counts[ROBOT_TRACKS_AUTH], 3);
+    assert_int_equal(a->n_tracks, 2);
+    assert_non_null(strstr(a->reason, "MAC"));
+    m = make(2, 7, g_now_us, 1);
+    assert_int_equal(offer(a, &m, &g_key), ROBOT_TRACKS_OK);
+    assert_int_equal(a->n_tracks, 1);
+}
+
+/* The same message again, an older seq, an older boot after a restart, and
+ * a recording replayed after the freshness window: refused and counted. */
+static void test_replayed_refused(void **state)
+{
+    robot_tracks_accept *a;
+    gadpp_tracks_t m;
+    size_t len;
+    unsigned char *rec;
+    (void)state;
+    keys();
+    a = new_acc(&g_key);
+    m = make(5, 7, g_now_us, 2);
+    rec = encode(&m, &len, &g_key);
+    assert_int_equal(robot_tracks_accept_bytes(a, rec, len), ROBOT_TRACKS_OK);
+    assert_int_equal(robot_tracks_accept_bytes(a, rec, len), ROBOT_TRACKS_REPLAY);
+    m = make(4, 7, g_now_us, 2);
+    assert_int_equal(offer(a, &m, &g_key), ROBOT_TRACKS_REPLAY);
+    /* a restart of the base station (a new boot id, later) is believed... */
+    m = make(1, 8, g_now_us + 1000, 2);
+    assert_int_equal(offer(a, &m, &g_key), ROBOT_TRACKS_OK);
+    /* ...and the old boot's recording is not, even with a newer seq */
+    m = make(6, 7, g_now_us, 2);
+    assert_int_equal(offer(a, &m, &g_key), ROBOT_TRACKS_REPLAY);
+    assert_int_equal(a->counts[ROBOT_TRACKS_REPLAY], 3);
+    /* at a restarted robot (no window), 20 s later: the freshness window */
+    a = new_acc(&g_key);
+    g_now_us += 20000000;
+    assert_int_equal(robot_tracks_accept_bytes(a, rec, len), ROBOT_TRACKS_CLOCK);
+    assert_int_equal(a->counts[ROBOT_TRACKS_CLOCK], 1);
+    assert_int_equal(a->n_tracks, 0);
+    free(rec);
+}
+
+/* Truncated, padded, garbage, a wrong type, and bad contents: refused and
+ * counted, never decoded past the bytes. */
+static void test_malformed_refused(void **state)
+{
+    robot_tracks_accept *a;
+    gadpp_tracks_t m;
+    size_t len, cut;
+    unsigned char *b, *c;
+    long decode = 0;
+    (void)state;
+    keys();
+    a = new_acc(&g_key);
+    m = make(1, 7, g_now_us, 4);
+    b = encode(&m, &len, &g_key);
+    for (cut = 0; cut < len; cut += 7) {
+        assert_int_equal(robot_tracks_accept_bytes(a, b, cut), ROBOT_TRACKS_DECODE);
+        decode++;
+    }
+    c = malloc(len + 1);
+    assert_non_null(c);
+    memcpy(c, b, len);
+    c[len] = 0;
+    assert_int_equal(robot_tracks_accept_bytes(a, c, len + 1), ROBOT_TRACKS_DECODE);
+    decode++;
+    c[0] ^= 0xff; /* the type fingerprint */
+    assert_int_equal(robot_tracks_accept_bytes(a, c, len), ROBOT_TRACKS_DECODE);
+    decode++;
+    free(c);
+    free(b);
+    assert_int_equal(a->counts[ROBOT_TRACKS_DECODE], decode);
+    assert_non_null(strstr(a->reason, "does not decode"));
+    /* well-formed and signed, but not a picture to believe */
+    {
+        int seq = 2;
+        struct {
+            double *field, value;
+        } bad[] = {{&g_t[1].x, NAN}, {&g_t[1].radius, 0}, {&g_t[1].radius, 1e3},
+                   {&g_t[1].pos_sigma, -1}, {&g_t[1].vel_sigma, INFINITY},
+                   {&g_t[1].vx, 500}, {&g_t[1].y, 1e6}};
+        size_t i;
+        for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+            m = make(seq++, 7, g_now_us, 3);
+            *bad[i].field = bad[i].value;
+            assert_int_equal(offer(a, &m, &g_key), ROBOT_TRACKS_CONTENT);
+            assert_non_null(strstr(a->reason, "track 1"));
+        }
+        m = make(seq++, 7, g_now_us, ROBOT_TRACK_MAX + 1);
+        assert_int_equal(offer(a, &m, &g_key), ROBOT_TRACKS_CONTENT);
+        m = make(seq++, 7, g_now_us, 2);
+        m.tracks[0].utime = g_now_us + 60000000; /* sighted in a minute */
+        assert_int_equal(offer(a, &m, &g_key), ROBOT_TRACKS_CONTENT);
+        assert_int_equal(a->counts[ROBOT_TRACKS_CONTENT], 9);
+        m = make(seq++, 7, g_now_us, 2);
+        m.hdr.sender = GADPP_SENDER_ROBOT;
+        assert_int_equal(offer(a, &m, &g_key), ROBOT_TRACKS_SENDER);
+        m = make(seq++, 7, g_now_us, 2);
+        m.hdr.version = 99;
+        assert_int_equal(offer(a, &m, &g_key), ROBOT_TRACKS_VERSION);
+    }
+    assert_int_equal(a->n_tracks, 0);
+    assert_int_equal(a->counts[ROBOT_TRACKS_OK], 0);
+}
+
+/* Over the MAC budget in one instant: dropped as flood without a MAC; the
+ * budget refills with the clock. */
+static void test_flood_before_mac(void **state)
+{
+    robot_tracks_accept *a;
+    gadpp_tracks_t m;
+    int i, ok = 0, flood = 0;
+    (void)state;
+    keys();
+    a = new_acc(&g_key);
+    for (i = 0; i < ROBOT_TRACKS_MAC_PER_S + 10; i++) {
+        robot_tracks_verdict v;
+        m = make(i + 1, 7, g_now_us, 1);
+        v = offer(a, &m, &g_key);
+        ok += v == ROBOT_TRACKS_OK;
+        flood += v == ROBOT_TRACKS_FLOOD;
+    }
+    assert_int_equal(ok, ROBOT_TRACKS_MAC_PER_S);
+    assert_int_equal(flood, 10);
+    g_now_us += 1000000;
+    m = make(i + 1, 7, g_now_us, 1);
+    assert_int_equal(offer(a, &m, &g_key), ROBOT_TRACKS_OK);
+}
+
+static void test_names(void **state)
+{
+    int i;
+    (void)state;
+    for (i = 0; i < ROBOT_TRACKS_N_VERDICTS; i++)
+        assert_string_not_equal(robot_tracks_verdict_name((robot_tracks_verdict)i), "unknown");
+    assert_string_equal(robot_tracks_verdict_name(ROBOT_TRACKS_N_VERDICTS), "unknown");
+    assert_string_equal(robot_tracks_verdict_name(ROBOT_TRACKS_AUTH), "auth");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_config_errors),     cmocka_unit_test(test_valid_accepted),
+        cmocka_unit_test(test_forged_refused),    cmocka_unit_test(test_replayed_refused),
+        cmocka_unit_test(test_malformed_refused), cmocka_unit_test(test_flood_before_mac),
+        cmocka_unit_test(test_names),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
