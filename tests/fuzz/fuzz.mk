@@ -49,6 +49,7 @@ FZ_HOST_OBJS := $(call fz_objs,$(HOST_SRCS))
 FZ_FW_OBJS := $(call fz_objs,$(FW_SRCS))
 FZ_BS_OBJS := $(call fz_objs,$(BS_SRCS))
 FZ_ROBOT_OBJS := $(call fz_objs,robot/path_accept.c robot/controller.c)
+FZ_TRACKS_OBJS := $(call fz_objs,robot/tracks_accept.c)
 FZ_LINK = $(FZ_CC) $(FZ_SAN) -fsanitize=fuzzer -o $@ $^
 
 FZ_DECODE_TARGETS := $(patsubst %,decode_%,$(MSGS_TYPES))
@@ -76,7 +77,10 @@ $(FUZZ_DIR)/fuzz_msg_wire: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_msg_wire.o \
                            $(FUZZ_DIR)/obj/host/src/msg_wire.o $(FZ_DEC_OBJS)
 	$(FZ_LINK) $(LCM_LIBS)
 
-FZ_MSG_TARGETS := $(FZ_DECODE_TARGETS) msg_wire fw_node fw_frame bs_node robot_accept
+$(FUZZ_DIR)/fuzz_robot_tracks: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_robot_tracks.o $(FZ_TRACKS_OBJS) $(FZ_HOST_OBJS) $(FZ_LIB_OBJS) $(FZ_MSG_OBJS)
+	$(FZ_LINK) $(LCM_LIBS) -lm
+
+FZ_MSG_TARGETS := $(FZ_DECODE_TARGETS) msg_wire fw_node fw_frame bs_node robot_accept robot_tracks
 FZ_MSG_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_MSG_TARGETS))
 # host.mk builds these three; the short run covers them too.
 FZ_LOADER_TARGETS := map scenario json pgm

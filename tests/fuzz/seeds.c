@@ -25,6 +25,7 @@
 #include "gadpp_report_t.h"
 #include "gadpp_robot_state_t.h"
 #include "gadpp_track_event_t.h"
+#include "gadpp_tracks_t.h"
 
 static const char *root;
 static uint8_t ep[1 << 16];
@@ -351,6 +352,49 @@ static void robot_seeds(void)
     save("robot_accept", "boot-flap", ep, ep_len);
 }
 
+/* The base station's picture: two movers seen 0.2 s before the message. */
+static int enc_tracks(uint8_t *buf, int cap, int64_t seq)
+{
+    gadpp_tracks_t m;
+    gadpp_track_t t[2];
+    int i;
+    memset(&m, 0, sizeof m);
+    hdr(&m.hdr, 1000, seq);
+    for (i = 0; i < 2; i++) {
+        memset(&t[i], 0, sizeof t[i]);
+        t[i].id = 3 + i;
+        t[i].x = 5 + 6 * i;
+        t[i].y = 8;
+        t[i].vx = i ? -0.7 : 0.4;
+        t[i].vy = 0.2;
+        t[i].radius = 0.8;
+        t[i].pos_sigma = 0.15;
+        t[i].vel_sigma = 0.3;
+        t[i].utime = m.hdr.utime - 200000;
+    }
+    m.n_tracks = 2;
+    m.tracks = t;
+    return gadpp_tracks_t_encode(buf, 0, cap, &m);
+}
+
+static void tracks_seeds(void)
+{
+    static uint8_t b[4096];
+    uint8_t tick = 10;
+    int n;
+    ep_len = 0;
+    n = enc_tracks(b, sizeof b, 1);
+    rec(0, b, (size_t)n);
+    rec(0, b, (size_t)n);       /* a replay */
+    rec(1, &tick, 1);
+    n = enc_tracks(b, sizeof b, 2);
+    rec(0, b, (size_t)n);
+    rec(0, b, (size_t)n - 9);   /* truncated */
+    b[30] ^= 1;                 /* another boot (boot_id's first byte, auth.h) */
+    rec(0, b, (size_t)n);
+    save("robot_tracks", "episode", ep, ep_len);
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -364,5 +408,6 @@ int main(int argc, char **argv)
     fw_seeds();
     bs_seeds();
     robot_seeds();
+    tracks_seeds();
     return 0;
 }
