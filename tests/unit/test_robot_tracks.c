@@ -14,6 +14,7 @@
 #include <gadpp/auth.h>
 #include <gadpp_host/channels.h>
 
+#include "../../robot/sim.h"
 #include "../../robot/tracks_accept.h"
 
 static gadpp_track_t g_t[80];
@@ -287,6 +288,158 @@ static void test_flood_before_mac(void **state)
     assert_int_equal(offer(a, &m, &g_key), ROBOT_TRACKS_OK);
 }
 
+/* ---- the tracks reach the safety rule (robot_sim, modes net and scan) ---- */
+
+/* The crossing of test_robot_world: a 0.5 m disc down x = 8 at 2 m/s, timed
+ * to hit a robot driving (2, 10) -> (18, 10) at 2 m/s. The sensor side is
+ * played by the test: `feed` 1 sends the disc's truth as the base station's
+ * tracks_t every 0.1 s (NET), 2 hands it to the sim as scan tracks every
+ * step (SCAN), 0 tells the robot nothing. Returns the collisions; *held
+ * whether the rule ever stopped the robot for a mover. */
+static int crossing(robot_safety_mode mode, int feed, int *held, long *accepted)
+{
+    gadpp_scenario sc;
+    robot_sim m;
+    robot_sim_options o;
+    char err[300];
+    gadpp_scn_obstacle ob;
+    gadpp_scn_waypoint w[2] = {{0, 8, 2}, {8, 8, 18}};
+    double px[2] = {2, 18}, py[2] = {10, 10};
+    gadpp_path_t pm;
+    unsigned char *b;
+    size_t len;
+    int i, n, seq = 1;
+    memset(&sc, 0, sizeof sc);
+    snprintf(sc.name, sizeof sc.name, "unit");
+    snprintf(sc.map.name, sizeof sc.map.name, "open");
+    sc.map.width = sc.map.height = 20;
+    sc.map.resolution = 0.1;
+    sc.duration = 40;
+    sc.start.x = 2;
+    sc.start.y = 10;
+    sc.goal.x = 18;
+    sc.goal.y = 10;
+    sc.robot_radius = 0.3;
+    sc.robot_speed = 2.0;
+    sc.robot_accel = 1.0;
+    sc.robot_turn = 2.0;
+    memset(&ob, 0, sizeof ob);
+    ob.id = 1;
+    ob.radius = 0.5;
+    ob.motion = GADPP_SCN_ONCE;
+    ob.waypoints = w;
+    ob.n_waypoints = 2;
+    sc.obstacles = &ob;
+    sc.n_obstacles = 1;
+    memset(&o, 0, sizeof o);
+    o.safety = mode;
+    assert_int_equal(robot_sim_init(&m, &sc, &o, err, sizeof err), 0);
+    assert_int_equal(m.safety_mode, mode);
+    memset(&pm, 0, sizeof pm);
+    pm.hdr.version = GADPP_HEADER_T_VERSION;
+    pm.hdr.sender = GADPP_SENDER_BASESTATION;
+    pm.hdr.seq = seq++;
+    pm.hdr.boot_id = 42;
+    pm.plan_id = 1;
+    pm.degree = 1;
+    pm.n_points = 2;
+    pm.point_x = px;
+    pm.point_y = py;
+    n = gadpp_path_t_encoded_size(&pm);
+    b = malloc((size_t)n);
+    assert_non_null(b);
+    assert_int_equal(gadpp_path_t_encode(b, 0, n, &pm), n);
+    assert_int_equal(robot_sim_offer_bytes(&m, b, (size_t)n), ROBOT_PATH_OK);
+    free(b);
+    *held = 0;
+    for (i = 0; i < 40 * 60 && !m.done; i++) {
+        robot_world_obstacle q;
+        robot_track t;
+        double now = robot_world_time(m.world);
+        assert_int_equal(robot_world_get_obstacle(m.world, 0, &q), 0);
+        memset(&t, 0, sizeof t);
+        t.id = q.id;
+        t.x = q.x;
+        t.y = q.y;
+        t.vx = q.vx;
+        t.vy = q.vy;
+        t.radius = q.radius;
+        t.pos_sigma = 0.05;
+        t.vel_sigma = 0.05;
+        t.t = now;
+        if (feed == 1 && i % 6 == 0) {
+            gadpp_tracks_t tm = make(seq++, 42, (int64_t)llround(now * 1e6), q.present ? 1 : 0);
+            g_t[0].x = t.x;
+            g_t[0].y = t.y;
+            g_t[0].vx = t.vx;
+            g_t[0].vy = t.vy;
+            g_t[0].radius = t.radius;
+            g_t[0].pos_sigma = t.pos_sigma;
+            g_t[0].vel_sigma = t.vel_sigma;
+            g_t[0].utime = tm.hdr.utime;
+            b = encode(&tm, &len, NULL);
+            assert_int_equal(robot_sim_offer_tracks_bytes(&m, b, len), ROBOT_TRACKS_OK);
+            free(b);
+        } else if (feed == 2) {
+            assert_int_equal(robot_sim_set_scan_tracks(&m, &t, q.present ? 1 : 0), q.present);
+        }
+        robot_sim_step(&m);
+        *held |= m.hazard == ROBOT_HAZARD_MOVING;
+    }
+    n = robot_world_collisions(m.world);
+    *accepted = m.tacc.counts[ROBOT_TRACKS_OK];
+    assert_true(m.tracks_max <= 1);
+    robot_sim_free(&m);
+    return n;
+}
+
+static void test_tracks_reach_the_safety_rule(void **state)
+{
+    int held_net, held_scan, held_blind, held_off, held_oracle;
+    long acc_net, acc_scan, acc_blind, acc_off, acc_oracle;
+    int c_net = crossing(ROBOT_SAFETY_MODE_NET, 1, &held_net, &acc_net);
+    int c_scan = crossing(ROBOT_SAFETY_MODE_SCAN, 2, &held_scan, &acc_scan);
+    int c_blind = crossing(ROBOT_SAFETY_MODE_NET, 0, &held_blind, &acc_blind);
+    int c_off = crossing(ROBOT_SAFETY_MODE_OFF, 1, &held_off, &acc_off);
+    int c_oracle = crossing(ROBOT_SAFETY_MODE_ORACLE, 0, &held_oracle, &acc_oracle);
+    (void)state;
+    print_message("crossing: net %d collision(s) (%ld tracks_t), scan %d, net with nothing "
+                  "heard %d, off %d, oracle %d\n", c_net, acc_net, c_scan, c_blind, c_off,
+                  c_oracle);
+    assert_int_equal(c_net, 0);
+    assert_true(held_net);
+    assert_true(acc_net > 10);
+    assert_int_equal(c_scan, 0);
+    assert_true(held_scan);
+    /* Tracks fed to the other source do not count: the mode chooses. */
+    assert_true(c_blind >= 1);
+    assert_false(held_blind);
+    assert_true(c_off >= 1);
+    assert_false(held_off);
+    assert_int_equal(c_oracle, 0);
+    assert_true(held_oracle);
+    {
+        int h;
+        long a;
+        assert_true(crossing(ROBOT_SAFETY_MODE_SCAN, 1, &h, &a) >= 1); /* net tracks, scan mode */
+        assert_true(crossing(ROBOT_SAFETY_MODE_NET, 2, &h, &a) >= 1);  /* scan tracks, net mode */
+    }
+}
+
+static void test_mode_names(void **state)
+{
+    robot_safety_mode m = ROBOT_SAFETY_MODE_OFF;
+    (void)state;
+    assert_string_equal(robot_safety_mode_name(ROBOT_SAFETY_MODE_DEFAULT), "oracle");
+    assert_string_equal(robot_safety_mode_name(ROBOT_SAFETY_MODE_BOTH), "both");
+    assert_int_equal(robot_safety_mode_parse("net", &m), 0);
+    assert_int_equal(m, ROBOT_SAFETY_MODE_NET);
+    assert_int_equal(robot_safety_mode_parse("Net", &m), -1);
+    assert_int_equal(robot_safety_mode_parse(NULL, &m), -1);
+    assert_int_equal(m, ROBOT_SAFETY_MODE_NET);
+    assert_string_equal(robot_safety_mode_name(ROBOT_SAFETY_N_MODES), "unknown");
+}
+
 static void test_names(void **state)
 {
     int i;
@@ -303,6 +456,8 @@ int main(void)
         cmocka_unit_test(test_config_errors),     cmocka_unit_test(test_valid_accepted),
         cmocka_unit_test(test_forged_refused),    cmocka_unit_test(test_replayed_refused),
         cmocka_unit_test(test_malformed_refused), cmocka_unit_test(test_flood_before_mac),
+        cmocka_unit_test(test_tracks_reach_the_safety_rule),
+        cmocka_unit_test(test_mode_names),
         cmocka_unit_test(test_names),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
