@@ -15,7 +15,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gadpp_host/channels.h>
+
 #include "../../basestation/bs_node.h"
+#include "../../robot/tracks_accept.h"
 #include "test_bs_fixtures.h"
 
 #define S 1000000LL
@@ -52,6 +55,21 @@ static void drop_paths(void)
     for (int i = 0; i < NP; i++)
         gadpp_path_t_decode_cleanup(&PS[i]);
     NP = 0;
+}
+
+/* The published tracks_t, as bytes (the robot's acceptance judges them). */
+static uint8_t TW[8][4096];
+static int TLEN[8], NT;
+
+static int capture_tracks(void *ctx, const gadpp_tracks_t *msg)
+{
+    (void)ctx;
+    if (NT < 8) {
+        TLEN[NT] = gadpp_tracks_t_encode(TW[NT], 0, sizeof TW[NT], msg);
+        assert_true(TLEN[NT] > 0);
+        NT++;
+    }
+    return 0;
 }
 
 /* A 20 x 20 m field, 0.1 m cells, a wall from the bottom edge to y = 12. */
@@ -193,6 +211,75 @@ static void test_init_errors(void **state)
     assert_int_equal(bs_node_init(&N, &c, capture, NULL, err, sizeof err), -1);
     assert_non_null(strstr(err, "1000"));
     nodes[1] = 6;
+}
+
+/* The world model's tracks go to the robot: at once, on every change (not
+ * more often than BS_TRACKS_MIN_S), at least every BS_TRACKS_PERIOD_S; each
+ * track at its last sighting with its velocity, extent and sigmas; one seq
+ * per sender with the paths. The robot's own acceptance takes every one. */
+static void test_tracks_published(void **state)
+{
+    gadpp_robot_state_t r;
+    fx_alert f;
+    robot_tracks_accept acc;
+    robot_tracks_accept_config ak;
+    gadpp_tracks_t m;
+    int len, i;
+    (void)state;
+    init_node();
+    NP = 0;
+    NT = 0;
+    N.publish_tracks = capture_tracks;
+    assert_int_equal(bs_node_step(&N, 1 * S), 0);
+    assert_int_equal(NT, 1); /* an empty picture, at once */
+    fx_robot(&r, 1, 2, 2, 0);
+    r.goal_x = 18;
+    r.goal_y = 2;
+    r.radius = 0.4;
+    len = encode_robot(&r);
+    assert_int_equal(bs_node_on_robot(&N, buf, len, 1 * S), 0);
+    assert_int_equal(bs_node_step(&N, 1 * S + 50000), 1);
+    assert_int_equal(NT, 1); /* no change to the movers, 50 ms on: nothing */
+    fx_alert_init(&f, 5, 0, 1, 2 * S);
+    fx_disc(&f, GADPP_TRACK_EVENT_T_APPEARED, 1, 10, 13.5, 1.0, 0.5, -0.25, 2 * S - 300000);
+    len = encode_alert(&f.a);
+    assert_int_equal(bs_node_on_alert(&N, buf, len, 2 * S, 0), 0);
+    bs_node_step(&N, 2 * S);
+    assert_int_equal(NT, 2); /* a change: at once */
+    bs_node_step(&N, 2 * S + 500000);
+    assert_int_equal(NT, 2);
+    bs_node_step(&N, 3 * S + 100000);
+    assert_int_equal(NT, 3); /* a second without news: the picture again */
+    assert_int_equal(N.stats.tracks_published, 3);
+
+    memset(&m, 0, sizeof m);
+    assert_int_equal(gadpp_tracks_t_decode(TW[1], 0, TLEN[1], &m), TLEN[1]);
+    assert_int_equal(m.hdr.sender, GADPP_SENDER_BASESTATION);
+    assert_int_equal(m.n_tracks, 1);
+    assert_true(m.tracks[0].x == 10 && m.tracks[0].y == 13.5 && m.tracks[0].radius == 1.0);
+    assert_true(m.tracks[0].vx == 0.5 && m.tracks[0].vy == -0.25);
+    assert_int_equal(m.tracks[0].utime, 2 * S - 300000);
+    assert_true(m.tracks[0].pos_sigma == BS_TRACK_POS_SIGMA &&
+                m.tracks[0].vel_sigma == BS_TRACK_VEL_SIGMA);
+    /* One seq counter: the first path took 2, after the empty picture's 1;
+     * the alert's replan went out before the picture it changed. Then the
+     * plan in use was re-sent (BS_PATH_REFRESH_S). */
+    assert_int_equal(NP, 4);
+    assert_int_equal(P[0]->hdr.seq, 2);
+    assert_int_equal(P[1]->hdr.seq, 3);
+    assert_int_equal(m.hdr.seq, 4);
+    gadpp_tracks_t_decode_cleanup(&m);
+
+    memset(&ak, 0, sizeof ak);
+    ak.field_x1 = 20;
+    ak.field_y1 = 20;
+    assert_int_equal(robot_tracks_accept_init(&acc, &ak, err, sizeof err), 0);
+    for (i = 0; i < NT; i++)
+        assert_int_equal(robot_tracks_accept_bytes(&acc, TW[i], (size_t)TLEN[i]), ROBOT_TRACKS_OK);
+    assert_int_equal(acc.n_tracks, 1);
+    assert_int_equal(acc.tracks[0].source, ROBOT_TRACK_NET);
+    drop_paths();
+    bs_node_free(&N);
 }
 
 static void test_plan_block_replan(void **state)
@@ -639,6 +726,7 @@ int main(void)
         cmocka_unit_test(test_standing_robot_plans_heading_free),
         cmocka_unit_test(test_failed_replan_latch_outlived),
         cmocka_unit_test(test_way_out_past_an_obstacle_next_to_the_robot),
+        cmocka_unit_test(test_tracks_published),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }
