@@ -8,6 +8,8 @@ set -u
 . "$(dirname "$0")/lib.sh"
 SIM=$SIM_ROOT/tools/sim/gadpp-sim
 OUT=$SIM_ROOT/build/sim/system_verdict
+# Its logs go beside the run's folder: on a fresh tree nothing made build/sim yet.
+mkdir -p "$SIM_ROOT/build/sim"
 fail=0
 ok() { echo "system_verdict: ok: $1"; }
 bad() { echo "system_verdict: FAIL: $1"; fail=1; }
