@@ -3,7 +3,7 @@
  * again offline by the same path messages.
  *
  *   gadpp-robot-replay --scenario FILE --log RUN.lcmlog [--from T --to T]
- *                      [--path-timeout S] [--key FILE]
+ *                      [--path-timeout S] [--key FILE] [--safety MODE]
  *
  * Every GADPP_PATH message of the log is offered to a fresh robot_sim (the
  * robot process without its transport: the same world, controller, path
@@ -19,6 +19,11 @@
  * the replay, so the start window of each path is the default one. The
  * stale-path hold is off unless --path-timeout is given: lcm-logger drops
  * datagrams under load, and a gap in the record is not one the robot saw.
+ *
+ * The log's GADPP_TRACKS messages (the base station's tracked movers) are
+ * offered the same way; --safety MODE (gadpp-robot's) chooses what the
+ * safety rule sees [the robot's default]: a run recorded in one mode can be
+ * driven again in another.
  *
  * Exit status: 0 arrived without a collision, 1 not, 2 bad arguments or an
  * unreadable scenario or log.
@@ -39,6 +44,7 @@
 #include <gadpp_host/scenario.h>
 
 #include "gadpp_path_t.h"
+#include "gadpp_tracks_t.h"
 #include "sim.h"
 
 /* Offered this long after the header's send time: what delivery takes. */
@@ -46,6 +52,7 @@
 
 typedef struct replay_path {
     double t;
+    int tracks;             /* 1: a tracks_t, 0: a path_t */
     int len;
     unsigned char *bytes;
 } replay_path;
@@ -55,16 +62,18 @@ static const char *const hazard_name[] = { "none", "static", "moving", "escape",
 static const char help[] =
     "gadpp-robot-replay - drives the robot again by the paths of a logged run\n"
     "usage: gadpp-robot-replay --scenario FILE --log RUN.lcmlog [--from T --to T]\n"
-    "                          [--path-timeout S] [--key FILE]\n"
+    "                          [--path-timeout S] [--key FILE] [--safety MODE]\n"
     "  --scenario FILE     the run's scenario\n"
     "  --log RUN.lcmlog    the run's log (lcm-logger)\n"
     "  --from T, --to T    print what the safety rule did between these times (seconds)\n"
     "  --path-timeout S    the robot's stale-path timeout [the robot's]\n"
     "  --key FILE          deployment key: verify the logged paths' MACs\n"
+    "  --safety MODE       off, oracle, net, scan or both (gadpp-robot --safety) [oracle]\n"
     "  --help, --version\n";
 
 static const gadpp_cli_opt opts[] = {{"--scenario", 1}, {"--log", 1}, {"--key", 1}, {"--from", 1},
-                                     {"--to", 1}, {"--path-timeout", 1}, {NULL, 0}};
+                                     {"--to", 1}, {"--path-timeout", 1}, {"--safety", 1},
+                                     {NULL, 0}};
 
 static int by_time(const void *a, const void *b)
 {
@@ -72,8 +81,35 @@ static int by_time(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
-/* The log's path messages, in send order. Returns how many, -1 on error. */
-static int load_paths(const char *path, replay_path **out, long *bad)
+/* The header's send time of a well-formed path_t or tracks_t, or -1. */
+static int sent_at(const lcm_eventlog_event_t *ev, int *tracks, double *t)
+{
+    *tracks = !strcmp(ev->channel, GADPP_CHAN_TRACKS);
+    if (!*tracks && strcmp(ev->channel, GADPP_CHAN_PATH))
+        return -1;
+    if (ev->datalen < 0 ||
+        !gadpp_msg_wire_ok(*tracks ? GADPP_MSG_TRACKS : GADPP_MSG_PATH, ev->data,
+                           (size_t)ev->datalen))
+        return -1;
+    if (*tracks) {
+        gadpp_tracks_t m;
+        if (gadpp_tracks_t_decode(ev->data, 0, ev->datalen, &m) < 0)
+            return -1;
+        *t = (double)m.hdr.utime / 1e6;
+        gadpp_tracks_t_decode_cleanup(&m);
+    } else {
+        gadpp_path_t m;
+        if (gadpp_path_t_decode(ev->data, 0, ev->datalen, &m) < 0)
+            return -1;
+        *t = (double)m.hdr.utime / 1e6;
+        gadpp_path_t_decode_cleanup(&m);
+    }
+    return 0;
+}
+
+/* The log's path and tracks messages, in send order. Returns how many, -1
+ * on error; *n_tracks of them are tracks. */
+static int load_paths(const char *path, replay_path **out, long *bad, int *n_tracks)
 {
     lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
     lcm_eventlog_event_t *ev;
@@ -83,11 +119,11 @@ static int load_paths(const char *path, replay_path **out, long *bad)
         fprintf(stderr, "gadpp-robot-replay: %s: cannot open the log: %s\n", path, strerror(errno));
         return -1;
     }
+    *n_tracks = 0;
     while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
-        gadpp_path_t m;
-        if (strcmp(ev->channel, GADPP_CHAN_PATH) || ev->datalen < 0 ||
-            !gadpp_msg_wire_ok(GADPP_MSG_PATH, ev->data, (size_t)ev->datalen) ||
-            gadpp_path_t_decode(ev->data, 0, ev->datalen, &m) < 0) {
+        int tracks;
+        double t;
+        if (sent_at(ev, &tracks, &t) < 0) {
             *bad += !strcmp(ev->channel, GADPP_CHAN_PATH);
             lcm_eventlog_free_event(ev);
             continue;
@@ -95,16 +131,16 @@ static int load_paths(const char *path, replay_path **out, long *bad)
         if (n == cap) {
             replay_path *g = realloc(v, sizeof *v * (size_t)(cap = cap ? 2 * cap : 64));
             if (!g) {
-                gadpp_path_t_decode_cleanup(&m);
                 lcm_eventlog_free_event(ev);
                 break;
             }
             v = g;
         }
-        v[n].t = (double)m.hdr.utime / 1e6 + REPLAY_DELIVERY_S;
+        v[n].t = t + REPLAY_DELIVERY_S;
+        v[n].tracks = tracks;
+        *n_tracks += tracks;
         v[n].len = ev->datalen;
         v[n].bytes = malloc((size_t)ev->datalen);
-        gadpp_path_t_decode_cleanup(&m);
         if (!v[n].bytes) {
             lcm_eventlog_free_event(ev);
             break;
@@ -130,7 +166,8 @@ int main(int argc, char **argv)
     replay_path *ps = NULL;
     robot_sim_options o;
     long bad = 0;
-    int np, next = 0, rc = 2, r;
+    int np, n_tracks = 0, next = 0, rc = 2, r;
+    robot_safety_mode safety = ROBOT_SAFETY_MODE_DEFAULT;
     const char *op, *a;
     gadpp_cli cli;
     char err[512];
@@ -149,6 +186,10 @@ int main(int argc, char **argv)
         } else if (!strcmp(op, "--to")) {
             if (gadpp_cli_number("gadpp-robot-replay", op, a, 0, 1e9, &to))
                 return 2;
+        } else if (!strcmp(op, "--safety")) {
+            if (robot_safety_mode_parse(a, &safety) < 0)
+                return gadpp_cli_usage(&cli, "--safety %s: expected off, oracle, net, scan or both",
+                                       a);
         } else if (!strcmp(op, "--path-timeout")) {
             if (gadpp_cli_number("gadpp-robot-replay", op, a, 0, 1e6, &timeout))
                 return 2;
@@ -169,6 +210,7 @@ int main(int argc, char **argv)
     }
     memset(&o, 0, sizeof o);
     o.path_timeout = timeout;
+    o.safety = safety;
     key_path = gadpp_keyfile_path(key_path, GADPP_KEY_NAME_MASTER, key_buf, sizeof key_buf);
     if (key_path) {
         if (gadpp_keyring_load(&keys, key_path, err, sizeof err) < 0) {
@@ -181,9 +223,9 @@ int main(int argc, char **argv)
             goto out_scn;
         }
     }
-    if ((np = load_paths(log_path, &ps, &bad)) < 0)
+    if ((np = load_paths(log_path, &ps, &bad, &n_tracks)) < 0)
         goto out_scn;
-    if (np == 0) {
+    if (np == n_tracks) {
         fprintf(stderr, "gadpp-robot-replay: %s: no path message in the log\n", log_path);
         goto out_paths;
     }
@@ -191,11 +233,18 @@ int main(int argc, char **argv)
         fprintf(stderr, "gadpp-robot-replay: %s\n", err);
         goto out_paths;
     }
-    printf("gadpp-robot-replay: %d path messages (%ld unreadable left out)\n", np, bad);
+    if (n_tracks)
+        printf("gadpp-robot-replay: %d path and %d tracks messages (%ld unreadable paths left out), "
+               "safety %s\n", np - n_tracks, n_tracks, bad, robot_safety_mode_name(m.safety_mode));
+    else
+        printf("gadpp-robot-replay: %d path messages (%ld unreadable left out)\n", np, bad);
     while (!m.done) {
         double t = robot_world_time(m.world);
         while (next < np && ps[next].t <= t) {
-            robot_sim_offer_bytes(&m, ps[next].bytes, (size_t)ps[next].len);
+            if (ps[next].tracks)
+                robot_sim_offer_tracks_bytes(&m, ps[next].bytes, (size_t)ps[next].len);
+            else
+                robot_sim_offer_bytes(&m, ps[next].bytes, (size_t)ps[next].len);
             next++;
         }
         robot_sim_step(&m);
