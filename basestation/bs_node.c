@@ -492,7 +492,7 @@ static int decide_and_plan(bs_node *n, int64_t now_us)
  * alerts only; patrol regions and merging are the planner's business. */
 static void publish_tracks(bs_node *n, int64_t now_us)
 {
-    static gadpp_track_t t[BS_WORLD_MAX_TRACKS];
+    gadpp_track_t t[BS_WORLD_MAX_TRACKS];   /* 20 KB: less than decide_and_plan's obstacles */
     double d2[BS_WORLD_MAX_TRACKS];
     gadpp_tracks_t msg;
     int k = 0;

@@ -40,7 +40,9 @@ extern "C" {
 
 typedef struct robot_world robot_world;
 
-/// A zero field means the default in brackets.
+/// A zero field means the default in brackets. The safety fields are the
+/// safety rule's (robot/safety.h, which checks them); the robot process
+/// runs the rule in every mode with them (robot_world_safety_config).
 typedef struct robot_world_config {
     double radius;          ///< robot disc radius, metres [0.3]
     double max_speed;       ///< m/s, the speed the safety rule assumes the robot wants [1.0]
@@ -51,7 +53,8 @@ typedef struct robot_world_config {
                             ///< speed per second, for movers that turn [1.0: a mover that
                             ///< reverses is still covered half-way; 0.3 let bouncing
                             ///< obstacles on paper-100 hit the robot]; negative: none
-    int safety_off;         ///< 1: no safety rule (the cap is always max_speed)
+    int safety_off;         ///< 1: no safety rule (the cap is always max_speed);
+                            ///< the robot process: ROBOT_SAFETY_MODE_OFF
     double dt;              ///< step, seconds [1/60]
     int no_walls;           ///< 1: no walls around the field (map loaders only)
 } robot_world_config;
