@@ -25,9 +25,9 @@
 /* Below this backing-off speed (m/s) backing off is no manoeuvre. */
 #define MIN_BACK 0.05
 
-/* A track as the prediction uses it: where it is and how its clearance
- * grows. unc0 + unc_rate * t is the uncertainty part of the clearance t
- * seconds into the prediction. */
+/* A track as the prediction uses it: where it is now and how its clearance
+ * grows. unc0 + unc_rate * t is the part of the clearance that the track's
+ * age and uncertainty add, t seconds into the prediction. */
 typedef struct mover {
     double x, y, vx, vy, radius;
     double unc0, unc_rate;
@@ -72,17 +72,22 @@ static int track_ok(const robot_track *t)
            t->pos_sigma >= 0 && isfinite(t->vel_sigma) && t->vel_sigma >= 0 && isfinite(t->t);
 }
 
+/* The track brought to now: extrapolated from its sighting at its velocity,
+ * and widened for the time since as for the prediction's own (spread: it may
+ * have turned) and by its sigmas. An exact track of now (age 0.0) keeps its
+ * numbers exactly: x + vx * 0.0 is x. */
 static mover mover_of(const robot_safety_config *k, const robot_track *t, double t_now)
 {
     mover m;
     /* A sighting from the future (clocks a little apart) is as fresh as now. */
     double age = t_now - t->t > 0 ? t_now - t->t : 0.0;
-    m.x = t->x;
-    m.y = t->y;
+    m.x = t->x + t->vx * age;
+    m.y = t->y + t->vy * age;
     m.vx = t->vx;
     m.vy = t->vy;
     m.radius = t->radius;
-    m.unc0 = k->sigmas * (t->pos_sigma + t->vel_sigma * age);
+    m.unc0 = k->sigmas * (t->pos_sigma + t->vel_sigma * age) +
+             k->spread * hypot(t->vx, t->vy) * age;
     m.unc_rate = k->sigmas * t->vel_sigma;
     return m;
 }

@@ -14,11 +14,11 @@
  *    whatever free_along() says is ahead;
  *  - moving: each track in sight (scan tracks are in sight by construction;
  *    others count once a sight line to the mover's centre or either side of
- *    it is clear) is extrapolated at its velocity. Its clearance is the two
- *    radii plus the margin, plus `spread` times its speed per second of
- *    prediction (movers turn and bounce), plus `sigmas` times its
- *    uncertainty: pos_sigma + vel_sigma * (age + prediction time), age being
- *    now - track.t. The robot goes on if it could still stop clear after
+ *    it is clear) is extrapolated at its velocity from its sighting (track.t,
+ *    age = now - track.t) through the prediction. Its clearance is the two
+ *    radii plus the margin, plus `spread` times its speed per second since
+ *    the sighting (movers turn and bounce), plus `sigmas` times its
+ *    uncertainty: pos_sigma + vel_sigma * (age + prediction time). The robot goes on if it could still stop clear after
  *    0.25 s more at its speed; else it brakes and holds; if braking cannot
  *    avoid the mover it takes whichever of holding, driving on at full speed
  *    or reversing keeps the most room, with hysteresis. It resumes once the

@@ -181,6 +181,39 @@ static void test_sigma_growing_with_age_is_more_cautious(void **state)
     assert_int_equal(off_why, ROBOT_HAZARD_NONE);
 }
 
+/* A network track is where its mover was when it was seen: the rule brings
+ * it to now at its velocity. A disc sighted 2 s ago at (3, -6) coming up at
+ * 1.5 m/s is at (3, -3) now and crosses the route where a robot going on at
+ * 2 m/s would stop: a hazard. The same sighting taken as of now (age 0)
+ * would still be 6 m off the route, past the horizon: none. Spread and
+ * sigmas off, so that only the position counts. */
+static void test_old_sighting_extrapolated_to_now(void **state)
+{
+    robot_safety s;
+    robot_safety_config k;
+    geo g = {-1, 1, 0};
+    robot_hazard old_why, now_why;
+    robot_track t = track(ROBOT_TRACK_NET, 3, -6, 0, 1.5, 0.5);
+    char err[200];
+    (void)state;
+    memset(&k, 0, sizeof k);
+    k.radius = 0.3;
+    k.max_speed = 2.0;
+    k.max_accel = 1.0;
+    k.spread = -1;
+    k.sigmas = -1;
+    t.t = 8.0;
+    assert_int_equal(robot_safety_init(&s, &k, err, sizeof err), 0);
+    step(&s, &g, &t, 1, 2.0, 10.0, &old_why);
+    assert_int_equal(robot_safety_init(&s, &k, err, sizeof err), 0);
+    step(&s, &g, &t, 1, 2.0, 8.0, &now_why);
+    print_message("extrapolated: sighted 2 s ago hazard %d, as of now %d\n", (int)old_why,
+                  (int)now_why);
+    assert_true(old_why == ROBOT_HAZARD_MOVING || old_why == ROBOT_HAZARD_ESCAPE ||
+                old_why == ROBOT_HAZARD_BACKOFF);
+    assert_int_equal(now_why, ROBOT_HAZARD_NONE);
+}
+
 /* The crossing disc of the first test as a network track behind a wall
  * (the sight callback says every line to it is blocked): ignored. As a
  * scan track it is in sight by construction (no sight line is even cast),
@@ -323,6 +356,7 @@ int main(void)
         cmocka_unit_test(test_crossing_mover_makes_it_hold),
         cmocka_unit_test(test_head_on_backs_off_or_dashes),
         cmocka_unit_test(test_sigma_growing_with_age_is_more_cautious),
+        cmocka_unit_test(test_old_sighting_extrapolated_to_now),
         cmocka_unit_test(test_net_track_behind_a_wall_is_ignored),
         cmocka_unit_test(test_stationary_robot_in_a_margin_escapes),
         cmocka_unit_test(test_static_cap_and_no_geometry),
