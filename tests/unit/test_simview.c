@@ -624,6 +624,51 @@ static void test_reaction(void **state)
     sv_run_free(&r);
 }
 
+/* The clearance kept from the movers, from the truth in the log (the robot
+ * and every mover of reaction_run, radius 0.5). */
+static void test_clearance(void **state)
+{
+    sv_run r;
+    sv_clearance c;
+    (void)state;
+    reaction_run(&r, 8.0, 0);
+    assert_int_equal(sv_clearance_of(&r, 0.5, NULL, 0, &c, err, sizeof err), 0);
+    /* Nearest: 7 (disc r 0.3 at (5, 1)) when it appears at t = 6, the
+     * robot at (5, 3.5): 2.5 - 0.3 - 0.5. */
+    assert_true(fabs(c.min_m - 1.7) < 1e-9);
+    assert_true(fabs(c.t - 6.0) < 1e-9);
+    assert_int_equal(c.obstacle_id, 7);
+    assert_int_equal(c.samples, 17); /* every state from t = 0 to 8 */
+    {
+        /* 5 (the square of half side 1 at (5, 6), there for 4 <= t < 5)
+         * nearest at t = 4.5, the robot at (5, 2): 3 - 0.5. Once hidden it
+         * is not where it was last seen: at t = 5.5 the robot is 2 m from
+         * where 5 stood, and that does not count. */
+        const int movers[2] = {4, 5};
+        assert_int_equal(sv_clearance_of(&r, 0.5, movers, 2, &c, err, sizeof err), 0);
+        assert_true(fabs(c.min_m - 2.5) < 1e-9);
+        assert_true(fabs(c.t - 4.5) < 1e-9);
+        assert_int_equal(c.obstacle_id, 5);
+    }
+    assert_int_equal(sv_clearance_of(&r, -1, NULL, 0, &c, err, sizeof err), -1);
+    assert_non_null(strstr(err, "radius"));
+    sv_run_free(&r);
+
+    /* Arrival ends it: 7 appears at the state that says arrived. */
+    reaction_run(&r, 6.0, 1);
+    assert_int_equal(sv_clearance_of(&r, 0.5, NULL, 0, &c, err, sizeof err), 0);
+    assert_true(fabs(c.min_m - 2.5) < 1e-9);
+    assert_int_equal(c.obstacle_id, 5);
+    sv_run_free(&r);
+
+    /* No truth in the log: nothing judged. */
+    two_plan_run(&r, 1);
+    assert_int_equal(sv_clearance_of(&r, 0.5, NULL, 0, &c, err, sizeof err), 0);
+    assert_int_equal(c.samples, 0);
+    assert_true(isinf(c.min_m));
+    sv_run_free(&r);
+}
+
 static void test_reaction_check(void **state)
 {
     sv_extra e;
@@ -1035,6 +1080,7 @@ int main(void)
         cmocka_unit_test(test_nearest),
         cmocka_unit_test(test_load),
         cmocka_unit_test(test_reaction),
+        cmocka_unit_test(test_clearance),
         cmocka_unit_test(test_reaction_check),
         cmocka_unit_test(test_traj),
         cmocka_unit_test(test_check),

@@ -924,3 +924,70 @@ int sv_traj_measure(const double *xy, int n, double grid_cell_m, sv_traj *out, c
     free(pts);
     return 0;
 }
+
+/* ---- clearance to the movers ---- */
+
+int sv_clearance_of(const sv_run *r, double robot_radius, const int *movers, int n_movers,
+                    sv_clearance *out, char *err, size_t errlen)
+{
+    int *cursor = NULL, j = -1;
+    double *times = NULL;
+
+    out->samples = 0;
+    out->min_m = INFINITY;
+    out->t = 0;
+    out->obstacle_id = 0;
+    if (!(robot_radius >= 0) || !isfinite(robot_radius)) {
+        snprintf(err, errlen, "robot radius %g: must be a non-negative number of metres",
+                 robot_radius);
+        return -1;
+    }
+    if (r->n_tracks == 0 || r->n_poses == 0 || r->n_truth_t == 0)
+        return 0;
+    cursor = calloc((size_t)r->n_tracks, sizeof *cursor);
+    times = malloc(sizeof *times * (size_t)r->n_truth_t);
+    if (!cursor || !times) {
+        free(cursor);
+        free(times);
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    memcpy(times, r->truth_t, sizeof *times * (size_t)r->n_truth_t);
+    gadpp_stats_sort(times, r->n_truth_t);
+    /* Each robot state against the newest truth message at or before it:
+     * a mover is where that message put it, and absent (hidden) when the
+     * message does not list it. Robot states and each track's samples are
+     * in the order their one publisher sent them, which is time order. */
+    for (int i = 0; i < r->n_poses; i++) {
+        const sv_pose *pose = &r->poses[i];
+        int judged = 0;
+        if (pose->status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED)
+            break;
+        while (j + 1 < r->n_truth_t && times[j + 1] <= pose->t)
+            j++;
+        /* No truth yet, or none for a second (lost): nothing to judge by. */
+        if (j < 0 || pose->t - times[j] > 1.0)
+            continue;
+        for (int k = 0; k < r->n_tracks; k++) {
+            const sv_track *tk = &r->tracks[k];
+            double c;
+            while (cursor[k] < tk->n && tk->t[cursor[k]] < times[j])
+                cursor[k]++;
+            if (cursor[k] >= tk->n || tk->t[cursor[k]] != times[j] ||
+                !is_mover(movers, n_movers, tk->id))
+                continue;
+            c = footprint_dist(tk, tk->x[cursor[k]], tk->y[cursor[k]], pose->x, pose->y) -
+                robot_radius;
+            judged = 1;
+            if (c < out->min_m) {
+                out->min_m = c;
+                out->t = pose->t;
+                out->obstacle_id = tk->id;
+            }
+        }
+        out->samples += judged;
+    }
+    free(cursor);
+    free(times);
+    return 0;
+}

@@ -199,6 +199,26 @@ typedef struct sv_reaction {
 int sv_reaction_of(const sv_run *r, double robot_radius, const int *movers, int n_movers,
                    sv_reaction *out, char *err, size_t errlen);
 
+/// The smallest clearance between the robot's disc and a mover over a run,
+/// judged from the world's ground truth: at each robot state before arrival,
+/// the signed distance from the robot's centre to each mover's footprint
+/// (negative inside) less the robot's radius, the mover taken where its
+/// newest truth sample at or before the state put it, if that sample is at
+/// most a second old (a hidden mover publishes none). A contact shows as
+/// <= 0. It measures the outcome, never feeds the robot.
+typedef struct sv_clearance {
+    int samples;            ///< robot states judged against at least one mover
+    double min_m;           ///< smallest clearance, metres (INFINITY: no sample)
+    double t;               ///< simulation seconds of the smallest
+    int obstacle_id;        ///< the mover it was to
+} sv_clearance;
+
+/// Computes the clearance for a robot of the given radius (metres, >= 0)
+/// against the obstacles in movers[0..n_movers-1] (NULL: every obstacle).
+/// Returns 0, or -1 with err (bad radius, out of memory).
+int sv_clearance_of(const sv_run *r, double robot_radius, const int *movers, int n_movers,
+                    sv_clearance *out, char *err, size_t errlen);
+
 /// A driven trajectory (the robot's own Box2D positions, sampled at a fixed
 /// travelled distance) measured like a planned curve.
 typedef struct sv_traj {

@@ -74,6 +74,7 @@ int main(int argc, char **argv)
     char key_buf[4200];
     double seed = 0, speedup = 1, hosts = 1, cell = 1, v;
     int quiet = 0, rc = 2, n_why = 0, have_scn = 0, replans_given = 0, r;
+    int movers[256], n_movers = 0; /* ids of the scenario's moving or hiding obstacles */
     const char *o, *a;
     gadpp_cli cli;
     sv_limits lim;
@@ -186,19 +187,27 @@ int main(int argc, char **argv)
     if (warn[0])
         fprintf(stderr, "gadpp-simview: %s\n", warn);
     n_why = sv_check(&st, &ext, &lim, speedup, why);
+    /* Movers: the obstacles that move or hide (the static ones are the
+     * map's business, not a reaction's or the clearance's: a contact with
+     * them is counted as a collision all the same). */
+    for (int i = 0; i < scn.n_obstacles && n_movers < 256; i++)
+        if (scn.obstacles[i].n_waypoints > 1 || scn.obstacles[i].n_hidden > 0)
+            movers[n_movers++] = scn.obstacles[i].id;
     if (run.n_truth_t > 0 && st.plans > 0) {
-        /* Movers: the obstacles that move or hide (the static ones are
-         * the map's business, not a reaction's). */
-        int movers[256], n_movers = 0;
-        for (int i = 0; i < scn.n_obstacles && n_movers < 256; i++)
-            if (scn.obstacles[i].n_waypoints > 1 || scn.obstacles[i].n_hidden > 0)
-                movers[n_movers++] = scn.obstacles[i].id;
         if (sv_reaction_of(&run, scn.robot_radius, movers, n_movers, &extra.reaction, err,
                            sizeof err) != 0) {
             fprintf(stderr, "gadpp-simview: %s: %s\n", log_path, err);
             goto done;
         }
         extra.have_reaction = 1;
+    }
+    if (run.n_truth_t > 0) {
+        if (sv_clearance_of(&run, scn.robot_radius, movers, n_movers, &extra.clearance, err,
+                            sizeof err) != 0) {
+            fprintf(stderr, "gadpp-simview: %s: %s\n", log_path, err);
+            goto done;
+        }
+        extra.have_clearance = 1;
     }
     if (ext.traj_n >= 2) {
         if (sv_traj_measure(ext.traj, ext.traj_n, cell, &extra.traj, err, sizeof err) != 0)

@@ -273,6 +273,12 @@ static void write_extra(FILE *f, const sv_extra *e)
     } else {
         fprintf(f, "  \"reaction_s\": null,\n");
     }
+    if (e && e->have_clearance && e->clearance.samples > 0)
+        fprintf(f, "  \"min_clearance_m\": %.3f,\n  \"min_clearance_at\": {\"t\": %.3f, "
+                   "\"obstacle\": %d, \"robot_states\": %d},\n", e->clearance.min_m,
+                e->clearance.t, e->clearance.obstacle_id, e->clearance.samples);
+    else
+        fprintf(f, "  \"min_clearance_m\": null,\n  \"min_clearance_at\": null,\n");
     if (e && e->have_traj && e->traj.points >= 2)
         fprintf(f, "  \"driven\": {\"points\": %d, \"length_m\": %.3f, \"length_grid\": %.2f, "
                    "\"smoothness\": %.6g, \"max_turn_rad\": %.4f},\n", e->traj.points,

@@ -87,7 +87,7 @@ int sv_check(const sv_stats *s, const sv_external *x, const sv_limits *lim, doub
              char why[SV_MAX_FAILURES][SV_FAILURE_LEN]);
 
 /// What the summary reports beyond the log's sv_stats: the reaction to
-/// movers and the driven trajectory's measures. have_* 0: not measured
+/// movers, the clearance kept from them and the driven trajectory's measures. have_* 0: not measured
 /// (no truth in the log, no trajectory in the robot's summary), and the
 /// summary then writes null, never 0.
 typedef struct sv_extra {
@@ -95,6 +95,8 @@ typedef struct sv_extra {
     sv_reaction reaction;
     int have_traj;
     sv_traj traj;
+    int have_clearance;
+    sv_clearance clearance;     ///< to the movers, from the truth in the log
 } sv_extra;
 
 /// Checks the reaction bounds of lim against e; appends to why from n on
