@@ -8,6 +8,9 @@
 #   make soak [SOAK_SEEDS=1..100] [SOAK_SPEEDUP=5]
 #                        randomized scenarios -> build/soak/summary.{md,csv}
 #   make test-soak-smoke three seeds of the soak (part of make test)
+#   make ablation [ABLATION_SEEDS=1..100] [ABLATION_MODES="off net scan both oracle"]
+#                        the soak and the fast scenarios under each safety
+#                        configuration -> build/ablation/summary.md, chart.svg
 #   make valgrind-sim    base station, robot and two nodes under valgrind
 #
 # gadpp-netem stands in for the netem qdisc, which this kernel lacks: an
@@ -50,7 +53,7 @@ FAULT_QUICK := fault_loss fault_kill_head fault_kill_basestation
 FAULT_ALL := $(patsubst tests/sim/%.sh,%,$(sort $(wildcard tests/sim/fault_*.sh)))
 FAULT_ALL := $(filter-out fault_lib fault_valgrind,$(FAULT_ALL))
 
-.PHONY: test-faults faults soak soak-run test-soak-smoke valgrind-sim
+.PHONY: test-faults faults soak soak-run test-soak-smoke valgrind-sim ablation ablation-run
 # Every script runs even after a failure; the step fails at the end. The
 # processes run from a copy of build/bin taken first, so that a relink
 # during the series (another make) cannot remove a binary under a run.
@@ -70,6 +73,18 @@ soak-run: $(FAULT_DEPS)
 test-soak-smoke: $(FAULT_DEPS)
 	@timeout 300 tools/soak/soak-run --seeds 1..3 --speedup $(SOAK_SPEEDUP) \
 	    --out $(BUILD)/soak-smoke --strict
+
+# What each part of the robot's safety prevents: the soak's seeds and the
+# fast scenarios under each --safety configuration (tools/sim/ablation;
+# about 25 min of wall time per configuration at the defaults).
+ABLATION_SEEDS ?= 1..100
+ABLATION_FAST_SEEDS ?= 1..5
+ABLATION_MODES ?= off net scan both oracle
+ablation: deps
+	@$(MAKE) --no-print-directory ablation-run
+ablation-run: $(FAULT_DEPS)
+	@tools/sim/ablation --seeds $(ABLATION_SEEDS) --fast-seeds $(ABLATION_FAST_SEEDS) \
+	    --modes "$(ABLATION_MODES)" --speedup $(SOAK_SPEEDUP) --out $(BUILD)/ablation
 
 valgrind-sim: $(FAULT_DEPS)
 	@timeout 600 tests/sim/fault_valgrind.sh
