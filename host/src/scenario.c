@@ -24,7 +24,7 @@ typedef struct scn_build {
     int node_cap, obs_cap;
     int *wp_cap, *hid_cap, *decl_line;   /* per obstacle */
     int line_name, line_map, line_duration, line_start, line_goal, line_robot;
-    int line_sensing, line_heartbeat, line_grid, line_node;
+    int line_sensing, line_heartbeat, line_grid, line_node, line_lidar;
     int grid_nx, grid_ny, grid_cx, grid_cy, grid_over;
     double over[4];
 } scn_build;
@@ -96,11 +96,15 @@ static int nargs(const gadpp_host_lines *L, int n, const char *usage, const char
     return 0;
 }
 
-/* `KEY VALUE` pairs after the keyword; every key in `keys` exactly once. */
-static int keyvals(const gadpp_host_lines *L, const char *const *keys, double *vals, int nkeys,
-                   const char *name, char *err, size_t errlen)
+/* `KEY VALUE` pairs after the keyword; every key in `keys` at most once,
+ * and every one when `all` (else seen[k] says which were given; at most 8
+ * keys). */
+static int keyvals_some(const gadpp_host_lines *L, const char *const *keys, double *vals, int nkeys,
+                        int all, int *seen, const char *name, char *err, size_t errlen)
 {
-    int seen[8] = {0}, i, k;
+    int i, k;
+    for (k = 0; k < nkeys; k++)
+        seen[k] = 0;
     if ((L->ntok - 1) % 2)
         return gadpp_host_err(err, errlen, name, L->lineno, "%s: expected KEY VALUE pairs", L->tok[0]);
     for (i = 1; i + 1 < L->ntok; i += 2) {
@@ -115,10 +119,18 @@ static int keyvals(const gadpp_host_lines *L, const char *const *keys, double *v
         if (num(L, i + 1, &vals[k], name, keys[k], err, errlen))
             return -1;
     }
-    for (k = 0; k < nkeys; k++)
+    for (k = 0; all && k < nkeys; k++)
         if (!seen[k])
             return gadpp_host_err(err, errlen, name, L->lineno, "%s: missing key \"%s\"", L->tok[0], keys[k]);
     return 0;
+}
+
+/* `KEY VALUE` pairs after the keyword; every key in `keys` exactly once. */
+static int keyvals(const gadpp_host_lines *L, const char *const *keys, double *vals, int nkeys,
+                   const char *name, char *err, size_t errlen)
+{
+    int seen[8];
+    return keyvals_some(L, keys, vals, nkeys, 1, seen, name, err, errlen);
 }
 
 static gadpp_scn_obstacle *find_obstacle(scn_build *b, long id, int *idx)
@@ -250,6 +262,58 @@ static int parse_line(scn_build *b, const gadpp_host_lines *L, const char *name,
         s->sense_period = v[1];
         s->sense_noise = v[2];
         s->sense_pdetect = v[3];
+    } else if (!strcmp(k, "lidar")) {
+        /* Any subset of the keys; the others keep their defaults (set in
+         * gadpp_scenario_parse before the first line). */
+        static const char *const keys[] = {"beams", "fov", "range", "rate", "noise", "dropout"};
+        double v[6];
+        int seen[6];
+        gadpp_scn_lidar *li = &s->lidar;
+        if (once(&b->line_lidar, L, name, err, errlen))
+            return -1;
+        if (L->ntok < 3)
+            return gadpp_host_err(err, errlen, name, L->lineno,
+                                  "expected `lidar [beams N] [fov DEG] [range M] [rate HZ] [noise S] [dropout P]`, "
+                                  "at least one pair");
+        if (keyvals_some(L, keys, v, 6, 0, seen, name, err, errlen))
+            return -1;
+        if (seen[0]) {
+            /* beams is a count: the number parser has taken it, its token
+             * must still be an integer ("360.5" is a typo, not 360). */
+            long nb;
+            int t;
+            for (t = 1; strcmp(L->tok[t], "beams"); t += 2)
+                ;
+            if (integer(L, t + 1, 1, GADPP_SCN_LIDAR_MAX_BEAMS, &nb, name, "lidar beams", err, errlen))
+                return -1;
+            li->beams = (int)nb;
+        }
+        if (seen[1]) {
+            if (!(v[1] > 0 && v[1] <= 360))
+                return gadpp_host_err(err, errlen, name, L->lineno, "lidar fov %g must be in (0, 360] degrees", v[1]);
+            li->fov_deg = v[1];
+        }
+        if (seen[2]) {
+            if (!(v[2] > 0 && v[2] <= 1000))
+                return gadpp_host_err(err, errlen, name, L->lineno, "lidar range %g must be in (0, 1000] metres", v[2]);
+            li->range = v[2];
+        }
+        if (seen[3]) {
+            if (!(v[3] > 0 && v[3] <= 60))
+                return gadpp_host_err(err, errlen, name, L->lineno,
+                                      "lidar rate %g must be in (0, 60] sweeps per second (the world steps at 60 Hz)", v[3]);
+            li->rate = v[3];
+        }
+        if (seen[4]) {
+            if (!(v[4] >= 0 && v[4] <= 10))
+                return gadpp_host_err(err, errlen, name, L->lineno, "lidar noise %g must be in [0, 10] metres", v[4]);
+            li->noise = v[4];
+        }
+        if (seen[5]) {
+            if (!(v[5] >= 0 && v[5] < 1))
+                return gadpp_host_err(err, errlen, name, L->lineno, "lidar dropout %g must be in [0, 1)", v[5]);
+            li->dropout = v[5];
+        }
     } else if (!strcmp(k, "heartbeat")) {
         if (once(&b->line_heartbeat, L, name, err, errlen) || nargs(L, 1, "heartbeat SECONDS", name, err, errlen) ||
             num(L, 1, &s->heartbeat_period, name, "heartbeat", err, errlen))
@@ -588,6 +652,12 @@ int gadpp_scenario_parse(const char *name, const char *dir, const char *buf, siz
     if (!buf)
         return gadpp_host_err(err, errlen, name, 0, "no data");
     memset(&b, 0, sizeof b);
+    b.s.lidar.beams = GADPP_SCN_LIDAR_BEAMS;
+    b.s.lidar.fov_deg = GADPP_SCN_LIDAR_FOV_DEG;
+    b.s.lidar.range = GADPP_SCN_LIDAR_RANGE;
+    b.s.lidar.rate = GADPP_SCN_LIDAR_RATE;
+    b.s.lidar.noise = GADPP_SCN_LIDAR_NOISE;
+    b.s.lidar.dropout = GADPP_SCN_LIDAR_DROPOUT;
     gadpp_host_lines_init(&L, buf, len, 1);
     while ((rc = gadpp_host_lines_next(&L)) == 1) {
         if (L.ntok == 0)

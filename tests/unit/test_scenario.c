@@ -276,6 +276,52 @@ static void test_errors(void **state)
 
 /* The scenarios shipped in maps/scenarios/ load, and their obstacles keep
  * clear of the robot's start and goal at all times. */
+/* The lidar line: defaults without it, any subset of keys with it, and
+ * every malformed value named with its line (the line after BASE is 10). */
+static void test_lidar(void **state)
+{
+    gadpp_scenario s;
+    (void)state;
+    assert_int_equal(parse_base_plus("", &s), 0);
+    assert_int_equal(s.lidar.beams, GADPP_SCN_LIDAR_BEAMS);
+    assert_true(s.lidar.fov_deg == 360.0 && s.lidar.range == 10.0 && s.lidar.rate == 10.0);
+    assert_true(s.lidar.noise == 0.015 && s.lidar.dropout == 0.01);
+    gadpp_scenario_free(&s);
+
+    assert_int_equal(parse_base_plus("lidar range 6 beams 720\n", &s), 0);
+    assert_int_equal(s.lidar.beams, 720);
+    assert_true(s.lidar.range == 6.0 && s.lidar.fov_deg == 360.0 && s.lidar.noise == 0.015);
+    gadpp_scenario_free(&s);
+
+    assert_int_equal(parse_base_plus("lidar beams 1 fov 90 range 1000 rate 60 noise 0 dropout 0 # all\n", &s), 0);
+    assert_int_equal(s.lidar.beams, 1);
+    assert_true(s.lidar.fov_deg == 90.0 && s.lidar.range == 1000.0 && s.lidar.rate == 60.0);
+    assert_true(s.lidar.noise == 0.0 && s.lidar.dropout == 0.0);
+    gadpp_scenario_free(&s);
+
+    expect_error("lidar\n", "t.scn:10: expected `lidar [beams N]");
+    expect_error("lidar beams\n", "t.scn:10: expected `lidar [beams N]");
+    expect_error("lidar beams 3 fov\n", "t.scn:10: lidar: expected KEY VALUE pairs");
+    expect_error("lidar beams 0\n", "t.scn:10: lidar beams 0 is out of range [1, 4096]");
+    expect_error("lidar beams 4097\n", "lidar beams 4097 is out of range");
+    expect_error("lidar beams 360.5\n", "t.scn:10: lidar beams: \"360.5\" is not an integer");
+    expect_error("lidar beams -3\n", "out of range");
+    expect_error("lidar fov 0\n", "t.scn:10: lidar fov 0 must be in (0, 360] degrees");
+    expect_error("lidar fov 361\n", "lidar fov 361 must be in (0, 360]");
+    expect_error("lidar range 0\n", "t.scn:10: lidar range 0 must be in (0, 1000] metres");
+    expect_error("lidar range -1\n", "lidar range -1 must be");
+    expect_error("lidar rate 61\n", "t.scn:10: lidar rate 61 must be in (0, 60]");
+    expect_error("lidar rate 0\n", "lidar rate 0 must be");
+    expect_error("lidar noise -0.01\n", "t.scn:10: lidar noise -0.01 must be in [0, 10]");
+    expect_error("lidar dropout 1\n", "t.scn:10: lidar dropout 1 must be in [0, 1)");
+    expect_error("lidar dropout -0.1\n", "lidar dropout -0.1 must be");
+    expect_error("lidar noise nan\n", "t.scn:10: noise: \"nan\" is not finite");
+    expect_error("lidar range 8m\n", "t.scn:10: range: \"8m\" is not a number");
+    expect_error("lidar speed 3\n", "t.scn:10: lidar: unknown key \"speed\"");
+    expect_error("lidar range 3 range 4\n", "t.scn:10: lidar: key \"range\" given twice");
+    expect_error("lidar range 3\nlidar rate 4\n", "t.scn:11: duplicate `lidar` line (first on line 10)");
+}
+
 static void test_shipped(void **state)
 {
     static const char *const names[] = {"paper-50", "paper-50-static", "paper-100", "paper-100-static",
@@ -314,6 +360,7 @@ int main(void)
         cmocka_unit_test(test_explicit_nodes_and_obstacles),
         cmocka_unit_test(test_motion),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_lidar),
         cmocka_unit_test(test_shipped),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;

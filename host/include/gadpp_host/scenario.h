@@ -53,6 +53,25 @@ typedef struct gadpp_scn_node {
     int cluster;            ///< >= 0
 } gadpp_scn_node;
 
+/// The robot's own lidar (`lidar` line; maps/FORMAT.md). A scenario
+/// without that line gets the defaults below, a small indoor robot's.
+typedef struct gadpp_scn_lidar {
+    int beams;              ///< beams per sweep, 1..GADPP_SCN_LIDAR_MAX_BEAMS
+    double fov_deg;         ///< field of view centred on the heading, degrees, (0, 360]
+    double range;           ///< maximum range, metres, (0, 1000]
+    double rate;            ///< sweeps per second, (0, 60] (the world steps at 60 Hz)
+    double noise;           ///< 1-sigma range noise, metres, [0, 10]
+    double dropout;         ///< probability a beam returns nothing, [0, 1)
+} gadpp_scn_lidar;
+
+#define GADPP_SCN_LIDAR_MAX_BEAMS 4096
+#define GADPP_SCN_LIDAR_BEAMS 360
+#define GADPP_SCN_LIDAR_FOV_DEG 360.0
+#define GADPP_SCN_LIDAR_RANGE 10.0
+#define GADPP_SCN_LIDAR_RATE 10.0
+#define GADPP_SCN_LIDAR_NOISE 0.015
+#define GADPP_SCN_LIDAR_DROPOUT 0.01
+
 typedef struct gadpp_scenario {
     char name[64];
     char map_path[512];     ///< resolved relative to the scenario file
@@ -71,6 +90,8 @@ typedef struct gadpp_scenario {
     double sense_noise;     ///< standard deviation of position noise, metres
     double sense_pdetect;   ///< probability of detecting an obstacle in range
     double heartbeat_period;///< seconds
+    /* the robot's own sensor */
+    gadpp_scn_lidar lidar;  ///< always filled: the `lidar` line or the defaults
     /* dynamic obstacles */
     int n_obstacles;
     gadpp_scn_obstacle *obstacles;   ///< owned
