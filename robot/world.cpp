@@ -14,6 +14,7 @@
 #include <new>
 #include <vector>
 
+#include <gadpp/rng.h>
 #include <gadpp_host/polygon.h>
 
 #include "world.h"
@@ -215,6 +216,10 @@ struct robot_world {
     int mode = 0;        // MODE_*: what the safety rule is doing about movers
     std::vector<char> visible; // per mover: in sight of the robot this step
     double v_back = 0;   // backing-off speed chosen, m/s
+    // The lidar (robot_world_scan): its settings and its own generator, so
+    // that its noise never shifts another consumer's random sequence.
+    robot_lidar_config lidar = {};
+    gadpp_rng lidar_rng = {};
 };
 
 namespace {
@@ -256,6 +261,37 @@ void place_mover(robot_world *w, Mover &m, double t)
     m.vx = vx;
     m.vy = vy;
     (void)w;
+}
+
+// The lidar's ray: the nearest fixture of any body but the robot's own.
+// Disabled bodies (hidden movers) have no broad-phase proxies in Box2D 2.4,
+// so a ray never meets them.
+class RayNearest : public b2RayCastCallback {
+public:
+    float fraction = 1.0f;
+    bool hit = false;
+    float ReportFixture(b2Fixture *f, const b2Vec2 &, const b2Vec2 &, float frac) override
+    {
+        if (tag_of(f) == TAG_ROBOT)
+            return -1.0f; // pass through the sensor's own body
+        if (frac < fraction)
+            fraction = frac;
+        hit = true;
+        return frac; // clip: only nearer fixtures are reported after this
+    }
+};
+
+// A standard normal deviate (Marsaglia's polar method) from the lidar's
+// generator: two uniforms per try, about 1.27 tries a deviate.
+double lidar_gauss(gadpp_rng *rng)
+{
+    for (;;) {
+        double u = 2.0 * (double)gadpp_rng_uniform(rng) - 1.0;
+        double v = 2.0 * (double)gadpp_rng_uniform(rng) - 1.0;
+        double s = u * u + v * v;
+        if (s > 0.0 && s < 1.0)
+            return u * std::sqrt(-2.0 * std::log(s) / s);
+    }
 }
 
 class RayClosest : public b2RayCastCallback {
@@ -338,6 +374,10 @@ robot_world *robot_world_create(const robot_world_config *cfg, char *err, size_t
     fd.userData.pointer = TAG_ROBOT;
     w->robot->CreateFixture(&fd);
     w->contacts.robot = w->robot;
+    if (robot_world_set_lidar(w, nullptr, err, errlen) < 0) {
+        delete w;
+        return nullptr;
+    }
     return w;
 }
 
@@ -1009,6 +1049,96 @@ int robot_world_get_obstacle(const robot_world *w, int i, robot_world_obstacle *
     out->n_vertices = m.o->shape ? m.o->n_vertices : 0;
     out->vertices = m.o->vertices;
     return 0;
+}
+
+int robot_world_set_lidar(robot_world *w, const robot_lidar_config *cfg, char *err,
+                          size_t errlen)
+{
+    robot_lidar_config k = {};
+    if (cfg)
+        k = *cfg;
+    if (k.beams == 0)
+        k.beams = 360;
+    if (k.fov == 0)
+        k.fov = 2 * ROBOT_PI;
+    if (k.range_max == 0)
+        k.range_max = 10.0;
+    if (k.rate == 0)
+        k.rate = 10.0;
+    if (k.noise == 0)
+        k.noise = 0.015;
+    else if (k.noise < 0)
+        k.noise = 0; // explicitly none
+    if (k.dropout == 0)
+        k.dropout = 0.01;
+    else if (k.dropout < 0)
+        k.dropout = 0;
+    if (k.beams < 1 || k.beams > ROBOT_SCAN_MAX_BEAMS) {
+        set_err(err, errlen, "lidar: beams = %d, expected 1..%d", k.beams, ROBOT_SCAN_MAX_BEAMS);
+        return -1;
+    }
+    const struct {
+        const char *name;
+        double v, lo, hi;
+        bool lo_open;
+    } checks[] = {{"fov", k.fov, 0, 2 * ROBOT_PI + 1e-9, true},
+                  {"range_max", k.range_max, 0, 1000, true},
+                  {"rate", k.rate, 0, 1.0 / w->cfg.dt + 1e-9, true},
+                  {"noise", k.noise, 0, 10, false},
+                  {"dropout", k.dropout, 0, 1.0 - 1e-12, false}};
+    for (const auto &c : checks) {
+        if (!std::isfinite(c.v) || c.v > c.hi || (c.lo_open ? c.v <= c.lo : c.v < c.lo)) {
+            set_err(err, errlen, "lidar: %s = %g, expected %s%g, %g]", c.name, c.v,
+                    c.lo_open ? "(" : "[", c.lo, c.hi);
+            return -1;
+        }
+    }
+    w->lidar = k;
+    gadpp_rng_seed(&w->lidar_rng, k.seed);
+    return 0;
+}
+
+robot_lidar_config robot_world_lidar(const robot_world *w)
+{
+    return w->lidar;
+}
+
+void robot_world_scan(robot_world *w, robot_scan *out)
+{
+    const robot_lidar_config &k = w->lidar;
+    const int n = k.beams;
+    // A full turn spreads the beams evenly without repeating the one at
+    // +pi; a narrower fan puts its first and last beam on its edges.
+    const bool full = k.fov >= 2 * ROBOT_PI - 1e-9;
+    double step = full ? k.fov / n : (n > 1 ? k.fov / (n - 1) : k.fov);
+    double a0 = full ? -ROBOT_PI : (n > 1 ? -0.5 * k.fov : 0.0);
+    b2Vec2 p = w->robot->GetPosition();
+    out->t = w->t;
+    out->x = p.x;
+    out->y = p.y;
+    out->heading = w->heading;
+    out->angle_min = a0;
+    out->angle_step = step;
+    out->range_max = k.range_max;
+    out->n_ranges = n;
+    for (int i = 0; i < n; i++) {
+        double a = w->heading + a0 + i * step;
+        b2Vec2 q((float)(p.x + k.range_max * std::cos(a)), (float)(p.y + k.range_max * std::sin(a)));
+        RayNearest cb;
+        w->world.RayCast(&cb, p, q);
+        // Both draws every beam, hit or not, so that the sequence depends
+        // on the seed and the number of sweeps only.
+        double drop = (double)gadpp_rng_uniform(&w->lidar_rng);
+        double e = k.noise > 0 ? k.noise * lidar_gauss(&w->lidar_rng) : 0.0;
+        double r = 0.0;
+        if (cb.hit && drop >= k.dropout) {
+            r = cb.fraction * k.range_max + e;
+            // Noise does not turn a return into none, nor invent one beyond
+            // the sensor's reach; a return is never at or behind the sensor.
+            r = std::fmin(std::fmax(r, 1e-3), k.range_max);
+        }
+        out->ranges[i] = (float)r;
+    }
 }
 
 } // extern "C"

@@ -14,7 +14,10 @@
  *  - a contact listener counting robot-obstacle contacts (collisions);
  *  - the safety rule: a speed cap from ray casts against static shapes and
  *    predicted approach of the kinematic ones within the stopping distance
- *    plus a margin.
+ *    plus a margin;
+ *  - the robot's lidar: ray casts from the robot's centre against every
+ *    other body, static and moving, with range noise and dropouts from its
+ *    own seeded generator (robot_world_scan), filling a robot_scan.
  *
  * Units: metres, seconds, radians. Not thread-safe; one world per process
  * or test. The world keeps pointers to the scripted obstacles it was given
@@ -34,6 +37,7 @@ extern "C" {
 #include <gadpp_host/scenario.h>
 
 #include "controller.h"
+#include "scan.h"
 
 typedef struct robot_world robot_world;
 
@@ -161,6 +165,39 @@ int robot_world_get_obstacle(const robot_world *w, int i, robot_world_obstacle *
 /// Free distance ahead of the robot along its heading to the nearest static
 /// shape, metres (capped at `range`), from the rays the safety rule casts.
 double robot_world_free_ahead(const robot_world *w, double range);
+
+/// The simulated lidar. A zero field means the default in brackets, the
+/// figures of a small indoor robot's 2D lidar (the scenario's `lidar` line
+/// sets them: maps/FORMAT.md).
+typedef struct robot_lidar_config {
+    int beams;              ///< beams per sweep, 1..ROBOT_SCAN_MAX_BEAMS [360]
+    double fov;             ///< field of view centred on the heading, radians,
+                            ///< up to 2 pi (a full turn: no beam repeated) [2 pi]
+    double range_max;       ///< metres, up to 1000 [10]
+    double rate;            ///< sweeps per second, up to 1 / dt [10]
+    double noise;           ///< 1-sigma Gaussian range noise, metres [0.015]; negative: none
+    double dropout;         ///< probability, below 1, that a beam returns nothing [0.01];
+                            ///< negative: none
+    unsigned seed;          ///< the generator's seed (the run's seed; 0 is a seed too)
+} robot_lidar_config;
+
+/// Sets the lidar (replacing the default one every world starts with) and
+/// reseeds its generator. Returns 0, or -1 with a message naming the field
+/// out of range (NaN, negative where a default is meant, too many beams).
+int robot_world_set_lidar(robot_world *w, const robot_lidar_config *cfg, char *err,
+                          size_t errlen);
+
+/// The lidar in use, defaults filled in.
+robot_lidar_config robot_world_lidar(const robot_world *w);
+
+/// One sweep now, at the world's time and the robot's pose, into *out:
+/// per beam one ray from the robot's centre to range_max against every
+/// body but the robot (walls, static obstacles, movers that are present),
+/// the nearest hit's distance plus noise, 0 when nothing is hit or the beam
+/// drops out. Instantaneous (a real lidar turns through the period; at
+/// 10 Hz a mover at 1.5 m/s moves 0.15 m meanwhile). Deterministic for a
+/// seed and a sequence of calls. Not reentrant (the generator is the world's).
+void robot_world_scan(robot_world *w, robot_scan *out);
 
 #ifdef __cplusplus
 }

@@ -715,6 +715,156 @@ static void test_polygons_and_rays(void **state)
     robot_world_destroy(w);
 }
 
+/* Range of beam i of a scan, from its pose and angles: the beam nearest
+ * the world direction `dir`. */
+static double beam_towards(const robot_scan *sc, double dir)
+{
+    double rel = robot_wrap_angle(dir - sc->heading - sc->angle_min);
+    int i;
+    if (rel < 0)
+        rel += 2 * ROBOT_PI;
+    i = (int)lround(rel / sc->angle_step) % sc->n_ranges;
+    return sc->ranges[i];
+}
+
+/* The lidar: a wall and a mover at the ranges the geometry gives, the
+ * robot's own disc never seen, a hidden mover never seen, nothing beyond
+ * range_max, noise of the configured size, dropouts at their rate, the same
+ * sweeps for the same seed and other ones for another, and bad settings
+ * refused by name. */
+static void test_lidar_sees_walls_and_movers(void **state)
+{
+    static robot_scan sc, sc2;
+    gadpp_scenario s;
+    gadpp_scn_obstacle o;
+    gadpp_scn_waypoint wp[2] = {{0, 8, 5}, {100, 8, 5}};
+    gadpp_scn_interval hid[1] = {{50, 60}};
+    robot_world *w, *w2;
+    robot_lidar_config lc;
+    robot_pose p;
+    char err[300];
+    double sum = 0, sum2 = 0;
+    int i, n = 0, drops = 0, beams = 0, same = 1;
+    (void)state;
+    scn_open(&s, 20, 10, 2, 5, 18, 5);
+    circle_obstacle(&o, 1, 0.5, GADPP_SCN_ONCE, wp, 2, hid, 1);
+    s.obstacles = &o;
+    s.n_obstacles = 1;
+    w = robot_world_create(NULL, err, sizeof err);
+    assert_non_null(w);
+    assert_int_equal(robot_world_load_scenario(w, &s, err, sizeof err), 0);
+    p.x = 2; p.y = 5; p.heading = 0.3;   /* not aligned with the beams' grid */
+    robot_world_set_robot(w, p);
+    /* Defaults: 360 beams over a full turn, 10 m, 10 Hz. */
+    lc = robot_world_lidar(w);
+    assert_int_equal(lc.beams, 360);
+    assert_true(fabs(lc.range_max - 10) < 1e-12 && fabs(lc.rate - 10) < 1e-12);
+    /* Exact ranges first: no noise, no dropouts. */
+    memset(&lc, 0, sizeof lc);
+    lc.noise = -1;
+    lc.dropout = -1;
+    assert_int_equal(robot_world_set_lidar(w, &lc, err, sizeof err), 0);
+    robot_world_scan(w, &sc);
+    assert_int_equal(sc.n_ranges, 360);
+    assert_true(fabs(sc.x - 2) < 1e-6 && fabs(sc.y - 5) < 1e-6 && fabs(sc.heading - 0.3) < 1e-12);
+    assert_true(fabs(sc.angle_step - 2 * ROBOT_PI / 360) < 1e-12);
+    /* West wall at x = 0: 2 m; south wall at y = 0: 5 m; the mover's near
+     * side, 6 m - 0.5 m east; north-east corner out of range (0). The
+     * beam nearest a direction is within half a degree of it, which moves
+     * a 2 m range by under a millimetre. */
+    assert_true(fabs(beam_towards(&sc, ROBOT_PI) - 2.0) < 0.01);
+    assert_true(fabs(beam_towards(&sc, -ROBOT_PI / 2) - 5.0) < 0.01);
+    assert_true(fabs(beam_towards(&sc, 0.0) - 5.5) < 0.01);
+    assert_true(beam_towards(&sc, atan2(5, 16)) == 0.0f);
+    for (i = 0; i < sc.n_ranges; i++)
+        assert_true(sc.ranges[i] == 0.0f || (sc.ranges[i] > 0.29f && sc.ranges[i] <= 10.0f));
+    /* Hidden from t = 50: the beam east meets the east wall... beyond 10 m: none. */
+    robot_world_set_time(w, 55);
+    robot_world_set_robot(w, p);
+    robot_world_scan(w, &sc);
+    assert_true(beam_towards(&sc, 0.0) == 0.0f);
+    assert_true(fabs(sc.t - 55) < 1e-9);
+    robot_world_set_time(w, 0);
+    /* Noise and dropouts: the wall west, 2 m, over 200 sweeps. */
+    memset(&lc, 0, sizeof lc);
+    lc.noise = 0.02;
+    lc.dropout = 0.05;
+    lc.seed = 7;
+    assert_int_equal(robot_world_set_lidar(w, &lc, err, sizeof err), 0);
+    for (int k = 0; k < 200; k++) {
+        robot_world_scan(w, &sc);
+        for (i = 0; i < sc.n_ranges; i++) {
+            double dir = sc.heading + sc.angle_min + i * sc.angle_step;
+            double c = cos(dir);
+            if (c > -0.9)
+                continue; /* beams within 25 degrees of west hit the west wall */
+            beams++;
+            if (sc.ranges[i] == 0.0f) {
+                drops++;
+                continue;
+            }
+            {
+                double e = sc.ranges[i] - 2.0 / -c;
+                sum += e;
+                sum2 += e * e;
+                n++;
+            }
+        }
+    }
+    print_message("lidar: %d beams on the west wall, %d dropped, range error mean %.4f sd %.4f m\n",
+                  beams, drops, sum / n, sqrt(sum2 / n - (sum / n) * (sum / n)));
+    assert_true(fabs((double)drops / beams - 0.05) < 0.01);
+    assert_true(fabs(sum / n) < 0.002);
+    assert_true(fabs(sqrt(sum2 / n) - 0.02) < 0.002);
+    /* Same seed, same sweeps; another seed, others. */
+    w2 = robot_world_create(NULL, err, sizeof err);
+    assert_non_null(w2);
+    assert_int_equal(robot_world_load_scenario(w2, &s, err, sizeof err), 0);
+    robot_world_set_robot(w2, p);
+    assert_int_equal(robot_world_set_lidar(w2, &lc, err, sizeof err), 0);
+    assert_int_equal(robot_world_set_lidar(w, &lc, err, sizeof err), 0);
+    robot_world_scan(w, &sc);
+    robot_world_scan(w2, &sc2);
+    assert_memory_equal(sc.ranges, sc2.ranges, sizeof sc.ranges[0] * (size_t)sc.n_ranges);
+    lc.seed = 8;
+    assert_int_equal(robot_world_set_lidar(w2, &lc, err, sizeof err), 0);
+    robot_world_scan(w2, &sc2);
+    for (i = 0; i < sc.n_ranges; i++)
+        same &= sc.ranges[i] == sc2.ranges[i];
+    assert_false(same);
+    /* A narrow fan: first and last beam on its edges. */
+    memset(&lc, 0, sizeof lc);
+    lc.beams = 3;
+    lc.fov = ROBOT_PI / 2;
+    assert_int_equal(robot_world_set_lidar(w2, &lc, err, sizeof err), 0);
+    robot_world_scan(w2, &sc2);
+    assert_int_equal(sc2.n_ranges, 3);
+    assert_true(fabs(sc2.angle_min + ROBOT_PI / 4) < 1e-12 && fabs(sc2.angle_step - ROBOT_PI / 4) < 1e-12);
+    /* Bad settings, each named. */
+    memset(&lc, 0, sizeof lc);
+    lc.beams = ROBOT_SCAN_MAX_BEAMS + 1;
+    assert_int_equal(robot_world_set_lidar(w2, &lc, err, sizeof err), -1);
+    assert_non_null(strstr(err, "beams = 4097"));
+    memset(&lc, 0, sizeof lc);
+    lc.range_max = NAN;
+    assert_int_equal(robot_world_set_lidar(w2, &lc, err, sizeof err), -1);
+    assert_non_null(strstr(err, "range_max = nan"));
+    memset(&lc, 0, sizeof lc);
+    lc.rate = 61;
+    assert_int_equal(robot_world_set_lidar(w2, &lc, err, sizeof err), -1);
+    assert_non_null(strstr(err, "rate = 61"));
+    memset(&lc, 0, sizeof lc);
+    lc.dropout = 1;
+    assert_int_equal(robot_world_set_lidar(w2, &lc, err, sizeof err), -1);
+    assert_non_null(strstr(err, "dropout = 1"));
+    memset(&lc, 0, sizeof lc);
+    lc.fov = -1;
+    assert_int_equal(robot_world_set_lidar(w2, &lc, err, sizeof err), -1);
+    assert_non_null(strstr(err, "fov = -1"));
+    robot_world_destroy(w);
+    robot_world_destroy(w2);
+}
+
 /* A MovingAI grid becomes merged boxes: a 2 x 3 block, a run of 3 and a
  * single cell are 3 boxes, plus the 4 walls around the field. */
 static void test_grid_cells_merged(void **state)
@@ -1008,6 +1158,7 @@ int main(void)
         cmocka_unit_test(test_safety_gets_out_of_a_margin),
         cmocka_unit_test(test_mover_behind_a_wall_is_no_threat),
         cmocka_unit_test(test_polygons_and_rays),
+        cmocka_unit_test(test_lidar_sees_walls_and_movers),
         cmocka_unit_test(test_grid_cells_merged),
         cmocka_unit_test(test_every_benchmark_map_builds),
         cmocka_unit_test(test_every_scenario_runs),
