@@ -7,6 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gadpp_host/simclock.h>
+
 /* Below this cap the robot counts as held by the safety rule, m/s. */
 #define SIM_HOLD_SPEED 0.05
 
@@ -64,6 +66,93 @@ void robot_sim_note_state(robot_sim *m, int64_t seq)
     m->ring_n++;
 }
 
+/* The lidar from the scenario's `lidar` line (a scenario built by hand,
+ * all zero, gets the world's defaults), the tracker with the map the robot
+ * knows: the scenario's static map rasterised, never the physics. */
+static int sensing_init(robot_sim *m, const gadpp_scenario *s, const robot_sim_options *o,
+                        char *err, size_t errlen)
+{
+    robot_lidar_config lc;
+    const gadpp_scn_lidar *sl = &s->lidar;
+    double cell;
+    memset(&lc, 0, sizeof lc);
+    if (sl->beams > 0) {
+        lc.beams = sl->beams;
+        lc.fov = sl->fov_deg * ROBOT_PI / 180.0;
+        lc.range_max = sl->range;
+        lc.rate = sl->rate;
+        lc.noise = sl->noise > 0 ? sl->noise : -1.0;     /* the world's "none" */
+        lc.dropout = sl->dropout > 0 ? sl->dropout : -1.0;
+    }
+    lc.seed = o->lidar_seed;
+    if (robot_world_set_lidar(m->world, &lc, err, errlen) < 0)
+        return -1;
+    m->scan_period = 1.0 / robot_world_lidar(m->world).rate;
+    m->next_scan_t = robot_world_time(m->world) + m->scan_period;
+    m->scan = malloc(sizeof *m->scan);
+    m->tracker = malloc(sizeof *m->tracker);
+    if (!m->scan || !m->tracker) {
+        snprintf(err, errlen, "out of memory for the lidar's sweep and the tracker");
+        return -1;
+    }
+    if (robot_tracker_init(m->tracker, &o->tracker, err, errlen) < 0)
+        return -1;
+    /* A decimetre, or the map's own cell when coarser (a MovingAI grid),
+     * and never more than 4 M cells (a 200 m square at 0.1 m). */
+    cell = s->map.resolution > 0.1 ? s->map.resolution : 0.1;
+    if (s->map.width * s->map.height / (cell * cell) > 4e6)
+        cell = sqrt(s->map.width * s->map.height / 4e6);
+    if (gadpp_map_to_field(&s->map, cell, &m->tracker_map, err, errlen) < 0 ||
+        robot_tracker_set_map(m->tracker, &m->tracker_map, err, errlen) < 0)
+        return -1;
+    return 0;
+}
+
+static void sensing_free(robot_sim *m)
+{
+    free(m->tracker_map.cells);
+    memset(&m->tracker_map, 0, sizeof m->tracker_map);
+    free(m->tracker);
+    free(m->scan);
+    m->tracker = NULL;
+    m->scan = NULL;
+}
+
+/* A sweep when one is due, straight into the tracker. */
+static void sense(robot_sim *m)
+{
+    int64_t w0, w1, w2;
+    double t = robot_world_time(m->world);
+    if (t < m->next_scan_t - 1e-9)
+        return;
+    /* On the period's grid, not drifting with the step: at 60 Hz and 10 Hz,
+     * every sixth step. */
+    m->next_scan_t += m->scan_period;
+    if (m->next_scan_t <= t)
+        m->next_scan_t = t + m->scan_period;
+    w0 = gadpp_mono_us();
+    robot_world_scan(m->world, m->scan);
+    w1 = gadpp_mono_us();
+    robot_tracker_update(m->tracker, m->scan);
+    w2 = gadpp_mono_us();
+    m->lidar_wall_s += (double)(w1 - w0) / 1e6;
+    m->tracker_wall_s += (double)(w2 - w1) / 1e6;
+    m->scan_fresh = 1;
+}
+
+const robot_scan *robot_sim_take_scan(robot_sim *m)
+{
+    if (!m->scan_fresh)
+        return NULL;
+    m->scan_fresh = 0;
+    return m->scan;
+}
+
+int robot_sim_tracks(const robot_sim *m, robot_track *out, int cap)
+{
+    return m->tracker ? robot_tracker_tracks(m->tracker, out, cap) : 0;
+}
+
 int robot_sim_init(robot_sim *m, const gadpp_scenario *s, const robot_sim_options *o,
                    char *err, size_t errlen)
 {
@@ -119,12 +208,15 @@ int robot_sim_init(robot_sim *m, const gadpp_scenario *s, const robot_sim_option
         snprintf(err, errlen, "%s", sub);
         goto fail;
     }
+    if (sensing_init(m, s, &opt, err, errlen) < 0)
+        goto fail;
     m->t0 = m->t_end = opt.t0;
     m->status = GADPP_ROBOT_STATE_T_STATUS_WAITING;
     p = robot_world_pose(m->world);
     traj_add(m, p.x, p.y, 1);
     return 0;
 fail:
+    sensing_free(m);
     robot_world_destroy(m->world);
     m->world = NULL;
     robot_accept_free(&m->acc);
@@ -136,6 +228,7 @@ void robot_sim_free(robot_sim *m)
 {
     if (!m)
         return;
+    sensing_free(m);
     robot_world_destroy(m->world);
     m->world = NULL;
     robot_accept_free(&m->acc);
@@ -245,6 +338,7 @@ void robot_sim_step(robot_sim *m)
     m->n_escape += m->hazard == ROBOT_HAZARD_ESCAPE;
     m->n_backoff += m->hazard == ROBOT_HAZARD_BACKOFF;
     robot_world_step(m->world, v_out, w_out);
+    sense(m);
     m->steps++;
     m->t_end = robot_world_time(m->world);
     p = robot_world_pose(m->world);
@@ -366,6 +460,36 @@ static void json_str(FILE *f, const char *s)
     fputc('"', f);
 }
 
+/* The lidar and the tracker: how much they saw, what they dropped, what
+ * they cost (docs/summary.md). */
+static void write_sensing(const robot_sim *m, FILE *f)
+{
+    const robot_tracker *t = m->tracker;
+    robot_lidar_config lc = robot_world_lidar(m->world);
+    int i, first;
+    long n = t->n_scans + robot_tracker_dropped(t);
+    fprintf(f, "  \"lidar\": {\"beams\": %d, \"fov_rad\": %.4f, \"range_m\": %.3f, \"rate_hz\": %.3f, "
+            "\"noise_m\": %.4f, \"dropout\": %.4f, \"seed\": %u},\n", lc.beams, lc.fov,
+            lc.range_max, lc.rate, lc.noise, lc.dropout, lc.seed);
+    fprintf(f, "  \"scans\": %ld,\n  \"scans_dropped\": %ld,\n  \"scans_dropped_by\": {", n,
+            robot_tracker_dropped(t));
+    for (i = 1, first = 1; i < ROBOT_SCAN_N_FAULTS; i++) {
+        if (!t->n_dropped[i])
+            continue;
+        fprintf(f, "%s\"%s\": %ld", first ? "" : ", ", robot_scan_fault_name((robot_scan_fault)i),
+                t->n_dropped[i]);
+        first = 0;
+    }
+    fprintf(f, "},\n  \"scan_returns\": %ld,\n  \"scan_returns_static\": %ld,\n"
+            "  \"scan_clusters\": %ld,\n  \"scan_clusters_too_wide\": %ld,\n"
+            "  \"scan_tracks_confirmed\": %ld,\n  \"scan_tracks_table_full\": %ld,\n",
+            t->n_returns, t->n_static, t->n_clusters_total, t->n_too_wide, t->n_confirmed,
+            t->n_full + t->n_clusters_over);
+    fprintf(f, "  \"lidar_ms_per_scan\": %.4f,\n  \"tracker_ms_per_scan\": %.4f,\n",
+            n ? 1e3 * m->lidar_wall_s / (double)n : 0.0,
+            t->n_scans ? 1e3 * m->tracker_wall_s / (double)t->n_scans : 0.0);
+}
+
 void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
 {
     robot_pose p = robot_world_pose(m->world);
@@ -444,6 +568,7 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
     fprintf(f, "  \"escape_s\": %.3f,\n  \"backoff_s\": %.3f,\n",
             (double)m->n_escape * robot_world_dt(m->world),
             (double)m->n_backoff * robot_world_dt(m->world));
+    write_sensing(m, f);
     fprintf(f, "  \"final_pose\": [%.3f, %.3f, %.4f],\n  \"goal\": [%.3f, %.3f],\n"
             "  \"goal_distance_m\": %.3f,\n", p.x, p.y, p.heading, m->scn->goal.x,
             m->scn->goal.y, gd);

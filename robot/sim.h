@@ -33,6 +33,9 @@
 
 #include "controller.h"
 #include "path_accept.h"
+#include "scan.h"
+#include "track.h"
+#include "tracker.h"
 #include "world.h"
 
 #define ROBOT_SIM_MAX_EVENTS 256
@@ -63,6 +66,9 @@ typedef struct robot_sim_options {
     /// the plan in use re-sent with a newer seq) before the robot holds
     /// [0: no limit, for a sender that sends each path once].
     double path_timeout;
+    /// The lidar's noise seed (gadpp-robot --seed: the run's seed).
+    unsigned lidar_seed;
+    robot_tracker_config tracker; ///< zero: the tracker's defaults
 } robot_sim_options;
 
 typedef struct robot_sim {
@@ -103,6 +109,16 @@ typedef struct robot_sim {
     double traj_step;
     int traj_n, traj_cap;
     double *traj;               ///< x,y pairs
+    /* The robot's own sensing: the world's lidar sweeps, each fed to the
+     * tracker (the control side sees the robot_scan, never the world's
+     * bodies). */
+    robot_tracker *tracker;     ///< owned (heap: its working tables are ~100 KB)
+    gadpp_field tracker_map;    ///< the static map's raster for it, cells owned
+    robot_scan *scan;           ///< the last sweep, owned
+    int scan_fresh;             ///< 1 until robot_sim_take_scan took the last sweep
+    double scan_period;         ///< seconds between sweeps
+    double next_scan_t;         ///< world time of the next sweep
+    double lidar_wall_s, tracker_wall_s; ///< wall seconds in the sweeps' ray casts, in the tracker
 } robot_sim;
 
 /// Builds the world from `s` (kept by pointer) with the robot at its start.
@@ -137,6 +153,14 @@ void robot_sim_fill_state(const robot_sim *m, gadpp_robot_state_t *out);
 /// Returns how many were filled.
 int robot_sim_fill_truth(const robot_sim *m, gadpp_obstacle_t *obs, double *vx, double *vy,
                          int cap);
+
+/// The sweep taken at the last step, once: NULL when none was taken since
+/// the last call. Valid until the next robot_sim_step. For publishing.
+const robot_scan *robot_sim_take_scan(robot_sim *m);
+
+/// The robot's own tracks (its lidar's, robot/tracker.h) into out[0..cap).
+/// Returns how many (<= ROBOT_TRACK_MAX).
+int robot_sim_tracks(const robot_sim *m, robot_track *out, int cap);
 
 /// Writes the JSON summary to `f`, with wall-clock seconds the run took.
 void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s);

@@ -865,6 +865,68 @@ static void test_lidar_sees_walls_and_movers(void **state)
     robot_world_destroy(w2);
 }
 
+/* The run's perception chain: the world's lidar sweeps at its rate, each fed
+ * to the tracker; a disc crossing in front of the waiting robot becomes one
+ * confirmed track within 0.2 m and 0.25 m/s of the truth (read here from the
+ * world only to judge), and the summary counts the sweeps. */
+static void test_sim_tracks_a_crossing_mover(void **state)
+{
+    gadpp_scenario s;
+    gadpp_scn_obstacle o;
+    gadpp_scn_waypoint wp[2] = {{0, 6, 12}, {10, 6, 2}};   /* 1 m/s down x = 6 */
+    robot_sim m;
+    robot_track tr[ROBOT_TRACK_MAX];
+    char err[300], *buf = NULL;
+    size_t len = 0;
+    FILE *f;
+    int k, n = 0, sweeps = 0;
+    (void)state;
+    scn_open(&s, 20, 14, 2, 7, 18, 7);
+    circle_obstacle(&o, 1, 0.5, GADPP_SCN_ONCE, wp, 2, NULL, 0);
+    s.obstacles = &o;
+    s.n_obstacles = 1;
+    s.lidar.beams = 360;
+    s.lidar.fov_deg = 360;
+    s.lidar.range = 8;
+    s.lidar.rate = 10;
+    s.lidar.noise = 0.015;
+    s.lidar.dropout = 0.01;
+    assert_int_equal(robot_sim_init(&m, &s, NULL, err, sizeof err), 0);
+    for (k = 0; k < 5 * 60; k++) {
+        robot_sim_step(&m);
+        if (robot_sim_take_scan(&m)) {
+            sweeps++;
+            assert_null(robot_sim_take_scan(&m)); /* once */
+        }
+    }
+    assert_int_equal(sweeps, 50);   /* 10 Hz over 5 s */
+    n = robot_sim_tracks(&m, tr, ROBOT_TRACK_MAX);
+    assert_int_equal(n, 1);
+    {
+        robot_world_obstacle ob;
+        assert_int_equal(robot_world_get_obstacle(m.world, 0, &ob), 0);
+        /* the track holds at its last sighting, the truth now: extrapolate */
+        double dt = robot_world_time(m.world) - tr[0].t;
+        double e = hypot(tr[0].x + tr[0].vx * dt - ob.x, tr[0].y + tr[0].vy * dt - ob.y);
+        double ev = hypot(tr[0].vx - ob.vx, tr[0].vy - ob.vy);
+        print_message("sim: track %d at (%.2f, %.2f), truth (%.2f, %.2f): %.3f m, %.3f m/s off\n",
+                      tr[0].id, tr[0].x, tr[0].y, ob.x, ob.y, e, ev);
+        assert_true(e < 0.2);
+        assert_true(ev < 0.25);
+        assert_true(fabs(tr[0].radius - 0.5) < 0.2);
+    }
+    f = open_memstream(&buf, &len);
+    assert_non_null(f);
+    robot_sim_write_summary(&m, f, 1.0);
+    fclose(f);
+    assert_non_null(strstr(buf, "\"scans\": 50,"));
+    assert_non_null(strstr(buf, "\"scans_dropped\": 0,"));
+    assert_non_null(strstr(buf, "\"scan_tracks_confirmed\": 1,"));
+    assert_non_null(strstr(buf, "\"lidar\": {\"beams\": 360, \"fov_rad\": 6.2832, \"range_m\": 8.000"));
+    free(buf);
+    robot_sim_free(&m);
+}
+
 /* A MovingAI grid becomes merged boxes: a 2 x 3 block, a run of 3 and a
  * single cell are 3 boxes, plus the 4 walls around the field. */
 static void test_grid_cells_merged(void **state)
@@ -1159,6 +1221,7 @@ int main(void)
         cmocka_unit_test(test_mover_behind_a_wall_is_no_threat),
         cmocka_unit_test(test_polygons_and_rays),
         cmocka_unit_test(test_lidar_sees_walls_and_movers),
+        cmocka_unit_test(test_sim_tracks_a_crossing_mover),
         cmocka_unit_test(test_grid_cells_merged),
         cmocka_unit_test(test_every_benchmark_map_builds),
         cmocka_unit_test(test_every_scenario_runs),
