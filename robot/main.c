@@ -4,13 +4,16 @@
  *   gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]
  *               [--speedup K] [--epoch-us US] [--safety-off] [--quiet]
  *               [--straight] [--free-run] [--safety-margin M] [--safety-spread V]
- *               [--key FILE | --insecure] [--path-timeout S]
+ *               [--key FILE | --insecure] [--path-timeout S] [--seed N]
  *
  * Steps the world at a fixed 60 Hz of simulation time, paced to the shared
  * clock (simclock.h: GADPP_EPOCH_US / GADPP_SPEEDUP, or the flags), takes
  * paths from GADPP_PATH, publishes robot_state_t on GADPP_ROBOT_STATE at
  * 20 Hz and ground_truth_t on GADPP_TRUTH at the sensing rate (at least
- * 10 Hz). Ends on arrival, the scenario's duration, or SIGINT/SIGTERM;
+ * 10 Hz), and every sweep of its lidar as scan_t on GADPP_SCAN with the
+ * tracks its tracker made of it (tracks_t on GADPP_ROBOT_TRACKS, signed
+ * like its states), so that the log holds what the robot sensed. --seed
+ * seeds the lidar's noise (gadpp-sim passes the run's seed). Ends on arrival, the scenario's duration, or SIGINT/SIGTERM;
  * writes the summary; exits 0 only when it arrived without a collision.
  *
  * --straight gives the robot a straight path from start to goal (plan 0)
@@ -49,7 +52,10 @@
 #include "gadpp_ground_truth_t.h"
 #include "gadpp_path_t.h"
 #include "gadpp_robot_state_t.h"
+#include "gadpp_scan_t.h"
+#include "gadpp_tracks_t.h"
 
+#include "scan_wire.h"
 #include "sim.h"
 
 #define MAX_TRUTH 256
@@ -68,9 +74,10 @@ typedef struct app {
     robot_sim sim;
     lcm_t *lcm;
     int64_t boot_id;
-    int64_t seq_state, seq_truth;
+    int64_t seq_state, seq_truth, seq_scan, seq_tracks;
     const gadpp_auth_key *key;      /* NULL: unauthenticated */
     uint8_t tx[4096];               /* a robot_state_t being signed */
+    uint8_t tx_tracks[8192];        /* a tracks_t being signed (64 tracks: 5 KB) */
     gadpp_obstacle_t obs[MAX_TRUTH];
     double vx[MAX_TRUTH * GADPP_SCN_MAX_VERTICES], vy[MAX_TRUTH * GADPP_SCN_MAX_VERTICES];
     int quiet;
@@ -138,6 +145,45 @@ static void publish_truth(app *a)
     gadpp_ground_truth_t_publish(a->lcm, GADPP_CHAN_TRUTH, &m);
 }
 
+/* The sweep just taken, as the world's lidar sent it (sender world,
+ * unsigned like the truth: in the simulation the sensor is part of the
+ * world process), and the robot's tracks after it. */
+static void publish_scan(app *a, const robot_scan *s)
+{
+    gadpp_scan_t m;
+    gadpp_tracks_t tm;
+    robot_track tr[ROBOT_TRACK_MAX];
+    gadpp_track_t out[ROBOT_TRACK_MAX];
+    int i, n;
+    memset(&m, 0, sizeof m);
+    m.hdr = header(a, GADPP_SENDER_WORLD, ++a->seq_scan);
+    if (robot_scan_to_msg(s, &m) == 0)
+        gadpp_scan_t_publish(a->lcm, GADPP_CHAN_SCAN, &m);
+    n = robot_sim_tracks(&a->sim, tr, ROBOT_TRACK_MAX);
+    memset(&tm, 0, sizeof tm);
+    tm.hdr = header(a, GADPP_SENDER_ROBOT, ++a->seq_tracks);
+    for (i = 0; i < n; i++) {
+        out[i].id = tr[i].id;
+        out[i].x = tr[i].x;
+        out[i].y = tr[i].y;
+        out[i].vx = tr[i].vx;
+        out[i].vy = tr[i].vy;
+        out[i].radius = tr[i].radius;
+        out[i].pos_sigma = tr[i].pos_sigma;
+        out[i].vel_sigma = tr[i].vel_sigma;
+        out[i].utime = (int64_t)llround(tr[i].t * 1e6);
+    }
+    tm.n_tracks = (int16_t)n;
+    tm.tracks = out;
+    if (a->key) {
+        int len = gadpp_tracks_t_encode(a->tx_tracks, 0, (int)sizeof a->tx_tracks, &tm);
+        if (len > 0 && gadpp_auth_sign(a->key, a->tx_tracks, (size_t)len) == 0)
+            lcm_publish(a->lcm, GADPP_CHAN_ROBOT_TRACKS, a->tx_tracks, (unsigned)len);
+        return;
+    }
+    gadpp_tracks_t_publish(a->lcm, GADPP_CHAN_ROBOT_TRACKS, &tm);
+}
+
 /* Plan 0 from start to goal, through the same rules as any other path. */
 static robot_path_verdict offer_straight(app *a, const gadpp_scenario *s)
 {
@@ -176,9 +222,10 @@ static const char help[] =
     "usage: gadpp-robot --scenario FILE [--lcm-url URL] [--summary OUT.json]\n"
     "                   [--speedup K] [--epoch-us US] [--safety-off] [--quiet]\n"
     "                   [--straight] [--free-run] [--safety-margin M] [--safety-spread V]\n"
-    "                   [--key FILE | --insecure] [--path-timeout S]\n"
-    "Follows the paths of GADPP_PATH, publishes GADPP_ROBOT_STATE (20 Hz) and\n"
-    "GADPP_TRUTH (the sensing rate). Ends on arrival, the scenario's duration or\n"
+    "                   [--key FILE | --insecure] [--path-timeout S] [--seed N]\n"
+    "Follows the paths of GADPP_PATH, publishes GADPP_ROBOT_STATE (20 Hz),\n"
+    "GADPP_TRUTH (the sensing rate), its lidar's sweeps (GADPP_SCAN) and its\n"
+    "tracks of them (GADPP_ROBOT_TRACKS). Ends on arrival, the scenario's duration or\n"
     "SIGINT/SIGTERM; exits 0 only when it arrived without a collision.\n"
     "  --scenario FILE     the scenario: map, robot, scripted obstacles\n"
     "  --lcm-url URL       the bus [$LCM_DEFAULT_URL, else ttl=0 multicast]\n"
@@ -191,6 +238,7 @@ static const char help[] =
     "  --straight          a straight path from start to goal before any base station speaks\n"
     "  --free-run          step as fast as possible instead of following the clock\n"
     "  --path-timeout S    hold after S s without a fresh path [2.5; 0: never]\n"
+    "  --seed N            the lidar's noise seed, the run's seed [1]\n"
     "  --key FILE          the robot's key file (gadpp-keygen --robot) [$GADPP_KEY_DIR/robot.key]\n"
     "  --insecure          run without keys: paths unchecked, states unsigned\n"
     "  --quiet             no log lines\n"
@@ -199,7 +247,7 @@ static const char help[] =
 static const gadpp_cli_opt opts[] = {
     {"--scenario", 1},      {"--lcm-url", 1},       {"--summary", 1},     {"--key", 1},
     {"--speedup", 1},       {"--safety-margin", 1}, {"--safety-spread", 1},
-    {"--path-timeout", 1},  {"--epoch-us", 1},
+    {"--path-timeout", 1},  {"--epoch-us", 1},      {"--seed", 1},
     {"--safety-off", 0},    {"--quiet", 0},         {"--straight", 0},    {"--free-run", 0},
     {"--insecure", 0},      {NULL, 0}};
 
@@ -212,6 +260,7 @@ int main(int argc, char **argv)
     int insecure = 0;
     double speedup = 0, epoch = -1, margin = 0, spread = 0, path_timeout = -1;
     int safety_off = 0, straight = 0, free_run = 0, i, rc = 1, r;
+    long seed = 1;
     const char *o, *v;
     gadpp_cli cli;
     char err[512];
@@ -257,6 +306,9 @@ int main(int argc, char **argv)
                 spread = -1; /* the world's "none" */
         } else if (!strcmp(o, "--path-timeout")) {
             if (gadpp_cli_number("gadpp-robot", o, v, 0, 1e6, &path_timeout))
+                return 2;
+        } else if (!strcmp(o, "--seed")) {
+            if (gadpp_cli_long("gadpp-robot", o, v, 0, 4294967295L, &seed))
                 return 2;
         } else if (!strcmp(o, "--epoch-us")) {
             if (gadpp_cli_number("gadpp-robot", o, v, 0, 9e18, &epoch))
@@ -312,6 +364,7 @@ int main(int argc, char **argv)
     opt.world.safety_margin = margin;
     opt.world.safety_spread = spread;
     opt.path_timeout = path_timeout >= 0 ? path_timeout : straight ? 0 : ROBOT_PATH_TIMEOUT_S;
+    opt.lidar_seed = (unsigned)seed;
     /* The run starts now on the shared clock (a launcher may have set the
      * epoch a little earlier); scripted obstacles are placed for that time. */
     opt.t0 = fmax(0.0, (double)gadpp_simclock_now_us(&clk) / 1e6);
@@ -383,6 +436,11 @@ int main(int argc, char **argv)
                 publish_state(&a);
             if (a.sim.steps % truth_every == 0)
                 publish_truth(&a);
+            {
+                const robot_scan *sc = robot_sim_take_scan(&a.sim);
+                if (sc)
+                    publish_scan(&a, sc);
+            }
         }
         if (a.sim.done)
             break;
