@@ -138,7 +138,7 @@ static robot_scan_fault check(robot_tracker *t, const robot_scan *s)
         return ROBOT_SCAN_BEAMS;
     }
     if (!isfinite(s->t) || !isfinite(s->x) || !isfinite(s->y) || !isfinite(s->heading) ||
-        fabs(s->x) > 1e6 || fabs(s->y) > 1e6 || fabs(s->heading) > 1e3) {
+        fabs(s->t) > 1e9 || fabs(s->x) > 1e6 || fabs(s->y) > 1e6 || fabs(s->heading) > 1e3) {
         snprintf(why, wl, "pose t %g (%g, %g, %g) not finite or out of range", s->t, s->x, s->y,
                  s->heading);
         return ROBOT_SCAN_POSE;
@@ -464,7 +464,7 @@ static void correct(robot_tracker *t, robot_tracker_track *k, double tt, double 
  * its field of view or range, or behind a return nearer than its near side. */
 static int hidden(const robot_scan *s, double x, double y, double radius)
 {
-    double d = hypot(x - s->x, y - s->y), rel, span = s->angle_step * (s->n_ranges - 1);
+    double d = hypot(x - s->x, y - s->y), rel, fi, span = s->angle_step * (s->n_ranges - 1);
     long i;
     float r;
     if (d - radius > s->range_max)
@@ -473,13 +473,17 @@ static int hidden(const robot_scan *s, double x, double y, double radius)
     rel = fmod(rel, 2 * TK_PI);
     if (rel < 0)
         rel += 2 * TK_PI;
-    i = lround(rel / s->angle_step);
-    if (i >= s->n_ranges) {
+    /* In double until it is known to be a beam index: a tiny step makes
+     * the quotient too large for a long. */
+    fi = floor(rel / s->angle_step + 0.5);
+    if (!(fi < s->n_ranges)) {
         /* Past the last beam: within half a step of it, or of the first
          * beam a full turn round, it is still in view. */
         if (rel > span + 0.5 * s->angle_step && rel < 2 * TK_PI - 0.5 * s->angle_step)
             return 1;
         i = rel > span + 0.5 * s->angle_step ? 0 : s->n_ranges - 1;
+    } else {
+        i = fi >= 0 ? (long)fi : 0;
     }
     r = s->ranges[i];
     return r > 0 && r < d - radius - TK_OCCLUDE_MARGIN;
@@ -546,6 +550,18 @@ robot_scan_fault robot_tracker_update(robot_tracker *t, const robot_scan *s)
         t->n_pts++;
     }
     cluster(t, s);
+    /* Tracks unseen for longer than max_coast go first: no cluster may
+     * revive them, and no prediction is made over a span that long. */
+    for (i = 0, j = 0; j < t->n_tracks; j++) {
+        if (s->t - t->tracks[j].t > t->cfg.max_coast) {
+            t->n_deleted++;
+            continue;
+        }
+        if (i != j)
+            t->tracks[i] = t->tracks[j];
+        i++;
+    }
+    t->n_tracks = i;
     /* Every track predicted to the sweep, with its gate. */
     n_old = t->n_tracks;
     for (j = 0; j < n_old; j++) {
@@ -599,7 +615,7 @@ robot_scan_fault robot_tracker_update(robot_tracker *t, const robot_scan *s)
     for (i = 0, j = 0; j < t->n_tracks; j++) {
         robot_tracker_track *k = &t->tracks[j];
         int limit = k->confirmed ? t->cfg.delete_misses : TK_TENTATIVE_MISSES;
-        if (k->misses >= limit || s->t - k->t > t->cfg.max_coast) {
+        if (k->misses >= limit) {
             t->n_deleted++;
             continue;
         }
@@ -633,8 +649,8 @@ int robot_tracker_tracks(const robot_tracker *t, robot_track *out, int cap)
         o->vx = k->s[2];
         o->vy = k->s[3];
         o->radius = k->radius;
-        o->pos_sigma = sqrt(eig_max(k->P[0][0], k->P[0][1], k->P[1][1]));
-        o->vel_sigma = sqrt(eig_max(k->P[2][2], k->P[2][3], k->P[3][3]));
+        o->pos_sigma = sqrt(fmax(0.0, eig_max(k->P[0][0], k->P[0][1], k->P[1][1])));
+        o->vel_sigma = sqrt(fmax(0.0, eig_max(k->P[2][2], k->P[2][3], k->P[3][3])));
         o->t = k->t;
     }
     return n;

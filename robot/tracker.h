@@ -85,7 +85,8 @@ typedef struct robot_tracker_config {
 typedef enum robot_scan_fault {
     ROBOT_SCAN_OK = 0,
     ROBOT_SCAN_BEAMS,       ///< n_ranges outside 1..ROBOT_SCAN_MAX_BEAMS
-    ROBOT_SCAN_POSE,        ///< t, x, y or heading not finite, or |x|, |y| above 1e6 m
+    ROBOT_SCAN_POSE,        ///< t, x, y or heading not finite, |t| above 1e9 s, |x|, |y|
+                            ///< above 1e6 m or |heading| above 1e3 rad
     ROBOT_SCAN_ANGLES,      ///< angle_min not finite, angle_step <= 0 or not finite,
                             ///< or the beams span more than one turn
     ROBOT_SCAN_RANGE_MAX,   ///< range_max not in (0, 1000] m

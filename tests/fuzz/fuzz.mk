@@ -2,7 +2,8 @@
 # outside: the loaders (host/fuzz/: native, MovingAI, .scen and .tri maps,
 # scenarios, JSON), every LCM type's generated decoder (fuzz_decode.c, one
 # binary per type), and the handlers the processes run on received bytes
-# (firmware node and UART framing, base station, robot path rules).
+# (firmware node and UART framing, base station, robot path rules, the
+# robot's lidar tracker).
 #
 #   make test-fuzz-short   replays tests/fuzz/regress/<target>/ and fuzzes
 #                          every target FUZZ_SHORT_SECONDS (in `make test`)
@@ -49,6 +50,7 @@ FZ_HOST_OBJS := $(call fz_objs,$(HOST_SRCS))
 FZ_FW_OBJS := $(call fz_objs,$(FW_SRCS))
 FZ_BS_OBJS := $(call fz_objs,$(BS_SRCS))
 FZ_ROBOT_OBJS := $(call fz_objs,robot/path_accept.c robot/controller.c)
+FZ_TRACKER_OBJS := $(call fz_objs,robot/tracker.c robot/scan_wire.c)
 FZ_LINK = $(FZ_CC) $(FZ_SAN) -fsanitize=fuzzer -o $@ $^
 
 FZ_DECODE_TARGETS := $(patsubst %,decode_%,$(MSGS_TYPES))
@@ -70,13 +72,16 @@ $(FUZZ_DIR)/fuzz_bs_node: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_bs_node.o $(FZ_BS_OBJS
 $(FUZZ_DIR)/fuzz_robot_accept: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_robot_accept.o $(FZ_ROBOT_OBJS) $(FZ_HOST_OBJS) $(FZ_LIB_OBJS) $(FZ_MSG_OBJS)
 	$(FZ_LINK) $(LCM_LIBS) -lm
 
+$(FUZZ_DIR)/fuzz_robot_tracker: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_robot_tracker.o $(FZ_TRACKER_OBJS) $(FZ_HOST_OBJS) $(FZ_LIB_OBJS) $(FZ_MSG_OBJS)
+	$(FZ_LINK) $(LCM_LIBS) -lm
+
 # The wire pre-check against the decoders (fuzz_msg_wire.c): it links the
 # malloc-recording copy of the generated code, as the decode targets do.
 $(FUZZ_DIR)/fuzz_msg_wire: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_msg_wire.o \
                            $(FUZZ_DIR)/obj/host/src/msg_wire.o $(FZ_DEC_OBJS)
 	$(FZ_LINK) $(LCM_LIBS)
 
-FZ_MSG_TARGETS := $(FZ_DECODE_TARGETS) msg_wire fw_node fw_frame bs_node robot_accept
+FZ_MSG_TARGETS := $(FZ_DECODE_TARGETS) msg_wire fw_node fw_frame bs_node robot_accept robot_tracker
 FZ_MSG_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_MSG_TARGETS))
 # host.mk builds these three; the short run covers them too.
 FZ_LOADER_TARGETS := map scenario json pgm

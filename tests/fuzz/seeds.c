@@ -24,6 +24,7 @@
 #include "gadpp_path_t.h"
 #include "gadpp_report_t.h"
 #include "gadpp_robot_state_t.h"
+#include "gadpp_scan_t.h"
 #include "gadpp_track_event_t.h"
 
 static const char *root;
@@ -351,6 +352,57 @@ static void robot_seeds(void)
     save("robot_accept", "boot-flap", ep, ep_len);
 }
 
+/* One scan_t: a wall all round at 8 m but for beams [b0, b0 + 12), a
+ * mover at 3 m, and beam 5 dropped. */
+static int enc_scan(uint8_t *buf, int cap, int64_t seq, int b0)
+{
+    static float ranges[360];
+    gadpp_scan_t m;
+    int i;
+    memset(&m, 0, sizeof m);
+    hdr(&m.hdr, 2001, seq);
+    m.sense_utime = m.hdr.utime;
+    m.x = 10;
+    m.y = 10;
+    m.heading = 0.25;
+    m.angle_min = -3.14159265f;
+    m.angle_step = 6.2831853f / 360;
+    m.range_max = 10;
+    m.n_ranges = 360;
+    for (i = 0; i < 360; i++)
+        ranges[i] = i == 5 ? 0.0f : i >= b0 && i < b0 + 12 ? 3.0f : 8.0f;
+    m.ranges = ranges;
+    return gadpp_scan_t_encode(buf, 0, cap, &m);
+}
+
+static void tracker_seeds(void)
+{
+    static uint8_t b[8192];
+    uint8_t compact[4 + 90];
+    int n, k;
+    n = enc_scan(b, sizeof b, 1, 100);
+    save("decode_scan", "mover", b, (size_t)n);
+    /* A mover sweeping across five sweeps, then a sweep of another time. */
+    ep_len = 0;
+    for (k = 0; k < 5; k++) {
+        n = enc_scan(b, sizeof b, k + 1, 100 + k);
+        rec(0, b, (size_t)n);
+    }
+    n = enc_scan(b, sizeof b, 2, 100);  /* older than the last: dropped as "time" */
+    rec(0, b, (size_t)n);
+    save("robot_tracker", "scan-episode", ep, ep_len);
+    /* The compact form: a robot at (5, 5), 90 beams, a post moving round. */
+    ep_len = 0;
+    compact[0] = 0xf4; compact[1] = 0x01; compact[2] = 0xf4; compact[3] = 0x01; /* 500 cm */
+    for (k = 0; k < 6; k++) {
+        int i;
+        for (i = 0; i < 90; i++)
+            compact[4 + i] = i >= 20 + k && i < 24 + k ? 60 : 0;
+        rec(1, compact, sizeof compact);
+    }
+    save("robot_tracker", "compact-episode", ep, ep_len);
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -364,5 +416,6 @@ int main(int argc, char **argv)
     fw_seeds();
     bs_seeds();
     robot_seeds();
+    tracker_seeds();
     return 0;
 }
