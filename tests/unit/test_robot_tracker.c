@@ -16,6 +16,7 @@
 
 #include <gadpp/rng.h>
 
+#include "../../robot/scan_wire.h"
 #include "../../robot/tracker.h"
 
 #define PI 3.14159265358979323846
@@ -519,6 +520,47 @@ static void test_tables_are_bounded(void **state)
     assert_int_equal(n, 8);
 }
 
+/* A sweep through scan_t and back is the same sweep (ranges are float on
+ * both sides, angles float on the wire); a truncated or foreign buffer is
+ * refused with the wire check's reason; an empty sweep decodes and the
+ * tracker drops it as "beams". */
+static void test_scan_wire_round_trip(void **state)
+{
+    static robot_scan back;
+    static uint8_t buf[20000];
+    sensor se;
+    gadpp_scan_t m;
+    char why[200];
+    disc d = {6, 6, 0.4};
+    int n;
+    (void)state;
+    sensor_init(&se, 8);
+    cast(&se, 12.345678, 4, 4, 0.5, &d, 1, &g_scan);
+    memset(&m, 0, sizeof m);
+    assert_int_equal(robot_scan_to_msg(&g_scan, &m), 0);
+    assert_true(m.sense_utime == 12345678);
+    n = gadpp_scan_t_encode(buf, 0, (int)sizeof buf, &m);
+    assert_true(n > 360 * 4);
+    assert_int_equal(robot_scan_from_bytes(buf, (size_t)n, &back, why, sizeof why), 0);
+    assert_int_equal(back.n_ranges, 360);
+    assert_memory_equal(back.ranges, g_scan.ranges, 360 * sizeof(float));
+    assert_true(fabs(back.t - 12.345678) < 1e-9 && back.x == 4 && back.heading == 0.5);
+    assert_true(fabs(back.angle_step - g_scan.angle_step) < 1e-6);
+    assert_int_equal(robot_scan_from_bytes(buf, (size_t)n - 1, &back, why, sizeof why), -1);
+    assert_non_null(strstr(why, "scan_t"));
+    buf[0] ^= 0x55; /* another type's fingerprint */
+    assert_int_equal(robot_scan_from_bytes(buf, (size_t)n, &back, why, sizeof why), -1);
+    buf[0] ^= 0x55;
+    g_scan.n_ranges = 0;
+    assert_int_equal(robot_scan_to_msg(&g_scan, &m), -1);
+    m.n_ranges = 0;
+    n = gadpp_scan_t_encode(buf, 0, (int)sizeof buf, &m);
+    assert_int_equal(robot_scan_from_bytes(buf, (size_t)n, &back, why, sizeof why), 0);
+    assert_int_equal(back.n_ranges, 0);
+    tracker_with_map();
+    assert_int_equal(robot_tracker_update(&g_tk, &back), ROBOT_SCAN_BEAMS);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -531,6 +573,7 @@ int main(void)
         cmocka_unit_test(test_lost_mover_is_deleted),
         cmocka_unit_test(test_malformed_scans_dropped),
         cmocka_unit_test(test_tables_are_bounded),
+        cmocka_unit_test(test_scan_wire_round_trip),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
