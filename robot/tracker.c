@@ -185,6 +185,13 @@ static int is_static(const robot_tracker *t, double x, double y)
             (GADPP_CELL_STATIC | GADPP_CELL_USER)) != 0;
 }
 
+/* Largest eigenvalue of the symmetric 2x2 [[a, b], [b, c]]. */
+static double eig_max(double a, double b, double c)
+{
+    double m = 0.5 * (a + c), d = sqrt(0.25 * (a - c) * (a - c) + b * b);
+    return m + d;
+}
+
 /* Solves the 3x3 system A x = b by Cramer's rule; 0 when singular. */
 static int solve3(const double A[3][3], const double b[3], double x[3])
 {
@@ -272,6 +279,43 @@ static int measure(robot_tracker *t, const robot_scan *s, int a, int b, robot_tr
             }
         }
     }
+    if (!fitted && n >= 3) {
+        /* A flat face (a polygon seen square on): the returns lie on a line
+         * (their spread across the principal axis is within noise). Its
+         * centre lies half the face's width behind the face's middle, along
+         * the face's normal away from the sensor: a square's. */
+        double sxx = 0, sxy = 0, syy = 0, lo, nx, ny, ax, ay, al;
+        for (i = a; i <= b; i++) {
+            double x = t->pt_x[i] - mx, y = t->pt_y[i] - my;
+            sxx += x * x;
+            sxy += x * y;
+            syy += y * y;
+        }
+        sxx /= n;
+        sxy /= n;
+        syy /= n;
+        lo = 0.5 * (sxx + syy) - sqrt(0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy);
+        /* The principal axis (the larger eigenvalue's vector) and its normal. */
+        ax = sxy;
+        ay = eig_max(sxx, sxy, syy) - sxx;
+        if (fabs(ax) + fabs(ay) < 1e-12) {
+            ax = sxx >= syy ? 1 : 0;
+            ay = sxx >= syy ? 0 : 1;
+        }
+        al = hypot(ax, ay);
+        nx = -ay / al;
+        ny = ax / al;
+        if (nx * ux + ny * uy < 0) {
+            nx = -nx;
+            ny = -ny;
+        }
+        if (sqrt(fmax(lo, 0.0)) < 0.02 + 0.02 * half) {
+            cx = mx + half * nx;
+            cy = my + half * ny;
+            rad = half;
+            fitted = 1;
+        }
+    }
     if (!fitted)
         rad = half;
     for (i = a; i <= b; i++) {
@@ -356,13 +400,6 @@ static void cluster(robot_tracker *t, const robot_scan *s)
         add_cluster(t, s, start, i - 1);
         start = i;
     }
-}
-
-/* Largest eigenvalue of the symmetric 2x2 [[a, b], [b, c]]. */
-static double eig_max(double a, double b, double c)
-{
-    double m = 0.5 * (a + c), d = sqrt(0.25 * (a - c) * (a - c) + b * b);
-    return m + d;
 }
 
 /* The filter's state of track k predicted to time tt (s, P unchanged). */

@@ -18,10 +18,13 @@
  *  4. Measured: a disc seen from one side shows an arc whose centre lies
  *     beyond it. With five returns or more, an algebraic circle fit (Kasa)
  *     whose centre lies beyond the returns and that fits them within
- *     15 % of its radius gives the centre; otherwise (a flat face, too few
- *     returns) the centre is put pi/4 of the half-chord beyond the returns'
- *     mean along the line of sight (a disc's arc sampled evenly across its
- *     width has its mean that far in front of the centre). The extent is the
+ *     15 % of its radius gives the centre. Returns on a straight line (a
+ *     polygon's face seen square on) put it half the face's width behind
+ *     the face's middle, along its normal (a square's centre). Otherwise (a
+ *     corner, too few returns) the centre is put pi/4 of the half-chord
+ *     beyond the returns' mean along the line of sight (a disc's arc sampled
+ *     evenly across its width has its mean that far in front of the
+ *     centre). The extent is the
  *     larger of that radius and the farthest return from the centre (a
  *     polygon's bounding radius as far as it is seen). A cluster wider than
  *     max_radius is unmapped structure, not a mover, and is left out.

@@ -39,6 +39,9 @@ typedef struct sensor {
 } sensor;
 
 static uint8_t g_cells[NCELL * NCELL];
+/* A square mover (x0 y0 x1 y1) the casts see when g_have_mbox. */
+static double g_mbox[4];
+static int g_have_mbox;
 static gadpp_field g_field;
 static robot_tracker g_tk;
 static robot_scan g_scan;
@@ -139,6 +142,8 @@ static void cast(sensor *se, double t, double x, double y, double heading, const
         double drop = (double)gadpp_rng_uniform(&se->rng), e = se->noise * gauss(&se->rng);
         for (k = 0; k < nd; k++)
             r = fmin(r, ray_disc(x, y, c, s, &d[k]));
+        if (g_have_mbox)
+            r = fmin(r, ray_box(x, y, c, s, g_mbox));
         if (r > se->range_max || drop < se->dropout)
             r = 0;
         else
@@ -331,6 +336,42 @@ static void test_reversal_is_reacquired(void **state)
 {
     (void)state;
     corner_run(1, 3);
+}
+
+/* A 2 x 2 m block standing at (10, 7): seen square on (a flat face) and
+ * from a corner, its track's centre within the stated error and its extent
+ * covering the block (bounding radius 1.41 m, within 0.4 m over). */
+static void block_run(double rx, double ry, double tol, const char *what)
+{
+    sensor se;
+    robot_track tr[ROBOT_TRACK_MAX];
+    double e;
+    const robot_track *m;
+    int k, n;
+    tracker_with_map();
+    sensor_init(&se, 9);
+    g_mbox[0] = 9; g_mbox[1] = 6; g_mbox[2] = 11; g_mbox[3] = 8;
+    g_have_mbox = 1;
+    for (k = 0; k < 20; k++) {
+        cast(&se, k * 0.1, rx, ry, 0, NULL, 0, &g_scan);
+        assert_int_equal(robot_tracker_update(&g_tk, &g_scan), ROBOT_SCAN_OK);
+    }
+    g_have_mbox = 0;
+    n = robot_tracker_tracks(&g_tk, tr, ROBOT_TRACK_MAX);
+    assert_int_equal(n, 1);
+    m = nearest(tr, n, 10, 7, &e);
+    print_message("block %s: centre %.3f m off, radius %.2f (bounding 1.41), speed %.3f m/s\n",
+                  what, e, m->radius, hypot(m->vx, m->vy));
+    assert_true(e < tol);
+    assert_true(m->radius > 1.41 - 0.2 && m->radius < 1.41 + 0.4);
+    assert_true(hypot(m->vx, m->vy) < 0.1);
+}
+
+static void test_block_seen_square_on_and_from_a_corner(void **state)
+{
+    (void)state;
+    block_run(10, 2, 0.15, "square on");
+    block_run(5, 2, 0.3, "from a corner");
 }
 
 /* Two discs crossing each other's path (closest 1.4 m apart, centre to
@@ -569,6 +610,7 @@ int main(void)
         cmocka_unit_test(test_constant_velocity_disc),
         cmocka_unit_test(test_corner_is_reacquired),
         cmocka_unit_test(test_reversal_is_reacquired),
+        cmocka_unit_test(test_block_seen_square_on_and_from_a_corner),
         cmocka_unit_test(test_crossing_movers_keep_their_tracks),
         cmocka_unit_test(test_lost_mover_is_deleted),
         cmocka_unit_test(test_malformed_scans_dropped),
