@@ -20,6 +20,10 @@
 /* A track's extent shrinks at most this much per sweep towards what is seen
  * (seen from the side, or half hidden, a mover looks smaller than it is). */
 #define TK_RADIUS_DECAY 0.02
+/* Returns a cluster needs to start a track: one or two stray returns at a
+ * polygon's edge seen along its face are not a new mover (in paper-50 they
+ * were every false track; they may still update a track). */
+#define TK_BIRTH_RETURNS 3
 /* A return this much nearer than a track's near side hides it. */
 #define TK_OCCLUDE_MARGIN 0.3
 
@@ -663,7 +667,7 @@ robot_scan_fault robot_tracker_update(robot_tracker *t, const robot_scan *s)
     t->n_tracks = i;
     /* Clusters nobody claimed start tentative tracks. */
     for (j = 0; j < t->n_clusters; j++)
-        if (t->clusters[j].track < 0)
+        if (t->clusters[j].track < 0 && t->clusters[j].n >= TK_BIRTH_RETURNS)
             new_track(t, s->t, &t->clusters[j]);
     return ROBOT_SCAN_OK;
 }

@@ -14,7 +14,8 @@
  *  3. Clustered: the remaining returns in beam order, a new cluster where
  *     consecutive returns lie farther apart than cluster_gap plus 2.5 beam
  *     spacings at their range (dropped beams in between do not split a
- *     cluster; the two ends of a full turn are joined).
+ *     cluster; the two ends of a full turn are joined). A cluster of fewer
+ *     than 3 returns may update a track but starts none.
  *  4. Measured: a disc seen from one side shows an arc whose centre lies
  *     beyond it. With five returns or more, an algebraic circle fit (Kasa)
  *     whose centre lies beyond the returns and that fits them within

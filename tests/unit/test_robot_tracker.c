@@ -200,6 +200,26 @@ static void test_static_map_gives_no_tracks(void **state)
     assert_int_equal(g_tk.n_confirmed, 0);
 }
 
+/* A post so thin that one or two beams hit it: clusters, but never a
+ * track (a polygon's edge seen along its face gives such strays). */
+static void test_stray_returns_start_no_track(void **state)
+{
+    sensor se;
+    robot_track tr[ROBOT_TRACK_MAX];
+    disc d = {9, 5, 0.04};
+    int k;
+    (void)state;
+    tracker_with_map();
+    sensor_init(&se, 10);
+    for (k = 0; k < 30; k++) {
+        cast(&se, k * 0.1, 4, 5, 0, &d, 1, &g_scan);
+        assert_int_equal(robot_tracker_update(&g_tk, &g_scan), ROBOT_SCAN_OK);
+        assert_int_equal(robot_tracker_tracks(&g_tk, tr, ROBOT_TRACK_MAX), 0);
+    }
+    assert_true(g_tk.n_clusters_total >= 20);
+    assert_int_equal(g_tk.n_tracks, 0);
+}
+
 /* Without the map the same sweeps are all clusters: the filter above is
  * what removed them (the assertion above can fail). */
 static void test_without_map_walls_are_clusters(void **state)
@@ -607,6 +627,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_static_map_gives_no_tracks),
         cmocka_unit_test(test_without_map_walls_are_clusters),
+        cmocka_unit_test(test_stray_returns_start_no_track),
         cmocka_unit_test(test_constant_velocity_disc),
         cmocka_unit_test(test_corner_is_reacquired),
         cmocka_unit_test(test_reversal_is_reacquired),
