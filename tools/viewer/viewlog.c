@@ -255,6 +255,7 @@ static int add_tracks(vw_run *r, vw_series *s, const char *ch, const void *data,
         b->radius = k->radius;
         b->pos_sigma = k->pos_sigma;
         b->vel_sigma = k->vel_sigma;
+        b->t_est = (double)k->utime / 1e6;
     }
     f->n = m.n_tracks;
     gadpp_tracks_t_decode_cleanup(&m);

@@ -57,6 +57,7 @@ typedef struct vw_body {
     double x, y, vx, vy;    ///< metres, m/s
     double radius;          ///< metres
     double pos_sigma, vel_sigma;  ///< track_t's 1-sigma uncertainty; 0 otherwise
+    double t_est;           ///< track_t.utime in s: when (x, y, vx, vy) hold; 0 otherwise
     int n_vertices;         ///< polygon corners, relative to (x, y)
     float vert[2 * VW_MAX_VERTICES];  ///< x0, y0, x1, y1, ...
 } vw_body;
