@@ -13,7 +13,8 @@
 # in use), so this robot runs with --path-timeout 0; the stale-path hold
 # itself is tested in tests/unit/test_robot_world.c.
 # The robot must arrive with no collision, the summary must say all of the
-# above, and lcm-logger must have seen robot_state_t and ground_truth_t.
+# above, and lcm-logger must have seen robot_state_t and ground_truth_t, and
+# every lidar sweep the summary counts as scan_t, each with its tracks_t.
 # gadpp-path-send does not sign, so the robot runs --insecure on purpose:
 # its path MAC check is tested in tests/unit/test_auth.c and under attack
 # in reliability_inject.sh and attack_captured_node.sh.
@@ -123,9 +124,17 @@ check 'SIGTERM' "SIGTERM: reason given" "$OUT/sigterm.json"
 check '"paths_received": 0' "SIGTERM: no path was received" "$OUT/sigterm.json"
 states=$(grep -a -o GADPP_ROBOT_STATE "$OUT/run.lcmlog" | wc -l)
 truths=$(grep -a -o GADPP_TRUTH "$OUT/run.lcmlog" | wc -l)
-echo "logged $states robot_state_t, $truths ground_truth_t"
+scans=$(grep -a -o GADPP_SCAN "$OUT/run.lcmlog" | wc -l)
+rtracks=$(grep -a -o GADPP_ROBOT_TRACKS "$OUT/run.lcmlog" | wc -l)
+swept=$(sed -n 's/^  "scans": \([0-9]*\),$/\1/p' "$OUT/summary.json")
+echo "logged $states robot_state_t, $truths ground_truth_t, $scans scan_t, $rtracks tracks_t (robot: ${swept:-?} sweeps)"
 [ "$states" -ge 100 ] || { echo "FAIL too few robot states"; fail=1; }
 [ "$truths" -ge 50 ] || { echo "FAIL too few ground truths"; fail=1; }
+# lcm-logger may drop a datagram on a loaded machine: within 2 of the robot's count.
+[ -n "$swept" ] && [ "$swept" -ge 50 ] && [ "$scans" -ge $((swept - 2)) ] && [ "$scans" -le "$swept" ] ||
+    { echo "FAIL scans: $scans logged of ${swept:-no} sweeps"; fail=1; }
+[ "$rtracks" -ge $((scans - 2)) ] || { echo "FAIL robot tracks: $rtracks logged for $scans sweeps"; fail=1; }
+check '"scans_dropped": 0,' "no sweep dropped"
 grep -E '"time_s"|"tracking_error_(mean|max)_m"|"heading_cmd_max_step_rad"|"holding_s"' \
     "$OUT/summary.json" | tr -d ' ,' | tr '\n' ' '
 echo
