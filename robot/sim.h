@@ -34,7 +34,9 @@
 #include "controller.h"
 #include "path_accept.h"
 #include "safety.h"
+#include "scan.h"
 #include "track.h"
+#include "tracker.h"
 #include "tracks_accept.h"
 #include "world.h"
 
@@ -95,6 +97,9 @@ typedef struct robot_sim_options {
     /// How many of a track's sigmas the rule's clearance covers
     /// (robot_safety_config.sigmas) [2; negative: none].
     double safety_sigmas;
+    /// The lidar's noise seed (gadpp-robot --seed: the run's seed).
+    unsigned lidar_seed;
+    robot_tracker_config tracker; ///< zero: the tracker's defaults
 } robot_sim_options;
 
 typedef struct robot_sim {
@@ -111,8 +116,10 @@ typedef struct robot_sim {
     robot_safety_mode safety_mode;  ///< never DEFAULT after init
     robot_safety safety;        ///< the rule and its state between steps
     robot_tracks_accept tacc;   ///< the network's tracks (GADPP_TRACKS)
-    robot_track scan[ROBOT_TRACK_MAX]; ///< the robot's own tracks (robot_sim_set_scan_tracks)
-    int n_scan;
+    robot_track scan_tracks[ROBOT_TRACK_MAX]; ///< the robot's own tracks, from its tracker
+    int n_scan_tracks;
+    int scan_tracks_given;      ///< 1 once robot_sim_set_scan_tracks was called: the
+                                ///< caller's tracks, not the tracker's, from then on
     long n_scan_updates;        ///< calls of robot_sim_set_scan_tracks
     long n_scan_refused;        ///< scan tracks refused there (not finite, ...)
     robot_track *truth;         ///< oracle mode's buffer, one per scripted obstacle
@@ -145,6 +152,16 @@ typedef struct robot_sim {
     double traj_step;
     int traj_n, traj_cap;
     double *traj;               ///< x,y pairs
+    /* The robot's own sensing: the world's lidar sweeps, each fed to the
+     * tracker (the control side sees the robot_scan, never the world's
+     * bodies). */
+    robot_tracker *tracker;     ///< owned (heap: its working tables are ~100 KB)
+    gadpp_field tracker_map;    ///< the static map's raster for it, cells owned
+    robot_scan *scan;           ///< the last sweep, owned
+    int scan_fresh;             ///< 1 until robot_sim_take_scan took the last sweep
+    double scan_period;         ///< seconds between sweeps
+    double next_scan_t;         ///< world time of the next sweep
+    double lidar_wall_s, tracker_wall_s; ///< wall seconds in the sweeps' ray casts, in the tracker
 } robot_sim;
 
 /// Builds the world from `s` (kept by pointer) with the robot at its start.
@@ -162,9 +179,11 @@ robot_path_verdict robot_sim_offer_bytes(robot_sim *m, const void *buf, size_t l
 /// the safety rule uses in modes NET and BOTH.
 robot_tracks_verdict robot_sim_offer_tracks_bytes(robot_sim *m, const void *buf, size_t len);
 
-/// The robot's own tracks (source ROBOT_TRACK_SCAN, from its range sensor:
-/// robot/tracker.c), replacing the previous ones; the safety rule uses them
-/// in modes SCAN and BOTH. At most ROBOT_TRACK_MAX are kept; a track with a
+/// The robot's own tracks (source ROBOT_TRACK_SCAN), replacing the previous
+/// ones; the safety rule uses them in modes SCAN and BOTH. The sim sets them
+/// itself after every sweep, from its tracker (robot/tracker.c); a caller
+/// that gives its own (a test, a replay) takes over: from the first call on,
+/// the tracker's no longer replace them. At most ROBOT_TRACK_MAX are kept; a track with a
 /// non-finite field or a negative radius or sigma is refused and counted.
 /// Copied: `t` may go after the call. Returns how many were kept.
 int robot_sim_set_scan_tracks(robot_sim *m, const robot_track *t, int n);
@@ -195,6 +214,14 @@ void robot_sim_fill_state(const robot_sim *m, gadpp_robot_state_t *out);
 /// Returns how many were filled.
 int robot_sim_fill_truth(const robot_sim *m, gadpp_obstacle_t *obs, double *vx, double *vy,
                          int cap);
+
+/// The sweep taken at the last step, once: NULL when none was taken since
+/// the last call. Valid until the next robot_sim_step. For publishing.
+const robot_scan *robot_sim_take_scan(robot_sim *m);
+
+/// The robot's own tracks (its lidar's, robot/tracker.h) into out[0..cap).
+/// Returns how many (<= ROBOT_TRACK_MAX).
+int robot_sim_tracks(const robot_sim *m, robot_track *out, int cap);
 
 /// Writes the JSON summary to `f`, with wall-clock seconds the run took.
 void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s);

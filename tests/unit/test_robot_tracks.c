@@ -421,7 +421,11 @@ static void test_tracks_reach_the_safety_rule(void **state)
     {
         int h;
         long a;
-        assert_true(crossing(ROBOT_SAFETY_MODE_SCAN, 1, &h, &a) >= 1); /* net tracks, scan mode */
+        /* Scan mode ignores the net tracks offered, and given no tracks
+         * of its own from outside it takes its tracker's: its own lidar
+         * sees the crossing mover, and the robot holds untouched. */
+        assert_int_equal(crossing(ROBOT_SAFETY_MODE_SCAN, 1, &h, &a), 0);
+        assert_true(h);
         assert_true(crossing(ROBOT_SAFETY_MODE_NET, 2, &h, &a) >= 1);  /* scan tracks, net mode */
     }
 }
