@@ -47,6 +47,10 @@
  *      into two such points round the end of a thin wall, and waypoints
  *      that became redundant are dropped: a cell holding a waypoint stands
  *      for that point, not its centre, so control points can hug corners.
+ *      A warm replan (gadpp_replan with a previous plan to the same goal)
+ *      repairs the previous path's joints into the route instead, with A*
+ *      legs only across the chords that are no longer free (repair_route
+ *      says what that gives up).
  *   2. Genes stay cells. Selected cells are ordered by their projection
  *      (arc length of the nearest route point) along the route, so the
  *      guide fixes the topology (which side of each wall) and the GA places
@@ -726,27 +730,31 @@ static void pull_route(plan_ctx *c)
     c->n_route = n;
 }
 
-/* A* on the grid, then string-pulling while walking the parents back from
- * the goal. The A* memory is `scratch` and is dead afterwards. */
-static int build_route(plan_ctx *c, void *scratch, size_t scratch_len)
+/* One leg of the guide: A* on the grid from point a to point b (cells
+ * free), string-pulled while walking the parents back from b. Appends the
+ * leg's waypoints, a first and b last, to c->route. The A* memory is
+ * `scratch` and is dead afterwards. GADPP_ERR_NOPATH also when the leg has
+ * more turns than the route can hold. */
+static int guide_leg(plan_ctx *c, void *scratch, size_t scratch_len, gadpp_vec2 a, gadpp_vec2 b)
 {
-    gadpp_astar a;
-    int rc, sc = cell_at(c, c->start), gc = cell_at(c, c->goal), cur, prev, i;
+    gadpp_astar as;
+    int rc, sc = cell_at(c, a), gc = cell_at(c, b), cur, prev, i, base = c->n_route;
     gadpp_vec2 anchor;
-    rc = gadpp_astar_init(&a, &c->grid, c->mask, open_list_size(&c->cfg, c->width, c->height),
+    rc = gadpp_astar_init(&as, &c->grid, c->mask, open_list_size(&c->cfg, c->width, c->height),
                           scratch, scratch_len);
     if (rc < 0)
         return rc;
-    rc = gadpp_astar_search(&a, sc % c->width, sc / c->width, gc % c->width, gc / c->width, NULL);
+    rc = gadpp_astar_search(&as, sc % c->width, sc / c->width, gc % c->width, gc / c->width, NULL);
     if (rc < 0)
         return rc;
-    c->n_route = 0;
-    c->route[c->n_route++] = c->goal;
-    anchor = c->goal;
+    if (c->n_route + 2 > c->route_cap)
+        return GADPP_ERR_NOPATH;
+    c->route[c->n_route++] = b;
+    anchor = b;
     prev = gc;
-    cur = gadpp_astar_parent(&a, gc);
+    cur = gadpp_astar_parent(&as, gc);
     while (cur >= 0) {
-        gadpp_vec2 p = cur == sc ? c->start : cell_centre(c, cur);
+        gadpp_vec2 p = cur == sc ? a : cell_centre(c, cur);
         if (!gadpp_field_segment_free(&c->grid, anchor, p, c->mask)) {
             if (c->n_route + 1 >= c->route_cap)
                 return GADPP_ERR_NOPATH; /* more turns than a chromosome can hold */
@@ -754,26 +762,112 @@ static int build_route(plan_ctx *c, void *scratch, size_t scratch_len)
             c->route[c->n_route++] = anchor;
         }
         prev = cur;
-        cur = gadpp_astar_parent(&a, cur);
+        cur = gadpp_astar_parent(&as, cur);
     }
-    c->route[c->n_route++] = c->start;
-    if (c->n_route == 1)
-        c->route[c->n_route++] = c->start;
-    /* Reverse into start-to-goal order and measure. */
-    for (i = 0; i < c->n_route / 2; i++) {
-        gadpp_vec2 t = c->route[i];
-        c->route[i] = c->route[c->n_route - 1 - i];
+    c->route[c->n_route++] = a;
+    /* Reverse into a-to-b order. */
+    for (i = 0; i < (c->n_route - base) / 2; i++) {
+        gadpp_vec2 t = c->route[base + i];
+        c->route[base + i] = c->route[c->n_route - 1 - i];
         c->route[c->n_route - 1 - i] = t;
     }
-    c->route[0] = c->start;
-    c->route[c->n_route - 1] = c->goal;
-    snap_corners(c);
-    pull_route(c);
+    c->route[base] = a;
+    c->route[c->n_route - 1] = b;
+    return 0;
+}
+
+static void measure_route(plan_ctx *c)
+{
+    int i;
     c->route_s[0] = GADPP_REAL(0.0);
     for (i = 1; i < c->n_route; i++)
         c->route_s[i] = c->route_s[i - 1] + gadpp_v2_dist(c->route[i - 1], c->route[i]);
     c->route_len = c->route_s[c->n_route - 1];
+}
+
+/* The guide of a plan: one A* leg from start to goal, its corners snapped,
+ * then pulled. */
+static int build_route(plan_ctx *c, void *scratch, size_t scratch_len)
+{
+    int rc;
+    c->n_route = 0;
+    rc = guide_leg(c, scratch, scratch_len, c->start, c->goal);
+    if (rc < 0)
+        return rc;
+    snap_corners(c);
+    pull_route(c);
+    measure_route(c);
     return 0;
+}
+
+/* The guide of a warm replan, repaired from the previous path instead of
+ * searched again (issue 14: the guide A* was 37 % of a replan on the
+ * Cortex-M4F). The previous curve's joints that lie ahead of the robot
+ * (past the joint segment nearest to it), from the start to the goal, are
+ * the candidate route; a joint whose cell is now blocked is dropped, and a
+ * chord that is no longer free is replaced by an A* leg between its two
+ * ends, a short search since the ends are near each other. Then the route
+ * is pulled (the joints are many more than the turns), its corners
+ * snapped, and pulled again. Returns 1 when the route was made so, 0 when
+ * the previous path cannot serve (another goal, not a composite cubic, too
+ * many turns for the route, a leg with no way through): the caller then
+ * searches from scratch.
+ *
+ * What it gives up: the topology is the previous path's, repaired where it
+ * is blocked. A way that opened since (an obstacle gone from a wall's gap)
+ * is not found by the guide, though the GA still straightens any bend
+ * around an obstacle that has gone, since genes only take their order from
+ * the route. A caller that wants the way found afresh replans without a
+ * previous plan. */
+static int repair_route(plan_ctx *c, const gadpp_plan_result *prev, void *scratch, size_t scratch_len)
+{
+    int n_joint, k, near = 0;
+    gadpp_real best = GADPP_REAL_MAX;
+    if (!prev || !prev->valid || prev->degree != 3 || prev->n_ctrl < 4 || (prev->n_ctrl - 1) % 3 != 0
+        || prev->ctrl[prev->n_ctrl - 1].x != c->goal.x || prev->ctrl[prev->n_ctrl - 1].y != c->goal.y)
+        return 0;
+    n_joint = (prev->n_ctrl - 1) / 3 + 1;
+    for (k = 0; k < n_joint; k++)
+        if (!gadpp_vec2_finite(prev->ctrl[3 * k]))
+            return 0;
+    /* The joint segment nearest to the start: the robot is on it. */
+    for (k = 0; k + 1 < n_joint; k++) {
+        gadpp_vec2 a = prev->ctrl[3 * k], ab = gadpp_v2_sub(prev->ctrl[3 * k + 3], a);
+        gadpp_vec2 ap = gadpp_v2_sub(c->start, a), q;
+        gadpp_real l2 = gadpp_v2_dot(ab, ab), t = GADPP_REAL(0.0), d2;
+        if (l2 > GADPP_REAL(0.0)) {
+            t = gadpp_v2_dot(ap, ab) / l2;
+            t = t < GADPP_REAL(0.0) ? GADPP_REAL(0.0) : (t > GADPP_REAL(1.0) ? GADPP_REAL(1.0) : t);
+        }
+        q = gadpp_v2_sub(ap, gadpp_v2_scale(ab, t));
+        d2 = gadpp_v2_dot(q, q);
+        if (d2 < best) {
+            best = d2;
+            near = k;
+        }
+    }
+    c->n_route = 0;
+    c->route[c->n_route++] = c->start;
+    for (k = near + 1; k < n_joint; k++) {
+        gadpp_vec2 p = k == n_joint - 1 ? c->goal : prev->ctrl[3 * k], last = c->route[c->n_route - 1];
+        int32_t cell = cell_at(c, p);
+        if (k < n_joint - 1 && (cell < 0 || cell_blocked(c, cell) || cell == cell_at(c, last)))
+            continue;
+        if (gadpp_field_segment_free(&c->grid, last, p, c->mask)) {
+            if (c->n_route + 1 >= c->route_cap)
+                return 0;
+            c->route[c->n_route++] = p;
+        } else {
+            c->n_route--;
+            if (guide_leg(c, scratch, scratch_len, last, p) < 0)
+                return 0;
+        }
+    }
+    pull_route(c);
+    snap_corners(c);
+    pull_route(c);
+    measure_route(c);
+    return 1;
 }
 
 /* ------------------------------------------------------------------ */
@@ -1627,7 +1721,7 @@ static void *take(carve *cv, size_t bytes)
 
 static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadpp_field *field,
                  gadpp_vec2 start, gadpp_vec2 goal, void *workspace, size_t workspace_len,
-                 int has_heading, gadpp_real heading)
+                 int has_heading, gadpp_real heading, const gadpp_plan_result *previous)
 {
     carve cv;
     plan_ctx *c;
@@ -1703,7 +1797,9 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
             return GADPP_ERR_BLOCKED;
     }
     if (c->cfg.mode == GADPP_MODE_DEFAULT) {
-        rc = build_route(c, shared, (size_t)(cv.end - shared));
+        size_t shared_len = (size_t)(cv.end - shared);
+        rc = has_heading && repair_route(c, previous, shared, shared_len) ? 0
+             : build_route(c, shared, shared_len);
         if (rc < 0)
             return rc;
     }
@@ -1783,7 +1879,7 @@ static int plan_common(const gadpp_planner_config *cfg, const gadpp_field *field
     out->generations = 0;
     out->evaluations = 0;
     out->valid = 0;
-    rc = setup(&c, cfg, field, start, goal, workspace, workspace_len, has_heading, heading);
+    rc = setup(&c, cfg, field, start, goal, workspace, workspace_len, has_heading, heading, previous);
     if (rc == GADPP_ERR_NOPATH && c == 0) {
         /* The guide found no route: report the straight attempt. */
         out->ctrl[0] = start;
