@@ -33,3 +33,36 @@ bench-basestation: $(BS_BIN) $(BIN)/gadpp-alert-script $(BIN)/gadpp-path-check
 
 TEST_STEPS += test-basestation-lcm
 BENCH_STEPS += bench-basestation
+
+# The planner on the emulated Cortex-M4F (basestation/m4/bs_m4_main.c): the
+# core and the serial link's codec (bs_link.c, the same file the host side
+# links), nothing else of the base station. make sim BS=m4 runs it under
+# QEMU mps2-an386 with -icount shift=0 and gadpp-basestation --m4-planner
+# talks to its UART0 (tools/sim/gadpp-sim --bs m4).
+BS_M4_ELF := $(BUILD)/cortex-m4/gadpp-bs-m4.elf
+BS_M4_OBJS := $(BUILD)/cortex-m4/basestation/m4/bs_m4_main.o $(BUILD)/cortex-m4/basestation/bs_link.o
+$(BUILD)/cortex-m4/basestation/%.o: basestation/%.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_CFLAGS) $(REAL_DEF) -Ilib/include -I$(PORT_M4_DIR) $(DEPFLAGS) -c $< -o $@
+$(BS_M4_ELF): $(BS_M4_OBJS) $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LD)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_ARCH) -o $@ $(BS_M4_OBJS) $(PORT_M4_OBJS) $(LIB_M4) $(PORT_M4_LDFLAGS) \
+	  -Wl,--defsym=__stack_size=65536
+
+.PHONY: bs-m4-size test-bs-m4
+bs-m4-size: $(BS_M4_ELF)
+	@echo "gadpp-bs-m4.elf for Cortex-M4F (flash = text + data, static RAM = data + bss):"
+	@$(ARM_SIZE) $(BS_M4_ELF) | tail -n 1 | \
+	  awk '{printf "  whole image: flash %d B, static RAM %d B (+ 65536 B stack; sized for the 540 x 540 sim fields)\n", $$1+$$2, $$2+$$3}'
+CROSS_TARGETS += bs-m4-size
+
+# The M4F planner against the host's on a fixed request set, and the link's
+# failures (tests/bs_m4/bs_m4_compare.c, run by tests/sim/bs_m4.sh).
+BS_M4_COMPARE := $(BUILD)/tests/bs_m4_compare
+$(BUILD)/host/tests/bs_m4/bs_m4_compare.o: | $(MSGS_STAMP)
+$(BS_M4_COMPARE): $(BUILD)/host/tests/bs_m4/bs_m4_compare.o $(BS_LIB) $(HOSTLIB) $(LIB_HOST) $(MSGS_LIB)
+	@mkdir -p $(@D)
+	$(CC) -o $@ $^ $(LCM_LIBS) -lccd -lm
+test-bs-m4: $(BS_M4_ELF) $(BS_M4_COMPARE)
+	@timeout 300 tests/sim/bs_m4.sh
+TEST_STEPS += test-bs-m4

@@ -562,7 +562,12 @@ int bs_node_write_summary(const bs_node *n, FILE *f)
             n->world.n_dropped_full);
     write_dist(f, "plan_ms", s->plan_ms, s->n_plan, 0);
     write_dist(f, "latency_ms", s->latency_ms, s->n_latency, 0);
-    write_dist(f, "latency_recv_ms", s->latency_recv_ms, s->n_latency, 1);
+    write_dist(f, "latency_recv_ms", s->latency_recv_ms, s->n_latency, !n->planner.m4);
+    if (n->planner.m4) {
+        /* The planner on the emulated M4F (bs_m4link.h). */
+        bs_m4link_write_summary(n->planner.m4, f);
+        fprintf(f, "\n");
+    }
     fprintf(f, "}\n");
     return ferror(f) ? -1 : 0;
 }

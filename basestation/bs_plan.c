@@ -332,6 +332,34 @@ static double polyline_length(const double *x, const double *y, int n)
     return s;
 }
 
+void bs_planner_use_m4(bs_planner *p, bs_m4link *l)
+{
+    p->m4 = l;
+    if (p->pcfg.max_control_points == 0 || p->pcfg.max_control_points > BS_M4_MAX_CONTROL_POINTS)
+        p->pcfg.max_control_points = BS_M4_MAX_CONTROL_POINTS;
+}
+
+/* One planner call: on the M4F when there is a link, else (and when the
+ * link fails: counted by the link, logged here) on the host, with the same
+ * inputs. The M4F gets no wall-clock stop: its evaluation budget bounds it. */
+static int plan_call(bs_planner *p, const gadpp_planner_config *c, int replan, gadpp_pose pose,
+                     gadpp_vec2 goal, gadpp_plan_result *res)
+{
+    const gadpp_plan_result *prev = p->have_prev ? &p->prev : NULL;
+    if (p->m4) {
+        char err[256];
+        int rc;
+        bs_m4_err e = bs_m4link_plan(p->m4, replan, c, &p->field, pose, goal, prev, res, &rc, err,
+                                     sizeof err);
+        if (e == BS_M4_OK)
+            return rc;
+        fprintf(stderr, "gadpp-basestation: %s; planned on the host instead\n", err);
+    }
+    if (replan)
+        return gadpp_replan(c, &p->field, pose, goal, prev, bs_workspace, p->ws_need, res);
+    return gadpp_plan(c, &p->field, pose.p, goal, bs_workspace, p->ws_need, res);
+}
+
 int bs_planner_run(bs_planner *p, gadpp_pose pose, double speed, gadpp_vec2 goal,
                    const bs_obstacle *obs, int n_obs, bs_plan_out *out)
 {
@@ -409,10 +437,9 @@ int bs_planner_run(bs_planner *p, gadpp_pose pose, double speed, gadpp_vec2 goal
          * does not exist, and turning on the spot is the way out. */
         if (heading_free ||
             (attempt > 0 && attempt == p->cfg.max_attempts - 1 && rc == GADPP_ERR_NOPATH))
-            rc = gadpp_plan(&c, &p->field, pose.p, goal, bs_workspace, p->ws_need, &out->res);
+            rc = plan_call(p, &c, 0, pose, goal, &out->res);
         else
-            rc = gadpp_replan(&c, &p->field, pose, goal, p->have_prev ? &p->prev : NULL,
-                              bs_workspace, p->ws_need, &out->res);
+            rc = plan_call(p, &c, 1, pose, goal, &out->res);
         out->plan_ms += (double)(gadpp_mono_us() - t0) / 1000.0;
         out->planner_rc = rc;
         out->evaluations += out->res.evaluations;

@@ -24,6 +24,7 @@
 #include <gadpp/planner.h>
 #include <gadpp_host/map.h>
 
+#include "bs_m4link.h"
 #include "exact_check.h"
 #include "world.h"
 
@@ -99,7 +100,19 @@ typedef struct bs_planner {
     long n_carved;              ///< obstacles the robot's start had to be carved out of
     long n_heading_free;        ///< plan requests made heading-free (robot standing)
     bs_obstacle filtered[BS_WORLD_MAX_TRACKS];  ///< the obstacles without patrol regions
+    bs_m4link *m4;              ///< the planner on the emulated M4F (not owned), or NULL
 } bs_planner;
+
+/// Chromosome capacity of the M4F build (GADPP_PLAN_MAX_CTRL 256 there:
+/// (256 - 1) / 3 - 1), which the host uses too when it plans through the M4,
+/// so that both plan with the same config.
+#define BS_M4_MAX_CONTROL_POINTS 84
+
+/// Plans through the M4F link from now on (l not owned, must outlive p):
+/// every planner call of bs_planner_run goes to the board, with the host's
+/// planner as the fallback when the link fails (bs_m4link.h). Caps
+/// max_control_points at BS_M4_MAX_CONTROL_POINTS for both.
+void bs_planner_use_m4(bs_planner *p, bs_m4link *l);
 
 /// Rasterises the map, sizes and checks the workspace. `exact` (not owned)
 /// must outlive the planner. Returns 0, or -1 with the reason in err.

@@ -31,6 +31,7 @@ static const char help[] =
     "         [--speed V] [--lcm-url URL] [--summary OUT.json] [--duration S]\n"
     "         [--seed N] [--evals N] [--resolution M] [--horizon S] [--max-motion M]\n"
     "         [--patrol-window S] [--quiet] [--key FILE | --insecure] [--refresh S]\n"
+    "         [--m4-planner SOCKET [--m4-timeout S]]\n"
     "Subscribes to GADPP_ALERT, GADPP_HEARTBEAT and GADPP_ROBOT_STATE, replans with\n"
     "GADPP and publishes GADPP_PATH. Stops on SIGINT/SIGTERM or after --duration\n"
     "seconds and writes the JSON summary. Time comes from GADPP_EPOCH_US/GADPP_SPEEDUP.\n"
@@ -44,10 +45,14 @@ static const char help[] =
     "  --map FILE        a map instead (native, MovingAI, .tri or ROS .yaml), with --goal and --radius\n"
     "  --patrol-window S a mover seen turning back within S s is planned round with the\n"
     "                    region it patrols [off]\n"
+    "  --m4-planner SOCKET plan on the emulated Cortex-M4F: QEMU's serial socket of\n"
+    "                    build/cortex-m4/gadpp-bs-m4.elf (make sim BS=m4); a failed request\n"
+    "                    is planned on the host instead and counted (summary \"m4\")\n"
+    "  --m4-timeout S    wall seconds the board may take per plan [10]\n"
     "  --help, --version\n"
     "exit status: 0 ran, 1 failed, 2 bad arguments\n";
 
-static const gadpp_cli_opt opts[] = {{"--scenario", 1}, {"--map", 1}, {"--lcm-url", 1}, {"--summary", 1}, {"--key", 1}, {"--goal", 1}, {"--radius", 1}, {"--speed", 1}, {"--duration", 1}, {"--resolution", 1}, {"--horizon", 1}, {"--seed", 1}, {"--max-motion", 1}, {"--patrol-window", 1}, {"--evals", 1}, {"--refresh", 1}, {"--quiet", 0}, {"--insecure", 0}, {NULL, 0}};
+static const gadpp_cli_opt opts[] = {{"--scenario", 1}, {"--map", 1}, {"--lcm-url", 1}, {"--summary", 1}, {"--key", 1}, {"--goal", 1}, {"--radius", 1}, {"--speed", 1}, {"--duration", 1}, {"--resolution", 1}, {"--horizon", 1}, {"--seed", 1}, {"--max-motion", 1}, {"--patrol-window", 1}, {"--evals", 1}, {"--refresh", 1}, {"--quiet", 0}, {"--insecure", 0}, {"--m4-planner", 1}, {"--m4-timeout", 1}, {NULL, 0}};
 
 static int parse_double(const char *opt, const char *s, double *out)
 {
@@ -89,6 +94,9 @@ int main(int argc, char **argv)
            horizon = 0, max_motion = 0, patrol = 0, refresh = 0, num;
     long evals = 0;
     unsigned long seed = 1;
+    const char *m4_path = NULL;
+    double m4_timeout = 0;
+    static bs_m4link m4;
     int quiet = 0, rc = 1, have_scn = 0, r;
     const char *a, *v;
     gadpp_cli cli;
@@ -120,13 +128,15 @@ int main(int argc, char **argv)
             summary = v;
         else if (!strcmp(a, "--key"))
             key_path = v;
+        else if (!strcmp(a, "--m4-planner"))
+            m4_path = v;
         else if (!strcmp(a, "--goal")) {
             if (parse_pair(a, v, &goal_x, &goal_y))
                 return 2;
         } else if (!strcmp(a, "--radius") || !strcmp(a, "--speed") || !strcmp(a, "--duration") ||
                    !strcmp(a, "--resolution") || !strcmp(a, "--horizon") || !strcmp(a, "--seed") ||
                    !strcmp(a, "--max-motion") || !strcmp(a, "--patrol-window") ||
-                   !strcmp(a, "--evals") || !strcmp(a, "--refresh")) {
+                   !strcmp(a, "--evals") || !strcmp(a, "--refresh") || !strcmp(a, "--m4-timeout")) {
             if (parse_double(a, v, &num))
                 return 2;
             if (num < 0) {
@@ -141,6 +151,8 @@ int main(int argc, char **argv)
                 duration = num;
             else if (!strcmp(a, "--resolution"))
                 resolution = num;
+            else if (!strcmp(a, "--m4-timeout"))
+                m4_timeout = num;
             else if (!strcmp(a, "--horizon"))
                 horizon = num;
             else if (!strcmp(a, "--max-motion"))
@@ -251,6 +263,16 @@ int main(int argc, char **argv)
         fprintf(stderr, "gadpp-basestation: %s\n", err);
         goto out;
     }
+    if (m4_path) {
+        if (bs_m4link_open(&m4, m4_path, 20.0, m4_timeout, err, sizeof err) != 0) {
+            fprintf(stderr, "gadpp-basestation: %s\n", err);
+            bs_node_free(&node);
+            goto out;
+        }
+        bs_planner_use_m4(&node.planner, &m4);
+        if (!quiet)
+            fprintf(stderr, "gadpp-basestation: planning on the emulated Cortex-M4F (%s)\n", m4_path);
+    }
     gadpp_cli_catch_stop(on_signal);
 
     if (bs_lcm_run(&node, url, &clock, duration, &g_stop, err, sizeof err) != 0) {
@@ -268,6 +290,8 @@ int main(int argc, char **argv)
             fclose(f);
     }
     bs_node_free(&node);
+    if (m4_path)
+        bs_m4link_close(&m4);
 out:
     gadpp_keyring_free(&keys);
     if (have_scn)
