@@ -63,6 +63,5 @@ $(BUILD)/host/tests/bs_m4/bs_m4_compare.o: | $(MSGS_STAMP)
 $(BS_M4_COMPARE): $(BUILD)/host/tests/bs_m4/bs_m4_compare.o $(BS_LIB) $(HOSTLIB) $(LIB_HOST) $(MSGS_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ $(LCM_LIBS) -lccd -lm
-test-bs-m4: $(BS_M4_ELF) $(BS_M4_COMPARE)
-	@timeout 300 tests/sim/bs_m4.sh
-TEST_STEPS += test-bs-m4
+# make test-bs-m4 (tests/sim/bs_m4.sh) is in tools/sim/sim.mk, beside the
+# other whole-system runs whose binaries it needs.

@@ -5,12 +5,15 @@
 # launcher's own verdict and cleanup, then run one full multi-process run
 # per paper field and one across three namespaces.
 #
-#   make sim [SCENARIO=maps/scenarios/paper-100.scn] [SEED=3] [SPEEDUP=4]
+#   make sim [SCENARIO=maps/scenarios/paper-100.scn] [SEED=3] [SPEEDUP=4] [BS=m4]
+#            BS=m4: the base station plans on the emulated Cortex-M4F
+#            (gadpp-sim --bs m4; basestation/README.md)
 #   make tables [TABLES_SPEEDUP=6] [TABLES_SEEDS=10]
 
 SCENARIO ?= maps/scenarios/paper-50.scn
 SEED ?= 1
 SPEEDUP ?= 1
+BS ?= host
 TABLES_SPEEDUP ?= 6
 TABLES_SEEDS ?= 10
 SIM_DEPS := $(BIN)/gadpp-bs-replay $(BIN)/gadpp-robot-replay $(BIN)/gadpp-node $(BIN)/gadpp-field $(BIN)/gadpp-basestation $(BIN)/gadpp-robot \
@@ -21,8 +24,8 @@ SIM_DEPS := $(BIN)/gadpp-bs-replay $(BIN)/gadpp-robot-replay $(BIN)/gadpp-node $
 
 sim: deps
 	@$(MAKE) --no-print-directory sim-run
-sim-run: $(SIM_DEPS)
-	@tools/sim/gadpp-sim --scenario $(SCENARIO) --seed $(SEED) --speedup $(SPEEDUP)
+sim-run: $(SIM_DEPS) $(if $(filter m4,$(BS)),$(BS_M4_ELF))
+	@tools/sim/gadpp-sim --scenario $(SCENARIO) --seed $(SEED) --speedup $(SPEEDUP) --bs $(BS)
 
 tables: deps
 	@$(MAKE) --no-print-directory tables-run
@@ -45,4 +48,10 @@ test-tables-count:
 test-system-verdict: $(SIM_DEPS)
 	@timeout 90 tests/sim/system_verdict.sh
 
-TEST_STEPS += test-tables-count test-system-verdict test-system-paper50 test-system-paper100 test-system-three-hosts
+# The base station planning on the emulated Cortex-M4F: host vs board on a
+# fixed request set, the link's failures, one paper-50 run with --bs m4.
+.PHONY: test-bs-m4
+test-bs-m4: $(SIM_DEPS) $(BS_M4_ELF) $(BS_M4_COMPARE)
+	@timeout 300 tests/sim/bs_m4.sh
+
+TEST_STEPS += test-tables-count test-system-verdict test-system-paper50 test-system-paper100 test-system-three-hosts test-bs-m4
