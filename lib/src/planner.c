@@ -102,6 +102,7 @@
  *     GA: 2P chromosomes of K genes, best, a spare            (2P+2) * 4K bytes
  *         2P chromosome headers, fitnesses, states       2P * (12 + 4 + 4)
  *         decode scratch for K+3 points                  (K+3) * (8+4+4)
+ *         the route waypoints' cells (default mode)          (2K+2) * 4
  *         piece and projection caches (default mode)   40 bytes per entry,
  *           piece_cache entries, or [0]: what the A* region leaves, 256..4096
  *   plus 64 bytes of alignment slack. For 100 x 100 cells, P = 32, default
@@ -174,6 +175,7 @@ typedef struct plan_ctx {
     gadpp_real *route_s;           /* arc length at each waypoint */
     int n_route, route_cap;
     gadpp_real route_len;
+    int32_t *route_cell;           /* the cell of each waypoint (default mode, from the GA on) */
     /* GA state */
     gadpp_chrom *pop, *next;
     eval_result *ev, *nev;
@@ -293,6 +295,8 @@ static int open_list_size(const gadpp_planner_config *c, int width, int height)
     return (int)o;
 }
 
+static size_t route_cap_of(const gadpp_planner_config *c) { return 2 * (size_t)c->max_control_points + 2; }
+
 static size_t ga_base_bytes(const gadpp_planner_config *c)
 {
     size_t P = (size_t)c->population, K = (size_t)c->max_control_points;
@@ -304,6 +308,8 @@ static size_t ga_base_bytes(const gadpp_planner_config *c)
     b += align8((K + 3) * sizeof(int32_t));
     b += align8((K + 3) * sizeof(gadpp_real));
     b += align8(P * sizeof(gadpp_real));
+    if (c->mode == GADPP_MODE_DEFAULT)
+        b += align8(route_cap_of(c) * sizeof(int32_t));
     return b;
 }
 
@@ -339,7 +345,6 @@ static size_t astar_bytes_of(const gadpp_planner_config *c, int width, int heigh
     return gadpp_astar_workspace_size(width, height, open_list_size(c, width, height));
 }
 
-static size_t route_cap_of(const gadpp_planner_config *c) { return 2 * (size_t)c->max_control_points + 2; }
 
 size_t gadpp_planner_workspace_size(const gadpp_planner_config *cfg, int width, int height)
 {
@@ -619,12 +624,16 @@ static int split_corner(plan_ctx *c, int i, int ix, int iy)
     enum { NC = (2 * SNAP_REACH + 1) * (2 * SNAP_REACH + 1) * 4 };
     gadpp_vec2 p[NC], prev = c->route[i - 1], next = c->route[i + 1];
     unsigned char from_prev[NC], to_next[NC];
+    int32_t cell[NC], cell_prev = cell_at(c, prev), cell_next = cell_at(c, next);
     gadpp_real here = gadpp_v2_dist(prev, c->route[i]) + gadpp_v2_dist(c->route[i], next);
     gadpp_real limit = GADPP_REAL(0.0);
     int n = corner_points(c, ix, iy, p), a, b, t, k;
+    /* The sight tests and cells once per point, not once per pair (the
+     * pair loop below runs up to SNAP_TRIES * n * n times). */
     for (k = 0; k < n; k++) {
         from_prev[k] = (unsigned char)gadpp_field_segment_free(&c->grid, prev, p[k], c->mask);
         to_next[k] = (unsigned char)gadpp_field_segment_free(&c->grid, p[k], next, c->mask);
+        cell[k] = cell_at(c, p[k]);
     }
     /* Pairs in order of length, each tested for sight between a and b. */
     for (t = 0; t < SNAP_TRIES; t++) {
@@ -637,8 +646,8 @@ static int split_corner(plan_ctx *c, int i, int ix, int iy)
             da = gadpp_v2_dist(prev, p[a]);
             for (b = 0; b < n; b++) {
                 gadpp_real d;
-                if (b == a || !to_next[b] || cell_at(c, p[a]) == cell_at(c, p[b])
-                    || cell_at(c, p[a]) == cell_at(c, prev) || cell_at(c, p[b]) == cell_at(c, next))
+                if (b == a || !to_next[b] || cell[a] == cell[b] || cell[a] == cell_prev
+                    || cell[b] == cell_next)
                     continue;
                 d = da + gadpp_v2_dist(p[a], p[b]) + gadpp_v2_dist(p[b], next);
                 if (d < best && d > limit) {
@@ -680,10 +689,12 @@ static void snap_corners(plan_ctx *c)
     for (i = 1; i + 1 < c->n_route; i++) {
         gadpp_vec2 prev = c->route[i - 1], next = c->route[i + 1], w = c->route[i], cand[NC];
         gadpp_real cost[NC], here = gadpp_v2_dist(prev, w) + gadpp_v2_dist(w, next);
-        int32_t cell = cell_at(c, w);
+        int32_t cell = cell_at(c, w), cell_prev, cell_next;
         int n = 0, all, k, ix, iy, t;
         if (cell < 0)
             continue;
+        cell_prev = cell_at(c, prev);
+        cell_next = cell_at(c, next);
         ix = (int)(cell % c->width);
         iy = (int)(cell / c->width);
         all = corner_points(c, ix, iy, cand);
@@ -697,11 +708,13 @@ static void snap_corners(plan_ctx *c)
         }
         for (t = 0; t < SNAP_TRIES && n > 0; t++) {
             int bk = 0;
+            int32_t cc;
             for (k = 1; k < n; k++)
                 if (cost[k] < cost[bk])
                     bk = k;
             /* Two waypoints in one cell could not both be genes. */
-            if (cell_at(c, cand[bk]) != cell_at(c, prev) && cell_at(c, cand[bk]) != cell_at(c, next)
+            cc = cell_at(c, cand[bk]);
+            if (cc != cell_prev && cc != cell_next
                 && gadpp_field_segment_free(&c->grid, prev, cand[bk], c->mask)
                 && gadpp_field_segment_free(&c->grid, cand[bk], next, c->mask)) {
                 c->route[i] = cand[bk];
@@ -879,7 +892,7 @@ static int32_t route_waypoint_in(const plan_ctx *c, int32_t cell)
 {
     int i;
     for (i = 1; i + 1 < c->n_route; i++)
-        if (cell_at(c, c->route[i]) == cell)
+        if (c->route_cell[i] == cell)
             return i;
     return -1;
 }
@@ -1814,6 +1827,15 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
     c->pid = (int32_t *)take(&cv, (K + 3) * sizeof(int32_t));
     c->key = (gadpp_real *)take(&cv, (K + 3) * sizeof(gadpp_real));
     c->fit = (gadpp_real *)take(&cv, P * sizeof(gadpp_real));
+    if (c->cfg.mode == GADPP_MODE_DEFAULT) {
+        /* Looked up for every new cell a chromosome holds (cell_point):
+         * once here rather than n_route cell_at calls each time. */
+        c->route_cell = (int32_t *)take(&cv, (size_t)c->route_cap * sizeof(int32_t));
+        if (!c->route_cell)
+            return GADPP_ERR_NOSPC; /* unreachable when the size formula holds */
+        for (i = 0; i < (size_t)c->n_route; i++)
+            c->route_cell[i] = cell_at(c, c->route[i]);
+    }
     c->cache_n = cache_entries(&c->cfg, astar_bytes_of(&c->cfg, c->width, c->height));
     if (c->cache_n > 0) {
         c->cache = (piece_entry *)take(&cv, (size_t)c->cache_n * sizeof(piece_entry));
