@@ -966,8 +966,13 @@ static int decode(plan_ctx *c, const gadpp_chrom *q)
     off = m;
     for (i = 0; i < q->n; i++) {
         int32_t cell = q->genes[i];
-        gadpp_vec2 p = cell_centre(c, cell);
-        gadpp_real k = c->cfg.mode == GADPP_MODE_PAPER ? GADPP_REAL(0.0) : cell_point(c, cell, &p);
+        gadpp_vec2 p;
+        /* cell_point writes p itself (its memo spares the route lookup). */
+        gadpp_real k = GADPP_REAL(0.0);
+        if (c->cfg.mode == GADPP_MODE_PAPER)
+            p = cell_centre(c, cell);
+        else
+            k = cell_point(c, cell, &p);
         /* Insertion sort: stable (equal keys stay in cell order), so the
          * order depends on the genes only. */
         for (j = m; j > off && goes_after(c, c->pid[j - 1], c->key[j - 1], cell, k); j--) {
