@@ -106,8 +106,8 @@
  *         piece and projection caches (default mode)   40 bytes per entry,
  *           piece_cache entries, or [0]: what the A* region leaves, 256..4096
  *   plus 64 bytes of alignment slack. For 100 x 100 cells, P = 32, default
- *   mode: 38216 bytes for radius 0, 48216 with a radius (test_planner.c
- *   prints them); on the Cortex-M4F the plan's stack adds about 3.7 KB
+ *   mode: 38904 bytes for radius 0, 48904 with a radius (test_planner.c
+ *   prints them); on the Cortex-M4F the plan's stack adds about 4.0 KB
  *   (make bench-mcu measures it).
  */
 #include <gadpp/planner.h>
