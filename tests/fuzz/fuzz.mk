@@ -2,7 +2,8 @@
 # outside: the loaders (host/fuzz/: native, MovingAI, .scen and .tri maps,
 # scenarios, JSON), every LCM type's generated decoder (fuzz_decode.c, one
 # binary per type), and the handlers the processes run on received bytes
-# (firmware node and UART framing, base station, robot path rules).
+# (firmware node and UART framing, base station and its M4F planner link,
+# robot path rules).
 #
 #   make test-fuzz-short   replays tests/fuzz/regress/<target>/ and fuzzes
 #                          every target FUZZ_SHORT_SECONDS (in `make test`)
@@ -67,6 +68,9 @@ $(FUZZ_DIR)/fuzz_fw_frame: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_fw_frame.o $(FZ_FW_OB
 	$(FZ_LINK) $(LCM_LIBS) -lm
 $(FUZZ_DIR)/fuzz_bs_node: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_bs_node.o $(FZ_BS_OBJS) $(FZ_HOST_OBJS) $(FZ_LIB_OBJS) $(FZ_MSG_OBJS)
 	$(FZ_LINK) $(LCM_LIBS) -lccd -lm
+# The base station's serial link to its M4F planner: the codec alone.
+$(FUZZ_DIR)/fuzz_bs_link: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_bs_link.o $(FUZZ_DIR)/obj/basestation/bs_link.o $(FZ_LIB_OBJS)
+	$(FZ_LINK) -lm
 $(FUZZ_DIR)/fuzz_robot_accept: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_robot_accept.o $(FZ_ROBOT_OBJS) $(FZ_HOST_OBJS) $(FZ_LIB_OBJS) $(FZ_MSG_OBJS)
 	$(FZ_LINK) $(LCM_LIBS) -lm
 
@@ -76,7 +80,7 @@ $(FUZZ_DIR)/fuzz_msg_wire: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_msg_wire.o \
                            $(FUZZ_DIR)/obj/host/src/msg_wire.o $(FZ_DEC_OBJS)
 	$(FZ_LINK) $(LCM_LIBS)
 
-FZ_MSG_TARGETS := $(FZ_DECODE_TARGETS) msg_wire fw_node fw_frame bs_node robot_accept
+FZ_MSG_TARGETS := $(FZ_DECODE_TARGETS) msg_wire fw_node fw_frame bs_node bs_link robot_accept
 FZ_MSG_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_MSG_TARGETS))
 # host.mk builds these three; the short run covers them too.
 FZ_LOADER_TARGETS := map scenario json pgm
@@ -86,7 +90,7 @@ FZ_LOADER_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_LOADER_TARGETS))
 FZ_SEEDS_BIN := $(FUZZ_DIR)/gadpp-fuzz-seeds
 $(BUILD)/host/tests/fuzz/seeds.o: | $(MSGS_STAMP)
 $(BUILD)/host/tests/fuzz/seeds.o: EXTRA_CFLAGS = -Ifirmware/include
-$(FZ_SEEDS_BIN): $(BUILD)/host/tests/fuzz/seeds.o $(FW_LIB) $(LIB_HOST) $(MSGS_LIB)
+$(FZ_SEEDS_BIN): $(BUILD)/host/tests/fuzz/seeds.o $(BUILD)/host/basestation/bs_link.o $(FW_LIB) $(LIB_HOST) $(MSGS_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ $(LCM_LIBS) -lm
 

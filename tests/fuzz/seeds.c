@@ -14,6 +14,10 @@
 
 #include <fw/frame.h>
 #include <fw/wire.h>
+#include <gadpp/field.h>
+#include <gadpp/planner.h>
+
+#include "../../basestation/bs_link.h"
 
 #include "gadpp_alert_t.h"
 #include "gadpp_detection_t.h"
@@ -351,6 +355,53 @@ static void robot_seeds(void)
     save("robot_accept", "boot-flap", ep, ep_len);
 }
 
+/* The M4F planner link: a request (a small field, a previous plan), its
+ * reply, an error and a ready frame, one after another. */
+static void link_seeds(void)
+{
+    static uint8_t cells[12 * 9], buf[1 << 14];
+    static gadpp_plan_result prev;
+    gadpp_planner_config cfg;
+    gadpp_field f;
+    gadpp_pose pose;
+    gadpp_vec2 goal, o;
+    size_t len = 0;
+    int n, i;
+    o.x = o.y = 0;
+    if (gadpp_field_init(&f, cells, sizeof cells, 12, 9, 1, o) != 0)
+        die("gadpp_field_init");
+    for (i = 30; i < 40; i++)
+        cells[i] = 1;
+    gadpp_planner_default_config(&cfg, GADPP_MODE_DEFAULT);
+    pose.p.x = 1.5f;
+    pose.p.y = 1.5f;
+    pose.heading = 0.5f;
+    goal.x = 10.5f;
+    goal.y = 7.5f;
+    prev.n_ctrl = 4;
+    prev.degree = 3;
+    prev.valid = 1;
+    for (i = 0; i < 4; i++) {
+        prev.ctrl[i].x = 1.5f + 3.0f * (float)i;
+        prev.ctrl[i].y = 1.5f + 2.0f * (float)i;
+    }
+    n = bs_link_encode_request(buf, sizeof buf, 1u, 1, &cfg, &f, pose, goal, &prev);
+    if (n < 0)
+        die("bs_link_encode_request");
+    save("bs_link", "request", buf, (size_t)n);
+    save("bs_link", "request_payload", buf + 6, (size_t)n - 10);
+    len = (size_t)n;
+    n = bs_link_encode_reply(buf + len, sizeof buf - len, 1u, 0, &prev, 123456u, 3000u);
+    if (n < 0)
+        die("bs_link_encode_reply");
+    len += (size_t)n;
+    n = bs_link_encode_error(buf + len, sizeof buf - len, 2u, -3);
+    len += n > 0 ? (size_t)n : 0;
+    n = bs_link_encode_ready(buf + len, sizeof buf - len, 360000u);
+    len += n > 0 ? (size_t)n : 0;
+    save("bs_link", "session", buf, len);
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -363,6 +414,7 @@ int main(int argc, char **argv)
     decoder_seeds();
     fw_seeds();
     bs_seeds();
+    link_seeds();
     robot_seeds();
     return 0;
 }
