@@ -47,6 +47,10 @@
  *      into two such points round the end of a thin wall, and waypoints
  *      that became redundant are dropped: a cell holding a waypoint stands
  *      for that point, not its centre, so control points can hug corners.
+ *      A warm replan (gadpp_replan with a previous plan to the same goal)
+ *      repairs the previous path's joints into the route instead, with A*
+ *      legs only across the chords that are no longer free (repair_route
+ *      says what that gives up).
  *   2. Genes stay cells. Selected cells are ordered by their projection
  *      (arc length of the nearest route point) along the route, so the
  *      guide fixes the topology (which side of each wall) and the GA places
@@ -98,11 +102,12 @@
  *     GA: 2P chromosomes of K genes, best, a spare            (2P+2) * 4K bytes
  *         2P chromosome headers, fitnesses, states       2P * (12 + 4 + 4)
  *         decode scratch for K+3 points                  (K+3) * (8+4+4)
+ *         the route waypoints' cells (default mode)          (2K+2) * 4
  *         piece and projection caches (default mode)   40 bytes per entry,
  *           piece_cache entries, or [0]: what the A* region leaves, 256..4096
  *   plus 64 bytes of alignment slack. For 100 x 100 cells, P = 32, default
- *   mode: 38216 bytes for radius 0, 48216 with a radius (test_planner.c
- *   prints them); on the Cortex-M4F the plan's stack adds about 3.7 KB
+ *   mode: 38904 bytes for radius 0, 48904 with a radius (test_planner.c
+ *   prints them); on the Cortex-M4F the plan's stack adds about 4.0 KB
  *   (make bench-mcu measures it).
  */
 #include <gadpp/planner.h>
@@ -170,6 +175,7 @@ typedef struct plan_ctx {
     gadpp_real *route_s;           /* arc length at each waypoint */
     int n_route, route_cap;
     gadpp_real route_len;
+    int32_t *route_cell;           /* the cell of each waypoint (default mode, from the GA on) */
     /* GA state */
     gadpp_chrom *pop, *next;
     eval_result *ev, *nev;
@@ -289,6 +295,8 @@ static int open_list_size(const gadpp_planner_config *c, int width, int height)
     return (int)o;
 }
 
+static size_t route_cap_of(const gadpp_planner_config *c) { return 2 * (size_t)c->max_control_points + 2; }
+
 static size_t ga_base_bytes(const gadpp_planner_config *c)
 {
     size_t P = (size_t)c->population, K = (size_t)c->max_control_points;
@@ -300,6 +308,8 @@ static size_t ga_base_bytes(const gadpp_planner_config *c)
     b += align8((K + 3) * sizeof(int32_t));
     b += align8((K + 3) * sizeof(gadpp_real));
     b += align8(P * sizeof(gadpp_real));
+    if (c->mode == GADPP_MODE_DEFAULT)
+        b += align8(route_cap_of(c) * sizeof(int32_t));
     return b;
 }
 
@@ -335,7 +345,6 @@ static size_t astar_bytes_of(const gadpp_planner_config *c, int width, int heigh
     return gadpp_astar_workspace_size(width, height, open_list_size(c, width, height));
 }
 
-static size_t route_cap_of(const gadpp_planner_config *c) { return 2 * (size_t)c->max_control_points + 2; }
 
 size_t gadpp_planner_workspace_size(const gadpp_planner_config *cfg, int width, int height)
 {
@@ -615,12 +624,16 @@ static int split_corner(plan_ctx *c, int i, int ix, int iy)
     enum { NC = (2 * SNAP_REACH + 1) * (2 * SNAP_REACH + 1) * 4 };
     gadpp_vec2 p[NC], prev = c->route[i - 1], next = c->route[i + 1];
     unsigned char from_prev[NC], to_next[NC];
+    int32_t cell[NC], cell_prev = cell_at(c, prev), cell_next = cell_at(c, next);
     gadpp_real here = gadpp_v2_dist(prev, c->route[i]) + gadpp_v2_dist(c->route[i], next);
     gadpp_real limit = GADPP_REAL(0.0);
     int n = corner_points(c, ix, iy, p), a, b, t, k;
+    /* The sight tests and cells once per point, not once per pair (the
+     * pair loop below runs up to SNAP_TRIES * n * n times). */
     for (k = 0; k < n; k++) {
         from_prev[k] = (unsigned char)gadpp_field_segment_free(&c->grid, prev, p[k], c->mask);
         to_next[k] = (unsigned char)gadpp_field_segment_free(&c->grid, p[k], next, c->mask);
+        cell[k] = cell_at(c, p[k]);
     }
     /* Pairs in order of length, each tested for sight between a and b. */
     for (t = 0; t < SNAP_TRIES; t++) {
@@ -633,8 +646,8 @@ static int split_corner(plan_ctx *c, int i, int ix, int iy)
             da = gadpp_v2_dist(prev, p[a]);
             for (b = 0; b < n; b++) {
                 gadpp_real d;
-                if (b == a || !to_next[b] || cell_at(c, p[a]) == cell_at(c, p[b])
-                    || cell_at(c, p[a]) == cell_at(c, prev) || cell_at(c, p[b]) == cell_at(c, next))
+                if (b == a || !to_next[b] || cell[a] == cell[b] || cell[a] == cell_prev
+                    || cell[b] == cell_next)
                     continue;
                 d = da + gadpp_v2_dist(p[a], p[b]) + gadpp_v2_dist(p[b], next);
                 if (d < best && d > limit) {
@@ -676,10 +689,12 @@ static void snap_corners(plan_ctx *c)
     for (i = 1; i + 1 < c->n_route; i++) {
         gadpp_vec2 prev = c->route[i - 1], next = c->route[i + 1], w = c->route[i], cand[NC];
         gadpp_real cost[NC], here = gadpp_v2_dist(prev, w) + gadpp_v2_dist(w, next);
-        int32_t cell = cell_at(c, w);
+        int32_t cell = cell_at(c, w), cell_prev, cell_next;
         int n = 0, all, k, ix, iy, t;
         if (cell < 0)
             continue;
+        cell_prev = cell_at(c, prev);
+        cell_next = cell_at(c, next);
         ix = (int)(cell % c->width);
         iy = (int)(cell / c->width);
         all = corner_points(c, ix, iy, cand);
@@ -693,11 +708,13 @@ static void snap_corners(plan_ctx *c)
         }
         for (t = 0; t < SNAP_TRIES && n > 0; t++) {
             int bk = 0;
+            int32_t cc;
             for (k = 1; k < n; k++)
                 if (cost[k] < cost[bk])
                     bk = k;
             /* Two waypoints in one cell could not both be genes. */
-            if (cell_at(c, cand[bk]) != cell_at(c, prev) && cell_at(c, cand[bk]) != cell_at(c, next)
+            cc = cell_at(c, cand[bk]);
+            if (cc != cell_prev && cc != cell_next
                 && gadpp_field_segment_free(&c->grid, prev, cand[bk], c->mask)
                 && gadpp_field_segment_free(&c->grid, cand[bk], next, c->mask)) {
                 c->route[i] = cand[bk];
@@ -726,27 +743,31 @@ static void pull_route(plan_ctx *c)
     c->n_route = n;
 }
 
-/* A* on the grid, then string-pulling while walking the parents back from
- * the goal. The A* memory is `scratch` and is dead afterwards. */
-static int build_route(plan_ctx *c, void *scratch, size_t scratch_len)
+/* One leg of the guide: A* on the grid from point a to point b (cells
+ * free), string-pulled while walking the parents back from b. Appends the
+ * leg's waypoints, a first and b last, to c->route. The A* memory is
+ * `scratch` and is dead afterwards. GADPP_ERR_NOPATH also when the leg has
+ * more turns than the route can hold. */
+static int guide_leg(plan_ctx *c, void *scratch, size_t scratch_len, gadpp_vec2 a, gadpp_vec2 b)
 {
-    gadpp_astar a;
-    int rc, sc = cell_at(c, c->start), gc = cell_at(c, c->goal), cur, prev, i;
+    gadpp_astar as;
+    int rc, sc = cell_at(c, a), gc = cell_at(c, b), cur, prev, i, base = c->n_route;
     gadpp_vec2 anchor;
-    rc = gadpp_astar_init(&a, &c->grid, c->mask, open_list_size(&c->cfg, c->width, c->height),
+    rc = gadpp_astar_init(&as, &c->grid, c->mask, open_list_size(&c->cfg, c->width, c->height),
                           scratch, scratch_len);
     if (rc < 0)
         return rc;
-    rc = gadpp_astar_search(&a, sc % c->width, sc / c->width, gc % c->width, gc / c->width, NULL);
+    rc = gadpp_astar_search(&as, sc % c->width, sc / c->width, gc % c->width, gc / c->width, NULL);
     if (rc < 0)
         return rc;
-    c->n_route = 0;
-    c->route[c->n_route++] = c->goal;
-    anchor = c->goal;
+    if (c->n_route + 2 > c->route_cap)
+        return GADPP_ERR_NOPATH;
+    c->route[c->n_route++] = b;
+    anchor = b;
     prev = gc;
-    cur = gadpp_astar_parent(&a, gc);
+    cur = gadpp_astar_parent(&as, gc);
     while (cur >= 0) {
-        gadpp_vec2 p = cur == sc ? c->start : cell_centre(c, cur);
+        gadpp_vec2 p = cur == sc ? a : cell_centre(c, cur);
         if (!gadpp_field_segment_free(&c->grid, anchor, p, c->mask)) {
             if (c->n_route + 1 >= c->route_cap)
                 return GADPP_ERR_NOPATH; /* more turns than a chromosome can hold */
@@ -754,26 +775,112 @@ static int build_route(plan_ctx *c, void *scratch, size_t scratch_len)
             c->route[c->n_route++] = anchor;
         }
         prev = cur;
-        cur = gadpp_astar_parent(&a, cur);
+        cur = gadpp_astar_parent(&as, cur);
     }
-    c->route[c->n_route++] = c->start;
-    if (c->n_route == 1)
-        c->route[c->n_route++] = c->start;
-    /* Reverse into start-to-goal order and measure. */
-    for (i = 0; i < c->n_route / 2; i++) {
-        gadpp_vec2 t = c->route[i];
-        c->route[i] = c->route[c->n_route - 1 - i];
+    c->route[c->n_route++] = a;
+    /* Reverse into a-to-b order. */
+    for (i = 0; i < (c->n_route - base) / 2; i++) {
+        gadpp_vec2 t = c->route[base + i];
+        c->route[base + i] = c->route[c->n_route - 1 - i];
         c->route[c->n_route - 1 - i] = t;
     }
-    c->route[0] = c->start;
-    c->route[c->n_route - 1] = c->goal;
-    snap_corners(c);
-    pull_route(c);
+    c->route[base] = a;
+    c->route[c->n_route - 1] = b;
+    return 0;
+}
+
+static void measure_route(plan_ctx *c)
+{
+    int i;
     c->route_s[0] = GADPP_REAL(0.0);
     for (i = 1; i < c->n_route; i++)
         c->route_s[i] = c->route_s[i - 1] + gadpp_v2_dist(c->route[i - 1], c->route[i]);
     c->route_len = c->route_s[c->n_route - 1];
+}
+
+/* The guide of a plan: one A* leg from start to goal, its corners snapped,
+ * then pulled. */
+static int build_route(plan_ctx *c, void *scratch, size_t scratch_len)
+{
+    int rc;
+    c->n_route = 0;
+    rc = guide_leg(c, scratch, scratch_len, c->start, c->goal);
+    if (rc < 0)
+        return rc;
+    snap_corners(c);
+    pull_route(c);
+    measure_route(c);
     return 0;
+}
+
+/* The guide of a warm replan, repaired from the previous path instead of
+ * searched again (issue 14: the guide A* was 37 % of a replan on the
+ * Cortex-M4F). The previous curve's joints that lie ahead of the robot
+ * (past the joint segment nearest to it), from the start to the goal, are
+ * the candidate route; a joint whose cell is now blocked is dropped, and a
+ * chord that is no longer free is replaced by an A* leg between its two
+ * ends, a short search since the ends are near each other. Then the route
+ * is pulled (the joints are many more than the turns), its corners
+ * snapped, and pulled again. Returns 1 when the route was made so, 0 when
+ * the previous path cannot serve (another goal, not a composite cubic, too
+ * many turns for the route, a leg with no way through): the caller then
+ * searches from scratch.
+ *
+ * What it gives up: the topology is the previous path's, repaired where it
+ * is blocked. A way that opened since (an obstacle gone from a wall's gap)
+ * is not found by the guide, though the GA still straightens any bend
+ * around an obstacle that has gone, since genes only take their order from
+ * the route. A caller that wants the way found afresh replans without a
+ * previous plan. */
+static int repair_route(plan_ctx *c, const gadpp_plan_result *prev, void *scratch, size_t scratch_len)
+{
+    int n_joint, k, near = 0;
+    gadpp_real best = GADPP_REAL_MAX;
+    if (!prev || !prev->valid || prev->degree != 3 || prev->n_ctrl < 4 || (prev->n_ctrl - 1) % 3 != 0
+        || prev->ctrl[prev->n_ctrl - 1].x != c->goal.x || prev->ctrl[prev->n_ctrl - 1].y != c->goal.y)
+        return 0;
+    n_joint = (prev->n_ctrl - 1) / 3 + 1;
+    for (k = 0; k < n_joint; k++)
+        if (!gadpp_vec2_finite(prev->ctrl[3 * k]))
+            return 0;
+    /* The joint segment nearest to the start: the robot is on it. */
+    for (k = 0; k + 1 < n_joint; k++) {
+        gadpp_vec2 a = prev->ctrl[3 * k], ab = gadpp_v2_sub(prev->ctrl[3 * k + 3], a);
+        gadpp_vec2 ap = gadpp_v2_sub(c->start, a), q;
+        gadpp_real l2 = gadpp_v2_dot(ab, ab), t = GADPP_REAL(0.0), d2;
+        if (l2 > GADPP_REAL(0.0)) {
+            t = gadpp_v2_dot(ap, ab) / l2;
+            t = t < GADPP_REAL(0.0) ? GADPP_REAL(0.0) : (t > GADPP_REAL(1.0) ? GADPP_REAL(1.0) : t);
+        }
+        q = gadpp_v2_sub(ap, gadpp_v2_scale(ab, t));
+        d2 = gadpp_v2_dot(q, q);
+        if (d2 < best) {
+            best = d2;
+            near = k;
+        }
+    }
+    c->n_route = 0;
+    c->route[c->n_route++] = c->start;
+    for (k = near + 1; k < n_joint; k++) {
+        gadpp_vec2 p = k == n_joint - 1 ? c->goal : prev->ctrl[3 * k], last = c->route[c->n_route - 1];
+        int32_t cell = cell_at(c, p);
+        if (k < n_joint - 1 && (cell < 0 || cell_blocked(c, cell) || cell == cell_at(c, last)))
+            continue;
+        if (gadpp_field_segment_free(&c->grid, last, p, c->mask)) {
+            if (c->n_route + 1 >= c->route_cap)
+                return 0;
+            c->route[c->n_route++] = p;
+        } else {
+            c->n_route--;
+            if (guide_leg(c, scratch, scratch_len, last, p) < 0)
+                return 0;
+        }
+    }
+    pull_route(c);
+    snap_corners(c);
+    pull_route(c);
+    measure_route(c);
+    return 1;
 }
 
 /* ------------------------------------------------------------------ */
@@ -785,7 +892,7 @@ static int32_t route_waypoint_in(const plan_ctx *c, int32_t cell)
 {
     int i;
     for (i = 1; i + 1 < c->n_route; i++)
-        if (cell_at(c, c->route[i]) == cell)
+        if (c->route_cell[i] == cell)
             return i;
     return -1;
 }
@@ -859,8 +966,13 @@ static int decode(plan_ctx *c, const gadpp_chrom *q)
     off = m;
     for (i = 0; i < q->n; i++) {
         int32_t cell = q->genes[i];
-        gadpp_vec2 p = cell_centre(c, cell);
-        gadpp_real k = c->cfg.mode == GADPP_MODE_PAPER ? GADPP_REAL(0.0) : cell_point(c, cell, &p);
+        gadpp_vec2 p;
+        /* cell_point writes p itself (its memo spares the route lookup). */
+        gadpp_real k = GADPP_REAL(0.0);
+        if (c->cfg.mode == GADPP_MODE_PAPER)
+            p = cell_centre(c, cell);
+        else
+            k = cell_point(c, cell, &p);
         /* Insertion sort: stable (equal keys stay in cell order), so the
          * order depends on the genes only. */
         for (j = m; j > off && goes_after(c, c->pid[j - 1], c->key[j - 1], cell, k); j--) {
@@ -1627,7 +1739,7 @@ static void *take(carve *cv, size_t bytes)
 
 static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadpp_field *field,
                  gadpp_vec2 start, gadpp_vec2 goal, void *workspace, size_t workspace_len,
-                 int has_heading, gadpp_real heading)
+                 int has_heading, gadpp_real heading, const gadpp_plan_result *previous)
 {
     carve cv;
     plan_ctx *c;
@@ -1703,7 +1815,9 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
             return GADPP_ERR_BLOCKED;
     }
     if (c->cfg.mode == GADPP_MODE_DEFAULT) {
-        rc = build_route(c, shared, (size_t)(cv.end - shared));
+        size_t shared_len = (size_t)(cv.end - shared);
+        rc = has_heading && repair_route(c, previous, shared, shared_len) ? 0
+             : build_route(c, shared, shared_len);
         if (rc < 0)
             return rc;
     }
@@ -1718,6 +1832,15 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
     c->pid = (int32_t *)take(&cv, (K + 3) * sizeof(int32_t));
     c->key = (gadpp_real *)take(&cv, (K + 3) * sizeof(gadpp_real));
     c->fit = (gadpp_real *)take(&cv, P * sizeof(gadpp_real));
+    if (c->cfg.mode == GADPP_MODE_DEFAULT) {
+        /* Looked up for every new cell a chromosome holds (cell_point):
+         * once here rather than n_route cell_at calls each time. */
+        c->route_cell = (int32_t *)take(&cv, (size_t)c->route_cap * sizeof(int32_t));
+        if (!c->route_cell)
+            return GADPP_ERR_NOSPC; /* unreachable when the size formula holds */
+        for (i = 0; i < (size_t)c->n_route; i++)
+            c->route_cell[i] = cell_at(c, c->route[i]);
+    }
     c->cache_n = cache_entries(&c->cfg, astar_bytes_of(&c->cfg, c->width, c->height));
     if (c->cache_n > 0) {
         c->cache = (piece_entry *)take(&cv, (size_t)c->cache_n * sizeof(piece_entry));
@@ -1783,7 +1906,7 @@ static int plan_common(const gadpp_planner_config *cfg, const gadpp_field *field
     out->generations = 0;
     out->evaluations = 0;
     out->valid = 0;
-    rc = setup(&c, cfg, field, start, goal, workspace, workspace_len, has_heading, heading);
+    rc = setup(&c, cfg, field, start, goal, workspace, workspace_len, has_heading, heading, previous);
     if (rc == GADPP_ERR_NOPATH && c == 0) {
         /* The guide found no route: report the straight attempt. */
         out->ctrl[0] = start;
