@@ -561,39 +561,92 @@ int gadpp_field_clearance(const gadpp_field *f, uint8_t mask, gadpp_real *dist,
     return 0;
 }
 
-size_t gadpp_field_inflate_scratch_size(const gadpp_field *f)
+/* Sets `flag` on cell i, counting it when it is new. */
+static void mark(uint8_t *cells, size_t i, uint8_t flag, int *count)
 {
-    size_t cells = (size_t)f->width * (size_t)f->height;
-    return cells * sizeof(gadpp_real) + FIELD_ALIGN + gadpp_field_clearance_scratch_size(f);
+    if ((cells[i] & flag) != flag) {
+        cells[i] |= flag;
+        (*count)++;
+    }
 }
 
-int gadpp_field_inflate(gadpp_field *f, gadpp_real radius, uint8_t mask, uint8_t flag,
-                        void *scratch, size_t scratch_len)
+/* The one inflation: the planner's own grid (planner.c) and the bench's
+ * baselines (bench_plan.c) both come from here, so they search the same
+ * cells. Cells are closed squares and the gap between two squares dx, dy
+ * cells apart is sqrt(gx^2 + gy^2) cells, g = max(|d| - 1, 0): exact, so
+ * a point anywhere in an unmarked cell keeps the radius. Only mask cells
+ * with a free neighbour are stamped (the nearest mask square to any point
+ * outside is always one of those); the rest are only flagged. No scratch:
+ * the stamp costs (2r + 5)^2 cells per boundary cell, r in cells, which a
+ * planning radius keeps small. */
+int gadpp_field_inflate(gadpp_field *f, gadpp_real radius, uint8_t mask, uint8_t flag)
 {
-    gadpp_real *dist;
-    size_t n, i, dist_bytes;
-    unsigned char *rest;
-    int rc, count = 0;
+    uint8_t *cells;
+    gadpp_real rr, r2;
+    int w, h, k, x, y, dx, dy, count = 0;
 
-    if (!f || !f->cells || !scratch || !gadpp_isfinite(radius) || radius < GADPP_REAL(0.0))
+    if (!f || !f->cells || !gadpp_isfinite(radius) || radius < GADPP_REAL(0.0)
+        || (flag & mask) != 0)
         return GADPP_ERR_INVAL;
-    if (scratch_len < gadpp_field_inflate_scratch_size(f))
-        return GADPP_ERR_NOSPC;
-    n = (size_t)f->width * (size_t)f->height;
-    dist = (gadpp_real *)align_up(scratch, FIELD_ALIGN);
-    dist_bytes = n * sizeof(gadpp_real);
-    rest = (unsigned char *)dist + dist_bytes;
-    rc = gadpp_field_clearance(f, mask, dist, n, rest,
-                               scratch_len - (size_t)(rest - (unsigned char *)scratch));
-    if (rc < 0)
-        return rc;
     if (!flag)
         return 0;
-    for (i = 0; i < n; i++) {
-        if (dist[i] <= radius && (f->cells[i] & flag) != flag) {
-            f->cells[i] |= flag;
-            count++;
+    cells = f->cells;
+    w = f->width;
+    h = f->height;
+    rr = radius / f->resolution;
+    /* Beyond the grid's size every cell lies within reach of its edge, so
+     * a larger radius marks nothing more; the cap keeps k an int. */
+    if (rr > (gadpp_real)(w + h))
+        rr = (gadpp_real)(w + h);
+    r2 = rr * rr;
+    k = (int)rr + 2;
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            int border;
+            if (!(cells[y * w + x] & mask))
+                continue;
+            mark(cells, (size_t)y * (size_t)w + (size_t)x, flag, &count);
+            border = 0;
+            for (dy = -1; dy <= 1 && !border; dy++)
+                for (dx = -1; dx <= 1; dx++) {
+                    int nx = x + dx, ny = y + dy;
+                    if (nx >= 0 && ny >= 0 && nx < w && ny < h && !(cells[ny * w + nx] & mask)) {
+                        border = 1;
+                        break;
+                    }
+                }
+            if (!border)
+                continue;
+            for (dy = -k; dy <= k; dy++) {
+                int ny = y + dy, gy = (dy < 0 ? -dy : dy) - 1;
+                if (ny < 0 || ny >= h)
+                    continue;
+                if (gy < 0)
+                    gy = 0;
+                for (dx = -k; dx <= k; dx++) {
+                    int nx = x + dx, gx = (dx < 0 ? -dx : dx) - 1;
+                    if (nx < 0 || nx >= w)
+                        continue;
+                    if (gx < 0)
+                        gx = 0;
+                    if ((gadpp_real)(gx * gx + gy * gy) < r2)
+                        mark(cells, (size_t)ny * (size_t)w + (size_t)nx, flag, &count);
+                }
+            }
         }
+    /* The outside of the grid is an obstacle too: cell x's gap to it is x
+     * cells. Only the band of cells nearer than rr to an edge is visited. */
+    for (y = 0; y < h; y++) {
+        int gy = y < h - 1 - y ? y : h - 1 - y;
+        if ((gadpp_real)gy < rr) {
+            for (x = 0; x < w; x++)
+                mark(cells, (size_t)y * (size_t)w + (size_t)x, flag, &count);
+            continue;
+        }
+        for (x = 0; x < w && (gadpp_real)x < rr; x++)
+            mark(cells, (size_t)y * (size_t)w + (size_t)x, flag, &count);
+        for (x = w - 1; x >= 0 && (gadpp_real)(w - 1 - x) < rr; x--)
+            mark(cells, (size_t)y * (size_t)w + (size_t)x, flag, &count);
     }
     return count;
 }

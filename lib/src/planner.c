@@ -1530,66 +1530,8 @@ static void run_ga(plan_ctx *c, int *generations)
 /* ------------------------------------------------------------------ */
 /* set-up and the public entry points                                  */
 
-/* Marks (bit 0x02) every cell whose square lies closer than rr to a blocked
- * square (bit 0x01) or to the grid's edge, so that a point anywhere in an
- * unmarked cell is at least rr from every obstacle. Only blocked cells with
- * a free neighbour are stamped: the nearest blocked square to any point is
- * always one of those. Uses no scratch memory. */
-static void inflate_copy(uint8_t *cells, int w, int h, gadpp_real rr_cells)
-{
-    int k = (int)rr_cells + 2, x, y, dx, dy;
-    gadpp_real r2 = rr_cells * rr_cells;
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++) {
-            int border;
-            if (!(cells[y * w + x] & 1u))
-                continue;
-            border = 0;
-            for (dy = -1; dy <= 1 && !border; dy++)
-                for (dx = -1; dx <= 1; dx++) {
-                    int nx = x + dx, ny = y + dy;
-                    if (nx >= 0 && ny >= 0 && nx < w && ny < h && !(cells[ny * w + nx] & 1u)) {
-                        border = 1;
-                        break;
-                    }
-                }
-            if (!border)
-                continue;
-            for (dy = -k; dy <= k; dy++) {
-                int ny = y + dy, gy = (dy < 0 ? -dy : dy) - 1;
-                if (ny < 0 || ny >= h)
-                    continue;
-                if (gy < 0)
-                    gy = 0;
-                for (dx = -k; dx <= k; dx++) {
-                    int nx = x + dx, gx = (dx < 0 ? -dx : dx) - 1;
-                    if (nx < 0 || nx >= w)
-                        continue;
-                    if (gx < 0)
-                        gx = 0;
-                    if ((gadpp_real)(gx * gx + gy * gy) < r2)
-                        cells[ny * w + nx] |= 2u;
-                }
-            }
-        }
-    /* The outside of the grid is an obstacle too: gap to it is x cells.
-     * Only the band of cells nearer than rr_cells to an edge is visited. */
-    for (y = 0; y < h; y++) {
-        int gy = y < h - 1 - y ? y : h - 1 - y;
-        if ((gadpp_real)gy < rr_cells) {
-            for (x = 0; x < w; x++)
-                cells[y * w + x] |= 2u;
-            continue;
-        }
-        for (x = 0; x < w && (gadpp_real)x < rr_cells; x++)
-            cells[y * w + x] |= 2u;
-        for (x = w - 1; x >= 0 && (gadpp_real)(w - 1 - x) < rr_cells; x--)
-            cells[y * w + x] |= 2u;
-    }
-}
-
 /* The flattening tolerance, in cells, that the inflation by rr_cells
- * (inflate_copy) covers for a robot of radius_cells. A cell stays unmarked
+ * (gadpp_field_inflate) covers for a robot of radius_cells. A cell stays unmarked
  * only when every blocked square is at least sqrt(gx^2 + gy^2) cells away,
  * gx and gy whole numbers with gx^2 + gy^2 >= rr^2; the least such value,
  * m, bounds every unmarked cell's distance, so a chord through unmarked
@@ -1682,9 +1624,13 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
         uint8_t *copy = (uint8_t *)take(&cv, n);
         for (i = 0; i < n; i++)
             copy[i] = (field->cells[i] & c->cfg.obstacle_mask) ? 1u : 0u;
-        inflate_copy(copy, c->width, c->height, (c->cfg.robot_radius + c->tol) / c->res);
-        c->tol = flatten_tol(c->cfg.robot_radius / c->res, (c->cfg.robot_radius + c->tol) / c->res) * c->res;
         c->grid.cells = copy;
+        /* Bit 0x01 the obstacles, 0x02 the inflation: the same function the
+         * bench's baselines inflate with, so both search one grid. */
+        rc = gadpp_field_inflate(&c->grid, c->cfg.robot_radius + c->tol, 1u, 2u);
+        if (rc < 0)
+            return rc;
+        c->tol = flatten_tol(c->cfg.robot_radius / c->res, (c->cfg.robot_radius + c->tol) / c->res) * c->res;
         c->mask = 3u;
     } else {
         c->mask = c->cfg.obstacle_mask;

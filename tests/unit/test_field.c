@@ -975,6 +975,20 @@ static void test_clearance_errors(void **state)
     assert_int_equal(gadpp_field_clearance(&f, 1, dist_buf, 24, scratch_buf, need), 0);
 }
 
+/* Brute force, in cells: the gap between cell (ix, iy)'s square and the
+ * nearest `mask` square or the grid's outside. */
+static double ref_square_gap(const gadpp_field *f, int ix, int iy, uint8_t mask)
+{
+    double best = fmin(fmin(ix, f->width - 1 - ix), fmin(iy, f->height - 1 - iy));
+    for (int y = 0; y < f->height; y++)
+        for (int x = 0; x < f->width; x++)
+            if (f->cells[y * f->width + x] & mask) {
+                double gx = fmax(fabs((double)(x - ix)) - 1, 0), gy = fmax(fabs((double)(y - iy)) - 1, 0);
+                best = fmin(best, sqrt(gx * gx + gy * gy));
+            }
+    return best;
+}
+
 static void test_inflate(void **state)
 {
     gadpp_rng r;
@@ -984,58 +998,76 @@ static void test_inflate(void **state)
         gadpp_field f;
         double res = 0.05, radius = urand(&r, 0, 0.4);
         int w = 5 + (int)urand(&r, 0, 40), h = 5 + (int)urand(&r, 0, 30), got, blocked;
-        size_t need;
         assert_int_equal(gadpp_field_init(&f, cells, sizeof cells, w, h, (gadpp_real)res, V(-2, 1)), 0);
         random_fill(&f, &r, urand(&r, 0, 0.1));
         blocked = count_flag(&f, GADPP_CELL_STATIC);
-        need = gadpp_field_inflate_scratch_size(&f);
-        assert_true(need <= sizeof scratch_buf);
-        got = gadpp_field_inflate(&f, (gadpp_real)radius, GADPP_CELL_STATIC, GADPP_CELL_INFLATED,
-                                  scratch_buf + (t & 7), need);
+        got = gadpp_field_inflate(&f, (gadpp_real)radius, GADPP_CELL_STATIC, GADPP_CELL_INFLATED);
         assert_true(got >= blocked);
         assert_int_equal(got, count_flag(&f, GADPP_CELL_INFLATED));
         for (int iy = 0; iy < h; iy++)
             for (int ix = 0; ix < w; ix++) {
                 uint8_t c = gadpp_field_get(&f, ix, iy);
-                double tru = ref_true(&f, ix, iy, GADPP_CELL_STATIC) * res;
-                if (c & GADPP_CELL_STATIC)
+                double gap = ref_square_gap(&f, ix, iy, GADPP_CELL_STATIC) * res;
+                if (c & GADPP_CELL_STATIC) {
                     assert_true(c & GADPP_CELL_INFLATED);
-                /* Unmarked: the disc is clear. Marked: it nearly touches. */
-                if (!(c & GADPP_CELL_INFLATED) && tru <= radius)
-                    fail_msg("cell (%d,%d) unmarked but %g m from an obstacle, radius %g",
-                             ix, iy, tru, radius);
-                if ((c & GADPP_CELL_INFLATED) && tru > radius + 0.21 * res)
-                    fail_msg("cell (%d,%d) marked but %g m clear, radius %g", ix, iy, tru, radius);
+                    continue;
+                }
+                /* Exact both ways: unmarked keeps the radius from every
+                 * point of the square, marked is closer (rounding aside). */
+                if (fabs(gap - radius) < 1e-6)
+                    continue;
+                if (!(c & GADPP_CELL_INFLATED) && gap < radius)
+                    fail_msg("cell (%d,%d) unmarked but its square is %g m from an obstacle, radius %g",
+                             ix, iy, gap, radius);
+                if ((c & GADPP_CELL_INFLATED) && gap > radius)
+                    fail_msg("cell (%d,%d) marked but its square is %g m clear, radius %g",
+                             ix, iy, gap, radius);
             }
         /* Again: nothing new. */
         assert_int_equal(gadpp_field_inflate(&f, (gadpp_real)radius, GADPP_CELL_STATIC,
-                                             GADPP_CELL_INFLATED, scratch_buf, need), 0);
+                                             GADPP_CELL_INFLATED), 0);
     }
 }
 
 static void test_inflate_errors(void **state)
 {
     gadpp_field f = make(8, 8);
-    size_t need = gadpp_field_inflate_scratch_size(&f);
     (void)state;
-    assert_true(need > gadpp_field_clearance_scratch_size(&f));
-    assert_int_equal(gadpp_field_inflate(&f, -1, 1, 4, scratch_buf, need), GADPP_ERR_INVAL);
-    assert_int_equal(gadpp_field_inflate(&f, (gadpp_real)NAN, 1, 4, scratch_buf, need), GADPP_ERR_INVAL);
-    assert_int_equal(gadpp_field_inflate(&f, (gadpp_real)INFINITY, 1, 4, scratch_buf, need), GADPP_ERR_INVAL);
-    assert_int_equal(gadpp_field_inflate(&f, 1, 1, 4, NULL, need), GADPP_ERR_INVAL);
-    assert_int_equal(gadpp_field_inflate(&f, 1, 1, 4, scratch_buf, need - 1), GADPP_ERR_NOSPC);
+    assert_int_equal(gadpp_field_inflate(&f, -1, 1, 4), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_inflate(&f, (gadpp_real)NAN, 1, 4), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_inflate(&f, (gadpp_real)INFINITY, 1, 4), GADPP_ERR_INVAL);
+    assert_int_equal(gadpp_field_inflate(NULL, 1, 1, 4), GADPP_ERR_INVAL);
+    /* A flag inside the mask would grow the obstacles while they are read. */
+    assert_int_equal(gadpp_field_inflate(&f, 1, 1, 5), GADPP_ERR_INVAL);
     assert_int_equal(count_flag(&f, GADPP_CELL_ANY), 0);
-    /* Radius 0 on an empty grid: the edge ring is 0.29 cells away, so nothing. */
-    assert_int_equal(gadpp_field_inflate(&f, 0, 1, 4, scratch_buf, need), 0);
+    /* No flag: nothing to mark. */
+    assert_int_equal(gadpp_field_inflate(&f, 1, 1, 0), 0);
+    /* Radius 0 on an empty grid: the edge ring touches the edge, no closer. */
+    assert_int_equal(gadpp_field_inflate(&f, 0, 1, 4), 0);
     /* Radius of one cell: the outer ring of cells is within it of the edge. */
-    assert_int_equal(gadpp_field_inflate(&f, 1, 1, 4, scratch_buf, need), 28);
-    /* A radius equal to a cell's clearance marks that cell (<=). */
+    assert_int_equal(gadpp_field_inflate(&f, 1, 1, 4), 28);
+    /* A gap equal to the radius is not closer than it: ring 2 stays free. */
     gadpp_field_clear(&f, GADPP_CELL_ANY);
-    assert_int_equal(gadpp_field_clearance(&f, 1, dist_buf, 64, scratch_buf,
-                                           gadpp_field_clearance_scratch_size(&f)), 0);
-    assert_int_equal(gadpp_field_inflate(&f, dist_buf[2 * 8 + 2], 1, 4, scratch_buf, need), 60);
-    assert_int_equal(gadpp_field_get(&f, 2, 2), 4);
-    assert_int_equal(gadpp_field_get(&f, 3, 3), 0);
+    assert_int_equal(gadpp_field_inflate(&f, 2, 1, 4), 48);
+    assert_int_equal(gadpp_field_get(&f, 1, 1), 4);
+    assert_int_equal(gadpp_field_get(&f, 2, 2), 0);
+    /* A radius beyond the grid marks every cell (and stays a finite loop). */
+    gadpp_field_clear(&f, GADPP_CELL_ANY);
+    assert_int_equal(gadpp_field_inflate(&f, (gadpp_real)1e30, 1, 4), 64);
+    /* Radius 0: the obstacles themselves are flagged, interior ones too. */
+    gadpp_field_clear(&f, GADPP_CELL_ANY);
+    for (int y = 2; y <= 4; y++)
+        for (int x = 2; x <= 4; x++)
+            gadpp_field_set(&f, x, y, 1);
+    assert_int_equal(gadpp_field_inflate(&f, 0, 1, 4), 9);
+    assert_int_equal(gadpp_field_get(&f, 3, 3), 5);
+    /* Half a cell: the ring around the block (gap 0, 16 cells) and the
+     * edge ring (28) are marked, the cells between them not. */
+    assert_int_equal(gadpp_field_inflate(&f, (gadpp_real)0.5, 1, 4), 44);
+    assert_int_equal(gadpp_field_get(&f, 6, 6), 0);
+    assert_int_equal(gadpp_field_get(&f, 1, 1), 4);
+    assert_int_equal(gadpp_field_get(&f, 0, 0), 4);   /* the edge ring */
+    assert_int_equal(gadpp_field_get(&f, 1, 5), 4);
 }
 
 /* ---- curves ---- */

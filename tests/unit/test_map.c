@@ -533,8 +533,6 @@ static void test_benchmark_maps(void **state)
         gadpp_vec2 s, g;
         int sx, sy, gx, gy;
         long steps;
-        size_t scratch_len;
-        void *scratch;
         double straight, ratio;
         snprintf(path, sizeof path, "%s/maps/%s.map", GADPP_SRC_ROOT, maps[i].file);
         if (gadpp_map_load(path, &m, err, sizeof err))
@@ -542,12 +540,7 @@ static void test_benchmark_maps(void **state)
         assert_true(fabs(m.width - maps[i].w) < 1e-9 && fabs(m.height - maps[i].h) < 1e-9);
         assert_true(m.has_start && m.has_goal && m.resolution == 0.1);
         assert_int_equal(gadpp_map_to_field(&m, 0, &f, err, sizeof err), 0);
-        scratch_len = gadpp_field_inflate_scratch_size(&f);
-        scratch = malloc(scratch_len);
-        assert_non_null(scratch);
-        assert_true(gadpp_field_inflate(&f, (gadpp_real)0.3, GADPP_CELL_STATIC, GADPP_CELL_INFLATED, scratch,
-                                        scratch_len) >= 0);
-        free(scratch);
+        assert_true(gadpp_field_inflate(&f, (gadpp_real)0.3, GADPP_CELL_STATIC, GADPP_CELL_INFLATED) >= 0);
         s.x = (gadpp_real)m.start.x;
         s.y = (gadpp_real)m.start.y;
         g.x = (gadpp_real)m.goal.x;

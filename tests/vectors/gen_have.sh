@@ -11,7 +11,7 @@ defined=$("$nm" --defined-only "$lib" | awk 'NF == 3 && ($2 == "T" || $2 == "D" 
 
 declare -A groups=(
   [BEZIER]="gadpp_bezier_eval gadpp_bezier_eval_bernstein gadpp_bezier_derivative gadpp_bezier_curvature gadpp_bezier_subdivide gadpp_bezier_flatten gadpp_bezier_length gadpp_curve_pieces gadpp_curve_eval gadpp_curve_flatten gadpp_curve_flatten_to gadpp_curve_length"
-  [FIELD]="gadpp_field_init gadpp_field_clear gadpp_field_get gadpp_field_set gadpp_field_cell_of gadpp_field_cell_center gadpp_field_fill_polygon gadpp_field_fill_circle gadpp_field_clearance_scratch_size gadpp_field_clearance gadpp_field_inflate_scratch_size gadpp_field_inflate gadpp_field_segment_free gadpp_field_polyline_free"
+  [FIELD]="gadpp_field_init gadpp_field_clear gadpp_field_get gadpp_field_set gadpp_field_cell_of gadpp_field_cell_center gadpp_field_fill_polygon gadpp_field_fill_circle gadpp_field_clearance_scratch_size gadpp_field_clearance gadpp_field_inflate gadpp_field_segment_free gadpp_field_polyline_free"
   [CURVE_FREE]="gadpp_field_curve_free"
   [METRICS]="gadpp_metric_length gadpp_metric_grid_length gadpp_metric_smoothness gadpp_metric_max_curvature gadpp_metric_min_clearance gadpp_metric_polyline_length"
   [ASTAR]="gadpp_astar_workspace_size gadpp_astar_init gadpp_astar_search gadpp_astar_parent gadpp_astar_path"

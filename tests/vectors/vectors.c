@@ -740,19 +740,12 @@ static void vec_field(void)
     out_end();
 
     /* Inflation by a robot radius, on a copy of the test field. */
-    need = gadpp_field_inflate_scratch_size(&f);
-    info("field.inflate.scratch.60x40 %lu", (unsigned long)need);
-    if (need > sizeof scratch_buf) {
-        fail("inflate scratch too big for the vector buffer", (int)need);
-        return;
-    }
     {
         static const gadpp_real radii[] = { 0.0, 0.3, 0.45, 1.0 };
         size_t k;
         for (k = 0; k < sizeof radii / sizeof radii[0]; k++) {
             gadpp_field_clear(&f, GADPP_CELL_INFLATED);
-            rc = gadpp_field_inflate(&f, radii[k], GADPP_CELL_OBSTACLE, GADPP_CELL_INFLATED,
-                                     scratch_buf, need);
+            rc = gadpp_field_inflate(&f, radii[k], GADPP_CELL_OBSTACLE, GADPP_CELL_INFLATED);
             snprintf(key, sizeof key, "field.inflate.r%lu", (unsigned long)k);
             out_begin(key);
             out_int(rc);
@@ -761,7 +754,7 @@ static void vec_field(void)
         }
         out_begin("field.inflate.bad");
         out_int(gadpp_field_inflate(&f, GADPP_REAL(-1.0), GADPP_CELL_OBSTACLE,
-                                    GADPP_CELL_INFLATED, scratch_buf, need));
+                                    GADPP_CELL_INFLATED));
         out_end();
         gadpp_field_clear(&f, GADPP_CELL_INFLATED);
     }

@@ -160,20 +160,18 @@ static const char *basename_of(const char *p)
 }
 
 /* A copy of f whose cells within `radius` of an obstacle carry
- * GADPP_CELL_INFLATED: the grid the baselines search for a disc robot. */
+ * GADPP_CELL_INFLATED: the grid the baselines search for a disc robot,
+ * inflated by the planner's own function (gadpp_field_inflate). */
 static uint8_t *inflated_copy(const gadpp_field *f, double radius, gadpp_field *out)
 {
-    size_t n = (size_t)f->width * f->height, sz = gadpp_field_inflate_scratch_size(f);
+    size_t n = (size_t)f->width * f->height;
     uint8_t *cells = xmalloc(n);
-    void *scratch = xmalloc(sz);
     /* gadpp_field_init zeroes the cells: copy them after. */
     if (gadpp_field_init(out, cells, n, f->width, f->height, f->resolution, f->origin) < 0)
         die("field copy failed");
     memcpy(cells, f->cells, n);
-    if (gadpp_field_inflate(out, (gadpp_real)radius, GADPP_CELL_OBSTACLE, GADPP_CELL_INFLATED,
-                            scratch, sz) < 0)
+    if (gadpp_field_inflate(out, (gadpp_real)radius, GADPP_CELL_OBSTACLE, GADPP_CELL_INFLATED) < 0)
         die("inflation failed");
-    free(scratch);
     return cells;
 }
 

@@ -52,8 +52,6 @@ typedef struct checker {
     gadpp_map map;
     gadpp_field field;
     uint8_t *static_cells;
-    void *scratch;
-    size_t scratch_len;
     double radius, goal_x, goal_y;
     long paths, violations, malformed, resent;
     int64_t last_plan_id;
@@ -203,13 +201,12 @@ static void check_path(checker *c, const gadpp_path_t *p, uint64_t body)
             c->expect_met[e] = 1;
 
     n_obs = draw_obstacles(c, p);
-    /* The grid marks every cell an obstacle touches and inflation is
-     * measured between cell centres: two cells of slack keep an exact
-     * clearance of R from being reported as a collision. */
+    /* The grid marks every cell an obstacle touches: two cells of slack
+     * keep an exact clearance of R from being reported as a collision. */
     slack = 2 * c->field.resolution;
     if (c->radius > slack)
         gadpp_field_inflate(&c->field, (gadpp_real)(c->radius - slack), GADPP_CELL_OBSTACLE,
-                            GADPP_CELL_INFLATED, c->scratch, c->scratch_len);
+                            GADPP_CELL_INFLATED);
     if (!gadpp_field_polyline_free(&c->field, pts, p->n_points, GADPP_CELL_ANY))
         violation(c, "plan %lld: touches an obstacle or the map (%g obstacles alerted)",
                   (long long)p->plan_id, n_obs);
@@ -336,9 +333,7 @@ int main(int argc, char **argv)
     c.field = f;
     c.static_cells = malloc((size_t)f.width * (size_t)f.height);
     c.field.cells = malloc((size_t)f.width * (size_t)f.height);
-    c.scratch_len = gadpp_field_inflate_scratch_size(&f);
-    c.scratch = malloc(c.scratch_len);
-    if (!c.static_cells || !c.field.cells || !c.scratch) {
+    if (!c.static_cells || !c.field.cells) {
         fprintf(stderr, "gadpp-path-check: out of memory\n");
         return 1;
     }
@@ -390,7 +385,6 @@ int main(int argc, char **argv)
     rc = c.violations ? 1 : 0;
     free(c.static_cells);
     free(c.field.cells);
-    free(c.scratch);
     gadpp_map_free(&c.map);
     bs_script_free(&c.sc);
     return rc;

@@ -108,18 +108,17 @@ size_t gadpp_field_clearance_scratch_size(const gadpp_field *f);
 int gadpp_field_clearance(const gadpp_field *f, uint8_t mask, gadpp_real *dist,
                           size_t dist_len, void *scratch, size_t scratch_len);
 
-/// Marks with `flag` every cell whose clearance (see gadpp_field_clearance,
-/// for `mask`) is <= `radius` metres, so that a disc of that radius centred
-/// on the centre of an unmarked cell is clear of `mask` squares and of the
-/// grid's edge. The clearance understates, so this errs towards marking.
-/// For a robot anywhere inside an unmarked cell, not only at its centre, add
-/// half a cell diagonal to the radius. Uses the clearance scratch plus
-/// width*height gadpp_real (see gadpp_field_inflate_scratch_size).
-/// Returns the number of cells newly marked, GADPP_ERR_INVAL (radius < 0,
-/// NaN or infinite; NULL pointer) or GADPP_ERR_NOSPC.
-size_t gadpp_field_inflate_scratch_size(const gadpp_field *f);
-int gadpp_field_inflate(gadpp_field *f, gadpp_real radius, uint8_t mask, uint8_t flag,
-                        void *scratch, size_t scratch_len);
+/// Marks with `flag` every `mask` cell and every cell whose square lies
+/// closer than `radius` metres to a `mask` square or to the grid's edge, so
+/// that every point of an unmarked cell (not only its centre) is at least
+/// `radius` from them: the grid a disc robot of that radius may drive
+/// through on any segment of unmarked cells. Exact for cells as squares;
+/// the planner inflates its copy of the field with it (by its radius plus
+/// its flattening tolerance). `flag` must share no bit with `mask`. Uses no
+/// scratch; cost grows with the radius squared per obstacle boundary cell.
+/// Returns the number of cells newly marked, or GADPP_ERR_INVAL (radius < 0,
+/// NaN or infinite; flag & mask not 0; NULL pointer). Reentrant.
+int gadpp_field_inflate(gadpp_field *f, gadpp_real radius, uint8_t mask, uint8_t flag);
 
 /// 1 when the closed segment a-b touches no cell with a `mask` bit and stays
 /// inside the grid, else 0 (also for NaN input). Every cell the segment
