@@ -103,7 +103,7 @@ CHECK=$!; PIDS+=("$CHECK")
     --summary "$OUT/bs1.json" > "$OUT/bs1.log" 2>&1 &
 BS=$!; PIDS+=("$BS")
 sleep 0.5
-"$BIN/gadpp-alert-script" --script "$OUT/script.txt" --goal 38,38 --radius 0.4 --tail 1 \
+"$BIN/gadpp-alert-script" --script "$OUT/script.txt" --map "$OUT/field.map" --goal 38,38 --radius 0.4 --tail 1 \
     --lcm-url "$URL" > "$OUT/script.log" 2>&1 &
 SCRIPT=$!; PIDS+=("$SCRIPT")
 

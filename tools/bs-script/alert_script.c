@@ -2,8 +2,9 @@
  * alert_script.c - gadpp-alert-script: plays a base-station test script
  * (script.h) on LCM: cluster-head alerts at their times, raw malformed
  * bytes, and a robot that reports its state at 10 Hz and, once told to
- * follow, drives along the newest path it receives (newest = highest
- * plan_id; older or repeated plans are ignored, as the robot must).
+ * follow, drives along every path the robot's own acceptance rules
+ * (robot/path_accept.c, the code gadpp-robot runs) let through: what this
+ * stand-in follows is what the real robot would.
  */
 #include <errno.h>
 #include <lcm/lcm.h>
@@ -16,13 +17,15 @@
 
 #include <gadpp_host/channels.h>
 #include <gadpp_host/cli.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_host/map.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
 
 #include "gadpp_alert_t.h"
 #include "gadpp_path_t.h"
 #include "gadpp_robot_state_t.h"
+#include "controller.h"   /* ROBOT_PATH_MAX_POINTS */
+#include "path_accept.h"
 #include "script.h"
 
 static volatile int g_stop;
@@ -33,12 +36,22 @@ static void on_signal(int sig)
     g_stop = 1;
 }
 
+/* States remembered for the acceptance's travel rule (as robot/sim.c). */
+#define STATE_RING 64
+
 typedef struct robot {
     int placed;
     double x, y, h, speed;
     double goal_x, goal_y, radius;
-    gadpp_path_t *path;         /* the plan being followed, owned */
+    robot_accept acc;           /* the robot's own rules (path_accept.h) */
+    double *px, *py;            /* the plan being followed, ROBOT_PATH_MAX_POINTS each */
+    int n;                      /* its points; 0: no plan yet */
+    int64_t plan_id;
     int seg;
+    double odometer;            /* metres driven */
+    int64_t ring_seq[STATE_RING];
+    double ring_dist[STATE_RING];
+    long ring_n;
     int arrived;
     int holding;                /* the safety rule stopped it this tick */
     long hold_ticks;
@@ -212,25 +225,52 @@ static void scn_heads_tick(scn_heads *h, lcm_t *lcm, int64_t now)
     }
 }
 
-static void on_path(const lcm_recv_buf_t *rb, const char *ch, const gadpp_path_t *msg, void *u)
+/* How far the robot drove since it published state `seq` (the acceptance's
+ * travel hook), or -1 when that state is no longer remembered. */
+static double travel_since(void *ctx, int64_t seq)
+{
+    const robot *r = ctx;
+    long n = r->ring_n < STATE_RING ? r->ring_n : STATE_RING;
+    for (long i = 0; i < n; i++) {
+        long k = (r->ring_n - 1 - i) % STATE_RING;
+        if (r->ring_seq[k] == seq)
+            return r->odometer - r->ring_dist[k];
+    }
+    return -1.0;
+}
+
+static int64_t clock_now(void *ctx)
+{
+    return gadpp_simclock_now_us(ctx);
+}
+
+/* Every message on GADPP_PATH goes through robot_accept_bytes, which checks
+ * the bytes before LCM's decoder could see them (it allocates claimed
+ * counts and leaks on a truncated message), then the robot's rules. */
+static void on_path_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
 {
     robot *r = u;
     double best = INFINITY;
-    (void)rb;
-    (void)ch;
+    robot_path_verdict v = robot_accept_bytes(&r->acc, rb->data, rb->data_size, r->x, r->y);
     r->paths_seen++;
-    if ((r->path && msg->plan_id <= r->path->plan_id) || msg->n_points < 1) {
+    if (v == ROBOT_PATH_DECODE) {
+        r->paths_malformed++;
+        fprintf(stderr, "gadpp-alert-script: path_t on %s skipped: %s\n", ch, r->acc.reason);
+        return;
+    }
+    if (v != ROBOT_PATH_OK) {
         r->paths_ignored++;
         return;
     }
-    if (r->path)
-        gadpp_path_t_destroy(r->path);
-    r->path = gadpp_path_t_copy(msg);
+    memcpy(r->px, r->acc.x, (size_t)r->acc.n * sizeof *r->px);
+    memcpy(r->py, r->acc.y, (size_t)r->acc.n * sizeof *r->py);
+    r->n = r->acc.n;
+    r->plan_id = r->acc.plan_id;
     /* Join the new path where it is closest: it was planned from where the
      * robot was a moment ago. */
     r->seg = 0;
-    for (int i = 0; i + 1 < msg->n_points; i++) {
-        double d = hypot(msg->point_x[i] - r->x, msg->point_y[i] - r->y);
+    for (int i = 0; i + 1 < r->n; i++) {
+        double d = hypot(r->px[i] - r->x, r->py[i] - r->y);
         if (d < best) {
             best = d;
             r->seg = i;
@@ -239,52 +279,30 @@ static void on_path(const lcm_recv_buf_t *rb, const char *ch, const gadpp_path_t
     r->arrived = 0;
 }
 
-/* lcm-gen's _subscribe would decode whatever arrives on GADPP_PATH (the
- * script's own raw bytes included) with a decoder that allocates claimed
- * counts and leaks on a truncated message: the bytes are checked first
- * (gadpp_host/msg_wire.h), a bad one is counted and its reason printed. */
-static void on_path_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
-{
-    robot *r = u;
-    gadpp_path_t m;
-    gadpp_wire_why why;
-    int ok = gadpp_msg_wire_check(GADPP_MSG_PATH, rb->data, rb->data_size, &why);
-    memset(&m, 0, sizeof m); /* cleanup after a failed decode frees only what it set */
-    if (!ok || gadpp_path_t_decode(rb->data, 0, (int)rb->data_size, &m) != (int)rb->data_size) {
-        if (ok)
-            gadpp_path_t_decode_cleanup(&m);
-        r->paths_malformed++;
-        fprintf(stderr, "gadpp-alert-script: path_t on %s skipped: %s\n", ch,
-                ok ? "LCM's decoder refused it" : why.text);
-        return;
-    }
-    on_path(rb, ch, &m, u);
-    gadpp_path_t_decode_cleanup(&m);
-}
-
 static void drive(robot *r, double dt)
 {
     double left = r->speed * dt;
-    const gadpp_path_t *p = r->path;
-    if (!p || r->arrived || left <= 0)
+    if (!r->n || r->arrived || left <= 0)
         return;
-    while (left > 0 && r->seg + 1 < p->n_points) {
-        double tx = p->point_x[r->seg + 1], ty = p->point_y[r->seg + 1];
+    while (left > 0 && r->seg + 1 < r->n) {
+        double tx = r->px[r->seg + 1], ty = r->py[r->seg + 1];
         double d = hypot(tx - r->x, ty - r->y);
         if (d > 1e-9)
             r->h = atan2(ty - r->y, tx - r->x);
         if (d <= left) {
             r->x = tx;
             r->y = ty;
+            r->odometer += d;
             left -= d;
             r->seg++;
         } else {
             r->x += (tx - r->x) * left / d;
             r->y += (ty - r->y) * left / d;
+            r->odometer += left;
             left = 0;
         }
     }
-    if (r->seg + 1 >= p->n_points && hypot(r->x - r->goal_x, r->y - r->goal_y) < 0.05)
+    if (r->seg + 1 >= r->n && hypot(r->x - r->goal_x, r->y - r->goal_y) < 0.05)
         r->arrived = 1;
 }
 
@@ -295,19 +313,22 @@ static void publish_robot(lcm_t *lcm, robot *r, int64_t now, double x, double y)
     s.hdr.version = GADPP_HEADER_T_VERSION;
     s.hdr.sender = GADPP_SENDER_ROBOT;
     s.hdr.seq = ++r->seq;
+    r->ring_seq[r->ring_n % STATE_RING] = s.hdr.seq;
+    r->ring_dist[r->ring_n % STATE_RING] = r->odometer;
+    r->ring_n++;
     s.hdr.utime = now;
     s.hdr.boot_id = r->boot_id;
     s.x = x;
     s.y = y;
     s.heading = r->h;
-    s.v = r->path && !r->arrived ? r->speed : 0;
+    s.v = r->n && !r->arrived ? r->speed : 0;
     s.goal_x = r->goal_x;
     s.goal_y = r->goal_y;
     s.radius = r->radius;
-    s.plan_id = r->path ? r->path->plan_id : -1;
+    s.plan_id = r->n ? r->plan_id : -1;
     s.status = r->arrived ? GADPP_ROBOT_STATE_T_STATUS_ARRIVED
              : r->holding ? GADPP_ROBOT_STATE_T_STATUS_HOLDING
-             : r->path   ? GADPP_ROBOT_STATE_T_STATUS_DRIVING
+             : r->n      ? GADPP_ROBOT_STATE_T_STATUS_DRIVING
                          : GADPP_ROBOT_STATE_T_STATUS_WAITING;
     gadpp_robot_state_t_publish(lcm, GADPP_CHAN_ROBOT_STATE, &s);
 }
@@ -337,20 +358,21 @@ static int parse_xy(const char *s, double *x, double *y)
 
 static const char help[] =
     "gadpp-alert-script - plays a script of alerts and robot states to the base station (test actor)\n"
-    "usage: gadpp-alert-script --script FILE --goal X,Y [--radius R] [--scenario FILE]\n"
-    "                          [--lcm-url URL] [--tail S]\n"
+    "usage: gadpp-alert-script --script FILE --goal X,Y (--map FILE | --scenario FILE)\n"
+    "                          [--radius R] [--lcm-url URL] [--tail S]\n"
     "  --script FILE    the script (tools/bs-script/script.h)\n"
     "  --goal X,Y       the robot's goal\n"
     "  --radius R       robot radius, metres\n"
-    "  --scenario FILE  send heartbeats for the scenario's cluster heads\n"
+    "  --map FILE       the field, whose bounds the robot's path rules check\n"
+    "  --scenario FILE  send heartbeats for the scenario's cluster heads (its map is the field)\n"
     "  --tail S         keep running S seconds after the script\n"
     "  --help, --version\n";
 
-static const gadpp_cli_opt opts[] = {{"--script", 1}, {"--scenario", 1}, {"--lcm-url", 1}, {"--tail", 1}, {"--radius", 1}, {"--goal", 1}, {NULL, 0}};
+static const gadpp_cli_opt opts[] = {{"--script", 1}, {"--scenario", 1}, {"--map", 1}, {"--lcm-url", 1}, {"--tail", 1}, {"--radius", 1}, {"--goal", 1}, {NULL, 0}};
 
 int main(int argc, char **argv)
 {
-    const char *script_path = NULL, *url = GADPP_LCM_URL_DEFAULT, *scn_path = NULL;
+    const char *script_path = NULL, *url = GADPP_LCM_URL_DEFAULT, *scn_path = NULL, *map_path = NULL;
     static scn_heads heads;
     double tail = 2.0, goal_x = NAN, goal_y = NAN, radius = 0.3;
     bs_script sc;
@@ -370,6 +392,8 @@ int main(int argc, char **argv)
             script_path = v;
         else if (!strcmp(a, "--scenario"))
             scn_path = v;
+        else if (!strcmp(a, "--map"))
+            map_path = v;
         else if (!strcmp(a, "--lcm-url"))
             url = v;
         else if (!strcmp(a, "--tail")) {
@@ -389,6 +413,9 @@ int main(int argc, char **argv)
         return cli.status;
     if (!script_path || isnan(goal_x))
         return gadpp_cli_usage(&cli, "--script FILE and --goal X,Y are required");
+    if (!map_path == !scn_path)
+        return gadpp_cli_usage(&cli, "one of --map FILE and --scenario FILE is required (the field "
+                                     "the robot's path rules check)");
     if (bs_script_load(script_path, &sc, err, sizeof err)) {
         fprintf(stderr, "gadpp-alert-script: %s\n", err);
         return 1;
@@ -410,6 +437,36 @@ int main(int argc, char **argv)
         return 1;
     }
     memset(&r, 0, sizeof r);
+    {
+        robot_accept_config ac = {0};
+        gadpp_map m;
+        const gadpp_map *field = scn_path ? &heads.scn.map : &m;
+        if (map_path && gadpp_map_load(map_path, &m, err, sizeof err)) {
+            fprintf(stderr, "gadpp-alert-script: %s\n", err);
+            lcm_destroy(lcm);
+            bs_script_free(&sc);
+            return 1;
+        }
+        ac.field_x0 = field->origin_x;
+        ac.field_y0 = field->origin_y;
+        ac.field_x1 = field->origin_x + field->width;
+        ac.field_y1 = field->origin_y + field->height;
+        if (map_path)
+            gadpp_map_free(&m);
+        r.px = malloc(ROBOT_PATH_MAX_POINTS * sizeof *r.px);
+        r.py = malloc(ROBOT_PATH_MAX_POINTS * sizeof *r.py);
+        if (!r.px || !r.py || robot_accept_init(&r.acc, &ac, err, sizeof err) < 0) {
+            fprintf(stderr, "gadpp-alert-script: %s\n", r.px && r.py ? err : "out of memory");
+            free(r.px);
+            free(r.py);
+            lcm_destroy(lcm);
+            bs_script_free(&sc);
+            return 1;
+        }
+        r.acc.travel = travel_since;
+        r.acc.travel_ctx = &r;
+        robot_accept_set_clock(&r.acc, clock_now, &clock);
+    }
     r.goal_x = goal_x;
     r.goal_y = goal_y;
     r.radius = radius;
@@ -489,7 +546,7 @@ int main(int argc, char **argv)
                 if (cl < 0) {
                     if (!heads.in_contact)
                         printf("t=%.2f contact at (%.2f, %.2f)%s, plan %lld\n", t, r.x, r.y,
-                               r.holding ? " while holding" : "", r.path ? (long long)r.path->plan_id : -1LL);
+                               r.holding ? " while holding" : "", r.n ? (long long)r.plan_id : -1LL);
                     heads.contact_ticks++;
                 }
                 heads.in_contact = cl < 0;
@@ -501,14 +558,15 @@ int main(int argc, char **argv)
         fflush(stdout);
     }
     printf("robot: at (%.2f, %.2f), plan_id %lld, %s; paths seen %ld, ignored %ld", r.x, r.y,
-           r.path ? (long long)r.path->plan_id : -1LL, r.arrived ? "arrived" : "not arrived",
+           r.n ? (long long)r.plan_id : -1LL, r.arrived ? "arrived" : "not arrived",
            r.paths_seen, r.paths_ignored);
     if (r.paths_malformed)
         printf(", %ld malformed (not decoded)", r.paths_malformed);
     printf("\n");
     lcm_unsubscribe(lcm, sub);
-    if (r.path)
-        gadpp_path_t_destroy(r.path);
+    robot_accept_free(&r.acc);
+    free(r.px);
+    free(r.py);
     lcm_destroy(lcm);
     if (scn_path) {
         printf("heads: %ld alerts from %d clusters\n", heads.alerts, heads.n_clusters);

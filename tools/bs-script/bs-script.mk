@@ -1,13 +1,15 @@
 # tools/bs-script - the base station's test drivers (tests/sim/basestation_*.sh):
 # gadpp-alert-script plays a timed script of cluster-head alerts, malformed
-# bytes and a robot that follows the paths it gets; gadpp-path-check checks
-# every published path against the same script and the map.
+# bytes and a robot that follows the paths the robot's own acceptance rules
+# (robot/path_accept.c) let through; gadpp-path-check checks every published
+# path against the same script and the map.
 
 BSSCRIPT_OBJ := $(BUILD)/host/tools/bs-script/script.o
 $(BUILD)/host/tools/bs-script/%.o: | $(MSGS_STAMP)
 
+$(BUILD)/host/tools/bs-script/alert_script.o: EXTRA_CFLAGS := -Irobot
 $(BIN)/gadpp-alert-script: $(BUILD)/host/tools/bs-script/alert_script.o $(BSSCRIPT_OBJ) \
-                           $(HOSTLIB) $(LIB_HOST) $(MSGS_LIB)
+                           $(BUILD)/host/robot/path_accept.o $(HOSTLIB) $(LIB_HOST) $(MSGS_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ $(LCM_LIBS) -lm
 $(BIN)/gadpp-path-check: $(BUILD)/host/tools/bs-script/path_check.o $(BSSCRIPT_OBJ) \
