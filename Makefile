@@ -35,7 +35,7 @@ CC := gcc
 CXX := g++
 OPT ?= -O2 -g
 DEPFLAGS = -MMD -MP
-INCLUDES := -Ilib/include -I$(BUILD)/config/host -Ihost/include -I$(GEN)
+INCLUDES := -Ilib/include -I$(BUILD)/config/host -Ihost/include -Imsgs/include -I$(GEN)
 # The portable core's promise: clean C99 under every warning we can name.
 CORE_WARN := -std=c99 -pedantic -Wall -Wextra -Wmissing-prototypes -Wshadow \
              -Wstrict-prototypes -Wdouble-promotion -Werror

@@ -11,7 +11,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 #include <gadpp_host/keyring.h>
 
 #include "gadpp_path_t.h"

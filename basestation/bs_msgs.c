@@ -8,13 +8,13 @@
 #include <stdio.h>
 #include <string.h>
 
-#include <gadpp_host/channels.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/channels.h>
+#include <gadpp_msgs/msg_wire.h>
 
 /* The wire check runs first: it must let through every alert these rules
  * accept, so that an over-limit count is dropped here as "invalid". */
 #if BS_MSGS_MAX_EVENTS > GADPP_MSG_MAX_EVENTS || BS_MAX_VERTICES > GADPP_MSG_MAX_VERTICES
-#error "bs_msgs.h's limits above the wire limits of gadpp_host/msg_wire.h"
+#error "bs_msgs.h's limits above the wire limits of gadpp_msgs/msg_wire.h"
 #endif
 
 enum { BS_KIND_ALERT = 0, BS_KIND_HEARTBEAT = 1, BS_KIND_ROBOT = 2 };

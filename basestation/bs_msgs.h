@@ -162,7 +162,7 @@ bs_drop_reason bs_msgs_check_heartbeat(bs_msgs *m, const gadpp_heartbeat_t *h);
 
 /// 1 when `len` bytes hold exactly one well-formed alert_t, else 0 (a
 /// negative len or NULL buf gives 0): gadpp_msg_wire_ok(GADPP_MSG_ALERT, ...)
-/// of gadpp_host/msg_wire.h, which every host receiver runs before LCM's
+/// of gadpp_msgs/msg_wire.h, which every host receiver runs before LCM's
 /// generated decoder (that one leaks and overflows on hostile bytes).
 int bs_msgs_alert_wire_ok(const void *buf, int len);
 

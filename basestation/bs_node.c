@@ -9,8 +9,8 @@
 #include <string.h>
 
 #include <gadpp/error.h>
-#include <gadpp_host/channels.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/channels.h>
+#include <gadpp_msgs/msg_wire.h>
 #include <gadpp_host/stats.h>
 
 #include "gadpp_alert_t.h"

@@ -1,6 +1,6 @@
 # host/ - host-side support shared by tools and processes: file loaders
 # (maps, scenarios), polygon geometry (polygon.c: no heap, no I/O), SVG and
-# JSON output, the simulation clock. Uses libc and the heap freely; the core
+# JSON output, the simulation clock, key files. Uses libc and the heap freely; the core
 # never depends on it.
 
 HOST_SRCS := $(sort $(wildcard host/src/*.c))
@@ -11,10 +11,6 @@ $(HOSTLIB): $(patsubst %.c,$(BUILD)/host/%.o,$(HOST_SRCS))
 	@mkdir -p $(@D); rm -f $@; ar rcs $@ $^
 $(HOSTLIB_SAN): $(patsubst %.c,$(BUILD)/san/%.o,$(HOST_SRCS))
 	@mkdir -p $(@D); rm -f $@; ar rcs $@ $^
-
-# msg_wire.c checks bytes against the generated LCM types' fingerprints:
-# it includes their headers, and whatever links it also links $(MSGS_LIB).
-$(BUILD)/host/host/src/msg_wire.o $(BUILD)/san/host/src/msg_wire.o: | $(MSGS_STAMP)
 
 # --version's text (see cli.c): the library's version, without the core's headers.
 $(BUILD)/host/host/src/cli.o $(BUILD)/san/host/src/cli.o: EXTRA_CFLAGS += -DGADPP_HOST_VERSION='"$(GADPP_VERSION)"'
@@ -28,11 +24,11 @@ FUZZ_SECONDS ?= 60
 HOST_FUZZERS := map scenario json pgm
 HOST_FUZZ_BINS := $(patsubst %,$(BUILD)/fuzz/fuzz_%,$(HOST_FUZZERS))
 HOST_FUZZ_FLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g -fsanitize=fuzzer,address,undefined \
-                   -fno-sanitize-recover=undefined $(REAL_DEF) -Ilib/include -I$(CONFIG_HOST) -Ihost/include \
+                   -fno-sanitize-recover=undefined $(REAL_DEF) -Ilib/include -I$(CONFIG_HOST) -Ihost/include -Imsgs/include \
                    -DGADPP_FUZZ_MAPDIR='"$(CURDIR)/tests/data/maps"' -DGADPP_HOST_VERSION='"$(GADPP_VERSION)"'
 
-# The loaders need no LCM: msg_wire.c (the generated code's fingerprints) stays out.
-HOST_FUZZ_SRCS := $(filter-out host/src/msg_wire.c,$(HOST_SRCS))
+# The loaders need no LCM (the wire contract lives in msgs/).
+HOST_FUZZ_SRCS := $(HOST_SRCS)
 $(BUILD)/fuzz/fuzz_%: host/fuzz/fuzz_%.c $(HOST_FUZZ_SRCS) $(LIB_SRCS)
 	@mkdir -p $(@D)
 	clang $(HOST_FUZZ_FLAGS) -o $@ $< $(HOST_FUZZ_SRCS) $(LIB_SRCS) -lm

@@ -1,5 +1,8 @@
-# msgs/ - LCM message types, generated at build time into $(GEN) and built
-# into one library every process links (never committed: see .gitignore).
+# msgs/ - the wire contract: LCM message types (gadpp.lcm, generated at build
+# time into $(GEN), never committed: see .gitignore), their channel names and
+# sender ids (include/gadpp_msgs/channels.h), and the byte pre-check every
+# receiver runs before LCM's decoder (msg_wire.c, include/gadpp_msgs/msg_wire.h).
+# One library every process links.
 
 MSGS_LCM := msgs/gadpp.lcm
 MSGS_STAMP := $(GEN)/.msgs-stamp
@@ -23,9 +26,16 @@ $(BUILD)/san/gen/%.o: $(GEN)/%.c $(MSGS_STAMP)
 	@mkdir -p $(@D)
 	$(CC) -std=gnu99 -O1 -g $(SAN) -I$(GEN) -c $< -o $@
 
-$(MSGS_LIB): $(patsubst $(GEN)/%.c,$(BUILD)/host/gen/%.o,$(MSGS_SRCS))
+# The pre-check is our code (warnings on, the generic rules); it includes
+# the generated headers, so it waits for them.
+MSGS_WIRE_SRCS := msgs/msg_wire.c
+$(patsubst %.c,$(BUILD)/host/%.o,$(MSGS_WIRE_SRCS)) $(patsubst %.c,$(BUILD)/san/%.o,$(MSGS_WIRE_SRCS)): | $(MSGS_STAMP)
+
+$(MSGS_LIB): $(patsubst $(GEN)/%.c,$(BUILD)/host/gen/%.o,$(MSGS_SRCS)) \
+             $(patsubst %.c,$(BUILD)/host/%.o,$(MSGS_WIRE_SRCS))
 	@mkdir -p $(@D); rm -f $@; ar rcs $@ $^
-$(MSGS_LIB_SAN): $(patsubst $(GEN)/%.c,$(BUILD)/san/gen/%.o,$(MSGS_SRCS))
+$(MSGS_LIB_SAN): $(patsubst $(GEN)/%.c,$(BUILD)/san/gen/%.o,$(MSGS_SRCS)) \
+                 $(patsubst %.c,$(BUILD)/san/%.o,$(MSGS_WIRE_SRCS))
 	@mkdir -p $(@D); rm -f $@; ar rcs $@ $^
 
 ALL_TARGETS += $(MSGS_LIB)

@@ -40,7 +40,7 @@
 
 #include <lcm/lcm.h>
 
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 #include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
 #include <gadpp_host/scenario.h>

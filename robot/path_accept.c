@@ -10,14 +10,14 @@
 #include <string.h>
 
 #include <gadpp/bezier.h>
-#include <gadpp_host/channels.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/channels.h>
+#include <gadpp_msgs/msg_wire.h>
 
 #include "controller.h"
 
 /* The wire check runs first: it must let through every path these rules accept. */
 #if ROBOT_PATH_MAX_POINTS > GADPP_MSG_MAX_POINTS
-#error "ROBOT_PATH_MAX_POINTS above the wire limit GADPP_MSG_MAX_POINTS (gadpp_host/msg_wire.h)"
+#error "ROBOT_PATH_MAX_POINTS above the wire limit GADPP_MSG_MAX_POINTS (gadpp_msgs/msg_wire.h)"
 #endif
 
 static const char *const verdict_names[ROBOT_PATH_N_VERDICTS] = {

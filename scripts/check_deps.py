@@ -4,9 +4,10 @@ the #include lines of every tracked C/C++ file (`make test-deps`).
 
 Each folder may include only from the parts its rule names (its own part is
 always allowed). An include is ours when it names a public header
-(<gadpp/...> lib, <gadpp_host/...> host, <fw/...> firmware), a message type
-generated from msgs/gadpp.lcm ("gadpp_*_t.h", msgs), or a file of the tree
-found next to the including file or under a public include folder. Anything
+(<gadpp/...> lib, <gadpp_host/...> host, <gadpp_msgs/...> msgs, <fw/...>
+firmware), a message type generated from msgs/gadpp.lcm ("gadpp_*_t.h",
+msgs), or a file of the tree found next to the including file or under a
+public include folder. Anything
 else (libc, LCM, Box2D, libccd, cmocka) is not ours and not judged here.
 
 Prints FILE:LINE: what is wrong, for every violation, and exits 1 when there
@@ -24,6 +25,7 @@ import sys
 RULES = [
     ("lib/", set()),
     ("host/", {"lib"}),
+    ("host/src/keyring.c", {"lib", "msgs"}),      # the sender ids its keys are derived for
     ("msgs/", set()),
     ("firmware/", {"lib", "msgs"}),               # the node logic and its M4F HAL
     ("firmware/host/", {"lib", "host", "msgs"}),  # the host HAL over LCM and its processes
@@ -37,13 +39,10 @@ RULES = [
 
 # Known violations, each with its reason; they pass, and are listed, until
 # the move named here is made. A new violation is never added here silently.
-KNOWN = {
-    ("host/src/msg_wire.c", "msgs"):
-        "the wire contract (msg_wire.c, channels.h) belongs next to msgs/ (issue 18)",
-}
+KNOWN = {}
 
-PUBLIC = {"gadpp/": "lib", "gadpp_host/": "host", "fw/": "firmware"}
-INCLUDE_DIRS = ["lib/include", "host/include", "firmware/include"]
+PUBLIC = {"gadpp/": "lib", "gadpp_host/": "host", "gadpp_msgs/": "msgs", "fw/": "firmware"}
+INCLUDE_DIRS = ["lib/include", "host/include", "msgs/include", "firmware/include"]
 GENERATED = re.compile(r"^gadpp_[a-z0-9_]+_t\.h$")
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 SOURCE = re.compile(r"\.(c|h|cpp|hpp|cc|cxx)$")

@@ -12,9 +12,9 @@
 #include <sys/select.h>
 
 #include <gadpp/error.h>
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 #include <gadpp_host/cli.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/msg_wire.h>
 #include "gadpp_ground_truth_t.h"
 
 static volatile sig_atomic_t stop_flag;
@@ -72,7 +72,7 @@ static void on_truth(const lcm_recv_buf_t *rb, const char *channel, void *user)
     h->truth_msgs++;
     /* This HAL listens to anything on GADPP_TRUTH, and lcm-gen's decoder
      * leaks or overflows on what is not one complete ground_truth_t
-     * (gadpp_host/msg_wire.h): the bytes are checked first. */
+     * (gadpp_msgs/msg_wire.h): the bytes are checked first. */
     if (!gadpp_msg_wire_ok(GADPP_MSG_GROUND_TRUTH, rb->data, rb->data_size) ||
         gadpp_ground_truth_t_decode(rb->data, 0, (int)rb->data_size, &g) < 0) {
         h->truth_malformed++;

@@ -38,8 +38,8 @@
 #include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
 #include <gadpp_host/keyring.h>
-#include <gadpp_host/channels.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/channels.h>
+#include <gadpp_msgs/msg_wire.h>
 #include "gadpp_alert_t.h"
 
 static fw_frame_decoder dec;
@@ -255,7 +255,7 @@ int main(int argc, char **argv)
             gadpp_alert_t a;
             gadpp_wire_why why;
             /* The host build has no fw_wire alert decoder; lcm-gen's is
-             * handed only one complete alert_t (gadpp_host/msg_wire.h), so
+             * handed only one complete alert_t (gadpp_msgs/msg_wire.h), so
              * a damaged frame is counted, never decoded. */
             if (!gadpp_msg_wire_check(GADPP_MSG_ALERT, dec.buf, (size_t)dec.len, &why)) {
                 fprintf(stderr, "gadpp-fw-uartdump: frame %lu: alert_t undecodable: %s\n",

@@ -5,7 +5,7 @@
 #include <fw/wire.h>
 #include "fw_util.h"
 
-#define NODE_ID_MAX 999 /* GADPP_SENDER_NODE_MAX in gadpp_host/channels.h */
+#define NODE_ID_MAX 999 /* GADPP_SENDER_NODE_MAX in gadpp_msgs/channels.h */
 
 /* lcm-gen returns -1 for "does not fit"; maxlen is an int in its API. */
 static int cap_int(size_t cap)

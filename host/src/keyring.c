@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include <gadpp/error.h>
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 
 static int prepare(gadpp_auth_key *k, const uint8_t raw[GADPP_AUTH_KEY_LEN])
 {

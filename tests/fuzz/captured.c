@@ -41,10 +41,10 @@
 #include <time.h>
 
 #include <gadpp/auth.h>
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 #include <gadpp_host/cli.h>
 #include <gadpp_host/keyring.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/msg_wire.h>
 
 #include "gadpp_alert_t.h"
 #include "gadpp_heartbeat_t.h"

@@ -26,7 +26,7 @@ endif
 FZ_CC := clang
 FZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 FZ_CFLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g $(FZ_SAN) $(REAL_DEF) -DGADPP_HOST_VERSION='"$(GADPP_VERSION)"' \
-             -Ilib/include -I$(CONFIG_HOST) -Ihost/include -Ifirmware/include -Ibasestation -Irobot -Itests/fuzz -I$(GEN)
+             -Ilib/include -I$(CONFIG_HOST) -Ihost/include -Imsgs/include -Ifirmware/include -Ibasestation -Irobot -Itests/fuzz -I$(GEN)
 
 $(FUZZ_DIR)/obj/%.o: %.c | $(MSGS_STAMP)
 	@mkdir -p $(@D)
@@ -44,7 +44,7 @@ $(FUZZ_DIR)/obj-dec/%.o: $(GEN)/%.c tests/fuzz/fuzz_alloc.h $(MSGS_STAMP)
 
 fz_objs = $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(1))
 FZ_LIB_OBJS := $(call fz_objs,$(LIB_SRCS))
-FZ_MSG_OBJS := $(call fz_objs,$(MSGS_SRCS))
+FZ_MSG_OBJS := $(call fz_objs,$(MSGS_SRCS) $(MSGS_WIRE_SRCS))
 FZ_HOST_OBJS := $(call fz_objs,$(HOST_SRCS))
 FZ_FW_OBJS := $(call fz_objs,$(FW_SRCS))
 FZ_BS_OBJS := $(call fz_objs,$(BS_SRCS))
@@ -73,7 +73,7 @@ $(FUZZ_DIR)/fuzz_robot_accept: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_robot_accept.o $(
 # The wire pre-check against the decoders (fuzz_msg_wire.c): it links the
 # malloc-recording copy of the generated code, as the decode targets do.
 $(FUZZ_DIR)/fuzz_msg_wire: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_msg_wire.o \
-                           $(FUZZ_DIR)/obj/host/src/msg_wire.o $(FZ_DEC_OBJS)
+                           $(FUZZ_DIR)/obj/msgs/msg_wire.o $(FZ_DEC_OBJS)
 	$(FZ_LINK) $(LCM_LIBS)
 
 FZ_MSG_TARGETS := $(FZ_DECODE_TARGETS) msg_wire fw_node fw_frame bs_node robot_accept

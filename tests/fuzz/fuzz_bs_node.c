@@ -8,7 +8,7 @@
  *
  * Properties: nothing crashes or leaks (the generated decoder's leak on
  * truncated input must be kept away by bs_msgs_alert_wire_ok, that is
- * gadpp_msg_wire_ok of gadpp_host/msg_wire.h), every
+ * gadpp_msg_wire_ok of gadpp_msgs/msg_wire.h), every
  * message is either used or counted as dropped, no message (channel,
  * sender, boot_id, seq) is used twice whatever came between, and every
  * path published is finite and encodes.

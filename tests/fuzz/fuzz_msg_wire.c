@@ -1,5 +1,5 @@
 /*
- * fuzz_msg_wire.c - the wire pre-check (gadpp_host/msg_wire.h) against
+ * fuzz_msg_wire.c - the wire pre-check (gadpp_msgs/msg_wire.h) against
  * lcm-gen's own decoders, on every type at once: each input is judged as a
  * message of each of the thirteen types of msgs/gadpp.lcm.
  *
@@ -20,7 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/msg_wire.h>
 
 #include "fuzz_alloc.h"
 #include "fuzz_records.h"

@@ -33,7 +33,7 @@
 
 #include <gadpp/auth.h>
 #include <gadpp_host/cli.h>
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 
 #include "gadpp_alert_t.h"
 #include "gadpp_ground_truth_t.h"

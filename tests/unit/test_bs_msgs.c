@@ -12,8 +12,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include <gadpp_host/channels.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/channels.h>
+#include <gadpp_msgs/msg_wire.h>
 
 #include "../../basestation/bs_msgs.h"
 #include "test_bs_fixtures.h"

@@ -17,7 +17,7 @@
 #include <sys/stat.h>
 
 #include <gadpp/error.h>
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 #include <gadpp_host/keyring.h>
 
 #include "gadpp_alert_t.h"

@@ -1,5 +1,5 @@
 /*
- * test_msg_wire.c - the wire pre-check (gadpp_host/msg_wire.h) against the
+ * test_msg_wire.c - the wire pre-check (gadpp_msgs/msg_wire.h) against the
  * generated LCM code: every type's genuine encoding passes and decodes to
  * exactly its length; every truncation, an extra byte, a wrong fingerprint,
  * negative, oversized and int-overflowing counts fail with their reason.
@@ -17,7 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/msg_wire.h>
 
 #include "gadpp_alert_t.h"
 #include "gadpp_detection_t.h"

@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include <gadpp/auth.h>
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 
 #include "../../robot/path_accept.h"
 

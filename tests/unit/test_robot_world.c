@@ -13,7 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 #include <gadpp_host/simclock.h>
 
 #include "../../robot/sim.h"

@@ -15,7 +15,7 @@
 
 #include <lcm/eventlog.h>
 
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 #include <gadpp_host/json.h>
 #include <gadpp_host/scenario.h>
 

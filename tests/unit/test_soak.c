@@ -11,8 +11,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include <gadpp_host/channels.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/channels.h>
+#include <gadpp_msgs/msg_wire.h>
 #include <gadpp_host/scenario.h>
 
 #include "faultlog.h"

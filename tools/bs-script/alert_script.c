@@ -15,7 +15,7 @@
 #include <string.h>
 #include <time.h>
 
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 #include <gadpp_host/cli.h>
 #include <gadpp_host/map.h>
 #include <gadpp_host/scenario.h>

@@ -2,7 +2,7 @@
  * path_check.c - gadpp-path-check: listens to GADPP_PATH and checks every
  * path the base station publishes, independently of the base station's
  * own code:
- *  - the message: one complete path_t (gadpp_host/msg_wire.h), version,
+ *  - the message: one complete path_t (gadpp_msgs/msg_wire.h), version,
  *    sender = base station, header seq strictly increasing per boot, a new
  *    plan_id above every earlier one over the whole run (restarts
  *    included), control points and polyline consistent, the polyline from
@@ -27,10 +27,10 @@
 
 #include <gadpp/error.h>
 #include <gadpp/field.h>
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 #include <gadpp_host/cli.h>
 #include <gadpp_host/map.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/msg_wire.h>
 #include <gadpp_host/simclock.h>
 
 #include "gadpp_path_t.h"
@@ -218,7 +218,7 @@ static void check_path(checker *c, const gadpp_path_t *p, uint64_t body)
 /* The base station must never publish anything but complete path_t
  * messages: one that is not is a violation, reported with why, and never
  * handed to lcm-gen's decoder (it leaks or overflows on such bytes,
- * gadpp_host/msg_wire.h). */
+ * gadpp_msgs/msg_wire.h). */
 static void on_path_raw(const lcm_recv_buf_t *rb, const char *ch, void *u)
 {
     checker *c = u;

@@ -41,9 +41,9 @@
 
 #include <lcm/lcm.h>
 #include <gadpp_host/cli.h>
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 #include <gadpp_host/cli.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/msg_wire.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
 #include <gadpp_host/stats.h>
@@ -83,7 +83,7 @@ static char why_alert[sizeof ((gadpp_wire_why *)0)->text], why_hb[sizeof why_ale
 
 /* Only bytes that are exactly one well-formed message reach LCM's decoder,
  * which would allocate claimed counts, leak on a truncated message and
- * accept trailing bytes (gadpp_host/msg_wire.h). Returns 1 when they may be
+ * accept trailing bytes (gadpp_msgs/msg_wire.h). Returns 1 when they may be
  * decoded; else counts the frame and keeps the first reason. */
 static int wire_ok(gadpp_msg_type type, const lcm_recv_buf_t *rb, int *count, char *first)
 {

@@ -29,8 +29,8 @@
 #include <lcm/lcm.h>
 
 #include <gadpp_host/cli.h>
-#include <gadpp_host/channels.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/channels.h>
+#include <gadpp_msgs/msg_wire.h>
 #include <gadpp_host/simclock.h>
 
 #include "gadpp_path_t.h"
@@ -199,7 +199,7 @@ typedef struct waiter {
 
 /* Raw bytes, not lcm-gen's _subscribe: its handler would decode whatever
  * arrives on the channel, trailing bytes and all; only one complete
- * robot_state_t (gadpp_host/msg_wire.h) is decoded, a bad one is counted and
+ * robot_state_t (gadpp_msgs/msg_wire.h) is decoded, a bad one is counted and
  * the first one's reason printed. */
 static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user)
 {

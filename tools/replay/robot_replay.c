@@ -31,11 +31,11 @@
 
 #include <lcm/eventlog.h>
 
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 #include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
 #include <gadpp_host/keyring.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/msg_wire.h>
 #include <gadpp_host/scenario.h>
 
 #include "gadpp_path_t.h"

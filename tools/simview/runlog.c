@@ -14,8 +14,8 @@
 #include <gadpp/bezier.h>
 #include <gadpp/field.h>
 #include <gadpp/metrics.h>
-#include <gadpp_host/channels.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/channels.h>
+#include <gadpp_msgs/msg_wire.h>
 #include <gadpp_host/stats.h>
 
 #include "gadpp_alert_t.h"
@@ -56,7 +56,7 @@ static double *dup_doubles(const double *v, int n)
 
 /* A log holds whatever crossed the network, a run under fault injection
  * included; lcm-gen's decoders leak or overflow on what is not one
- * complete message (gadpp_host/msg_wire.h), so each record is checked
+ * complete message (gadpp_msgs/msg_wire.h), so each record is checked
  * first and one that fails counts as undecodable, never decoded. */
 static int wire_ok(gadpp_msg_type type, const void *data, int len)
 {

@@ -29,7 +29,7 @@
 #include <lcm/eventlog.h>
 #include <lcm/lcm.h>
 
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 #include <gadpp_host/cli.h>
 #include <gadpp_host/keyfile.h>
 #include <gadpp_host/keyring.h>

@@ -20,7 +20,7 @@
 #include <lcm/eventlog.h>
 
 #include <gadpp_host/cli.h>
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 
 #include "faultlog.h"
 #include "runlog.h"

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 
 #include "gadpp_alert_t.h"
 #include "gadpp_heartbeat_t.h"

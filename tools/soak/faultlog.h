@@ -18,7 +18,7 @@
 
 #include <stddef.h>
 
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/msg_wire.h>
 
 #include "runlog.h"
 

@@ -30,9 +30,9 @@
 #include <sys/select.h>
 
 #include <lcm/lcm.h>
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 #include <gadpp_host/cli.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/msg_wire.h>
 #include <gadpp_host/scenario.h>
 #include <gadpp_host/simclock.h>
 #include "gadpp_ground_truth_t.h"
@@ -74,7 +74,7 @@ static unsigned rnd(injector *in)
  * frames are kept, so that what we replay is always a real message. Bytes
  * that are not exactly one report_t or heartbeat_t never reach LCM's
  * decoder (it would allocate claimed counts and leak on a truncated one,
- * gadpp_host/msg_wire.h); with in, they are counted there and the first
+ * gadpp_msgs/msg_wire.h); with in, they are counted there and the first
  * one's reason kept. Returns its sender id, or 0 for anything else. */
 static int genuine(injector *in, const void *data, int len)
 {

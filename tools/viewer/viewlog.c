@@ -11,7 +11,7 @@
 
 #include <lcm/eventlog.h>
 
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 
 #include "gadpp_alert_t.h"
 #include "gadpp_ground_truth_t.h"

@@ -11,7 +11,7 @@
  * its assert. A frame that fails the check is reported (vw_run.log_problem)
  * and the reader resynchronises on the next event's sync word; a log cut
  * short ends at its last whole event. Every message then passes
- * gadpp_msg_wire_check (gadpp_host/msg_wire.h) before LCM's decoder, as in
+ * gadpp_msg_wire_check (gadpp_msgs/msg_wire.h) before LCM's decoder, as in
  * every GADPP process; one that fails is counted (n_bad, per type) and left
  * out, never decoded.
  *
@@ -28,7 +28,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/msg_wire.h>
 
 /// Polygon corners kept per body (the protocol's own limit).
 #define VW_MAX_VERTICES GADPP_MSG_MAX_VERTICES

@@ -7,7 +7,7 @@
  * here every genuine message of that type fails the check (and
  * tests/unit/test_msg_wire.c says so) instead of passing with a wrong layout.
  */
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/msg_wire.h>
 
 #include <limits.h>
 #include <stdio.h>
