@@ -78,6 +78,7 @@ include host/host.mk
 -include robot/robot.mk
 # Tools last: the system runs in tools/sim come after each part's own tests.
 -include tools/tools.mk
+-include bench/bench.mk
 -include tests/tests.mk
 # Installing for users (make install, test-install) needs every binary's rule.
 -include pkg/pkg.mk

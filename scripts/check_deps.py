@@ -34,6 +34,7 @@ RULES = [
     ("robot/", {"lib", "host", "msgs"}),
     ("pkg/", {"lib"}),                            # the user's example: the installed core only
     ("tools/", None),
+    ("bench/", {"lib", "host", "tools"}),         # the planner against its baselines; gadpp-plan's job runner
     ("tests/", None),
 ]
 

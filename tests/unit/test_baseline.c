@@ -1,4 +1,4 @@
-/* test_baseline.c - the baselines of host/include/gadpp_host/baseline.h:
+/* test_baseline.c - the baselines of bench/baseline.h:
  * A* against MovingAI's published optima, Theta* and the visibility-graph
  * optimum against hand-computed lengths, against each other (visibility <=
  * Theta* <= A*) and against a brute-force visibility graph without pruning,
@@ -17,7 +17,7 @@
 #include <gadpp/error.h>
 #include <gadpp/field.h>
 #include <gadpp/rng.h>
-#include <gadpp_host/baseline.h>
+#include "baseline.h"   /* bench/, -Ibench */
 #include <gadpp_host/map.h>
 
 #define OFFSET (1.0 / 128)   /* the corner offset baseline.h documents, in cells */

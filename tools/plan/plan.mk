@@ -1,5 +1,5 @@
 # tools/plan - gadpp-plan: one GA plan on a map file, reported as text or
-# JSON (and SVG). plan_job.c is shared with the benchmark (tools/bench).
+# JSON (and SVG). plan_job.c is shared with the benchmark (bench/).
 
 PLAN := $(BIN)/gadpp-plan
 PLAN_JOB_OBJ := $(BUILD)/host/tools/plan/plan_job.o

@@ -1,6 +1,6 @@
 /*
  * stats.h - percentiles and the median of measured samples, one definition
- * for every figure the tree reports: the benchmark (tools/bench), the
+ * for every figure the tree reports: the benchmark (bench/), the
  * firmware check (tools/fwcheck), run logs (tools/simview/runlog.c) and the
  * base station's summary.json (basestation/bs_node.c).
  *

@@ -4,10 +4,10 @@
 # tables). Progress lines go to stderr as the runs happen. No network, no
 # background processes; each part is bounded by `timeout`.
 #
-#   tools/bench/bench_plan.sh [BENCH_BINARY] [OUT_DIR]
+#   bench/bench_plan.sh [BENCH_BINARY] [OUT_DIR]
 set -euo pipefail
 
-ROOT=$(cd "$(dirname "$0")/../.." && pwd)
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BENCH=${1:-$ROOT/build/bin/gadpp-bench-plan}
 OUT=${2:-$ROOT/build/bench}
 cd "$ROOT"

@@ -13,7 +13,8 @@
  * missed); maps also draws SVGs. Progress goes to stderr. Every number is
  * measured here; nothing is tuned to a target.
  */
-#include "../plan/plan_job.h"
+#include "../tools/plan/plan_job.h"
+#include "baseline.h"
 #include "ompl_log.h"
 
 #include <gadpp/error.h>
@@ -22,7 +23,6 @@
 #include <gadpp/planner.h>
 #include <gadpp/rng.h>
 #include <gadpp_host/cli.h>
-#include <gadpp_host/baseline.h>
 #include <gadpp_host/map.h>
 #include <gadpp_host/stats.h>
 #include <gadpp_host/svg.h>

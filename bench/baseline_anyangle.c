@@ -7,7 +7,7 @@
  * are gadpp_vec2 (the field's real type) because that is what the segment
  * query takes; a corner of a 512-cell grid is exact in float.
  */
-#include <gadpp_host/baseline.h>
+#include "baseline.h"
 
 #include <gadpp/astar.h>
 #include <gadpp/error.h>

@@ -13,7 +13,7 @@
 #define GADPP_OMPL_LOG_H
 
 #include <stddef.h>
-#include "../plan/plan_job.h"
+#include "../tools/plan/plan_job.h"
 
 typedef struct ompl_log ompl_log;
 

@@ -4,7 +4,7 @@
 # and radius: runs found in both, mean length before and after, the mean of
 # the per-run ratio after/before and its extremes. A planner change that
 # should not change quality (issue 14: within 1 %) is judged by this table.
-#   tools/bench/compare_lengths.sh build/bench-before build/bench
+#   bench/compare_lengths.sh build/bench-before build/bench
 set -eu
 before=$1 after=$2
 echo "| part | map | radius | runs | mean before, m | mean after, m | mean ratio | min | max |"
