@@ -1,6 +1,7 @@
 # tests/ - one cmocka binary per module (tests/unit/test_*.c), built with
-# ASan and UBSan against the sanitized libraries, and the shell harness for
-# multi-process runs (tests/sim/, registered by each part in TEST_STEPS).
+# ASan and UBSan against the sanitized libraries, the shell harness for
+# multi-process runs (tests/sim/, registered by each part in TEST_STEPS)
+# and the test actors those runs start (tests/actors/).
 #
 # Parts that own modules add their sanitized libraries to TEST_LIBS (most
 # dependent first), e.g. `TEST_LIBS += $(BS_LIB_SAN)` in basestation.mk.
@@ -21,6 +22,11 @@ $(BUILD)/tests/%: $(BUILD)/san/tests/unit/%.o $(TEST_LIBS)
 	$(CXX) $(SAN) -o $@ $< $(TEST_LIBS) $(TEST_SYSLIBS)
 
 UNIT_TESTS += $(UNIT_BINS)
+
+# Test actors: the scripted participants only tests/sim/*.sh run (stand-in
+# heads and robot, checkers, injectors), one folder each with its fragment.
+# Before fuzz.mk, whose steps name their binaries.
+include $(sort $(wildcard tests/actors/*/*.mk))
 
 # Fuzzing: message decoders, handlers and loaders (test-fuzz-short, fuzz-msgs).
 -include tests/fuzz/fuzz.mk

@@ -102,26 +102,9 @@ fuzz-msgs: fuzz-build
 TEST_STEPS += test-fuzz-short
 FUZZ_STEPS += fuzz-msgs
 
-# gadpp-inject: malformed, truncated, replayed and spoofed messages on every
-# channel of a live run (tests/sim/reliability_inject.sh).
-INJECT_BIN := $(BIN)/gadpp-inject
-$(BUILD)/host/tests/fuzz/inject.o: | $(MSGS_STAMP)
-$(INJECT_BIN): $(BUILD)/host/tests/fuzz/inject.o $(HOSTLIB) $(LIB_HOST) $(MSGS_LIB)
-	@mkdir -p $(@D)
-	$(CC) -o $@ $^ $(LCM_LIBS) -lm
-ALL_TARGETS += $(INJECT_BIN)
-
-# gadpp-captured: a captured sensor node's forgeries on a live run
-# (tests/sim/attack_captured_node.sh, SECURITY.md).
-CAPTURED_BIN := $(BIN)/gadpp-captured
-$(BUILD)/host/tests/fuzz/captured.o: | $(MSGS_STAMP)
-$(CAPTURED_BIN): $(BUILD)/host/tests/fuzz/captured.o $(HOSTLIB) $(LIB_HOST) $(MSGS_LIB)
-	@mkdir -p $(@D)
-	$(CC) -o $@ $^ $(LCM_LIBS) -lm
-ALL_TARGETS += $(CAPTURED_BIN)
-
-# The processes under injection, with a deployment key; the second run also
-# loses 20 % of all datagrams (gadpp-netem, as tests/sim/fault_loss.sh).
+# The processes under injection (gadpp-inject, tests/actors/inject/), with a
+# deployment key; the second run also loses 20 % of all datagrams
+# (gadpp-netem, as tests/sim/fault_loss.sh).
 .PHONY: test-reliability-inject test-reliability-loss
 test-reliability-inject: $(INJECT_BIN) $(BIN)/gadpp-keygen
 	@timeout 300 tests/sim/reliability_inject.sh
@@ -129,8 +112,9 @@ test-reliability-loss: $(INJECT_BIN) $(BIN)/gadpp-keygen
 	@RELIABILITY_LOSS=0.2 timeout 300 tests/sim/reliability_inject.sh
 TEST_STEPS += test-reliability-inject test-reliability-loss
 
-# The captured-node attack of SECURITY.md: one node's keys forge paths and
-# another cluster's alerts, reports and heartbeats; all refused and counted.
+# The captured-node attack of SECURITY.md (gadpp-captured,
+# tests/actors/captured/): one node's keys forge paths and another
+# cluster's alerts, reports and heartbeats; all refused and counted.
 .PHONY: test-attack-captured
 test-attack-captured: $(CAPTURED_BIN) $(BIN)/gadpp-keygen
 	@timeout 300 tests/sim/attack_captured_node.sh

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # attack_captured_node.sh - the captured-node attack of SECURITY.md: the
 # paper's dynamic 50 m field, run by gadpp-sim unchanged (authenticated, a
-# fresh key set per run), while gadpp-captured (tests/fuzz/captured.c) holds
+# fresh key set per run), while gadpp-captured (tests/actors/captured/captured.c) holds
 # one sensor node's key file, as read from a node picked up in the field,
 # and forges at CAPTURED_RATE a second (20 by default), in turn:
 #  - paths to the robot, newer than the base station's and plausible in

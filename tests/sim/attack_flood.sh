@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # attack_flood.sh - the flood of SECURITY.md (threat 5): the paper's dynamic
 # 50 m field, run by gadpp-sim unchanged (authenticated), while
-# gadpp-captured (tests/fuzz/captured.c) holds one sensor node's key file
+# gadpp-captured (tests/actors/captured/captured.c) holds one sensor node's key file
 # and sends its five forgeries in turn at FLOOD_FACTOR (100) times a
 # sender's normal rate each: paths in the base station's name, the node's
 # own validly signed alerts (for another cluster), alerts in another node's

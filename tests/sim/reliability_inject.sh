@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # reliability_inject.sh - the paper's dynamic 50 m field, run by gadpp-sim
-# unchanged, while gadpp-inject (tests/fuzz/inject.c) sits on the run's
+# unchanged, while gadpp-inject (tests/actors/inject/inject.c) sits on the run's
 # private network and publishes malformed, truncated, replayed and spoofed
 # messages on every channel (RELIABILITY_RATE a second, 60 by default).
 # gadpp-sim gives every process its own keys from a fresh key set (it runs

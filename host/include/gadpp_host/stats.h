@@ -1,7 +1,7 @@
 /*
  * stats.h - percentiles and the median of measured samples, one definition
  * for every figure the tree reports: the benchmark (bench/), the
- * firmware check (tools/fwcheck), run logs (tools/simview/runlog.c) and the
+ * firmware check (tests/actors/fwcheck), run logs (tools/simview/runlog.c) and the
  * base station's summary.json (basestation/bs_node.c).
  *
  * The definition is the nearest rank: the p-quantile of n sorted values is

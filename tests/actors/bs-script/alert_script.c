@@ -360,7 +360,7 @@ static const char help[] =
     "gadpp-alert-script - plays a script of alerts and robot states to the base station (test actor)\n"
     "usage: gadpp-alert-script --script FILE --goal X,Y (--map FILE | --scenario FILE)\n"
     "                          [--radius R] [--lcm-url URL] [--tail S]\n"
-    "  --script FILE    the script (tools/bs-script/script.h)\n"
+    "  --script FILE    the script (tests/actors/bs-script/script.h)\n"
     "  --goal X,Y       the robot's goal\n"
     "  --radius R       robot radius, metres\n"
     "  --map FILE       the field, whose bounds the robot's path rules check\n"
