@@ -54,4 +54,4 @@ TEST_STEPS += test-firmware-net
 -include firmware/m4/m4.mk
 
 # The firmware's unit tests see its headers and the in-process fake HAL.
-$(BUILD)/san/tests/unit/test_fw_%.o: INCLUDES += -Ifirmware/include -Ifirmware/tests
+$(BUILD)/san/tests/unit/test_fw_%.o: INCLUDES += -Ifirmware/include

@@ -1,5 +1,5 @@
 # tests/fuzz/ - libFuzzer targets for everything that reads bytes from
-# outside: the loaders (host/fuzz/: native, MovingAI, .scen and .tri maps,
+# outside: the loaders (fuzz_map.c etc.: native, MovingAI, .scen and .tri maps,
 # scenarios, JSON), every LCM type's generated decoder (fuzz_decode.c, one
 # binary per type), and the handlers the processes run on received bytes
 # (firmware node and UART framing, base station, robot path rules).
@@ -7,21 +7,18 @@
 #   make test-fuzz-short   replays tests/fuzz/regress/<target>/ and fuzzes
 #                          every target FUZZ_SHORT_SECONDS (in `make test`)
 #   make fuzz-msgs         the message targets FUZZ_SECONDS each (`make fuzz`,
-#                          beside host.mk's fuzz-host for the loaders)
+#                          after fuzz-host for the loaders, below)
 #
 # Everything is built with clang: sources once into objects with
 # -fsanitize=fuzzer-no-link (so coverage reaches into the code under test),
 # then linked per target with -fsanitize=fuzzer. Corpora grow in
-# build/fuzz/corpora/<target> (host.mk's fuzz-host empties build/fuzz/corpus),
+# build/fuzz/corpora/<target> (fuzz-host empties build/fuzz/corpus),
 # crashes land in build/fuzz/crashes/<target>/.
 
 FUZZ_DIR := $(BUILD)/fuzz
 FUZZ_SHORT_SECONDS ?= 4
-# make fuzz means long runs: 10 minutes a target unless FUZZ_SECONDS is
-# given (host.mk's default of 60 s is a makefile default, so it yields).
-ifeq ($(origin FUZZ_SECONDS),file)
-FUZZ_SECONDS := 600
-endif
+# make fuzz means long runs: 10 minutes a target unless FUZZ_SECONDS is given.
+FUZZ_SECONDS ?= 600
 
 FZ_CC := clang
 FZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
@@ -78,7 +75,7 @@ $(FUZZ_DIR)/fuzz_msg_wire: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_msg_wire.o \
 
 FZ_MSG_TARGETS := $(FZ_DECODE_TARGETS) msg_wire fw_node fw_frame bs_node robot_accept
 FZ_MSG_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_MSG_TARGETS))
-# host.mk builds these three; the short run covers them too.
+# fuzz-host's targets (below); the short run covers them too.
 FZ_LOADER_TARGETS := map scenario json pgm
 FZ_LOADER_BINS := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FZ_LOADER_TARGETS))
 
@@ -89,6 +86,42 @@ $(BUILD)/host/tests/fuzz/seeds.o: EXTRA_CFLAGS = -Ifirmware/include
 $(FZ_SEEDS_BIN): $(BUILD)/host/tests/fuzz/seeds.o $(FW_LIB) $(LIB_HOST) $(MSGS_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ $(LCM_LIBS) -lm
+
+# The loaders (make fuzz-host, in make fuzz): libFuzzer harnesses for every
+# host loader (tests/fuzz/fuzz_{map,scenario,json,pgm}.c), built with clang
+# against the host and core sources in one step, run FUZZ_SECONDS each from
+# a corpus of the shipped maps, scenarios and test files. Crashes land in
+# build/fuzz/.
+FZ_LOADER_FLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g -fsanitize=fuzzer,address,undefined \
+                   -fno-sanitize-recover=undefined $(REAL_DEF) -Ilib/include -I$(CONFIG_HOST) -Ihost/include -Imsgs/include \
+                   -DGADPP_FUZZ_MAPDIR='"$(CURDIR)/tests/data/maps"' -DGADPP_HOST_VERSION='"$(GADPP_VERSION)"'
+
+# The loaders need no LCM (the wire contract lives in msgs/).
+$(FZ_LOADER_BINS): $(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c $(HOST_SRCS) $(LIB_SRCS)
+	@mkdir -p $(@D)
+	clang $(FZ_LOADER_FLAGS) -o $@ $< $(HOST_SRCS) $(LIB_SRCS) -lm
+
+# Seeds: map files get the format byte the harness expects in front.
+.PHONY: fuzz-host
+fuzz-host: $(FZ_LOADER_BINS)
+	@set -e; c=$(BUILD)/fuzz/corpus; rm -rf $$c; mkdir -p $$c/map $$c/scenario $$c/json; \
+	for f in maps/*.map maps/scenarios/*.map tests/data/maps/*.map; do \
+	  { printf '\0'; cat $$f; } > $$c/map/n_$$(basename $$f); done; \
+	{ printf '\1'; cat maps/movingai/arena.map; } > $$c/map/m_arena; \
+	{ printf '\1'; cat tests/data/maps/small-grid.map; } > $$c/map/m_small; \
+	{ printf '\2'; cat tests/data/maps/two.tri; } > $$c/map/t_two; \
+	{ printf '\3'; head -n 40 maps/movingai/arena.map.scen; } > $$c/map/s_arena; \
+	cp maps/scenarios/*.scn $$c/scenario/; \
+	mkdir -p $$c/pgm; printf 'P5\n# s\n3 2\n255\n\376\000\200\376\376\000' > $$c/pgm/p5; \
+	printf 'P2\n3 2\n15\n0 15 7\n15 15 0\n' > $$c/pgm/p2; \
+	printf '{"path": [[0,0],[1,2.5e0]], "control_points": [{"x": 1, "y": -2}], "t": [true, false, null, "\\u00e9"]}' > $$c/json/run.json; \
+	for z in $(FZ_LOADER_TARGETS); do \
+	  echo "fuzz-host: $$z for $(FUZZ_SECONDS) s"; \
+	  (cd $(BUILD)/fuzz && ./fuzz_$$z -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -timeout=10 \
+	      -artifact_prefix=crash_$$z- corpus/$$z 2>&1 | tail -n 3); \
+	done
+
+FUZZ_STEPS += fuzz-host
 
 .PHONY: fuzz-build test-fuzz-short fuzz-msgs
 fuzz-build: $(FZ_MSG_BINS) $(FZ_LOADER_BINS) $(FZ_SEEDS_BIN)

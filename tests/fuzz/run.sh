@@ -33,7 +33,7 @@ for f in "$src"/maps/movingai/*.scen "$src"/tests/data/maps/*.scen; do
     [ -f "$f" ] && { printf '\3'; head -n 40 "$f"; } > "$seeds/map/s_$(basename "$f")"
 done
 cp "$src"/maps/scenarios/*.scn "$seeds/scenario/"
-cp "$src"/firmware/tests/*.scn "$seeds/scenario/" 2>/dev/null
+cp "$src"/tests/data/firmware/*.scn "$seeds/scenario/" 2>/dev/null
 printf '{"path": [[0,0],[1,2.5e0]], "control_points": [{"x": 1, "y": -2}], "t": [true, false, null, "\\u00e9"]}' \
     > "$seeds/json/run.json"
 for f in "$src"/tests/data/*.json; do [ -f "$f" ] && cp "$f" "$seeds/json/"; done

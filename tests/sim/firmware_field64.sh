@@ -1,5 +1,5 @@
 #!/bin/bash
-# firmware_field64.sh [SPEEDUP] - 64 sensor nodes (firmware/tests/field64.scn,
+# firmware_field64.sh [SPEEDUP] - 64 sensor nodes (tests/data/firmware/field64.scn,
 # sixteen 2 x 2 clusters) started by gadpp-field in a private network
 # namespace, the scenario's obstacles played on GADPP_TRUTH, every alert
 # checked by gadpp-fw-check. Not part of `make test` (64 processes load both
@@ -10,7 +10,7 @@ set -u
 cd "$(dirname "$0")/../.."
 . tests/sim/lib.sh
 sim_test_netns 0 "$0" "$@"
-SCN=firmware/tests/field64.scn
+SCN=tests/data/firmware/field64.scn
 OUT=build/sim/firmware_field64
 URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
 rm -rf "$OUT"; mkdir -p "$OUT/stats"

@@ -1,7 +1,7 @@
 #!/bin/bash
 # firmware_net.sh - the sensor field as 16 processes, inside a private
 # network namespace (only lo, multicast routed on lo, ttl=0):
-#   gadpp-field   starts one gadpp-node per node of firmware/tests/field16.scn
+#   gadpp-field   starts one gadpp-node per node of tests/data/firmware/field16.scn
 #   gadpp-truth-script  plays the scenario's obstacles on GADPP_TRUTH and
 #                 injects 50 bad frames/s (garbage, truncated, version, replay)
 #   gadpp-fw-check  checks every alert against the truth, kills cluster 0's
@@ -15,7 +15,7 @@ cd "$(dirname "$0")/../.."
 sim_test_netns 0 "$0" "$@"
 
 BIN=build/bin
-SCN=firmware/tests/field16.scn
+SCN=tests/data/firmware/field16.scn
 OUT=build/sim/firmware_net
 URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
 DUR=16

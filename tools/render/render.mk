@@ -31,6 +31,6 @@ maps-svg: $(MAPS_SVGS)
 # End-to-end checks of gadpp-render and gadpp-mapconv (run by `make test`).
 .PHONY: test-host-tools
 test-host-tools: $(RENDER) $(BIN)/gadpp-mapconv
-	@./tools/render/test_tools.sh $(BIN)
+	@./tests/tools/test_tools.sh $(BIN)
 
 TEST_STEPS += test-host-tools
