@@ -768,7 +768,7 @@ static int part_movingai(const char *out, int every, unsigned seed, int nmaps, c
                 "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (m = 0; m < nmaps; m++) {
         pj_map pm;
-        gadpp_scen sc;
+        gadpp_movingai_scen sc;
         char err[1024], spath[1024], rows[4096];
         const char *name = basename_of(maps[m]);
         int i, n = 0, found = 0, pfound = 0, astar_ok = 0, big, rl = 0;
@@ -782,12 +782,12 @@ static int part_movingai(const char *out, int every, unsigned seed, int nmaps, c
         snprintf(spath, sizeof spath, "%s.scen", maps[m]);
         if (pj_map_load(&pm, maps[m], 0, err, sizeof err) < 0)
             die("%s", err);
-        if (gadpp_scen_load(spath, &sc, err, sizeof err) < 0)
+        if (gadpp_movingai_scen_load(spath, &sc, err, sizeof err) < 0)
             die("%s", err);
         big = pm.field.width >= 512 || pm.field.height >= 512;
         rows[0] = 0;
         for (i = 0; i < sc.n; i += every) {
-            const gadpp_scen_entry *e = &sc.entries[i];
+            const gadpp_movingai_scen_entry *e = &sc.entries[i];
             gadpp_vec2 s, g;
             base_run a, t, v;
             gadpp_planner_config cfg;
@@ -869,7 +869,7 @@ static int part_movingai(const char *out, int every, unsigned seed, int nmaps, c
         s_free(&tr);
         s_free(&ar);
         s_free(&vms);
-        gadpp_scen_free(&sc);
+        gadpp_movingai_scen_free(&sc);
         pj_map_free(&pm);
     }
     fprintf(md, "\n\"A* = .scen optimum\": rows where the core A* (gadpp/astar.h) reproduces the "

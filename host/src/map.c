@@ -923,7 +923,7 @@ void gadpp_map_scale(gadpp_map *m, double factor)
 
 /* ---- MovingAI .scen --------------------------------------------------- */
 
-int gadpp_scen_load(const char *path, gadpp_scen *s, char *err, size_t errlen)
+int gadpp_movingai_scen_load(const char *path, gadpp_movingai_scen *s, char *err, size_t errlen)
 {
     char *buf;
     size_t len;
@@ -935,16 +935,17 @@ int gadpp_scen_load(const char *path, gadpp_scen *s, char *err, size_t errlen)
         return gadpp_host_err(err, errlen, path ? path : "(null)", 0, "no scenario list to fill");
     if (gadpp_host_read_file(path, &buf, &len, err, errlen))
         return -1;
-    rc = gadpp_scen_parse(path, buf, len, s, err, errlen);
+    rc = gadpp_movingai_scen_parse(path, buf, len, s, err, errlen);
     free(buf);
     return rc;
 }
 
-int gadpp_scen_parse(const char *path, const char *buf, size_t len, gadpp_scen *s, char *err, size_t errlen)
+int gadpp_movingai_scen_parse(const char *path, const char *buf, size_t len, gadpp_movingai_scen *s,
+                              char *err, size_t errlen)
 {
     gadpp_host_lines L;
     int rc, header = 0, cap = 0;
-    gadpp_scen tmp;
+    gadpp_movingai_scen tmp;
 
     if (!s)
         return gadpp_host_err(err, errlen, path, 0, "no scenario list to fill");
@@ -954,7 +955,7 @@ int gadpp_scen_parse(const char *path, const char *buf, size_t len, gadpp_scen *
     memset(&tmp, 0, sizeof tmp);
     gadpp_host_lines_init(&L, buf, len, 0);
     while ((rc = gadpp_host_lines_next(&L)) == 1) {
-        gadpp_scen_entry e;
+        gadpp_movingai_scen_entry e;
         long v[7];
         double opt;
         int i;
@@ -1009,7 +1010,7 @@ int gadpp_scen_parse(const char *path, const char *buf, size_t len, gadpp_scen *
         e.optimal = opt;
         if (tmp.n == cap) {
             int ncap = cap ? cap * 2 : 256;
-            gadpp_scen_entry *ne = realloc(tmp.entries, (size_t)ncap * sizeof *ne);
+            gadpp_movingai_scen_entry *ne = realloc(tmp.entries, (size_t)ncap * sizeof *ne);
             if (!ne) {
                 gadpp_host_err(err, errlen, path, L.lineno, "out of memory");
                 goto fail;
@@ -1040,7 +1041,7 @@ fail:
     return -1;
 }
 
-void gadpp_scen_free(gadpp_scen *s)
+void gadpp_movingai_scen_free(gadpp_movingai_scen *s)
 {
     if (!s)
         return;

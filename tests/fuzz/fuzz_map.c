@@ -16,9 +16,9 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     if (size < 1)
         return 0;
     if (data[0] % 4 == 3) {
-        gadpp_scen sc;
-        if (gadpp_scen_parse("fuzz", (const char *)data + 1, size - 1, &sc, err, sizeof err) == 0)
-            gadpp_scen_free(&sc);
+        gadpp_movingai_scen sc;
+        if (gadpp_movingai_scen_parse("fuzz", (const char *)data + 1, size - 1, &sc, err, sizeof err) == 0)
+            gadpp_movingai_scen_free(&sc);
         else if (strncmp(err, "fuzz", 4) != 0)
             abort();
         return 0;

@@ -288,15 +288,15 @@ static void test_astar_movingai(void **state)
         char path[512], spath[520], err[512];
         gadpp_map map;
         gadpp_field f;
-        gadpp_scen sc;
+        gadpp_movingai_scen sc;
         int i;
         snprintf(path, sizeof path, "%s/maps/movingai/%s.map", GADPP_SRC_ROOT, maps[m]);
         snprintf(spath, sizeof spath, "%s.scen", path);
         assert_int_equal(gadpp_map_load(path, &map, err, sizeof err), 0);
         assert_int_equal(gadpp_map_to_field(&map, 0, &f, err, sizeof err), 0);
-        assert_int_equal(gadpp_scen_load(spath, &sc, err, sizeof err), 0);
+        assert_int_equal(gadpp_movingai_scen_load(spath, &sc, err, sizeof err), 0);
         for (i = 0; i < sc.n; i += every[m]) {
-            const gadpp_scen_entry *e = &sc.entries[i];
+            const gadpp_movingai_scen_entry *e = &sc.entries[i];
             gadpp_baseline_path a;
             gadpp_vec2 s = v2(e->start_x + 0.5, e->start_y + 0.5), g = v2(e->goal_x + 0.5, e->goal_y + 0.5);
             int rc = gadpp_baseline_astar(&f, GADPP_CELL_OBSTACLE, s, g, &a);
@@ -306,7 +306,7 @@ static void test_astar_movingai(void **state)
             gadpp_baseline_path_free(&a);
             checked++;
         }
-        gadpp_scen_free(&sc);
+        gadpp_movingai_scen_free(&sc);
         free(f.cells);
         gadpp_map_free(&map);
     }

@@ -235,7 +235,7 @@ static void test_movingai_samples(void **state)
     for (i = 0; i < 4; i++) {
         char path[512];
         gadpp_map m;
-        gadpp_scen s;
+        gadpp_movingai_scen s;
         snprintf(path, sizeof path, "%s/maps/movingai/%s", GADPP_SRC_ROOT, maps[i]);
         if (access(path, R_OK) != 0)
             skip();
@@ -243,7 +243,7 @@ static void test_movingai_samples(void **state)
         assert_int_equal(m.grid_w, w[i]);
         assert_int_equal(m.grid_h, h[i]);
         strcat(path, ".scen");
-        assert_int_equal(gadpp_scen_load(path, &s, err, sizeof err), 0);
+        assert_int_equal(gadpp_movingai_scen_load(path, &s, err, sizeof err), 0);
         assert_true(s.n > 100);
         /* Every problem's start and goal are free cells of its map. */
         {
@@ -254,32 +254,32 @@ static void test_movingai_samples(void **state)
                 assert_int_equal(m.grid[s.entries[k].goal_y * w[i] + s.entries[k].goal_x], 0);
             }
         }
-        gadpp_scen_free(&s);
+        gadpp_movingai_scen_free(&s);
         gadpp_map_free(&m);
     }
 }
 
 static void test_scen(void **state)
 {
-    gadpp_scen s;
+    gadpp_movingai_scen s;
     (void)state;
-    assert_int_equal(gadpp_scen_load(DATA "small-grid.map.scen", &s, err, sizeof err), 0);
+    assert_int_equal(gadpp_movingai_scen_load(DATA "small-grid.map.scen", &s, err, sizeof err), 0);
     assert_int_equal(s.n, 1);
     assert_int_equal(s.entries[0].start_x, 1);
     assert_int_equal(s.entries[0].goal_y, 1);
     assert_true(s.entries[0].optimal > 1.414 && s.entries[0].optimal < 1.415);
-    gadpp_scen_free(&s);
+    gadpp_movingai_scen_free(&s);
     assert_null(s.entries);
 
-    assert_int_equal(gadpp_scen_load(DATA "eight-fields.scen", &s, err, sizeof err), -1);
+    assert_int_equal(gadpp_movingai_scen_load(DATA "eight-fields.scen", &s, err, sizeof err), -1);
     assert_non_null(strstr(err, "eight-fields.scen:3: expected 9 fields"));
     assert_non_null(strstr(err, "found 8"));
     assert_null(s.entries);
-    assert_int_equal(gadpp_scen_load(DATA "empty.map", &s, err, sizeof err), -1);
+    assert_int_equal(gadpp_movingai_scen_load(DATA "empty.map", &s, err, sizeof err), -1);
     assert_non_null(strstr(err, "empty.map:1: empty file"));
-    assert_int_equal(gadpp_scen_load(DATA "valid.map", &s, err, sizeof err), -1);
+    assert_int_equal(gadpp_movingai_scen_load(DATA "valid.map", &s, err, sizeof err), -1);
     assert_non_null(strstr(err, "valid.map:1: expected `version 1`"));
-    assert_int_equal(gadpp_scen_load(DATA "missing.scen", &s, err, sizeof err), -1);
+    assert_int_equal(gadpp_movingai_scen_load(DATA "missing.scen", &s, err, sizeof err), -1);
     assert_non_null(strstr(err, "missing.scen: cannot open"));
 }
 
@@ -298,12 +298,12 @@ static void test_scen_bad_rows(void **state)
         char path[] = "/tmp/gadpp_test_scen_XXXXXX";
         int fd = mkstemp(path);
         FILE *fp;
-        gadpp_scen s;
+        gadpp_movingai_scen s;
         assert_true(fd >= 0);
         fp = fdopen(fd, "w");
         fprintf(fp, "version 1\n%s", cases[i].row);
         fclose(fp);
-        assert_int_equal(gadpp_scen_load(path, &s, err, sizeof err), -1);
+        assert_int_equal(gadpp_movingai_scen_load(path, &s, err, sizeof err), -1);
         unlink(path);
         if (!strstr(err, ":2: ") || !strstr(err, cases[i].msg))
             fail_msg("case %d: \"%s\" lacks \"%s\"", (int)i, err, cases[i].msg);

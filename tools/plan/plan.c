@@ -274,16 +274,16 @@ int main(int argc, char **argv)
         return 2;
     }
     if (scen_path) {
-        gadpp_scen sc;
-        const gadpp_scen_entry *e;
-        if (gadpp_scen_load(scen_path, &sc, err, sizeof err) < 0) {
+        gadpp_movingai_scen sc;
+        const gadpp_movingai_scen_entry *e;
+        if (gadpp_movingai_scen_load(scen_path, &sc, err, sizeof err) < 0) {
             fprintf(stderr, PROG ": %s\n", err);
             goto out;
         }
         if (scen_index >= sc.n) {
             fprintf(stderr, PROG ": --scen-index %ld: %s has rows 0..%d\n", scen_index, scen_path,
                     sc.n - 1);
-            gadpp_scen_free(&sc);
+            gadpp_movingai_scen_free(&sc);
             goto out;
         }
         e = &sc.entries[scen_index];
@@ -291,14 +291,14 @@ int main(int argc, char **argv)
             e->map_h != pm.map.grid_h) {
             fprintf(stderr, PROG ": %s row %ld is for a %d x %d MovingAI map, %s is not one\n",
                     scen_path, scen_index, e->map_w, e->map_h, map_path);
-            gadpp_scen_free(&sc);
+            gadpp_movingai_scen_free(&sc);
             goto out;
         }
         start.x = (gadpp_real)(e->start_x + 0.5);
         start.y = (gadpp_real)(e->start_y + 0.5);
         goal.x = (gadpp_real)(e->goal_x + 0.5);
         goal.y = (gadpp_real)(e->goal_y + 0.5);
-        gadpp_scen_free(&sc);
+        gadpp_movingai_scen_free(&sc);
     } else if (!has_start) {
         if (!pm.map.has_start || !pm.map.has_goal) {
             fprintf(stderr, PROG ": %s has no start and goal: give --start X,Y --goal X,Y\n",

@@ -88,25 +88,27 @@ int gadpp_map_to_field(const gadpp_map *m, double resolution, gadpp_field *f,
 /// with 0.01. The grid is left as it is (its cells stay one unit each).
 void gadpp_map_scale(gadpp_map *m, double factor);
 
-/// MovingAI scenario rows (`.scen`, version 1).
-typedef struct gadpp_scen_entry {
+/// MovingAI benchmark problems (`.scen`, version 1): start/goal pairs with
+/// their optimal lengths. Not a GADPP scenario (gadpp_host/scenario.h,
+/// `.scn`: a map with moving obstacles and sensor nodes, gadpp_scn_*).
+typedef struct gadpp_movingai_scen_entry {
     int bucket;
     int map_w, map_h;
     int start_x, start_y, goal_x, goal_y;   ///< cells
     double optimal;                          ///< octile optimum, cells
-} gadpp_scen_entry;
+} gadpp_movingai_scen_entry;
 
-typedef struct gadpp_scen {
+typedef struct gadpp_movingai_scen {
     int n;
-    gadpp_scen_entry *entries;   ///< owned
-} gadpp_scen;
+    gadpp_movingai_scen_entry *entries;   ///< owned
+} gadpp_movingai_scen;
 
 /// Loads a `.scen` file. Returns 0, or -1 with "path:line: reason".
-int gadpp_scen_load(const char *path, gadpp_scen *s, char *err, size_t errlen);
+int gadpp_movingai_scen_load(const char *path, gadpp_movingai_scen *s, char *err, size_t errlen);
 /// Parses a `.scen` file held in memory; `name` is used in errors.
-int gadpp_scen_parse(const char *name, const char *buf, size_t len, gadpp_scen *s,
-                     char *err, size_t errlen);
-void gadpp_scen_free(gadpp_scen *s);
+int gadpp_movingai_scen_parse(const char *name, const char *buf, size_t len,
+                              gadpp_movingai_scen *s, char *err, size_t errlen);
+void gadpp_movingai_scen_free(gadpp_movingai_scen *s);
 
 #ifdef __cplusplus
 }

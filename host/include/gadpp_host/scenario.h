@@ -5,7 +5,9 @@
  * one scenario file is also the "field description" the firmware launcher
  * reads (its node lines).
  *
- * Times are simulation seconds from the start of the run.
+ * Times are simulation seconds from the start of the run. Its types are
+ * gadpp_scenario and gadpp_scn_*; MovingAI's `.scen` benchmark problems are
+ * something else (gadpp_movingai_scen_*, map.h).
  */
 #ifndef GADPP_HOST_SCENARIO_H
 #define GADPP_HOST_SCENARIO_H
