@@ -13,7 +13,7 @@
  * heartbeats are accepted only for its own cluster ("cluster" drops), so a
  * captured node or head, which holds only its own keys, cannot speak for
  * another cluster even with a valid MAC. (The term rule, a cluster's alerts
- * taken from its newest head only, is the world model's: world.h,
+ * taken from its newest head only, is the world model's: world_model.h,
  * stale_term.)
  *
  * Floods (issue 20, SECURITY.md threat 5), two budgets per sender and

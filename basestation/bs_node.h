@@ -23,7 +23,7 @@
 #include "bs_plan.h"
 #include "exact_check.h"
 #include "replan.h"
-#include "world.h"
+#include "world_model.h"
 #include "gadpp_path_t.h"
 
 /// A robot state older than this (simulation seconds) is no pose to plan
@@ -57,7 +57,7 @@ typedef struct bs_node_config {
     double resolution;          ///< planner cell [the map's]
     double horizon_s;           ///< obstacle-motion horizon [8]
     double max_motion_m;        ///< obstacle-motion distance cap [5]
-    double patrol_window_s;     ///< patrol regions (world.h), seconds; 0 or negative: off [off]
+    double patrol_window_s;     ///< patrol regions (world_model.h), seconds; 0 or negative: off [off]
     double refresh_s;           ///< re-send period of the plan in use [BS_PATH_REFRESH_S]; < 0: never
     FILE *log;                  ///< one line per event; NULL = quiet
     /// The base station's keys (not owned; gadpp_host/keyring.h, made from

@@ -25,7 +25,7 @@
 #include <gadpp_host/map.h>
 
 #include "exact_check.h"
-#include "world.h"
+#include "world_model.h"
 
 /// Bytes of the one static planner workspace.
 #ifndef BS_WORKSPACE_BYTES

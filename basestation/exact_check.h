@@ -26,7 +26,7 @@
 
 #include <gadpp_host/map.h>
 
-#include "world.h"
+#include "world_model.h"
 
 /// One convex part of the static map, absolute coordinates.
 typedef struct bs_exact_part {

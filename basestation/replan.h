@@ -24,7 +24,7 @@
 #include <stdint.h>
 
 #include "exact_check.h"
-#include "world.h"
+#include "world_model.h"
 
 typedef enum bs_path_status {
     BS_PATH_NONE = 0,       ///< no current plan

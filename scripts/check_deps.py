@@ -104,15 +104,15 @@ def self_test():
                 fh.write(text)
         put("lib/include/gadpp/field.h", "#include <stdint.h>\n")
         put("host/include/gadpp_host/map.h", "#include <gadpp/field.h>\n")
-        put("basestation/world.h", "#include <gadpp_host/map.h>\n#include \"gadpp_path_t.h\"\n")
+        put("basestation/world_model.h", "#include <gadpp_host/map.h>\n#include \"gadpp_path_t.h\"\n")
         put("lib/src/field.c", "#include <gadpp/field.h>\n\n#include <gadpp_host/map.h>\n")
-        put("robot/sim.c", "#include <lcm/lcm.h>\n#include \"../basestation/world.h\"\n")
-        put("tools/x.c", "#include \"../basestation/world.h\"\n")
+        put("robot/sim.c", "#include <lcm/lcm.h>\n#include \"../basestation/world_model.h\"\n")
+        put("tools/x.c", "#include \"../basestation/world_model.h\"\n")
         put("basestation/exact_check.h", "#include <gadpp_host/map.h>\n")
         put("robot/world.c", "#include \"exact_check.h\"\n")   # through a -I of its fragment
         out = subprocess.run([sys.executable, __file__, t], capture_output=True, text=True)
         want = ["lib/src/field.c:3: lib includes gadpp_host/map.h from host/",
-                "robot/sim.c:2: robot includes ../basestation/world.h from basestation/",
+                "robot/sim.c:2: robot includes ../basestation/world_model.h from basestation/",
                 "robot/world.c:1: robot includes exact_check.h from basestation/"]
         ok = out.returncode == 1 and all(w in out.stdout for w in want) and \
             "3 violations" in out.stdout

@@ -12,7 +12,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "../../basestation/world.h"
+#include "../../basestation/world_model.h"
 #include "test_bs_fixtures.h"
 
 #define S 1000000LL   /* one second in microseconds */

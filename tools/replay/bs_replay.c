@@ -33,7 +33,7 @@
 #include "bs_plan.h"
 #include "exact_check.h"
 #include "runlog.h"
-#include "world.h"
+#include "world_model.h"
 
 #define REPLAY_MAX_OBSTACLES BS_WORLD_MAX_TRACKS
 /* A plan with curvature above this somewhere counts as a near-cusp. */

@@ -1,7 +1,8 @@
 /*
- * world.h - the base station's picture of the field: the dynamic obstacles
- * the cluster heads report, kept beside the static map (which lives in the
- * planner's field and the exact checker, not here).
+ * world_model.h - the base station's picture of the field: the dynamic
+ * obstacles the cluster heads report, kept beside the static map (which
+ * lives in the planner's field and the exact checker, not here). Not the
+ * robot's physics world (robot/world.h, Box2D).
  *
  * Tracks are stored as the heads report them, keyed by (cluster, track id).
  * A cluster head's snapshot (alert_t.snapshot = 1) replaces everything that
@@ -13,8 +14,8 @@
  * Plain C, static capacity, no heap, no I/O. Times are simulation
  * microseconds; distances metres. Not reentrant per bs_world object.
  */
-#ifndef BS_WORLD_H
-#define BS_WORLD_H
+#ifndef BS_WORLD_MODEL_H
+#define BS_WORLD_MODEL_H
 
 #include <stdint.h>
 
@@ -163,4 +164,4 @@ int bs_world_track_count(const bs_world *w);
 /// to cap (sender, seq) pairs, returns how many.
 int bs_world_alert_seqs(const bs_world *w, int32_t *sender, int64_t *seq, int cap);
 
-#endif /* BS_WORLD_H */
+#endif /* BS_WORLD_MODEL_H */

@@ -1,7 +1,7 @@
 /*
- * world.c - the dynamic-obstacle world model (see world.h).
+ * world_model.c - the dynamic-obstacle world model (see world_model.h).
  */
-#include "world.h"
+#include "world_model.h"
 
 #include <math.h>
 #include <string.h>
