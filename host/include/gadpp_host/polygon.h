@@ -1,10 +1,10 @@
 /*
  * polygon.h - the one home of polygon geometry on the host: segment
  * crossing, the simple-polygon check and ear clipping, used by the map
- * loader (map.c rejects non-simple polygons at load), the base station's
- * exact check (basestation/exact_check.c) and the robot's Box2D world
- * (robot/world.cpp), so all three accept the same polygons and cut them
- * into the same triangles.
+ * readers (map_native.c and map_tri.c reject non-simple polygons at load),
+ * the base station's exact check (basestation/exact_check.c) and the
+ * robot's Box2D world (robot/world.cpp), so all three accept the same
+ * polygons and cut them into the same triangles.
  *
  * Portable C99 like the core: no heap, no I/O, no globals; the caller
  * provides every buffer. It lives in host/ rather than lib/ because its
