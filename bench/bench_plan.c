@@ -412,123 +412,110 @@ typedef struct map_stats {
     int ok[2][2], clear[2][2], runs[2][2];
 } map_stats;
 
-static int part_maps(const char *out, double radius, int seeds, int nmaps, char **maps)
+/* Runs the baselines and every planner run of one map into *s, writes their
+ * CSV rows and the drawing of the first default-mode path (path_<map>.svg). */
+static void maps_run_one(map_stats *s, const char *map_file, const char *out, double radius,
+                         int seeds, FILE *csv, int *done, int total)
 {
-    static map_stats st[MAX_MAPS];
-    FILE *csv = open_out(out, "maps.csv"), *md, *tg;
-    int m, mode, ri, seed, total = 2 * 2 * seeds * nmaps, done = 0, i, order[MAX_MAPS], no = 0;
     const char *mode_name[2] = {"default", "paper"};
     double radii[2] = {radius, 0};
-    sample all_ms_r, all_cpu_r, all_ratio, all_worst;
-    int def_ok = 0, def_runs = 0, def_clear = 0, def_ok_r = 0;
+    int mode, ri, seed;
+    pj_map pm;
+    gadpp_field fr;
+    uint8_t *frc;
+    char err[1024];
+    gadpp_vec2 start, goal;
+    const uint8_t infl = GADPP_CELL_OBSTACLE | GADPP_CELL_INFLATED;
+    pj_result first;
+    int have_first = 0;
 
-    memset(&all_ms_r, 0, sizeof all_ms_r);
-    memset(&all_cpu_r, 0, sizeof all_cpu_r);
-    memset(&all_ratio, 0, sizeof all_ratio);
-    memset(&all_worst, 0, sizeof all_worst);
-    if (nmaps > MAX_MAPS)
-        die("at most %d maps", MAX_MAPS);
-    fputs(CSV_HEADER, csv);
-    for (m = 0; m < nmaps; m++) {
-        map_stats *s = &st[m];
-        pj_map pm;
-        gadpp_field fr;
-        uint8_t *frc;
-        char err[1024];
-        gadpp_vec2 start, goal;
-        const uint8_t infl = GADPP_CELL_OBSTACLE | GADPP_CELL_INFLATED;
-        pj_result first;
-        int have_first = 0;
-
-        memset(&first, 0, sizeof first);
-        memset(s, 0, sizeof *s);
-        if (pj_map_load(&pm, maps[m], 0, err, sizeof err) < 0)
-            die("%s", err);
-        if (!pm.map.has_start || !pm.map.has_goal)
-            die("%s: no start and goal", maps[m]);
-        snprintf(s->name, sizeof s->name, "%s", pm.map.name);
-        s->id = paper_id(s->name);
-        s->res = pm.field.resolution;
-        start.x = (gadpp_real)pm.map.start.x;
-        start.y = (gadpp_real)pm.map.start.y;
-        goal.x = (gadpp_real)pm.map.goal.x;
-        goal.y = (gadpp_real)pm.map.goal.y;
-        fprintf(stderr, "[maps] %s (%d x %d cells): baselines...\n", s->name, pm.field.width,
-                pm.field.height);
-        run_astar(&pm.field, GADPP_CELL_OBSTACLE, start, goal, &s->a0);
-        run_theta(&pm.field, GADPP_CELL_OBSTACLE, start, goal, &s->t0);
-        run_vis(&pm.field, GADPP_CELL_OBSTACLE, start, goal, blen(&s->t0), &s->v0);
-        frc = inflated_copy(&pm.field, radius, &fr);
-        run_astar(&fr, infl, start, goal, &s->ar);
-        run_theta(&fr, infl, start, goal, &s->tr);
-        free(frc);
-        csv_base_row(csv, "maps", s->name, 0, "astar", 0, &s->a0, blen(&s->v0));
-        csv_base_row(csv, "maps", s->name, 0, "theta", 0, &s->t0, blen(&s->v0));
-        csv_base_row(csv, "maps", s->name, 0, "visibility", 0, &s->v0, blen(&s->v0));
-        csv_base_row(csv, "maps", s->name, 0, "astar", radius, &s->ar, NAN);
-        csv_base_row(csv, "maps", s->name, 0, "theta", radius, &s->tr, NAN);
-        fprintf(stderr, "[maps] %s: optimum %s (%.0f ms), A* %s, Theta* %s\n", s->name,
-                num(blen(&s->v0), 3), s->v0.ms, num(blen(&s->a0), 3), num(blen(&s->t0), 3));
-        for (ri = 0; ri < 2; ri++) {
-            for (mode = 0; mode < 2; mode++) {
-                for (seed = 1; seed <= seeds; seed++) {
-                    gadpp_planner_config cfg;
-                    pj_result r;
-                    int ok;
-                    plan_cfg(&cfg, mode ? GADPP_MODE_PAPER : GADPP_MODE_DEFAULT, (unsigned)seed,
-                             radii[ri]);
-                    ok = pj_plan(&pm, &cfg, start, goal, &r, err, sizeof err) == 0;
-                    done++;
-                    s->runs[mode][ri]++;
-                    s_add(&s->ms[mode][ri], r.time_ms);
-                    s_add(&s->cpu[mode][ri], r.cpu_ms);
-                    if (ok) {
-                        s->ok[mode][ri]++;
-                        s_add(&s->len[mode][ri], r.length);
-                        s_add(&s->glen[mode][ri], r.grid_length * s->res);
-                        s_add(&s->smooth[mode][ri], r.smoothness);
-                        s_add(&s->evals[mode][ri], (double)r.plan.evaluations);
-                        s->clear[mode][ri] += clear_of(&r, radii[ri], s->res);
-                        if (ri == 1 && s->v0.rc == 0)
-                            s_add(&s->ratio[mode][ri], r.length / s->v0.p.length);
-                    }
-                    csv_plan_row(csv, "maps", s->name, 0, mode_name[mode], radii[ri],
-                                 (unsigned)seed, &r, ok, s->res, ri == 1 ? blen(&s->v0) : NAN);
-                    if (ompl_log_add(g_ompl, s->name, radii[ri], mode_name[mode], (unsigned)seed, &r,
-                                     ok, ok && clear_of(&r, radii[ri], s->res), s->res) < 0)
-                        die("--ompl-log: out of memory");
-                    fprintf(stderr, "[maps %3d/%d] %-15s %-7s r=%.2g seed %2d: %s %s m, %.1f ms\n",
-                            done, total, s->name, mode_name[mode], radii[ri], seed,
-                            ok ? "ok  " : "FAIL", ok ? num(r.length, 3) : "–", r.time_ms);
-                    if (ok && !have_first && mode == 0 && ri == 0) {
-                        first = r;
-                        have_first = 1;
-                    } else {
-                        pj_result_free(&r);
-                    }
+    memset(&first, 0, sizeof first);
+    memset(s, 0, sizeof *s);
+    if (pj_map_load(&pm, map_file, 0, err, sizeof err) < 0)
+        die("%s", err);
+    if (!pm.map.has_start || !pm.map.has_goal)
+        die("%s: no start and goal", map_file);
+    snprintf(s->name, sizeof s->name, "%s", pm.map.name);
+    s->id = paper_id(s->name);
+    s->res = pm.field.resolution;
+    start.x = (gadpp_real)pm.map.start.x;
+    start.y = (gadpp_real)pm.map.start.y;
+    goal.x = (gadpp_real)pm.map.goal.x;
+    goal.y = (gadpp_real)pm.map.goal.y;
+    fprintf(stderr, "[maps] %s (%d x %d cells): baselines...\n", s->name, pm.field.width,
+            pm.field.height);
+    run_astar(&pm.field, GADPP_CELL_OBSTACLE, start, goal, &s->a0);
+    run_theta(&pm.field, GADPP_CELL_OBSTACLE, start, goal, &s->t0);
+    run_vis(&pm.field, GADPP_CELL_OBSTACLE, start, goal, blen(&s->t0), &s->v0);
+    frc = inflated_copy(&pm.field, radius, &fr);
+    run_astar(&fr, infl, start, goal, &s->ar);
+    run_theta(&fr, infl, start, goal, &s->tr);
+    free(frc);
+    csv_base_row(csv, "maps", s->name, 0, "astar", 0, &s->a0, blen(&s->v0));
+    csv_base_row(csv, "maps", s->name, 0, "theta", 0, &s->t0, blen(&s->v0));
+    csv_base_row(csv, "maps", s->name, 0, "visibility", 0, &s->v0, blen(&s->v0));
+    csv_base_row(csv, "maps", s->name, 0, "astar", radius, &s->ar, NAN);
+    csv_base_row(csv, "maps", s->name, 0, "theta", radius, &s->tr, NAN);
+    fprintf(stderr, "[maps] %s: optimum %s (%.0f ms), A* %s, Theta* %s\n", s->name,
+            num(blen(&s->v0), 3), s->v0.ms, num(blen(&s->a0), 3), num(blen(&s->t0), 3));
+    for (ri = 0; ri < 2; ri++) {
+        for (mode = 0; mode < 2; mode++) {
+            for (seed = 1; seed <= seeds; seed++) {
+                gadpp_planner_config cfg;
+                pj_result r;
+                int ok;
+                plan_cfg(&cfg, mode ? GADPP_MODE_PAPER : GADPP_MODE_DEFAULT, (unsigned)seed,
+                         radii[ri]);
+                ok = pj_plan(&pm, &cfg, start, goal, &r, err, sizeof err) == 0;
+                (*done)++;
+                s->runs[mode][ri]++;
+                s_add(&s->ms[mode][ri], r.time_ms);
+                s_add(&s->cpu[mode][ri], r.cpu_ms);
+                if (ok) {
+                    s->ok[mode][ri]++;
+                    s_add(&s->len[mode][ri], r.length);
+                    s_add(&s->glen[mode][ri], r.grid_length * s->res);
+                    s_add(&s->smooth[mode][ri], r.smoothness);
+                    s_add(&s->evals[mode][ri], (double)r.plan.evaluations);
+                    s->clear[mode][ri] += clear_of(&r, radii[ri], s->res);
+                    if (ri == 1 && s->v0.rc == 0)
+                        s_add(&s->ratio[mode][ri], r.length / s->v0.p.length);
+                }
+                csv_plan_row(csv, "maps", s->name, 0, mode_name[mode], radii[ri],
+                             (unsigned)seed, &r, ok, s->res, ri == 1 ? blen(&s->v0) : NAN);
+                if (ompl_log_add(g_ompl, s->name, radii[ri], mode_name[mode], (unsigned)seed, &r,
+                                 ok, ok && clear_of(&r, radii[ri], s->res), s->res) < 0)
+                    die("--ompl-log: out of memory");
+                fprintf(stderr, "[maps %3d/%d] %-15s %-7s r=%.2g seed %2d: %s %s m, %.1f ms\n",
+                        *done, total, s->name, mode_name[mode], radii[ri], seed,
+                        ok ? "ok  " : "FAIL", ok ? num(r.length, 3) : "–", r.time_ms);
+                if (ok && !have_first && mode == 0 && ri == 0) {
+                    first = r;
+                    have_first = 1;
+                } else {
+                    pj_result_free(&r);
                 }
             }
         }
-        {
-            char svg[1100];
-            snprintf(svg, sizeof svg, "%.900s/path_%.63s.svg", out, s->name);
-            if (have_first) {
-                draw_path_svg(svg, &pm, &first, &s->v0);
-                pj_result_free(&first);
-            }
-        }
-        pj_map_free(&pm);
     }
-    close_out(csv, "maps.csv");
+    {
+        char svg[1100];
+        snprintf(svg, sizeof svg, "%.900s/path_%.63s.svg", out, s->name);
+        if (have_first) {
+            draw_path_svg(svg, &pm, &first, &s->v0);
+            pj_result_free(&first);
+        }
+    }
+    pj_map_free(&pm);
+}
 
-    /* Columns in Table 1's order where the maps are the paper's. */
-    for (i = 0; i < 10; i++)
-        for (m = 0; m < nmaps; m++)
-            if (st[m].id == i)
-                order[no++] = m;
-    for (m = 0; m < nmaps; m++)
-        if (st[m].id < 0)
-            order[no++] = m;
+/* maps.md: Tables 2-4 at the design radius (part A) and the point robot
+ * against the exact optimum (part B), columns in `order`. */
+static void maps_write_md(const char *out, const map_stats *st, const int *order, int no,
+                          double radius, int seeds)
+{
+    FILE *md;
+    int i;
 
     md = open_out(out, "maps.md");
     fprintf(md, "## The ten maps (Table 1, redrawn)\n\n");
@@ -671,29 +658,43 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
                 "its control points (black) and the point-robot optimum (red, dashed) over the "
                 "map; `maps_ratio.svg`: length / optimum per map (radius 0).\n\n", radius);
     close_out(md, "maps.md");
+}
 
-    {
-        const char *labels[MAX_MAPS];
-        const char *series[4] = {"default mean", "default worst", "Theta*", "A*"};
-        const char *colors[4] = {"#2166ac", "#67a9cf", "#ef8a62", "#b2182b"};
-        double *val = xmalloc(sizeof(double) * (size_t)no * 4);
-        char path[1024];
-        for (i = 0; i < no; i++) {
-            const map_stats *s = &st[order[i]];
-            labels[i] = s->name;
-            val[i * 4 + 0] = s_mean(&s->ratio[0][1]);
-            val[i * 4 + 1] = s_max(&s->ratio[0][1]);
-            val[i * 4 + 2] = blen(&s->t0) / blen(&s->v0);
-            val[i * 4 + 3] = blen(&s->a0) / blen(&s->v0);
-        }
-        snprintf(path, sizeof path, "%s/maps_ratio.svg", out);
-        bar_chart(path, "Length / point-robot optimum (radius 0), ten maps", no, labels, 4,
-                  series, colors, val);
-        free(val);
+/* maps_ratio.svg: length / point-robot optimum per map (radius 0). */
+static void maps_write_chart(const char *out, const map_stats *st, const int *order, int no)
+{
+    int i;
+    const char *labels[MAX_MAPS];
+    const char *series[4] = {"default mean", "default worst", "Theta*", "A*"};
+    const char *colors[4] = {"#2166ac", "#67a9cf", "#ef8a62", "#b2182b"};
+    double *val = xmalloc(sizeof(double) * (size_t)no * 4);
+    char path[1024];
+    for (i = 0; i < no; i++) {
+        const map_stats *s = &st[order[i]];
+        labels[i] = s->name;
+        val[i * 4 + 0] = s_mean(&s->ratio[0][1]);
+        val[i * 4 + 1] = s_max(&s->ratio[0][1]);
+        val[i * 4 + 2] = blen(&s->t0) / blen(&s->v0);
+        val[i * 4 + 3] = blen(&s->a0) / blen(&s->v0);
     }
+    snprintf(path, sizeof path, "%s/maps_ratio.svg", out);
+    bar_chart(path, "Length / point-robot optimum (radius 0), ten maps", no, labels, 4,
+              series, colors, val);
+    free(val);
+}
 
+/* maps.targets.md: the default mode's targets over all maps. */
+static void maps_write_targets(const char *out, const map_stats *st, int nmaps, double radius)
+{
+    FILE *tg;
+    sample all_ms_r, all_cpu_r, all_ratio;
+    int m, i, def_ok = 0, def_runs = 0, def_clear = 0, def_ok_r = 0;
+
+    memset(&all_ms_r, 0, sizeof all_ms_r);
+    memset(&all_cpu_r, 0, sizeof all_cpu_r);
+    memset(&all_ratio, 0, sizeof all_ratio);
     for (m = 0; m < nmaps; m++) {
-        map_stats *s = &st[m];
+        const map_stats *s = &st[m];
         def_ok += s->ok[0][0] + s->ok[0][1];
         def_ok_r += s->ok[0][0];
         def_runs += s->runs[0][0] + s->runs[0][1];
@@ -719,28 +720,60 @@ static int part_maps(const char *out, double radius, int seeds, int nmaps, char 
            "(target <= 20 ms; max %s ms); CPU time median %s ms", radius, num(s_median(&all_ms_r), 1),
            num(s_max(&all_ms_r), 1), num(s_median(&all_cpu_r), 1));
     close_out(tg, "maps.targets.md");
-    for (m = 0; m < nmaps; m++) {
-        int a, b;
-        for (a = 0; a < 2; a++)
-            for (b = 0; b < 2; b++) {
-                s_free(&st[m].len[a][b]);
-                s_free(&st[m].glen[a][b]);
-                s_free(&st[m].smooth[a][b]);
-                s_free(&st[m].ms[a][b]);
-                s_free(&st[m].cpu[a][b]);
-                s_free(&st[m].ratio[a][b]);
-                s_free(&st[m].evals[a][b]);
-            }
-        gadpp_baseline_path_free(&st[m].a0.p);
-        gadpp_baseline_path_free(&st[m].t0.p);
-        gadpp_baseline_path_free(&st[m].v0.p);
-        gadpp_baseline_path_free(&st[m].ar.p);
-        gadpp_baseline_path_free(&st[m].tr.p);
-    }
     s_free(&all_ms_r);
     s_free(&all_cpu_r);
     s_free(&all_ratio);
-    s_free(&all_worst);
+}
+
+static void map_stats_free(map_stats *s)
+{
+    int a, b;
+    for (a = 0; a < 2; a++)
+        for (b = 0; b < 2; b++) {
+            s_free(&s->len[a][b]);
+            s_free(&s->glen[a][b]);
+            s_free(&s->smooth[a][b]);
+            s_free(&s->ms[a][b]);
+            s_free(&s->cpu[a][b]);
+            s_free(&s->ratio[a][b]);
+            s_free(&s->evals[a][b]);
+        }
+    gadpp_baseline_path_free(&s->a0.p);
+    gadpp_baseline_path_free(&s->t0.p);
+    gadpp_baseline_path_free(&s->v0.p);
+    gadpp_baseline_path_free(&s->ar.p);
+    gadpp_baseline_path_free(&s->tr.p);
+}
+
+/* The ten maps: runs first (maps_run_one), then the reports, each from the
+ * collected statistics alone. */
+static int part_maps(const char *out, double radius, int seeds, int nmaps, char **maps)
+{
+    static map_stats st[MAX_MAPS];
+    FILE *csv;
+    int m, i, total = 2 * 2 * seeds * nmaps, done = 0, order[MAX_MAPS], no = 0;
+
+    if (nmaps > MAX_MAPS)
+        die("at most %d maps", MAX_MAPS);
+    csv = open_out(out, "maps.csv");
+    fputs(CSV_HEADER, csv);
+    for (m = 0; m < nmaps; m++)
+        maps_run_one(&st[m], maps[m], out, radius, seeds, csv, &done, total);
+    close_out(csv, "maps.csv");
+
+    /* Columns in Table 1's order where the maps are the paper's. */
+    for (i = 0; i < 10; i++)
+        for (m = 0; m < nmaps; m++)
+            if (st[m].id == i)
+                order[no++] = m;
+    for (m = 0; m < nmaps; m++)
+        if (st[m].id < 0)
+            order[no++] = m;
+    maps_write_md(out, st, order, no, radius, seeds);
+    maps_write_chart(out, st, order, no);
+    maps_write_targets(out, st, nmaps, radius);
+    for (m = 0; m < nmaps; m++)
+        map_stats_free(&st[m]);
     return 0;
 }
 
