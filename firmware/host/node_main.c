@@ -49,16 +49,7 @@ static const gadpp_cli_opt opts[] = {{"--id", 1}, {"--cluster", 1}, {"--x", 1}, 
 
 static int parse_long(const char *opt, const char *s, long lo, long hi, long *out)
 {
-    char *end;
-    long v;
-    errno = 0;
-    v = strtol(s, &end, 10);
-    if (end == s || *end || errno || v < lo || v > hi) {
-        fprintf(stderr, "gadpp-node: %s \"%s\": expected an integer in [%ld, %ld]\n", opt, s, lo, hi);
-        return -1;
-    }
-    *out = v;
-    return 0;
+    return gadpp_cli_long("gadpp-node", opt, s, lo, hi, out);
 }
 
 static int parse_double(const char *opt, const char *s, double *out)

@@ -79,16 +79,7 @@ static int parse_real(const char *opt, const char *s, double lo, double *out)
 
 static int parse_long(const char *opt, const char *s, long lo, long hi, long *out)
 {
-    char *end;
-    long v;
-    errno = 0;
-    v = strtol(s, &end, 10);
-    if (end == s || *end || errno || v < lo || v > hi) {
-        fprintf(stderr, PROG ": %s \"%s\": expected a whole number in %ld..%ld\n", opt, s, lo, hi);
-        return -1;
-    }
-    *out = v;
-    return 0;
+    return gadpp_cli_long(PROG, opt, s, lo, hi, out);
 }
 
 static int parse_point(const char *opt, const char *s, gadpp_vec2 *out)

@@ -169,20 +169,7 @@ static int on_packet(struct nfq_q_handle *qh, struct nfgenmsg *msg, struct nfq_d
 
 static int parse_num(const char *opt, const char *v, double lo, double hi, double *out)
 {
-    char *end;
-    double d;
-    if (!v) {
-        fprintf(stderr, "gadpp-netem: %s needs a value\n", opt);
-        return -1;
-    }
-    errno = 0;
-    d = strtod(v, &end);
-    if (errno || end == v || *end || !(d >= lo && d <= hi)) {
-        fprintf(stderr, "gadpp-netem: %s '%s': expected a number in [%g, %g]\n", opt, v, lo, hi);
-        return -1;
-    }
-    *out = d;
-    return 0;
+    return gadpp_cli_number("gadpp-netem", opt, v, lo, hi, out);
 }
 
 static const char help[] =

@@ -333,15 +333,10 @@ static void publish_robot(lcm_t *lcm, robot *r, int64_t now, double x, double y)
     gadpp_robot_state_t_publish(lcm, GADPP_CHAN_ROBOT_STATE, &s);
 }
 
+/* --tail and --radius: seconds and metres, neither negative. */
 static int parse_num(const char *opt, const char *v, double *out)
 {
-    char *end;
-    *out = strtod(v, &end);
-    if (end == v || *end || !isfinite(*out)) {
-        fprintf(stderr, "gadpp-alert-script: %s \"%s\": expected a number\n", opt, v);
-        return -1;
-    }
-    return 0;
+    return gadpp_cli_number("gadpp-alert-script", opt, v, 0, 1e6, out);
 }
 
 /* "X,Y": two finite numbers and nothing else. Returns 0 or -1. */
