@@ -33,7 +33,7 @@ RULES = [
     ("basestation/", {"lib", "host", "msgs"}),
     ("robot/", {"lib", "host", "msgs"}),
     ("pkg/", {"lib"}),                            # the user's example: the installed core only
-    ("tools/", None),
+    ("tools/", {"lib", "host", "msgs", "basestation", "robot"}),  # replay runs both processes' code
     ("bench/", {"lib", "host", "tools"}),         # the planner against its baselines; gadpp-plan's job runner
     ("tests/", None),
 ]
