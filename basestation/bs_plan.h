@@ -26,7 +26,7 @@
 
 #include "bs_m4link.h"
 #include "exact_check.h"
-#include "world.h"
+#include "world_model.h"
 
 /// Bytes of the one static planner workspace.
 #ifndef BS_WORKSPACE_BYTES

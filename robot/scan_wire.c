@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/msg_wire.h>
 
 int robot_scan_to_msg(const robot_scan *s, gadpp_scan_t *m)
 {

@@ -20,7 +20,7 @@
 int robot_scan_to_msg(const robot_scan *s, gadpp_scan_t *m);
 
 /// Decodes one encoded scan_t into *out: the wire pre-check first
-/// (gadpp_host/msg_wire.h: exact length, counts within limits), so that
+/// (gadpp_msgs/msg_wire.h: exact length, counts within limits), so that
 /// LCM's decoder never sees a malformed buffer, then the values as they
 /// came (whether they make sense is the tracker's check). Returns 0, or -1
 /// with a reason in why[whylen] (not a scan_t, truncated, too many beams;

@@ -9,8 +9,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include <gadpp_host/channels.h>
-#include <gadpp_host/msg_wire.h>
+#include <gadpp_msgs/channels.h>
+#include <gadpp_msgs/msg_wire.h>
 
 /* Beyond the field by this much a centre is garbage, not a mover. */
 #define TRACKS_FIELD_SLACK 100.0

@@ -4,7 +4,7 @@
  * robot_track they become (source ROBOT_TRACK_NET).
  *
  * The same defences as paths (path_accept.h, SECURITY.md), in order:
- *  1. the bytes are one well-formed tracks_t (gadpp_host/msg_wire.h: type
+ *  1. the bytes are one well-formed tracks_t (gadpp_msgs/msg_wire.h: type
  *     hash, every count in range, exact length) before LCM's decoder runs;
  *  1r. with a clock, the sender's MAC budget (gadpp/ratelimit.h): over
  *      ROBOT_TRACKS_MAC_PER_S a second (as many in a burst) a message is

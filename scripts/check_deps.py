@@ -4,9 +4,10 @@ the #include lines of every tracked C/C++ file (`make test-deps`).
 
 Each folder may include only from the parts its rule names (its own part is
 always allowed). An include is ours when it names a public header
-(<gadpp/...> lib, <gadpp_host/...> host, <fw/...> firmware), a message type
-generated from msgs/gadpp.lcm ("gadpp_*_t.h", msgs), or a file of the tree
-found next to the including file or under a public include folder. Anything
+(<gadpp/...> lib, <gadpp_host/...> host, <gadpp_msgs/...> msgs, <fw/...>
+firmware), a message type generated from msgs/gadpp.lcm ("gadpp_*_t.h",
+msgs), or a file of the tree found next to the including file or under a
+public include folder. Anything
 else (libc, LCM, Box2D, libccd, cmocka) is not ours and not judged here.
 
 Prints FILE:LINE: what is wrong, for every violation, and exits 1 when there
@@ -24,6 +25,7 @@ import sys
 RULES = [
     ("lib/", set()),
     ("host/", {"lib"}),
+    ("host/src/keyring.c", {"lib", "msgs"}),      # the sender ids its keys are derived for
     ("msgs/", set()),
     ("firmware/", {"lib", "msgs"}),               # the node logic and its M4F HAL
     ("firmware/host/", {"lib", "host", "msgs"}),  # the host HAL over LCM and its processes
@@ -31,19 +33,17 @@ RULES = [
     ("basestation/", {"lib", "host", "msgs"}),
     ("robot/", {"lib", "host", "msgs"}),
     ("pkg/", {"lib"}),                            # the user's example: the installed core only
-    ("tools/", None),
+    ("tools/", {"lib", "host", "msgs", "basestation", "robot"}),  # replay runs both processes' code
+    ("bench/", {"lib", "host", "tools"}),         # the planner against its baselines; gadpp-plan's job runner
     ("tests/", None),
 ]
 
 # Known violations, each with its reason; they pass, and are listed, until
 # the move named here is made. A new violation is never added here silently.
-KNOWN = {
-    ("host/src/msg_wire.c", "msgs"):
-        "the wire contract (msg_wire.c, channels.h) belongs next to msgs/ (issue 18)",
-}
+KNOWN = {}
 
-PUBLIC = {"gadpp/": "lib", "gadpp_host/": "host", "fw/": "firmware"}
-INCLUDE_DIRS = ["lib/include", "host/include", "firmware/include"]
+PUBLIC = {"gadpp/": "lib", "gadpp_host/": "host", "gadpp_msgs/": "msgs", "fw/": "firmware"}
+INCLUDE_DIRS = ["lib/include", "host/include", "msgs/include", "firmware/include"]
 GENERATED = re.compile(r"^gadpp_[a-z0-9_]+_t\.h$")
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 SOURCE = re.compile(r"\.(c|h|cpp|hpp|cc|cxx)$")
@@ -104,15 +104,15 @@ def self_test():
                 fh.write(text)
         put("lib/include/gadpp/field.h", "#include <stdint.h>\n")
         put("host/include/gadpp_host/map.h", "#include <gadpp/field.h>\n")
-        put("basestation/world.h", "#include <gadpp_host/map.h>\n#include \"gadpp_path_t.h\"\n")
+        put("basestation/world_model.h", "#include <gadpp_host/map.h>\n#include \"gadpp_path_t.h\"\n")
         put("lib/src/field.c", "#include <gadpp/field.h>\n\n#include <gadpp_host/map.h>\n")
-        put("robot/sim.c", "#include <lcm/lcm.h>\n#include \"../basestation/world.h\"\n")
-        put("tools/x.c", "#include \"../basestation/world.h\"\n")
+        put("robot/sim.c", "#include <lcm/lcm.h>\n#include \"../basestation/world_model.h\"\n")
+        put("tools/x.c", "#include \"../basestation/world_model.h\"\n")
         put("basestation/exact_check.h", "#include <gadpp_host/map.h>\n")
         put("robot/world.c", "#include \"exact_check.h\"\n")   # through a -I of its fragment
         out = subprocess.run([sys.executable, __file__, t], capture_output=True, text=True)
         want = ["lib/src/field.c:3: lib includes gadpp_host/map.h from host/",
-                "robot/sim.c:2: robot includes ../basestation/world.h from basestation/",
+                "robot/sim.c:2: robot includes ../basestation/world_model.h from basestation/",
                 "robot/world.c:1: robot includes exact_check.h from basestation/"]
         ok = out.returncode == 1 and all(w in out.stdout for w in want) and \
             "3 violations" in out.stdout

@@ -15,7 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 
 #include "../../basestation/bs_node.h"
 #include "../../robot/tracks_accept.h"

@@ -12,7 +12,7 @@
 #include <string.h>
 
 #include <gadpp/auth.h>
-#include <gadpp_host/channels.h>
+#include <gadpp_msgs/channels.h>
 
 #include "../../robot/sim.h"
 #include "../../robot/tracks_accept.h"
