@@ -13,6 +13,7 @@
 #include "astar.h"
 #include "auth.h"
 #include "kdf.h"
+#include "keysched.h"
 #include "planner.h"
 #include "version.h"
 
