@@ -179,3 +179,12 @@ int gadpp_cli_catch_stop(void (*handler)(int))
         return -1;
     return 0;
 }
+
+int gadpp_cli_catch_hangup(void (*handler)(int))
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = handler;
+    sigemptyset(&sa.sa_mask);
+    return sigaction(SIGHUP, &sa, NULL) != 0 ? -1 : 0;
+}

@@ -136,32 +136,41 @@ int gadpp_keyfile_write_secret(const char *path, const void *buf, size_t len, ch
     return 0;
 }
 
-int gadpp_keyfile_create(const char *path, char *err, size_t errlen)
+int gadpp_keyfile_random(uint8_t *buf, size_t len, char *err, size_t errlen)
 {
-    unsigned char buf[GADPP_AUTH_KEY_LEN];
-    int rnd, rc;
+    int rnd = open("/dev/urandom", O_RDONLY);
     ssize_t n;
-    if (!path) {
-        snprintf(err, errlen, "key file: no path given");
-        return -1;
-    }
-    rnd = open("/dev/urandom", O_RDONLY);
     if (rnd < 0) {
         snprintf(err, errlen, "/dev/urandom: %s", strerror(errno));
         return -1;
     }
-    n = read_full(rnd, buf, sizeof buf);
+    n = read_full(rnd, buf, len);
     close(rnd);
-    if (n != (ssize_t)sizeof buf) {
+    if (n != (ssize_t)len) {
+        gadpp_wipe(buf, len);
         snprintf(err, errlen, "/dev/urandom: short read");
         return -1;
     }
+    return 0;
+}
+
+int gadpp_keyfile_create(const char *path, char *err, size_t errlen)
+{
+    unsigned char buf[GADPP_AUTH_KEY_LEN];
+    int rc;
+    if (!path) {
+        snprintf(err, errlen, "key file: no path given");
+        return -1;
+    }
+    if (gadpp_keyfile_random(buf, sizeof buf, err, errlen) != 0)
+        return -1;
     rc = gadpp_keyfile_write_secret(path, buf, sizeof buf, err, errlen);
     gadpp_wipe(buf, sizeof buf);
     return rc;
 }
 
 #define KS_HEAD 12
+#define KS_HEAD2 36     /* version 2: the head and the schedule */
 #define KS_REC (8 + GADPP_AUTH_KEY_LEN)
 
 void gadpp_keyset_wipe(gadpp_keyset *ks)
@@ -175,11 +184,101 @@ static int kind_ok(unsigned k)
     return k >= GADPP_KEY_MASTER && k <= GADPP_KEY_CLUSTER;
 }
 
+static int64_t be64(const unsigned char *p)
+{
+    uint64_t v = 0;
+    int i;
+    for (i = 0; i < 8; i++)
+        v = v << 8 | p[i];
+    return (int64_t)v;
+}
+
+static void put_be64(unsigned char *p, int64_t x)
+{
+    uint64_t v = (uint64_t)x;
+    int i;
+    for (i = 7; i >= 0; i--, v >>= 8)
+        p[i] = (unsigned char)v;
+}
+
+int gadpp_keyset_epochs(const gadpp_keyset *ks, unsigned epochs[2])
+{
+    int i, n = 0;
+    if (!ks)
+        return 0;
+    for (i = 0; i < ks->n; i++) {
+        unsigned e = ks->rec[i].epoch;
+        if (n > 0 && e == epochs[0])
+            continue;
+        if (n > 1 && e == epochs[1])
+            continue;
+        if (n == 2)
+            return 3;       /* more than two: refused by the loader */
+        epochs[n++] = e;
+    }
+    if (n == 2 && epochs[0] > epochs[1]) {
+        unsigned t = epochs[0];
+        epochs[0] = epochs[1];
+        epochs[1] = t;
+    }
+    return n;
+}
+
+/* The rules of a loaded or written set (keyfile.h). Returns 0 or -1 with err. */
+static int keyset_valid(const char *path, const gadpp_keyset *ks, char *err, size_t errlen)
+{
+    unsigned ep[2];
+    int i, j, n = gadpp_keyset_epochs(ks, ep);
+    for (i = 0; i < ks->n; i++) {
+        if (ks->rec[i].epoch < 1) {
+            snprintf(err, errlen, "%s: key record %d: epoch 0 (epochs count from 1)", path, i + 1);
+            return -1;
+        }
+        for (j = 0; j < i; j++)
+            if (ks->rec[j].kind == ks->rec[i].kind && ks->rec[j].id == ks->rec[i].id &&
+                ks->rec[j].epoch == ks->rec[i].epoch) {
+                snprintf(err, errlen, "%s: key records %d and %d: the same key twice (kind %d, id "
+                         "%d, epoch %u)", path, j + 1, i + 1, (int)ks->rec[i].kind,
+                         (int)ks->rec[i].id, (unsigned)ks->rec[i].epoch);
+                return -1;
+            }
+    }
+    if (n > 2) {
+        snprintf(err, errlen, "%s: keys of more than two epochs (a rotation has an old and a new)",
+                 path);
+        return -1;
+    }
+    if (n == 2 && !ks->has_schedule) {
+        snprintf(err, errlen, "%s: keys of epochs %u and %u but no schedule between them", path,
+                 ep[0], ep[1]);
+        return -1;
+    }
+    if (ks->has_schedule && gadpp_key_schedule_check(&ks->schedule) != 0) {
+        snprintf(err, errlen, "%s: rotation schedule out of order (accept from %lld us, sign from "
+                 "%lld us, old until %lld us: each must be at or after the one before)", path,
+                 (long long)ks->schedule.accept_from_us, (long long)ks->schedule.sign_from_us,
+                 (long long)ks->schedule.old_until_us);
+        return -1;
+    }
+    if (n == 2)
+        for (i = 0; i < ks->n; i++) {
+            unsigned other = ks->rec[i].epoch == ep[0] ? ep[1] : ep[0];
+            if (!gadpp_keyset_find_epoch(ks, ks->rec[i].kind, ks->rec[i].id, other)) {
+                snprintf(err, errlen, "%s: key record %d (kind %d, id %d) of epoch %u has no "
+                         "counterpart of epoch %u: both epochs must hold the same keys", path,
+                         i + 1, (int)ks->rec[i].kind, (int)ks->rec[i].id,
+                         (unsigned)ks->rec[i].epoch, other);
+                return -1;
+            }
+        }
+    return 0;
+}
+
 int gadpp_keyset_load(const char *path, gadpp_keyset *ks, char *err, size_t errlen)
 {
-    unsigned char buf[KS_HEAD + GADPP_KEYSET_MAX * KS_REC + 1];
+    unsigned char buf[KS_HEAD2 + GADPP_KEYSET_MAX * KS_REC + 1];
     ssize_t n;
-    int i, rc = -1, count;
+    int i, rc = -1, count, version, head;
     if (!ks) {
         snprintf(err, errlen, "key file: no key set to load into");
         return -1;
@@ -191,6 +290,7 @@ int gadpp_keyset_load(const char *path, gadpp_keyset *ks, char *err, size_t errl
     if (n == GADPP_AUTH_KEY_LEN) {
         ks->n = 1;
         ks->rec[0].kind = GADPP_KEY_MASTER;
+        ks->rec[0].epoch = 1;
         memcpy(ks->rec[0].key, buf, GADPP_AUTH_KEY_LEN);
         rc = 0;
         goto cleanup;
@@ -200,18 +300,31 @@ int gadpp_keyset_load(const char *path, gadpp_keyset *ks, char *err, size_t errl
                  GADPP_AUTH_KEY_LEN, GADPP_KEYSET_MAGIC);
         goto cleanup;
     }
+    version = buf[8];
     count = buf[9];
-    if (buf[8] != 1) {
-        snprintf(err, errlen, "%s: key file version %u, this build reads version 1", path, buf[8]);
+    if (version != 1 && version != 2) {
+        snprintf(err, errlen, "%s: key file version %u, this build reads versions 1 and 2", path,
+                 buf[8]);
         goto cleanup;
     }
-    if (count < 1 || count > GADPP_KEYSET_MAX || n != KS_HEAD + count * KS_REC) {
+    head = version == 1 ? KS_HEAD : KS_HEAD2;
+    if (count < 1 || count > GADPP_KEYSET_MAX || n != head + count * KS_REC) {
         snprintf(err, errlen, "%s: key file says %d keys in %ld bytes, expected 1..%d keys of %d bytes "
-                 "after a %d-byte head", path, count, (long)n, GADPP_KEYSET_MAX, KS_REC, KS_HEAD);
+                 "after a %d-byte head", path, count, (long)n, GADPP_KEYSET_MAX, KS_REC, head);
         goto cleanup;
+    }
+    if (version == 2) {
+        if (buf[10] > 1) {
+            snprintf(err, errlen, "%s: key file flags %u, this build knows 0 and 1", path, buf[10]);
+            goto cleanup;
+        }
+        ks->has_schedule = buf[10];
+        ks->schedule.accept_from_us = be64(buf + 12);
+        ks->schedule.sign_from_us = be64(buf + 20);
+        ks->schedule.old_until_us = be64(buf + 28);
     }
     for (i = 0; i < count; i++) {
-        const unsigned char *r = buf + KS_HEAD + i * KS_REC;
+        const unsigned char *r = buf + head + i * KS_REC;
         uint32_t id = (uint32_t)r[4] << 24 | (uint32_t)r[5] << 16 | (uint32_t)r[6] << 8 | r[7];
         if (!kind_ok(r[0]) || id > 0x7fffffffu) {
             snprintf(err, errlen, "%s: key record %d: unknown kind %u or id %lu", path, i + 1, r[0],
@@ -220,10 +333,11 @@ int gadpp_keyset_load(const char *path, gadpp_keyset *ks, char *err, size_t errl
         }
         ks->rec[i].kind = (gadpp_key_kind)r[0];
         ks->rec[i].id = (int32_t)id;
+        ks->rec[i].epoch = version == 1 ? 1 : (uint16_t)(r[2] << 8 | r[3]);
         memcpy(ks->rec[i].key, r + 8, GADPP_AUTH_KEY_LEN);
     }
     ks->n = count;
-    rc = 0;
+    rc = keyset_valid(path, ks, err, errlen);
 cleanup:
     gadpp_wipe(buf, sizeof buf);
     if (rc != 0)
@@ -231,43 +345,80 @@ cleanup:
     return rc;
 }
 
-int gadpp_keyset_write(const char *path, const gadpp_keyset *ks, char *err, size_t errlen)
+int gadpp_keyset_write(const char *path, const gadpp_keyset *keys, char *err, size_t errlen)
 {
-    unsigned char buf[KS_HEAD + GADPP_KEYSET_MAX * KS_REC];
+    unsigned char buf[KS_HEAD2 + GADPP_KEYSET_MAX * KS_REC];
+    gadpp_keyset copy, *ks = &copy;
     size_t len;
-    int i, rc;
-    if (!path || !ks || ks->n < 1 || ks->n > GADPP_KEYSET_MAX) {
+    int i, rc, version = 1, head;
+    if (!path || !keys || keys->n < 1 || keys->n > GADPP_KEYSET_MAX) {
         snprintf(err, errlen, "%s: no keys to write", path ? path : "key file");
         return -1;
     }
+    /* Epoch 0 is a set filled before rotation existed: epoch 1. */
+    copy = *keys;
+    for (i = 0; i < ks->n; i++)
+        if (ks->rec[i].epoch == 0)
+            ks->rec[i].epoch = 1;
+    if (keyset_valid(path, ks, err, errlen) != 0) {
+        gadpp_keyset_wipe(&copy);
+        return -1;
+    }
+    for (i = 0; i < ks->n; i++)
+        if (ks->rec[i].epoch != 1)
+            version = 2;
+    if (ks->has_schedule)
+        version = 2;
+    head = version == 1 ? KS_HEAD : KS_HEAD2;
     memset(buf, 0, sizeof buf);
     memcpy(buf, GADPP_KEYSET_MAGIC, 8);
-    buf[8] = 1;
+    buf[8] = (unsigned char)version;
     buf[9] = (unsigned char)ks->n;
+    if (version == 2 && ks->has_schedule) {
+        buf[10] = 1;
+        put_be64(buf + 12, ks->schedule.accept_from_us);
+        put_be64(buf + 20, ks->schedule.sign_from_us);
+        put_be64(buf + 28, ks->schedule.old_until_us);
+    }
     for (i = 0; i < ks->n; i++) {
-        unsigned char *r = buf + KS_HEAD + i * KS_REC;
+        unsigned char *r = buf + head + i * KS_REC;
         uint32_t id = (uint32_t)ks->rec[i].id;
         r[0] = (unsigned char)ks->rec[i].kind;
+        if (version == 2) {
+            r[2] = (unsigned char)(ks->rec[i].epoch >> 8);
+            r[3] = (unsigned char)ks->rec[i].epoch;
+        }
         r[4] = (unsigned char)(id >> 24);
         r[5] = (unsigned char)(id >> 16);
         r[6] = (unsigned char)(id >> 8);
         r[7] = (unsigned char)id;
         memcpy(r + 8, ks->rec[i].key, GADPP_AUTH_KEY_LEN);
     }
-    len = KS_HEAD + (size_t)ks->n * KS_REC;
+    len = (size_t)head + (size_t)ks->n * KS_REC;
     rc = gadpp_keyfile_write_secret(path, buf, len, err, errlen);
     gadpp_wipe(buf, sizeof buf);
+    gadpp_keyset_wipe(&copy);
     return rc;
 }
 
-const uint8_t *gadpp_keyset_find(const gadpp_keyset *ks, gadpp_key_kind kind, int32_t id)
+const uint8_t *gadpp_keyset_find_epoch(const gadpp_keyset *ks, gadpp_key_kind kind, int32_t id,
+                                       unsigned epoch)
 {
     int i;
     if (!ks)
         return NULL;
     for (i = 0; i < ks->n; i++)
-        if (ks->rec[i].kind == kind &&
+        if (ks->rec[i].kind == kind && ks->rec[i].epoch == epoch &&
             (kind == GADPP_KEY_MASTER || kind == GADPP_KEY_PATH || ks->rec[i].id == id))
             return ks->rec[i].key;
     return NULL;
+}
+
+const uint8_t *gadpp_keyset_find(const gadpp_keyset *ks, gadpp_key_kind kind, int32_t id)
+{
+    unsigned ep[2];
+    int n = gadpp_keyset_epochs(ks, ep);
+    if (n < 1 || n > 2)
+        return NULL;
+    return gadpp_keyset_find_epoch(ks, kind, id, ep[n - 1]);
 }

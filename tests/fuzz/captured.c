@@ -166,7 +166,7 @@ static int forge_path(lcm_t *lcm)
     m.point_x = x;
     m.point_y = y;
     return send_signed(lcm, GADPP_CHAN_PATH, gadpp_path_t_encode(A.buf, 0, sizeof A.buf, &m),
-                       &A.keys.node);
+                       &A.keys.ep[0].node);
 }
 
 static int forge_alert(lcm_t *lcm, int32_t sender)
@@ -190,7 +190,7 @@ static int forge_alert(lcm_t *lcm, int32_t sender)
     ev.track.radius = 1.0;
     ev.last_seen_utime = a.hdr.utime;
     return send_signed(lcm, GADPP_CHAN_ALERT, gadpp_alert_t_encode(A.buf, 0, sizeof A.buf, &a),
-                       &A.keys.node);
+                       &A.keys.ep[0].node);
 }
 
 static int forge_report(lcm_t *lcm)
@@ -211,7 +211,7 @@ static int forge_report(lcm_t *lcm)
     d.radius = 1.0;
     d.range = 1.0f;
     return send_signed(lcm, GADPP_CHAN_REPORT, gadpp_report_t_encode(A.buf, 0, sizeof A.buf, &r),
-                       &A.keys.cluster);
+                       &A.keys.ep[0].cluster);
 }
 
 static int forge_heartbeat(lcm_t *lcm)
@@ -227,7 +227,7 @@ static int forge_heartbeat(lcm_t *lcm)
     h.x = A.state.x;
     h.y = A.state.y;
     return send_signed(lcm, GADPP_CHAN_HEARTBEAT,
-                       gadpp_heartbeat_t_encode(A.buf, 0, sizeof A.buf, &h), &A.keys.cluster);
+                       gadpp_heartbeat_t_encode(A.buf, 0, sizeof A.buf, &h), &A.keys.ep[0].cluster);
 }
 
 static const char help[] =
@@ -279,7 +279,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "gadpp-captured: %s\n", err);
         return 2;
     }
-    if (!A.keys.has_node || !A.keys.has_cluster || A.keys.has_master) {
+    if (!A.keys.ep[0].has_node || !A.keys.ep[0].has_cluster || A.keys.has_master) {
         fprintf(stderr, "gadpp-captured: %s: not a node's key file\n", key);
         return 2;
     }

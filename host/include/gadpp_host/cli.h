@@ -82,6 +82,11 @@ int gadpp_cli_long(const char *prog, const char *opt, const char *s, long lo, lo
 /// sets). Returns 0, or -1 when sigaction fails.
 int gadpp_cli_catch_stop(void (*handler)(int));
 
+/// Installs `handler` for SIGHUP the same way: the processes of this tree
+/// read their key file again on it (gadpp_host/keyring.h). Returns 0, or -1
+/// when sigaction fails.
+int gadpp_cli_catch_hangup(void (*handler)(int));
+
 #ifdef __cplusplus
 }
 #endif
