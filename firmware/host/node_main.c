@@ -15,8 +15,16 @@
  * the firmware signs what it sends and checks what its cluster sends
  * (fw/node.h). Without a key file the node refuses to run unless told
  * --insecure, which its counters then say (insecure=1).
+ *
+ * Key rotation (gadpp/keysched.h): on SIGHUP the node reads its key file
+ * again. A file with the next epoch's keys and a schedule starts the
+ * rotation (fw_node_set_next_keys); a file it cannot use (unreadable,
+ * malformed, another node's, an older epoch) is refused with a line naming
+ * the reason, and the node keeps its keys. Every change of epoch is logged
+ * with the reports and heartbeats refused as auth so far.
  */
 #include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,6 +36,142 @@
 #include "hal_host.h"
 
 static fw_node node; /* static, as on the board: about 40 KB */
+
+static volatile sig_atomic_t g_reload;
+
+static void on_hangup(int sig)
+{
+    (void)sig;
+    g_reload = 1;
+}
+
+/* The epochs the node holds: cur, and next while node.rotating. */
+typedef struct node_epochs {
+    unsigned cur, next;
+} node_epochs;
+
+/* Takes the keys of *ks for node `id` of cluster `cluster` into node:
+ * at start (start 1: the file's oldest epoch becomes the current one) or on
+ * a reload. Returns 0, or -1 with err (the node's keys unchanged). */
+static int take_keys(const gadpp_keyset *ks, const fw_identity *id, int start, node_epochs *ep,
+                     char *err, size_t errlen)
+{
+    unsigned e[2], have = ep->next ? ep->next : ep->cur;
+    int n = gadpp_keyset_epochs(ks, e), i;
+    const uint8_t *kn[2] = {NULL, NULL}, *kc[2] = {NULL, NULL};
+    if (n < 1 || n > 2) {
+        snprintf(err, errlen, "no key epochs in the file");
+        return -1;
+    }
+    if (gadpp_keyset_find(ks, GADPP_KEY_MASTER, 0)) {
+        snprintf(err, errlen, "a master key file, not a node's");
+        return -1;
+    }
+    for (i = 0; i < n; i++) {
+        kn[i] = gadpp_keyset_find_epoch(ks, GADPP_KEY_NODE, id->id, e[i]);
+        kc[i] = gadpp_keyset_find_epoch(ks, GADPP_KEY_CLUSTER, id->cluster, e[i]);
+        if (!kn[i] || !kc[i]) {
+            snprintf(err, errlen, "not this node's key file (needs the keys of node %d and "
+                     "cluster %d, epoch %u: gadpp-keygen --node %d --cluster %d)", id->id,
+                     id->cluster, e[i], id->id, id->cluster);
+            return -1;
+        }
+    }
+    if (start) {
+        if (fw_node_set_keys(&node, kn[0], kc[0]) < 0 ||
+            (n == 2 && fw_node_set_next_keys(&node, kn[1], kc[1], &ks->schedule) < 0)) {
+            snprintf(err, errlen, "the keys were rejected");
+            return -1;
+        }
+        ep->cur = e[0];
+        ep->next = n == 2 ? e[1] : 0;
+        return 0;
+    }
+    if (e[n - 1] < have) {
+        snprintf(err, errlen, "its newest key epoch %u is older than epoch %u in use: a reload "
+                 "never goes back", e[n - 1], have);
+        return -1;
+    }
+    if (n == 2) {
+        if (e[0] != ep->cur) {
+            snprintf(err, errlen, "a rotation from epoch %u, but this node is at epoch %u", e[0],
+                     ep->cur);
+            return -1;
+        }
+        if (fw_node_set_next_keys(&node, kn[1], kc[1], &ks->schedule) < 0) {
+            snprintf(err, errlen, "the next epoch's keys or schedule were rejected");
+            return -1;
+        }
+        ep->next = e[1];
+        return 0;
+    }
+    if (e[0] == ep->cur && !ep->next)
+        return 0;           /* the same keys again */
+    /* One newer epoch alone: the switch without an overlap (an operator's
+     * choice, e.g. a key known to have leaked). */
+    if (fw_node_set_keys(&node, kn[0], kc[0]) < 0) {
+        snprintf(err, errlen, "the keys were rejected");
+        return -1;
+    }
+    ep->cur = e[0];
+    ep->next = 0;
+    return 0;
+}
+
+static void say_epochs(const fw_identity *id, const node_epochs *ep, const char *what)
+{
+    if (node.rotating)
+        fprintf(stderr, "gadpp-node %d: keys: %s: epochs %u -> %u (accept from %.1f s, sign from "
+                "%.1f s, old until %.1f s)\n", id->id, what, ep->cur, ep->next,
+                (double)node.schedule.accept_from_us / 1e6,
+                (double)node.schedule.sign_from_us / 1e6,
+                (double)node.schedule.old_until_us / 1e6);
+    else
+        fprintf(stderr, "gadpp-node %d: keys: %s: epoch %u\n", id->id, what, ep->cur);
+}
+
+/* SIGHUP: the key file again (take_keys). */
+static void reload_keys(const char *path, const fw_identity *id, node_epochs *ep)
+{
+    gadpp_keyset ks;
+    char err[600];
+    if (gadpp_keyset_load(path, &ks, err, sizeof err) < 0) {
+        fprintf(stderr, "gadpp-node %d: keys: reload refused, keeping epoch %u: %s\n", id->id,
+                ep->cur, err);
+        return;
+    }
+    if (take_keys(&ks, id, 0, ep, err, sizeof err) < 0)
+        fprintf(stderr, "gadpp-node %d: keys: reload of %s refused, keeping epoch %u: %s\n",
+                id->id, path, ep->cur, err);
+    else
+        say_epochs(id, ep, "reloaded");
+    gadpp_keyset_wipe(&ks);
+}
+
+/* fw_node_run, with a look at SIGHUP and at the end of an overlap between
+ * steps. */
+static int run(const char *key_path, const fw_identity *id, node_epochs *ep, fw_hal *hal)
+{
+    int rc;
+    while (!hal->should_stop(hal->ctx)) {
+        if (g_reload) {
+            g_reload = 0;
+            if (key_path)
+                reload_keys(key_path, id, ep);
+        }
+        if ((rc = fw_node_step(&node)) < 0)
+            return rc;
+        if (ep->next && !node.rotating) {
+            ep->cur = ep->next;
+            ep->next = 0;
+            fprintf(stderr, "gadpp-node %d: keys: t=%.2f the old epoch is no longer accepted, "
+                    "epoch %u alone; refused as auth so far: %lu\n", id->id,
+                    (double)hal->now_us(hal->ctx) / 1e6, ep->cur,
+                    (unsigned long)node.stats.rx_auth_failed);
+        }
+    }
+    return 0;
+}
 
 static const char help[] =
     "gadpp-node - one sensor node (or cluster head) of the field, on LCM\n"
@@ -104,7 +248,7 @@ int main(int argc, char **argv)
     char err[512], key_buf[4200], key_name[32];
     int have = 0, rc, r, insecure = 0;
     gadpp_keyset keys;
-    const uint8_t *k_node = NULL, *k_cluster = NULL;
+    node_epochs epochs = {0, 0};
     const char *a, *val;
     gadpp_cli cli;
     long v;
@@ -184,20 +328,9 @@ int main(int argc, char **argv)
     if (gadpp_keyfile_require("gadpp-node", key_path, insecure) != 0)
         return 2;
     memset(&keys, 0, sizeof keys);
-    if (key_path) {
-        if (gadpp_keyset_load(key_path, &keys, err, sizeof err) < 0) {
-            fprintf(stderr, "gadpp-node %d: %s\n", id.id, err);
-            return 2;
-        }
-        k_node = gadpp_keyset_find(&keys, GADPP_KEY_NODE, id.id);
-        k_cluster = gadpp_keyset_find(&keys, GADPP_KEY_CLUSTER, id.cluster);
-        if (!k_node || !k_cluster || gadpp_keyset_find(&keys, GADPP_KEY_MASTER, 0)) {
-            fprintf(stderr, "gadpp-node %d: %s: not this node's key file (needs the keys of node %d "
-                    "and cluster %d, and no master key: gadpp-keygen --node %d --cluster %d)\n",
-                    id.id, key_path, id.id, id.cluster, id.id, id.cluster);
-            gadpp_keyset_wipe(&keys);
-            return 2;
-        }
+    if (key_path && gadpp_keyset_load(key_path, &keys, err, sizeof err) < 0) {
+        fprintf(stderr, "gadpp-node %d: %s\n", id.id, err);
+        return 2;
     }
     if (fw_host_open(&host, url, &id, &cfg, &clock, state, &hal, err, sizeof err) < 0) {
         fprintf(stderr, "gadpp-node %d: %s\n", id.id, err);
@@ -211,16 +344,19 @@ int main(int argc, char **argv)
         fw_host_close(&host);
         return 2;
     }
-    rc = fw_node_set_keys(&node, k_node, k_cluster);
-    gadpp_keyset_wipe(&keys);
-    if (rc < 0) {
-        fprintf(stderr, "gadpp-node %d: the keys were rejected\n", id.id);
+    if (key_path && take_keys(&keys, &id, 1, &epochs, err, sizeof err) < 0) {
+        fprintf(stderr, "gadpp-node %d: %s: %s\n", id.id, key_path, err);
+        gadpp_keyset_wipe(&keys);
         fw_host_close(&host);
         return 2;
     }
+    gadpp_keyset_wipe(&keys);
+    gadpp_cli_catch_hangup(on_hangup);
     fprintf(stderr, "gadpp-node %d: cluster %d at (%.2f, %.2f), boot %lld\n", id.id, id.cluster,
             (double)id.x, (double)id.y, (long long)node.boot_id);
-    rc = fw_node_run(&node);
+    if (key_path)
+        say_epochs(&id, &epochs, "loaded");
+    rc = run(key_path, &id, &epochs, &hal);
     if (rc < 0)
         fprintf(stderr, "gadpp-node %d: stopped on error %d\n", id.id, rc);
     print_stats(stderr, &node, &host, " ");

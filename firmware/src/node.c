@@ -131,7 +131,10 @@ int fw_node_set_keys(fw_node *n, const uint8_t *node_key, const uint8_t *cluster
         return GADPP_ERR_INVAL;
     fw_memset(&n->key_node, 0, sizeof n->key_node);
     fw_memset(&n->key_cluster, 0, sizeof n->key_cluster);
+    fw_memset(&n->next_node, 0, sizeof n->next_node);
+    fw_memset(&n->next_cluster, 0, sizeof n->next_cluster);
     n->keyed = 0;
+    n->rotating = 0;
     if (!node_key)
         return GADPP_OK;
     if (gadpp_auth_key_init(&n->key_node, node_key, GADPP_AUTH_KEY_LEN) != 0 ||
@@ -141,12 +144,54 @@ int fw_node_set_keys(fw_node *n, const uint8_t *node_key, const uint8_t *cluster
     return GADPP_OK;
 }
 
+int fw_node_set_next_keys(fw_node *n, const uint8_t *node_key, const uint8_t *cluster_key,
+                          const gadpp_key_schedule *schedule)
+{
+    gadpp_auth_key kn, kc;
+    if (!n || !node_key || !cluster_key || !n->keyed || gadpp_key_schedule_check(schedule) != 0)
+        return GADPP_ERR_INVAL;
+    if (gadpp_auth_key_init(&kn, node_key, GADPP_AUTH_KEY_LEN) != 0 ||
+        gadpp_auth_key_init(&kc, cluster_key, GADPP_AUTH_KEY_LEN) != 0) {
+        fw_memset(&kn, 0, sizeof kn);
+        fw_memset(&kc, 0, sizeof kc);
+        return GADPP_ERR_INVAL;
+    }
+    n->next_node = kn;
+    n->next_cluster = kc;
+    n->schedule = *schedule;
+    n->rotating = 1;
+    fw_memset(&kn, 0, sizeof kn);
+    fw_memset(&kc, 0, sizeof kc);
+    return GADPP_OK;
+}
+
+/* At old_until the next epoch becomes the only one (fw_node_set_next_keys). */
+static void rotation_tick(fw_node *n, int64_t t)
+{
+    if (!n->rotating || t < n->schedule.old_until_us)
+        return;
+    n->key_node = n->next_node;
+    n->key_cluster = n->next_cluster;
+    fw_memset(&n->next_node, 0, sizeof n->next_node);
+    fw_memset(&n->next_cluster, 0, sizeof n->next_cluster);
+    n->rotating = 0;
+}
+
+/* The key this node signs `chan` with now. */
+static const gadpp_auth_key *signing_key(fw_node *n, fw_chan chan)
+{
+    int next;
+    rotation_tick(n, now(n));
+    next = n->rotating && gadpp_key_schedule_signer(&n->schedule, now(n)) == GADPP_KEYSCHED_NEW;
+    if (chan == FW_CHAN_ALERT)
+        return next ? &n->next_node : &n->key_node;
+    return next ? &n->next_cluster : &n->key_cluster;
+}
+
 static void transmit(fw_node *n, fw_chan chan, int len)
 {
     /* Signed in n->tx, where the encoder left the mac field zero. */
-    if (len >= 0 && n->keyed &&
-        gadpp_auth_sign(chan == FW_CHAN_ALERT ? &n->key_node : &n->key_cluster, n->tx,
-                        (size_t)len) != 0)
+    if (len >= 0 && n->keyed && gadpp_auth_sign(signing_key(n, chan), n->tx, (size_t)len) != 0)
         len = -1;
     if (len < 0 || n->hal.radio_send(n->hal.ctx, chan, n->tx, (size_t)len) < 0)
         n->stats.tx_errors++;
@@ -430,7 +475,11 @@ int fw_node_on_message(fw_node *n, fw_chan chan, const uint8_t *buf, size_t len)
     /* Before the peer record: a forged seq must not move the replay window.
      * And before the self check, so that a forgery in this node's own name
      * is counted as one, not taken for its own message looped back. */
-    if (n->keyed && gadpp_auth_verify(&n->key_cluster, buf, len) != 0) {
+    if (n->keyed)
+        rotation_tick(n, t);
+    if (n->keyed && gadpp_key_schedule_verify(n->rotating ? &n->schedule : NULL, t, &n->key_cluster,
+                                              n->rotating ? &n->next_cluster : NULL, buf, len,
+                                              NULL) < 0) {
         n->stats.rx_auth_failed++;
         return GADPP_ERR_AUTH;
     }

@@ -509,6 +509,100 @@ static void test_keys_sign_and_check(void **state)
     fake_net_free(&NET);
 }
 
+/* Key rotation (fw/node.h): the next epoch's keys are accepted from
+ * accept_from, sign from sign_from, and the old ones are refused from
+ * old_until on. */
+static void test_key_rotation(void **state)
+{
+    fw_config c = fake_config();
+    fake_node *n;
+    fw_node *fw;
+    static uint8_t buf[FW_RADIO_MTU];
+    uint8_t m1[GADPP_AUTH_KEY_LEN], m2[GADPP_AUTH_KEY_LEN], kn1[GADPP_AUTH_KEY_LEN],
+        kc1[GADPP_AUTH_KEY_LEN], kn2[GADPP_AUTH_KEY_LEN], kc2[GADPP_AUTH_KEY_LEN];
+    gadpp_auth_key c1, c2;
+    gadpp_key_schedule s;
+    int len, i, first;
+    int64_t seq = 1;
+    (void)state;
+    for (i = 0; i < GADPP_AUTH_KEY_LEN; i++) {
+        m1[i] = (uint8_t)(i * 7 + 1);
+        m2[i] = (uint8_t)(i * 11 + 5);
+    }
+    assert_int_equal(gadpp_kdf_derive(m1, GADPP_KEY_NODE, 2, kn1), 0);
+    assert_int_equal(gadpp_kdf_derive(m1, GADPP_KEY_CLUSTER, 0, kc1), 0);
+    assert_int_equal(gadpp_kdf_derive(m2, GADPP_KEY_NODE, 2, kn2), 0);
+    assert_int_equal(gadpp_kdf_derive(m2, GADPP_KEY_CLUSTER, 0, kc2), 0);
+    assert_int_equal(gadpp_auth_key_init(&c1, kc1, sizeof kc1), 0);
+    assert_int_equal(gadpp_auth_key_init(&c2, kc2, sizeof kc2), 0);
+    fake_net_init(&NET);
+    n = fake_add(&NET, 2, 0, 0, 0, &c, NULL);
+    fw = &n->fw;
+    s.accept_from_us = NET.now + SEC;
+    s.sign_from_us = NET.now + 2 * SEC;
+    s.old_until_us = NET.now + 3 * SEC;
+    /* not keyed yet, or a schedule out of order: refused */
+    assert_int_equal(fw_node_set_next_keys(fw, kn2, kc2, &s), GADPP_ERR_INVAL);
+    assert_int_equal(fw_node_set_keys(fw, kn1, kc1), 0);
+    s.sign_from_us = s.old_until_us + 1;
+    assert_int_equal(fw_node_set_next_keys(fw, kn2, kc2, &s), GADPP_ERR_INVAL);
+    assert_int_equal(fw->rotating, 0);
+    s.sign_from_us = NET.now + 2 * SEC;
+    assert_int_equal(fw_node_set_next_keys(fw, kn2, kc2, &s), 0);
+    assert_int_equal(fw->rotating, 1);
+
+    /* before accept_from: the next key is refused, the current one taken */
+    len = make_report(buf, 8, seq++, fw->window_us, 77, 0, 1.0);
+    assert_int_equal(gadpp_auth_sign(&c2, buf, (size_t)len), 0);
+    assert_int_equal(fw_node_on_message(fw, FW_CHAN_REPORT, buf, (size_t)len), GADPP_ERR_AUTH);
+    len = make_report(buf, 8, seq++, fw->window_us, 77, 0, 1.0);
+    assert_int_equal(gadpp_auth_sign(&c1, buf, (size_t)len), 0);
+    assert_true(fw_node_on_message(fw, FW_CHAN_REPORT, buf, (size_t)len) != GADPP_ERR_AUTH);
+    assert_int_equal(fw->stats.rx_auth_failed, 1);
+
+    /* overlap, old signing: both taken; what it sends is under the old key */
+    first = NET.n_reports;
+    fake_run(&NET, SEC + 500 * MS, 10000);
+    assert_true(NET.now >= s.accept_from_us && NET.now < s.sign_from_us);
+    assert_true(NET.n_reports > first);
+    for (i = first; i < NET.n_reports; i++)
+        assert_int_equal(gadpp_auth_verify(&c1, NET.reports[i].buf, (size_t)NET.reports[i].len), 0);
+    len = make_report(buf, 8, seq++, fw->window_us, 77, 0, 1.0);
+    assert_int_equal(gadpp_auth_sign(&c2, buf, (size_t)len), 0);
+    assert_true(fw_node_on_message(fw, FW_CHAN_REPORT, buf, (size_t)len) != GADPP_ERR_AUTH);
+    len = make_report(buf, 8, seq++, fw->window_us, 77, 0, 1.0);
+    assert_int_equal(gadpp_auth_sign(&c1, buf, (size_t)len), 0);
+    assert_true(fw_node_on_message(fw, FW_CHAN_REPORT, buf, (size_t)len) != GADPP_ERR_AUTH);
+
+    /* after sign_from: it signs with the next key; a late old one is taken */
+    fake_run(&NET, 600 * MS, 10000);
+    assert_true(NET.now > s.sign_from_us);
+    first = NET.n_reports;
+    fake_run(&NET, 500 * MS, 10000);
+    assert_true(NET.now < s.old_until_us);
+    assert_true(NET.n_reports > first);
+    for (i = first; i < NET.n_reports; i++)
+        assert_int_equal(gadpp_auth_verify(&c2, NET.reports[i].buf, (size_t)NET.reports[i].len), 0);
+    len = make_report(buf, 8, seq++, fw->window_us, 77, 0, 1.0);
+    assert_int_equal(gadpp_auth_sign(&c1, buf, (size_t)len), 0);
+    assert_true(fw_node_on_message(fw, FW_CHAN_REPORT, buf, (size_t)len) != GADPP_ERR_AUTH);
+    assert_int_equal(fw->stats.rx_auth_failed, 1);
+
+    /* from old_until: the old key is refused, the next one is the only one */
+    fake_run(&NET, 500 * MS, 10000);
+    assert_true(NET.now >= s.old_until_us);
+    len = make_report(buf, 8, seq++, fw->window_us, 77, 0, 1.0);
+    assert_int_equal(gadpp_auth_sign(&c1, buf, (size_t)len), 0);
+    assert_int_equal(fw_node_on_message(fw, FW_CHAN_REPORT, buf, (size_t)len), GADPP_ERR_AUTH);
+    assert_int_equal(fw->rotating, 0);
+    assert_int_equal(fw->stats.rx_auth_failed, 2);
+    len = make_report(buf, 8, seq++, fw->window_us, 77, 0, 1.0);
+    assert_int_equal(gadpp_auth_sign(&c2, buf, (size_t)len), 0);
+    assert_true(fw_node_on_message(fw, FW_CHAN_REPORT, buf, (size_t)len) != GADPP_ERR_AUTH);
+    assert_int_equal(fw->stats.rx_auth_failed, 2);
+    fake_net_free(&NET);
+}
+
 /* A stale report (an instant already flushed) is counted and not merged. */
 static void test_stale_report(void **state)
 {
@@ -574,6 +668,7 @@ int main(void)
         cmocka_unit_test(test_stale_report),
         cmocka_unit_test(test_garbage_storm_harmless),
         cmocka_unit_test(test_keys_sign_and_check),
+        cmocka_unit_test(test_key_rotation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL) ? 1 : 0;
 }

@@ -44,6 +44,14 @@
  * seq included. Other clusters' traffic is under keys this node does not
  * hold; it is ignored (rx_foreign) as before, unchecked.
  *
+ * Key rotation (gadpp/keysched.h): fw_node_set_next_keys adds the next
+ * epoch's two keys and the schedule, on hal.now_us()'s clock. Until
+ * sign_from the node signs with the current keys, from then on with the
+ * next; it accepts a report or heartbeat under either during the overlap
+ * (the signing epoch's key tried first: one MAC per genuine message, two
+ * for a failing one), and at old_until the next keys become the current
+ * ones and the old are wiped.
+ *
  * Memory: fw_node holds every buffer (26.5 KB on the Cortex-M4F with the
  * default capacities); declare it static. Single-threaded; distinct instances are independent.
  */
@@ -52,6 +60,7 @@
 
 #include <stdint.h>
 #include <gadpp/auth.h>
+#include <gadpp/keysched.h>
 #include <gadpp/rng.h>
 #include "hal.h"
 #include "track.h"
@@ -117,6 +126,10 @@ typedef struct fw_node {
     fw_tracker tracker;
     fw_stats stats;
     int keyed;                  ///< 1 after fw_node_set_keys with keys
+    int rotating;               ///< 1 after fw_node_set_next_keys, until old_until
+    gadpp_key_schedule schedule;///< of the rotation, when rotating
+    gadpp_auth_key next_node;   ///< the next epoch's K_node, when rotating
+    gadpp_auth_key next_cluster;///< the next epoch's K_cluster, when rotating
     gadpp_auth_key key_node;    ///< K_node: signs this node's alerts
     gadpp_auth_key key_cluster; ///< K_cluster: signs and checks reports, heartbeats
     fw_obstacle seen[FW_SENSE_MAX];
@@ -148,6 +161,15 @@ int fw_node_init(fw_node *n, const fw_hal *hal);
 /// Call after fw_node_init (which clears them) and before the first step.
 /// Returns 0, or GADPP_ERR_INVAL (only one of the two given, a NULL node).
 int fw_node_set_keys(fw_node *n, const uint8_t *node_key, const uint8_t *cluster_key);
+
+/// Starts a rotation to the next key epoch's keys (32 bytes each, which the
+/// caller may wipe afterwards) on *schedule (gadpp/keysched.h, times of
+/// hal.now_us()). The node must be keyed; a rotation under way is replaced
+/// (its next keys dropped, its old ones kept). Returns 0, or GADPP_ERR_INVAL
+/// (NULL pointers, not keyed, a schedule out of order, a key rejected),
+/// the node's keys unchanged.
+int fw_node_set_next_keys(fw_node *n, const uint8_t *node_key, const uint8_t *cluster_key,
+                          const gadpp_key_schedule *schedule);
 
 /// Handles one received message. Returns 0 when accepted or ignored, else
 /// the (negative) reason it was dropped; it is counted either way.
