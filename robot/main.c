@@ -27,7 +27,10 @@
  * gadpp-keygen --robot) holds K_path, which only it and the base station
  * hold (gadpp/kdf.h): a path must carry the base station's MAC under it
  * (else it is refused as "auth") and the robot's states are signed. Without
- * a key file the robot refuses to run unless given --insecure.
+ * a key file the robot refuses to run unless given --insecure. On SIGHUP
+ * it reads its key file again (a key rotation, gadpp/keysched.h: the next
+ * epoch's K_path and the schedule); a file it cannot use is refused with
+ * the reason, and the robot keeps its keys.
  */
 #include <errno.h>
 #include <math.h>
@@ -57,11 +60,23 @@
  * again, when it has fallen behind the clock (10 s of sim time). */
 #define MAX_CATCHUP 600
 
-static volatile sig_atomic_t g_stop;
+static volatile sig_atomic_t g_stop, g_reload;
 
 static void on_signal(int sig)
 {
     g_stop = sig;
+}
+
+static void on_hangup(int sig)
+{
+    (void)sig;
+    g_reload = 1;
+}
+
+/* The robot's file: the path key, and never the master. */
+static int robot_role(const gadpp_keyring *kr)
+{
+    return !kr->has_master && kr->ep[0].has_path && kr->node_id == 0;
 }
 
 typedef struct app {
@@ -69,7 +84,8 @@ typedef struct app {
     lcm_t *lcm;
     int64_t boot_id;
     int64_t seq_state, seq_truth;
-    const gadpp_auth_key *key;      /* NULL: unauthenticated */
+    gadpp_keyring *keys;            /* NULL: unauthenticated */
+    int n_epochs;                   /* keys->n_epochs when last looked at */
     uint8_t tx[4096];               /* a robot_state_t being signed */
     gadpp_obstacle_t obs[MAX_TRUTH];
     double vx[MAX_TRUTH * GADPP_SCN_MAX_VERTICES], vy[MAX_TRUTH * GADPP_SCN_MAX_VERTICES];
@@ -119,9 +135,10 @@ static void publish_state(app *a)
     m.hdr = header(a, GADPP_SENDER_ROBOT, ++a->seq_state);
     robot_sim_note_state(&a->sim, m.hdr.seq);
     robot_sim_fill_state(&a->sim, &m);
-    if (a->key) {
+    if (a->keys) {
         int n = gadpp_robot_state_t_encode(a->tx, 0, (int)sizeof a->tx, &m);
-        if (n > 0 && gadpp_auth_sign(a->key, a->tx, (size_t)n) == 0)
+        gadpp_keyring_set_time(a->keys, sim_now_us(a));
+        if (n > 0 && gadpp_keyring_sign(a->keys, GADPP_CHAN_ROBOT_STATE, a->tx, (size_t)n) == 0)
             lcm_publish(a->lcm, GADPP_CHAN_ROBOT_STATE, a->tx, (unsigned)n);
         return;
     }
@@ -162,13 +179,38 @@ static robot_path_verdict offer_straight(app *a, const gadpp_scenario *s)
     buf = malloc((size_t)n);
     /* Signed as the base station would, so that it passes the same rules. */
     if (!buf || gadpp_path_t_encode(buf, 0, n, &m) != n ||
-        (a->key && gadpp_auth_sign(a->key, buf, (size_t)n) != 0)) {
+        (a->keys && (gadpp_keyring_set_time(a->keys, sim_now_us(a)),
+                     gadpp_keyring_sign(a->keys, GADPP_CHAN_PATH, buf, (size_t)n) != 0))) {
         free(buf);
         return ROBOT_PATH_DECODE;
     }
     v = robot_sim_offer_bytes(&a->sim, buf, (size_t)n);
     free(buf);
     return v;
+}
+
+/* Between steps: SIGHUP's reload of the key file, and the end of a key
+ * rotation's overlap, each logged with the paths refused as auth so far. */
+static void keys_tick(app *a, const char *key_path)
+{
+    char err[600], what[160];
+    int was = a->n_epochs;
+    gadpp_keyring_set_time(a->keys, sim_now_us(a));
+    if (g_reload) {
+        g_reload = 0;
+        if (gadpp_keyring_reload(a->keys, key_path, robot_role, err, sizeof err) != 0)
+            fprintf(stderr, "gadpp-robot: keys: reload refused, keeping %s: %s\n",
+                    gadpp_keyring_describe(a->keys, what, sizeof what), err);
+        else
+            fprintf(stderr, "gadpp-robot: keys: t=%.2f reloaded %s: %s\n",
+                    robot_world_time(a->sim.world), key_path,
+                    gadpp_keyring_describe(a->keys, what, sizeof what));
+    } else if (was == 2 && a->keys->n_epochs == 1) {
+        fprintf(stderr, "gadpp-robot: keys: t=%.2f the old epoch is no longer accepted, epoch %u "
+                "alone; refused as auth so far: %ld\n", robot_world_time(a->sim.world),
+                a->keys->ep[0].epoch, a->sim.acc.counts[ROBOT_PATH_AUTH]);
+    }
+    a->n_epochs = a->keys->n_epochs;
 }
 
 static const char help[] =
@@ -207,7 +249,7 @@ int main(int argc, char **argv)
 {
     static app a; /* large (truth buffers): static, not on the stack */
     const char *scn_path = NULL, *url = NULL, *summary = NULL, *key_path = NULL;
-    static gadpp_auth_key key;
+    static gadpp_keyring keys;
     char key_buf[4200];
     int insecure = 0;
     double speedup = 0, epoch = -1, margin = 0, spread = 0, path_timeout = -1;
@@ -288,25 +330,21 @@ int main(int argc, char **argv)
 
     memset(&opt, 0, sizeof opt);
     if (key_path) {
-        gadpp_keyset ks;
-        const uint8_t *k;
-        if (gadpp_keyset_load(key_path, &ks, err, sizeof err) < 0) {
+        if (gadpp_keyring_load(&keys, key_path, err, sizeof err) < 0) {
             fprintf(stderr, "gadpp-robot: %s\n", err);
             gadpp_scenario_free(&scn);
             return 2;
         }
-        k = gadpp_keyset_find(&ks, GADPP_KEY_PATH, 0);
-        if (!k || gadpp_keyset_find(&ks, GADPP_KEY_MASTER, 0) ||
-            gadpp_auth_key_init(&key, k, GADPP_AUTH_KEY_LEN) != 0) {
+        if (!robot_role(&keys)) {
             fprintf(stderr, "gadpp-robot: %s: not the robot's key file (gadpp-keygen --master M "
                     "--robot OUT): the robot holds the path key, never the master\n", key_path);
-            gadpp_keyset_wipe(&ks);
+            gadpp_keyring_free(&keys);
             gadpp_scenario_free(&scn);
             return 2;
         }
-        gadpp_keyset_wipe(&ks);
-        a.key = &key;
-        opt.accept.key = &key;
+        a.keys = &keys;
+        a.n_epochs = keys.n_epochs;
+        opt.accept.keys = &keys;
     }
     opt.world.safety_off = safety_off;
     opt.world.safety_margin = margin;
@@ -341,6 +379,7 @@ int main(int argc, char **argv)
     a.boot_id = gadpp_wall_us() ^ ((int64_t)getpid() << 40);
 
     gadpp_cli_catch_stop(on_signal);
+    gadpp_cli_catch_hangup(on_hangup);
 
     dt = robot_world_dt(a.sim.world);
     sense = scn.sense_period > 0 && scn.sense_period < 0.1 ? scn.sense_period : 0.1;
@@ -372,6 +411,8 @@ int main(int argc, char **argv)
         fd_set rd;
         struct timeval tv;
 
+        if (a.keys)
+            keys_tick(&a, key_path);
         while (!a.sim.done && robot_world_time(a.sim.world) + dt <= now && n < MAX_CATCHUP) {
             int was_stale = a.sim.stale;
             robot_sim_step(&a.sim);
@@ -429,5 +470,6 @@ out:
         lcm_destroy(a.lcm);
     robot_sim_free(&a.sim);
     gadpp_scenario_free(&scn);
+    gadpp_keyring_free(&keys);
     return rc;
 }

@@ -145,11 +145,13 @@ robot_path_verdict robot_accept_bytes(robot_accept *a, const void *buf, size_t l
     }
     /* After the structure (garbage stays "decode"), before any rule: a
      * forged seq or boot_id must not move the replay window. */
-    if (a->cfg.key && gadpp_auth_verify(a->cfg.key, buf, len) != 0) {
+    if (a->cfg.keys && a->clock)
+        gadpp_keyring_set_time(a->cfg.keys, a->clock(a->clock_ctx));
+    if (a->cfg.keys && gadpp_keyring_verify(a->cfg.keys, GADPP_CHAN_PATH, buf, len) != 0) {
         a->msg_seq = m.hdr.seq;
         a->msg_plan = m.plan_id;
         gadpp_path_t_decode_cleanup(&m);
-        return verdict(a, ROBOT_PATH_AUTH, "MAC does not verify under the deployment key");
+        return verdict(a, ROBOT_PATH_AUTH, "MAC does not verify under the path key");
     }
     if (a->clock) {
         /* After the MAC: only then is utime the base station's. */

@@ -13,8 +13,10 @@
  *      forgeries in its name at 100x is still checked one by one and
  *      cannot silence it, while a larger flood costs no MACs beyond the
  *      budget (500 MACs a second of simulation time at most);
- *  1a. with a deployment key (cfg.key), the bytes carry the base station's
- *     MAC (gadpp/auth.h), checked before anything in them is believed;
+ *  1a. with the robot's keys (cfg.keys), the bytes carry the base station's
+ *     MAC (gadpp/auth.h) under K_path, checked before anything in them is
+ *     believed; during a key rotation under either epoch's K_path
+ *     (gadpp_host/keyring.h), judged at the clock's time when there is one;
  *  1f. with a clock, the header's utime (now authentic) within
  *      ROBOT_PATH_FRESH_S of the clock, either way ("clock"): the base
  *      station stamps its paths with the shared simulation clock, so a path
@@ -48,6 +50,7 @@
 
 #include <gadpp/auth.h>
 #include <gadpp/ratelimit.h>
+#include <gadpp_host/keyring.h>
 
 #include "gadpp_path_t.h"
 
@@ -77,7 +80,7 @@ typedef struct robot_accept_config {
     double start_window;        ///< metres [4.0]
     double flatten_tol;         ///< metres, for control-point-only paths [0.01]
     int32_t sender;             ///< accepted sender id [GADPP_SENDER_BASESTATION]
-    const gadpp_auth_key *key;  ///< deployment key, not owned [NULL: no MAC check]
+    gadpp_keyring *keys;        ///< the robot's keys (K_path), not owned [NULL: no MAC check]
 } robot_accept_config;
 
 /// How far the robot has driven since it published robot_state seq `seq`,

@@ -377,7 +377,7 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
     fprintf(f, ",\n  \"arrived\": %s,\n", m->status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED
                                               ? "true" : "false");
     fprintf(f, "  \"success\": %s,\n", robot_sim_success(m) ? "true" : "false");
-    fprintf(f, "  \"authenticated\": %s,\n", m->acc.cfg.key ? "true" : "false");
+    fprintf(f, "  \"authenticated\": %s,\n", m->acc.cfg.keys ? "true" : "false");
     fprintf(f, "  \"status\": \"%s\",\n  \"reason\": ", robot_sim_status_name(m->status));
     json_str(f, m->reason);
     fprintf(f, ",\n  \"time_s\": %.3f,\n  \"t_start_s\": %.3f,\n  \"t_end_s\": %.3f,\n",

@@ -400,6 +400,7 @@ static void test_keyfile(void **state)
 /* ---- the receivers ------------------------------------------------------ */
 
 static gadpp_auth_key deploy, stranger;
+static gadpp_keyring deploy_ring;   /* the robot's: deploy as K_path */
 
 static void keys(void)
 {
@@ -408,6 +409,15 @@ static void keys(void)
     for (i = 0; i < GADPP_AUTH_KEY_LEN; i++)
         kb[i] = (uint8_t)(200 - i);
     assert_int_equal(gadpp_auth_key_init(&deploy, kb, sizeof kb), 0);
+    {
+        gadpp_keyset ks;
+        char err[200];
+        memset(&ks, 0, sizeof ks);
+        ks.n = 1;
+        ks.rec[0].kind = GADPP_KEY_PATH;
+        memcpy(ks.rec[0].key, kb, sizeof kb);
+        assert_int_equal(gadpp_keyring_init(&deploy_ring, &ks, err, sizeof err), 0);
+    }
     kb[5] ^= 0x10;
     assert_int_equal(gadpp_auth_key_init(&stranger, kb, sizeof kb), 0);
 }
@@ -449,7 +459,7 @@ static void test_robot_refuses_forged_paths(void **state)
     keys();
     memset(&c, 0, sizeof c);
     c.field_x1 = c.field_y1 = 10;
-    c.key = &deploy;
+    c.keys = &deploy_ring;
     assert_int_equal(robot_accept_init(&a, &c, err, sizeof err), 0);
     n = path_bytes(b, sizeof b, 1, 1, 7, 100, NULL);
     assert_int_equal(robot_accept_bytes(&a, b, (size_t)n, 1, 1), ROBOT_PATH_AUTH);

@@ -286,7 +286,17 @@ static void test_rate_limit_before_mac(void **state)
     a = new_acc();
     k = a->cfg;
     robot_accept_free(a);
-    k.key = &key;
+    {
+        /* the robot's keys: K_path alone (no heap in a role keyring) */
+        static gadpp_keyring ring;
+        gadpp_keyset ks;
+        memset(&ks, 0, sizeof ks);
+        ks.n = 1;
+        ks.rec[0].kind = GADPP_KEY_PATH;
+        memcpy(ks.rec[0].key, kb, sizeof kb);
+        assert_int_equal(gadpp_keyring_init(&ring, &ks, err, sizeof err), 0);
+        k.keys = &ring;
+    }
     assert_int_equal(robot_accept_init(a, &k, err, sizeof err), 0);
     robot_accept_set_clock(a, test_clock, NULL);
     g_now_us = 1000000;

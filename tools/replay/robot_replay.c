@@ -175,7 +175,8 @@ int main(int argc, char **argv)
             fprintf(stderr, "gadpp-robot-replay: %s\n", err);
             goto out_scn;
         }
-        if (!(o.accept.key = gadpp_keyring_key(&keys, GADPP_KEY_PATH, 0))) {
+        o.accept.keys = &keys;
+        if (!gadpp_keyring_key(&keys, GADPP_KEY_PATH, 0)) {
             fprintf(stderr, "gadpp-robot-replay: %s: holds no path key (give the master or the "
                     "robot's key file)\n", key_path);
             goto out_scn;
