@@ -49,6 +49,8 @@ static int lcm_publish_path(void *ctx, const gadpp_path_t *msg)
     run_ctx *c = ctx;
     int n = gadpp_path_t_encoded_size(msg), rc = -1;
     uint8_t *buf = n > 0 ? malloc((size_t)n) : NULL;
+    if (c->n->cfg.keys)     /* the epoch that signs now (keyring.h) */
+        gadpp_keyring_set_time(c->n->cfg.keys, gadpp_simclock_now_us(c->clock));
     if (buf && gadpp_path_t_encode(buf, 0, n, msg) == n &&
         (!c->n->cfg.keys || gadpp_keyring_sign(c->n->cfg.keys, GADPP_CHAN_PATH, buf, (size_t)n) == 0))
         rc = lcm_publish(c->lcm, GADPP_CHAN_PATH, buf, (unsigned)n) == 0 ? 0 : -1;
@@ -57,7 +59,8 @@ static int lcm_publish_path(void *ctx, const gadpp_path_t *msg)
 }
 
 int bs_lcm_run(bs_node *n, const char *url, const gadpp_simclock *clock, double duration_s,
-               volatile int *stop, char *err, size_t errlen)
+               volatile int *stop, void (*tick)(void *ctx), void *tick_ctx, char *err,
+               size_t errlen)
 {
     run_ctx c;
     lcm_subscription_t *subs[3];
@@ -98,6 +101,8 @@ int bs_lcm_run(bs_node *n, const char *url, const gadpp_simclock *clock, double 
          * newest alerts and robot state. */
         while (got > 0 && !*stop)
             got = lcm_handle_timeout(c.lcm, 0);
+        if (tick)
+            tick(tick_ctx);
         now_mono = gadpp_mono_us();
         if (now_mono >= next_step || n->change_pending) {
             bs_node_step(n, gadpp_simclock_now_us(clock));

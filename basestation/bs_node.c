@@ -126,9 +126,13 @@ void bs_node_free(bs_node *n)
  * once they are known to be a well-formed message (so that garbage counts
  * as malformed) and before anything in them is believed (seq included: a
  * forged seq must not advance the replay window). */
-static int authentic(bs_node *n, const void *data, int len, const char *channel)
+static int authentic(bs_node *n, const void *data, int len, const char *channel, int64_t now_us)
 {
-    if (!n->cfg.keys || gadpp_keyring_verify(n->cfg.keys, channel, data, (size_t)len) == 0)
+    if (!n->cfg.keys)
+        return 1;
+    /* A key rotation is judged at the time of receipt (keyring.h). */
+    gadpp_keyring_set_time(n->cfg.keys, now_us);
+    if (gadpp_keyring_verify(n->cfg.keys, channel, data, (size_t)len) == 0)
         return 1;
     bs_msgs_count_auth(&n->msgs, channel, len);
     LOG(n, "drop %s", n->msgs.last_error);
@@ -166,7 +170,7 @@ int bs_node_on_alert(bs_node *n, const void *data, int len, int64_t now_us, int6
         return 1;
     }
     if (!within_budget(n, 1, BS_RATE_ALERT, a.hdr.sender, now_us) ||
-        !authentic(n, data, len, GADPP_CHAN_ALERT) ||
+        !authentic(n, data, len, GADPP_CHAN_ALERT, now_us) ||
         !within_budget(n, 0, BS_RATE_ALERT, a.hdr.sender, now_us)) {
         gadpp_alert_t_decode_cleanup(&a);
         return 1;
@@ -199,7 +203,7 @@ int bs_node_on_robot(bs_node *n, const void *data, int len, int64_t now_us)
         return 1;
     }
     if (!within_budget(n, 1, BS_RATE_ROBOT, s.hdr.sender, now_us) ||
-        !authentic(n, data, len, GADPP_CHAN_ROBOT_STATE) ||
+        !authentic(n, data, len, GADPP_CHAN_ROBOT_STATE, now_us) ||
         !within_budget(n, 0, BS_RATE_ROBOT, s.hdr.sender, now_us)) {
         gadpp_robot_state_t_decode_cleanup(&s);
         return 1;
@@ -244,7 +248,7 @@ int bs_node_on_heartbeat(bs_node *n, const void *data, int len, int64_t now_us)
         return 1;
     }
     if (!within_budget(n, 1, BS_RATE_HEARTBEAT, h.hdr.sender, now_us) ||
-        !authentic(n, data, len, GADPP_CHAN_HEARTBEAT) ||
+        !authentic(n, data, len, GADPP_CHAN_HEARTBEAT, now_us) ||
         !within_budget(n, 0, BS_RATE_HEARTBEAT, h.hdr.sender, now_us)) {
         gadpp_heartbeat_t_decode_cleanup(&h);
         return 1;

@@ -25,6 +25,55 @@ static void on_signal(int sig)
     g_stop = 1;
 }
 
+static volatile sig_atomic_t g_reload;
+
+static void on_hangup(int sig)
+{
+    (void)sig;
+    g_reload = 1;
+}
+
+/* The base station's file: the master of every epoch it holds. */
+static int master_role(const gadpp_keyring *kr)
+{
+    return kr->has_master;
+}
+
+/* bs_lcm_run's tick: on SIGHUP the key file again (a key rotation,
+ * gadpp/keysched.h; a file that cannot be used leaves the keys as they
+ * are), and a line when a rotation's overlap ends, with what was refused
+ * as auth until then. */
+typedef struct keys_ctx {
+    bs_node *node;
+    const char *path;
+    int n_epochs;
+} keys_ctx;
+
+static void keys_tick(void *ctx)
+{
+    keys_ctx *k = ctx;
+    gadpp_keyring *kr = k->node->cfg.keys;
+    double t = (double)gadpp_simclock_now_us(k->node->clock) / 1e6;
+    char err[600], what[160];
+    if (!kr)
+        return;
+    gadpp_keyring_set_time(kr, gadpp_simclock_now_us(k->node->clock));
+    if (g_reload) {
+        g_reload = 0;
+        if (gadpp_keyring_reload(kr, k->path, master_role, err, sizeof err) != 0)
+            fprintf(stderr, "gadpp-basestation: keys: reload refused, keeping %s: %s\n",
+                    gadpp_keyring_describe(kr, what, sizeof what), err);
+        else
+            fprintf(stderr, "gadpp-basestation: keys: t=%.2f reloaded %s: %s\n", t, k->path,
+                    gadpp_keyring_describe(kr, what, sizeof what));
+    } else if (k->n_epochs == 2 && kr->n_epochs == 1) {
+        fprintf(stderr, "gadpp-basestation: keys: t=%.2f the old epoch is no longer accepted, "
+                "epoch %u alone; refused as auth so far: %ld\n", t, kr->ep[0].epoch,
+                k->node->msgs.dropped[BS_DROP_AUTH]);
+    }
+    k->n_epochs = kr->n_epochs;
+}
+
 static const char help[] =
     "gadpp-basestation - the base station: alerts -> world model -> replanning -> paths\n"
     "usage: gadpp-basestation (--scenario FILE | --map FILE --goal X,Y --radius R)\n"
@@ -37,7 +86,8 @@ static const char help[] =
     "Keys: the deployment's master key (--key FILE, else $GADPP_KEY_DIR/master.key;\n"
     "gadpp-keygen): every received message must carry a valid MAC under its sender's\n"
     "key, alerts and heartbeats only for the node's own cluster, and paths are signed.\n"
-    "Without a key the base station refuses to run unless given --insecure.\n"
+    "Without a key the base station refuses to run unless given --insecure. On SIGHUP it\n"
+    "reads the key file again (a key rotation: SECURITY.md).\n"
     "The plan in use is re-sent every\n"
     "--refresh simulation seconds (0.5; 0 turns it off) while the robot is heard.\n"
     "  --scenario FILE   the scenario (map, goal, robot, sensor nodes)\n"
@@ -82,6 +132,7 @@ int main(int argc, char **argv)
 {
     const char *scn_path = NULL, *map_path = NULL, *url = NULL, *summary = NULL, *key_path = NULL;
     static gadpp_keyring keys;
+    keys_ctx kctx;
     static int clusters[1000];
     char key_buf[4200];
     int insecure = 0;
@@ -252,8 +303,13 @@ int main(int argc, char **argv)
         goto out;
     }
     gadpp_cli_catch_stop(on_signal);
+    gadpp_cli_catch_hangup(on_hangup);
+    kctx.node = &node;
+    kctx.path = key_path;
+    kctx.n_epochs = keys.n_epochs;
 
-    if (bs_lcm_run(&node, url, &clock, duration, &g_stop, err, sizeof err) != 0) {
+    if (bs_lcm_run(&node, url, &clock, duration, &g_stop, keys_tick, &kctx, err,
+                   sizeof err) != 0) {
         fprintf(stderr, "gadpp-basestation: %s\n", err);
     } else {
         rc = 0;
