@@ -261,6 +261,9 @@ int sv_run_add(sv_run *r, const char *channel, const void *data, int len, int64_
      * refuse is no part of the run (an injected robot state would otherwise
      * become the robot's position and collision count). Ground truth is
      * the world's own feed and carries no MAC (keyring.h). */
+    if (r->keys && r->keys_clock)
+        gadpp_keyring_set_time(r->keys, (int64_t)((double)(log_us - r->keys_clock->epoch_us) *
+                                                  r->keys_clock->speedup));
     if (r->keys && gadpp_keyring_verify(r->keys, channel, data, (size_t)len) != 0) {
         r->n_unauthentic++;
         return 0;

@@ -21,6 +21,7 @@
 
 #include <gadpp/auth.h>
 #include <gadpp_host/keyring.h>
+#include <gadpp_host/simclock.h>
 
 /// One robot_state_t.
 typedef struct sv_pose {
@@ -91,6 +92,11 @@ typedef struct sv_run {
     /// sender's key, else it is counted here and left out. NULL: every
     /// event is believed.
     gadpp_keyring *keys;
+    /// The run's shared clock (not owned): during a key rotation each event
+    /// is judged at the simulation time of its log timestamp, as the
+    /// processes judged it on receipt (keyring.h). A keyring moves past a
+    /// rotation once, so each log needs its own. NULL: at time 0.
+    const gadpp_simclock *keys_clock;
     long n_unauthentic;
     int n_paths_merged;     ///< paths taken from a second log (sv_run_merge)
     int n_poses_merged;     ///< robot states taken from a second log

@@ -70,7 +70,8 @@ int main(int argc, char **argv)
 {
     const char *log_path = NULL, *scn_path = NULL, *svg = NULL, *out = NULL, *bs = NULL,
                *robot = NULL, *backup = NULL, *key_path = NULL;
-    static gadpp_keyring keys;
+    static gadpp_keyring keys, keys2;
+    gadpp_simclock clock;
     char key_buf[4200];
     double seed = 0, speedup = 1, hosts = 1, cell = 1, v;
     int quiet = 0, rc = 2, n_why = 0, have_scn = 0, replans_given = 0, r;
@@ -155,6 +156,14 @@ int main(int argc, char **argv)
             goto done;
         }
         run.keys = &keys;
+        /* a second keyring for the second log: a rotation is passed once */
+        if (backup && gadpp_keyring_load(&keys2, key_path, err, sizeof err) < 0) {
+            fprintf(stderr, "gadpp-simview: %s\n", err);
+            goto done;
+        }
+        /* the launcher's clock, when it ran under one (key rotation) */
+        if (gadpp_simclock_from_env(&clock, err, (int)sizeof err) == 0 && getenv("GADPP_EPOCH_US"))
+            run.keys_clock = &clock;
     }
     if (sv_run_load(&run, log_path, err, sizeof err) != 0) {
         fprintf(stderr, "gadpp-simview: %s\n", err);
@@ -163,7 +172,8 @@ int main(int argc, char **argv)
     if (backup) {
         sv_run second;
         sv_run_init(&second);
-        second.keys = run.keys;
+        second.keys = run.keys ? &keys2 : NULL;
+        second.keys_clock = run.keys_clock;
         /* A missing second record is not fatal: the first is the log. */
         if (sv_run_load(&second, backup, err, sizeof err) != 0)
             fprintf(stderr, "gadpp-simview: backup log: %s\n", err);
