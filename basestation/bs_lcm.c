@@ -7,6 +7,7 @@
  */
 #include "bs_lcm.h"
 
+#include <errno.h>
 #include <lcm/lcm.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -92,8 +93,14 @@ int bs_lcm_run(bs_node *n, const char *url, const gadpp_simclock *clock, double 
     }
     while (!*stop && gadpp_mono_us() < t_end) {
         int64_t now_mono;
-        int got = lcm_handle_timeout(c.lcm, 20);
-        if (got < 0) {
+        int got;
+        errno = 0;
+        got = lcm_handle_timeout(c.lcm, 20);
+        /* A signal (SIGHUP: reload the keys) interrupts the wait; that is
+         * no failure, and the tick below handles it. */
+        if (got < 0 && errno == EINTR)
+            got = 0;
+        else if (got < 0) {
             snprintf(err, errlen, "lcm_handle_timeout failed");
             break;
         }
