@@ -142,18 +142,19 @@ static int same_key(const gadpp_auth_key *a, const gadpp_auth_key *b)
 }
 
 /* 1 when the epoch both hold is the same keys in both (a file that gives
- * epoch e other keys than the ones in use is a mistake, not a rotation). */
+ * epoch e other keys than the ones in use is a mistake, not a rotation).
+ * A master's keyring is judged by its master: what it derived on use
+ * (has_path and the caches) depends on the traffic it has seen. */
 static int same_epoch(const gadpp_keyring_epoch *a, const gadpp_keyring_epoch *b)
 {
-    if (a->has_master != b->has_master || a->has_path != b->has_path ||
-        a->has_node != b->has_node || a->has_cluster != b->has_cluster)
+    if (a->has_master || b->has_master)
+        return a->has_master && b->has_master &&
+               !memcmp(a->master, b->master, GADPP_AUTH_KEY_LEN);
+    if (a->has_path != b->has_path || a->has_node != b->has_node ||
+        a->has_cluster != b->has_cluster)
         return 0;
-    if (a->has_master && memcmp(a->master, b->master, GADPP_AUTH_KEY_LEN) != 0)
-        return 0;
-    /* a path key derived on use from the master is checked by the master */
-    if (a->has_path && !a->has_master && !same_key(&a->path, &b->path))
-        return 0;
-    return (!a->has_node || same_key(&a->node, &b->node)) &&
+    return (!a->has_path || same_key(&a->path, &b->path)) &&
+           (!a->has_node || same_key(&a->node, &b->node)) &&
            (!a->has_cluster || same_key(&a->cluster, &b->cluster));
 }
 

@@ -500,8 +500,31 @@ static void test_reload(void **state)
     n = enc_path(b, sizeof b);
     assert_int_equal(gadpp_keyring_sign(&kr, GADPP_CHAN_PATH, b, (size_t)n), 0);
     assert_int_equal(gadpp_keyring_verify(&e2, GADPP_CHAN_PATH, b, (size_t)n), 0);
-    /* the same file again is fine, and so is a later epoch-2-only file */
+    /* the same file again is fine */
     assert_int_equal(gadpp_keyring_reload(&kr, p12, robot_only, err, sizeof err), 0);
+    gadpp_keyring_free(&kr);
+
+    /* the base station's: a master of epoch 1 that has derived keys on use
+     * (a path signed, an alert checked) takes the file of epochs 1 and 2 */
+    m1 = ms;
+    m1.n = 1;
+    m1.has_schedule = 0;
+    tmp_path(p1, sizeof p1, "master-1.key");
+    assert_int_equal(gadpp_keyset_write(p1, &m1, err, sizeof err), 0);
+    assert_int_equal(gadpp_keyring_load(&kr, p1, err, sizeof err), 0);
+    n = enc_path(b, sizeof b);
+    assert_int_equal(gadpp_keyring_sign(&kr, GADPP_CHAN_PATH, b, (size_t)n), 0);
+    n = enc_alert(b, sizeof b, 7, 3);
+    assert_int_equal(gadpp_keyring_verify(&kr, GADPP_CHAN_ALERT, b, (size_t)n), GADPP_ERR_AUTH);
+    assert_int_equal(gadpp_keyring_reload(&kr, pmaster, NULL, err, sizeof err), 0);
+    assert_int_equal(kr.n_epochs, 2);
+    /* but not another deployment's epoch 1 */
+    gadpp_keyring_free(&kr);
+    assert_int_equal(gadpp_keyring_load(&kr, p1, err, sizeof err), 0);
+    tmp_path(pforeign, sizeof pforeign, "master-foreign.key");
+    assert_int_equal(gadpp_keyset_write(pforeign, &other, err, sizeof err), 0);
+    assert_int_equal(gadpp_keyring_reload(&kr, pforeign, NULL, err, sizeof err), -1);
+    assert_non_null(strstr(err, "other keys"));
     gadpp_keyring_free(&kr);
     gadpp_keyring_free(&e2);
 }
