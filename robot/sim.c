@@ -167,7 +167,14 @@ robot_path_verdict robot_sim_offer_bytes(robot_sim *m, const void *buf, size_t l
      * base station re-sending the plan in use, i.e. alive and still behind
      * it. Only the robot's own plan keeps it fresh this way. */
     if (v == ROBOT_PATH_OK || (v == ROBOT_PATH_DUPLICATE && m->ctrl.plan_id == m->acc.msg_plan)) {
-        m->last_fresh_t = robot_world_time(m->world);
+        double t = robot_world_time(m->world);
+        /* The longest silence between accepted paths: what a key rotation
+         * (or any refusal of genuine paths) would stretch. */
+        if (m->n_fresh++ > 0 && t - m->last_fresh_t > m->fresh_gap_max_s) {
+            m->fresh_gap_max_s = t - m->last_fresh_t;
+            m->fresh_gap_max_at = t;
+        }
+        m->last_fresh_t = t;
         if (v == ROBOT_PATH_DUPLICATE) {
             /* Counted as a refresh, not as a rejected message. */
             m->acc.counts[ROBOT_PATH_DUPLICATE]--;
@@ -441,6 +448,15 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
     fprintf(f, "  \"path_timeout_s\": %.3f,\n  \"holding_stale_s\": %.3f,\n"
             "  \"stale_escape_s\": %.3f,\n  \"stale_episodes\": %ld,\n  \"paths_refreshed\": %ld,\n",
             m->path_timeout, m->hold_stale_s, m->stale_escape_s, m->n_stale, m->n_refreshed);
+    {
+        /* a silence still open at the end counts too (a base station gone) */
+        double t = robot_world_time(m->world), gap = m->fresh_gap_max_s, at = m->fresh_gap_max_at;
+        if (m->n_fresh > 0 && t - m->last_fresh_t > gap) {
+            gap = t - m->last_fresh_t;
+            at = t;
+        }
+        fprintf(f, "  \"fresh_gap_max_s\": %.3f,\n  \"fresh_gap_max_at_s\": %.3f,\n", gap, at);
+    }
     fprintf(f, "  \"escape_s\": %.3f,\n  \"backoff_s\": %.3f,\n",
             (double)m->n_escape * robot_world_dt(m->world),
             (double)m->n_backoff * robot_world_dt(m->world));

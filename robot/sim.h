@@ -86,6 +86,9 @@ typedef struct robot_sim {
     double hold_moving_s, hold_static_s, hold_end_s; ///< holding_s by cause
     double path_timeout;        ///< seconds, 0 = none (see robot_sim_options)
     double last_fresh_t;        ///< sim time of the last fresh path message
+    int n_fresh;                ///< fresh path messages (new plans and refreshes)
+    double fresh_gap_max_s;     ///< longest time between two of them, sim seconds
+    double fresh_gap_max_at;    ///< sim time that gap ended
     int stale;                  ///< holding for a stale path now
     long n_stale;               ///< times the path went stale
     double hold_stale_s;        ///< time held for a stale path (part of holding_s)
