@@ -142,3 +142,11 @@ TEST_STEPS += test-attack-captured
 test-attack-flood: $(CAPTURED_BIN) $(BIN)/gadpp-keygen
 	@timeout 300 tests/sim/attack_flood.sh
 TEST_STEPS += test-attack-flood
+
+# Key rotation during a run (SECURITY.md): epoch 2 installed at every
+# process by SIGHUP, the switch, the end of the overlap; nothing genuine
+# refused, paths kept flowing, a node captured before the rotation refused.
+.PHONY: test-fault-rotate
+test-fault-rotate: $(CAPTURED_BIN) $(BIN)/gadpp-keygen
+	@timeout 300 tests/sim/fault_rotate.sh
+TEST_STEPS += test-fault-rotate

@@ -215,7 +215,9 @@ fault_count() {
 fault_num() { local v; v=$(sim_json_num "$1" "$2" 2>/dev/null); echo "${v:-0}"; }
 
 # fault_attack_captured CAP TGT TGT_CL RATE WHAT...: gadpp-captured holds
-# node CAP's key file (copied 0600 beside the outputs, removed afterwards)
+# node CAP's key file (copied 0600 beside the outputs, removed afterwards;
+# FAULT_CAPTURED_KEY names another copy to use, e.g. one taken before a
+# key rotation)
 # and forges, for node TGT of cluster TGT_CL, RATE messages a second until
 # the robot's process has ended; then the run is finished (fault_finish).
 # WHAT is said after its pid. It writes $OUT.captured (what it sent, by
@@ -225,7 +227,8 @@ fault_attack_captured() {
     local cap=$1 tgt=$2 tgt_cl=$3 rate=$4 key=$OUT.captured.key robot= i
     shift 4
     rm -f "$key"
-    cp "$FAULT_KEY_DIR/node-$cap.key" "$key" && chmod 600 "$key" || sim_die "cannot copy node $cap's key file"
+    cp "${FAULT_CAPTURED_KEY:-$FAULT_KEY_DIR/node-$cap.key}" "$key" && chmod 600 "$key" ||
+        sim_die "cannot copy node $cap's key file"
     nsenter -t "$FAULT_SIM" -n -- "$FBIN/gadpp-captured" --key "$key" --target-cluster "$tgt_cl" \
         --target-node "$tgt" --lcm-url "$URL" --rate "$rate" --duration 600 \
         --summary "$OUT.captured" > "$OUT.captured.log" 2>&1 &
