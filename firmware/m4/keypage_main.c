@@ -37,6 +37,18 @@ static int read_keys(const char *path, fw_m4_keys *k)
         fprintf(stderr, "gadpp-fw-keypage: %s\n", err);
         return -1;
     }
+    {
+        /* The page has room for one epoch's keys: taking one of a
+         * rotation's two silently would leave the board on the wrong one. */
+        unsigned ep[2];
+        if (gadpp_keyset_epochs(&ks, ep) != 1) {
+            fprintf(stderr, "gadpp-fw-keypage: %s: keys of epochs %u and %u (a rotation's file); "
+                    "a key page holds one epoch: give the node's file of one epoch\n", path, ep[0],
+                    ep[1]);
+            gadpp_keyset_wipe(&ks);
+            return -1;
+        }
+    }
     for (i = 0; i < ks.n; i++) {
         if (ks.rec[i].kind == GADPP_KEY_NODE) {
             node = ks.rec[i].key;
