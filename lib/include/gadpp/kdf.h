@@ -42,6 +42,20 @@
  * allows when no secret salt exists: it separates these keys from any other
  * use of the same master.
  *
+ * Key epochs (keysched.h). A rotation replaces every key: the role keys of
+ * epoch e are derived, by the table above, from the master of epoch e, and
+ * each epoch's master is fresh random bytes (gadpp-keygen --rotate), not
+ * derived from the one before. A rotation exists to replace keys that may
+ * have leaked; a next master computable from the old one (a ratchet such
+ * as HKDF(master_e, "next")) would leak with it, and one computable from
+ * a role key would let a captured node follow every rotation. With
+ * independent masters, a node captured in epoch e opens nothing of epoch
+ * e + 1 unless it is given that epoch's file, which is exactly what a
+ * rotation withholds from a node known or feared to be captured. The
+ * derivation itself is unchanged (same salt and info for every epoch):
+ * distinct masters already give distinct keys, and epoch 1's keys stay
+ * those of the files written before epochs existed.
+ *
  * Portable C99, no heap, no I/O. Reentrant.
  */
 #ifndef GADPP_KDF_H
