@@ -52,7 +52,7 @@
  * for a failing one), and at old_until the next keys become the current
  * ones and the old are wiped.
  *
- * Memory: fw_node holds every buffer (26.5 KB on the Cortex-M4F with the
+ * Memory: fw_node holds every buffer (26.8 KB on the Cortex-M4F with the
  * default capacities); declare it static. Single-threaded; distinct instances are independent.
  */
 #ifndef FW_NODE_H
