@@ -238,7 +238,7 @@ int robot_sim_init(robot_sim *m, const gadpp_scenario *s, const robot_sim_option
         tk.field_y0 = opt.accept.field_y0;
         tk.field_x1 = opt.accept.field_x1;
         tk.field_y1 = opt.accept.field_y1;
-        tk.key = opt.accept.key; /* K_path signs tracks as it signs paths */
+        tk.keys = opt.accept.keys; /* K_path signs tracks as it signs paths */
         if (robot_tracks_accept_init(&m->tacc, &tk, err, errlen) < 0)
             return -1;
     }
@@ -417,7 +417,14 @@ robot_path_verdict robot_sim_offer_bytes(robot_sim *m, const void *buf, size_t l
      * base station re-sending the plan in use, i.e. alive and still behind
      * it. Only the robot's own plan keeps it fresh this way. */
     if (v == ROBOT_PATH_OK || (v == ROBOT_PATH_DUPLICATE && m->ctrl.plan_id == m->acc.msg_plan)) {
-        m->last_fresh_t = robot_world_time(m->world);
+        double t = robot_world_time(m->world);
+        /* The longest silence between accepted paths: what a key rotation
+         * (or any refusal of genuine paths) would stretch. */
+        if (m->n_fresh++ > 0 && t - m->last_fresh_t > m->fresh_gap_max_s) {
+            m->fresh_gap_max_s = t - m->last_fresh_t;
+            m->fresh_gap_max_at = t;
+        }
+        m->last_fresh_t = t;
         if (v == ROBOT_PATH_DUPLICATE) {
             /* Counted as a refresh, not as a rejected message. */
             m->acc.counts[ROBOT_PATH_DUPLICATE]--;
@@ -658,7 +665,7 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
     fprintf(f, ",\n  \"arrived\": %s,\n", m->status == GADPP_ROBOT_STATE_T_STATUS_ARRIVED
                                               ? "true" : "false");
     fprintf(f, "  \"success\": %s,\n", robot_sim_success(m) ? "true" : "false");
-    fprintf(f, "  \"authenticated\": %s,\n", m->acc.cfg.key ? "true" : "false");
+    fprintf(f, "  \"authenticated\": %s,\n", m->acc.cfg.keys ? "true" : "false");
     /* Which tracks kept the robot safe: "oracle" is the world's truth, a
      * reference no real robot has (robot/sim.h). */
     fprintf(f, "  \"safety\": \"%s\",\n", robot_safety_mode_name(m->safety_mode));
@@ -739,6 +746,15 @@ void robot_sim_write_summary(const robot_sim *m, FILE *f, double wall_s)
     fprintf(f, "},\n  \"scan_updates\": %ld,\n  \"scan_tracks_refused\": %ld,\n"
             "  \"safety_tracks_max\": %d,\n", m->n_scan_updates, m->n_scan_refused,
             m->tracks_max);
+    {
+        /* a silence still open at the end counts too (a base station gone) */
+        double t = robot_world_time(m->world), gap = m->fresh_gap_max_s, at = m->fresh_gap_max_at;
+        if (m->n_fresh > 0 && t - m->last_fresh_t > gap) {
+            gap = t - m->last_fresh_t;
+            at = t;
+        }
+        fprintf(f, "  \"fresh_gap_max_s\": %.3f,\n  \"fresh_gap_max_at_s\": %.3f,\n", gap, at);
+    }
     fprintf(f, "  \"escape_s\": %.3f,\n  \"backoff_s\": %.3f,\n",
             (double)m->n_escape * robot_world_dt(m->world),
             (double)m->n_backoff * robot_world_dt(m->world));

@@ -174,7 +174,9 @@ robot_tracks_verdict robot_tracks_accept_bytes(robot_tracks_accept *a, const voi
         goto out;
     }
     /* Before any rule: a forged seq or boot_id must not move the window. */
-    if (a->cfg.key && gadpp_auth_verify(a->cfg.key, buf, len) != 0) {
+    if (a->cfg.keys && a->clock)
+        gadpp_keyring_set_time(a->cfg.keys, a->clock(a->clock_ctx));
+    if (a->cfg.keys && gadpp_keyring_verify(a->cfg.keys, GADPP_CHAN_TRACKS, buf, len) != 0) {
         v = verdict(a, ROBOT_TRACKS_AUTH, "MAC does not verify under the path key");
         goto out;
     }

@@ -70,7 +70,8 @@ typedef struct robot_tracks_accept_config {
     double field_x0, field_y0;  ///< lower corner of the field, metres
     double field_x1, field_y1;  ///< upper corner; x1 > x0 and y1 > y0 required
     int32_t sender;             ///< accepted sender id [GADPP_SENDER_BASESTATION]
-    const gadpp_auth_key *key;  ///< K_path, not owned [NULL: no MAC check]
+    gadpp_keyring *keys;        ///< the robot's keys (K_path, in every epoch of a rotation),
+                                ///< not owned [NULL: no MAC check]
 } robot_tracks_accept_config;
 
 typedef struct robot_tracks_accept {

@@ -76,14 +76,23 @@ static robot_tracks_verdict offer(robot_tracks_accept *a, const gadpp_tracks_t *
 }
 
 static gadpp_auth_key g_key, g_other;
+/* The robot's keyring holding g_key as its K_path (as a robot.key file would). */
+static gadpp_keyring g_ring;
 
 static void keys(void)
 {
     uint8_t kb[GADPP_AUTH_KEY_LEN], ob[GADPP_AUTH_KEY_LEN];
+    gadpp_keyset ks;
+    char err[200];
     memset(kb, 0x42, sizeof kb);
     memset(ob, 0x17, sizeof ob);
     assert_int_equal(gadpp_auth_key_init(&g_key, kb, sizeof kb), 0);
     assert_int_equal(gadpp_auth_key_init(&g_other, ob, sizeof ob), 0);
+    memset(&ks, 0, sizeof ks);
+    ks.n = 1;
+    ks.rec[0].kind = GADPP_KEY_PATH;
+    memcpy(ks.rec[0].key, kb, sizeof kb);
+    assert_int_equal(gadpp_keyring_init(&g_ring, &ks, err, sizeof err), 0);
 }
 
 static robot_tracks_accept *new_acc(const gadpp_auth_key *key)
@@ -94,7 +103,8 @@ static robot_tracks_accept *new_acc(const gadpp_auth_key *key)
     memset(&k, 0, sizeof k);
     k.field_x1 = 10;
     k.field_y1 = 10;
-    k.key = key;
+    assert_true(key == NULL || key == &g_key); /* the ring holds g_key only */
+    k.keys = key ? &g_ring : NULL;
     assert_int_equal(robot_tracks_accept_init(&a, &k, err, sizeof err), 0);
     g_now_us = 20000000;
     robot_tracks_accept_set_clock(&a, now_us, NULL);
