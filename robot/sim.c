@@ -169,6 +169,7 @@ static void sense(robot_sim *m)
     m->lidar_wall_s += (double)(w1 - w0) / 1e6;
     m->tracker_wall_s += (double)(w2 - w1) / 1e6;
     m->scan_fresh = 1;
+    m->n_sweeps++;
 }
 
 const robot_scan *robot_sim_take_scan(robot_sim *m)
@@ -357,6 +358,47 @@ static int add_net_tracks(const robot_sim *m, robot_track *out, int n, int cap, 
     return n;
 }
 
+/* Free distance along `dir` from the robot's disc: the static map's, and,
+ * when the robot uses its own sensing, no farther than the nearest return
+ * of its last sweep inside the disc's swath ahead. A tracker needs a few
+ * sweeps to confirm a mover and sees only the near face of a polygon, so
+ * its tracks can be late or small; the raw returns are neither, and a robot
+ * that never drives into what its lidar sees ahead does not depend on them
+ * for the braking distance. The returns are placed in the world at the
+ * sweep's pose and measured from where the robot is now. */
+static double sensed_free_along(void *ctx, double dir, double range)
+{
+    const robot_sim *m = ctx;
+    const robot_scan *sc = m->scan;
+    double best = m->map_free_along(m->map_ctx, dir, range);
+    double r = m->safety.cfg.radius, ux = cos(dir), uy = sin(dir);
+    robot_pose p = robot_world_pose(m->world);
+    int i;
+    for (i = 0; i < sc->n_ranges; i++) {
+        double d = sc->ranges[i], a, px, py, along, lat, free;
+        if (!(d > 0))
+            continue;
+        a = sc->heading + sc->angle_min + i * sc->angle_step;
+        px = sc->x + d * cos(a) - p.x;
+        py = sc->y + d * sin(a) - p.y;
+        along = px * ux + py * uy;
+        lat = fabs(px * uy - py * ux);
+        if (along <= 0 || lat >= r)
+            continue;
+        free = along - sqrt(r * r - lat * lat);
+        if (free < best)
+            best = free < 0 ? 0 : free;
+    }
+    return best;
+}
+
+/* Sight lines stay the static map's (the callbacks share one context). */
+static int sensed_sight(void *ctx, double x0, double y0, double x1, double y1)
+{
+    const robot_sim *m = ctx;
+    return m->map_sight ? m->map_sight(m->map_ctx, x0, y0, x1, y1) : 1;
+}
+
 /* The safety rule on the tracks the mode gives it, from the robot's own
  * pose and the world's static geometry. Only the oracle reads the bodies. */
 static double safety_cap(robot_sim *m)
@@ -370,6 +412,15 @@ static double safety_cap(robot_sim *m)
         return m->safety.cfg.max_speed;
     }
     robot_world_safety_input(m->world, &in);
+    if ((m->safety_mode == ROBOT_SAFETY_MODE_SCAN || m->safety_mode == ROBOT_SAFETY_MODE_BOTH) &&
+        m->n_sweeps > 0) {
+        m->map_free_along = in.free_along;
+        m->map_sight = in.sight;
+        m->map_ctx = in.ctx;
+        in.free_along = sensed_free_along;
+        in.sight = sensed_sight;
+        in.ctx = m;
+    }
     switch (m->safety_mode) {
     case ROBOT_SAFETY_MODE_NET:
         n = add_net_tracks(m, both, 0, ROBOT_TRACK_MAX, in.t);

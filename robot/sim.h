@@ -162,6 +162,12 @@ typedef struct robot_sim {
     gadpp_field tracker_map;    ///< the static map's raster for it, cells owned
     robot_scan *scan;           ///< the last sweep, owned
     int scan_fresh;             ///< 1 until robot_sim_take_scan took the last sweep
+    int n_sweeps;               ///< sweeps taken (the one in scan is valid once > 0)
+    /* What the safety rule's free_along asks in modes SCAN and BOTH: the
+     * static map's answer (the world's callback), then the last sweep's. */
+    robot_free_along_fn map_free_along;
+    robot_sight_fn map_sight;   ///< the world's sight lines, unchanged
+    void *map_ctx;
     double scan_period;         ///< seconds between sweeps
     double next_scan_t;         ///< world time of the next sweep
     double lidar_wall_s, tracker_wall_s; ///< wall seconds in the sweeps' ray casts, in the tracker
