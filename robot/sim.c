@@ -88,7 +88,9 @@ static int sensing_init(robot_sim *m, const gadpp_scenario *s, const robot_sim_o
     if (robot_world_set_lidar(m->world, &lc, err, errlen) < 0)
         return -1;
     m->scan_period = 1.0 / robot_world_lidar(m->world).rate;
-    m->next_scan_t = robot_world_time(m->world) + m->scan_period;
+    /* On the period's grid of simulation time, whatever the start: a
+     * replay starting at 0 sweeps at the times the run did. */
+    m->next_scan_t = (floor(robot_world_time(m->world) / m->scan_period + 1e-9) + 1) * m->scan_period;
     m->scan = malloc(sizeof *m->scan);
     m->tracker = malloc(sizeof *m->tracker);
     if (!m->scan || !m->tracker) {

@@ -3,7 +3,7 @@
  * again offline by the same path messages.
  *
  *   gadpp-robot-replay --scenario FILE --log RUN.lcmlog [--from T --to T]
- *                      [--path-timeout S] [--key FILE]
+ *                      [--path-timeout S] [--key FILE] [--seed N]
  *
  * Every GADPP_PATH message of the log is offered to a fresh robot_sim (the
  * robot process without its transport: the same world, controller, path
@@ -55,16 +55,18 @@ static const char *const hazard_name[] = { "none", "static", "moving", "escape",
 static const char help[] =
     "gadpp-robot-replay - drives the robot again by the paths of a logged run\n"
     "usage: gadpp-robot-replay --scenario FILE --log RUN.lcmlog [--from T --to T]\n"
-    "                          [--path-timeout S] [--key FILE]\n"
+    "                          [--path-timeout S] [--key FILE] [--seed N]\n"
     "  --scenario FILE     the run's scenario\n"
     "  --log RUN.lcmlog    the run's log (lcm-logger)\n"
     "  --from T, --to T    print what the safety rule did between these times (seconds)\n"
     "  --path-timeout S    the robot's stale-path timeout [the robot's]\n"
     "  --key FILE          deployment key: verify the logged paths' MACs\n"
+    "  --seed N            the lidar's seed, the run's (gadpp-sim --seed) [1]\n"
     "  --help, --version\n";
 
 static const gadpp_cli_opt opts[] = {{"--scenario", 1}, {"--log", 1}, {"--key", 1}, {"--from", 1},
-                                     {"--to", 1}, {"--path-timeout", 1}, {NULL, 0}};
+                                     {"--to", 1}, {"--path-timeout", 1}, {"--seed", 1},
+                                     {NULL, 0}};
 
 static int by_time(const void *a, const void *b)
 {
@@ -127,6 +129,7 @@ int main(int argc, char **argv)
     char key_buf[4200];
     const char *scn_path = NULL, *log_path = NULL, *key_path = NULL;
     double from = -1, to = -1, timeout = 0;
+    long seed = 1;
     replay_path *ps = NULL;
     robot_sim_options o;
     long bad = 0;
@@ -149,6 +152,9 @@ int main(int argc, char **argv)
         } else if (!strcmp(op, "--to")) {
             if (gadpp_cli_number("gadpp-robot-replay", op, a, 0, 1e9, &to))
                 return 2;
+        } else if (!strcmp(op, "--seed")) {
+            if (gadpp_cli_long("gadpp-robot-replay", op, a, 0, 4294967295L, &seed))
+                return 2;
         } else if (!strcmp(op, "--path-timeout")) {
             if (gadpp_cli_number("gadpp-robot-replay", op, a, 0, 1e6, &timeout))
                 return 2;
@@ -169,6 +175,7 @@ int main(int argc, char **argv)
     }
     memset(&o, 0, sizeof o);
     o.path_timeout = timeout;
+    o.lidar_seed = (unsigned)seed;
     key_path = gadpp_keyfile_path(key_path, GADPP_KEY_NAME_MASTER, key_buf, sizeof key_buf);
     if (key_path) {
         if (gadpp_keyring_load(&keys, key_path, err, sizeof err) < 0) {
