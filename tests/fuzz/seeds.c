@@ -398,6 +398,8 @@ static void tracks_seeds(void)
     b[30] ^= 1;                 /* another boot (boot_id's first byte, auth.h) */
     rec(0, b, (size_t)n);
     save("robot_tracks", "episode", ep, ep_len);
+}
+
 /* One scan_t: a wall all round at 8 m but for beams [b0, b0 + 12), a
  * mover at 3 m, and beam 5 dropped. */
 static int enc_scan(uint8_t *buf, int cap, int64_t seq, int b0)
@@ -447,6 +449,8 @@ static void tracker_seeds(void)
         rec(1, compact, sizeof compact);
     }
     save("robot_tracker", "compact-episode", ep, ep_len);
+}
+
 /* The M4F planner link: a request (a small field, a previous plan), its
  * reply, an error and a ready frame, one after another. */
 static void link_seeds(void)

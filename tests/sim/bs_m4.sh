@@ -9,7 +9,7 @@
 #      reply times out and is not taken for the next request's;
 #   2. QEMU killed under a connected link: the next request fails as
 #      "closed" within 2 s, no hang;
-#   3. a whole-system run, paper-50 at speed-up 2 through gadpp-sim --bs m4
+#   3. a whole-system run, paper-50 at speed-up 1 through gadpp-sim --bs m4
 #      (the launcher's namespace and process handling): it must pass its
 #      checks, every plan request must have been answered by the board (no
 #      fallback) and basestation.json must give its instructions and
@@ -62,7 +62,13 @@ sed 's/^/  /' "$OUT/dead.out"
 [ $rc -eq 0 ] || { say "FAIL: the link to a dead QEMU (exit $rc)"; fail=1; }
 
 # 3. the whole system with the base station planning on the M4F
-system_run bs_m4_paper50 --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 --speedup 2 \
+# Speed-up 1, not 2: QEMU runs the board at about 50 M instructions per wall
+# second, so a median plan (39 M) takes ~0.8 s of wall time where the real
+# 168 MHz part takes 0.23 s. At speed-up 2 that made each plan 1.6 s of
+# simulation time, seven times the board's, and a run of 2026-12-25 (CI,
+# loaded machine) never reached the goal: held 54 s for movers its late
+# plans had not left room for. At 1 the emulated plans are half as late.
+system_run bs_m4_paper50 --scenario "$SIM_ROOT/maps/scenarios/paper-50.scn" --seed 1 --speedup 1 \
     --quiet --bs m4 > "$OUT/system.out" 2>&1 || fail=1
 grep -E 'M4 planner|PASSED|FAILED|bs_m4_paper50' "$OUT/system.out" | sed 's/^/  /'
 BSJ=$SIM_ROOT/build/sim/bs_m4_paper50/basestation.json
