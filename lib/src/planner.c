@@ -817,22 +817,20 @@ static int build_route(plan_ctx *c, void *scratch, size_t scratch_len)
  * searched again (issue 14: the guide A* was 37 % of a replan on the
  * Cortex-M4F). The previous curve's joints that lie ahead of the robot
  * (past the joint segment nearest to it), from the start to the goal, are
- * the candidate route; a joint whose cell is now blocked is dropped, and a
- * chord that is no longer free is replaced by an A* leg between its two
- * ends, a short search since the ends are near each other. Then the route
- * is pulled (the joints are many more than the turns), its corners
- * snapped, and pulled again. Returns 1 when the route was made so, 0 when
- * the previous path cannot serve (another goal, not a composite cubic, too
- * many turns for the route, a leg with no way through): the caller then
+ * the route when every one of them is free and every chord between them
+ * too. Then the route is pulled (the joints are many more than the turns),
+ * its corners snapped, and pulled again. Returns 1 when the route was made
+ * so, 0 when the previous path cannot serve (another goal, not a composite
+ * cubic, too many turns for the route, or blocked ahead): the caller then
  * searches from scratch.
  *
- * What it gives up: the topology is the previous path's, repaired where it
- * is blocked. A way that opened since (an obstacle gone from a wall's gap)
+ * What it gives up: the topology is the previous path's while that path is
+ * free. A way that opened since (an obstacle gone from a wall's gap)
  * is not found by the guide, though the GA still straightens any bend
  * around an obstacle that has gone, since genes only take their order from
  * the route. A caller that wants the way found afresh replans without a
  * previous plan. */
-static int repair_route(plan_ctx *c, const gadpp_plan_result *prev, void *scratch, size_t scratch_len)
+static int repair_route(plan_ctx *c, const gadpp_plan_result *prev)
 {
     int n_joint, k, near = 0;
     gadpp_real best = GADPP_REAL_MAX;
@@ -864,17 +862,23 @@ static int repair_route(plan_ctx *c, const gadpp_plan_result *prev, void *scratc
     for (k = near + 1; k < n_joint; k++) {
         gadpp_vec2 p = k == n_joint - 1 ? c->goal : prev->ctrl[3 * k], last = c->route[c->n_route - 1];
         int32_t cell = cell_at(c, p);
-        if (k < n_joint - 1 && (cell < 0 || cell_blocked(c, cell) || cell == cell_at(c, last)))
+        /* Blocked where it lies ahead (a joint now in an obstacle, or a
+         * chord no longer free): the path in use is what a mover or a new
+         * obstacle now crosses, and a route repaired around the spot keeps
+         * the robot in the same corridor, in the way of a mover that loops
+         * or turns there (fresh-clone runs of 2026-12-25: the robot sent
+         * four times through the same gap of paper-50's looping obstacle 3
+         * and chased back each time). A fresh search may take another way:
+         * the caller searches from scratch. */
+        if (k < n_joint - 1 && (cell < 0 || cell_blocked(c, cell)))
+            return 0;
+        if (k < n_joint - 1 && cell == cell_at(c, last))
             continue;
-        if (gadpp_field_segment_free(&c->grid, last, p, c->mask)) {
-            if (c->n_route + 1 >= c->route_cap)
-                return 0;
-            c->route[c->n_route++] = p;
-        } else {
-            c->n_route--;
-            if (guide_leg(c, scratch, scratch_len, last, p) < 0)
-                return 0;
-        }
+        if (!gadpp_field_segment_free(&c->grid, last, p, c->mask))
+            return 0;
+        if (c->n_route + 1 >= c->route_cap)
+            return 0;
+        c->route[c->n_route++] = p;
     }
     pull_route(c);
     snap_corners(c);
@@ -1762,7 +1766,7 @@ static int setup(plan_ctx **out_ctx, const gadpp_planner_config *cfg, const gadp
     }
     if (c->cfg.mode == GADPP_MODE_DEFAULT) {
         size_t shared_len = (size_t)(cv.end - shared);
-        rc = has_heading && repair_route(c, previous, shared, shared_len) ? 0
+        rc = has_heading && repair_route(c, previous) ? 0
              : build_route(c, shared, shared_len);
         if (rc < 0)
             return rc;
