@@ -187,36 +187,15 @@ robot_path_verdict robot_accept_msg(robot_accept *a, const gadpp_path_t *m,
     if (m->hdr.sender != k->sender)
         return verdict(a, ROBOT_PATH_SENDER, "header.sender %d, expected %d",
                        (int)m->hdr.sender, (int)k->sender);
-    if (!a->have_boot || m->hdr.boot_id != a->boot_id) {
-        /* A new boot of the base station: its seq and plan ids start over.
-         * Only forwards, to a boot never seen before: otherwise one message
-         * of another boot would reopen the replay window of this one. */
-        int k;
-        for (k = 0; k < a->n_retired; k++)
-            if (a->retired[k] == m->hdr.boot_id)
-                return verdict(a, ROBOT_PATH_REPLAY, "boot %lld was superseded by boot %lld",
-                               (long long)m->hdr.boot_id, (long long)a->boot_id);
-        if (a->have_boot && m->hdr.utime < a->last_utime)
-            return verdict(a, ROBOT_PATH_REPLAY, "boot %lld at utime %lld is older than boot "
-                           "%lld (utime %lld)", (long long)m->hdr.boot_id,
-                           (long long)m->hdr.utime, (long long)a->boot_id,
-                           (long long)a->last_utime);
-        if (a->have_boot) {
-            a->retired[a->retired_next] = a->boot_id;
-            a->retired_next = (a->retired_next + 1) % 8;
-            if (a->n_retired < 8)
-                a->n_retired++;
-        }
-        a->have_boot = 1;
-        a->boot_id = m->hdr.boot_id;
-        a->have_plan = 0;
-    } else if (m->hdr.seq <= a->last_seq) {
-        return verdict(a, ROBOT_PATH_REPLAY, "header.seq %lld not newer than %lld",
-                       (long long)m->hdr.seq, (long long)a->last_seq);
+    {
+        /* A new boot of the base station: its seq and plan ids start over. */
+        char why[160];
+        int new_boot;
+        if (!robot_boot_window_take(&a->win, &m->hdr, &new_boot, why, sizeof why))
+            return verdict(a, ROBOT_PATH_REPLAY, "%s", why);
+        if (new_boot)
+            a->have_plan = 0;
     }
-    a->last_seq = m->hdr.seq;
-    if (m->hdr.utime > a->last_utime)
-        a->last_utime = m->hdr.utime;
     if (a->have_plan && m->plan_id < a->last_plan)
         return verdict(a, ROBOT_PATH_STALE, "plan_id %lld older than plan %lld in use",
                        (long long)m->plan_id, (long long)a->last_plan);

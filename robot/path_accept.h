@@ -54,6 +54,8 @@
 
 #include "gadpp_path_t.h"
 
+#include "boot_window.h"
+
 typedef enum robot_path_verdict {
     ROBOT_PATH_OK = 0,
     ROBOT_PATH_DECODE,      ///< not a well-formed path_t
@@ -108,11 +110,8 @@ typedef struct robot_accept {
     gadpp_ratelimit rate;
     gadpp_rate_bucket rate_slots[ROBOT_PATH_RATE_SENDERS];
     double window;              ///< the window the last accepted path was judged with, metres
-    int have_boot;
-    int64_t boot_id, last_seq, last_plan;
-    int64_t last_utime;         ///< header utime of the newest message of the current boot
-    int64_t retired[8];         ///< boot ids superseded by a newer boot (a ring)
-    int n_retired, retired_next;
+    robot_boot_window win;      ///< the base station's replay window (boot_window.h)
+    int64_t last_plan;
     int have_plan;
     long counts[ROBOT_PATH_N_VERDICTS];  ///< messages per verdict
     char reason[200];       ///< why the last message was rejected ("" when accepted)

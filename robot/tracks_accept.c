@@ -98,33 +98,11 @@ static robot_tracks_verdict check_header(robot_tracks_accept *a, const gadpp_hea
     if (h->sender != a->cfg.sender)
         return verdict(a, ROBOT_TRACKS_SENDER, "header.sender %d, expected %d", (int)h->sender,
                        (int)a->cfg.sender);
-    if (!a->have_boot || h->boot_id != a->boot_id) {
-        /* A restart of the base station, forwards only: one message of an
-         * older boot must not reopen that boot's window. */
-        int k;
-        for (k = 0; k < a->n_retired; k++)
-            if (a->retired[k] == h->boot_id)
-                return verdict(a, ROBOT_TRACKS_REPLAY, "boot %lld was superseded by boot %lld",
-                               (long long)h->boot_id, (long long)a->boot_id);
-        if (a->have_boot && h->utime < a->last_utime)
-            return verdict(a, ROBOT_TRACKS_REPLAY, "boot %lld at utime %lld is older than boot "
-                           "%lld (utime %lld)", (long long)h->boot_id, (long long)h->utime,
-                           (long long)a->boot_id, (long long)a->last_utime);
-        if (a->have_boot) {
-            a->retired[a->retired_next] = a->boot_id;
-            a->retired_next = (a->retired_next + 1) % 8;
-            if (a->n_retired < 8)
-                a->n_retired++;
-        }
-        a->have_boot = 1;
-        a->boot_id = h->boot_id;
-    } else if (h->seq <= a->last_seq) {
-        return verdict(a, ROBOT_TRACKS_REPLAY, "header.seq %lld not newer than %lld",
-                       (long long)h->seq, (long long)a->last_seq);
+    {
+        char why[160];
+        if (!robot_boot_window_take(&a->win, h, NULL, why, sizeof why))
+            return verdict(a, ROBOT_TRACKS_REPLAY, "%s", why);
     }
-    a->last_seq = h->seq;
-    if (h->utime > a->last_utime)
-        a->last_utime = h->utime;
     return ROBOT_TRACKS_OK;
 }
 

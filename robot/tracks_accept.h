@@ -38,6 +38,7 @@
 
 #include "gadpp_tracks_t.h"
 
+#include "boot_window.h"
 #include "path_accept.h" /* robot_clock_fn */
 #include "track.h"
 
@@ -80,10 +81,7 @@ typedef struct robot_tracks_accept {
     void *clock_ctx;
     gadpp_ratelimit rate;
     gadpp_rate_bucket rate_slots[ROBOT_PATH_RATE_SENDERS];
-    int have_boot;
-    int64_t boot_id, last_seq, last_utime;
-    int64_t retired[8];         ///< boot ids superseded by a newer boot (a ring)
-    int n_retired, retired_next;
+    robot_boot_window win;      ///< the base station's replay window (boot_window.h)
     long counts[ROBOT_TRACKS_N_VERDICTS];   ///< messages per verdict
     char reason[200];           ///< why the last message was refused ("" when accepted)
     /* the accepted picture, valid until the next accepted message */

@@ -46,8 +46,8 @@ FZ_MSG_OBJS := $(call fz_objs,$(MSGS_SRCS) $(MSGS_WIRE_SRCS))
 FZ_HOST_OBJS := $(call fz_objs,$(HOST_SRCS))
 FZ_FW_OBJS := $(call fz_objs,$(FW_SRCS))
 FZ_BS_OBJS := $(call fz_objs,$(BS_SRCS))
-FZ_ROBOT_OBJS := $(call fz_objs,robot/path_accept.c robot/controller.c)
-FZ_TRACKS_OBJS := $(call fz_objs,robot/tracks_accept.c)
+FZ_ROBOT_OBJS := $(call fz_objs,robot/path_accept.c robot/boot_window.c robot/controller.c)
+FZ_TRACKS_OBJS := $(call fz_objs,robot/tracks_accept.c robot/boot_window.c)
 FZ_TRACKER_OBJS := $(call fz_objs,robot/tracker.c robot/scan_wire.c)
 FZ_LINK = $(FZ_CC) $(FZ_SAN) -fsanitize=fuzzer -o $@ $^
 

@@ -75,17 +75,17 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                              a.x[i] <= 20 + 1e-3 && a.y[i] >= -1e-3 && a.y[i] <= 20 + 1e-3,
                              "point %d (%g, %g)", i, a.x[i], a.y[i]);
                 /* Within one base-station boot, plans only move forward. */
-                FZ_CHECK(!have_last || a.boot_id != last_boot || a.plan_id > last_plan,
+                FZ_CHECK(!have_last || a.win.boot_id != last_boot || a.plan_id > last_plan,
                          "plan %lld accepted after %lld", (long long)a.plan_id, (long long)last_plan);
                 last_plan = a.plan_id;
-                last_boot = a.boot_id;
+                last_boot = a.win.boot_id;
                 have_last = 1;
                 for (i = 0; i < n_acc; i++)
-                    FZ_CHECK(acc_boot[i] != a.boot_id || acc_seq[i] != a.msg_seq,
-                             "boot %lld seq %lld accepted twice", (long long)a.boot_id,
+                    FZ_CHECK(acc_boot[i] != a.win.boot_id || acc_seq[i] != a.msg_seq,
+                             "boot %lld seq %lld accepted twice", (long long)a.win.boot_id,
                              (long long)a.msg_seq);
                 if (n_acc < 4096) {
-                    acc_boot[n_acc] = a.boot_id;
+                    acc_boot[n_acc] = a.win.boot_id;
                     acc_seq[n_acc++] = a.msg_seq;
                 }
             } else {

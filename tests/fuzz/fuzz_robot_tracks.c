@@ -67,12 +67,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                              "track %d accepted with (%g, %g) r %g", i, t->x, t->y, t->radius);
                 }
                 for (i = 0; i < n_acc; i++)
-                    FZ_CHECK(acc_boot[i] != a.boot_id || acc_seq[i] != a.last_seq,
-                             "boot %lld seq %lld accepted twice", (long long)a.boot_id,
-                             (long long)a.last_seq);
+                    FZ_CHECK(acc_boot[i] != a.win.boot_id || acc_seq[i] != a.win.last_seq,
+                             "boot %lld seq %lld accepted twice", (long long)a.win.boot_id,
+                             (long long)a.win.last_seq);
                 if (n_acc < 4096) {
-                    acc_boot[n_acc] = a.boot_id;
-                    acc_seq[n_acc++] = a.last_seq;
+                    acc_boot[n_acc] = a.win.boot_id;
+                    acc_seq[n_acc++] = a.win.last_seq;
                 }
             } else {
                 FZ_CHECK(a.reason[0] != '\0', "verdict %s without a reason",

@@ -10,7 +10,7 @@ $(BUILD)/host/tests/actors/bs-script/%.o: | $(MSGS_STAMP)
 
 $(BUILD)/host/tests/actors/bs-script/alert_script.o: EXTRA_CFLAGS := -Irobot
 $(BIN)/gadpp-alert-script: $(BUILD)/host/tests/actors/bs-script/alert_script.o $(BSSCRIPT_OBJ) \
-                           $(BUILD)/host/robot/path_accept.o $(HOSTLIB) $(LIB_HOST) $(MSGS_LIB)
+                           $(BUILD)/host/robot/path_accept.o $(BUILD)/host/robot/boot_window.o $(HOSTLIB) $(LIB_HOST) $(MSGS_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ $(LCM_LIBS) -lm
 $(BIN)/gadpp-path-check: $(BUILD)/host/tests/actors/bs-script/path_check.o $(BSSCRIPT_OBJ) \
