@@ -21,17 +21,6 @@
 #include "port.h"
 #include "../bs_link.h"
 
-/* CMSDK APB UART (ARM DDI 0479), UART0 of the MPS2 FPGA images. */
-#define UART0_BASE 0x40004000u
-#define UART_DATA (*(volatile uint32_t *)(UART0_BASE + 0x000u))
-#define UART_STATE (*(volatile uint32_t *)(UART0_BASE + 0x004u))
-#define UART_CTRL (*(volatile uint32_t *)(UART0_BASE + 0x008u))
-#define UART_BAUDDIV (*(volatile uint32_t *)(UART0_BASE + 0x010u))
-#define UART_STATE_TXFULL 0x1u
-#define UART_STATE_RXFULL 0x2u
-#define UART_CTRL_TXEN 0x1u
-#define UART_CTRL_RXEN 0x2u
-
 #define BS_M4_MAX_CELLS (600u * 600u)
 #define BS_M4_WORKSPACE (2200u * 1024u)
 /* A request's run-length cells: far below 3 bytes a cell on real maps. */

@@ -23,17 +23,6 @@
 #define FW_M4_Y 2.5f
 #endif
 
-/* CMSDK APB UART (ARM DDI 0479), UART0 of the MPS2 FPGA images. */
-#define UART0_BASE 0x40004000u
-#define UART_DATA (*(volatile uint32_t *)(UART0_BASE + 0x000u))
-#define UART_STATE (*(volatile uint32_t *)(UART0_BASE + 0x004u))
-#define UART_CTRL (*(volatile uint32_t *)(UART0_BASE + 0x008u))
-#define UART_BAUDDIV (*(volatile uint32_t *)(UART0_BASE + 0x010u))
-#define UART_STATE_TXFULL 0x1u
-#define UART_STATE_RXFULL 0x2u
-#define UART_CTRL_TXEN 0x1u
-#define UART_CTRL_RXEN 0x2u
-
 #define FW_M4_SENSE_MAX 16 /* obstacles per sensor frame */
 #define TICKS_PER_US 25u /* SysTick from the 25 MHz core clock */
 #define CONFIG_MAGIC2 0x46574346u /* "FCWF": a page this firmware wrote */

@@ -11,6 +11,19 @@
 
 #include <stdint.h>
 
+/* CMSDK APB UART (ARM DDI 0479), UART0 of the MPS2 FPGA images: the serial
+ * line of every program on the board (the sensor node's radio, the base
+ * station planner's link). */
+#define UART0_BASE 0x40004000u
+#define UART_DATA (*(volatile uint32_t *)(UART0_BASE + 0x000u))
+#define UART_STATE (*(volatile uint32_t *)(UART0_BASE + 0x004u))
+#define UART_CTRL (*(volatile uint32_t *)(UART0_BASE + 0x008u))
+#define UART_BAUDDIV (*(volatile uint32_t *)(UART0_BASE + 0x010u))
+#define UART_STATE_TXFULL 0x1u
+#define UART_STATE_RXFULL 0x2u
+#define UART_CTRL_TXEN 0x1u
+#define UART_CTRL_RXEN 0x2u
+
 /// Instructions one SysTick tick stands for when QEMU runs with
 /// `-icount shift=0` (1 ns per instruction, SysTick at 25 MHz on mps2:
 /// a calibrated loop of 2 M instructions advanced SysTick by 50 000 ticks
